@@ -1,0 +1,13 @@
+# Every dependency comes from Debian's packages through find_package; nothing is downloaded.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fcl 0.7 REQUIRED)
+include(RlnavFindBullet)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(Threads REQUIRED)
+if(RLNAV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(RLNAV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

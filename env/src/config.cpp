@@ -1,0 +1,125 @@
+#include "rlnav/env/config.h"
+
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace rlnav {
+namespace {
+
+[[noreturn]] void Fail(const std::string& field, const std::string& expected, double actual) {
+  std::ostringstream os;
+  os << field << ": expected " << expected << ", got " << actual;
+  throw std::invalid_argument(os.str());
+}
+
+void RequirePositive(const std::string& field, double value) {
+  if (!(std::isfinite(value) && value > 0.0)) Fail(field, "a finite value > 0", value);
+}
+
+void RequireNonNegative(const std::string& field, double value) {
+  if (!(std::isfinite(value) && value >= 0.0)) Fail(field, "a finite value >= 0", value);
+}
+
+void RequireFinite(const std::string& field, double value) {
+  if (!std::isfinite(value)) Fail(field, "a finite value", value);
+}
+
+}  // namespace
+
+double WrapAngle(double angle) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  double a = std::remainder(angle, kTwoPi);  // [-pi, pi]
+  if (a <= -std::numbers::pi) a += kTwoPi;
+  return a;
+}
+
+void Validate(const WorldConfig& config) {
+  RequirePositive("physics.control_dt", config.physics.control_dt);
+  if (config.physics.substeps < 1) {
+    Fail("physics.substeps", "an integer >= 1", config.physics.substeps);
+  }
+  RequirePositive("workspace.half_extent[0]", config.workspace.half_extent.x());
+  RequirePositive("workspace.half_extent[1]", config.workspace.half_extent.y());
+  if (config.sensor.max_rows < 1) Fail("sensor.max_rows", "an integer >= 1", config.sensor.max_rows);
+  RequireFinite("sensor.pad_distance", config.sensor.pad_distance);
+  if (!(config.sensor.range > 0.0)) Fail("sensor.range", "a value > 0", config.sensor.range);
+
+  if (config.robots.empty()) {
+    throw std::invalid_argument("robots: expected at least one robot, got 0");
+  }
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < config.robots.size(); ++i) {
+    const RobotConfig& r = config.robots[i];
+    const std::string p = "robots[" + std::to_string(i) + "]";
+    if (r.name.empty()) throw std::invalid_argument(p + ".name: expected a non-empty name");
+    if (!names.insert(r.name).second) {
+      throw std::invalid_argument(p + ".name: expected a unique name, got duplicate '" + r.name +
+                                  "'");
+    }
+    RequireFinite(p + ".pose[0]", r.pose.x);
+    RequireFinite(p + ".pose[1]", r.pose.y);
+    RequireFinite(p + ".pose[2]", r.pose.theta);
+    RequirePositive(p + ".mass", r.mass);
+    RequirePositive(p + ".inertia", r.inertia);
+    RequirePositive(p + ".radius", r.radius);
+    RequireNonNegative(p + ".force_max", r.force_max);
+    RequireNonNegative(p + ".torque_max", r.torque_max);
+    RequireNonNegative(p + ".v_max", r.v_max);
+    RequireNonNegative(p + ".omega_max", r.omega_max);
+    RequireFinite(p + ".v0", r.v0);
+    RequireFinite(p + ".omega0", r.omega0);
+  }
+
+  for (std::size_t i = 0; i < config.obstacles.size(); ++i) {
+    const ObstacleConfig& o = config.obstacles[i];
+    const std::string p = "obstacles[" + std::to_string(i) + "]";
+    RequireFinite(p + ".center[0]", o.center.x());
+    RequireFinite(p + ".center[1]", o.center.y());
+    if (o.shape == ObstacleShape::kCircle) {
+      RequirePositive(p + ".radius", o.radius);
+    } else {
+      RequirePositive(p + ".size[0]", o.size.x());
+      RequirePositive(p + ".size[1]", o.size.y());
+      RequireFinite(p + ".yaw", o.yaw);
+    }
+    RequireFinite(p + ".velocity[0]", o.velocity.x());
+    RequireFinite(p + ".velocity[1]", o.velocity.y());
+    RequireNonNegative(p + ".speed", o.speed);
+    for (std::size_t k = 0; k < o.waypoints.size(); ++k) {
+      RequireFinite(p + ".waypoints[" + std::to_string(k) + "][0]", o.waypoints[k].x());
+      RequireFinite(p + ".waypoints[" + std::to_string(k) + "][1]", o.waypoints[k].y());
+    }
+    if (o.motion == ObstacleMotion::kWaypoints) {
+      if (o.waypoints.empty()) {
+        throw std::invalid_argument(p + ".waypoints: expected at least one waypoint for motion "
+                                        "'waypoints', got none");
+      }
+      RequirePositive(p + ".speed", o.speed);
+    }
+    if (o.motion == ObstacleMotion::kBounce) {
+      // The AABB must fit and start inside the bounds, otherwise the reflection is undefined.
+      const double ex = o.shape == ObstacleShape::kCircle
+                            ? o.radius
+                            : 0.5 * (std::abs(std::cos(o.yaw)) * o.size.x() +
+                                     std::abs(std::sin(o.yaw)) * o.size.y());
+      const double ey = o.shape == ObstacleShape::kCircle
+                            ? o.radius
+                            : 0.5 * (std::abs(std::sin(o.yaw)) * o.size.x() +
+                                     std::abs(std::cos(o.yaw)) * o.size.y());
+      const Eigen::Vector2d h = config.workspace.half_extent;
+      if (std::abs(o.center.x()) > h.x() - ex) {
+        Fail(p + ".center[0]", "|x| <= half_extent - shape extent for motion 'bounce'",
+             o.center.x());
+      }
+      if (std::abs(o.center.y()) > h.y() - ey) {
+        Fail(p + ".center[1]", "|y| <= half_extent - shape extent for motion 'bounce'",
+             o.center.y());
+      }
+    }
+  }
+}
+
+}  // namespace rlnav

@@ -1,0 +1,368 @@
+#include "rlnav/env/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <btBulletDynamicsCommon.h>
+
+static_assert(sizeof(btScalar) == sizeof(double),
+              "rlnav needs Bullet in double precision (BT_USE_DOUBLE_PRECISION)");
+
+namespace rlnav {
+namespace {
+
+// Collision groups: obstacles never need to be paired with each other.
+constexpr int kRobotGroup = 1;
+constexpr int kObstacleGroup = 2;
+constexpr double kBodyHeight = 0.1;  // m, thickness of the extruded discs and boxes
+
+void NoProfileEnter(const char*) {}
+void NoProfileLeave() {}
+
+// Bullet's built-in profiler keeps global timers and costs time on every internal step; rlnav
+// measures itself, so the zones are replaced by no-ops once per process.
+void DisableBulletProfiler() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    btSetCustomEnterProfileZoneFunc(&NoProfileEnter);
+    btSetCustomLeaveProfileZoneFunc(&NoProfileLeave);
+  });
+}
+
+double Clip(double a) { return std::clamp(a, -1.0, 1.0); }
+
+}  // namespace
+
+struct World::Impl {
+  // Infrastructure, created once and kept across resets so that its internal pools are already
+  // grown when the next episode steps (nothing allocates per step after the first episode).
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+
+  struct Robot {
+    std::unique_ptr<btCollisionShape> shape;
+    std::unique_ptr<btRigidBody> body;
+    double a_force = 0.0;
+    double a_torque = 0.0;
+    RobotCounters counters;
+    btVector3 prev_origin{0, 0, 0};  // pose at the start of the current substep
+    double prev_theta = 0.0;
+  };
+  struct Obstacle {
+    std::unique_ptr<btCollisionShape> shape;
+    std::unique_ptr<btRigidBody> body;
+    ObstacleKinematics now;
+  };
+
+  WorldConfig config;
+  std::vector<Robot> robots;
+  std::vector<Obstacle> obstacles;
+  std::vector<EdgeSensor> sensors;  // one per robot (radii may differ)
+  long steps = 0;
+  bool numerical_failure = false;
+
+  Impl() {
+    DisableBulletProfiler();
+    collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+    dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+    broadphase = std::make_unique<btDbvtBroadphase>();
+    solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
+                                                      solver.get(), collision_config.get());
+    world->setGravity(btVector3(0, 0, 0));
+    // Only robots (active) and kinematic obstacles (moved by us) need their AABBs refreshed.
+    world->setForceUpdateAllAabbs(false);
+  }
+
+  ~Impl() { Clear(); }
+
+  void Clear() {
+    for (auto& o : obstacles) world->removeRigidBody(o.body.get());
+    for (auto& r : robots) world->removeRigidBody(r.body.get());
+    obstacles.clear();
+    robots.clear();
+  }
+
+  void Build() {
+    Clear();
+    // Reset the broadphase and solver so that a rebuilt world steps bit-identically to a new one.
+    broadphase->resetPool(dispatcher.get());
+    solver->reset();
+
+    robots.reserve(config.robots.size());
+    for (const RobotConfig& rc : config.robots) {
+      Robot r;
+      r.shape = std::make_unique<btCylinderShapeZ>(
+          btVector3(rc.radius, rc.radius, 0.5 * kBodyHeight));
+      // Only I_zz acts: the angular factor (0, 0, 1) removes roll and pitch.
+      const btVector3 inertia(rc.inertia, rc.inertia, rc.inertia);
+      btRigidBody::btRigidBodyConstructionInfo info(rc.mass, nullptr, r.shape.get(), inertia);
+      info.m_linearDamping = 0.0;
+      info.m_angularDamping = 0.0;
+      info.m_friction = 0.0;
+      info.m_restitution = 0.0;
+      info.m_startWorldTransform.setIdentity();
+      info.m_startWorldTransform.setOrigin(btVector3(rc.pose.x, rc.pose.y, 0.0));
+      info.m_startWorldTransform.setRotation(btQuaternion(btVector3(0, 0, 1), rc.pose.theta));
+      r.body = std::make_unique<btRigidBody>(info);
+      r.body->setLinearFactor(btVector3(1, 1, 0));
+      r.body->setAngularFactor(btVector3(0, 0, 1));
+      r.body->setActivationState(DISABLE_DEACTIVATION);
+      r.body->setFlags(0);  // no gyroscopic term: rotation is about z only
+      r.body->setSleepingThresholds(0.0, 0.0);
+      const double c = std::cos(rc.pose.theta);
+      const double s = std::sin(rc.pose.theta);
+      r.body->setLinearVelocity(btVector3(rc.v0 * c, rc.v0 * s, 0.0));
+      r.body->setAngularVelocity(btVector3(0, 0, rc.omega0));
+      world->addRigidBody(r.body.get(), kRobotGroup, kRobotGroup | kObstacleGroup);
+      robots.push_back(std::move(r));
+    }
+
+    obstacles.reserve(config.obstacles.size());
+    std::vector<ObstacleGeometry> geometry;
+    geometry.reserve(config.obstacles.size() + config.robots.size());
+    for (const ObstacleConfig& oc : config.obstacles) {
+      Obstacle o;
+      if (oc.shape == ObstacleShape::kCircle) {
+        o.shape = std::make_unique<btCylinderShapeZ>(
+            btVector3(oc.radius, oc.radius, 0.5 * kBodyHeight));
+      } else {
+        o.shape = std::make_unique<btBoxShape>(
+            btVector3(0.5 * oc.size.x(), 0.5 * oc.size.y(), 0.5 * kBodyHeight));
+      }
+      o.now = ObstacleAt(oc, config.workspace, 0.0);
+      btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, o.shape.get());
+      info.m_friction = 0.0;
+      info.m_startWorldTransform.setIdentity();
+      info.m_startWorldTransform.setOrigin(btVector3(o.now.center.x(), o.now.center.y(), 0.0));
+      info.m_startWorldTransform.setRotation(btQuaternion(btVector3(0, 0, 1), oc.yaw));
+      o.body = std::make_unique<btRigidBody>(info);
+      if (oc.motion != ObstacleMotion::kStatic) {
+        o.body->setCollisionFlags(o.body->getCollisionFlags() |
+                                  btCollisionObject::CF_KINEMATIC_OBJECT);
+        o.body->setActivationState(DISABLE_DEACTIVATION);
+      }
+      world->addRigidBody(o.body.get(), kObstacleGroup, kRobotGroup);
+      geometry.push_back(GeometryOf(oc, o.now.center));
+      obstacles.push_back(std::move(o));
+    }
+
+    sensors.clear();
+    for (std::size_t i = 0; i < config.robots.size(); ++i) {
+      sensors.emplace_back(config.sensor, config.robots[i].radius);
+      std::vector<ObstacleGeometry> g = geometry;
+      if (config.sensor.robots_as_obstacles) {
+        for (std::size_t k = 0; k < config.robots.size(); ++k) {
+          if (k == i) continue;
+          ObstacleGeometry other;
+          other.shape = ObstacleShape::kCircle;
+          other.radius = config.robots[k].radius;
+          other.center = {config.robots[k].pose.x, config.robots[k].pose.y};
+          g.push_back(other);
+        }
+      }
+      sensors.back().SetObstacles(g);
+    }
+    steps = 0;
+    numerical_failure = false;
+  }
+
+  double substep() const { return config.physics.control_dt / config.physics.substeps; }
+
+  void Step() {
+    if (numerical_failure) {
+      ++steps;
+      return;
+    }
+    const double h = substep();
+    const double t0 = static_cast<double>(steps) * config.physics.control_dt;
+    for (int s = 0; s < config.physics.substeps; ++s) {
+      const double t_end = t0 + (s + 1) * h;
+      for (std::size_t j = 0; j < obstacles.size(); ++j) {
+        if (config.obstacles[j].motion == ObstacleMotion::kStatic) continue;
+        Obstacle& o = obstacles[j];
+        o.now = ObstacleAt(config.obstacles[j], config.workspace, t_end);
+        btTransform tf = o.body->getWorldTransform();
+        tf.setOrigin(btVector3(o.now.center.x(), o.now.center.y(), 0.0));
+        o.body->setWorldTransform(tf);
+      }
+      // Force along the current heading and torque about z, re-applied every substep (SPEC §2).
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        Robot& r = robots[i];
+        const RobotConfig& rc = config.robots[i];
+        const btMatrix3x3& basis = r.body->getWorldTransform().getBasis();
+        const btVector3 heading(basis[0][0], basis[1][0], 0.0);
+        r.body->applyCentralForce(heading * (r.a_force * rc.force_max));
+        r.body->applyTorque(btVector3(0, 0, r.a_torque * rc.torque_max));
+      }
+      for (Robot& r : robots) {
+        const btTransform& tf = r.body->getWorldTransform();
+        r.prev_origin = tf.getOrigin();
+        r.prev_theta = std::atan2(tf.getBasis()[1][0], tf.getBasis()[0][0]);
+      }
+      world->stepSimulation(h, 0, h);
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        Robot& r = robots[i];
+        const RobotConfig& rc = config.robots[i];
+        const btTransform& tf = r.body->getWorldTransform();
+        const btMatrix3x3& basis = tf.getBasis();
+        const double hx = basis[0][0];
+        const double hy = basis[1][0];
+        const double norm = std::sqrt(hx * hx + hy * hy);
+        const double ux = hx / norm;
+        const double uy = hy / norm;
+        const btVector3 lin = r.body->getLinearVelocity();
+        // No-slip (Eq. 3.1): keep only the component along the heading.
+        double v = lin.x() * ux + lin.y() * uy;
+        const double lateral = std::abs(-lin.x() * uy + lin.y() * ux);
+        if (rc.v_max > 0.0) v = std::clamp(v, -rc.v_max, rc.v_max);
+        r.body->setLinearVelocity(btVector3(v * ux, v * uy, 0.0));
+        if (rc.omega_max > 0.0) {
+          const double w = r.body->getAngularVelocity().z();
+          r.body->setAngularVelocity(btVector3(0, 0, std::clamp(w, -rc.omega_max, rc.omega_max)));
+        }
+        const btVector3 after = r.body->getLinearVelocity();
+        const double residual = std::abs(-after.x() * uy + after.y() * ux);
+        RobotCounters& c = r.counters;
+        c.max_lateral_removed = std::max(c.max_lateral_removed, lateral);
+        c.max_lateral_residual = std::max(c.max_lateral_residual, residual);
+        const btVector3 d = tf.getOrigin() - r.prev_origin;
+        const double th0 = r.prev_theta;
+        c.work_force += r.a_force * rc.force_max * (d.x() * std::cos(th0) + d.y() * std::sin(th0));
+        c.work_torque += r.a_torque * rc.torque_max * WrapAngle(std::atan2(hy, hx) - th0);
+        c.path_length += std::sqrt(d.x() * d.x() + d.y() * d.y());
+        if (!std::isfinite(tf.getOrigin().x()) || !std::isfinite(tf.getOrigin().y()) ||
+            !std::isfinite(v) || !std::isfinite(r.body->getAngularVelocity().z()) ||
+            !std::isfinite(hx) || !std::isfinite(hy)) {
+          numerical_failure = true;
+        }
+      }
+      if (numerical_failure) break;
+    }
+    ++steps;
+  }
+
+  RobotState State(std::size_t i) const {
+    const btRigidBody& b = *robots[i].body;
+    const btTransform& tf = b.getWorldTransform();
+    RobotState s;
+    s.x = tf.getOrigin().x();
+    s.y = tf.getOrigin().y();
+    const double hx = tf.getBasis()[0][0];
+    const double hy = tf.getBasis()[1][0];
+    s.theta = WrapAngle(std::atan2(hy, hx));
+    const double norm = std::sqrt(hx * hx + hy * hy);
+    s.v = (b.getLinearVelocity().x() * hx + b.getLinearVelocity().y() * hy) / norm;
+    s.omega = b.getAngularVelocity().z();
+    return s;
+  }
+
+  void CheckRobot(int i, const char* where) const {
+    if (i < 0 || i >= static_cast<int>(robots.size())) {
+      throw std::invalid_argument(std::string(where) + ": robot index " + std::to_string(i) +
+                                  " out of range [0, " + std::to_string(robots.size()) + ")");
+    }
+  }
+};
+
+World::World(const WorldConfig& config) : impl_(std::make_unique<Impl>()) { Reset(config); }
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+void World::Reset() { impl_->Build(); }
+
+void World::Reset(const WorldConfig& config) {
+  Validate(config);
+  impl_->config = config;
+  impl_->Build();
+}
+
+const WorldConfig& World::config() const { return impl_->config; }
+int World::num_robots() const { return static_cast<int>(impl_->robots.size()); }
+int World::num_obstacles() const { return static_cast<int>(impl_->obstacles.size()); }
+
+int World::RobotIndex(std::string_view name) const {
+  for (std::size_t i = 0; i < impl_->config.robots.size(); ++i) {
+    if (impl_->config.robots[i].name == name) return static_cast<int>(i);
+  }
+  throw std::invalid_argument("no robot named '" + std::string(name) + "'");
+}
+
+void World::SetAction(int i, double a_force, double a_torque) {
+  impl_->CheckRobot(i, "World::SetAction");
+  if (!std::isfinite(a_force) || !std::isfinite(a_torque)) {
+    throw std::invalid_argument("World::SetAction: action must be finite, got [" +
+                                std::to_string(a_force) + ", " + std::to_string(a_torque) + "]");
+  }
+  impl_->robots[static_cast<std::size_t>(i)].a_force = Clip(a_force);
+  impl_->robots[static_cast<std::size_t>(i)].a_torque = Clip(a_torque);
+}
+
+void World::Step() { impl_->Step(); }
+
+double World::time() const {
+  return static_cast<double>(impl_->steps) * impl_->config.physics.control_dt;
+}
+long World::steps() const { return impl_->steps; }
+
+RobotState World::robot_state(int i) const {
+  impl_->CheckRobot(i, "World::robot_state");
+  return impl_->State(static_cast<std::size_t>(i));
+}
+
+const RobotCounters& World::robot_counters(int i) const {
+  impl_->CheckRobot(i, "World::robot_counters");
+  return impl_->robots[static_cast<std::size_t>(i)].counters;
+}
+
+ObstacleKinematics World::obstacle_state(int j) const {
+  if (j < 0 || j >= num_obstacles()) {
+    throw std::invalid_argument("World::obstacle_state: obstacle index " + std::to_string(j) +
+                                " out of range");
+  }
+  return impl_->obstacles[static_cast<std::size_t>(j)].now;
+}
+
+bool World::numerical_failure() const { return impl_->numerical_failure; }
+
+void World::Sense(int i, EdgeReading* out) const {
+  impl_->CheckRobot(i, "World::Sense");
+  Impl& m = *impl_;
+  EdgeSensor& sensor = m.sensors[static_cast<std::size_t>(i)];
+  for (std::size_t j = 0; j < m.obstacles.size(); ++j) {
+    sensor.SetCenter(static_cast<int>(j), m.obstacles[j].now.center);
+  }
+  if (m.config.sensor.robots_as_obstacles) {
+    int slot = static_cast<int>(m.obstacles.size());
+    for (std::size_t k = 0; k < m.robots.size(); ++k) {
+      if (static_cast<int>(k) == i) continue;
+      const RobotState s = m.State(k);
+      sensor.SetCenter(slot++, Eigen::Vector2d(s.x, s.y));
+    }
+  }
+  const RobotState s = m.State(static_cast<std::size_t>(i));
+  sensor.Sense(Pose2{s.x, s.y, s.theta}, out);
+}
+
+double World::NearestRobotDistance(int i) const {
+  impl_->CheckRobot(i, "World::NearestRobotDistance");
+  const RobotState a = impl_->State(static_cast<std::size_t>(i));
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < impl_->robots.size(); ++k) {
+    if (static_cast<int>(k) == i) continue;
+    const RobotState b = impl_->State(k);
+    best = std::min(best, std::hypot(a.x - b.x, a.y - b.y));
+  }
+  return best;
+}
+
+}  // namespace rlnav

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "rlnav/nn/sequential.h"
+
+namespace rlnav::nn {
+
+/// A parameter file could not be written, or read back as what it claims to be. The message names
+/// the file and the problem (truncated, checksum mismatch, bad magic, version, shape, ...).
+class SerializationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Current version of the parameter file format (docs/nn.md, "Parameter file format").
+inline constexpr std::uint32_t kParameterFileVersion = 1;
+
+/// Writes names, shapes and values of `params` to `path` atomically: the bytes go to a temporary
+/// file in the same directory, which is fsync'ed and renamed over `path`, so a reader sees the old
+/// file or the new one, never a partial one. Throws SerializationError on any I/O failure.
+template <typename T>
+void SaveParameters(std::span<const Parameter<T>* const> params, const std::filesystem::path& path);
+
+/// Reads `path` into `params`. The file must be version kParameterFileVersion, hold the same scalar
+/// type T, pass its CRC-32 and list the same parameter names and shapes in the same order;
+/// otherwise throws SerializationError and leaves `params` unchanged.
+template <typename T>
+void LoadParameters(std::span<Parameter<T>* const> params, const std::filesystem::path& path);
+
+/// SaveParameters(net.parameters(), path).
+template <typename T>
+void Save(const Sequential<T>& net, const std::filesystem::path& path) {
+  SaveParameters<T>(net.parameters(), path);
+}
+
+/// LoadParameters(net.parameters(), path).
+template <typename T>
+void Load(Sequential<T>& net, const std::filesystem::path& path) {
+  LoadParameters<T>(net.parameters(), path);
+}
+
+extern template void SaveParameters<float>(std::span<const Parameter<float>* const>,
+                                           const std::filesystem::path&);
+extern template void SaveParameters<double>(std::span<const Parameter<double>* const>,
+                                            const std::filesystem::path&);
+extern template void LoadParameters<float>(std::span<Parameter<float>* const>,
+                                           const std::filesystem::path&);
+extern template void LoadParameters<double>(std::span<Parameter<double>* const>,
+                                            const std::filesystem::path&);
+
+namespace internal {
+/// CRC-32 (IEEE 802.3: reflected polynomial 0xEDB88320, init and final xor 0xFFFFFFFF) of bytes,
+/// continuing from `crc` (0 to start). Crc32("123456789") == 0xCBF43926.
+std::uint32_t Crc32(std::span<const unsigned char> bytes, std::uint32_t crc = 0);
+}  // namespace internal
+
+}  // namespace rlnav::nn

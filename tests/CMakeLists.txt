@@ -1,0 +1,16 @@
+include(GoogleTest)
+
+# rlnav_add_test(NAME SOURCES a.cpp b.cpp LIBS rlnav::env [LABELS slow])
+# One executable per module test file; tests are discovered so that ctest lists every case.
+function(rlnav_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main rlnav_build_flags)
+  target_compile_definitions(${name} PRIVATE
+    RLNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+add_subdirectory(env)
+add_subdirectory(tools)

@@ -1,0 +1,6 @@
+rlnav_add_test(env_config_test SOURCES config_test.cpp LIBS rlnav::env)
+rlnav_add_test(env_obstacle_motion_test SOURCES obstacle_motion_test.cpp LIBS rlnav::env)
+rlnav_add_test(env_edge_sensor_test SOURCES edge_sensor_test.cpp LIBS rlnav::env)
+rlnav_add_test(env_world_test SOURCES world_test.cpp LIBS rlnav::env)
+rlnav_add_test(env_unicycle_reference_test SOURCES unicycle_reference_test.cpp LIBS rlnav::env)
+rlnav_add_test(env_fidelity_test SOURCES fidelity_test.cpp LIBS rlnav::env)

@@ -1,0 +1,20 @@
+// Subcommands of the `rlnav` program. Each Register* adds one subcommand to the app; its callback
+// throws rlnav::tools::UsageError for bad input (exit code 2) and anything else for failures (1).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace rlnav::tools {
+
+/// Bad input from the user: exit code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void RegisterFidelity(CLI::App& app);
+void RegisterRollout(CLI::App& app);
+
+}  // namespace rlnav::tools
