@@ -25,10 +25,10 @@ inline std::string ShapeString(Index rows, Index cols) {
 }  // namespace rlnav::nn::internal
 
 /// Internal invariant check, on in every build type (STYLE.md error tier 2).
-#define RLNAV_NN_ASSERT(cond)                                                              \
-  do {                                                                                     \
-    if (!(cond)) {                                                                         \
+#define RLNAV_NN_ASSERT(cond)                                                               \
+  do {                                                                                      \
+    if (!(cond)) {                                                                          \
       throw std::logic_error(std::string("rlnav::nn internal invariant failed: ") + #cond + \
-                             " at " + __FILE__ + ":" + std::to_string(__LINE__));          \
-    }                                                                                      \
+                             " at " + __FILE__ + ":" + std::to_string(__LINE__));           \
+    }                                                                                       \
   } while (false)

@@ -15,8 +15,8 @@ Dense<T>::Dense(Index in, Index out, std::mt19937_64& rng, DenseInit init) {
   }
   const double fan_in = static_cast<double>(in);
   const double fan_out = static_cast<double>(out);
-  const double limit = init == DenseInit::kHeUniform ? std::sqrt(6.0 / fan_in)
-                                                     : std::sqrt(6.0 / (fan_in + fan_out));
+  const double limit =
+      init == DenseInit::kHeUniform ? std::sqrt(6.0 / fan_in) : std::sqrt(6.0 / (fan_in + fan_out));
   params_[0].name = "weight";
   params_[0].value.resize(out, in);
   FillUniform(params_[0].value, limit, rng);
@@ -39,8 +39,9 @@ template <typename T>
 void Dense<T>::Backward(const Matrix<T>& x, const Matrix<T>& /*y*/, const Matrix<T>& dy,
                         Matrix<T>& dx, LayerCache<T>& /*cache*/) {
   if (dy.rows() != output_size() || dy.cols() != x.cols()) {
-    throw std::invalid_argument("Dense::Backward: dy is " + internal::ShapeString(dy.rows(), dy.cols()) +
-                                ", expected " + internal::ShapeString(output_size(), x.cols()));
+    throw std::invalid_argument("Dense::Backward: dy is " +
+                                internal::ShapeString(dy.rows(), dy.cols()) + ", expected " +
+                                internal::ShapeString(output_size(), x.cols()));
   }
   params_[0].grad.noalias() += dy * x.transpose();
   params_[1].grad.col(0).noalias() += dy.rowwise().sum();

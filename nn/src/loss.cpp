@@ -12,10 +12,9 @@ template <typename T>
 T CheckShapes(const char* what, const Eigen::Ref<const Matrix<T>>& a,
               const Eigen::Ref<const Matrix<T>>& b) {
   if (a.rows() != b.rows() || a.cols() != b.cols() || a.size() == 0) {
-    throw std::invalid_argument(std::string(what) + ": shapes " +
-                                internal::ShapeString(a.rows(), a.cols()) + " and " +
-                                internal::ShapeString(b.rows(), b.cols()) +
-                                " must match and be non-empty");
+    throw std::invalid_argument(
+        std::string(what) + ": shapes " + internal::ShapeString(a.rows(), a.cols()) + " and " +
+        internal::ShapeString(b.rows(), b.cols()) + " must match and be non-empty");
   }
   return T(1) / static_cast<T>(a.size());
 }
@@ -56,7 +55,6 @@ template double MseLoss<double>(const Eigen::Ref<const Matrix<double>>&,
 template float BceWithLogitsLoss<float>(const Eigen::Ref<const Matrix<float>>&,
                                         const Eigen::Ref<const Matrix<float>>&, Matrix<float>*);
 template double BceWithLogitsLoss<double>(const Eigen::Ref<const Matrix<double>>&,
-                                          const Eigen::Ref<const Matrix<double>>&,
-                                          Matrix<double>*);
+                                          const Eigen::Ref<const Matrix<double>>&, Matrix<double>*);
 
 }  // namespace rlnav::nn

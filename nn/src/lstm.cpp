@@ -44,7 +44,8 @@ Lstm<T>::Lstm(Index input, Index hidden, Index steps, std::mt19937_64& rng, Lstm
   params_[2].name = "bias";
   params_[2].value = Matrix<T>::Zero(4 * hidden, 1);
   params_[2].value.middleRows(hidden, hidden).setOnes();  // forget gate
-  for (Parameter<T>& p : params_) p.grad = Matrix<T>::Zero(p.value.rows(), p.value.cols());
+  for (Parameter<T>& p : params_)
+    p.grad = Matrix<T>::Zero(p.value.rows(), p.value.cols());
 }
 
 template <typename T>
@@ -65,7 +66,8 @@ void Lstm<T>::Forward(const Matrix<T>& x, Matrix<T>& y, LayerCache<T>& cache) co
   hid.resize(h, (n + 1) * b);
   tanh_c.resize(h, n * b);
 
-  for (Index t = 0; t < n; ++t) xs.middleCols(t * b, b) = x.middleRows(t * input_, input_);
+  for (Index t = 0; t < n; ++t)
+    xs.middleCols(t * b, b) = x.middleRows(t * input_, input_);
   // The input contribution of every step in one product.
   gates.noalias() = params_[0].value * xs;
   gates.colwise() += params_[2].value.col(0);
@@ -94,7 +96,8 @@ void Lstm<T>::Forward(const Matrix<T>& x, Matrix<T>& y, LayerCache<T>& cache) co
     y = hid.middleCols(n * b, b);
   } else {
     y.resize(n * h, b);
-    for (Index t = 0; t < n; ++t) y.middleRows(t * h, h) = hid.middleCols((t + 1) * b, b);
+    for (Index t = 0; t < n; ++t)
+      y.middleRows(t * h, h) = hid.middleCols((t + 1) * b, b);
   }
 }
 
@@ -160,7 +163,8 @@ void Lstm<T>::Backward(const Matrix<T>& x, const Matrix<T>& /*y*/, const Matrix<
   params_[2].grad.col(0).noalias() += dgates.rowwise().sum();
   dxs.noalias() = params_[0].value.transpose() * dgates;
   dx.resize(x.rows(), b);
-  for (Index t = 0; t < n; ++t) dx.middleRows(t * input_, input_) = dxs.middleCols(t * b, b);
+  for (Index t = 0; t < n; ++t)
+    dx.middleRows(t * input_, input_) = dxs.middleCols(t * b, b);
 }
 
 template <typename T>
@@ -176,8 +180,7 @@ void ThrowPackMismatch(Index steps, Index features, Index column, Index rows, In
   throw std::invalid_argument("PackSequence: a (" + std::to_string(steps) + " x " +
                               std::to_string(features) + ") sequence needs a batch with " +
                               std::to_string(steps * features) + " rows and column " +
-                              std::to_string(column) + " < cols, got " +
-                              ShapeString(rows, cols));
+                              std::to_string(column) + " < cols, got " + ShapeString(rows, cols));
 }
 }  // namespace internal
 

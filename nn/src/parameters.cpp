@@ -33,13 +33,15 @@ void CheckSameLayout(std::span<const Parameter<T>* const> source,
 
 template <typename T>
 void ZeroGrad(std::span<Parameter<T>* const> params) {
-  for (Parameter<T>* p : params) p->grad.setZero();
+  for (Parameter<T>* p : params)
+    p->grad.setZero();
 }
 
 template <typename T>
 Index ParameterCount(std::span<const Parameter<T>* const> params) {
   Index count = 0;
-  for (const Parameter<T>* p : params) count += p->value.size();
+  for (const Parameter<T>* p : params)
+    count += p->value.size();
   return count;
 }
 
@@ -47,7 +49,8 @@ template <typename T>
 void CopyParameters(std::span<const Parameter<T>* const> source,
                     std::span<Parameter<T>* const> target) {
   CheckSameLayout(source, target, "CopyParameters");
-  for (std::size_t k = 0; k < source.size(); ++k) target[k]->value = source[k]->value;
+  for (std::size_t k = 0; k < source.size(); ++k)
+    target[k]->value = source[k]->value;
 }
 
 template <typename T>
@@ -65,7 +68,8 @@ void SoftUpdate(std::span<const Parameter<T>* const> source, std::span<Parameter
 template <typename T>
 double GlobalGradNorm(std::span<const Parameter<T>* const> params) {
   double sum = 0.0;
-  for (const Parameter<T>* p : params) sum += p->grad.template cast<double>().squaredNorm();
+  for (const Parameter<T>* p : params)
+    sum += p->grad.template cast<double>().squaredNorm();
   return std::sqrt(sum);
 }
 
@@ -78,19 +82,20 @@ double ClipGradNorm(std::span<Parameter<T>* const> params, double max_norm) {
   const double norm = GlobalGradNorm<T>({params.data(), params.size()});
   if (norm > max_norm) {
     const T scale = static_cast<T>(max_norm / norm);
-    for (Parameter<T>* p : params) p->grad *= scale;
+    for (Parameter<T>* p : params)
+      p->grad *= scale;
   }
   return norm;
 }
 
-#define RLNAV_NN_INSTANTIATE_PARAMETER_FUNCTIONS(T)                                         \
-  template void ZeroGrad<T>(std::span<Parameter<T>* const>);                                \
-  template Index ParameterCount<T>(std::span<const Parameter<T>* const>);                   \
-  template void CopyParameters<T>(std::span<const Parameter<T>* const>,                     \
-                                  std::span<Parameter<T>* const>);                          \
-  template void SoftUpdate<T>(std::span<const Parameter<T>* const>,                         \
-                              std::span<Parameter<T>* const>, T);                           \
-  template double GlobalGradNorm<T>(std::span<const Parameter<T>* const>);                  \
+#define RLNAV_NN_INSTANTIATE_PARAMETER_FUNCTIONS(T)                        \
+  template void ZeroGrad<T>(std::span<Parameter<T>* const>);               \
+  template Index ParameterCount<T>(std::span<const Parameter<T>* const>);  \
+  template void CopyParameters<T>(std::span<const Parameter<T>* const>,    \
+                                  std::span<Parameter<T>* const>);         \
+  template void SoftUpdate<T>(std::span<const Parameter<T>* const>,        \
+                              std::span<Parameter<T>* const>, T);          \
+  template double GlobalGradNorm<T>(std::span<const Parameter<T>* const>); \
   template double ClipGradNorm<T>(std::span<Parameter<T>* const>, double);
 RLNAV_NN_INSTANTIATE_PARAMETER_FUNCTIONS(float)
 RLNAV_NN_INSTANTIATE_PARAMETER_FUNCTIONS(double)

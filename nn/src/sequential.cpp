@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "check.h"
 #include "rlnav/nn/dense.h"
@@ -12,7 +13,8 @@ namespace rlnav::nn {
 template <typename T>
 Sequential<T>::Sequential(const Sequential& other) {
   layers_.reserve(other.layers_.size());
-  for (const auto& layer : other.layers_) layers_.push_back(layer->Clone());
+  for (const auto& layer : other.layers_)
+    layers_.push_back(layer->Clone());
   RebuildParameterList();
 }
 
@@ -32,12 +34,12 @@ void Sequential<T>::Add(std::unique_ptr<Layer<T>> layer) {
     throw std::invalid_argument("Sequential::Add: layer " + std::to_string(layers_.size()) + " (" +
                                 std::string(layer->kind()) + ") takes " +
                                 std::to_string(layer->input_size()) +
-                                " inputs but the network outputs " +
-                                std::to_string(output_size()));
+                                " inputs but the network outputs " + std::to_string(output_size()));
   }
   const std::string prefix =
       std::to_string(layers_.size()) + "." + std::string(layer->kind()) + ".";
-  for (Parameter<T>& p : layer->parameters()) p.name = prefix + p.name;
+  for (Parameter<T>& p : layer->parameters())
+    p.name = prefix + p.name;
   layers_.push_back(std::move(layer));
   RebuildParameterList();
 }
@@ -46,7 +48,8 @@ template <typename T>
 void Sequential<T>::RebuildParameterList() {
   params_.clear();
   for (const auto& layer : layers_) {
-    for (Parameter<T>& p : layer->parameters()) params_.push_back(&p);
+    for (Parameter<T>& p : layer->parameters())
+      params_.push_back(&p);
   }
 }
 
@@ -90,10 +93,9 @@ const Matrix<T>& Sequential<T>::Backward(const Eigen::Ref<const Matrix<T>>& dy, 
   }
   const Matrix<T>& y = ws.activations[n];
   if (dy.rows() != y.rows() || dy.cols() != y.cols()) {
-    throw std::invalid_argument("Sequential::Backward: dy is " +
-                                internal::ShapeString(dy.rows(), dy.cols()) +
-                                ", expected the output shape " +
-                                internal::ShapeString(y.rows(), y.cols()));
+    throw std::invalid_argument(
+        "Sequential::Backward: dy is " + internal::ShapeString(dy.rows(), dy.cols()) +
+        ", expected the output shape " + internal::ShapeString(y.rows(), y.cols()));
   }
   ws.gradients[n] = dy;
   for (std::size_t i = n; i-- > 0;) {

@@ -14,7 +14,8 @@ T MseLoss(const Eigen::Ref<const Matrix<T>>& prediction, const Eigen::Ref<const 
 /// Binary cross-entropy on logits z with labels y ∈ [0, 1], averaged over all N elements:
 /// L = (1/N) Σ [max(z, 0) − z y + log(1 + exp(−|z|))], which equals −y log σ(z) − (1−y) log(1−σ(z))
 /// without overflow for any finite z. If `grad` is not null it is set to dL/dz = (σ(z) − y) / N.
-/// logits and labels are (outputs x batch). Throws std::invalid_argument on a shape mismatch or N = 0.
+/// logits and labels are (outputs x batch). Throws std::invalid_argument on a shape mismatch or N =
+/// 0.
 template <typename T>
 T BceWithLogitsLoss(const Eigen::Ref<const Matrix<T>>& logits,
                     const Eigen::Ref<const Matrix<T>>& labels, Matrix<T>* grad = nullptr);

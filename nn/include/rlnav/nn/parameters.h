@@ -36,14 +36,14 @@ double GlobalGradNorm(std::span<const Parameter<T>* const> params);
 template <typename T>
 double ClipGradNorm(std::span<Parameter<T>* const> params, double max_norm);
 
-#define RLNAV_NN_DECLARE_PARAMETER_FUNCTIONS(T)                                                    \
-  extern template void ZeroGrad<T>(std::span<Parameter<T>* const>);                                \
-  extern template Index ParameterCount<T>(std::span<const Parameter<T>* const>);                   \
-  extern template void CopyParameters<T>(std::span<const Parameter<T>* const>,                     \
-                                         std::span<Parameter<T>* const>);                          \
-  extern template void SoftUpdate<T>(std::span<const Parameter<T>* const>,                         \
-                                     std::span<Parameter<T>* const>, T);                           \
-  extern template double GlobalGradNorm<T>(std::span<const Parameter<T>* const>);                  \
+#define RLNAV_NN_DECLARE_PARAMETER_FUNCTIONS(T)                                   \
+  extern template void ZeroGrad<T>(std::span<Parameter<T>* const>);               \
+  extern template Index ParameterCount<T>(std::span<const Parameter<T>* const>);  \
+  extern template void CopyParameters<T>(std::span<const Parameter<T>* const>,    \
+                                         std::span<Parameter<T>* const>);         \
+  extern template void SoftUpdate<T>(std::span<const Parameter<T>* const>,        \
+                                     std::span<Parameter<T>* const>, T);          \
+  extern template double GlobalGradNorm<T>(std::span<const Parameter<T>* const>); \
   extern template double ClipGradNorm<T>(std::span<Parameter<T>* const>, double);
 RLNAV_NN_DECLARE_PARAMETER_FUNCTIONS(float)
 RLNAV_NN_DECLARE_PARAMETER_FUNCTIONS(double)

@@ -111,7 +111,7 @@ Sequential<T> MakeMlp(std::span<const Index> sizes, Activation hidden, Activatio
 
 extern template Sequential<float> MakeMlp<float>(std::span<const Index>, Activation, Activation,
                                                  std::mt19937_64&);
-extern template Sequential<double> MakeMlp<double>(std::span<const Index>, Activation,
-                                                   Activation, std::mt19937_64&);
+extern template Sequential<double> MakeMlp<double>(std::span<const Index>, Activation, Activation,
+                                                   std::mt19937_64&);
 
 }  // namespace rlnav::nn

@@ -18,7 +18,8 @@ template <typename T>
 using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 
 /// One trainable tensor and its gradient, both of the same (rows x cols) shape.
-/// `grad` is accumulated by Backward and cleared by ZeroGrad; optimisers read it and update `value`.
+/// `grad` is accumulated by Backward and cleared by ZeroGrad; optimisers read it and update
+/// `value`.
 template <typename T>
 struct Parameter {
   /// Name unique within its network, e.g. "2.dense.weight" (layer index, layer kind, tensor).

@@ -1,0 +1,229 @@
+#include "rlnav/nn/serialization.h"
+
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rlnav/nn/dense.h"
+#include "rlnav/nn/lstm.h"
+
+namespace rlnav::nn {
+namespace {
+
+namespace fs = std::filesystem;
+
+using Bytes = std::vector<unsigned char>;
+
+Bytes ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void WriteAll(const fs::path& path, const Bytes& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+}
+
+template <typename T>
+Sequential<T> MakeNet(std::uint64_t seed, Index hidden = 8) {
+  std::mt19937_64 rng(seed);
+  Sequential<T> net;
+  net.template Emplace<Lstm<T>>(3, hidden, 4, rng);
+  net.template Emplace<Dense<T>>(hidden, 2, rng);
+  return net;
+}
+
+class SerializationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rlnav_nn_serialization_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    path_ = dir_ / "net.rlnn";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Expects Load to throw SerializationError whose message contains the path and `what`.
+  template <typename T>
+  void ExpectLoadError(Sequential<T>& net, const std::string& what) {
+    try {
+      Load(net, path_);
+      FAIL() << "expected SerializationError containing '" << what << "'";
+    } catch (const SerializationError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(path_.string()), std::string::npos) << message;
+      EXPECT_NE(message.find(what), std::string::npos) << message;
+    }
+  }
+
+  fs::path dir_;
+  fs::path path_;
+};
+
+TEST_F(SerializationTest, Crc32MatchesTheStandardCheckValue) {
+  const std::string check = "123456789";
+  const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(check.data()),
+                                             check.size());
+  EXPECT_EQ(internal::Crc32(bytes), 0xCBF43926u);
+  // Incremental use gives the same result.
+  EXPECT_EQ(internal::Crc32(bytes.subspan(4), internal::Crc32(bytes.first(4))), 0xCBF43926u);
+}
+
+TEST_F(SerializationTest, RoundTripIsBitExactForFloatAndDouble) {
+  const Sequential<float> saved = MakeNet<float>(1);
+  Save(saved, path_);
+  Sequential<float> loaded = MakeNet<float>(2);
+  ASSERT_NE(loaded.parameters()[0]->value, saved.parameters()[0]->value);
+  Load(loaded, path_);
+  for (std::size_t k = 0; k < saved.parameters().size(); ++k) {
+    const Matrix<float>& a = saved.parameters()[k]->value;
+    const Matrix<float>& b = loaded.parameters()[k]->value;
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()), 0);
+  }
+  const Sequential<double> saved_d = MakeNet<double>(3);
+  Save(saved_d, path_);
+  Sequential<double> loaded_d = MakeNet<double>(4);
+  Load(loaded_d, path_);
+  for (std::size_t k = 0; k < saved_d.parameters().size(); ++k) {
+    EXPECT_EQ(saved_d.parameters()[k]->value, loaded_d.parameters()[k]->value);
+  }
+}
+
+TEST_F(SerializationTest, FileLayoutMatchesTheDocumentedFormat) {
+  std::mt19937_64 rng(5);
+  Sequential<float> net;
+  net.Emplace<Dense<float>>(2, 1, rng);
+  net.parameters()[0]->value << 1.0f, -2.0f;
+  net.parameters()[1]->value << 0.5f;
+  Save(net, path_);
+  const Bytes b = ReadAll(path_);
+  // header 32 + "0.dense.weight" record (4 + 14 + 16 + 8) + "0.dense.bias" (4 + 12 + 16 + 4) + 4
+  ASSERT_EQ(b.size(), 32u + 42u + 36u + 4u);
+  EXPECT_EQ(std::string(b.begin(), b.begin() + 7), "RLNAVNN");
+  EXPECT_EQ(b[7], 0);
+  EXPECT_EQ(b[8], 1);          // version, little-endian u32
+  EXPECT_EQ(b[12], 4);         // scalar size: float32
+  EXPECT_EQ(b[16], b.size());  // file size, u64
+  EXPECT_EQ(b[24], 2);         // parameter count
+  EXPECT_EQ(b[32], 14);        // name length
+  EXPECT_EQ(std::string(b.begin() + 36, b.begin() + 50), "0.dense.weight");
+  EXPECT_EQ(b[50], 1);  // rows
+  EXPECT_EQ(b[58], 2);  // cols
+  // 1.0f = 0x3F800000 little-endian.
+  EXPECT_EQ(b[66], 0x00);
+  EXPECT_EQ(b[69], 0x3F);
+  EXPECT_EQ(b[68], 0x80);
+  const std::uint32_t crc = internal::Crc32({b.data(), b.size() - 4});
+  EXPECT_EQ(b[b.size() - 4], crc & 0xFFu);
+  EXPECT_EQ(b[b.size() - 1], crc >> 24);
+}
+
+TEST_F(SerializationTest, SaveIsAtomicAndLeavesNoTemporaryFiles) {
+  Save(MakeNet<float>(6), path_);
+  Save(MakeNet<float>(7), path_);  // replaces the existing file
+  std::vector<fs::path> entries(fs::directory_iterator(dir_), fs::directory_iterator{});
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0].filename(), "net.rlnn");
+  Sequential<float> net = MakeNet<float>(8);
+  Load(net, path_);
+  EXPECT_EQ(net.parameters()[0]->value, MakeNet<float>(7).parameters()[0]->value);
+}
+
+TEST_F(SerializationTest, SaveIntoAMissingDirectoryNamesTheFile) {
+  path_ = dir_ / "missing" / "net.rlnn";
+  try {
+    Save(MakeNet<float>(9), path_);
+    FAIL() << "expected SerializationError";
+  } catch (const SerializationError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create temporary file"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find(path_.string()), std::string::npos);
+  }
+}
+
+TEST_F(SerializationTest, MissingFileIsAnError) {
+  Sequential<float> net = MakeNet<float>(10);
+  ExpectLoadError(net, "cannot open file");
+}
+
+TEST_F(SerializationTest, TruncatedFileIsAnErrorAndLeavesTheNetworkUnchanged) {
+  Save(MakeNet<float>(11), path_);
+  const Bytes full = ReadAll(path_);
+  Sequential<float> net = MakeNet<float>(12);
+  const Matrix<float> before = net.parameters()[0]->value;
+  for (std::size_t keep : {full.size() - 1, full.size() / 2, std::size_t{40}}) {
+    WriteAll(path_, Bytes(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(keep)));
+    ExpectLoadError(net, "truncated: header declares " + std::to_string(full.size()) +
+                             " bytes, file has " + std::to_string(keep));
+  }
+  WriteAll(path_, Bytes(full.begin(), full.begin() + 10));
+  ExpectLoadError(net, "truncated: file has 10 bytes");
+  EXPECT_EQ(net.parameters()[0]->value, before);
+}
+
+TEST_F(SerializationTest, FlippedByteFailsTheChecksum) {
+  Save(MakeNet<float>(13), path_);
+  const Bytes good = ReadAll(path_);
+  // A byte in a value, in a name and in the stored checksum itself.
+  for (std::size_t at : {good.size() / 2, std::size_t{40}, good.size() - 2}) {
+    Bytes bad = good;
+    bad[at] ^= 0x10;
+    WriteAll(path_, bad);
+    Sequential<float> net = MakeNet<float>(14);
+    ExpectLoadError(net, "checksum mismatch");
+  }
+}
+
+TEST_F(SerializationTest, WrongMagicOrVersionIsAnError) {
+  Save(MakeNet<float>(15), path_);
+  const Bytes good = ReadAll(path_);
+  Sequential<float> net = MakeNet<float>(16);
+  Bytes bad = good;
+  bad[0] = 'X';
+  WriteAll(path_, bad);
+  ExpectLoadError(net, "bad magic: not an rlnav parameter file");
+  bad = good;
+  bad[8] = 2;
+  WriteAll(path_, bad);
+  ExpectLoadError(net, "unsupported format version 2 (this build reads version 1)");
+}
+
+TEST_F(SerializationTest, ShapeMismatchIsAnError) {
+  Save(MakeNet<float>(17, 8), path_);
+  Sequential<float> net = MakeNet<float>(18, 6);
+  ExpectLoadError(net,
+                  "shape mismatch for parameter 0 '0.lstm.w_x': file has (32 x 3), "
+                  "network has (24 x 3)");
+}
+
+TEST_F(SerializationTest, ArchitectureAndScalarMismatchesAreErrors) {
+  Save(MakeNet<float>(19), path_);
+  std::mt19937_64 rng(20);
+  Sequential<float> dense_only;
+  dense_only.Emplace<Dense<float>>(12, 8, rng);
+  ExpectLoadError(dense_only, "parameter count mismatch: file has 5, network has 2");
+
+  Sequential<float> reordered;
+  reordered.Emplace<Dense<float>>(12, 8, rng);  // 5 parameters like the file, in another order
+  reordered.Emplace<Lstm<float>>(2, 2, 4, rng);
+  ExpectLoadError(reordered,
+                  "parameter 0 name mismatch: file has '0.lstm.w_x', network has "
+                  "'0.dense.weight'");
+
+  Sequential<double> as_double = MakeNet<double>(21);
+  ExpectLoadError(as_double, "scalar type mismatch: file holds float32, network uses float64");
+}
+
+}  // namespace
+}  // namespace rlnav::nn
