@@ -19,7 +19,16 @@ include(GNUInstallDirs)
 include(RlnavOptions)
 include(RlnavDependencies)
 
-add_subdirectory(env)
+# Modules listed in RLNAV_EXCLUDE are left out (for working on one module while another is mid-edit).
+set(RLNAV_EXCLUDE "" CACHE STRING "Modules to leave out of the build (development only)")
+macro(rlnav_module dir)
+  if(NOT "${dir}" IN_LIST RLNAV_EXCLUDE)
+    add_subdirectory(${dir})
+  endif()
+endmacro()
+
+rlnav_module(env)
+rlnav_module(nn)
 add_subdirectory(tools)
 
 if(RLNAV_BUILD_TESTS)

@@ -12,5 +12,15 @@ function(rlnav_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
-add_subdirectory(env)
+rlnav_module(env)
+rlnav_module(nn)
 add_subdirectory(tools)
+
+# The installed package works for a downstream CMake project (not under sanitizers: the consumer
+# is built without them).
+if(NOT RLNAV_SANITIZE)
+  add_test(NAME install_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
+  set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 300)
+endif()

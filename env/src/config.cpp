@@ -43,7 +43,8 @@ void Validate(const WorldConfig& config) {
   }
   RequirePositive("workspace.half_extent[0]", config.workspace.half_extent.x());
   RequirePositive("workspace.half_extent[1]", config.workspace.half_extent.y());
-  if (config.sensor.max_rows < 1) Fail("sensor.max_rows", "an integer >= 1", config.sensor.max_rows);
+  if (config.sensor.max_rows < 1)
+    Fail("sensor.max_rows", "an integer >= 1", config.sensor.max_rows);
   RequireFinite("sensor.pad_distance", config.sensor.pad_distance);
   if (!(config.sensor.range > 0.0)) Fail("sensor.range", "a value > 0", config.sensor.range);
 
@@ -94,8 +95,9 @@ void Validate(const WorldConfig& config) {
     }
     if (o.motion == ObstacleMotion::kWaypoints) {
       if (o.waypoints.empty()) {
-        throw std::invalid_argument(p + ".waypoints: expected at least one waypoint for motion "
-                                        "'waypoints', got none");
+        throw std::invalid_argument(p +
+                                    ".waypoints: expected at least one waypoint for motion "
+                                    "'waypoints', got none");
       }
       RequirePositive(p + ".speed", o.speed);
     }

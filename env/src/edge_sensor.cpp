@@ -140,8 +140,12 @@ void EdgeSensor::SetCenter(int i, const Eigen::Vector2d& center) {
   impl_->entries[static_cast<std::size_t>(i)].tf.translation() << center.x(), center.y(), 0.0;
 }
 
-int EdgeSensor::num_obstacles() const { return static_cast<int>(impl_->entries.size()); }
-const SensorConfig& EdgeSensor::config() const { return impl_->config; }
+int EdgeSensor::num_obstacles() const {
+  return static_cast<int>(impl_->entries.size());
+}
+const SensorConfig& EdgeSensor::config() const {
+  return impl_->config;
+}
 
 double EdgeSensor::EdgeDistance(int i, const Eigen::Vector2d& position,
                                 Eigen::Vector2d* to_boundary) const {
@@ -178,7 +182,8 @@ void EdgeSensor::Sense(const Pose2& pose, EdgeReading* out) const {
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
   const int pad = rows - kept;
-  for (int r = 0; r < pad; ++r) out->rows.row(r) << 0.0, 0.0, m.config.pad_distance;
+  for (int r = 0; r < pad; ++r)
+    out->rows.row(r) << 0.0, 0.0, m.config.pad_distance;
   for (int j = 0; j < kept; ++j) {
     const int i = m.order[static_cast<std::size_t>(j)];
     const Eigen::Vector2d& w = m.to_boundary[static_cast<std::size_t>(i)];

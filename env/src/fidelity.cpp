@@ -56,7 +56,9 @@ std::string Num(double v) {
 
 }  // namespace
 
-std::vector<double> FidelitySubsteps() { return {0.02, 0.01, 0.005, 0.0025}; }
+std::vector<double> FidelitySubsteps() {
+  return {0.02, 0.01, 0.005, 0.0025};
+}
 
 void MixedProfileAction(int k, double* a_force, double* a_torque) {
   const double t = k * kControlDt;
@@ -121,9 +123,9 @@ FidelityReport RunFidelity() {
       sample.position_error = std::hypot(s.x - ref(0), s.y - ref(1));
       sample.heading_error = std::abs(WrapAngle(s.theta - ref(2)));
       sample.speed_error = std::abs(s.v - ref(3));
-      sample.kinetic_energy = 0.5 * robot.mass * s.v * s.v + 0.5 * robot.inertia * s.omega * s.omega;
-      const double ke0 =
-          0.5 * robot.mass * m.v0 * m.v0 + 0.5 * robot.inertia * m.omega0 * m.omega0;
+      sample.kinetic_energy =
+          0.5 * robot.mass * s.v * s.v + 0.5 * robot.inertia * s.omega * s.omega;
+      const double ke0 = 0.5 * robot.mass * m.v0 * m.v0 + 0.5 * robot.inertia * m.omega0 * m.omega0;
       sample.work = ke0 + c.work_force + c.work_torque;
       sample.energy_residual = (sample.work - sample.kinetic_energy) /
                                std::max(std::abs(sample.work), sample.kinetic_energy);
@@ -149,8 +151,7 @@ FidelityReport RunFidelity() {
         sample.energy_predicted = 0.5 * robot.mass * m.v0 * m.v0 * (1.0 - c2n) / ke0;
       }
       hs.push_back(h);
-      errors.push_back(out.error_kind == "heading" ? sample.heading_error
-                                                   : sample.position_error);
+      errors.push_back(out.error_kind == "heading" ? sample.heading_error : sample.position_error);
       out.samples.push_back(sample);
       if (std::abs(h - 0.01) < 1e-12) {
         report.summary_position_error =
@@ -167,8 +168,8 @@ std::string FormatFidelityText(const FidelityReport& report) {
   std::ostringstream os;
   char line[256];
   os << "rlnav fidelity: Bullet unicycle (m = 1 kg, I = 0.005 kg m^2) against Eq. 3.1 + 3.3\n";
-  os << "scheme: semi-implicit Euler + no-slip projection, expected order "
-     << report.expected_order << "\n\n";
+  os << "scheme: semi-implicit Euler + no-slip projection, expected order " << report.expected_order
+     << "\n\n";
   for (const FidelityManoeuvre& m : report.manoeuvres) {
     std::snprintf(line, sizeof line, "%s (%.0f s, reference: %s)\n", m.name.c_str(), m.duration,
                   m.reference.c_str());

@@ -34,8 +34,7 @@ Eigen::Vector2d ObstacleHalfExtent(const ObstacleConfig& o) {
   return {0.5 * (c * o.size.x() + s * o.size.y()), 0.5 * (s * o.size.x() + c * o.size.y())};
 }
 
-ObstacleKinematics ObstacleAt(const ObstacleConfig& o, const WorkspaceConfig& workspace,
-                              double t) {
+ObstacleKinematics ObstacleAt(const ObstacleConfig& o, const WorkspaceConfig& workspace, double t) {
   ObstacleKinematics k;
   switch (o.motion) {
     case ObstacleMotion::kStatic:
@@ -61,7 +60,8 @@ ObstacleKinematics ObstacleAt(const ObstacleConfig& o, const WorkspaceConfig& wo
         return i % n == 0 ? o.center : o.waypoints[i % n - 1];
       };
       double perimeter = 0.0;
-      for (std::size_t i = 0; i < n; ++i) perimeter += (vertex(i + 1) - vertex(i)).norm();
+      for (std::size_t i = 0; i < n; ++i)
+        perimeter += (vertex(i + 1) - vertex(i)).norm();
       if (perimeter <= 0.0 || o.speed <= 0.0) {
         k.center = o.center;
         break;

@@ -24,7 +24,8 @@ UnicycleState Rk4Step(const UnicycleState& s, double force, double torque, doubl
 UnicycleState Rk4Integrate(UnicycleState s, double force, double torque, double duration, int n,
                            const UnicycleParams& p) {
   const double dt = duration / n;
-  for (int i = 0; i < n; ++i) s = Rk4Step(s, force, torque, dt, p);
+  for (int i = 0; i < n; ++i)
+    s = Rk4Step(s, force, torque, dt, p);
   return s;
 }
 

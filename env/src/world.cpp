@@ -34,7 +34,9 @@ void DisableBulletProfiler() {
   });
 }
 
-double Clip(double a) { return std::clamp(a, -1.0, 1.0); }
+double Clip(double a) {
+  return std::clamp(a, -1.0, 1.0);
+}
 
 }  // namespace
 
@@ -53,8 +55,8 @@ struct World::Impl {
     double a_force = 0.0;
     double a_torque = 0.0;
     RobotCounters counters;
-    btVector3 prev_origin{0, 0, 0};  // pose at the start of the current substep
-    double prev_theta = 0.0;
+    btVector3 prev_origin{0, 0, 0};  // position and heading at the start of the current substep
+    btVector3 prev_heading{1, 0, 0};
   };
   struct Obstacle {
     std::unique_ptr<btCollisionShape> shape;
@@ -85,8 +87,10 @@ struct World::Impl {
   ~Impl() { Clear(); }
 
   void Clear() {
-    for (auto& o : obstacles) world->removeRigidBody(o.body.get());
-    for (auto& r : robots) world->removeRigidBody(r.body.get());
+    for (auto& o : obstacles)
+      world->removeRigidBody(o.body.get());
+    for (auto& r : robots)
+      world->removeRigidBody(r.body.get());
     obstacles.clear();
     robots.clear();
   }
@@ -100,8 +104,8 @@ struct World::Impl {
     robots.reserve(config.robots.size());
     for (const RobotConfig& rc : config.robots) {
       Robot r;
-      r.shape = std::make_unique<btCylinderShapeZ>(
-          btVector3(rc.radius, rc.radius, 0.5 * kBodyHeight));
+      r.shape =
+          std::make_unique<btCylinderShapeZ>(btVector3(rc.radius, rc.radius, 0.5 * kBodyHeight));
       // Only I_zz acts: the angular factor (0, 0, 1) removes roll and pitch.
       const btVector3 inertia(rc.inertia, rc.inertia, rc.inertia);
       btRigidBody::btRigidBodyConstructionInfo info(rc.mass, nullptr, r.shape.get(), inertia);
@@ -132,8 +136,8 @@ struct World::Impl {
     for (const ObstacleConfig& oc : config.obstacles) {
       Obstacle o;
       if (oc.shape == ObstacleShape::kCircle) {
-        o.shape = std::make_unique<btCylinderShapeZ>(
-            btVector3(oc.radius, oc.radius, 0.5 * kBodyHeight));
+        o.shape =
+            std::make_unique<btCylinderShapeZ>(btVector3(oc.radius, oc.radius, 0.5 * kBodyHeight));
       } else {
         o.shape = std::make_unique<btBoxShape>(
             btVector3(0.5 * oc.size.x(), 0.5 * oc.size.y(), 0.5 * kBodyHeight));
@@ -145,7 +149,7 @@ struct World::Impl {
       info.m_startWorldTransform.setOrigin(btVector3(o.now.center.x(), o.now.center.y(), 0.0));
       info.m_startWorldTransform.setRotation(btQuaternion(btVector3(0, 0, 1), oc.yaw));
       o.body = std::make_unique<btRigidBody>(info);
-      if (oc.motion != ObstacleMotion::kStatic) {
+      if (oc.motion != ObstacleMotion::kStatic && config.physics.obstacle_substep_sync) {
         o.body->setCollisionFlags(o.body->getCollisionFlags() |
                                   btCollisionObject::CF_KINEMATIC_OBJECT);
         o.body->setActivationState(DISABLE_DEACTIVATION);
@@ -184,70 +188,82 @@ struct World::Impl {
     }
     const double h = substep();
     const double t0 = static_cast<double>(steps) * config.physics.control_dt;
+    const bool substep_sync = config.physics.obstacle_substep_sync;
+    if (!substep_sync) MoveObstacleBodies(t0 + 0.5 * config.physics.control_dt);
     for (int s = 0; s < config.physics.substeps; ++s) {
-      const double t_end = t0 + (s + 1) * h;
-      for (std::size_t j = 0; j < obstacles.size(); ++j) {
-        if (config.obstacles[j].motion == ObstacleMotion::kStatic) continue;
-        Obstacle& o = obstacles[j];
-        o.now = ObstacleAt(config.obstacles[j], config.workspace, t_end);
-        btTransform tf = o.body->getWorldTransform();
-        tf.setOrigin(btVector3(o.now.center.x(), o.now.center.y(), 0.0));
-        o.body->setWorldTransform(tf);
-      }
+      if (substep_sync) MoveObstacleBodies(t0 + (s + 1) * h);
       // Force along the current heading and torque about z, re-applied every substep (SPEC §2).
-      for (std::size_t i = 0; i < robots.size(); ++i) {
-        Robot& r = robots[i];
-        const RobotConfig& rc = config.robots[i];
-        const btMatrix3x3& basis = r.body->getWorldTransform().getBasis();
-        const btVector3 heading(basis[0][0], basis[1][0], 0.0);
-        r.body->applyCentralForce(heading * (r.a_force * rc.force_max));
-        r.body->applyTorque(btVector3(0, 0, r.a_torque * rc.torque_max));
-      }
-      for (Robot& r : robots) {
-        const btTransform& tf = r.body->getWorldTransform();
-        r.prev_origin = tf.getOrigin();
-        r.prev_theta = std::atan2(tf.getBasis()[1][0], tf.getBasis()[0][0]);
-      }
-      world->stepSimulation(h, 0, h);
       for (std::size_t i = 0; i < robots.size(); ++i) {
         Robot& r = robots[i];
         const RobotConfig& rc = config.robots[i];
         const btTransform& tf = r.body->getWorldTransform();
         const btMatrix3x3& basis = tf.getBasis();
-        const double hx = basis[0][0];
-        const double hy = basis[1][0];
-        const double norm = std::sqrt(hx * hx + hy * hy);
-        const double ux = hx / norm;
-        const double uy = hy / norm;
-        const btVector3 lin = r.body->getLinearVelocity();
-        // No-slip (Eq. 3.1): keep only the component along the heading.
-        double v = lin.x() * ux + lin.y() * uy;
-        const double lateral = std::abs(-lin.x() * uy + lin.y() * ux);
-        if (rc.v_max > 0.0) v = std::clamp(v, -rc.v_max, rc.v_max);
-        r.body->setLinearVelocity(btVector3(v * ux, v * uy, 0.0));
-        if (rc.omega_max > 0.0) {
-          const double w = r.body->getAngularVelocity().z();
-          r.body->setAngularVelocity(btVector3(0, 0, std::clamp(w, -rc.omega_max, rc.omega_max)));
-        }
-        const btVector3 after = r.body->getLinearVelocity();
-        const double residual = std::abs(-after.x() * uy + after.y() * ux);
-        RobotCounters& c = r.counters;
-        c.max_lateral_removed = std::max(c.max_lateral_removed, lateral);
-        c.max_lateral_residual = std::max(c.max_lateral_residual, residual);
-        const btVector3 d = tf.getOrigin() - r.prev_origin;
-        const double th0 = r.prev_theta;
-        c.work_force += r.a_force * rc.force_max * (d.x() * std::cos(th0) + d.y() * std::sin(th0));
-        c.work_torque += r.a_torque * rc.torque_max * WrapAngle(std::atan2(hy, hx) - th0);
-        c.path_length += std::sqrt(d.x() * d.x() + d.y() * d.y());
-        if (!std::isfinite(tf.getOrigin().x()) || !std::isfinite(tf.getOrigin().y()) ||
-            !std::isfinite(v) || !std::isfinite(r.body->getAngularVelocity().z()) ||
-            !std::isfinite(hx) || !std::isfinite(hy)) {
-          numerical_failure = true;
-        }
+        r.prev_heading = btVector3(basis[0][0], basis[1][0], 0.0);
+        r.prev_origin = tf.getOrigin();
+        r.body->applyCentralForce(r.prev_heading * (r.a_force * rc.force_max));
+        r.body->applyTorque(btVector3(0, 0, r.a_torque * rc.torque_max));
       }
+      world->stepSimulation(h, 0, h);
+      for (std::size_t i = 0; i < robots.size(); ++i)
+        NoSlip(i, h);
       if (numerical_failure) break;
     }
+    const double t_end = t0 + config.physics.control_dt;
+    for (std::size_t j = 0; j < obstacles.size(); ++j) {
+      obstacles[j].now = ObstacleAt(config.obstacles[j], config.workspace, t_end);
+    }
     ++steps;
+  }
+
+  // Places the Bullet bodies of moving obstacles at their positions at time t.
+  void MoveObstacleBodies(double t) {
+    for (std::size_t j = 0; j < obstacles.size(); ++j) {
+      if (config.obstacles[j].motion == ObstacleMotion::kStatic) continue;
+      Obstacle& o = obstacles[j];
+      const Eigen::Vector2d c = ObstacleAt(config.obstacles[j], config.workspace, t).center;
+      btTransform tf = o.body->getWorldTransform();
+      tf.setOrigin(btVector3(c.x(), c.y(), 0.0));
+      o.body->setWorldTransform(tf);
+      // Static bodies are skipped by Bullet's AABB refresh; kinematic ones are refreshed anyway.
+      if (!config.physics.obstacle_substep_sync) world->updateSingleAabb(o.body.get());
+    }
+  }
+
+  // No-slip (Eq. 3.1) after a substep: keep only the velocity component along the heading, apply
+  // the optional speed limits, and book the work done and the lateral speed removed.
+  void NoSlip(std::size_t i, double h) {
+    Robot& r = robots[i];
+    const RobotConfig& rc = config.robots[i];
+    const btTransform& tf = r.body->getWorldTransform();
+    const btMatrix3x3& basis = tf.getBasis();
+    const double norm = std::sqrt(basis[0][0] * basis[0][0] + basis[1][0] * basis[1][0]);
+    const double ux = basis[0][0] / norm;
+    const double uy = basis[1][0] / norm;
+    const btVector3 lin = r.body->getLinearVelocity();
+    double v = lin.x() * ux + lin.y() * uy;
+    const double lateral = std::abs(-lin.x() * uy + lin.y() * ux);
+    if (rc.v_max > 0.0) v = std::clamp(v, -rc.v_max, rc.v_max);
+    r.body->setLinearVelocity(btVector3(v * ux, v * uy, 0.0));
+    double w = r.body->getAngularVelocity().z();
+    if (rc.omega_max > 0.0) {
+      // The rotation of this substep already used the unclamped rate; the next one uses this.
+      const double clamped = std::clamp(w, -rc.omega_max, rc.omega_max);
+      if (clamped != w) r.body->setAngularVelocity(btVector3(0, 0, clamped));
+    }
+    const btVector3 after = r.body->getLinearVelocity();
+    RobotCounters& c = r.counters;
+    c.max_lateral_removed = std::max(c.max_lateral_removed, lateral);
+    c.max_lateral_residual =
+        std::max(c.max_lateral_residual, std::abs(-after.x() * uy + after.y() * ux));
+    const btVector3 d = tf.getOrigin() - r.prev_origin;
+    c.work_force += r.a_force * rc.force_max * d.dot(r.prev_heading);
+    // Bullet turned the body by exactly w h this substep (exponential map about z).
+    c.work_torque += r.a_torque * rc.torque_max * w * h;
+    c.path_length += d.length();
+    if (!std::isfinite(tf.getOrigin().x()) || !std::isfinite(tf.getOrigin().y()) ||
+        !std::isfinite(v) || !std::isfinite(w) || !std::isfinite(ux) || !std::isfinite(uy)) {
+      numerical_failure = true;
+    }
   }
 
   RobotState State(std::size_t i) const {
@@ -273,12 +289,16 @@ struct World::Impl {
   }
 };
 
-World::World(const WorldConfig& config) : impl_(std::make_unique<Impl>()) { Reset(config); }
+World::World(const WorldConfig& config) : impl_(std::make_unique<Impl>()) {
+  Reset(config);
+}
 World::~World() = default;
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
-void World::Reset() { impl_->Build(); }
+void World::Reset() {
+  impl_->Build();
+}
 
 void World::Reset(const WorldConfig& config) {
   Validate(config);
@@ -286,9 +306,15 @@ void World::Reset(const WorldConfig& config) {
   impl_->Build();
 }
 
-const WorldConfig& World::config() const { return impl_->config; }
-int World::num_robots() const { return static_cast<int>(impl_->robots.size()); }
-int World::num_obstacles() const { return static_cast<int>(impl_->obstacles.size()); }
+const WorldConfig& World::config() const {
+  return impl_->config;
+}
+int World::num_robots() const {
+  return static_cast<int>(impl_->robots.size());
+}
+int World::num_obstacles() const {
+  return static_cast<int>(impl_->obstacles.size());
+}
 
 int World::RobotIndex(std::string_view name) const {
   for (std::size_t i = 0; i < impl_->config.robots.size(); ++i) {
@@ -307,12 +333,16 @@ void World::SetAction(int i, double a_force, double a_torque) {
   impl_->robots[static_cast<std::size_t>(i)].a_torque = Clip(a_torque);
 }
 
-void World::Step() { impl_->Step(); }
+void World::Step() {
+  impl_->Step();
+}
 
 double World::time() const {
   return static_cast<double>(impl_->steps) * impl_->config.physics.control_dt;
 }
-long World::steps() const { return impl_->steps; }
+long World::steps() const {
+  return impl_->steps;
+}
 
 RobotState World::robot_state(int i) const {
   impl_->CheckRobot(i, "World::robot_state");
@@ -332,7 +362,9 @@ ObstacleKinematics World::obstacle_state(int j) const {
   return impl_->obstacles[static_cast<std::size_t>(j)].now;
 }
 
-bool World::numerical_failure() const { return impl_->numerical_failure; }
+bool World::numerical_failure() const {
+  return impl_->numerical_failure;
+}
 
 void World::Sense(int i, EdgeReading* out) const {
   impl_->CheckRobot(i, "World::Sense");

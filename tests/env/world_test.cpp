@@ -1,1 +1,363 @@
+#include "rlnav/env/world.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <new>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
+
+#include "rlnav/env/fidelity.h"
+
+// Counts heap allocations while `g_counting` is set, to prove that stepping does not allocate.
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// GCC pairs the replaced operator new with its own delete when inlining and warns falsely.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace rlnav {
+namespace {
+
+// Table 4.7: the leader's training obstacles.
+std::vector<ObstacleConfig> Table47() {
+  auto circle = [](double x, double y, double r, double vx, double vy) {
+    ObstacleConfig o;
+    o.center = {x, y};
+    o.radius = r;
+    o.velocity = {vx, vy};
+    o.motion = (vx != 0.0 || vy != 0.0) ? ObstacleMotion::kLinear : ObstacleMotion::kStatic;
+    return o;
+  };
+  return {circle(-4.0, 2.0, 0.75, 0.5, 0.0), circle(2.0, -4.0, 0.5, 0.0, 0.25),
+          circle(5.0, 5.0, 0.35, 0.0, 0.0), circle(-4.0, -2.0, 0.2, 0.0, 0.0),
+          circle(3.0, -3.0, 0.8, 0.0, 0.0)};
+}
+
+WorldConfig TwoRobotsAmongObstacles() {
+  WorldConfig c;
+  RobotConfig a;
+  a.name = "leader";
+  a.pose = {-6.0, 1.0, 0.2};
+  RobotConfig b;
+  b.name = "follower";
+  b.pose = {-7.0, -1.5, -0.4};
+  c.robots = {a, b};
+  c.obstacles = Table47();
+  ObstacleConfig box;
+  box.shape = ObstacleShape::kBox;
+  box.center = {0.0, 6.0};
+  box.size = {3.0, 0.4};
+  box.yaw = 0.3;
+  box.motion = ObstacleMotion::kBounce;
+  box.velocity = {1.2, -0.7};
+  c.obstacles.push_back(box);
+  ObstacleConfig patrol;
+  patrol.center = {6.0, -6.0};
+  patrol.radius = 0.4;
+  patrol.motion = ObstacleMotion::kWaypoints;
+  patrol.waypoints = {{6.0, 0.0}, {0.0, -6.0}};
+  patrol.speed = 0.6;
+  c.obstacles.push_back(patrol);
+  return c;
+}
+
+void Drive(World& world, int k) {
+  double af, at;
+  MixedProfileAction(k, &af, &at);
+  world.SetAction(0, af, at);
+  world.SetAction(1, 0.8 * af, -at);
+}
+
+TEST(World, OneControlStepOfConstantForceIsTheSemiImplicitEulerSum) {
+  WorldConfig c;
+  c.robots.push_back(RobotConfig{});
+  World world(c);
+  world.SetAction(0, 1.0, 0.0);
+  world.Step();
+  // x_n = a h^2 n (n + 1) / 2 with a = 1 m/s^2, h = 0.01 s, n = 10.
+  EXPECT_NEAR(world.robot_state(0).x, 0.0055, 1e-15);
+  EXPECT_NEAR(world.robot_state(0).v, 0.1, 1e-15);
+  EXPECT_EQ(world.robot_state(0).y, 0.0);
+  EXPECT_DOUBLE_EQ(world.time(), 0.1);
+}
+
+TEST(World, FollowsTheDiscreteSchemeToRoundingOver30Seconds) {
+  // The scheme Bullet is expected to run: v += (F/m) h along the heading, w += (T/I) h,
+  // x += h v u(theta), theta += h w, then the no-slip projection v <- v . u(theta_new).
+  WorldConfig c;
+  c.robots.push_back(RobotConfig{});
+  World world(c);
+  const RobotConfig r;
+  const double h = 0.01;
+  double x = 0, y = 0, th = 0, v = 0, w = 0;
+  for (int k = 0; k < 300; ++k) {
+    double af, at;
+    MixedProfileAction(k, &af, &at);
+    world.SetAction(0, af, at);
+    world.Step();
+    for (int s = 0; s < 10; ++s) {
+      const double ux = std::cos(th), uy = std::sin(th);
+      const double vn = v + af * r.force_max / r.mass * h;
+      w += at * r.torque_max / r.inertia * h;
+      x += h * vn * ux;
+      y += h * vn * uy;
+      th += h * w;
+      v = vn * (ux * std::cos(th) + uy * std::sin(th));
+    }
+  }
+  const RobotState s = world.robot_state(0);
+  EXPECT_NEAR(s.x, x, 1e-9);
+  EXPECT_NEAR(s.y, y, 1e-9);
+  EXPECT_NEAR(s.theta, WrapAngle(th), 1e-9);
+  EXPECT_NEAR(s.v, v, 1e-9);
+  EXPECT_NEAR(s.omega, w, 1e-9);
+  EXPECT_GT(std::hypot(x, y), 1.0);  // the profile really moves the robot
+  EXPECT_LE(world.robot_counters(0).max_lateral_residual, 1e-15);
+  EXPECT_GT(world.robot_counters(0).max_lateral_removed, 1e-4);
+}
+
+TEST(World, IsBitReproducibleAcrossInstancesAndResets) {
+  const WorldConfig c = TwoRobotsAmongObstacles();
+  World a(c);
+  World b(c);
+  auto run = [](World& w) {
+    std::vector<double> trace;
+    EdgeReading reading;
+    for (int k = 0; k < 300; ++k) {
+      Drive(w, k);
+      w.Step();
+      for (int i = 0; i < 2; ++i) {
+        const RobotState s = w.robot_state(i);
+        w.Sense(i, &reading);
+        trace.insert(trace.end(), {s.x, s.y, s.theta, s.v, s.omega, reading.d_min});
+      }
+    }
+    return trace;
+  };
+  const std::vector<double> first = run(a);
+  EXPECT_EQ(first, run(b));
+  a.Reset();
+  EXPECT_EQ(a.time(), 0.0);
+  EXPECT_EQ(a.robot_state(0).x, -6.0);
+  EXPECT_EQ(first, run(a));
+}
+
+TEST(World, ObstaclesFollowTheirClosedForms) {
+  const WorldConfig c = TwoRobotsAmongObstacles();
+  World world(c);
+  for (int k = 1; k <= 120; ++k) {
+    world.Step();
+    for (int j = 0; j < world.num_obstacles(); ++j) {
+      const ObstacleKinematics want = ObstacleAt(c.obstacles[static_cast<std::size_t>(j)],
+                                                 c.workspace, k * c.physics.control_dt);
+      ASSERT_LT((world.obstacle_state(j).center - want.center).norm(), 1e-12)
+          << "obstacle " << j << " step " << k;
+    }
+  }
+}
+
+TEST(World, StepAndSenseDoNotAllocateAfterTheFirstEpisode) {
+  World world(TwoRobotsAmongObstacles());
+  EdgeReading reading;
+  for (int episode = 0; episode < 2; ++episode) {
+    world.Reset();
+    g_allocations = 0;
+    g_counting = episode == 1;
+    for (int k = 0; k < 300; ++k) {
+      Drive(world, k);
+      world.Step();
+      world.Sense(0, &reading);
+      world.Sense(1, &reading);
+    }
+    g_counting = false;
+  }
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(World, ReportsNumericalFailureAndStopsIntegrating) {
+  WorldConfig c;
+  RobotConfig r;
+  r.mass = 1e-3;
+  r.force_max = 1e306;
+  c.robots.push_back(r);
+  World world(c);
+  world.SetAction(0, 1.0, 0.0);
+  for (int k = 0; k < 5 && !world.numerical_failure(); ++k)
+    world.Step();
+  EXPECT_TRUE(world.numerical_failure());
+  const long steps = world.steps();
+  world.Step();
+  EXPECT_EQ(world.steps(), steps + 1);
+}
+
+TEST(World, RejectsBadActionsAndIndicesAndClipsRange) {
+  WorldConfig c;
+  c.robots.push_back(RobotConfig{});
+  World clipped(c);
+  World unit(c);
+  EXPECT_THROW(clipped.SetAction(0, std::nan(""), 0.0), std::invalid_argument);
+  EXPECT_THROW(clipped.SetAction(1, 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW((void)clipped.RobotIndex("nobody"), std::invalid_argument);
+  EXPECT_EQ(clipped.RobotIndex("robot"), 0);
+  clipped.SetAction(0, 7.0, -3.0);
+  unit.SetAction(0, 1.0, -1.0);
+  clipped.Step();
+  unit.Step();
+  EXPECT_EQ(clipped.robot_state(0).x, unit.robot_state(0).x);
+  EXPECT_EQ(clipped.robot_state(0).omega, unit.robot_state(0).omega);
+  EXPECT_NEAR(unit.robot_state(0).omega, -0.02 / 0.005 * 0.1, 1e-12);
+}
+
+TEST(World, SpeedLimitsClampAfterEverySubstep) {
+  WorldConfig c;
+  RobotConfig r;
+  r.v_max = 0.3;
+  r.omega_max = 0.5;
+  c.robots.push_back(r);
+  World world(c);
+  world.SetAction(0, 1.0, 1.0);
+  for (int k = 0; k < 20; ++k)
+    world.Step();
+  EXPECT_NEAR(world.robot_state(0).v, 0.3, 1e-12);
+  EXPECT_NEAR(world.robot_state(0).omega, 0.5, 1e-12);
+}
+
+TEST(World, OtherRobotsAppearInTheSensorOnlyWhenAsked) {
+  WorldConfig c;
+  RobotConfig a;
+  a.name = "a";
+  RobotConfig b;
+  b.name = "b";
+  b.pose = {1.0, 0.0, 0.0};
+  c.robots = {a, b};
+  World plain(c);
+  EdgeReading r;
+  plain.Sense(0, &r);
+  EXPECT_EQ(r.num_present, 0);
+  EXPECT_DOUBLE_EQ(plain.NearestRobotDistance(0), 1.0);
+  c.sensor.robots_as_obstacles = true;
+  World seen(c);
+  seen.Sense(0, &r);
+  EXPECT_EQ(r.num_present, 1);
+  EXPECT_NEAR(r.rows(9, 2), 0.9, 1e-9);  // centre distance 1 minus b's radius 0.1
+}
+
+TEST(World, SubstepObstacleSyncChangesNothingWithoutContact) {
+  WorldConfig c = TwoRobotsAmongObstacles();
+  World coarse(c);
+  c.physics.obstacle_substep_sync = true;
+  World fine(c);
+  EdgeReading a, b;
+  for (int k = 0; k < 100; ++k) {
+    Drive(coarse, k);
+    Drive(fine, k);
+    coarse.Step();
+    fine.Step();
+    coarse.Sense(0, &a);
+    fine.Sense(0, &b);
+    ASSERT_EQ(coarse.robot_state(0).x, fine.robot_state(0).x);
+    ASSERT_EQ(a.rows, b.rows);
+    ASSERT_GT(a.d_min, 0.1);  // really no contact in this window
+  }
+}
+
+TEST(World, ObstaclesStopARobotDrivenIntoThem) {
+  for (bool sync : {false, true}) {
+    WorldConfig c;
+    c.physics.obstacle_substep_sync = sync;
+    c.robots.push_back(RobotConfig{});
+    ObstacleConfig wall;
+    wall.shape = ObstacleShape::kBox;
+    wall.center = {1.2, 0.0};
+    wall.size = {0.4, 3.0};  // near face at x = 1.0
+    c.obstacles.push_back(wall);
+    ObstacleConfig moving;  // a moving one elsewhere, so both sync paths run
+    moving.center = {-3.0, 3.0};
+    moving.radius = 0.3;
+    moving.motion = ObstacleMotion::kLinear;
+    moving.velocity = {0.2, 0.0};
+    c.obstacles.push_back(moving);
+    World world(c);
+    EdgeReading r;
+    for (int k = 0; k < 50; ++k) {
+      world.SetAction(0, 1.0, 0.0);
+      world.Step();
+    }
+    world.Sense(0, &r);
+    // Free flight would reach x = 12.5 m; the contact holds the disc at the face (x ~ 0.9).
+    EXPECT_LT(world.robot_state(0).x, 0.92) << "sync " << sync;
+    EXPECT_GT(world.robot_state(0).x, 0.85) << "sync " << sync;
+    EXPECT_LT(r.d_min, 0.11);
+  }
+}
+
+// Golden 30 s trajectory: two robots among the Table 4.7 obstacles plus a bouncing box and a
+// patrolling circle. Regenerate with RLNAV_UPDATE_GOLDEN=1 after an intended physics change.
+TEST(World, MatchesTheCommittedGoldenTrajectory) {
+  const std::string path = std::string(RLNAV_TEST_DATA_DIR) + "/golden_world_30s.csv";
+  World world(TwoRobotsAmongObstacles());
+  std::vector<std::vector<double>> rows;
+  EdgeReading reading;
+  for (int k = 0; k <= 300; ++k) {
+    for (int i = 0; i < 2; ++i) {
+      const RobotState s = world.robot_state(i);
+      world.Sense(i, &reading);
+      rows.push_back(
+          {world.time(), static_cast<double>(i), s.x, s.y, s.theta, s.v, s.omega, reading.d_min});
+    }
+    if (k == 300) break;
+    Drive(world, k);
+    world.Step();
+  }
+  if (std::getenv("RLNAV_UPDATE_GOLDEN")) {
+    std::ofstream out(path);
+    out << "t,robot,x,y,theta,v,omega,d_min\n" << std::setprecision(17);
+    for (const auto& row : rows) {
+      for (std::size_t j = 0; j < row.size(); ++j)
+        out << (j ? "," : "") << row[j];
+      out << "\n";
+    }
+  }
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << "missing " << path;
+  std::string line;
+  std::getline(in, line);
+  ASSERT_EQ(line, "t,robot,x,y,theta,v,omega,d_min");
+  std::size_t n = 0;
+  double worst = 0.0;
+  while (std::getline(in, line)) {
+    ASSERT_LT(n, rows.size());
+    std::stringstream ss(line);
+    std::string cell;
+    for (std::size_t j = 0; std::getline(ss, cell, ','); ++j) {
+      const double want = std::stod(cell);
+      worst = std::max(worst, std::abs(want - rows[n][j]));
+      ASSERT_NEAR(rows[n][j], want, 1e-12) << "row " << n << " column " << j;
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, rows.size());
+  RecordProperty("worst_abs_difference", std::to_string(worst));
+}
+
+}  // namespace
+}  // namespace rlnav

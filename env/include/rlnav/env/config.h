@@ -20,6 +20,11 @@ struct Pose2 {
 struct PhysicsConfig {
   double control_dt = 0.1;  ///< s, one control step (10 Hz, Table 4.2)
   int substeps = 10;        ///< Bullet steps per control step; substep = control_dt / substeps
+  /// Moving obstacles' Bullet bodies follow their motion law at every substep (kinematic bodies,
+  /// about 0.9 us per moving obstacle per control step) instead of once per control step (at the
+  /// step's midpoint). Only contact response sees the difference: the sensor, d_min and every
+  /// obstacle state reported always use the exact closed-form position.
+  bool obstacle_substep_sync = false;
 };
 
 /// The square workspace centred on the origin (SPEC §1, Table 4.2).
@@ -61,15 +66,15 @@ struct ObstacleConfig {
   Eigen::Vector2d size{1.0, 1.0};    ///< m, box width (local x) and height (local y)
   double yaw = 0.0;                  ///< rad, box orientation (constant)
   ObstacleMotion motion = ObstacleMotion::kStatic;
-  Eigen::Vector2d velocity{0.0, 0.0};       ///< m/s, linear and bounce
+  Eigen::Vector2d velocity{0.0, 0.0};      ///< m/s, linear and bounce
   std::vector<Eigen::Vector2d> waypoints;  ///< m, waypoints motion (after the start centre)
   double speed = 0.0;                      ///< m/s, waypoints motion
 };
 
 /// Edge-distance sensor (SPEC §4).
 struct SensorConfig {
-  int max_rows = 10;             ///< N_max rows of the encoder input
-  double pad_distance = 10.0;    ///< m, d of padding rows [0, 0, pad]
+  int max_rows = 10;                                       ///< N_max rows of the encoder input
+  double pad_distance = 10.0;                              ///< m, d of padding rows [0, 0, pad]
   double range = std::numeric_limits<double>::infinity();  ///< m, farther obstacles are absent
   bool robots_as_obstacles = false;  ///< other robots' discs appear as obstacle rows
 };

@@ -9,24 +9,24 @@ namespace rlnav {
 
 /// One manoeuvre at one substep.
 struct FidelitySample {
-  double substep = 0.0;          ///< s
-  double position_error = 0.0;   ///< m, |p_bullet - p_reference| at the end
-  double heading_error = 0.0;    ///< rad, |wrap(theta_bullet - theta_reference)| at the end
-  double speed_error = 0.0;      ///< m/s, |v_bullet - v_reference| at the end
-  double position_bound = 0.0;   ///< m, the scheme's predicted first-order bound (0: none)
-  double kinetic_energy = 0.0;   ///< J, 1/2 m v^2 + 1/2 I w^2 at the end
-  double work = 0.0;             ///< J, work done by F and T (plus the initial kinetic energy)
-  double energy_residual = 0.0;  ///< (work - kinetic_energy) / max(|work|, kinetic_energy)
-  double energy_predicted = 0.0; ///< the residual the scheme predicts (NaN where not derived)
-  double max_lateral = 0.0;      ///< m/s, largest lateral speed left after a no-slip projection
+  double substep = 0.0;           ///< s
+  double position_error = 0.0;    ///< m, |p_bullet - p_reference| at the end
+  double heading_error = 0.0;     ///< rad, |wrap(theta_bullet - theta_reference)| at the end
+  double speed_error = 0.0;       ///< m/s, |v_bullet - v_reference| at the end
+  double position_bound = 0.0;    ///< m, the scheme's predicted first-order bound (0: none)
+  double kinetic_energy = 0.0;    ///< J, 1/2 m v^2 + 1/2 I w^2 at the end
+  double work = 0.0;              ///< J, work done by F and T (plus the initial kinetic energy)
+  double energy_residual = 0.0;   ///< (work - kinetic_energy) / max(|work|, kinetic_energy)
+  double energy_predicted = 0.0;  ///< the residual the scheme predicts (NaN where not derived)
+  double max_lateral = 0.0;       ///< m/s, largest lateral speed left after a no-slip projection
 };
 
 /// One manoeuvre over all substeps.
 struct FidelityManoeuvre {
-  std::string name;         ///< force_from_rest, torque_from_rest, circle, mixed_profile
-  std::string reference;    ///< "closed form" or "RK4 (h = ...)"
-  std::string error_kind;   ///< which error the order is fitted to: position or heading
-  double duration = 0.0;    ///< s
+  std::string name;        ///< force_from_rest, torque_from_rest, circle, mixed_profile
+  std::string reference;   ///< "closed form" or "RK4 (h = ...)"
+  std::string error_kind;  ///< which error the order is fitted to: position or heading
+  double duration = 0.0;   ///< s
   std::vector<FidelitySample> samples;
   double observed_order = 0.0;  ///< least-squares slope of log(error) against log(substep)
 };

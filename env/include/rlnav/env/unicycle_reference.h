@@ -10,8 +10,8 @@ using UnicycleState = Eigen::Matrix<double, 5, 1>;
 
 /// Mass properties of the reference model.
 struct UnicycleParams {
-  double mass = 1.0;      ///< kg
-  double inertia = 0.005; ///< kg m^2
+  double mass = 1.0;       ///< kg
+  double inertia = 0.005;  ///< kg m^2
 };
 
 /// Time derivative of Eq. 3.1 + 3.3 under force `force` (N) and torque `torque` (N m).
