@@ -1,0 +1,496 @@
+#include "rlnav/scenarios/yaml_node.h"
+
+#include <charconv>
+#include <limits>
+#include <map>
+#include <set>
+#include <utility>
+
+#include <yaml-cpp/yaml.h>
+
+#include "rlnav/scenarios/file_io.h"
+
+namespace rlnav {
+namespace internal {
+
+struct YamlDocumentData {
+  std::string file;
+  YAML::Node root;
+  /// Location of every node, by key path, recorded once at parse time so that validators that
+  /// only know a field path ("robots[1].mass") can be reported at the right line.
+  std::map<std::string, SourceLocation, std::less<>> locations;
+};
+
+struct YamlNodeData {
+  std::shared_ptr<const YamlDocumentData> doc;
+  YAML::Node node;
+  std::string path;
+  SourceLocation location;
+};
+
+}  // namespace internal
+
+namespace {
+
+using internal::YamlDocumentData;
+using internal::YamlNodeData;
+
+constexpr int kMaxDepth = 256;
+constexpr std::string_view kPlainTag = "?";
+constexpr std::string_view kQuotedTag = "!";
+
+SourceLocation ToLocation(const std::string& file, const YAML::Mark& mark) {
+  if (mark.is_null()) return {file, 0, 0};
+  return {file, mark.line + 1, mark.column + 1};
+}
+
+std::string JoinKey(const std::string& path, std::string_view key) {
+  if (path.empty()) return std::string(key);
+  std::string out = path;
+  out += '.';
+  out += key;
+  return out;
+}
+
+std::string JoinIndex(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
+
+std::string JoinRelative(const std::string& path, std::string_view relative) {
+  if (relative.empty()) return path;
+  if (path.empty() || relative.front() == '[') return path + std::string(relative);
+  return path + "." + std::string(relative);
+}
+
+// Where a map value is reported: a scalar at its value, anything else (a null, whose mark yaml-cpp
+// puts on the next token, or a block collection, whose mark is its first item) at its key.
+SourceLocation ValueLocation(const std::string& file, const YAML::Node& key,
+                             const YAML::Node& value) {
+  if (value.IsScalar() && !value.Mark().is_null()) return ToLocation(file, value.Mark());
+  return ToLocation(file, key.Mark());
+}
+
+std::string Quote(const std::string& text) {
+  // Appended rather than "'" + text + "'": GCC 12 warns falsely (-Wrestrict) on the latter.
+  std::string out = "'";
+  out += text;
+  out += '\'';
+  return out;
+}
+
+// Records the location of every node and enforces the structural rules yaml-cpp does not: unique,
+// scalar keys.
+void Walk(const YAML::Node& node, const std::string& path, const SourceLocation& location,
+          int depth, YamlDocumentData* doc) {
+  if (depth > kMaxDepth) {
+    throw InputError(location, path,
+                     "expected nesting at most " + std::to_string(kMaxDepth) + " levels deep");
+  }
+  doc->locations.emplace(path, location);
+  if (node.IsMap()) {
+    std::map<std::string, int> seen;  // key -> line
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node& key = it->first;
+      const SourceLocation key_location = ToLocation(doc->file, key.Mark());
+      if (!key.IsScalar()) {
+        throw InputError(key_location, path, "expected a scalar key, got a complex key");
+      }
+      const std::string child = JoinKey(path, key.Scalar());
+      const auto [first, inserted] = seen.emplace(key.Scalar(), key_location.line);
+      if (!inserted) {
+        throw InputError(key_location, child,
+                         "duplicate key (first on line " + std::to_string(first->second) + ")");
+      }
+      Walk(it->second, child, ValueLocation(doc->file, key, it->second), depth + 1, doc);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const YAML::Node item = node[i];
+      const SourceLocation item_location =
+          item.Mark().is_null() ? location : ToLocation(doc->file, item.Mark());
+      Walk(item, JoinIndex(path, i), item_location, depth + 1, doc);
+    }
+  }
+}
+
+bool IsDigit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+enum class NumberStatus { kOk, kNotANumber, kOutOfRange };
+
+// YAML 1.2 core-schema float: [-+]? ( . [0-9]+ | [0-9]+ ( . [0-9]* )? ) ( [eE] [-+]? [0-9]+ )?,
+// or .inf / .nan in their three spellings.
+NumberStatus ParseYamlNumber(std::string_view text, double* out) {
+  std::string_view body = text;
+  bool negative = false;
+  if (!body.empty() && (body.front() == '-' || body.front() == '+')) {
+    negative = body.front() == '-';
+    body.remove_prefix(1);
+  }
+  if (body == ".inf" || body == ".Inf" || body == ".INF") {
+    const double inf = std::numeric_limits<double>::infinity();
+    *out = negative ? -inf : inf;
+    return NumberStatus::kOk;
+  }
+  if (text == ".nan" || text == ".NaN" || text == ".NAN") {
+    *out = std::numeric_limits<double>::quiet_NaN();
+    return NumberStatus::kOk;
+  }
+  // Check the grammar first: from_chars alone would also accept "inf", "nan" and "1e".
+  std::size_t i = 0;
+  std::size_t digits = 0;
+  while (i < body.size() && IsDigit(body[i]))
+    ++i, ++digits;
+  if (i < body.size() && body[i] == '.') {
+    ++i;
+    while (i < body.size() && IsDigit(body[i]))
+      ++i, ++digits;
+  }
+  if (digits == 0) return NumberStatus::kNotANumber;
+  if (i < body.size() && (body[i] == 'e' || body[i] == 'E')) {
+    ++i;
+    if (i < body.size() && (body[i] == '-' || body[i] == '+')) ++i;
+    std::size_t exponent_digits = 0;
+    while (i < body.size() && IsDigit(body[i]))
+      ++i, ++exponent_digits;
+    if (exponent_digits == 0) return NumberStatus::kNotANumber;
+  }
+  if (i != body.size()) return NumberStatus::kNotANumber;
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(body.data(), body.data() + body.size(), value);
+  if (ec == std::errc::result_out_of_range) return NumberStatus::kOutOfRange;
+  if (ec != std::errc() || end != body.data() + body.size()) return NumberStatus::kNotANumber;
+  *out = negative ? -value : value;
+  return NumberStatus::kOk;
+}
+
+// YAML 1.2 core-schema decimal integer [-+]?[0-9]+ that fits a long long.
+std::optional<long long> ParseYamlInteger(std::string_view text) {
+  std::string_view body = text;
+  bool negative = false;
+  if (!body.empty() && (body.front() == '-' || body.front() == '+')) {
+    negative = body.front() == '-';
+    body.remove_prefix(1);
+  }
+  if (body.empty()) return std::nullopt;
+  for (char c : body) {
+    if (!IsDigit(c)) return std::nullopt;
+  }
+  // Parse with the sign so that the most negative value fits.
+  std::string signed_text = (negative ? "-" : "") + std::string(body);
+  long long value = 0;
+  const auto [end, ec] =
+      std::from_chars(signed_text.data(), signed_text.data() + signed_text.size(), value);
+  if (ec != std::errc() || end != signed_text.data() + signed_text.size()) return std::nullopt;
+  return value;
+}
+
+bool HasNumberTag(const YAML::Node& node) {
+  const std::string& tag = node.Tag();
+  return tag == kPlainTag || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
+}
+
+}  // namespace
+
+// --- YamlNode ---
+
+YamlNode::YamlNode(std::shared_ptr<const internal::YamlNodeData> data) : data_(std::move(data)) {}
+
+YamlNode::Kind YamlNode::kind() const {
+  switch (data_->node.Type()) {
+    case YAML::NodeType::Scalar:
+      return Kind::kScalar;
+    case YAML::NodeType::Sequence:
+      return Kind::kList;
+    case YAML::NodeType::Map:
+      return Kind::kMap;
+    default:
+      return Kind::kNull;
+  }
+}
+
+const std::string& YamlNode::path() const {
+  return data_->path;
+}
+
+const SourceLocation& YamlNode::location() const {
+  return data_->location;
+}
+
+std::string YamlNode::Describe() const {
+  const YAML::Node& node = data_->node;
+  switch (kind()) {
+    case Kind::kNull:
+      return "null";
+    case Kind::kScalar:
+      if (node.Tag() == kQuotedTag) return "a quoted string " + Quote(node.Scalar());
+      if (node.Tag() != kPlainTag) return Quote(node.Scalar()) + " tagged " + node.Tag();
+      return Quote(node.Scalar());
+    case Kind::kList:
+      return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
+    case Kind::kMap:
+      return "a map";
+  }
+  return "?";
+}
+
+void YamlNode::Fail(const std::string& detail) const {
+  throw InputError(data_->location, data_->path, detail);
+}
+
+void YamlNode::FailExpected(const std::string& expected) const {
+  Fail("expected " + expected + ", got " + Describe());
+}
+
+void YamlNode::FailAt(std::string_view relative_path, const std::string& detail) const {
+  const std::string full = JoinRelative(data_->path, relative_path);
+  // The deepest recorded node on the path: a field the file leaves at its default is reported
+  // where its enclosing map is.
+  const auto& locations = data_->doc->locations;
+  std::string probe = full;
+  while (probe.size() > data_->path.size()) {
+    if (auto it = locations.find(probe); it != locations.end()) {
+      throw InputError(it->second, full, detail);
+    }
+    const std::size_t cut = probe.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    probe.resize(cut);
+  }
+  throw InputError(data_->location, full, detail);
+}
+
+void YamlNode::RethrowAt(const std::invalid_argument& error) const {
+  if (const auto* input = dynamic_cast<const InputError*>(&error)) throw *input;
+  const std::string_view message = error.what();
+  const std::size_t colon = message.find(": ");
+  const std::string_view field = message.substr(0, colon);
+  const bool is_path = colon != std::string_view::npos && !field.empty() &&
+                       field.find_first_of(" \t'\"") == std::string_view::npos;
+  if (!is_path) Fail(std::string(message));
+  FailAt(field, std::string(message.substr(colon + 2)));
+}
+
+std::vector<std::string> YamlNode::Keys() const {
+  if (!IsMap()) FailExpected("a map");
+  std::vector<std::string> keys;
+  for (auto it = data_->node.begin(); it != data_->node.end(); ++it) {
+    keys.push_back(it->first.Scalar());
+  }
+  return keys;
+}
+
+bool YamlNode::Has(std::string_view key) const {
+  return Find(key).has_value();
+}
+
+std::optional<YamlNode> YamlNode::Find(std::string_view key) const {
+  if (!IsMap()) FailExpected("a map");
+  for (auto it = data_->node.begin(); it != data_->node.end(); ++it) {
+    if (it->first.Scalar() != key) continue;
+    auto child = std::make_shared<YamlNodeData>();
+    child->doc = data_->doc;
+    child->node = it->second;
+    child->path = JoinKey(data_->path, key);
+    child->location = data_->doc->locations.at(child->path);
+    return YamlNode(std::move(child));
+  }
+  return std::nullopt;
+}
+
+YamlNode YamlNode::Require(std::string_view key) const {
+  std::optional<YamlNode> value = Find(key);
+  if (!value) throw InputError(data_->location, JoinKey(data_->path, key), "missing required key");
+  return *value;
+}
+
+void YamlNode::CheckKeys(std::span<const std::string_view> allowed) const {
+  if (!IsMap()) FailExpected("a map");
+  for (auto it = data_->node.begin(); it != data_->node.end(); ++it) {
+    const std::string& key = it->first.Scalar();
+    bool known = false;
+    for (std::string_view a : allowed)
+      known = known || a == key;
+    if (known) continue;
+    std::string expected;
+    for (std::string_view a : allowed) {
+      if (!expected.empty()) expected += ", ";
+      expected += a;
+    }
+    FailKey(key, "unknown key (expected one of: " + expected + ")");
+  }
+}
+
+void YamlNode::FailKey(std::string_view key, const std::string& detail) const {
+  if (!IsMap()) FailExpected("a map");
+  for (auto it = data_->node.begin(); it != data_->node.end(); ++it) {
+    if (it->first.Scalar() == key) {
+      throw InputError(ToLocation(data_->doc->file, it->first.Mark()), JoinKey(data_->path, key),
+                       detail);
+    }
+  }
+  throw InputError(data_->location, JoinKey(data_->path, key), detail);
+}
+
+std::size_t YamlNode::size() const {
+  if (!IsList()) FailExpected("a list");
+  return data_->node.size();
+}
+
+YamlNode YamlNode::At(std::size_t index) const {
+  const std::size_t n = size();
+  if (index >= n) {
+    Fail("item " + std::to_string(index) + " requested from a list of " + std::to_string(n));
+  }
+  auto child = std::make_shared<YamlNodeData>();
+  child->doc = data_->doc;
+  child->node = data_->node[index];
+  child->path = JoinIndex(data_->path, index);
+  child->location = data_->doc->locations.at(child->path);
+  return YamlNode(std::move(child));
+}
+
+void YamlNode::ForEachListItem(
+    const std::function<void(const YamlNode& item, std::size_t index)>& fn) const {
+  const std::size_t n = size();
+  for (std::size_t i = 0; i < n; ++i)
+    fn(At(i), i);
+}
+
+template <>
+double YamlNode::As<double>() const {
+  const YAML::Node& node = data_->node;
+  if (!IsScalar() || !HasNumberTag(node)) FailExpected("a number");
+  double value = 0.0;
+  switch (ParseYamlNumber(node.Scalar(), &value)) {
+    case NumberStatus::kOk:
+      return value;
+    case NumberStatus::kOutOfRange:
+      FailExpected("a number within the range of a double");
+    case NumberStatus::kNotANumber:
+      break;
+  }
+  FailExpected("a number");
+}
+
+template <>
+long YamlNode::As<long>() const {
+  const YAML::Node& node = data_->node;
+  if (!IsScalar() || !HasNumberTag(node)) FailExpected("an integer");
+  const std::optional<long long> value = ParseYamlInteger(node.Scalar());
+  if (!value || *value < std::numeric_limits<long>::min() ||
+      *value > std::numeric_limits<long>::max()) {
+    FailExpected("an integer");
+  }
+  return static_cast<long>(*value);
+}
+
+template <>
+int YamlNode::As<int>() const {
+  const YAML::Node& node = data_->node;
+  if (!IsScalar() || !HasNumberTag(node)) FailExpected("an integer");
+  const std::optional<long long> value = ParseYamlInteger(node.Scalar());
+  if (!value) FailExpected("an integer");
+  if (*value < std::numeric_limits<int>::min() || *value > std::numeric_limits<int>::max()) {
+    FailExpected("an integer within the range of int");
+  }
+  return static_cast<int>(*value);
+}
+
+template <>
+bool YamlNode::As<bool>() const {
+  const YAML::Node& node = data_->node;
+  if (IsScalar() && (node.Tag() == kPlainTag || node.Tag() == "tag:yaml.org,2002:bool")) {
+    const std::string& s = node.Scalar();
+    if (s == "true" || s == "True" || s == "TRUE") return true;
+    if (s == "false" || s == "False" || s == "FALSE") return false;
+  }
+  FailExpected("true or false");
+}
+
+template <>
+std::string YamlNode::As<std::string>() const {
+  if (!IsScalar()) FailExpected("a string");
+  return data_->node.Scalar();
+}
+
+void YamlNode::AsNumbers(std::span<double> out, std::string_view what) const {
+  std::string expected =
+      "a list of " + std::to_string(out.size()) + (out.size() == 1 ? " number" : " numbers");
+  if (!what.empty()) expected += " " + std::string(what);
+  if (!IsList() || data_->node.size() != out.size()) FailExpected(expected);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = At(i).As<double>();
+}
+
+template <>
+Eigen::Vector2d YamlNode::As<Eigen::Vector2d>() const {
+  const auto xy = AsNumbers<2>();
+  return {xy[0], xy[1]};
+}
+
+template <>
+std::vector<double> YamlNode::As<std::vector<double>>() const {
+  std::vector<double> out(size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = At(i).As<double>();
+  return out;
+}
+
+std::size_t YamlNode::AsChoice(std::span<const std::string_view> choices) const {
+  std::string expected = "one of: ";
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (i > 0) expected += ", ";
+    expected += choices[i];
+  }
+  if (IsScalar()) {
+    for (std::size_t i = 0; i < choices.size(); ++i) {
+      if (data_->node.Scalar() == choices[i]) return i;
+    }
+  }
+  FailExpected(expected);
+}
+
+// --- YamlDocument ---
+
+YamlDocument::YamlDocument(std::shared_ptr<const internal::YamlDocumentData> data)
+    : data_(std::move(data)) {}
+
+YamlDocument YamlDocument::Parse(std::string_view text, std::string file) {
+  auto doc = std::make_shared<YamlDocumentData>();
+  doc->file = std::move(file);
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(std::string(text));
+  } catch (const YAML::Exception& e) {
+    throw InputError(ToLocation(doc->file, e.mark), "", "YAML syntax error: " + e.msg);
+  }
+  if (documents.size() > 1) {
+    throw InputError(ToLocation(doc->file, documents[1].Mark()), "",
+                     "expected one YAML document, got " + std::to_string(documents.size()));
+  }
+  if (!documents.empty()) doc->root = documents.front();
+  SourceLocation root_location = ToLocation(doc->file, doc->root.Mark());
+  if (root_location.line == 0) root_location = {doc->file, 1, 1};
+  Walk(doc->root, "", root_location, 0, doc.get());
+  return YamlDocument(std::move(doc));
+}
+
+YamlDocument YamlDocument::Load(const std::filesystem::path& path) {
+  return Parse(ReadTextFile(path), path.string());
+}
+
+YamlNode YamlDocument::root() const {
+  auto node = std::make_shared<YamlNodeData>();
+  node->doc = data_;
+  node->node = data_->root;
+  node->path = "";
+  node->location = data_->locations.at("");
+  return YamlNode(std::move(node));
+}
+
+const std::string& YamlDocument::file() const {
+  return data_->file;
+}
+
+}  // namespace rlnav
