@@ -48,8 +48,10 @@ Metrics::Metrics(const Style& s) {
   for (double v : {s.font_px, s.title_font_px, s.line_width_px, s.axis_width_px, s.dash_px,
                    s.gap_px, s.marker_px, s.heading_arrow_px}) {
     if (!(v > 0) || !std::isfinite(v)) {
-      throw std::invalid_argument("Style sizes (font_px, line_width_px, dash_px, ...) must be "
-                                  "positive, got " + std::to_string(v));
+      throw std::invalid_argument(
+          "Style sizes (font_px, line_width_px, dash_px, ...) must be "
+          "positive, got " +
+          std::to_string(v));
     }
   }
   width = int(std::lround(s.width_px * s.scale));
@@ -111,7 +113,8 @@ Range Padded(double lo, double hi, double fraction) {
 double TickLabelWidth(const AxisSpec& axis, const Metrics& m) {
   double w = 0.0;
   if (!axis.labels) return w;
-  for (double t : axis.ticks) w = std::max(w, MeasureText(FormatTick(t, axis.step), m.small_font).width);
+  for (double t : axis.ticks)
+    w = std::max(w, MeasureText(FormatTick(t, axis.step), m.small_font).width);
   return w;
 }
 
@@ -173,8 +176,12 @@ void DrawTitle(Canvas& canvas, const std::string& title, const Style& style, con
 }
 
 namespace {
-double RowHeight(const Metrics& m) { return 1.75 * m.font; }
-double SwatchWidth(const Metrics& m) { return 3.2 * m.font; }
+double RowHeight(const Metrics& m) {
+  return 1.75 * m.font;
+}
+double SwatchWidth(const Metrics& m) {
+  return 3.2 * m.font;
+}
 }  // namespace
 
 LegendSize MeasureLegend(const std::vector<LegendItem>& items, const Metrics& m,
@@ -182,19 +189,38 @@ LegendSize MeasureLegend(const std::vector<LegendItem>& items, const Metrics& m,
   LegendSize s;
   if (items.empty()) return s;
   double text_w = 0.0;
-  for (const auto& it : items) text_w = std::max(text_w, MeasureText(it.label, m.font).width);
+  for (const auto& it : items)
+    text_w = std::max(text_w, MeasureText(it.label, m.font).width);
   const double row = RowHeight(m);
   const int fit = std::max(1, int((max_height - 2 * m.pad) / row));
   s.columns = (int(items.size()) + fit - 1) / fit;
   s.rows = (int(items.size()) + s.columns - 1) / s.columns;
-  s.column_width = SwatchWidth(m) + m.pad + text_w + 2 * m.pad;
+  s.column_width = SwatchWidth(m) + 2 * m.pad + text_w + 2 * m.pad;
   s.width = s.columns * s.column_width + m.pad;
   s.height = s.rows * row + 2 * m.pad;
   return s;
 }
 
-DashPattern Dashes(const Metrics& m) { return {m.dash, m.gap}; }
-DashPattern DashDot(const Metrics& m) { return {m.dash, m.gap * 0.8, m.line * 0.6, m.gap * 0.8}; }
+LegendSize MeasureLegendStrip(const std::vector<LegendItem>& items, const Metrics& m,
+                              double max_width) {
+  LegendSize s = MeasureLegend(items, m, 1e9);
+  if (items.empty()) return s;
+  const int n = int(items.size());
+  s.columns = std::clamp(int((max_width - m.pad) / s.column_width), 1, n);
+  s.rows = (n + s.columns - 1) / s.columns;
+  s.columns = (n + s.rows - 1) / s.rows;  // balance the rows
+  s.width = s.columns * s.column_width + m.pad;
+  s.height = s.rows * RowHeight(m) + 2 * m.pad;
+  s.row_major = true;
+  return s;
+}
+
+DashPattern Dashes(const Metrics& m) {
+  return {m.dash, m.gap};
+}
+DashPattern DashDot(const Metrics& m) {
+  return {m.dash, m.gap * 0.8, m.line * 0.6, m.gap * 0.8};
+}
 
 void DrawPatterned(Canvas& canvas, const std::vector<Eigen::Vector2d>& pts, Color c, double width,
                    LinePattern pattern, const Metrics& m) {
@@ -258,13 +284,13 @@ std::vector<LegendEntry> DrawLegend(Canvas& canvas, const std::vector<LegendItem
   canvas.Polyline({tl, {br.x(), tl.y()}, br, {tl.x(), br.y()}}, style.grid, m.grid * 1.5, {}, true);
   const double row = RowHeight(m);
   for (std::size_t i = 0; i < items.size(); ++i) {
-    const int col = int(i) / size.rows;
-    const int r = int(i) % size.rows;
+    const int col = size.row_major ? int(i) % size.columns : int(i) / size.rows;
+    const int r = size.row_major ? int(i) / size.columns : int(i) % size.rows;
     const double cx = x + m.pad + col * size.column_width;
     const double cy = y + m.pad + r * row;
     const PixelRect sw{cx + m.pad, cy + 0.25 * row, SwatchWidth(m) - m.pad, 0.5 * row};
     DrawSwatch(canvas, items[i], sw, m);
-    canvas.Text(items[i].label, {cx + SwatchWidth(m) + m.pad, cy + row / 2}, m.font, style.text,
+    canvas.Text(items[i].label, {cx + SwatchWidth(m) + 2 * m.pad, cy + row / 2}, m.font, style.text,
                 HAlign::kLeft, VAlign::kMiddle);
     out.push_back({items[i].label, items[i].color, sw});
   }

@@ -39,11 +39,11 @@ Range Padded(double lo, double hi, double fraction);
 
 /// One axis of a panel.
 struct AxisSpec {
-  std::string title;           // axis title with markup; empty for none
-  std::vector<double> ticks;   // tick positions, data units
-  double step = 1.0;           // spacing used to format labels
-  bool labels = true;          // draw tick labels
-  std::vector<double> grid;    // grid line positions (defaults to ticks when empty)
+  std::string title;          // axis title with markup; empty for none
+  std::vector<double> ticks;  // tick positions, data units
+  double step = 1.0;          // spacing used to format labels
+  bool labels = true;         // draw tick labels
+  std::vector<double> grid;   // grid line positions (defaults to ticks when empty)
 };
 
 /// Width of the widest tick label of `axis`, pixels.
@@ -78,8 +78,13 @@ struct LegendSize {
   int rows = 0;
   int columns = 0;
   double column_width = 0.0;
+  bool row_major = false;  // entries fill rows first (a legend strip above the plot)
 };
+/// A legend column (or columns) fitting `max_height`, for placing right of a plot.
 LegendSize MeasureLegend(const std::vector<LegendItem>& items, const Metrics& m, double max_height);
+/// A legend strip with as few rows as fit `max_width`, for placing above a plot.
+LegendSize MeasureLegendStrip(const std::vector<LegendItem>& items, const Metrics& m,
+                              double max_width);
 
 /// Draws the legend with its top-left corner at (x, y); returns the entries as drawn.
 std::vector<LegendEntry> DrawLegend(Canvas& canvas, const std::vector<LegendItem>& items,

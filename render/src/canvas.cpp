@@ -14,11 +14,15 @@ constexpr int kShift = 4;  // sub-pixel bits for OpenCV drawing
 constexpr double kOne = 1 << kShift;
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
-cv::Scalar Bgr(Color c) { return {double(c.b), double(c.g), double(c.r)}; }
+cv::Scalar Bgr(Color c) {
+  return {double(c.b), double(c.g), double(c.r)};
+}
 cv::Point Fixed(const Eigen::Vector2d& p) {
   return {int(std::lround(p.x() * kOne)), int(std::lround(p.y() * kOne))};
 }
-int Thickness(double width) { return std::max(1, int(std::lround(width))); }
+int Thickness(double width) {
+  return std::max(1, int(std::lround(width)));
+}
 
 // Cap height of the Hershey simplex font at fontScale 1, pixels.
 double HersheyCap() {
@@ -40,7 +44,8 @@ std::vector<Run> Parse(std::string_view s) {
   std::vector<Run> runs;
   bool sub = false;
   auto plain = [&](char ch) {
-    if (runs.empty() || runs.back().greek != 0 || runs.back().sub != sub) runs.push_back({{}, 0, sub});
+    if (runs.empty() || runs.back().greek != 0 || runs.back().sub != sub)
+      runs.push_back({{}, 0, sub});
     runs.back().text.push_back(ch);
   };
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -62,11 +67,15 @@ std::vector<Run> Parse(std::string_view s) {
   return runs;
 }
 
-double RunSize(const Run& r, double size) { return r.sub ? 0.72 * size : size; }
+double RunSize(const Run& r, double size) {
+  return r.sub ? 0.72 * size : size;
+}
 int TextThickness(double size, bool bold) {
   return std::max(1, int(std::lround(size / 14.0))) + (bold ? 1 : 0);
 }
-double GreekWidth(char g, double size) { return g == 't' ? 0.62 * size : 0.86 * size; }
+double GreekWidth(char g, double size) {
+  return g == 't' ? 0.62 * size : 0.86 * size;
+}
 
 double RunWidth(const Run& r, double size, bool bold) {
   const double s = RunSize(r, size);
@@ -87,17 +96,20 @@ void DrawGreek(cv::Mat& m, char g, Eigen::Vector2d o, double size, const cv::Sca
       pts.push_back(Fixed(centre + Eigen::Vector2d(w / 2 * std::cos(a), size / 2 * std::sin(a))));
     }
     cv::polylines(m, pts, false, c, thick, cv::LINE_AA, kShift);
-    cv::line(m, Fixed(centre - Eigen::Vector2d(w / 2, 0)), Fixed(centre + Eigen::Vector2d(w / 2, 0)),
-             c, thick, cv::LINE_AA, kShift);
+    cv::line(m, Fixed(centre - Eigen::Vector2d(w / 2, 0)),
+             Fixed(centre + Eigen::Vector2d(w / 2, 0)), c, thick, cv::LINE_AA, kShift);
   } else {
-    // omega: two rounded bowls joined by a lower middle peak, x-height tall
-    const double h = 0.7 * size;
-    for (int i = 0; i <= 64; ++i) {
-      const double s = double(i) / 64;
-      const double bowl = 0.5 + 0.5 * std::cos(4 * std::numbers::pi * s);
-      const double mid = 1.0 - 0.45 * std::pow(std::sin(std::numbers::pi * s), 6);
-      pts.push_back(Fixed(o + Eigen::Vector2d(s * w, -h * (0.05 + 0.95 * bowl * mid))));
-    }
+    // omega: two elliptic bowls, their outer tops curling inwards, meeting at a raised middle
+    const double h = 0.72 * size;
+    const double rx = w / 4, ry = h / 2;
+    auto bowl = [&](double cx, double a0, double a1) {
+      for (int i = 0; i <= 32; ++i) {
+        const double a = (a0 + (a1 - a0) * i / 32) * std::numbers::pi / 180;
+        pts.push_back(Fixed(o + Eigen::Vector2d(cx + rx * std::cos(a), -ry - ry * std::sin(a))));
+      }
+    };
+    bowl(rx, 130, 375);
+    bowl(3 * rx, 165, 410);
     cv::polylines(m, pts, false, c, thick, cv::LINE_AA, kShift);
   }
 }
@@ -153,8 +165,8 @@ std::vector<Eigen::Vector2d> CirclePoints(const Eigen::Vector2d& centre, double 
 }
 
 void RequireFinite(double value, const std::string& what) {
-  if (!std::isfinite(value)) throw std::invalid_argument(what + " must be finite, got " +
-                                                         std::to_string(value));
+  if (!std::isfinite(value))
+    throw std::invalid_argument(what + " must be finite, got " + std::to_string(value));
 }
 
 Canvas::Canvas(int width, int height, Color background)
@@ -178,12 +190,13 @@ void Canvas::Polyline(const std::vector<Eigen::Vector2d>& pts, Color c, double w
   if (dashes.empty()) {
     std::vector<cv::Point> fixed;
     fixed.reserve(pts.size());
-    for (const auto& p : pts) fixed.push_back(Fixed(p));
+    for (const auto& p : pts)
+      fixed.push_back(Fixed(p));
     cv::polylines(mat_, fixed, closed, Bgr(c), Thickness(width), cv::LINE_AA, kShift);
     return;
   }
-  std::size_t k = 0;          // index into the pattern
-  double left = dashes[0];    // length left in the current pattern element
+  std::size_t k = 0;           // index into the pattern
+  double left = dashes[0];     // length left in the current pattern element
   std::vector<cv::Point> run;  // the dash being built
   auto flush = [&] {
     if (run.size() >= 2) {
@@ -247,7 +260,8 @@ void Canvas::FilledCircle(const Eigen::Vector2d& centre, double radius, Color c)
 void Canvas::FilledPolygon(const std::vector<Eigen::Vector2d>& pts, Color c) {
   std::vector<cv::Point> fixed;
   fixed.reserve(pts.size());
-  for (const auto& p : pts) fixed.push_back(Fixed(p));
+  for (const auto& p : pts)
+    fixed.push_back(Fixed(p));
   cv::fillPoly(mat_, std::vector<std::vector<cv::Point>>{fixed}, Bgr(c), cv::LINE_AA, kShift);
 }
 
@@ -298,7 +312,8 @@ void Canvas::TextVertical(std::string_view text, const Eigen::Vector2d& centre, 
       const int a = rotated.at<std::uint8_t>(y, x);
       if (a == 0 || xx < 0 || xx >= width()) continue;
       cv::Vec3b& px = mat_.at<cv::Vec3b>(yy, xx);
-      for (int k = 0; k < 3; ++k) px[k] = std::uint8_t((px[k] * (255 - a) + col[k] * a + 127) / 255);
+      for (int k = 0; k < 3; ++k)
+        px[k] = std::uint8_t((px[k] * (255 - a) + col[k] * a + 127) / 255);
     }
   }
 }

@@ -38,8 +38,14 @@ void RequireWritableTarget(const std::filesystem::path& path) {
 
 std::filesystem::path TempSibling(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
-  const std::string name = "." + path.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                           std::to_string(counter++) + path.extension().string();
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on a chain of operator+ here.
+  std::string name(".");
+  name.append(path.stem().string());
+  name.append(".tmp-");
+  name.append(std::to_string(::getpid()));
+  name.append("-");
+  name.append(std::to_string(counter++));
+  name.append(path.extension().string());
   return path.parent_path() / name;
 }
 
@@ -51,7 +57,8 @@ std::vector<std::uint8_t> EncodePng(const Image& image) {
     throw std::invalid_argument("EncodePng: image is empty or its rgb size (" +
                                 std::to_string(image.rgb.size()) + ") is not width*height*3");
   }
-  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> bytes;

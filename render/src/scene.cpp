@@ -8,6 +8,7 @@
 
 #include "canvas.h"
 #include "rlnav/render/plots.h"
+#include "rlnav/render/style.h"
 #include "scene_internal.h"
 
 namespace rlnav::render {
@@ -24,6 +25,11 @@ Eigen::Vector2d Obstacle::CentreAt(double t) const {
   const std::size_t i = std::size_t(it - path_times.begin());
   const double u = (t - path_times[i - 1]) / (path_times[i] - path_times[i - 1]);
   return path[i - 1] + u * (path[i] - path[i - 1]);
+}
+
+std::vector<Color> DefaultPalette() {
+  return {{31, 119, 180}, {214, 39, 40}, {44, 160, 44},   {148, 103, 189}, {255, 127, 14},
+          {23, 190, 207}, {140, 86, 75}, {227, 119, 194}, {188, 189, 34},  {127, 127, 127}};
 }
 
 std::vector<Color> SeriesColors(const std::vector<RobotSeries>& robots, const Style& style) {
@@ -58,7 +64,8 @@ std::vector<Color> SeriesColors(const std::vector<RobotSeries>& robots, const St
     Color base = style.palette[g % n];
     // Past the palette, cycle through darker then lighter variants so colours stay distinct.
     const std::size_t cycle = g / n;
-    if (cycle > 0) base = internal::Shade(base, cycle % 2 == 1 ? -0.35 : 0.4 / double(cycle / 2 + 1));
+    if (cycle > 0)
+      base = internal::Shade(base, cycle % 2 == 1 ? -0.35 : 0.4 / double(cycle / 2 + 1));
     // Leader keeps the base hue; followers alternate lighter and darker shades of it.
     const int k = member[i];
     double t = 0.0;
@@ -82,7 +89,8 @@ void ValidateSeries(const RobotSeries& r, const std::string& where) {
       throw std::invalid_argument(w + "." + name + " has " + std::to_string(v.size()) +
                                   " entries, expected 0 or " + std::to_string(r.times.size()));
     }
-    for (std::size_t i = 0; i < v.size(); ++i) RequireFinite(v[i], w + "." + name + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < v.size(); ++i)
+      RequireFinite(v[i], w + "." + name + "[" + std::to_string(i) + "]");
   };
   check(r.times, "times");
   check(r.v, "v");
@@ -146,7 +154,8 @@ void ValidateScene(const Scene& scene) {
       throw std::invalid_argument("Scene.goals[" + std::to_string(i) + "] is not finite");
     }
   }
-  for (double t : scene.snapshot_times) RequireFinite(t, "Scene.snapshot_times entry");
+  for (double t : scene.snapshot_times)
+    RequireFinite(t, "Scene.snapshot_times entry");
   if (!(scene.robot_radius > 0)) {
     throw std::invalid_argument("Scene.robot_radius must be positive, got " +
                                 std::to_string(scene.robot_radius));

@@ -13,13 +13,13 @@ struct PixelRect {
 };
 
 /// Affine map from data coordinates (x right, y up; e.g. metres) to pixel coordinates (x right,
-/// y down). Pixel coordinates are continuous with integer values at pixel centres, so the data point
-/// mapped to (i, j) is drawn on column i, row j.
+/// y down). Pixel coordinates are continuous with integer values at pixel centres, so the data
+/// point mapped to (i, j) is drawn on column i, row j.
 class AxisMap {
  public:
   AxisMap() = default;
-  /// Maps [x_min, x_max] x [y_min, y_max] onto `area`: x_min to the left edge, y_max to the top edge.
-  /// Throws std::invalid_argument for an empty or non-finite range or area.
+  /// Maps [x_min, x_max] x [y_min, y_max] onto `area`: x_min to the left edge, y_max to the top
+  /// edge. Throws std::invalid_argument for an empty or non-finite range or area.
   AxisMap(double x_min, double x_max, double y_min, double y_max, PixelRect area);
 
   /// Pixel position of data point `p`.

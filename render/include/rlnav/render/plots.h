@@ -22,20 +22,20 @@ struct LegendEntry {
 
 /// A drawn figure with the geometry needed to find things in it.
 struct Figure {
-  Image image;                       ///< The pixels.
-  std::vector<AxisMap> panels;       ///< Data-to-pixel map of every plot panel, in drawing order.
-  std::vector<LegendEntry> legend;   ///< Legend entries, top to bottom (empty if no legend).
-  PixelRect legend_box;              ///< Legend frame; outside every panel.
+  Image image;                      ///< The pixels.
+  std::vector<AxisMap> panels;      ///< Data-to-pixel map of every plot panel, in drawing order.
+  std::vector<LegendEntry> legend;  ///< Legend entries, top to bottom (empty if no legend).
+  PixelRect legend_box;             ///< Legend frame; outside every panel.
 };
 
 /// Colour of every series of `robots` in order: one palette hue per distinct group (first-seen
 /// order), members of a group spread over lighter and darker shades of it.
 std::vector<Color> SeriesColors(const std::vector<RobotSeries>& robots, const Style& style);
 
-/// Draws a trajectory plot (Fig. 5.4, 5.8, 5.12, 5.16): workspace bounds, a metre grid, obstacles at
-/// their start (dashed) and the dash-dotted paths of moving ones, each robot's trajectory with start
-/// marker and heading arrows, the goal cross, snapshots, a title and a legend right of the plot.
-/// Throws std::invalid_argument naming the offending field for bad input.
+/// Draws a trajectory plot (Fig. 5.4, 5.8, 5.12, 5.16): workspace bounds, a metre grid, obstacles
+/// at their start (dashed) and the dash-dotted paths of moving ones, each robot's trajectory with
+/// start marker and heading arrows, the goal cross, snapshots, a title and a legend right of the
+/// plot. Throws std::invalid_argument naming the offending field for bad input.
 Figure DrawTrajectoryPlot(const Scene& scene, const Style& style = {});
 
 /// Draws stacked time-series panels sharing one time axis. Throws std::invalid_argument for bad
@@ -46,8 +46,8 @@ Figure DrawTimeSeries(const TimeSeriesPlot& plot, const Style& style = {});
 /// Q0 and the dashed threshold, with a legend. Throws std::invalid_argument for bad input.
 Figure DrawTrainingCurve(const TrainingLog& log, const Style& style = {});
 
-/// Draws one bar panel per metric, side by side, with value labels. Throws std::invalid_argument for
-/// bad input.
+/// Draws one bar panel per metric, side by side, with value labels. Throws std::invalid_argument
+/// for bad input.
 Figure DrawBarChart(const BarChart& chart, const Style& style = {});
 
 }  // namespace rlnav::render

@@ -10,22 +10,22 @@ namespace rlnav::render {
 /// Shape of an obstacle.
 enum class ObstacleShape {
   kCircle,  ///< A disc of `radius`.
-  kBox,     ///< A rectangle of `size` (width along its local x, height along local y), turned by yaw.
+  kBox,  ///< A rectangle of `size` (width along its local x, height along local y), turned by yaw.
 };
 
 /// One obstacle as the renderer sees it: where it starts and, if it moves, where it goes.
 struct Obstacle {
-  ObstacleShape shape = ObstacleShape::kCircle;  ///< Circle or box.
+  ObstacleShape shape = ObstacleShape::kCircle;      ///< Circle or box.
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< Start centre in the world frame, metres.
   double radius = 0.5;                               ///< Circle radius, metres (> 0 for circles).
-  Eigen::Vector2d size = Eigen::Vector2d::Ones();    ///< Box width x height, metres (> 0 for boxes).
-  double yaw = 0.0;                                  ///< Box rotation about z, radians (CCW).
+  Eigen::Vector2d size = Eigen::Vector2d::Ones();  ///< Box width x height, metres (> 0 for boxes).
+  double yaw = 0.0;                                ///< Box rotation about z, radians (CCW).
   /// Time stamps of `path`, seconds, strictly increasing; same length as `path`.
   std::vector<double> path_times;
   /// Centres over time of a moving obstacle, metres; empty for a static obstacle.
   std::vector<Eigen::Vector2d> path;
-  /// Centre at time `t` seconds: `centre` for a static obstacle, else `path` interpolated linearly and
-  /// held at its ends.
+  /// Centre at time `t` seconds: `centre` for a static obstacle, else `path` interpolated linearly
+  /// and held at its ends.
   Eigen::Vector2d CentreAt(double t) const;
 };
 
@@ -36,28 +36,30 @@ enum class LinePattern {
   kDotted,  ///< Dots (Fig. 5.4's DDPG).
 };
 
-/// The record of one robot over one episode: a named time series of poses and, optionally, speeds and
-/// tracking errors. All optional vectors are either empty or as long as `times`.
+/// The record of one robot over one episode: a named time series of poses and, optionally, speeds
+/// and tracking errors. All optional vectors are either empty or as long as `times`.
 struct RobotSeries {
-  std::string name;   ///< Legend label, e.g. "run 3 leader".
-  std::string group;  ///< Series with the same group share a hue family (a leader and its followers).
+  std::string name;  ///< Legend label, e.g. "run 3 leader".
+  std::string
+      group;  ///< Series with the same group share a hue family (a leader and its followers).
   LinePattern pattern = LinePattern::kSolid;  ///< Line pattern of its trajectory and curves.
-  std::vector<double> times;         ///< Time stamps, seconds, non-decreasing.
-  std::vector<Eigen::Vector3d> poses;  ///< (x [m], y [m], theta [rad]) per time stamp.
-  std::vector<double> v;             ///< Signed forward speed, m/s (optional).
-  std::vector<double> omega;         ///< Yaw rate, rad/s (optional).
-  std::vector<double> x_rel;         ///< Slot tracking error along the follower's x, metres (optional).
-  std::vector<double> y_rel;         ///< Slot tracking error along the follower's y, metres (optional).
-  std::vector<double> theta_rel;     ///< Heading error wrap(theta_L - theta_F), radians (optional).
+  std::vector<double> times;                  ///< Time stamps, seconds, non-decreasing.
+  std::vector<Eigen::Vector3d> poses;         ///< (x [m], y [m], theta [rad]) per time stamp.
+  std::vector<double> v;                      ///< Signed forward speed, m/s (optional).
+  std::vector<double> omega;                  ///< Yaw rate, rad/s (optional).
+  std::vector<double> x_rel;  ///< Slot tracking error along the follower's x, metres (optional).
+  std::vector<double> y_rel;  ///< Slot tracking error along the follower's y, metres (optional).
+  std::vector<double> theta_rel;  ///< Heading error wrap(theta_L - theta_F), radians (optional).
 };
 
 /// Everything a trajectory plot (Fig. 5.4, 5.8, 5.12, 5.16) or an episode video shows.
 struct Scene {
   std::string title;  ///< Figure title; empty for none.
-  /// Workspace half-extents (x, y), metres: the workspace is [-hx, hx] x [-hy, hy] around the origin.
+  /// Workspace half-extents (x, y), metres: the workspace is [-hx, hx] x [-hy, hy] around the
+  /// origin.
   Eigen::Vector2d half_extents{10.0, 10.0};
-  std::vector<Obstacle> obstacles;           ///< Obstacles, drawn at their start and along their path.
-  std::vector<RobotSeries> robots;           ///< Any number of robot records, at least one.
+  std::vector<Obstacle> obstacles;  ///< Obstacles, drawn at their start and along their path.
+  std::vector<RobotSeries> robots;  ///< Any number of robot records, at least one.
   std::vector<Eigen::Vector2d> goals{Eigen::Vector2d::Zero()};  ///< Goal points, metres.
   /// Times, seconds, at which robots and obstacles are drawn as outlines (snapshots); may be empty.
   std::vector<double> snapshot_times;
@@ -78,10 +80,10 @@ enum class Quantity {
 
 /// Stacked panels over a shared time axis (Fig. 5.9, 5.10, 5.13, 5.14, 5.17, 5.18).
 struct TimeSeriesPlot {
-  std::string title;                 ///< Figure title; empty for none.
-  std::vector<Quantity> panels;      ///< One panel per quantity, top to bottom; at least one.
-  std::vector<RobotSeries> robots;   ///< Runs overlaid in every panel; series lacking a quantity
-                                     ///< are left out of that panel.
+  std::string title;                ///< Figure title; empty for none.
+  std::vector<Quantity> panels;     ///< One panel per quantity, top to bottom; at least one.
+  std::vector<RobotSeries> robots;  ///< Runs overlaid in every panel; series lacking a quantity
+                                    ///< are left out of that panel.
 };
 
 }  // namespace rlnav::render

@@ -1,0 +1,80 @@
+#include "rlnav/render/video.h"
+
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "pixels.h"
+
+namespace rlnav::render {
+namespace {
+
+Scene ShortEpisode() {
+  Scene s;
+  s.half_extents = {5, 5};
+  RobotSeries r;
+  r.name = "leader";
+  for (int k = 0; k <= 20; ++k) {  // 2 s at 10 Hz
+    r.times.push_back(0.1 * k);
+    r.poses.emplace_back(-4 + 0.2 * k, 0.0, 0.0);
+  }
+  s.robots.push_back(r);
+  Obstacle o;
+  o.centre = {0, -3};
+  o.radius = 0.5;
+  o.path_times = {0, 2};
+  o.path = {{0, -3}, {0, 3}};
+  s.obstacles.push_back(o);
+  return s;
+}
+
+VideoOptions Small() {
+  VideoOptions v;
+  v.width_px = 480;
+  v.height_px = 360;
+  return v;
+}
+
+TEST(Video, AviHasOneFramePerFrameStepAndTheFrameSize) {
+  const auto dir = testing::FreshDir("video");
+  const Scene s = ShortEpisode();
+  VideoOptions opt = Small();
+  EXPECT_EQ(VideoFrameCount(s, opt), 21);
+  opt.playback_speed = 2.0;  // 0.2 s of episode per frame
+  EXPECT_EQ(VideoFrameCount(s, opt), 11);
+  const VideoInfo info = WriteEpisodeVideo(s, dir / "ep.avi", opt);
+  EXPECT_EQ(info.frames, 11);
+  EXPECT_DOUBLE_EQ(info.duration_s, 2.0);
+  cv::VideoCapture cap((dir / "ep.avi").string());
+  ASSERT_TRUE(cap.isOpened());
+  int frames = 0;
+  cv::Mat f;
+  while (cap.read(f)) {
+    EXPECT_EQ(f.cols, 480);
+    EXPECT_EQ(f.rows, 360);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 11);
+  int files = 0;  // the temporary was renamed away
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+}
+
+TEST(Video, BadInputIsRejected) {
+  const auto dir = testing::FreshDir("video_bad");
+  EXPECT_THROW(WriteEpisodeVideo(ShortEpisode(), dir / "ep.gif", Small()), std::invalid_argument);
+  VideoOptions odd = Small();
+  odd.width_px = 481;
+  EXPECT_THROW(WriteEpisodeVideo(ShortEpisode(), dir / "ep.avi", odd), std::invalid_argument);
+  VideoOptions fps = Small();
+  fps.fps = 0;
+  EXPECT_THROW(VideoFrameCount(ShortEpisode(), fps), std::invalid_argument);
+  EXPECT_THROW(WriteEpisodeVideo(Scene{}, dir / "ep.avi", Small()), std::invalid_argument);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace rlnav::render
