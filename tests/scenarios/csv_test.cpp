@@ -1,0 +1,240 @@
+#include "rlnav/scenarios/csv.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rlnav/scenarios/file_io.h"
+
+namespace rlnav {
+namespace {
+
+template <class Fn>
+std::string ErrorOf(Fn fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(CsvReaderTest, ReadsHeaderAndRowsWithLineNumbers) {
+  CsvReader csv = CsvReader::Parse("a,b,c\n1,2,3\n\n4,5,6\n", "t.csv");
+  EXPECT_EQ(csv.header(), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(csv.line(), 1);
+  EXPECT_EQ(csv.FindColumn("b"), 1);
+  EXPECT_EQ(csv.FindColumn("z"), -1);
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.line(), 2);
+  EXPECT_EQ(csv.Field(2), "3");
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.line(), 4);  // the blank line 3 is skipped but counted
+  EXPECT_EQ(csv.Integer(0), 4);
+  EXPECT_FALSE(csv.Next());
+  EXPECT_FALSE(csv.Next());
+}
+
+TEST(CsvReaderTest, CrLfAndNoFinalNewline) {
+  CsvReader csv = CsvReader::Parse("a,b\r\n1,2\r\n3,4", "t.csv");
+  EXPECT_EQ(csv.header().back(), "b");
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.Field(1), "2");
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.Field(1), "4");
+  EXPECT_FALSE(csv.Next());
+}
+
+TEST(CsvReaderTest, QuotedFields) {
+  CsvReader csv = CsvReader::Parse("name,note\n\"a,b\",\"say \"\"hi\"\"\"\n\"\",x\nq,\n", "t.csv");
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.Field(0), "a,b");
+  EXPECT_EQ(csv.Field(1), "say \"hi\"");
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.Field(0), "");
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.Field(1), "");  // trailing comma: an empty last field
+}
+
+TEST(CsvReaderTest, MalformedRowsNameTheLine) {
+  EXPECT_EQ(ErrorOf([] {
+              CsvReader csv = CsvReader::Parse("a,b\n1,2\n1,2,3\n", "t.csv");
+              while (csv.Next()) {
+              }
+            }),
+            "t.csv:3: expected 2 fields (one per column), got 3");
+  EXPECT_EQ(ErrorOf([] {
+              CsvReader csv = CsvReader::Parse("a,b\n1\n", "t.csv");
+              csv.Next();
+            }),
+            "t.csv:2: expected 2 fields (one per column), got 1");
+  EXPECT_EQ(ErrorOf([] {
+              CsvReader csv = CsvReader::Parse("a,b\n\"1,2\n", "t.csv");
+              csv.Next();
+            }),
+            "t.csv:2: field 1: expected a closing '\"' before the end of the line");
+  EXPECT_EQ(ErrorOf([] {
+              CsvReader csv = CsvReader::Parse("a,b\n\"1\"x,2\n", "t.csv");
+              csv.Next();
+            }),
+            "t.csv:2: field 1: expected ',' after a quoted field, got 'x'");
+  EXPECT_EQ(ErrorOf([] {
+              CsvReader csv = CsvReader::Parse("a,b\n1,2\"\n", "t.csv");
+              csv.Next();
+            }),
+            "t.csv:2: field 2: expected '\"' only around a quoted field, got '2\"'");
+}
+
+TEST(CsvReaderTest, HeaderErrors) {
+  EXPECT_EQ(ErrorOf([] { CsvReader::Parse("", "t.csv"); }),
+            "t.csv:1: expected a header line, got an empty file");
+  EXPECT_EQ(ErrorOf([] { CsvReader::Parse("\n\n", "t.csv"); }),
+            "t.csv:1: expected a header line, got an empty file");
+  EXPECT_EQ(ErrorOf([] { CsvReader::Parse("a,,c\n", "t.csv"); }),
+            "t.csv:1: header: expected a column name in column 2, got an empty field");
+  EXPECT_EQ(ErrorOf([] { CsvReader::Parse("\na,b,a\n", "t.csv"); }),
+            "t.csv:2: header: duplicate column 'a'");
+  const CsvReader csv = CsvReader::Parse("step,robot\n", "t.csv");
+  EXPECT_EQ(ErrorOf([&] { csv.RequireColumn("a_force"); }),
+            "t.csv:1: missing column 'a_force' (header: step,robot)");
+  EXPECT_EQ(ErrorOf([&] { csv.CheckColumns({"step"}); }),
+            "t.csv:1: robot: unexpected column (expected: step)");
+  EXPECT_EQ(ErrorOf([&] { csv.CheckColumns({"robot", "step", "x"}); }), "(no error)");
+}
+
+TEST(CsvReaderTest, Numbers) {
+  CsvReader csv = CsvReader::Parse(
+      "x\n1.5\n-2e-3\n+7\n inf \n-INF\nnan\n4.9406564584124654e-324\n0.1\n", "t.csv");
+  std::vector<double> v;
+  while (csv.Next())
+    v.push_back(csv.Double(0));
+  ASSERT_EQ(v.size(), 8u);
+  EXPECT_EQ(v[0], 1.5);
+  EXPECT_EQ(v[1], -2e-3);
+  EXPECT_EQ(v[2], 7.0);
+  EXPECT_EQ(v[3], std::numeric_limits<double>::infinity());
+  EXPECT_EQ(v[4], -std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(v[5]));
+  EXPECT_EQ(v[6], 5e-324);
+  EXPECT_EQ(v[7], 0.1);
+}
+
+TEST(CsvReaderTest, NumberErrorsNameFileLineAndColumn) {
+  struct Case {
+    const char* field;
+    const char* message;
+    int kind;  // 0 Double, 1 FiniteDouble, 2 Integer
+  };
+  for (const Case& c :
+       std::vector<Case>{{"abc", "t.csv:2: a_torque: expected a number, got 'abc'", 0},
+                         {"", "t.csv:2: a_torque: expected a number, got ''", 0},
+                         {"1.5x", "t.csv:2: a_torque: expected a number, got '1.5x'", 0},
+                         {"0x10", "t.csv:2: a_torque: expected a number, got '0x10'", 0},
+                         {"+-1", "t.csv:2: a_torque: expected a number, got '+-1'", 0},
+                         {"1e400",
+                          "t.csv:2: a_torque: expected a number within the range of a double, got "
+                          "'1e400'",
+                          0},
+                         {"nan", "t.csv:2: a_torque: expected a finite number, got 'nan'", 1},
+                         {"-inf", "t.csv:2: a_torque: expected a finite number, got '-inf'", 1},
+                         {"1.0", "t.csv:2: a_torque: expected an integer, got '1.0'", 2},
+                         {"seven", "t.csv:2: a_torque: expected an integer, got 'seven'", 2},
+                         {"99999999999999999999",
+                          "t.csv:2: a_torque: expected an integer, got "
+                          "'99999999999999999999'",
+                          2}}) {
+    SCOPED_TRACE(c.field);
+    CsvReader csv = CsvReader::Parse(std::string("step,a_torque\n0,") + c.field + "\n", "t.csv");
+    ASSERT_TRUE(csv.Next());
+    const int column = csv.RequireColumn("a_torque");
+    EXPECT_EQ(ErrorOf([&] {
+                if (c.kind == 0) csv.Double(column);
+                if (c.kind == 1) csv.FiniteDouble(column);
+                if (c.kind == 2) csv.Integer(column);
+              }),
+              c.message);
+  }
+}
+
+TEST(CsvReaderTest, LoadNamesTheFile) {
+  EXPECT_EQ(ErrorOf([] { CsvReader::Load("/nonexistent/a.csv"); }),
+            "/nonexistent/a.csv: cannot read file: No such file or directory");
+}
+
+TEST(CsvFormatTest, DoublesRoundTripBitForBit) {
+  std::mt19937_64 rng(7);
+  std::vector<double> values = {
+      0.0, -0.0, 0.1, 1.0 / 3.0, 5e-324, 1.7976931348623157e308, -2.2250738585072014e-308, 0.0055};
+  for (int i = 0; i < 2000; ++i) {
+    // Random bit patterns cover every exponent; NaN and infinity are handled separately.
+    const std::uint64_t bits = rng();
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    if (std::isfinite(d)) values.push_back(d);
+  }
+  std::string text = "x\n";
+  for (double d : values)
+    text += FormatCsvDouble(d) + "\n";
+  CsvReader csv = CsvReader::Parse(text, "t.csv");
+  for (double d : values) {
+    ASSERT_TRUE(csv.Next());
+    const double back = csv.Double(0);
+    ASSERT_EQ(std::memcmp(&back, &d, sizeof d), 0) << FormatCsvDouble(d);
+  }
+}
+
+TEST(CsvFormatTest, NonFiniteSpellings) {
+  EXPECT_EQ(FormatCsvDouble(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(FormatCsvDouble(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(FormatCsvDouble(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(FormatCsvDouble(0.5), "0.5");  // %.17g: no trailing zeros
+  EXPECT_EQ(FormatCsvDouble(0.1), "0.10000000000000001");
+}
+
+TEST(CsvWriterTest, WritesRowsThatReadBack) {
+  CsvWriter w({"t", "robot", "x"});
+  w.Add(0.25).Add("a,b").Add(3L);
+  w.EndRow();
+  w.Add(std::numeric_limits<double>::infinity()).Add("say \"x\"").Add(-1);
+  w.EndRow();
+  EXPECT_EQ(w.num_rows(), 2u);
+  EXPECT_EQ(w.num_columns(), 3u);
+  EXPECT_EQ(w.text(), "t,robot,x\n0.25,\"a,b\",3\ninf,\"say \"\"x\"\"\",-1\n");
+  CsvReader csv = CsvReader::Parse(w.text(), "w.csv");
+  EXPECT_EQ(csv.header(), (std::vector<std::string>{"t", "robot", "x"}));
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.Field(1), "a,b");
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.Field(1), "say \"x\"");
+  EXPECT_TRUE(std::isinf(csv.Double(0)));
+}
+
+TEST(CsvWriterTest, RowsMustBeComplete) {
+  CsvWriter w({"a", "b"});
+  w.Add(1.0);
+  EXPECT_THROW(w.EndRow(), std::logic_error);
+  EXPECT_THROW(w.Save(std::filesystem::path(::testing::TempDir()) / "never.csv"), std::logic_error);
+  EXPECT_THROW(w.Add("two\nlines"), std::invalid_argument);
+  EXPECT_THROW(CsvWriter(std::vector<std::string>{}), std::invalid_argument);
+}
+
+TEST(CsvWriterTest, SaveWritesTheText) {
+  const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / "rlnav_csv.csv";
+  CsvWriter w({"a"});
+  w.Add(1.5);
+  w.EndRow();
+  w.Save(file);
+  EXPECT_EQ(ReadTextFile(file), "a\n1.5\n");
+  std::filesystem::remove(file);
+}
+
+}  // namespace
+}  // namespace rlnav

@@ -1,0 +1,273 @@
+#include "rlnav/scenarios/yaml_node.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace rlnav {
+namespace {
+
+YamlNode Root(const std::string& yaml) {
+  return YamlDocument::Parse(yaml, "t.yaml").root();
+}
+
+// The message of the InputError `fn` throws, or "(no error)".
+template <class Fn>
+std::string ErrorOf(Fn fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(YamlNodeTest, NumbersFollowTheYaml12CoreSchema) {
+  struct Case {
+    const char* text;
+    double value;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const Case& c : std::vector<Case>{{"1", 1.0},
+                                         {"-2.5e-3", -2.5e-3},
+                                         {"+3", 3.0},
+                                         {".5", 0.5},
+                                         {"1.", 1.0},
+                                         {"1E+2", 100.0},
+                                         {"0.1", 0.1},
+                                         {"-0", -0.0},
+                                         {".inf", inf},
+                                         {"+.INF", inf},
+                                         {"-.Inf", -inf},
+                                         {"4.9406564584124654e-324", 5e-324}}) {
+    SCOPED_TRACE(c.text);
+    const double got = Root(std::string("x: ") + c.text).Require("x").As<double>();
+    EXPECT_EQ(got, c.value);
+    EXPECT_EQ(std::signbit(got), std::signbit(c.value));
+  }
+  EXPECT_TRUE(std::isnan(Root("x: .nan").Require("x").As<double>()));
+  EXPECT_TRUE(std::isnan(Root("x: .NaN").Require("x").As<double>()));
+}
+
+TEST(YamlNodeTest, TextThatIsNotANumberIsRejected) {
+  for (const char* text : {"inf", "nan", "-inf", "1e", "1e+", "0x10", "1_000", "1.2.3", "--1",
+                           "+-1", "e5", ".", "1 2", "one", "'1'", "\"2\"", "!!str 3"}) {
+    SCOPED_TRACE(text);
+    const std::string message =
+        ErrorOf([&] { Root(std::string("x: ") + text).Require("x").As<double>(); });
+    EXPECT_NE(message.find("t.yaml:1:4: x: expected a number, got "), std::string::npos) << message;
+  }
+  // Not scalars at all: reported at the key.
+  EXPECT_EQ(ErrorOf([] { Root("x: ~").Require("x").As<double>(); }),
+            "t.yaml:1:1: x: expected a number, got null");
+  EXPECT_EQ(ErrorOf([] { Root("x: [1]").Require("x").As<double>(); }),
+            "t.yaml:1:1: x: expected a number, got a list of 1 item");
+  EXPECT_EQ(ErrorOf([] { Root("x: {a: 1}").Require("x").As<double>(); }),
+            "t.yaml:1:1: x: expected a number, got a map");
+}
+
+TEST(YamlNodeTest, IntegersAreDecimalWithoutFractionAndFitTheirType) {
+  EXPECT_EQ(Root("x: 42").Require("x").As<int>(), 42);
+  EXPECT_EQ(Root("x: -7").Require("x").As<int>(), -7);
+  EXPECT_EQ(Root("x: +7").Require("x").As<int>(), 7);
+  EXPECT_EQ(Root("x: 2147483647").Require("x").As<int>(), 2147483647);
+  EXPECT_EQ(Root("x: 9000000000").Require("x").As<long>(), 9000000000L);
+  for (const char* text : {"1.0", "1e3", "0x1F", "ten", "\"3\"", "1 000"}) {
+    SCOPED_TRACE(text);
+    EXPECT_NE(ErrorOf([&] {
+                Root(std::string("x: ") + text).Require("x").As<int>();
+              }).find("x: expected an integer, got "),
+              std::string::npos);
+  }
+  EXPECT_NE(ErrorOf([] {
+              Root("x: 2147483648").Require("x").As<int>();
+            }).find("x: expected an integer within the range of int, got '2147483648'"),
+            std::string::npos);
+}
+
+TEST(YamlNodeTest, BoolsAreTrueOrFalseOnly) {
+  EXPECT_TRUE(Root("x: true").Require("x").As<bool>());
+  EXPECT_TRUE(Root("x: TRUE").Require("x").As<bool>());
+  EXPECT_FALSE(Root("x: False").Require("x").As<bool>());
+  for (const char* text : {"yes", "no", "on", "off", "1", "0", "\"true\"", "tRuE"}) {
+    SCOPED_TRACE(text);
+    EXPECT_NE(ErrorOf([&] {
+                Root(std::string("x: ") + text).Require("x").As<bool>();
+              }).find("x: expected true or false, got "),
+              std::string::npos);
+  }
+}
+
+TEST(YamlNodeTest, StringsAreAnyScalarButNotNullOrCollections) {
+  EXPECT_EQ(Root("x: hello world").Require("x").As<std::string>(), "hello world");
+  EXPECT_EQ(Root("x: \"1.5\"").Require("x").As<std::string>(), "1.5");
+  EXPECT_EQ(Root("x: 7").Require("x").As<std::string>(), "7");
+  EXPECT_EQ(ErrorOf([] { Root("x: ~").Require("x").As<std::string>(); }),
+            "t.yaml:1:1: x: expected a string, got null");
+  EXPECT_EQ(ErrorOf([] { Root("x: [a]").Require("x").As<std::string>(); }),
+            "t.yaml:1:1: x: expected a string, got a list of 1 item");
+}
+
+TEST(YamlNodeTest, LocationsPointAtScalarValuesAndAtTheKeyOfEverythingElse) {
+  const YamlNode root = Root(
+      "a:\n"
+      "  b:   12\n"
+      "  c:\n"
+      "    - 1\n"
+      "    - [2, 3]\n"
+      "  d:\n"
+      "e: {f: x}\n");
+  const YamlNode a = root.Require("a");
+  EXPECT_EQ(a.path(), "a");
+  EXPECT_EQ(a.location().line, 1);
+  EXPECT_EQ(a.location().column, 1);
+  const YamlNode b = a.Require("b");
+  EXPECT_EQ(b.path(), "a.b");
+  EXPECT_EQ(b.location().line, 2);
+  EXPECT_EQ(b.location().column, 8);
+  const YamlNode c = a.Require("c");
+  EXPECT_EQ(c.location().line, 3);  // the key, not the first item on line 4
+  EXPECT_EQ(c.location().column, 3);
+  EXPECT_EQ(c.At(1).path(), "a.c[1]");
+  EXPECT_EQ(c.At(1).location().line, 5);
+  EXPECT_EQ(c.At(1).location().column, 7);
+  EXPECT_EQ(c.At(1).At(1).path(), "a.c[1][1]");
+  EXPECT_EQ(c.At(1).At(1).location().column, 11);
+  const YamlNode d = a.Require("d");
+  EXPECT_TRUE(d.IsNull());
+  EXPECT_EQ(d.location().line, 6);  // yaml-cpp marks a null on the next token; the key is better
+  EXPECT_EQ(root.Require("e").Require("f").location().column, 8);
+}
+
+TEST(YamlNodeTest, DescribeSaysWhatWasFound) {
+  const YamlNode root = Root("s: abc\nq: 'abc'\nn: ~\nl: [1, 2]\nm: {a: 1}\nt: !!str 5\n");
+  EXPECT_EQ(root.Require("s").Describe(), "'abc'");
+  EXPECT_EQ(root.Require("q").Describe(), "a quoted string 'abc'");
+  EXPECT_EQ(root.Require("n").Describe(), "null");
+  EXPECT_EQ(root.Require("l").Describe(), "a list of 2 items");
+  EXPECT_EQ(root.Require("m").Describe(), "a map");
+  EXPECT_EQ(root.Require("t").Describe(), "'5' tagged tag:yaml.org,2002:str");
+}
+
+TEST(YamlNodeTest, GetOverridesOnlyWhenPresent) {
+  const YamlNode root = Root("a: 2.5\n");
+  double a = 1.0;
+  double b = 7.0;
+  EXPECT_TRUE(root.Get("a", &a));
+  EXPECT_FALSE(root.Get("b", &b));
+  EXPECT_EQ(a, 2.5);
+  EXPECT_EQ(b, 7.0);
+}
+
+TEST(YamlNodeTest, MapAccessors) {
+  const YamlNode root = Root("z: 1\na: 2\nm: 3\n");
+  EXPECT_EQ(root.Keys(), (std::vector<std::string>{"z", "a", "m"}));
+  EXPECT_TRUE(root.Has("a"));
+  EXPECT_FALSE(root.Has("b"));
+  EXPECT_FALSE(root.Find("b").has_value());
+  EXPECT_EQ(ErrorOf([&] { root.Require("b"); }), "t.yaml:1:1: b: missing required key");
+  EXPECT_EQ(ErrorOf([&] {
+              root.CheckKeys({"z", "a"});
+            }),
+            "t.yaml:3:1: m: unknown key (expected one of: z, a)");
+  EXPECT_EQ(ErrorOf([&] { root.CheckKeys({"z", "a", "m"}); }), "(no error)");
+  EXPECT_EQ(ErrorOf([&] { root.FailKey("a", "no good"); }), "t.yaml:2:1: a: no good");
+  EXPECT_EQ(ErrorOf([&] { root.Require("z").Keys(); }), "t.yaml:1:4: z: expected a map, got '1'");
+}
+
+TEST(YamlNodeTest, ListAccessors) {
+  const YamlNode list = Root("l:\n  - 10\n  - 20\n  - 30\n").Require("l");
+  EXPECT_EQ(list.size(), 3u);
+  std::vector<std::string> paths;
+  std::vector<double> values;
+  list.ForEachListItem([&](const YamlNode& item, std::size_t index) {
+    EXPECT_EQ(item.location().line, static_cast<int>(index) + 2);
+    paths.push_back(item.path());
+    values.push_back(item.As<double>());
+  });
+  EXPECT_EQ(paths, (std::vector<std::string>{"l[0]", "l[1]", "l[2]"}));
+  EXPECT_EQ(values, (std::vector<double>{10, 20, 30}));
+  EXPECT_EQ(list.As<std::vector<double>>(), values);
+  EXPECT_EQ(ErrorOf([&] { list.At(3); }), "t.yaml:1:1: l: item 3 requested from a list of 3");
+  EXPECT_EQ(ErrorOf([] { Root("l: 5").Require("l").size(); }),
+            "t.yaml:1:4: l: expected a list, got '5'");
+}
+
+TEST(YamlNodeTest, FixedSizeNumberLists) {
+  const YamlNode root = Root("p: [1, 2, 3]\nv: [0.5, -1]\n");
+  const auto p = root.Require("p").AsNumbers<3>("[x, y, theta]");
+  EXPECT_EQ(p[0], 1.0);
+  EXPECT_EQ(p[2], 3.0);
+  EXPECT_EQ(root.Require("v").As<Eigen::Vector2d>(), Eigen::Vector2d(0.5, -1));
+  EXPECT_EQ(ErrorOf([&] { root.Require("p").As<Eigen::Vector2d>(); }),
+            "t.yaml:1:1: p: expected a list of 2 numbers, got a list of 3 items");
+  EXPECT_EQ(ErrorOf([&] { root.Require("v").AsNumbers<1>("[s]"); }),
+            "t.yaml:2:1: v: expected a list of 1 number [s], got a list of 2 items");
+}
+
+TEST(YamlNodeTest, Choices) {
+  const YamlNode root = Root("m: bounce\nn: Bounce\n");
+  EXPECT_EQ(root.Require("m").AsChoice({"static", "linear", "bounce"}), 2u);
+  EXPECT_EQ(ErrorOf([&] {
+              root.Require("n").AsChoice({"static", "bounce"});
+            }),
+            "t.yaml:2:4: n: expected one of: static, bounce, got 'Bounce'");
+}
+
+TEST(YamlNodeTest, FailAtUsesTheDeepestRecordedNodeOnThePath) {
+  const YamlNode root = Root("w:\n  r:\n    - {a: 1}\n    - {a: 2, b: [5, 6]}\n");
+  const YamlNode w = root.Require("w");
+  EXPECT_EQ(ErrorOf([&] { w.FailAt("r[1].b[1]", "bad"); }), "t.yaml:4:21: w.r[1].b[1]: bad");
+  // r[1].c is absent: reported at r[1].
+  EXPECT_EQ(ErrorOf([&] { w.FailAt("r[1].c", "bad"); }), "t.yaml:4:7: w.r[1].c: bad");
+  // Nothing below w matches: reported at w itself.
+  EXPECT_EQ(ErrorOf([&] { w.FailAt("q", "bad"); }), "t.yaml:1:1: w.q: bad");
+  EXPECT_EQ(ErrorOf([&] { root.FailAt("w.r[0]", "bad"); }), "t.yaml:3:7: w.r[0]: bad");
+}
+
+TEST(YamlNodeTest, RethrowAtMapsAValidatorsFieldPathToItsLine) {
+  const YamlNode root = Root("robots:\n  - {mass: 1}\n  - {mass: -1}\n");
+  EXPECT_EQ(ErrorOf([&] {
+              root.RethrowAt(std::invalid_argument("robots[1].mass: expected > 0, got -1"));
+            }),
+            "t.yaml:3:12: robots[1].mass: expected > 0, got -1");
+  // A message that does not start with a field path is reported at the node, whole.
+  EXPECT_EQ(ErrorOf([&] { root.RethrowAt(std::invalid_argument("something odd: 3")); }),
+            "t.yaml:1:1: something odd: 3");
+  // An InputError passes through unchanged.
+  EXPECT_EQ(ErrorOf([&] {
+              root.RethrowAt(InputError({"other.yaml", 9, 9}, "k", "d"));
+            }),
+            "other.yaml:9:9: k: d");
+}
+
+TEST(YamlNodeTest, DocumentLevelErrors) {
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Parse("a: [1, 2\nb: 3\n", "t.yaml"); }),
+            "t.yaml:2:2: YAML syntax error: end of sequence flow not found");
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Parse("a: 1\na: 2\n", "t.yaml"); }),
+            "t.yaml:2:1: a: duplicate key (first on line 1)");
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Parse("m:\n  x: 1\n  y: 2\n  x: 3\n", "t.yaml"); }),
+            "t.yaml:4:3: m.x: duplicate key (first on line 2)");
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Parse("? [a]\n: 1\n", "t.yaml"); }),
+            "t.yaml:1:3: expected a scalar key, got a complex key");
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Parse("a: 1\n---\nb: 2\n", "t.yaml"); }),
+            "t.yaml:3:1: expected one YAML document, got 2");
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Load("/nonexistent/t.yaml"); }),
+            "/nonexistent/t.yaml: cannot read file: No such file or directory");
+  EXPECT_TRUE(YamlDocument::Parse("", "t.yaml").root().IsNull());
+  EXPECT_TRUE(YamlDocument::Parse("# only a comment\n", "t.yaml").root().IsNull());
+}
+
+TEST(YamlNodeTest, NodesKeepTheirDocumentAlive) {
+  const YamlNode x = YamlDocument::Parse("a: {b: 3}\n", "t.yaml").root().Require("a");
+  // The document is gone; the node still reads and still reports locations.
+  EXPECT_EQ(x.Require("b").As<int>(), 3);
+  EXPECT_EQ(ErrorOf([&] { x.FailAt("b", "d"); }), "t.yaml:1:8: a.b: d");
+}
+
+}  // namespace
+}  // namespace rlnav
