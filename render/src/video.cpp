@@ -136,7 +136,7 @@ VideoInfo WriteEpisodeVideo(const Scene& scene, const std::filesystem::path& pat
       }
     }
     char stamp[64];
-    std::snprintf(stamp, sizeof stamp, "t = %6.2f s", t);
+    std::snprintf(stamp, sizeof stamp, "t = %.2f s", t);
     // The time stamp goes under the legend, right of the plot, where nothing else is drawn.
     frame.Text(stamp, {L.legend_x + m.pad, L.legend_y + L.legend.height + 1.5 * m.font}, m.font,
                style.text, internal::HAlign::kLeft, internal::VAlign::kTop, true);
