@@ -1,3 +1,3 @@
-add_executable(rlnav main.cpp fidelity_command.cpp)
-target_link_libraries(rlnav PRIVATE rlnav::env CLI11::CLI11 rlnav_build_flags)
+add_executable(rlnav main.cpp fidelity_command.cpp rollout_command.cpp)
+target_link_libraries(rlnav PRIVATE rlnav::env rlnav::scenarios CLI11::CLI11 rlnav_build_flags)
 install(TARGETS rlnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "rlnav 0.1.0");
   rlnav::tools::RegisterFidelity(app);
+  rlnav::tools::RegisterRollout(app);
 
   try {
     app.parse(argc, argv);

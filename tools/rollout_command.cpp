@@ -1,0 +1,197 @@
+// `rlnav rollout`: open-loop replay of an action file in a world, writing the trajectory (and
+// optionally the encoder input) of every robot at every control step. No rewards, no episode end.
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "rlnav/env/world.h"
+#include "rlnav/scenarios/csv.h"
+#include "rlnav/scenarios/world_yaml.h"
+
+namespace rlnav::tools {
+namespace {
+
+struct RolloutOptions {
+  std::string world;
+  std::string actions;
+  std::string out;
+  bool sensor = false;
+};
+
+/// Normalised actions [a_force, a_torque], indexed [step * num_robots + robot].
+struct ActionTable {
+  long num_steps = 0;
+  std::vector<std::array<double, 2>> actions;
+};
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  out += s;
+  out += '\'';
+  return out;
+}
+
+// Reads ACTIONS.csv: header step,robot,a_force,a_torque (any order), one row per robot per step,
+// steps 0..N-1 consecutive, the rows of one step in any robot order.
+ActionTable ReadActions(const std::filesystem::path& path, const WorldConfig& world) {
+  CsvReader csv = CsvReader::Load(path);
+  csv.CheckColumns({"step", "robot", "a_force", "a_torque"});
+  const int c_step = csv.RequireColumn("step");
+  const int c_robot = csv.RequireColumn("robot");
+  const int c_force = csv.RequireColumn("a_force");
+  const int c_torque = csv.RequireColumn("a_torque");
+
+  const std::size_t num_robots = world.robots.size();
+  std::string robot_list;
+  for (const RobotConfig& r : world.robots) {
+    if (!robot_list.empty()) robot_list += ", ";
+    robot_list += r.name;
+  }
+  ActionTable table;
+  std::vector<int> line_of(num_robots, 0);  // line of each robot's row in the current step, 0: none
+  std::size_t rows_in_step = 0;
+  long step = -1;  // the step being read; -1 before the first row
+
+  // The robots without a row in the current step, for messages.
+  auto missing = [&] {
+    std::string names;
+    for (std::size_t i = 0; i < num_robots; ++i) {
+      if (line_of[i] != 0) continue;
+      if (!names.empty()) names += ", ";
+      names += Quote(world.robots[i].name);
+    }
+    return names;
+  };
+
+  while (csv.Next()) {
+    const long s = csv.Integer(c_step);
+    if (s != step) {
+      if (step < 0 && s != 0) {
+        csv.Fail(c_step, "expected the first step to be 0, got " + std::to_string(s));
+      }
+      if (s < step) {
+        csv.Fail(c_step, "expected steps in increasing order, got step " + std::to_string(s) +
+                             " after step " + std::to_string(step));
+      }
+      if (step >= 0 && rows_in_step < num_robots) {
+        csv.Fail(c_step, "step " + std::to_string(step) + " has no row for robot " + missing() +
+                             " (expected one row per robot per step)");
+      }
+      if (step >= 0 && s != step + 1) {
+        csv.Fail(c_step, "expected step " + std::to_string(step + 1) + " after step " +
+                             std::to_string(step) + ", got " + std::to_string(s) +
+                             " (steps are consecutive from 0)");
+      }
+      step = s;
+      rows_in_step = 0;
+      std::fill(line_of.begin(), line_of.end(), 0);
+      table.actions.resize(table.actions.size() + num_robots);
+      table.num_steps = step + 1;
+    }
+    const std::string& name = csv.Field(c_robot);
+    std::size_t r = 0;
+    while (r < num_robots && world.robots[r].name != name)
+      ++r;
+    if (r == num_robots) {
+      csv.Fail(c_robot,
+               "unknown robot " + Quote(name) + " (the world's robots: " + robot_list + ")");
+    }
+    if (line_of[r] != 0) {
+      csv.Fail(c_robot, "duplicate row for robot " + Quote(name) + " in step " +
+                            std::to_string(step) + " (first on line " + std::to_string(line_of[r]) +
+                            ")");
+    }
+    line_of[r] = csv.line();
+    ++rows_in_step;
+    const double a_force = csv.FiniteDouble(c_force);
+    const double a_torque = csv.FiniteDouble(c_torque);
+    table.actions[static_cast<std::size_t>(step) * num_robots + r] = {a_force, a_torque};
+  }
+  if (step >= 0 && rows_in_step < num_robots) {
+    csv.FailRow("step " + std::to_string(step) + " has no row for robot " + missing() +
+                " (expected one row per robot per step; the file ends here)");
+  }
+  return table;
+}
+
+std::vector<std::string> TrajectoryColumns(int sensor_rows) {
+  std::vector<std::string> columns = {"t", "robot", "x", "y", "theta", "v", "omega", "d_min"};
+  for (int i = 0; i < sensor_rows; ++i) {
+    const std::string o = "o" + std::to_string(i);
+    columns.push_back(o + "_dx");
+    columns.push_back(o + "_dy");
+    columns.push_back(o + "_d");
+  }
+  return columns;
+}
+
+void RunRollout(const RolloutOptions& options) {
+  const std::filesystem::path out_path(options.out);
+  const std::filesystem::path out_dir = out_path.parent_path();
+  if (!out_dir.empty() && !std::filesystem::is_directory(out_dir)) {
+    throw UsageError("--out: directory '" + out_dir.string() + "' does not exist");
+  }
+  const WorldConfig config = LoadWorldYaml(options.world);
+  const ActionTable table = ReadActions(options.actions, config);
+
+  World world(config);
+  const int num_robots = world.num_robots();
+  const int sensor_rows = options.sensor ? config.sensor.max_rows : 0;
+  CsvWriter out(TrajectoryColumns(sensor_rows));
+  EdgeReading reading;
+  auto write_rows = [&] {
+    for (int i = 0; i < num_robots; ++i) {
+      const RobotState s = world.robot_state(i);
+      world.Sense(i, &reading);
+      out.Add(world.time()).Add(std::string_view(config.robots[static_cast<std::size_t>(i)].name));
+      out.Add(s.x).Add(s.y).Add(s.theta).Add(s.v).Add(s.omega).Add(reading.d_min);
+      for (int k = 0; k < sensor_rows; ++k) {
+        out.Add(reading.rows(k, 0)).Add(reading.rows(k, 1)).Add(reading.rows(k, 2));
+      }
+      out.EndRow();
+    }
+  };
+
+  write_rows();
+  long failed_at = -1;
+  for (long n = 0; n < table.num_steps; ++n) {
+    for (int i = 0; i < num_robots; ++i) {
+      const auto& a = table.actions[static_cast<std::size_t>(n * num_robots + i)];
+      world.SetAction(i, a[0], a[1]);
+    }
+    world.Step();
+    if (failed_at < 0 && world.numerical_failure()) failed_at = n;
+    write_rows();
+  }
+  out.Save(out_path);
+  if (failed_at >= 0) {
+    // The trajectory is written (its non-finite rows show where); the run still failed.
+    throw std::runtime_error("rollout: non-finite robot state in control step " +
+                             std::to_string(failed_at) + "; " + options.out + " was written");
+  }
+}
+
+}  // namespace
+
+void RegisterRollout(CLI::App& app) {
+  auto options = std::make_shared<RolloutOptions>();
+  auto* cmd = app.add_subcommand(
+      "rollout",
+      "Open-loop replay: apply ACTIONS.csv (step,robot,a_force,a_torque; one row per robot per "
+      "control step) in WORLD.yaml and write every robot's state at every control step, t = 0 "
+      "included, to TRAJ.csv (t,robot,x,y,theta,v,omega,d_min[,o{i}_dx,o{i}_dy,o{i}_d])");
+  cmd->add_option("--world", options->world, "WORLD.yaml (see docs/world_yaml.md)")->required();
+  cmd->add_option("--actions", options->actions, "ACTIONS.csv, normalised actions in [-1, 1]")
+      ->required();
+  cmd->add_option("--out", options->out, "TRAJ.csv to write (atomically)")->required();
+  cmd->add_flag("--sensor", options->sensor,
+                "Append the encoder input of each robot (sensor.max_rows x [dx, dy, d])");
+  cmd->callback([options] { RunRollout(*options); });
+}
+
+}  // namespace rlnav::tools
