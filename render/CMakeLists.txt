@@ -18,7 +18,8 @@ target_include_directories(rlnav_render PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rlnav_render
   PUBLIC Eigen3::Eigen
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio rlnav_build_flags)
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
+          $<BUILD_INTERFACE:rlnav_build_flags>)
 
 install(TARGETS rlnav_render EXPORT rlnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
