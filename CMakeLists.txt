@@ -28,7 +28,9 @@ macro(rlnav_module dir)
 endmacro()
 
 rlnav_module(env)
+rlnav_module(scenarios)
 rlnav_module(nn)
+rlnav_module(render)
 add_subdirectory(tools)
 
 if(RLNAV_BUILD_TESTS)

@@ -13,7 +13,9 @@ function(rlnav_add_test name)
 endfunction()
 
 rlnav_module(env)
+rlnav_module(scenarios)
 rlnav_module(nn)
+rlnav_module(render)
 add_subdirectory(tools)
 
 # The installed package works for a downstream CMake project (not under sanitizers: the consumer
