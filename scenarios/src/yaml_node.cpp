@@ -3,7 +3,6 @@
 #include <charconv>
 #include <limits>
 #include <map>
-#include <set>
 #include <utility>
 
 #include <yaml-cpp/yaml.h>
