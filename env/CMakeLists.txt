@@ -2,6 +2,8 @@ add_library(rlnav_env
   src/config.cpp
   src/edge_sensor.cpp
   src/fidelity.cpp
+  src/gym.cpp
+  src/navigation_env.cpp
   src/obstacle_motion.cpp
   src/unicycle_reference.cpp
   src/world.cpp)

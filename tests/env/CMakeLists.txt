@@ -4,3 +4,4 @@ rlnav_add_test(env_edge_sensor_test SOURCES edge_sensor_test.cpp LIBS rlnav::env
 rlnav_add_test(env_world_test SOURCES world_test.cpp LIBS rlnav::env)
 rlnav_add_test(env_unicycle_reference_test SOURCES unicycle_reference_test.cpp LIBS rlnav::env)
 rlnav_add_test(env_fidelity_test SOURCES fidelity_test.cpp LIBS rlnav::env)
+rlnav_add_test(env_navigation_env_test SOURCES navigation_env_test.cpp LIBS rlnav::env)

@@ -1,0 +1,169 @@
+#include "rlnav/env/gym.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "env_internal.h"
+#include "rlnav/env/obstacle_motion.h"
+
+namespace rlnav {
+
+Box Box::Uniform(int n, double lo, double hi) {
+  return Box{Eigen::VectorXd::Constant(n, lo), Eigen::VectorXd::Constant(n, hi)};
+}
+
+bool Box::Contains(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  if (x.size() != low.size()) return false;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (std::isnan(x[i]) || x[i] < low[i] || x[i] > high[i]) return false;
+  }
+  return true;
+}
+
+std::string_view ToString(TerminationReason reason) {
+  switch (reason) {
+    case TerminationReason::kNone:
+      return "none";
+    case TerminationReason::kSuccess:
+      return "success";
+    case TerminationReason::kCollision:
+      return "collision";
+    case TerminationReason::kBoundary:
+      return "boundary";
+    case TerminationReason::kTimeLimit:
+      return "time_limit";
+    case TerminationReason::kLeaderFailed:
+      return "leader_failed";
+    case TerminationReason::kNumerical:
+      return "numerical";
+  }
+  return "none";
+}
+
+TerminationReason ParseTerminationReason(std::string_view name) {
+  for (TerminationReason r :
+       {TerminationReason::kNone, TerminationReason::kSuccess, TerminationReason::kCollision,
+        TerminationReason::kBoundary, TerminationReason::kTimeLimit,
+        TerminationReason::kLeaderFailed, TerminationReason::kNumerical}) {
+    if (ToString(r) == name) return r;
+  }
+  throw std::invalid_argument(
+      "termination reason: expected one of none, success, collision, "
+      "boundary, time_limit, leader_failed, numerical; got '" +
+      std::string(name) + "'");
+}
+
+double Info::term(std::string_view name) const {
+  for (std::size_t i = 0; i < term_names.size(); ++i) {
+    if (term_names[i] == name) return terms[static_cast<Eigen::Index>(i)];
+  }
+  std::string known;
+  for (const std::string& n : term_names)
+    known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("no reward term '" + std::string(name) + "' (terms: " + known + ")");
+}
+
+ResetResult Env::Reset(std::optional<std::uint64_t> seed) {
+  ResetResult r;
+  ResetInto(seed, &r);
+  return r;
+}
+
+StepResult Env::Step(const Eigen::Ref<const Eigen::VectorXd>& action) {
+  StepResult r;
+  StepInto(action, &r);
+  return r;
+}
+
+namespace internal {
+
+Eigen::Vector2d CheckedAction(const Eigen::Ref<const Eigen::VectorXd>& action, const char* env) {
+  if (action.size() != 2) {
+    throw std::invalid_argument(std::string(env) + ": action: expected 2 values [a_F, a_T], got " +
+                                std::to_string(action.size()));
+  }
+  if (!std::isfinite(action[0]) || !std::isfinite(action[1])) {
+    std::ostringstream os;
+    os << env << ": action: expected finite values, got [" << action[0] << ", " << action[1] << "]";
+    throw std::invalid_argument(os.str());
+  }
+  return {std::clamp(action[0], -1.0, 1.0), std::clamp(action[1], -1.0, 1.0)};
+}
+
+double SampleUniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+Eigen::Vector2d SampleDisc(std::mt19937_64& rng, double radius) {
+  const double r = radius * std::sqrt(SampleUniform(rng, 0.0, 1.0));
+  const double a = SampleAngle(rng);
+  return {r * std::cos(a), r * std::sin(a)};
+}
+
+double SampleAngle(std::mt19937_64& rng) {
+  return SampleUniform(rng, -std::numbers::pi, std::numbers::pi);
+}
+
+void JitterObstacles(const std::vector<ObstacleConfig>& base, double jitter,
+                     const WorkspaceConfig& workspace, std::mt19937_64& rng,
+                     std::vector<ObstacleConfig>* out) {
+  *out = base;
+  if (jitter <= 0.0) return;
+  for (ObstacleConfig& o : *out) {
+    const Eigen::Vector2d shift(SampleUniform(rng, -jitter, jitter),
+                                SampleUniform(rng, -jitter, jitter));
+    o.center += shift;
+    for (Eigen::Vector2d& w : o.waypoints)
+      w += shift;  // a patrol keeps its shape
+    if (o.motion == ObstacleMotion::kBounce) {
+      const Eigen::Vector2d lim = workspace.half_extent - ObstacleHalfExtent(o);
+      o.center = o.center.cwiseMax(-lim).cwiseMin(lim);
+    }
+  }
+}
+
+void PlaceObstacles(const std::vector<ObstacleConfig>& obstacles, EdgeSensor* sensor) {
+  std::vector<ObstacleGeometry> g;
+  g.reserve(obstacles.size());
+  for (const ObstacleConfig& o : obstacles)
+    g.push_back(GeometryOf(o, o.center));
+  sensor->SetObstacles(g);
+}
+
+double Clearance(const EdgeSensor& sensor, const Eigen::Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d unused;
+  for (int i = 0; i < sensor.num_obstacles(); ++i) {
+    best = std::min(best, sensor.EdgeDistance(i, p, &unused));
+  }
+  return best;
+}
+
+void InitInfo(std::span<const std::string> names, Info* info) {
+  info->term_names = names;
+  if (info->terms.size() != static_cast<Eigen::Index>(names.size())) {
+    info->terms.resize(static_cast<Eigen::Index>(names.size()));
+  }
+  info->terms.setZero();
+  info->reason = TerminationReason::kNone;
+  info->time = 0.0;
+  info->step = 0;
+}
+
+Box ObservationBox(int n, std::initializer_list<std::tuple<int, double, double>> bounded) {
+  Box b = Box::Uniform(n, -std::numeric_limits<double>::infinity(),
+                       std::numeric_limits<double>::infinity());
+  for (const auto& [i, lo, hi] : bounded) {
+    b.low[i] = lo;
+    b.high[i] = hi;
+  }
+  return b;
+}
+
+}  // namespace internal
+}  // namespace rlnav

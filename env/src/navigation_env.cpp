@@ -1,0 +1,155 @@
+#include "rlnav/env/navigation_env.h"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "env_internal.h"
+
+namespace rlnav {
+namespace {
+
+const std::array<std::string, 6> kTerms{"r_s", "r_c", "r_p", "r_d", "r_v", "r_w"};
+
+}  // namespace
+
+WorldConfig NavigationConfig::DefaultWorld() {
+  WorldConfig w;
+  w.workspace.half_extent = {2.5, 2.5};  // 5 x 5 m (Section 4.3.2)
+  w.robots.push_back(RobotConfig{});
+  return w;
+}
+
+struct NavigationEnv::Impl {
+  NavigationConfig config;
+  World world;
+  std::mt19937_64 rng{internal::kDefaultSeed};
+  Box observation_space = internal::ObservationBox(6, {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
+  Box action_space = Box::Uniform(2, -1.0, 1.0);
+  std::optional<Pose2> next_start;
+  double d_prev = 0.0;
+  bool done = true;
+
+  explicit Impl(const NavigationConfig& c) : config(c), world(Checked(c)) {}
+
+  static const WorldConfig& Checked(const NavigationConfig& c) {
+    if (c.world.robots.size() != 1) {
+      throw std::invalid_argument("navigation: world.robots: expected exactly 1 robot, got " +
+                                  std::to_string(c.world.robots.size()));
+    }
+    if (c.max_steps < 1) {
+      throw std::invalid_argument("navigation: max_steps: expected >= 1, got " +
+                                  std::to_string(c.max_steps));
+    }
+    if (!(c.start_radius > c.start_min_goal_distance)) {
+      throw std::invalid_argument(
+          "navigation: start_radius: expected > start_min_goal_distance, got " +
+          std::to_string(c.start_radius));
+    }
+    return c.world;
+  }
+
+  void Observe(Eigen::VectorXd* obs) const {
+    const RobotState s = world.robot_state(0);
+    if (obs->size() != 6) obs->resize(6);
+    *obs << s.x, s.y, s.v, s.omega, std::cos(s.theta), std::sin(s.theta);  // Eq. 3.5
+  }
+};
+
+NavigationEnv::NavigationEnv(const NavigationConfig& config)
+    : impl_(std::make_unique<Impl>(config)) {}
+NavigationEnv::~NavigationEnv() = default;
+
+const Box& NavigationEnv::observation_space() const {
+  return impl_->observation_space;
+}
+const Box& NavigationEnv::action_space() const {
+  return impl_->action_space;
+}
+const NavigationConfig& NavigationEnv::config() const {
+  return impl_->config;
+}
+const World& NavigationEnv::world() const {
+  return impl_->world;
+}
+void NavigationEnv::SetNextStart(const Pose2& start) {
+  impl_->next_start = start;
+}
+
+std::unique_ptr<Env> NavigationEnv::Clone() const {
+  return std::make_unique<NavigationEnv>(impl_->config);
+}
+
+void NavigationEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) {
+  Impl& m = *impl_;
+  if (seed) m.rng.seed(*seed);
+  Pose2 start;
+  if (m.next_start) {
+    start = *m.next_start;
+    m.next_start.reset();
+  } else {
+    Eigen::Vector2d p;
+    do {
+      p = internal::SampleDisc(m.rng, m.config.start_radius);
+    } while (p.norm() < m.config.start_min_goal_distance);
+    start = Pose2{p.x(), p.y(), internal::SampleAngle(m.rng)};
+  }
+  WorldConfig w = m.config.world;
+  w.robots[0].pose = start;
+  m.world.Reset(w);
+  m.Observe(&out->observation);
+  internal::InitInfo(kTerms, &out->info);
+  m.d_prev = std::hypot(start.x, start.y);
+  out->info.d_goal = m.d_prev;
+  out->info.d_min = std::numeric_limits<double>::infinity();
+  m.done = false;
+}
+
+void NavigationEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) {
+  Impl& m = *impl_;
+  if (m.done) throw std::logic_error("navigation: Step called on a finished episode; call Reset");
+  const Eigen::Vector2d a = internal::CheckedAction(action, "navigation");
+  m.world.SetAction(0, a[0], a[1]);
+  m.world.Step();
+  Info& info = out->info;
+  internal::InitInfo(kTerms, &info);
+  info.step = m.world.steps();
+  info.time = m.world.time();
+  info.d_min = std::numeric_limits<double>::infinity();
+  if (m.world.numerical_failure()) {
+    // Keep the last finite observation; end the episode as truncated (STYLE: never throw here).
+    out->reward = 0.0;
+    out->terminated = false;
+    out->truncated = true;
+    info.reason = TerminationReason::kNumerical;
+    m.done = true;
+    return;
+  }
+  const RobotState s = m.world.robot_state(0);
+  const NavigationReward& r = m.config.reward;
+  const Eigen::Vector2d bound = m.config.world.workspace.half_extent;
+  const double d = std::hypot(s.x, s.y);  // Eq. 4.7
+  const bool success = d <= r.goal_tolerance;
+  const bool boundary = std::abs(s.x) >= bound.x() || std::abs(s.y) >= bound.y();
+  Eigen::VectorXd& t = info.terms;
+  t[0] = success ? r.success : 0.0;                        // Eq. 4.1
+  t[1] = boundary ? r.boundary : 0.0;                      // Eq. 4.2
+  t[2] = r.progress * (m.d_prev - d);                      // Eq. 4.3
+  t[3] = r.distance * d;                                   // Eq. 4.4
+  t[4] = r.velocity * s.v * s.v * std::exp(-0.5 * d * d);  // Eq. 4.5
+  t[5] = r.angular * s.omega * s.omega;                    // Eq. 4.6
+  out->reward = t.sum();
+  m.Observe(&out->observation);
+  m.d_prev = d;
+  info.d_goal = d;
+  out->terminated = success || boundary;
+  out->truncated = !out->terminated && m.world.steps() >= m.config.max_steps;
+  info.reason = boundary         ? TerminationReason::kBoundary
+                : success        ? TerminationReason::kSuccess
+                : out->truncated ? TerminationReason::kTimeLimit
+                                 : TerminationReason::kNone;
+  m.done = out->terminated || out->truncated;
+}
+
+}  // namespace rlnav
