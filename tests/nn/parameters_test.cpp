@@ -16,7 +16,8 @@ struct TwoParams {
   Parameter<double> b;
   std::vector<Parameter<double>*> list{&a, &b};
   std::span<const Parameter<double>* const> view() const {
-    return {const_cast<const Parameter<double>* const*>(list.data()), list.size()};
+    const Parameter<double>* const* data = list.data();
+    return {data, list.size()};
   }
 };
 

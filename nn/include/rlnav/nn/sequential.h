@@ -66,7 +66,8 @@ class Sequential {
   std::span<Parameter<T>* const> parameters() { return params_; }
   /// Read-only view of parameters().
   std::span<const Parameter<T>* const> parameters() const {
-    return {const_cast<const Parameter<T>* const*>(params_.data()), params_.size()};
+    const Parameter<T>* const* data = params_.data();  // qualification conversion
+    return {data, params_.size()};
   }
   /// Total number of scalars in all parameters.
   Index parameter_count() const;
