@@ -27,6 +27,7 @@ macro(rlnav_module dir)
   endif()
 endmacro()
 
+rlnav_module(io)
 rlnav_module(env)
 rlnav_module(scenarios)
 rlnav_module(nn)

@@ -13,7 +13,7 @@ target_include_directories(rlnav_env PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rlnav_env
-  PUBLIC Eigen3::Eigen Threads::Threads
+  PUBLIC Eigen3::Eigen Threads::Threads rlnav::io
   PRIVATE rlnav::bullet fcl $<BUILD_INTERFACE:rlnav_build_flags>)
 install(TARGETS rlnav_env EXPORT rlnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -12,6 +12,7 @@ function(rlnav_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
+rlnav_module(io)
 rlnav_module(env)
 rlnav_module(scenarios)
 rlnav_module(nn)

@@ -10,7 +10,7 @@
 
 #include "commands.h"
 #include "rlnav/env/world.h"
-#include "rlnav/scenarios/csv.h"
+#include "rlnav/io/csv.h"
 #include "rlnav/scenarios/world_yaml.h"
 
 namespace rlnav::tools {

@@ -7,7 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "rlnav/scenarios/file_io.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav {
 namespace internal {

@@ -1,5 +1,2 @@
-rlnav_add_test(scenarios_input_error_test SOURCES input_error_test.cpp LIBS rlnav::scenarios)
 rlnav_add_test(scenarios_yaml_node_test SOURCES yaml_node_test.cpp LIBS rlnav::scenarios)
 rlnav_add_test(scenarios_world_yaml_test SOURCES world_yaml_test.cpp LIBS rlnav::scenarios)
-rlnav_add_test(scenarios_csv_test SOURCES csv_test.cpp LIBS rlnav::scenarios)
-rlnav_add_test(scenarios_file_io_test SOURCES file_io_test.cpp LIBS rlnav::scenarios)

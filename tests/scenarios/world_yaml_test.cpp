@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "rlnav/scenarios/file_io.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav {
 namespace {

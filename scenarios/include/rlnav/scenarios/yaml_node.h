@@ -27,7 +27,7 @@
 
 #include <Eigen/Core>
 
-#include "rlnav/scenarios/input_error.h"
+#include "rlnav/io/input_error.h"
 
 namespace rlnav {
 

@@ -1,4 +1,4 @@
-#include "rlnav/scenarios/csv.h"
+#include "rlnav/io/csv.h"
 
 #include <charconv>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "rlnav/scenarios/file_io.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav {
 namespace {

@@ -1,4 +1,4 @@
-#include "rlnav/scenarios/file_io.h"
+#include "rlnav/io/file_io.h"
 
 #include <filesystem>
 #include <fstream>
@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "rlnav/scenarios/input_error.h"
+#include "rlnav/io/input_error.h"
 
 namespace rlnav {
 namespace {

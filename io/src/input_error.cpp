@@ -1,4 +1,4 @@
-#include "rlnav/scenarios/input_error.h"
+#include "rlnav/io/input_error.h"
 
 #include <utility>
 

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "rlnav/scenarios/input_error.h"
+#include "rlnav/io/input_error.h"
 
 namespace rlnav {
 

@@ -1,4 +1,4 @@
-#include "rlnav/scenarios/csv.h"
+#include "rlnav/io/csv.h"
 
 #include <cmath>
 #include <cstdint>
@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "rlnav/scenarios/file_io.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav {
 namespace {

@@ -1,4 +1,4 @@
-#include "rlnav/scenarios/file_io.h"
+#include "rlnav/io/file_io.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <system_error>
 #include <utility>
 
-#include "rlnav/scenarios/input_error.h"
+#include "rlnav/io/input_error.h"
 
 namespace rlnav {
 namespace {
