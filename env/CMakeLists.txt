@@ -1,12 +1,6 @@
-add_library(rlnav_env
-  src/config.cpp
-  src/edge_sensor.cpp
-  src/fidelity.cpp
-  src/gym.cpp
-  src/navigation_env.cpp
-  src/obstacle_motion.cpp
-  src/unicycle_reference.cpp
-  src/world.cpp)
+# Every src/*.cpp is part of the library (CONFIGURE_DEPENDS: a new file is picked up at build time).
+file(GLOB RLNAV_ENV_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(rlnav_env ${RLNAV_ENV_SOURCES})
 add_library(rlnav::env ALIAS rlnav_env)
 set_target_properties(rlnav_env PROPERTIES EXPORT_NAME env OUTPUT_NAME rlnav_env)
 target_include_directories(rlnav_env PUBLIC

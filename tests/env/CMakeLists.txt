@@ -1,7 +1,6 @@
-rlnav_add_test(env_config_test SOURCES config_test.cpp LIBS rlnav::env)
-rlnav_add_test(env_obstacle_motion_test SOURCES obstacle_motion_test.cpp LIBS rlnav::env)
-rlnav_add_test(env_edge_sensor_test SOURCES edge_sensor_test.cpp LIBS rlnav::env)
-rlnav_add_test(env_world_test SOURCES world_test.cpp LIBS rlnav::env)
-rlnav_add_test(env_unicycle_reference_test SOURCES unicycle_reference_test.cpp LIBS rlnav::env)
-rlnav_add_test(env_fidelity_test SOURCES fidelity_test.cpp LIBS rlnav::env)
-rlnav_add_test(env_navigation_env_test SOURCES navigation_env_test.cpp LIBS rlnav::env)
+# One test executable per <file>_test.cpp, named env_<file>_test.
+file(GLOB RLNAV_ENV_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${RLNAV_ENV_TESTS})
+  get_filename_component(stem ${source} NAME_WE)
+  rlnav_add_test(env_${stem} SOURCES ${source} LIBS rlnav::env)
+endforeach()
