@@ -57,3 +57,68 @@ void InitInfo(std::span<const std::string> names, Info* info);
 Box ObservationBox(int n, std::initializer_list<std::tuple<int, double, double>> bounded);
 
 }  // namespace rlnav::internal
+
+#include "rlnav/env/follower_env.h"
+#include "rlnav/env/leader_env.h"
+
+namespace rlnav::internal {
+
+/// Throws std::invalid_argument naming the field if `c` cannot drive a leader.
+void CheckLeaderConfig(const LeaderConfig& c, const char* env);
+
+/// A leader start per Section 4.2.2: uniform in the start disc, away from the goal and from the
+/// obstacles of `sensor` (placed at t = 0), heading uniform.
+Pose2 DrawLeaderStart(const LeaderConfig& c, const EdgeSensor& sensor, std::mt19937_64& rng);
+
+/// Writes the leader observation of Eq. 3.6 for `s` and `edges` into `obs` (6 + latent values).
+void LeaderObservation(const RobotState& s, const EdgeReading& edges,
+                       const ObservationEncoder& encoder, Eigen::VectorXd* obs);
+
+/// Names of the follower's reward terms (Eq. 4.19), in the order of FollowerTerms.
+std::span<const std::string> FollowerTermNames();
+
+/// One follower's situation after a step.
+struct FollowerSituation {
+  RobotState leader;
+  RobotState follower;
+  SlotError error;           ///< current local slot error
+  double leader_d_goal = 0;  ///< m
+  double d_min = 0;          ///< m, follower's obstacle clearance
+  bool robot_contact = false;
+  double d_prev = 0;  ///< m, slot distance of the previous step
+};
+
+/// Outcome flags of FollowerTerms.
+struct FollowerOutcome {
+  bool collision = false;
+  bool boundary = false;
+  bool joint_success = false;
+  bool in_slot = false;  ///< d_t <= slot_tolerance
+};
+
+/// Eq. 4.20-4.29 into `terms` (11 values, FollowerTermNames order).
+FollowerOutcome FollowerTerms(const FollowerReward& r, const FollowerSituation& s,
+                              Eigen::VectorXd* terms);
+
+/// Eq. 4.18: [x_g,t-1, y_g,t-1, v_F, w_F, sin th_rel, cos th_rel, X_L, Y_L, v_L, w_L, z].
+void FollowerObservation(const Eigen::Vector2d& prev_error, const FollowerSituation& s,
+                         const EdgeReading& edges, const ObservationEncoder& encoder,
+                         Eigen::VectorXd* obs);
+
+/// Observation box of a follower with a `latent`-dimensional z.
+Box FollowerObservationBox(int latent);
+
+/// A follower start: uniform within spawn_radius of `slot_world`, heading = leader's +- spread,
+/// clear of obstacles (`sensor`) and of the robots listed in `others` (centre, radius) by
+/// spawn_min_clearance, inside the workspace less that clearance. Returns nullopt after
+/// `attempts` failures.
+std::optional<Pose2> DrawFollowerStart(const FollowerConfig& c, const Eigen::Vector2d& slot_world,
+                                       double leader_theta, double follower_radius,
+                                       const EdgeSensor& sensor,
+                                       std::span<const Eigen::Vector3d> others, int attempts,
+                                       std::mt19937_64& rng);
+
+/// World position of `slot` (leader frame) for a leader in state `leader`.
+Eigen::Vector2d SlotInWorld(const RobotState& leader, const Eigen::Vector2d& slot);
+
+}  // namespace rlnav::internal

@@ -1,0 +1,96 @@
+// `follower`: SAC-LSTM follower tracking a slot behind a leader driven by any Policy,
+// Section 4.4.3 (Eq. 3.13-3.16, 4.18-4.29).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "rlnav/env/gym.h"
+#include "rlnav/env/leader_env.h"
+
+namespace rlnav {
+
+/// Makes a fresh leader policy (each env copy drives its leader with its own instance).
+using PolicyFactory = std::function<std::unique_ptr<Policy>()>;
+
+/// Reward weights and thresholds of Eq. 4.20-4.29 (thesis values as defaults).
+struct FollowerReward {
+  double joint_success = 5000.0;     ///< r_g when leader d <= leader_tolerance, follower d <= tol
+  double leader_tolerance = 0.1;     ///< m
+  double slot_tolerance = 0.05;      ///< m
+  double boundary = -2000.0;         ///< r_c when |x_rel| or |y_rel| >= relative_bound
+  double relative_bound = 5.0;       ///< m
+  double collision = -2500.0;        ///< r_c when d_min <= collision_distance or robots touch
+  double collision_distance = 0.10;  ///< m
+  double velocity_match_v = -2.0;    ///< r_vm = v_match_v (v_F - v_L)^2 + ... (Eq. 4.22)
+  double velocity_match_omega = -0.5;
+  double progress = 10.0;  ///< r_p (Eq. 4.23)
+  double distance = -1.0;  ///< r_d = distance d_t + lateral y_rel^2 (Eq. 4.24)
+  double lateral = -5.0;
+  double in_zone = 2.0;          ///< r_t when d_t <= slot_tolerance (Eq. 4.25)
+  double aligned = 1.0;          ///< r_s when d_t <= slot_tolerance and |y_rel| <= aligned_y
+  double aligned_y = 0.02;       ///< m
+  double proximity = -100.0;     ///< r_prox (Eq. 4.26)
+  double proximity_sigma = 0.5;  ///< m
+  double proximity_range = 1.5;  ///< m
+  double orientation = -2.0;     ///< r_o = orientation (1 - cos(theta_rel)) (Eq. 4.27)
+  double velocity = -0.1;        ///< r_v = velocity v_F^2 (Eq. 4.28)
+  double angular = -0.1;         ///< r_w = angular w_F^2 (Eq. 4.29)
+};
+
+/// Configuration of `follower`.
+struct FollowerConfig {
+  /// The leader's world, start distribution, jitter and failure thresholds (its reward is not
+  /// used). The follower robot is added to this world as a second robot.
+  LeaderConfig leader;
+  RobotConfig follower;             ///< the follower's body (pose drawn at reset)
+  Eigen::Vector2d slot{-1.0, 0.0};  ///< m, goal in the leader frame (Eq. 3.13: d_ref)
+  int max_steps = 600;              ///< Table 4.8
+  double spawn_radius = 2.0;        ///< m, follower start uniform within this of its slot
+  double spawn_heading_spread = 0.785398163397448;  ///< rad, heading = leader's +- this (pi/4)
+  double spawn_min_clearance = 0.5;  ///< m, from obstacles and the other robot's edge
+  FollowerReward reward;
+};
+
+/// Local tracking error of a follower (Eq. 3.13-3.16).
+struct SlotError {
+  double x_rel = 0.0;       ///< m, slot position in the follower frame, forward
+  double y_rel = 0.0;       ///< m, slot position in the follower frame, left
+  double theta_rel = 0.0;   ///< rad, wrap(theta_L - theta_F)
+  double distance() const;  ///< m, hypot(x_rel, y_rel)
+};
+
+/// Eq. 3.13-3.16 generalised to a slot offset (dx, dy) in the leader frame.
+SlotError ComputeSlotError(const RobotState& leader, const RobotState& follower,
+                           const Eigen::Vector2d& slot);
+
+/// Observation Eq. 4.18 (26 with a 16-d z): [x_g,t-1, y_g,t-1, v_F, w_F, sin(theta_rel),
+/// cos(theta_rel), X_L, Y_L, v_L, w_L, z]. Reward terms: r_t, r_c, r_g, r_p, r_d, r_v, r_w, r_o,
+/// r_s, r_vm, r_prox (Eq. 4.19). Terminates on joint success, collision or relative boundary;
+/// truncates at the step limit and when the leader fails (`leader_failed`).
+class FollowerEnv final : public Env {
+ public:
+  FollowerEnv(const FollowerConfig& config, std::shared_ptr<const ObservationEncoder> encoder,
+              PolicyFactory leader_policy);
+  ~FollowerEnv() override;
+
+  const Box& observation_space() const override;
+  const Box& action_space() const override;
+  std::string_view name() const override { return "follower"; }
+  void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override;
+  void StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) override;
+  std::unique_ptr<Env> Clone() const override;
+
+  /// Starts the next episode from these poses instead of random ones.
+  void SetNextStart(const Pose2& leader, const Pose2& follower);
+  const FollowerConfig& config() const;
+  const World& world() const;  ///< robot 0 is the leader, robot 1 the follower
+  SlotError slot_error() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rlnav

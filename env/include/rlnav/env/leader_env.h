@@ -1,0 +1,81 @@
+// `leader`: SAC-LSTM leader navigation among obstacles, Section 4.4.2 (Eq. 3.6, 4.8-4.17,
+// Table 4.7).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "rlnav/env/gym.h"
+#include "rlnav/env/world.h"
+
+namespace rlnav {
+
+/// Table 4.7: the leader's five training obstacles (two moving at constant velocity).
+std::vector<ObstacleConfig> Table47Obstacles();
+
+/// Reward weights and thresholds of Eq. 4.9-4.17 (thesis values as defaults).
+struct LeaderReward {
+  double park = 2000.0;              ///< r_s when parked: d <= tol, |v| < park_v, |w| < park_omega
+  double near_goal = 2.0;            ///< r_s when d <= tol without the velocity condition
+  double goal_tolerance = 0.1;       ///< m
+  double park_v = 0.07;              ///< m/s
+  double park_omega = 0.1;           ///< rad/s
+  double collision = -1000.0;        ///< r_c on boundary or collision (Eq. 4.10), terminal
+  double collision_distance = 0.10;  ///< m, collision when d_min <= this
+  double progress = 40.0;            ///< r_p = progress (d_{t-1} - d_t) (Eq. 4.11)
+  double distance = -1.0;            ///< r_d = distance d_t (Eq. 4.12)
+  double velocity = -1.0;            ///< r_v = velocity v^2 exp(-0.5 d^2) (Eq. 4.13)
+  double angular = -0.1;             ///< r_w = angular w^2 (Eq. 4.14)
+  double effort = -0.1;              ///< r_e = effort (a_F,t-1^2 + a_T,t-1^2) (Eq. 4.15)
+  double proximity = -100.0;         ///< r_prox = proximity exp(-d_min^2 / 2 sigma^2) (Eq. 4.16)
+  double proximity_sigma = 0.5;      ///< m
+  double proximity_range = 1.5;      ///< m, r_prox = 0 beyond
+  double step = -0.5;                ///< r_step every step (Eq. 4.17)
+};
+
+/// Configuration of `leader`.
+struct LeaderConfig {
+  /// One robot, Table 4.7 obstacles, workspace +-10 m. The robot's pose is drawn at every reset.
+  WorldConfig world = DefaultWorld();
+  int max_steps = 300;                   ///< truncation (Table 4.6)
+  double start_radius = 9.0;             ///< m, bound - 1 m (Section 4.2.2)
+  double start_min_goal_distance = 1.0;  ///< m
+  double start_min_clearance = 0.5;      ///< m, starts with d_min below this are redrawn
+  /// m, every obstacle's start centre is shifted by U(-jitter, jitter) on each axis per episode
+  /// (SPEC §3; 0 keeps the layout fixed).
+  double obstacle_jitter = 1.0;
+  LeaderReward reward;
+
+  static WorldConfig DefaultWorld();
+};
+
+/// Observation Eq. 3.6: [X, Y, v, w, cos(theta), sin(theta), z], z = encoder(edge matrix).
+/// Reward terms: r_s, r_c, r_p, r_d, r_v, r_w, r_e, r_prox, r_step. Terminates when parked
+/// (success), on collision or at the boundary.
+class LeaderEnv final : public Env {
+ public:
+  /// `encoder` is shared by clones (it must be const-thread-safe); not null.
+  LeaderEnv(const LeaderConfig& config, std::shared_ptr<const ObservationEncoder> encoder);
+  ~LeaderEnv() override;
+
+  const Box& observation_space() const override;
+  const Box& action_space() const override;
+  std::string_view name() const override { return "leader"; }
+  void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override;
+  void StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) override;
+  std::unique_ptr<Env> Clone() const override;
+
+  /// Starts the next episode from `start` instead of a random pose.
+  void SetNextStart(const Pose2& start);
+  const LeaderConfig& config() const;
+  const World& world() const;
+  /// The robot's last edge reading (what the encoder saw).
+  const EdgeReading& edges() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rlnav

@@ -1,0 +1,229 @@
+#include "rlnav/env/leader_env.h"
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "env_internal.h"
+
+namespace rlnav {
+namespace {
+
+const std::array<std::string, 9> kTerms{"r_s", "r_c", "r_p",    "r_d",   "r_v",
+                                        "r_w", "r_e", "r_prox", "r_step"};
+
+ObstacleConfig Circle(double x, double y, double r, double vx, double vy) {
+  ObstacleConfig o;
+  o.center = {x, y};
+  o.radius = r;
+  o.velocity = {vx, vy};
+  o.motion = (vx != 0.0 || vy != 0.0) ? ObstacleMotion::kLinear : ObstacleMotion::kStatic;
+  return o;
+}
+
+}  // namespace
+
+std::vector<ObstacleConfig> Table47Obstacles() {
+  return {Circle(-4.0, 2.0, 0.75, 0.50, 0.0), Circle(2.0, -4.0, 0.50, 0.0, 0.25),
+          Circle(5.0, 5.0, 0.35, 0.0, 0.0), Circle(-4.0, -2.0, 0.20, 0.0, 0.0),
+          Circle(3.0, -3.0, 0.80, 0.0, 0.0)};
+}
+
+WorldConfig LeaderConfig::DefaultWorld() {
+  WorldConfig w;
+  w.workspace.half_extent = {10.0, 10.0};  // 20 x 20 m (Table 4.2)
+  RobotConfig r;
+  r.name = "leader";
+  w.robots.push_back(r);
+  w.obstacles = Table47Obstacles();
+  return w;
+}
+
+namespace internal {
+
+void CheckLeaderConfig(const LeaderConfig& c, const char* env) {
+  auto fail = [env](const std::string& what) {
+    std::string msg(env);
+    msg += ": ";
+    msg += what;
+    throw std::invalid_argument(msg);
+  };
+  if (c.world.robots.size() != 1) fail("world.robots: expected exactly 1 robot (the leader)");
+  if (c.max_steps < 1) fail("max_steps: expected >= 1");
+  if (!(c.start_radius > c.start_min_goal_distance)) {
+    fail("start_radius: expected > start_min_goal_distance");
+  }
+  if (!(c.obstacle_jitter >= 0.0)) fail("obstacle_jitter: expected >= 0");
+  if (!(c.reward.proximity_sigma > 0.0)) fail("reward.proximity_sigma: expected > 0");
+  Validate(c.world);
+}
+
+Pose2 DrawLeaderStart(const LeaderConfig& c, const EdgeSensor& sensor, std::mt19937_64& rng) {
+  for (int attempt = 0; attempt < kMaxStartAttempts; ++attempt) {
+    const Eigen::Vector2d p = SampleDisc(rng, c.start_radius);
+    if (p.norm() < c.start_min_goal_distance) continue;
+    if (Clearance(sensor, p) < c.start_min_clearance) continue;
+    return Pose2{p.x(), p.y(), SampleAngle(rng)};
+  }
+  std::string msg = "no valid leader start found in ";
+  msg += std::to_string(kMaxStartAttempts);
+  msg += " attempts: obstacles cover the start disc";
+  throw std::runtime_error(msg);
+}
+
+void LeaderObservation(const RobotState& s, const EdgeReading& edges,
+                       const ObservationEncoder& encoder, Eigen::VectorXd* obs) {
+  const int n = 6 + encoder.latent_dim();
+  if (obs->size() != n) obs->resize(n);
+  obs->head<6>() << s.x, s.y, s.v, s.omega, std::cos(s.theta), std::sin(s.theta);  // Eq. 3.6
+  encoder.Encode(edges.rows, obs->tail(n - 6));
+}
+
+}  // namespace internal
+
+struct LeaderEnv::Impl {
+  LeaderConfig config;
+  std::shared_ptr<const ObservationEncoder> encoder;
+  WorldConfig episode_world;  // config.world with this episode's jittered obstacles and start
+  World world;
+  EdgeSensor start_sensor;  // obstacles at t = 0, for start rejection
+  std::mt19937_64 rng{internal::kDefaultSeed};
+  Box observation_space;
+  Box action_space = Box::Uniform(2, -1.0, 1.0);
+  EdgeReading edges;
+  std::optional<Pose2> next_start;
+  Eigen::Vector2d prev_action{0.0, 0.0};
+  double d_prev = 0.0;
+  bool done = true;
+  int obs_dim;
+
+  Impl(const LeaderConfig& c, std::shared_ptr<const ObservationEncoder> e)
+      : config(c),
+        encoder(std::move(e)),
+        episode_world(c.world),
+        world((internal::CheckLeaderConfig(c, "leader"), c.world)),
+        start_sensor(c.world.sensor, c.world.robots[0].radius),
+        obs_dim(6 + (encoder ? encoder->latent_dim() : 0)) {
+    if (!encoder) throw std::invalid_argument("leader: encoder: expected an ObservationEncoder");
+    if (encoder->input_rows() != c.world.sensor.max_rows) {
+      throw std::invalid_argument(
+          "leader: encoder expects " + std::to_string(encoder->input_rows()) +
+          " rows but world.sensor.max_rows is " + std::to_string(c.world.sensor.max_rows));
+    }
+    observation_space = internal::ObservationBox(obs_dim, {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
+  }
+
+  void Observe(Eigen::VectorXd* obs) {
+    world.Sense(0, &edges);
+    internal::LeaderObservation(world.robot_state(0), edges, *encoder, obs);
+  }
+};
+
+LeaderEnv::LeaderEnv(const LeaderConfig& config, std::shared_ptr<const ObservationEncoder> encoder)
+    : impl_(std::make_unique<Impl>(config, std::move(encoder))) {}
+LeaderEnv::~LeaderEnv() = default;
+
+const Box& LeaderEnv::observation_space() const {
+  return impl_->observation_space;
+}
+const Box& LeaderEnv::action_space() const {
+  return impl_->action_space;
+}
+const LeaderConfig& LeaderEnv::config() const {
+  return impl_->config;
+}
+const World& LeaderEnv::world() const {
+  return impl_->world;
+}
+const EdgeReading& LeaderEnv::edges() const {
+  return impl_->edges;
+}
+void LeaderEnv::SetNextStart(const Pose2& start) {
+  impl_->next_start = start;
+}
+
+std::unique_ptr<Env> LeaderEnv::Clone() const {
+  return std::make_unique<LeaderEnv>(impl_->config, impl_->encoder);
+}
+
+void LeaderEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) {
+  Impl& m = *impl_;
+  if (seed) m.rng.seed(*seed);
+  internal::JitterObstacles(m.config.world.obstacles, m.config.obstacle_jitter,
+                            m.config.world.workspace, m.rng, &m.episode_world.obstacles);
+  internal::PlaceObstacles(m.episode_world.obstacles, &m.start_sensor);
+  Pose2 start;
+  if (m.next_start) {
+    start = *m.next_start;
+    m.next_start.reset();
+  } else {
+    start = internal::DrawLeaderStart(m.config, m.start_sensor, m.rng);
+  }
+  m.episode_world.robots[0].pose = start;
+  m.world.Reset(m.episode_world);
+  m.Observe(&out->observation);
+  internal::InitInfo(kTerms, &out->info);
+  m.d_prev = std::hypot(start.x, start.y);
+  m.prev_action.setZero();
+  out->info.d_goal = m.d_prev;
+  out->info.d_min = m.edges.d_min;
+  m.done = false;
+}
+
+void LeaderEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) {
+  Impl& m = *impl_;
+  if (m.done) throw std::logic_error("leader: Step called on a finished episode; call Reset");
+  const Eigen::Vector2d a = internal::CheckedAction(action, "leader");
+  m.world.SetAction(0, a[0], a[1]);
+  m.world.Step();
+  Info& info = out->info;
+  internal::InitInfo(kTerms, &info);
+  info.step = m.world.steps();
+  info.time = m.world.time();
+  if (m.world.numerical_failure()) {
+    out->reward = 0.0;
+    out->terminated = false;
+    out->truncated = true;
+    info.reason = TerminationReason::kNumerical;
+    info.d_min = m.edges.d_min;
+    m.done = true;
+    return;
+  }
+  m.Observe(&out->observation);
+  const RobotState s = m.world.robot_state(0);
+  const LeaderReward& r = m.config.reward;
+  const Eigen::Vector2d bound = m.config.world.workspace.half_extent;
+  const double d = std::hypot(s.x, s.y);
+  const double d_min = m.edges.d_min;
+  const bool at_goal = d <= r.goal_tolerance;
+  const bool parked = at_goal && std::abs(s.v) < r.park_v && std::abs(s.omega) < r.park_omega;
+  const bool boundary = std::abs(s.x) >= bound.x() || std::abs(s.y) >= bound.y();
+  const bool collision = d_min <= r.collision_distance;
+  Eigen::VectorXd& t = info.terms;
+  t[0] = parked ? r.park : at_goal ? r.near_goal : 0.0;                                  // Eq. 4.9
+  t[1] = (boundary || collision) ? r.collision : 0.0;                                    // Eq. 4.10
+  t[2] = r.progress * (m.d_prev - d);                                                    // Eq. 4.11
+  t[3] = r.distance * d;                                                                 // Eq. 4.12
+  t[4] = r.velocity * s.v * s.v * std::exp(-0.5 * d * d);                                // Eq. 4.13
+  t[5] = r.angular * s.omega * s.omega;                                                  // Eq. 4.14
+  t[6] = r.effort * m.prev_action.squaredNorm();                                         // Eq. 4.15
+  t[7] = internal::Proximity(d_min, r.proximity, r.proximity_sigma, r.proximity_range);  // 4.16
+  t[8] = r.step;                                                                         // Eq. 4.17
+  out->reward = t.sum();
+  m.prev_action = a;  // r_e of the next step uses this step's action
+  m.d_prev = d;
+  info.d_goal = d;
+  info.d_min = d_min;
+  out->terminated = parked || boundary || collision;
+  out->truncated = !out->terminated && m.world.steps() >= m.config.max_steps;
+  info.reason = collision        ? TerminationReason::kCollision
+                : boundary       ? TerminationReason::kBoundary
+                : parked         ? TerminationReason::kSuccess
+                : out->truncated ? TerminationReason::kTimeLimit
+                                 : TerminationReason::kNone;
+  m.done = out->terminated || out->truncated;
+}
+
+}  // namespace rlnav
