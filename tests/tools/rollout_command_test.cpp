@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "rlnav/scenarios/csv.h"
-#include "rlnav/scenarios/file_io.h"
+#include "rlnav/io/csv.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav {
 namespace {
