@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rlnav/io/file_io.h"
+#include "world_yaml_internal.h"
 
 namespace rlnav {
 namespace {
@@ -33,9 +34,10 @@ std::string NameOf(Enum value, const std::array<Enum, N>& values,
 }
 
 void ReadPhysics(const YamlNode& node, PhysicsConfig* out) {
-  node.CheckKeys({"control_dt", "substeps"});
+  node.CheckKeys({"control_dt", "substeps", "obstacle_substep_sync"});
   node.Get("control_dt", &out->control_dt);
   node.Get("substeps", &out->substeps);
+  node.Get("obstacle_substep_sync", &out->obstacle_substep_sync);
 }
 
 void ReadWorkspace(const YamlNode& node, WorkspaceConfig* out) {
@@ -52,21 +54,8 @@ void ReadSensor(const YamlNode& node, SensorConfig* out) {
 }
 
 RobotConfig ReadRobot(const YamlNode& node) {
-  node.CheckKeys({"name", "pose", "mass", "inertia", "radius", "force_max", "torque_max", "v_max",
-                  "omega_max", "v0", "omega0"});
   RobotConfig r;
-  r.name = node.Require("name").As<std::string>();
-  const auto pose = node.Require("pose").AsNumbers<3>("[x, y, theta]");
-  r.pose = Pose2{pose[0], pose[1], pose[2]};
-  node.Get("mass", &r.mass);
-  node.Get("inertia", &r.inertia);
-  node.Get("radius", &r.radius);
-  node.Get("force_max", &r.force_max);
-  node.Get("torque_max", &r.torque_max);
-  node.Get("v_max", &r.v_max);
-  node.Get("omega_max", &r.omega_max);
-  node.Get("v0", &r.v0);
-  node.Get("omega0", &r.omega0);
+  internal::ReadRobotInto(node, /*require_name_and_pose=*/true, &r);
   return r;
 }
 
@@ -119,14 +108,7 @@ ObstacleConfig ReadObstacle(const YamlNode& node) {
   return o;
 }
 
-// Shortest decimal text that parses back to the same double; YAML spellings for the non-finite.
-std::string FormatNumber(double value) {
-  if (std::isnan(value)) return ".nan";
-  if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, end);
-}
+using internal::FormatNumber;
 
 void EmitNumbers(YAML::Emitter& out, std::initializer_list<double> values) {
   out << YAML::Flow << YAML::BeginSeq;
@@ -141,18 +123,66 @@ void EmitKeyNumber(YAML::Emitter& out, const char* key, double value) {
 
 }  // namespace
 
-WorldConfig ReadWorldConfig(const YamlNode& node) {
+namespace internal {
+
+std::string FormatNumber(double value) {
+  if (std::isnan(value)) return ".nan";
+  if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, end);
+}
+
+void ReadRobotInto(const YamlNode& node, bool require_name_and_pose, RobotConfig* out) {
+  node.CheckKeys({"name", "pose", "mass", "inertia", "radius", "force_max", "torque_max", "v_max",
+                  "omega_max", "v0", "omega0"});
+  RobotConfig& r = *out;
+  if (require_name_and_pose) {
+    r.name = node.Require("name").As<std::string>();
+    const auto pose = node.Require("pose").AsNumbers<3>("[x, y, theta]");
+    r.pose = Pose2{pose[0], pose[1], pose[2]};
+  } else {
+    node.Get("name", &r.name);
+    if (auto pose_node = node.Find("pose")) {
+      const auto pose = pose_node->AsNumbers<3>("[x, y, theta]");
+      r.pose = Pose2{pose[0], pose[1], pose[2]};
+    }
+  }
+  node.Get("mass", &r.mass);
+  node.Get("inertia", &r.inertia);
+  node.Get("radius", &r.radius);
+  node.Get("force_max", &r.force_max);
+  node.Get("torque_max", &r.torque_max);
+  node.Get("v_max", &r.v_max);
+  node.Get("omega_max", &r.omega_max);
+  node.Get("v0", &r.v0);
+  node.Get("omega0", &r.omega0);
+}
+
+void ReadWorldInto(const YamlNode& node, WorldConfig* out) {
   node.CheckKeys({"physics", "workspace", "sensor", "robots", "obstacles"});
-  WorldConfig c;
+  WorldConfig& c = *out;
   if (auto physics = node.Find("physics")) ReadPhysics(*physics, &c.physics);
   if (auto workspace = node.Find("workspace")) ReadWorkspace(*workspace, &c.workspace);
   if (auto sensor = node.Find("sensor")) ReadSensor(*sensor, &c.sensor);
-  node.Require("robots").ForEachListItem(
-      [&c](const YamlNode& item, std::size_t) { c.robots.push_back(ReadRobot(item)); });
+  if (auto robots = node.Find("robots")) {
+    c.robots.clear();
+    robots->ForEachListItem(
+        [&c](const YamlNode& item, std::size_t) { c.robots.push_back(ReadRobot(item)); });
+  }
   if (auto obstacles = node.Find("obstacles")) {
+    c.obstacles.clear();
     obstacles->ForEachListItem(
         [&c](const YamlNode& item, std::size_t) { c.obstacles.push_back(ReadObstacle(item)); });
   }
+}
+
+}  // namespace internal
+
+WorldConfig ReadWorldConfig(const YamlNode& node) {
+  WorldConfig c;
+  internal::ReadWorldInto(node, &c);
+  node.Require("robots");
   try {
     Validate(c);
   } catch (const std::invalid_argument& e) {
@@ -169,14 +199,34 @@ WorldConfig LoadWorldYaml(const std::filesystem::path& path) {
   return ReadWorldConfig(YamlDocument::Load(path).root());
 }
 
-std::string EmitWorldYaml(const WorldConfig& c) {
-  Validate(c);
-  YAML::Emitter out;
+namespace internal {
+
+void EmitRobot(YAML::Emitter& out, const RobotConfig& r) {
+  out << YAML::BeginMap;
+  // Quoted, so that a name such as "1", "true" or "~" reads back as that string.
+  out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << r.name;
+  out << YAML::Key << "pose" << YAML::Value;
+  EmitNumbers(out, {r.pose.x, r.pose.y, r.pose.theta});
+  EmitKeyNumber(out, "mass", r.mass);
+  EmitKeyNumber(out, "inertia", r.inertia);
+  EmitKeyNumber(out, "radius", r.radius);
+  EmitKeyNumber(out, "force_max", r.force_max);
+  EmitKeyNumber(out, "torque_max", r.torque_max);
+  EmitKeyNumber(out, "v_max", r.v_max);
+  EmitKeyNumber(out, "omega_max", r.omega_max);
+  EmitKeyNumber(out, "v0", r.v0);
+  EmitKeyNumber(out, "omega0", r.omega0);
+  out << YAML::EndMap;
+}
+
+void EmitWorld(YAML::Emitter& out, const WorldConfig& c) {
   out << YAML::BeginMap;
 
   out << YAML::Key << "physics" << YAML::Value << YAML::BeginMap;
   EmitKeyNumber(out, "control_dt", c.physics.control_dt);
   out << YAML::Key << "substeps" << YAML::Value << c.physics.substeps;
+  out << YAML::Key << "obstacle_substep_sync" << YAML::Value
+      << (c.physics.obstacle_substep_sync ? "true" : "false");
   out << YAML::EndMap;
 
   out << YAML::Key << "workspace" << YAML::Value << YAML::BeginMap;
@@ -193,23 +243,8 @@ std::string EmitWorldYaml(const WorldConfig& c) {
   out << YAML::EndMap;
 
   out << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
-  for (const RobotConfig& r : c.robots) {
-    out << YAML::BeginMap;
-    // Quoted, so that a name such as "1", "true" or "~" reads back as that string.
-    out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << r.name;
-    out << YAML::Key << "pose" << YAML::Value;
-    EmitNumbers(out, {r.pose.x, r.pose.y, r.pose.theta});
-    EmitKeyNumber(out, "mass", r.mass);
-    EmitKeyNumber(out, "inertia", r.inertia);
-    EmitKeyNumber(out, "radius", r.radius);
-    EmitKeyNumber(out, "force_max", r.force_max);
-    EmitKeyNumber(out, "torque_max", r.torque_max);
-    EmitKeyNumber(out, "v_max", r.v_max);
-    EmitKeyNumber(out, "omega_max", r.omega_max);
-    EmitKeyNumber(out, "v0", r.v0);
-    EmitKeyNumber(out, "omega0", r.omega0);
-    out << YAML::EndMap;
-  }
+  for (const RobotConfig& r : c.robots)
+    EmitRobot(out, r);
   out << YAML::EndSeq;
 
   out << YAML::Key << "obstacles" << YAML::Value;
@@ -243,6 +278,14 @@ std::string EmitWorldYaml(const WorldConfig& c) {
   out << YAML::EndSeq;
 
   out << YAML::EndMap;
+}
+
+}  // namespace internal
+
+std::string EmitWorldYaml(const WorldConfig& c) {
+  Validate(c);
+  YAML::Emitter out;
+  internal::EmitWorld(out, c);
   if (!out.good()) {
     throw std::logic_error("EmitWorldYaml: yaml-cpp emitter error: " + out.GetLastError());
   }

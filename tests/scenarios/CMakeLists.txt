@@ -1,2 +1,3 @@
 rlnav_add_test(scenarios_yaml_node_test SOURCES yaml_node_test.cpp LIBS rlnav::scenarios)
 rlnav_add_test(scenarios_world_yaml_test SOURCES world_yaml_test.cpp LIBS rlnav::scenarios)
+rlnav_add_test(scenarios_scenario_test SOURCES scenario_test.cpp LIBS rlnav::scenarios)

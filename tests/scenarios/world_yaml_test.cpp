@@ -22,6 +22,7 @@ constexpr const char* kRobot = "robots:\n  - name: a\n    pose: [0, 0, 0]\n";
 void ExpectSameConfig(const WorldConfig& a, const WorldConfig& b) {
   EXPECT_EQ(a.physics.control_dt, b.physics.control_dt);
   EXPECT_EQ(a.physics.substeps, b.physics.substeps);
+  EXPECT_EQ(a.physics.obstacle_substep_sync, b.physics.obstacle_substep_sync);
   EXPECT_EQ(a.workspace.half_extent, b.workspace.half_extent);
   EXPECT_EQ(a.sensor.max_rows, b.sensor.max_rows);
   EXPECT_EQ(a.sensor.pad_distance, b.sensor.pad_distance);
@@ -101,7 +102,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "robots, obstacles)"},
         BadWorld{"UnknownNestedKey", "physics:\n  substep: 3\n" + kR,
                  "w.yaml:2:3: physics.substep: unknown key (expected one of: control_dt, "
-                 "substeps)"},
+                 "substeps, obstacle_substep_sync)"},
         BadWorld{"UnknownRobotKey", kR + "    speed: 1\n",
                  "w.yaml:4:5: robots[0].speed: unknown key (expected one of: name, pose, mass,"},
         BadWorld{"DuplicateKey", "physics: {}\n" + kR + "physics: {}\n",
@@ -364,6 +365,7 @@ TEST(WorldYamlTest, RoundTripKeepsEveryBitOfAwkwardValues) {
   WorldConfig c;
   c.physics.control_dt = 1.0 / 30.0;
   c.physics.substeps = 7;
+  c.physics.obstacle_substep_sync = true;
   c.workspace.half_extent = {std::numbers::pi, 1e-3 + 3.0};
   c.sensor.range = 0.1 + 0.2;  // 0.30000000000000004
   c.sensor.pad_distance = -1.5;

@@ -1,0 +1,41 @@
+# SAC-LSTM follower training (thesis Section 4.4.3, Table 4.8): the follower tracks a slot d_ref =
+# 1 m behind a leader that drives through the leader's Table 4.7 world (Eq. 3.13-3.16).
+# Observation Eq. 4.18, reward Eq. 4.19-4.29, success = leader parked within 0.1 m and follower
+# within 0.05 m of its slot, 600 steps; follower-frame error beyond +-5 m ends the episode.
+# Deployment: follower_deploy.yaml.
+name: follower_train
+description: Section 4.4.3 follower training behind a leader among the Table 4.7 obstacles
+env: follower
+config:
+  leader:                    # the leader's world and start distribution (Section 4.4.2)
+    world:
+      workspace: {half_extent: [10, 10]}
+      robots:
+        - name: leader
+          pose: [0, 0, 0]
+      obstacles:             # Table 4.7
+        - {center: [-4.0, 2.0], radius: 0.75, motion: linear, velocity: [0.50, 0.00]}   # 1
+        - {center: [2.0, -4.0], radius: 0.50, motion: linear, velocity: [0.00, 0.25]}   # 2
+        - {center: [5.0, 5.0], radius: 0.35}    # 3
+        - {center: [-4.0, -2.0], radius: 0.20}  # 4
+        - {center: [3.0, -3.0], radius: 0.80}   # 5
+    start_radius: 9.0
+    obstacle_jitter: 1.0
+  follower: {name: follower, radius: 0.10, mass: 1.0, inertia: 0.005}   # Table 4.2 robot
+  slot: [-1.0, 0.0]          # m, leader frame: d_ref = 1 m behind (Eq. 3.13)
+  max_steps: 600             # Table 4.8
+  spawn_radius: 2.0          # m, follower start within this of its slot (SPEC §5)
+  spawn_heading_spread: 0.7853981633974483   # rad, leader heading +- pi/4
+  spawn_min_clearance: 0.5   # m
+  reward:                    # Eq. 4.20-4.29
+    joint_success: 5000.0
+    slot_tolerance: 0.05     # m
+    boundary: -2000.0
+    relative_bound: 5.0      # m
+    collision: -2500.0
+encoder: {kind: nearest_rows, rows: 5, scale: 10.0}
+# The thesis drives the leader with the trained leader policy in inference. Until the agents
+# module provides controllers and policy files, the leader is open-loop: a constant 30 % forward
+# force, which ends episodes as truncated `leader_failed` when it reaches a bound or an obstacle.
+leader_policy: {kind: constant, action: [0.3, 0.0]}
+evaluation: {episodes: 10, seed: 4430}

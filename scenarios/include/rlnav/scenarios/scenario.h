@@ -1,0 +1,153 @@
+// Scenario files: one experiment as a YAML file (keys, units, defaults and inheritance in
+// docs/scenarios.md). A scenario names the env kind and holds its whole config (the env structs of
+// rlnav::env, every field a key, the struct defaults for keys left out), the encoder the envs
+// observe obstacles through, the leader's policy for the follower and formation envs, and the
+// evaluation protocol. Loading is strict: unknown keys, wrong types, missing required keys and
+// out-of-range values are InputErrors "file:line:column: key.path: expected ..., got ...".
+//
+// The named builders turn a scenario into envs, so that the tests, benchmarks, examples and the
+// `rlnav` command line share one description of each experiment:
+//
+//   const Scenario s = LoadScenarioByName("leader_deploy");  // scenarios/leader_deploy.yaml
+//   std::unique_ptr<Env> env = MakeEnv(s);
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rlnav/env/follower_env.h"
+#include "rlnav/env/formation_env.h"
+#include "rlnav/env/gym.h"
+#include "rlnav/env/leader_env.h"
+#include "rlnav/env/navigation_env.h"
+
+namespace rlnav {
+
+/// The env a scenario builds (SPEC §5).
+enum class EnvKind { kNavigation, kLeader, kFollower, kFormation };
+
+/// "navigation", "leader", "follower", "formation".
+std::string_view ToString(EnvKind kind);
+
+/// The most obstacles a scenario world may hold. The edge sensor measures every obstacle with FCL
+/// at every step and sorts them, so a step costs O(n log n) in the obstacle count; 100 keeps a
+/// step of the densest world below a millisecond while leaving room for ten times the thesis's
+/// densest layout.
+inline constexpr int kMaxScenarioObstacles = 100;
+
+/// The ObservationEncoder the leader, follower and formation envs map the edge matrix with.
+struct EncoderSpec {
+  enum class Kind {
+    kNearestRows,  ///< rlnav::NearestRowsEncoder (learning-free; latent_dim = 3 * rows)
+  };
+  Kind kind = Kind::kNearestRows;
+  int rows = 5;         ///< nearest_rows: rows kept, 1 <= rows <= world.sensor.max_rows
+  double scale = 10.0;  ///< m, nearest_rows: every value is divided by this (> 0)
+};
+
+/// The Policy that drives the leader of the follower and formation envs.
+struct LeaderPolicySpec {
+  enum class Kind {
+    kConstant,  ///< the same action [a_F, a_T] at every step (an open-loop leader)
+  };
+  Kind kind = Kind::kConstant;
+  Eigen::Vector2d action{0.0, 0.0};  ///< constant: [a_F, a_T], each in [-1, 1]
+};
+
+/// How a scenario is evaluated: `episodes` episodes, episode i reset with seed seeds[i] if
+/// `seeds` is given and seed + i otherwise, and, for navigation and leader, started from
+/// starts[i] if `starts` is given (Table 5.1's fixed unseen starts).
+struct EvaluationSpec {
+  int episodes = 10;                 ///< >= 1 (Table 4.4: 10 evaluation episodes)
+  std::uint64_t seed = 1;            ///< first seed when `seeds` is empty
+  std::vector<std::uint64_t> seeds;  ///< empty, or one per episode
+  std::vector<Pose2> starts;         ///< empty, or one per episode: [x, y, theta] in m, m, rad
+
+  /// The reset seed of episode `episode` (0-based).
+  std::uint64_t SeedOf(int episode) const;
+};
+
+/// One experiment. Only the config of `kind` is used (and emitted); the others keep defaults.
+struct Scenario {
+  std::string name;         ///< defaults to the file's stem
+  std::string description;  ///< free text, may be empty
+  EnvKind kind = EnvKind::kNavigation;
+  NavigationConfig navigation;
+  LeaderConfig leader;
+  FollowerConfig follower;
+  FormationConfig formation;
+  EncoderSpec encoder;             ///< leader, follower, formation
+  LeaderPolicySpec leader_policy;  ///< follower, formation
+  EvaluationSpec evaluation;
+  /// The file it was loaded from (empty if built in code or parsed from text); informative only.
+  std::filesystem::path file;
+
+  /// The world of the active config (for follower and formation: the leader's world, to which
+  /// the envs add the follower robots).
+  const WorldConfig& world() const;
+};
+
+/// Throws std::invalid_argument "<key path>: <detail>" (the path as in the file, e.g.
+/// "config.world.obstacles[2].radius: expected a finite value > 0, got -1") if `scenario` cannot
+/// build its env. The env's own checks are used: the config is validated by rlnav::Validate and by
+/// constructing the env.
+void Validate(const Scenario& scenario);
+
+/// Parses scenario text; `file` names it in messages, and relative paths in it (`base`) are
+/// resolved against the directory of `file`.
+Scenario ParseScenario(std::string_view text, std::string file = "<string>");
+
+/// Loads the scenario file at `path`, following `base:` chains.
+Scenario LoadScenario(const std::filesystem::path& path);
+
+/// The YAML text of `scenario`: every key of its kind written explicitly (no `base`), numbers in
+/// shortest round-trip form, so that ParseScenario(EmitScenario(s)) gives s back. Throws
+/// std::invalid_argument if `scenario` does not pass Validate.
+std::string EmitScenario(const Scenario& scenario);
+
+/// Writes EmitScenario(scenario) to `path` atomically.
+void SaveScenario(const Scenario& scenario, const std::filesystem::path& path);
+
+// --- named scenarios ---
+
+/// The directory the built-in scenarios are read from: $RLNAV_SCENARIO_DIR if set, else the
+/// source tree's scenarios/ if it exists, else the installed share/rlnav/scenarios.
+std::filesystem::path ScenarioDirectory();
+
+/// Names (file stems) of the built-in scenarios, sorted.
+std::vector<std::string> BuiltinScenarioNames();
+
+/// The file of the built-in scenario `name`, e.g. "leader_deploy". Throws std::invalid_argument
+/// listing the built-in names if there is none.
+std::filesystem::path ScenarioPath(std::string_view name);
+
+/// LoadScenario(ScenarioPath(name)).
+Scenario BuiltinScenario(std::string_view name);
+
+/// A path (anything containing '/' or ending in .yaml or .yml) is loaded as a file, anything else
+/// as a built-in name: what `rlnav check SCENARIO` accepts.
+Scenario LoadScenarioByName(std::string_view path_or_name);
+
+// --- builders ---
+
+/// The scenario's encoder (for navigation, which observes no obstacles, still the one the section
+/// describes). Throws std::invalid_argument as Validate.
+std::shared_ptr<const ObservationEncoder> MakeEncoder(const Scenario& scenario);
+
+/// A factory of the scenario's leader policy.
+PolicyFactory MakeLeaderPolicy(const Scenario& scenario);
+
+/// The env of a single-agent scenario (navigation, leader, follower). Throws std::invalid_argument
+/// for a formation scenario (use MakeFormationEnv) and as Validate.
+std::unique_ptr<Env> MakeEnv(const Scenario& scenario);
+
+/// The env of a formation scenario. Throws std::invalid_argument for any other kind.
+std::unique_ptr<FormationEnv> MakeFormationEnv(const Scenario& scenario);
+
+}  // namespace rlnav

@@ -1,0 +1,578 @@
+#include "rlnav/scenarios/scenario.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "rlnav/io/file_io.h"
+#include "rlnav/scenarios/yaml_node.h"
+#include "scenario_fields.h"
+#include "world_yaml_internal.h"
+
+namespace rlnav {
+namespace {
+
+using internal::Field;
+using internal::FormatNumber;
+
+constexpr std::array<std::string_view, 4> kKindNames = {"navigation", "leader", "follower",
+                                                        "formation"};
+constexpr std::array<EnvKind, 4> kKinds = {EnvKind::kNavigation, EnvKind::kLeader,
+                                           EnvKind::kFollower, EnvKind::kFormation};
+constexpr std::array<std::string_view, 2> kSpawnNames = {"near_slots", "thesis"};
+constexpr std::array<FormationSpawn, 2> kSpawns = {FormationSpawn::kNearSlots,
+                                                   FormationSpawn::kThesis};
+constexpr std::array<std::string_view, 1> kEncoderKindNames = {"nearest_rows"};
+constexpr std::array<std::string_view, 1> kLeaderPolicyKindNames = {"constant"};
+
+constexpr std::array<std::string_view, 8> kTopLevelKeys = {
+    "name", "description", "base", "env", "config", "encoder", "leader_policy", "evaluation"};
+
+std::string Quote(std::string_view text) {
+  std::string out = "'";
+  out += text;
+  out += '\'';
+  return out;
+}
+
+// --- reading ---
+
+// The keys of `fields` (from `first` on) followed by `extra`.
+template <class S, std::size_t N>
+std::vector<std::string_view> KeysOf(const std::array<Field<S>, N>& fields,
+                                     std::initializer_list<std::string_view> extra,
+                                     std::size_t first = 0) {
+  std::vector<std::string_view> keys;
+  for (std::size_t i = first; i < N; ++i)
+    keys.push_back(fields[i].key);
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
+}
+
+template <class S, std::size_t N>
+void ReadFields(const YamlNode& node, const std::array<Field<S>, N>& fields, S* out,
+                std::size_t first = 0) {
+  for (std::size_t i = first; i < N; ++i) {
+    std::visit([&](auto member) { node.Get(fields[i].key, &(out->*member)); }, fields[i].member);
+  }
+}
+
+void ReadNavigationReward(const YamlNode& node, NavigationReward* out) {
+  node.CheckKeys(KeysOf(internal::kNavigationRewardFields, {}));
+  ReadFields(node, internal::kNavigationRewardFields, out);
+}
+
+void ReadLeaderReward(const YamlNode& node, LeaderReward* out) {
+  node.CheckKeys(KeysOf(internal::kLeaderRewardFields, {}));
+  ReadFields(node, internal::kLeaderRewardFields, out);
+}
+
+void ReadFollowerReward(const YamlNode& node, FollowerReward* out) {
+  node.CheckKeys(KeysOf(internal::kFollowerRewardFields, {}));
+  ReadFields(node, internal::kFollowerRewardFields, out);
+}
+
+void ReadNavigation(const YamlNode& node, NavigationConfig* out) {
+  node.CheckKeys(KeysOf(internal::kNavigationFields, {"world", "reward"}));
+  if (auto world = node.Find("world")) internal::ReadWorldInto(*world, &out->world);
+  ReadFields(node, internal::kNavigationFields, out);
+  if (auto reward = node.Find("reward")) ReadNavigationReward(*reward, &out->reward);
+}
+
+void ReadLeader(const YamlNode& node, LeaderConfig* out) {
+  node.CheckKeys(KeysOf(internal::kLeaderFields, {"world", "reward"}));
+  if (auto world = node.Find("world")) internal::ReadWorldInto(*world, &out->world);
+  ReadFields(node, internal::kLeaderFields, out);
+  if (auto reward = node.Find("reward")) ReadLeaderReward(*reward, &out->reward);
+}
+
+// `in_formation`: the section is a formation's `follower`, which has no slot and no step limit.
+void ReadFollower(const YamlNode& node, bool in_formation, FollowerConfig* out) {
+  const std::size_t first = in_formation ? internal::kFollowerFieldsNotInFormation : 0;
+  if (in_formation) {
+    for (std::size_t i = 0; i < first; ++i) {
+      const std::string_view key = internal::kFollowerFields[i].key;
+      if (node.Has(key)) {
+        node.FailKey(key,
+                     std::string("key does not apply to env 'formation' (use the formation's ") +
+                         (key == "slot" ? "`slots`" : "own `max_steps`") + ")");
+      }
+    }
+  }
+  node.CheckKeys(KeysOf(internal::kFollowerFields, {"leader", "follower", "reward"}, first));
+  if (auto leader = node.Find("leader")) ReadLeader(*leader, &out->leader);
+  if (auto body = node.Find("follower")) {
+    internal::ReadRobotInto(*body, /*require_name_and_pose=*/false, &out->follower);
+  }
+  ReadFields(node, internal::kFollowerFields, out, first);
+  if (auto reward = node.Find("reward")) ReadFollowerReward(*reward, &out->reward);
+}
+
+void ReadFormation(const YamlNode& node, FormationConfig* out) {
+  node.CheckKeys(KeysOf(internal::kFormationFields, {"follower", "slots", "spawn"}));
+  if (auto follower = node.Find("follower")) ReadFollower(*follower, true, &out->follower);
+  if (auto slots = node.Find("slots")) {
+    out->slots.clear();
+    slots->ForEachListItem([out](const YamlNode& item, std::size_t) {
+      out->slots.push_back(item.As<Eigen::Vector2d>());
+    });
+  }
+  if (auto spawn = node.Find("spawn")) out->spawn = kSpawns[spawn->AsChoice(kSpawnNames)];
+  ReadFields(node, internal::kFormationFields, out);
+}
+
+void ReadEncoder(const YamlNode& node, EncoderSpec* out) {
+  node.CheckKeys({"kind", "rows", "scale"});
+  if (auto kind = node.Find("kind")) {
+    kind->AsChoice(kEncoderKindNames);
+    out->kind = EncoderSpec::Kind::kNearestRows;
+  }
+  node.Get("rows", &out->rows);
+  node.Get("scale", &out->scale);
+}
+
+void ReadLeaderPolicy(const YamlNode& node, LeaderPolicySpec* out) {
+  node.CheckKeys({"kind", "action"});
+  node.Require("kind").AsChoice(kLeaderPolicyKindNames);
+  out->kind = LeaderPolicySpec::Kind::kConstant;
+  const auto action = node.Require("action").AsNumbers<2>("[a_F, a_T]");
+  out->action = {action[0], action[1]};
+}
+
+std::uint64_t ReadSeed(const YamlNode& node) {
+  const long value = node.As<long>();
+  if (value < 0) node.FailExpected("an integer >= 0");
+  return static_cast<std::uint64_t>(value);
+}
+
+void ReadEvaluation(const YamlNode& node, EnvKind kind, EvaluationSpec* out) {
+  node.CheckKeys({"episodes", "seed", "seeds", "starts"});
+  node.Get("episodes", &out->episodes);
+  if (auto seed = node.Find("seed")) out->seed = ReadSeed(*seed);
+  if (auto seeds = node.Find("seeds")) {
+    out->seeds.clear();
+    seeds->ForEachListItem(
+        [out](const YamlNode& item, std::size_t) { out->seeds.push_back(ReadSeed(item)); });
+  }
+  if (auto starts = node.Find("starts")) {
+    if (kind != EnvKind::kNavigation && kind != EnvKind::kLeader) {
+      node.FailKey("starts", "key does not apply to env '" + std::string(ToString(kind)) +
+                                 "' (fixed starts are for navigation and leader)");
+    }
+    out->starts.clear();
+    starts->ForEachListItem([out](const YamlNode& item, std::size_t) {
+      const auto pose = item.AsNumbers<3>("[x, y, theta]");
+      out->starts.push_back(Pose2{pose[0], pose[1], pose[2]});
+    });
+  }
+}
+
+// --- emitting ---
+
+void EmitNumber(YAML::Emitter& out, double value) {
+  out << FormatNumber(value);
+}
+
+void EmitVector2(YAML::Emitter& out, const Eigen::Vector2d& v) {
+  out << YAML::Flow << YAML::BeginSeq << FormatNumber(v.x()) << FormatNumber(v.y()) << YAML::EndSeq;
+}
+
+template <class S, std::size_t N>
+void EmitFields(YAML::Emitter& out, const std::array<Field<S>, N>& fields, const S& value,
+                std::size_t first = 0) {
+  for (std::size_t i = first; i < N; ++i) {
+    out << YAML::Key << std::string(fields[i].key) << YAML::Value;
+    std::visit(
+        [&](auto member) {
+          const auto& v = value.*member;
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, double>) {
+            EmitNumber(out, v);
+          } else if constexpr (std::is_same_v<T, int>) {
+            out << v;
+          } else if constexpr (std::is_same_v<T, bool>) {
+            out << (v ? "true" : "false");
+          } else {
+            EmitVector2(out, v);
+          }
+        },
+        fields[i].member);
+  }
+}
+
+template <class S, std::size_t N>
+void EmitFieldMap(YAML::Emitter& out, const char* key, const std::array<Field<S>, N>& fields,
+                  const S& value) {
+  out << YAML::Key << key << YAML::Value << YAML::BeginMap;
+  EmitFields(out, fields, value);
+  out << YAML::EndMap;
+}
+
+void EmitLeader(YAML::Emitter& out, const LeaderConfig& c) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "world" << YAML::Value;
+  internal::EmitWorld(out, c.world);
+  EmitFields(out, internal::kLeaderFields, c);
+  EmitFieldMap(out, "reward", internal::kLeaderRewardFields, c.reward);
+  out << YAML::EndMap;
+}
+
+void EmitFollower(YAML::Emitter& out, const FollowerConfig& c, bool in_formation) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "leader" << YAML::Value;
+  EmitLeader(out, c.leader);
+  out << YAML::Key << "follower" << YAML::Value;
+  internal::EmitRobot(out, c.follower);
+  EmitFields(out, internal::kFollowerFields, c,
+             in_formation ? internal::kFollowerFieldsNotInFormation : 0);
+  EmitFieldMap(out, "reward", internal::kFollowerRewardFields, c.reward);
+  out << YAML::EndMap;
+}
+
+void EmitConfig(YAML::Emitter& out, const Scenario& s) {
+  out << YAML::Key << "config" << YAML::Value;
+  switch (s.kind) {
+    case EnvKind::kNavigation:
+      out << YAML::BeginMap;
+      out << YAML::Key << "world" << YAML::Value;
+      internal::EmitWorld(out, s.navigation.world);
+      EmitFields(out, internal::kNavigationFields, s.navigation);
+      EmitFieldMap(out, "reward", internal::kNavigationRewardFields, s.navigation.reward);
+      out << YAML::EndMap;
+      break;
+    case EnvKind::kLeader:
+      EmitLeader(out, s.leader);
+      break;
+    case EnvKind::kFollower:
+      EmitFollower(out, s.follower, false);
+      break;
+    case EnvKind::kFormation:
+      out << YAML::BeginMap;
+      out << YAML::Key << "follower" << YAML::Value;
+      EmitFollower(out, s.formation.follower, true);
+      out << YAML::Key << "slots" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (const Eigen::Vector2d& slot : s.formation.slots)
+        EmitVector2(out, slot);
+      out << YAML::EndSeq;
+      out << YAML::Key << "spawn" << YAML::Value
+          << std::string(kSpawnNames[s.formation.spawn == FormationSpawn::kThesis ? 1 : 0]);
+      EmitFields(out, internal::kFormationFields, s.formation);
+      out << YAML::EndMap;
+      break;
+  }
+}
+
+// --- layered loading ---
+
+// One file of a `base:` chain, base-most first.
+struct Layer {
+  YamlDocument document;
+  YamlNode root;
+};
+
+std::filesystem::path Directory(const std::string& file) {
+  return std::filesystem::path(file).parent_path();
+}
+
+// The canonical form of `path` for cycle detection (the lexical one if it does not exist).
+std::filesystem::path Canonical(const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+  if (ec) return std::filesystem::absolute(path).lexically_normal();
+  return canonical;
+}
+
+// Appends the layers of the chain that ends in `document` (base-most first). `chain` holds the
+// canonical paths of the files that extend this one, for cycle detection.
+void CollectLayers(YamlDocument document, std::vector<std::filesystem::path>* chain,
+                   std::vector<Layer>* layers) {
+  const YamlNode root = document.root();
+  if (!root.IsMap()) root.FailExpected("a map (a scenario file)");
+  root.CheckKeys(kTopLevelKeys);
+  if (auto base = root.Find("base")) {
+    const std::string text = base->As<std::string>();
+    if (text.empty()) base->FailExpected("the path of a scenario file");
+    std::filesystem::path path = text;
+    if (path.is_relative()) path = Directory(document.file()) / path;
+    const std::filesystem::path canonical = Canonical(path);
+    for (std::size_t i = 0; i < chain->size(); ++i) {
+      if ((*chain)[i] != canonical) continue;
+      std::string cycle;
+      for (std::size_t j = i; j < chain->size(); ++j) {
+        cycle += (*chain)[j].filename().string();
+        cycle += " -> ";
+      }
+      cycle += canonical.filename().string();
+      base->Fail("base cycle: " + cycle);
+    }
+    std::optional<YamlDocument> base_document;
+    try {
+      base_document = YamlDocument::Parse(ReadTextFile(path), path.lexically_normal().string());
+    } catch (const InputError& e) {
+      // A base that cannot be read is reported where it is named; errors inside it stay there.
+      if (e.location().line != 0) throw;
+      base->Fail("cannot read base scenario: " + e.detail());
+    }
+    chain->push_back(canonical);
+    CollectLayers(std::move(*base_document), chain, layers);
+    chain->pop_back();
+  }
+  layers->push_back(Layer{document, root});
+}
+
+// The node at `path` below `root` as far as the document has it, and whether the layer set the
+// value at `path` (a scalar or a list on the way replaces whatever the layers below had).
+struct PathMatch {
+  std::size_t length = 0;
+  bool owns = false;
+};
+
+PathMatch MatchPath(const YamlNode& root, std::string_view path) {
+  PathMatch match;
+  YamlNode node = root;
+  std::size_t pos = 0;
+  while (pos < path.size()) {
+    if (node.IsScalar() || node.IsList()) {
+      match.owns = true;
+      if (!node.IsList()) return match;
+    }
+    std::size_t end = path.find_first_of(".[", path[pos] == '[' ? pos + 1 : pos);
+    if (end == std::string_view::npos) end = path.size();
+    if (path[pos] == '[') {
+      const std::size_t close = path.find(']', pos);
+      if (!node.IsList() || close == std::string_view::npos) return match;
+      std::size_t index = 0;
+      for (std::size_t i = pos + 1; i < close; ++i)
+        index = index * 10 + static_cast<std::size_t>(path[i] - '0');
+      if (index >= node.size()) return match;
+      node = node.At(index);
+      end = close + 1;
+    } else {
+      if (!node.IsMap()) return match;
+      std::optional<YamlNode> child = node.Find(path.substr(pos, end - pos));
+      if (!child) return match;
+      node = *child;
+    }
+    match.length = end;
+    pos = end < path.size() && path[end] == '.' ? end + 1 : end;
+  }
+  match.owns = true;
+  return match;
+}
+
+// Reports a Validate error "<path>: <detail>" in the layer whose value it concerns: the topmost
+// layer that set the value (or replaced a list or scalar on its path), else the one holding most
+// of the path.
+[[noreturn]] void RethrowInLayers(const std::invalid_argument& error,
+                                  const std::vector<Layer>& layers) {
+  const std::string_view message = error.what();
+  const std::size_t colon = message.find(": ");
+  const std::string_view field = message.substr(0, colon);
+  const YamlNode& top = layers.back().root;
+  if (colon == std::string_view::npos || field.empty() ||
+      field.find_first_of(" \t'\"") != std::string_view::npos) {
+    top.Fail(std::string(message));
+  }
+  const Layer* best = &layers.back();
+  std::size_t best_length = 0;
+  for (auto it = layers.rbegin(); it != layers.rend(); ++it) {
+    const PathMatch match = MatchPath(it->root, field);
+    if (match.owns) {
+      best = &*it;
+      break;
+    }
+    if (match.length > best_length) {
+      best = &*it;
+      best_length = match.length;
+    }
+  }
+  best->root.FailAt(field, std::string(message.substr(colon + 2)));
+}
+
+Scenario ReadLayers(const std::vector<Layer>& layers) {
+  const YamlNode& top = layers.back().root;
+  Scenario s;
+  // The kind: every layer that names it must agree.
+  std::optional<EnvKind> kind;
+  std::string kind_file;
+  for (const Layer& layer : layers) {
+    if (auto env = layer.root.Find("env")) {
+      const EnvKind k = kKinds[env->AsChoice(kKindNames)];
+      if (kind && *kind != k) {
+        env->Fail("expected '" + std::string(ToString(*kind)) + "' (the env of the base " +
+                  kind_file + "), got " + env->Describe());
+      }
+      kind = k;
+      kind_file = Quote(layer.document.file());
+    }
+  }
+  if (!kind) throw InputError(top.location(), "env", "missing required key");
+  s.kind = *kind;
+
+  for (const Layer& layer : layers) {
+    const YamlNode& root = layer.root;
+    if (auto config = root.Find("config")) {
+      switch (s.kind) {
+        case EnvKind::kNavigation:
+          ReadNavigation(*config, &s.navigation);
+          break;
+        case EnvKind::kLeader:
+          ReadLeader(*config, &s.leader);
+          break;
+        case EnvKind::kFollower:
+          ReadFollower(*config, false, &s.follower);
+          break;
+        case EnvKind::kFormation:
+          ReadFormation(*config, &s.formation);
+          break;
+      }
+    }
+    if (auto encoder = root.Find("encoder")) {
+      if (s.kind == EnvKind::kNavigation) {
+        root.FailKey("encoder",
+                     "key does not apply to env 'navigation' (it observes no obstacles)");
+      }
+      ReadEncoder(*encoder, &s.encoder);
+    }
+    if (auto policy = root.Find("leader_policy")) {
+      if (s.kind != EnvKind::kFollower && s.kind != EnvKind::kFormation) {
+        root.FailKey("leader_policy", "key does not apply to env '" +
+                                          std::string(ToString(s.kind)) +
+                                          "' (only follower and formation have a scripted leader)");
+      }
+      ReadLeaderPolicy(*policy, &s.leader_policy);
+    }
+    if (auto evaluation = root.Find("evaluation")) {
+      ReadEvaluation(*evaluation, s.kind, &s.evaluation);
+    }
+  }
+  // Name and description describe the file itself and are not inherited.
+  if (!top.Get("name", &s.name)) {
+    s.name = std::filesystem::path(layers.back().document.file()).stem().string();
+  }
+  top.Get("description", &s.description);
+  if (s.name.empty()) {
+    top.Require("name").FailExpected("a non-empty name");
+  }
+  try {
+    Validate(s);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    RethrowInLayers(e, layers);
+  }
+  return s;
+}
+
+Scenario LoadDocument(YamlDocument document) {
+  std::vector<std::filesystem::path> chain;
+  if (!document.file().empty() && document.file().front() != '<')
+    chain.push_back(Canonical(document.file()));
+  std::vector<Layer> layers;
+  CollectLayers(std::move(document), &chain, &layers);
+  return ReadLayers(layers);
+}
+
+}  // namespace
+
+std::string_view ToString(EnvKind kind) {
+  for (std::size_t i = 0; i < kKinds.size(); ++i) {
+    if (kKinds[i] == kind) return kKindNames[i];
+  }
+  return "?";
+}
+
+std::uint64_t EvaluationSpec::SeedOf(int episode) const {
+  if (episode >= 0 && static_cast<std::size_t>(episode) < seeds.size()) {
+    return seeds[static_cast<std::size_t>(episode)];
+  }
+  return seed + static_cast<std::uint64_t>(episode);
+}
+
+const WorldConfig& Scenario::world() const {
+  switch (kind) {
+    case EnvKind::kNavigation:
+      return navigation.world;
+    case EnvKind::kLeader:
+      return leader.world;
+    case EnvKind::kFollower:
+      return follower.leader.world;
+    case EnvKind::kFormation:
+      return formation.follower.leader.world;
+  }
+  return navigation.world;
+}
+
+Scenario ParseScenario(std::string_view text, std::string file) {
+  Scenario s = LoadDocument(YamlDocument::Parse(text, std::move(file)));
+  return s;
+}
+
+Scenario LoadScenario(const std::filesystem::path& path) {
+  Scenario s = LoadDocument(YamlDocument::Load(path));
+  s.file = path;
+  return s;
+}
+
+std::string EmitScenario(const Scenario& s) {
+  Validate(s);
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << s.name;
+  out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << s.description;
+  out << YAML::Key << "env" << YAML::Value << std::string(ToString(s.kind));
+  EmitConfig(out, s);
+  if (s.kind != EnvKind::kNavigation) {
+    out << YAML::Key << "encoder" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "kind" << YAML::Value << std::string(kEncoderKindNames[0]);
+    out << YAML::Key << "rows" << YAML::Value << s.encoder.rows;
+    out << YAML::Key << "scale" << YAML::Value << FormatNumber(s.encoder.scale);
+    out << YAML::EndMap;
+  }
+  if (s.kind == EnvKind::kFollower || s.kind == EnvKind::kFormation) {
+    out << YAML::Key << "leader_policy" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "kind" << YAML::Value << std::string(kLeaderPolicyKindNames[0]);
+    out << YAML::Key << "action" << YAML::Value;
+    EmitVector2(out, s.leader_policy.action);
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "evaluation" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "episodes" << YAML::Value << s.evaluation.episodes;
+  out << YAML::Key << "seed" << YAML::Value << s.evaluation.seed;
+  out << YAML::Key << "seeds" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (std::uint64_t seed : s.evaluation.seeds)
+    out << seed;
+  out << YAML::EndSeq;
+  if (s.kind == EnvKind::kNavigation || s.kind == EnvKind::kLeader) {
+    out << YAML::Key << "starts" << YAML::Value << YAML::BeginSeq;
+    for (const Pose2& p : s.evaluation.starts) {
+      out << YAML::Flow << YAML::BeginSeq << FormatNumber(p.x) << FormatNumber(p.y)
+          << FormatNumber(p.theta) << YAML::EndSeq;
+    }
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  if (!out.good()) {
+    throw std::logic_error("EmitScenario: yaml-cpp emitter error: " + out.GetLastError());
+  }
+  std::string text = out.c_str();
+  text += '\n';
+  return text;
+}
+
+void SaveScenario(const Scenario& scenario, const std::filesystem::path& path) {
+  WriteFileAtomically(path, EmitScenario(scenario));
+}
+
+}  // namespace rlnav
