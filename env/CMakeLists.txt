@@ -6,6 +6,7 @@ set_target_properties(rlnav_env PROPERTIES EXPORT_NAME env OUTPUT_NAME rlnav_env
 target_include_directories(rlnav_env PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(rlnav_env PUBLIC ${RLNAV_EIGEN_ABI_DEFINITIONS})
 target_link_libraries(rlnav_env
   PUBLIC Eigen3::Eigen Threads::Threads rlnav::io
   PRIVATE rlnav::bullet fcl $<BUILD_INTERFACE:rlnav_build_flags>)

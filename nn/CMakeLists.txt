@@ -16,6 +16,7 @@ set_target_properties(rlnav_nn PROPERTIES EXPORT_NAME nn)
 target_include_directories(rlnav_nn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+target_compile_definitions(rlnav_nn PUBLIC ${RLNAV_EIGEN_ABI_DEFINITIONS})
 target_link_libraries(rlnav_nn PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:rlnav_build_flags>)
 
 install(TARGETS rlnav_nn EXPORT rlnavTargets

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the build tree into a scratch prefix, then configures, builds and runs the consumer.
+# Installs the build tree into a scratch prefix, then configures, builds and runs the consumer
+# programs: a World check and the README's example (which must reach the goal).
 set -euo pipefail
 build_dir=$1
 work=$2
@@ -7,6 +8,7 @@ src=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work"
 cmake --install "$build_dir" --prefix "$work/prefix" >/dev/null
 cmake -S "$src" -B "$work/build" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
-  -DCMAKE_BUILD_TYPE=Release >/dev/null
+  -DCMAKE_BUILD_TYPE=Release -DRLNAV_EXAMPLES_DIR="$src/../../examples" >/dev/null
 cmake --build "$work/build" >/dev/null
 "$work/build/consumer"
+"$work/build/navigate"
