@@ -1,0 +1,140 @@
+// `VectorEnv`: N copies of an Env stepped in lock-step by a fixed pool of threads into one
+// preallocated batch, with Gymnasium (>= 1.0) next-step autoreset. See docs/vector_env.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rlnav/env/gym.h"
+
+namespace rlnav {
+
+/// One flag per env: byte-sized elements, so that threads writing neighbouring envs never share
+/// a memory location (unlike std::vector<bool>).
+using FlagVector = Eigen::Array<bool, Eigen::Dynamic, 1>;
+
+/// Configuration of a VectorEnv.
+struct VectorEnvConfig {
+  int num_envs = 8;     ///< N, the number of env copies (>= 1)
+  int num_threads = 1;  ///< threads that step the envs, the caller's included (>= 1); values
+                        ///< above num_envs are lowered to num_envs. 1 = no worker threads.
+  /// Rounds a waiting thread busy-polls (with a CPU pause) before it blocks on a condition
+  /// variable; a round is one CPU pause, about 20 ns on the development machine (AMD EPYC).
+  /// 0 = block at once (kindest to a loaded machine).
+  int spin_rounds = 1000;
+};
+
+/// Makes the env of index i (0-based) for a VectorEnv.
+using EnvFactory = std::function<std::unique_ptr<Env>(int index)>;
+
+/// N copies of an Env, stepped in lock-step into one batch.
+///
+/// Threads: `num_threads - 1` workers are created in the constructor and joined in the
+/// destructor; the calling thread steps the first share itself. Env i is always stepped by the
+/// same thread (a static partition into contiguous ranges), and envs share nothing mutable, so
+/// the batch is bit-identical whatever the thread count. Encoders shared between copies must be
+/// const-thread-safe (ObservationEncoder's contract). A VectorEnv itself is used from one thread.
+///
+/// Autoreset (Gymnasium >= 1.0 "next-step"): when env i ends at step t (terminated or
+/// truncated), step t reports its final observation, reward, flags and info, and the env is not
+/// reset yet. At step t + 1 its action is ignored (not even validated), it is reset without a
+/// seed (its RNG continues), and the batch holds the reset observation and the reset info, with
+/// reward 0, terminated = truncated = false and autoreset()[i] = true. So a transition
+/// (obs_t, action_t, obs_{t+1}) of env i is genuine exactly when autoreset()[i] is false after
+/// step t + 1.
+///
+/// Allocation: the batch is allocated in the constructor; after the first Step, Reset and Step
+/// allocate nothing of their own. An env's reset (Reset, or an autoreset inside Step) allocates
+/// what that env's ResetInto does (the physics envs rebuild their bodies); plain steps of
+/// `navigation` allocate nothing (tested).
+class VectorEnv {
+ public:
+  /// N copies made with `prototype.Clone()` (the prototype itself is not used afterwards).
+  VectorEnv(const Env& prototype, const VectorEnvConfig& config);
+  /// N envs made by `factory(i)`, i = 0..N-1. All must have the same observation and action
+  /// sizes; throws std::invalid_argument naming the first env that differs or is null.
+  VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config);
+  /// Stops and joins the worker threads.
+  ~VectorEnv();
+  VectorEnv(const VectorEnv&) = delete;
+  VectorEnv& operator=(const VectorEnv&) = delete;
+
+  int num_envs() const { return num_envs_; }
+  /// Threads stepping the envs, the caller included (config.num_threads clamped to [1, N]).
+  int num_threads() const { return num_threads_; }
+  /// The space of one env's observation (env 0's).
+  const Box& single_observation_space() const;
+  /// The space of one env's action (env 0's): [-1, 1]^2 for rlnav's envs.
+  const Box& single_action_space() const;
+  /// Env i, for configuration between steps (e.g. NavigationEnv::SetNextStart). Calling its
+  /// Reset or Step directly bypasses the batch and its autoreset bookkeeping.
+  Env& env(int i);
+  const Env& env(int i) const;
+
+  /// Resets every env: with a seed, env i gets `seed + i` (mod 2^64); without, every env
+  /// continues its own RNG. The batch then holds the reset observations and infos, rewards 0,
+  /// all flags false.
+  void Reset(std::optional<std::uint64_t> seed = std::nullopt);
+
+  /// Steps every env with its column of `actions` ((action size x N), column i for env i; a
+  /// column-major matrix binds without a copy). Envs that ended at the previous step are reset
+  /// instead (see the class comment).
+  ///
+  /// Throws std::logic_error before the first Reset; std::invalid_argument if `actions` has the
+  /// wrong shape or a non-finite value in the column of an env that is stepped (the message names
+  /// the env index); these are checked before any env moves. If an env throws anyway, every
+  /// other env is still stepped normally, the failed env's entry reads as a truncated ending
+  /// (reward 0, its previous observation, info.reason = kNumerical) so that it is reset at the
+  /// next step, and the exception of the lowest-indexed failed env is rethrown after the step.
+  void Step(const Eigen::Ref<const Eigen::MatrixXd>& actions);
+
+  /// (observation size x N): column i is env i's latest observation.
+  const Eigen::MatrixXd& observations() const { return observations_; }
+  /// (N): the last step's rewards.
+  const Eigen::VectorXd& rewards() const { return rewards_; }
+  /// (N): env i's episode ended at the last step by success, collision or boundary.
+  const FlagVector& terminated() const { return terminated_; }
+  /// (N): env i's episode ended at the last step by a limit or a failure.
+  const FlagVector& truncated() const { return truncated_; }
+  /// (N): env i was reset by the last Step (its action was ignored; reward 0, flags false).
+  const FlagVector& autoreset() const { return autoreset_; }
+  /// (N): env i's info of the last step (its reset info if it was reset).
+  std::span<const Info> infos() const { return infos_; }
+
+ private:
+  struct Slot;
+  class Pool;
+  enum class Job { kReset, kStep };
+
+  void Init(const EnvFactory& factory, const VectorEnvConfig& config);
+  void Run(Job job);          // runs `job` on every env, on all threads; rethrows an env's error
+  void RunRange(int thread);  // the envs of one thread
+  void RunOne(int i);         // one env of the current job; never throws
+
+  int num_envs_ = 0;
+  int num_threads_ = 1;
+  std::unique_ptr<Slot[]> slots_;
+  Eigen::MatrixXd observations_;
+  Eigen::VectorXd rewards_;
+  FlagVector terminated_;
+  FlagVector truncated_;
+  FlagVector autoreset_;
+  std::vector<Info> infos_;
+  bool ready_ = false;  // Reset has been called
+
+  // The job being run: read by the workers between the pool's start and finish barriers.
+  Job job_ = Job::kStep;
+  std::optional<std::uint64_t> seed_;
+  const Eigen::Ref<const Eigen::MatrixXd>* actions_ = nullptr;
+
+  std::unique_ptr<Pool> pool_;  // last: joined first on destruction
+};
+
+}  // namespace rlnav

@@ -1,0 +1,318 @@
+#include "rlnav/env/vector_env.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+
+namespace rlnav {
+namespace {
+
+// Tells the core that this is a spin-wait (saves power, frees the sibling hyper-thread).
+inline void CpuPause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
+std::string Shape(Eigen::Index rows, Eigen::Index cols) {
+  std::string s = "(";
+  s += std::to_string(rows);
+  s += " x ";
+  s += std::to_string(cols);
+  s += ")";
+  return s;
+}
+
+}  // namespace
+
+// Per-env state. Aligned to a cache line so that threads stepping neighbouring envs do not
+// write to the same line.
+struct alignas(64) VectorEnv::Slot {
+  std::unique_ptr<Env> env;
+  ResetResult reset;
+  StepResult step;
+  bool needs_reset = true;   // the episode ended (or never started): reset at the next Step
+  std::exception_ptr error;  // set by RunOne, collected by Run on the calling thread
+};
+
+// A fixed set of worker threads released by a generation counter. Waiting threads spin for
+// `spin_rounds` pauses, then block on a condition variable; the counter and the pending count are
+// changed under the mutex whenever a thread may be blocked on it, so no wake-up is lost.
+class VectorEnv::Pool {
+ public:
+  Pool(VectorEnv* owner, int threads, int spin_rounds) : owner_(owner), spin_rounds_(spin_rounds) {
+    workers_.reserve(static_cast<std::size_t>(threads - 1));
+    try {
+      for (int t = 1; t < threads; ++t)
+        workers_.emplace_back([this, t] { Loop(t); });
+    } catch (...) {
+      Stop();
+      throw;
+    }
+  }
+  ~Pool() { Stop(); }
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+
+  // Runs owner_->RunRange(t) for every thread t (0 on the caller) and returns when all are done.
+  void RunAll() {
+    if (workers_.empty()) {
+      owner_->RunRange(0);
+      return;
+    }
+    pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
+    {
+      // The release publishes the job (owner_'s job_, seed_, actions_) to the workers.
+      std::lock_guard<std::mutex> lock(mutex_);
+      generation_.fetch_add(1, std::memory_order_release);
+    }
+    start_.notify_all();
+    owner_->RunRange(0);
+    for (int k = 0; k < spin_rounds_ && pending_.load(std::memory_order_acquire) != 0; ++k)
+      CpuPause();
+    if (pending_.load(std::memory_order_acquire) != 0) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
+    }
+  }
+
+ private:
+  void Loop(int thread) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      std::uint64_t g = generation_.load(std::memory_order_acquire);
+      for (int k = 0; g == seen && k < spin_rounds_; ++k) {
+        CpuPause();
+        g = generation_.load(std::memory_order_acquire);
+      }
+      if (g == seen) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        start_.wait(lock, [&] {
+          g = generation_.load(std::memory_order_acquire);
+          return g != seen;
+        });
+      }
+      seen = g;
+      if (stop_.load(std::memory_order_acquire)) return;
+      owner_->RunRange(thread);
+      // The release publishes this thread's results to the caller.
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_.notify_one();
+      }
+    }
+  }
+
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_.store(true, std::memory_order_release);
+      generation_.fetch_add(1, std::memory_order_release);
+    }
+    start_.notify_all();
+    for (std::thread& w : workers_)
+      w.join();
+    workers_.clear();
+  }
+
+  VectorEnv* owner_;
+  int spin_rounds_;
+  std::mutex mutex_;
+  std::condition_variable start_;
+  std::condition_variable done_;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> workers_;  // last: started after every field above exists
+};
+
+VectorEnv::VectorEnv(const Env& prototype, const VectorEnvConfig& config) {
+  Init([&prototype](int) { return prototype.Clone(); }, config);
+}
+
+VectorEnv::VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config) {
+  Init(factory, config);
+}
+
+VectorEnv::~VectorEnv() = default;
+
+void VectorEnv::Init(const EnvFactory& factory, const VectorEnvConfig& config) {
+  if (config.num_envs < 1) {
+    throw std::invalid_argument("vector env: num_envs: expected >= 1, got " +
+                                std::to_string(config.num_envs));
+  }
+  if (config.num_threads < 1) {
+    throw std::invalid_argument("vector env: num_threads: expected >= 1, got " +
+                                std::to_string(config.num_threads));
+  }
+  if (config.spin_rounds < 0) {
+    throw std::invalid_argument("vector env: spin_rounds: expected >= 0, got " +
+                                std::to_string(config.spin_rounds));
+  }
+  if (!factory) throw std::invalid_argument("vector env: factory: expected a callable, got none");
+  num_envs_ = config.num_envs;
+  num_threads_ = std::min(config.num_threads, config.num_envs);
+  slots_ = std::make_unique<Slot[]>(static_cast<std::size_t>(num_envs_));
+  for (int i = 0; i < num_envs_; ++i) {
+    slots_[i].env = factory(i);
+    const std::string where = "vector env: env " + std::to_string(i);
+    if (!slots_[i].env) throw std::invalid_argument(where + ": the factory returned null");
+    if (i == 0) continue;
+    const Env& first = *slots_[0].env;
+    const Env& e = *slots_[i].env;
+    if (e.observation_space().size() != first.observation_space().size()) {
+      throw std::invalid_argument(where + ": observation size: expected " +
+                                  std::to_string(first.observation_space().size()) +
+                                  " (env 0), got " + std::to_string(e.observation_space().size()));
+    }
+    if (e.action_space().size() != first.action_space().size()) {
+      throw std::invalid_argument(where + ": action size: expected " +
+                                  std::to_string(first.action_space().size()) + " (env 0), got " +
+                                  std::to_string(e.action_space().size()));
+    }
+  }
+  const Eigen::Index obs_dim = slots_[0].env->observation_space().size();
+  observations_ = Eigen::MatrixXd::Zero(obs_dim, num_envs_);
+  rewards_ = Eigen::VectorXd::Zero(num_envs_);
+  terminated_ = FlagVector::Constant(num_envs_, false);
+  truncated_ = FlagVector::Constant(num_envs_, false);
+  autoreset_ = FlagVector::Constant(num_envs_, false);
+  infos_.resize(static_cast<std::size_t>(num_envs_));
+  pool_ = std::make_unique<Pool>(this, num_threads_, config.spin_rounds);
+}
+
+const Box& VectorEnv::single_observation_space() const {
+  return slots_[0].env->observation_space();
+}
+const Box& VectorEnv::single_action_space() const {
+  return slots_[0].env->action_space();
+}
+
+Env& VectorEnv::env(int i) {
+  if (i < 0 || i >= num_envs_) {
+    throw std::out_of_range("vector env: env index: expected 0.." + std::to_string(num_envs_ - 1) +
+                            ", got " + std::to_string(i));
+  }
+  return *slots_[i].env;
+}
+const Env& VectorEnv::env(int i) const {
+  if (i < 0 || i >= num_envs_) {
+    throw std::out_of_range("vector env: env index: expected 0.." + std::to_string(num_envs_ - 1) +
+                            ", got " + std::to_string(i));
+  }
+  return *slots_[i].env;
+}
+
+void VectorEnv::Reset(std::optional<std::uint64_t> seed) {
+  seed_ = seed;
+  ready_ = true;  // even if an env fails: it is marked for reset at the next Step
+  Run(Job::kReset);
+}
+
+void VectorEnv::Step(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  if (!ready_) throw std::logic_error("vector env: Step called before Reset");
+  const Eigen::Index dim = single_action_space().size();
+  if (actions.rows() != dim || actions.cols() != num_envs_) {
+    std::string m = "vector env: actions: expected ";
+    m += Shape(dim, num_envs_);
+    m += ", got ";
+    m += Shape(actions.rows(), actions.cols());
+    throw std::invalid_argument(m);
+  }
+  // Validate on the calling thread so that no worker throws for a caller error; the actions of
+  // envs about to be reset are ignored.
+  for (int i = 0; i < num_envs_; ++i) {
+    if (slots_[i].needs_reset || actions.col(i).allFinite()) continue;
+    std::ostringstream os;
+    os << "vector env: actions: env " << i << ": expected finite values, got ["
+       << actions.col(i).transpose() << "]";
+    throw std::invalid_argument(os.str());
+  }
+  actions_ = &actions;
+  Run(Job::kStep);
+}
+
+void VectorEnv::Run(Job job) {
+  job_ = job;
+  pool_->RunAll();
+  actions_ = nullptr;
+  std::exception_ptr first;
+  for (int i = 0; i < num_envs_; ++i) {
+    if (slots_[i].error && !first) first = slots_[i].error;
+    slots_[i].error = nullptr;
+  }
+  if (first) std::rethrow_exception(first);
+}
+
+void VectorEnv::RunRange(int thread) {
+  // Static partition: thread t always owns envs [t N / T, (t + 1) N / T).
+  const long n = num_envs_;
+  const int begin = static_cast<int>(n * thread / num_threads_);
+  const int end = static_cast<int>(n * (thread + 1) / num_threads_);
+  for (int i = begin; i < end; ++i)
+    RunOne(i);
+}
+
+void VectorEnv::RunOne(int i) {
+  Slot& s = slots_[i];
+  const auto column = static_cast<Eigen::Index>(i);
+  try {
+    const bool reset = job_ == Job::kReset || s.needs_reset;
+    if (reset) {
+      std::optional<std::uint64_t> seed;
+      if (job_ == Job::kReset && seed_) seed = *seed_ + static_cast<std::uint64_t>(i);
+      s.needs_reset = true;  // until the reset has succeeded
+      s.env->ResetInto(seed, &s.reset);
+    } else {
+      s.needs_reset = true;  // until the step has succeeded
+      s.env->StepInto(actions_->col(column), &s.step);
+    }
+    const Eigen::VectorXd& obs = reset ? s.reset.observation : s.step.observation;
+    if (obs.size() != observations_.rows()) {
+      std::string m = "vector env: env ";
+      m += std::to_string(i);
+      m += ": observation size: expected ";
+      m += std::to_string(observations_.rows());
+      m += ", got ";
+      m += std::to_string(obs.size());
+      throw std::logic_error(m);
+    }
+    observations_.col(column) = obs;
+    if (reset) {
+      rewards_[column] = 0.0;
+      terminated_[column] = false;
+      truncated_[column] = false;
+      infos_[static_cast<std::size_t>(i)] = s.reset.info;
+      s.needs_reset = false;
+    } else {
+      rewards_[column] = s.step.reward;
+      terminated_[column] = s.step.terminated;
+      truncated_[column] = s.step.truncated;
+      infos_[static_cast<std::size_t>(i)] = s.step.info;
+      s.needs_reset = s.step.terminated || s.step.truncated;
+    }
+    autoreset_[column] = reset && job_ == Job::kStep;
+  } catch (...) {
+    // The env's state is unknown: report a truncated ending so that it is reset next step
+    // (STYLE: a failing env ends its episode, the batch keeps running).
+    s.error = std::current_exception();
+    s.needs_reset = true;
+    rewards_[column] = 0.0;
+    terminated_[column] = false;
+    truncated_[column] = true;
+    autoreset_[column] = false;
+    infos_[static_cast<std::size_t>(i)].reason = TerminationReason::kNumerical;
+  }
+}
+
+}  // namespace rlnav
