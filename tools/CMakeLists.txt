@@ -1,3 +1,6 @@
 add_executable(rlnav main.cpp fidelity_command.cpp rollout_command.cpp)
 target_link_libraries(rlnav PRIVATE rlnav::env rlnav::scenarios CLI11::CLI11 rlnav_build_flags)
 install(TARGETS rlnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `rlnav plot ...`, `rlnav video`, `rlnav metrics` (docs/records.md).
+target_sources(rlnav PRIVATE plot_command.cpp)
+target_link_libraries(rlnav PRIVATE rlnav::render)

@@ -2,7 +2,7 @@
 # OpenCV's headers; the video test reads frames back through OpenCV. All link OpenCV privately.
 set(RLNAV_RENDER_SRC ${CMAKE_CURRENT_SOURCE_DIR}/../../render/src)
 foreach(name axes canvas image scene trajectory_plot time_series training_curve bar_chart
-             training_log_csv video)
+             training_log_csv video from_records)
   rlnav_add_test(render_${name}_test SOURCES ${name}_test.cpp LIBS rlnav::render)
 endforeach()
 foreach(name axes canvas)

@@ -3,3 +3,7 @@ rlnav_add_test(tools_rollout_command_test SOURCES rollout_command_test.cpp LIBS 
 target_compile_definitions(tools_rollout_command_test PRIVATE
   RLNAV_BINARY="$<TARGET_FILE:rlnav>")
 add_dependencies(tools_rollout_command_test rlnav)
+rlnav_add_test(tools_plot_command_test SOURCES plot_command_test.cpp LIBS rlnav::render rlnav::env)
+target_compile_definitions(tools_plot_command_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
+target_link_libraries(tools_plot_command_test PRIVATE opencv_core opencv_videoio)
+add_dependencies(tools_plot_command_test rlnav)

@@ -1,0 +1,722 @@
+#include "rlnav/env/episode_record.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "rlnav/io/csv.h"
+
+namespace rlnav {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// robots.csv: these columns, then one column per reward term (the union over the robots, in the
+// order first seen).
+constexpr std::array<std::string_view, 20> kRobotColumns{
+    "step",   "t",     "robot", "role",      "agent",   "radius",   "x",
+    "y",      "theta", "v",     "omega",     "a_force", "a_torque", "d_min",
+    "d_goal", "x_rel", "y_rel", "theta_rel", "reward",  "reason"};
+constexpr std::array<std::string_view, 12> kObstacleColumns{
+    "step", "t", "obstacle", "shape", "x", "y", "vx", "vy", "radius", "size_x", "size_y", "yaw"};
+constexpr std::array<std::string_view, 8> kEpisodeColumns{
+    "env", "seed", "dt", "steps", "reason", "success", "half_extent_x", "half_extent_y"};
+
+std::string Quote(std::string_view s) {
+  std::string out = "'";
+  out += s;
+  out += '\'';
+  return out;
+}
+
+std::string_view ShapeName(ObstacleShape shape) {
+  return shape == ObstacleShape::kBox ? "box" : "circle";
+}
+
+// Eq. 3.13-3.16 for a slot offset (dx, dy): the slot in the world is p_L + R(theta_L) slot; the
+// error is that point minus p_F, rotated into the follower frame.
+void SlotError(const RobotState& leader, const RobotState& follower, const Eigen::Vector2d& slot,
+               RobotSample* out) {
+  const double cl = std::cos(leader.theta);
+  const double sl = std::sin(leader.theta);
+  const double ex = leader.x + cl * slot.x() - sl * slot.y() - follower.x;
+  const double ey = leader.y + sl * slot.x() + cl * slot.y() - follower.y;
+  const double cf = std::cos(follower.theta);
+  const double sf = std::sin(follower.theta);
+  out->x_rel = cf * ex + sf * ey;
+  out->y_rel = -sf * ex + cf * ey;
+  out->theta_rel = WrapAngle(leader.theta - follower.theta);
+}
+
+std::vector<std::string> Columns(std::span<const std::string_view> fixed) {
+  return std::vector<std::string>(fixed.begin(), fixed.end());
+}
+
+bool Flag(const CsvReader& csv, int column) {
+  const long v = csv.Integer(column);
+  if (v != 0 && v != 1) csv.Fail(column, "expected 0 or 1, got " + Quote(csv.Field(column)));
+  return v == 1;
+}
+
+TerminationReason Reason(const CsvReader& csv, int column) {
+  try {
+    return ParseTerminationReason(csv.Field(column));
+  } catch (const std::invalid_argument&) {
+    csv.Fail(column,
+             "expected one of none, success, collision, boundary, time_limit, leader_failed, "
+             "numerical, got " +
+                 Quote(csv.Field(column)));
+  }
+}
+
+// Checks the step column against the expected step and the time against the step's time.
+void CheckStep(const CsvReader& csv, int c_step, int c_t, long expected, double* time_of_step,
+               bool first_of_step) {
+  const long step = csv.Integer(c_step);
+  if (step != expected) {
+    csv.Fail(c_step, "expected step " + std::to_string(expected) + ", got " + std::to_string(step));
+  }
+  const double t = csv.FiniteDouble(c_t);
+  if (first_of_step) {
+    *time_of_step = t;
+  } else if (t != *time_of_step) {
+    csv.Fail(c_t, "expected the step's time " + FormatCsvDouble(*time_of_step) + ", got " +
+                      csv.Field(c_t));
+  }
+}
+
+EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path) {
+  CsvReader csv = CsvReader::Load(path);
+  csv.CheckColumns(std::span<const std::string_view>(kEpisodeColumns));
+  std::array<int, kEpisodeColumns.size()> c{};
+  for (std::size_t i = 0; i < c.size(); ++i)
+    c[i] = csv.RequireColumn(kEpisodeColumns[i]);
+  if (!csv.Next()) csv.FailRow("expected one row after the header, got none");
+  EpisodeRecord r;
+  r.env = csv.Field(c[0]);
+  if (r.env.empty()) csv.Fail(c[0], "expected an env name, got an empty field");
+  if (const std::string& s = csv.Field(c[1]); !s.empty()) {
+    std::uint64_t seed = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), seed);
+    if (ec != std::errc() || end != s.data() + s.size()) {
+      csv.Fail(c[1], "expected an unsigned 64-bit integer or an empty field, got " + Quote(s));
+    }
+    r.seed = seed;
+  }
+  r.dt = csv.FiniteDouble(c[2]);
+  if (!(r.dt > 0.0)) csv.Fail(c[2], "expected > 0, got " + csv.Field(c[2]));
+  const long steps = csv.Integer(c[3]);
+  if (steps < 1) csv.Fail(c[3], "expected >= 1, got " + csv.Field(c[3]));
+  r.times.resize(static_cast<std::size_t>(steps));
+  r.reason = Reason(csv, c[4]);
+  r.success = Flag(csv, c[5]);
+  r.half_extent = {csv.FiniteDouble(c[6]), csv.FiniteDouble(c[7])};
+  if (csv.Next()) csv.FailRow("expected a single row, got another");
+  return r;
+}
+
+void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
+  CsvReader csv = CsvReader::Load(path);
+  std::array<int, kRobotColumns.size()> c{};
+  for (std::size_t i = 0; i < c.size(); ++i)
+    c[i] = csv.RequireColumn(kRobotColumns[i]);
+  // Every other column is a reward term.
+  std::vector<int> term_columns;
+  for (std::size_t k = 0; k < csv.header().size(); ++k) {
+    const int col = static_cast<int>(k);
+    if (std::find(c.begin(), c.end(), col) == c.end()) term_columns.push_back(col);
+  }
+  enum : std::size_t {
+    kStep,
+    kT,
+    kRobot,
+    kRole,
+    kAgent,
+    kRadius,
+    kX,
+    kY,
+    kTheta,
+    kV,
+    kOmega,
+    kForce,
+    kTorque,
+    kDMin,
+    kDGoal,
+    kXRel,
+    kYRel,
+    kThetaRel,
+    kReward,
+    kReason
+  };
+  const long steps = r->num_steps();
+  // Per robot: which of term_columns it has (fixed by its first row).
+  std::vector<std::vector<int>> robot_terms;
+  long step = 0;
+  std::size_t robot = 0;  // index within the step
+  bool first_step = true;
+  double step_time = 0.0;
+  while (csv.Next()) {
+    const std::string& name = csv.Field(c[kRobot]);
+    if (!first_step && robot == r->robots.size()) {
+      ++step;
+      robot = 0;
+    }
+    if (first_step && robot > 0 && name == r->robots.front().name) {
+      first_step = false;
+      ++step;
+      robot = 0;
+    }
+    if (step >= steps) {
+      csv.FailRow("expected " + std::to_string(steps) + " steps (episode.csv: steps), got more");
+    }
+    CheckStep(csv, c[kStep], c[kT], step, &step_time, robot == 0);
+    if (first_step) {
+      if (name.empty()) csv.Fail(c[kRobot], "expected a robot name, got an empty field");
+      if (r->FindRobot(name) >= 0) {
+        csv.Fail(c[kRobot], "duplicate row for robot " + Quote(name) + " in step 0");
+      }
+      RobotTrack track;
+      track.name = name;
+      try {
+        track.role = ParseRobotRole(csv.Field(c[kRole]));
+      } catch (const std::invalid_argument&) {
+        csv.Fail(c[kRole],
+                 "expected one of robot, leader, follower, got " + Quote(csv.Field(c[kRole])));
+      }
+      track.agent = Flag(csv, c[kAgent]);
+      track.radius = csv.FiniteDouble(c[kRadius]);
+      std::vector<int> own;
+      if (track.agent) {
+        for (int col : term_columns) {
+          if (csv.Field(col).empty()) continue;
+          own.push_back(col);
+          track.term_names.push_back(csv.header()[static_cast<std::size_t>(col)]);
+        }
+      }
+      track.samples.reserve(static_cast<std::size_t>(steps));
+      track.terms.reserve(static_cast<std::size_t>(steps) * own.size());
+      r->robots.push_back(std::move(track));
+      robot_terms.push_back(std::move(own));
+    } else {
+      const RobotTrack& expect = r->robots[robot];
+      if (name != expect.name) {
+        csv.Fail(c[kRobot], "expected robot " + Quote(expect.name) + " (robots come in the order " +
+                                "of step 0 in every step), got " + Quote(name));
+      }
+      if (csv.Field(c[kRole]) != ToString(expect.role)) {
+        csv.Fail(c[kRole], "expected " + Quote(ToString(expect.role)) + " as in step 0, got " +
+                               Quote(csv.Field(c[kRole])));
+      }
+      if (Flag(csv, c[kAgent]) != expect.agent) {
+        csv.Fail(c[kAgent], "expected " + std::to_string(expect.agent ? 1 : 0) +
+                                " as in step 0, got " + csv.Field(c[kAgent]));
+      }
+      if (csv.FiniteDouble(c[kRadius]) != expect.radius) {
+        csv.Fail(c[kRadius], "expected " + FormatCsvDouble(expect.radius) + " as in step 0, got " +
+                                 csv.Field(c[kRadius]));
+      }
+    }
+    RobotTrack& track = r->robots[robot];
+    const std::vector<int>& own = robot_terms[robot];
+    for (int col : term_columns) {
+      const bool has = std::find(own.begin(), own.end(), col) != own.end();
+      if (has != !csv.Field(col).empty()) {
+        csv.Fail(col, has ? std::string("expected a value (the robot has this term), got an "
+                                        "empty field")
+                          : "expected an empty field (the robot has no such term), got " +
+                                Quote(csv.Field(col)));
+      }
+      if (has) track.terms.push_back(csv.Double(col));
+    }
+    RobotSample s;
+    s.x = csv.Double(c[kX]);
+    s.y = csv.Double(c[kY]);
+    s.theta = csv.Double(c[kTheta]);
+    s.v = csv.Double(c[kV]);
+    s.omega = csv.Double(c[kOmega]);
+    s.a_force = csv.Double(c[kForce]);
+    s.a_torque = csv.Double(c[kTorque]);
+    s.d_min = csv.Double(c[kDMin]);
+    s.d_goal = csv.Double(c[kDGoal]);
+    const bool follower = track.role == RobotRole::kFollower;
+    for (auto [col, field] : {std::pair{c[kXRel], &s.x_rel}, std::pair{c[kYRel], &s.y_rel},
+                              std::pair{c[kThetaRel], &s.theta_rel}}) {
+      if (!follower && !csv.Field(col).empty()) {
+        csv.Fail(col, "expected an empty field for a robot with role " +
+                          Quote(ToString(track.role)) + ", got " + Quote(csv.Field(col)));
+      }
+      *field = follower ? csv.Double(col) : kNaN;
+    }
+    if (track.agent) {
+      s.reward = csv.Double(c[kReward]);
+    } else if (!csv.Field(c[kReward]).empty()) {
+      csv.Fail(c[kReward],
+               "expected an empty field for a robot that is not an agent (agent = 0), got " +
+                   Quote(csv.Field(c[kReward])));
+    } else {
+      s.reward = kNaN;
+    }
+    s.reason = Reason(csv, c[kReason]);
+    track.samples.push_back(s);
+    if (robot == 0) r->times[static_cast<std::size_t>(step)] = step_time;
+    ++robot;
+  }
+  if (r->robots.empty()) csv.FailRow("expected at least one robot row, got none");
+  if (step + 1 != steps || robot != r->robots.size()) {
+    csv.FailRow("expected " + std::to_string(steps) + " steps of " +
+                std::to_string(r->robots.size()) + " robots (episode.csv: steps), the file ends " +
+                "in step " + std::to_string(step) + " after " + std::to_string(robot) + " rows");
+  }
+}
+
+void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
+  CsvReader csv = CsvReader::Load(path);
+  csv.CheckColumns(std::span<const std::string_view>(kObstacleColumns));
+  std::array<int, kObstacleColumns.size()> c{};
+  for (std::size_t i = 0; i < c.size(); ++i)
+    c[i] = csv.RequireColumn(kObstacleColumns[i]);
+  const long steps = r->num_steps();
+  long step = 0;
+  std::size_t index = 0;
+  bool first_step = true;
+  double step_time = 0.0;
+  while (csv.Next()) {
+    const long obstacle = csv.Integer(c[2]);
+    if (first_step && index > 0 && obstacle == 0) first_step = false;
+    if (!first_step && index == r->obstacles.size()) {
+      ++step;
+      index = 0;
+    }
+    if (step >= steps) {
+      csv.FailRow("expected " + std::to_string(steps) + " steps (episode.csv: steps), got more");
+    }
+    CheckStep(csv, c[0], c[1], step, &step_time, index == 0);
+    if (step == 0) {
+      if (step_time != r->times[0]) {
+        csv.Fail(c[1], "expected the time of step 0 in robots.csv, " +
+                           FormatCsvDouble(r->times[0]) + ", got " + csv.Field(c[1]));
+      }
+    } else if (index == 0 && step_time != r->times[static_cast<std::size_t>(step)]) {
+      csv.Fail(c[1], "expected the time of step " + std::to_string(step) + " in robots.csv, " +
+                         FormatCsvDouble(r->times[static_cast<std::size_t>(step)]) + ", got " +
+                         csv.Field(c[1]));
+    }
+    if (obstacle != static_cast<long>(index)) {
+      csv.Fail(c[2], "expected obstacle " + std::to_string(index) + ", got " +
+                         std::to_string(obstacle) + " (obstacles 0, 1, ... in every step)");
+    }
+    const std::string& shape_name = csv.Field(c[3]);
+    if (shape_name != "circle" && shape_name != "box") {
+      csv.Fail(c[3], "expected circle or box, got " + Quote(shape_name));
+    }
+    const ObstacleShape shape = shape_name == "box" ? ObstacleShape::kBox : ObstacleShape::kCircle;
+    if (first_step) {
+      ObstacleTrack track;
+      track.shape = shape;
+      track.samples.reserve(static_cast<std::size_t>(steps));
+      r->obstacles.push_back(std::move(track));
+    } else if (shape != r->obstacles[index].shape) {
+      csv.Fail(c[3], "expected " + std::string(ShapeName(r->obstacles[index].shape)) +
+                         " as in step 0, got " + Quote(shape_name));
+    }
+    ObstacleSample s;
+    s.center = {csv.FiniteDouble(c[4]), csv.FiniteDouble(c[5])};
+    s.velocity = {csv.FiniteDouble(c[6]), csv.FiniteDouble(c[7])};
+    s.radius = csv.FiniteDouble(c[8]);
+    s.size = {csv.FiniteDouble(c[9]), csv.FiniteDouble(c[10])};
+    s.yaw = csv.FiniteDouble(c[11]);
+    r->obstacles[index].samples.push_back(s);
+    ++index;
+  }
+  if (!r->obstacles.empty() && (step + 1 != steps || index != r->obstacles.size())) {
+    csv.FailRow("expected " + std::to_string(steps) + " steps of " +
+                std::to_string(r->obstacles.size()) +
+                " obstacles (episode.csv: steps), the file ends in step " + std::to_string(step) +
+                " after " + std::to_string(index) + " rows");
+  }
+}
+
+}  // namespace
+
+std::string_view ToString(RobotRole role) {
+  switch (role) {
+    case RobotRole::kRobot:
+      return "robot";
+    case RobotRole::kLeader:
+      return "leader";
+    case RobotRole::kFollower:
+      return "follower";
+  }
+  return "robot";
+}
+
+RobotRole ParseRobotRole(std::string_view name) {
+  for (RobotRole role : {RobotRole::kRobot, RobotRole::kLeader, RobotRole::kFollower}) {
+    if (ToString(role) == name) return role;
+  }
+  std::string message = "unknown robot role ";
+  message += Quote(name);
+  message += " (expected robot, leader or follower)";
+  throw std::invalid_argument(message);
+}
+
+int EpisodeRecord::FindRobot(std::string_view name) const {
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    if (robots[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void EpisodeRecorder::Reserve(int max_steps) {
+  if (max_steps < 0) {
+    throw std::invalid_argument("EpisodeRecorder::Reserve: max_steps: expected >= 0, got " +
+                                std::to_string(max_steps));
+  }
+  max_steps_ = max_steps;
+  ReserveTracks();
+}
+
+void EpisodeRecorder::ReserveTracks() {
+  const auto rows = static_cast<std::size_t>(max_steps_) + 1;
+  record_.times.reserve(rows);
+  for (RobotTrack& t : record_.robots) {
+    t.samples.reserve(rows);
+    t.terms.reserve(rows * t.term_names.size());
+  }
+  for (ObstacleTrack& t : record_.obstacles)
+    t.samples.reserve(rows);
+}
+
+void EpisodeRecorder::Begin(const World& world, std::span<const RobotBinding> robots,
+                            std::span<const Info> reset_infos, std::string_view env,
+                            std::optional<std::uint64_t> seed) {
+  bindings_.assign(robots.begin(), robots.end());
+  Start(world, reset_infos, env, seed);
+}
+
+void EpisodeRecorder::Begin(const World& world, const Info& reset_info, std::string_view env,
+                            std::optional<std::uint64_t> seed, RobotRole role) {
+  bindings_.resize(static_cast<std::size_t>(world.num_robots()));
+  for (std::size_t i = 0; i < bindings_.size(); ++i) {
+    bindings_[i] = RobotBinding{};
+    bindings_[i].role = i == 0 ? role : RobotRole::kRobot;
+    bindings_[i].agent = i == 0 ? 0 : -1;
+  }
+  Start(world, std::span<const Info>(&reset_info, 1), env, seed);
+}
+
+void EpisodeRecorder::Start(const World& world, std::span<const Info> infos, std::string_view env,
+                            std::optional<std::uint64_t> seed) {
+  const int n = world.num_robots();
+  const auto num_agents = static_cast<int>(infos.size());
+  if (static_cast<int>(bindings_.size()) != n) {
+    throw std::invalid_argument("EpisodeRecorder::Begin: robots: expected one binding per world " +
+                                std::string("robot (") + std::to_string(n) + "), got " +
+                                std::to_string(bindings_.size()));
+  }
+  // Every info is bound to exactly one robot (quadratic, but without allocating).
+  for (int a = 0; a < num_agents; ++a) {
+    int count = 0;
+    for (const RobotBinding& b : bindings_)
+      count += b.agent == a ? 1 : 0;
+    if (count != 1) {
+      throw std::invalid_argument("EpisodeRecorder::Begin: info " + std::to_string(a) +
+                                  " is bound to " + std::to_string(count) +
+                                  " robots (expected exactly 1)");
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const RobotBinding& b = bindings_[static_cast<std::size_t>(i)];
+    if (b.agent < -1 || b.agent >= num_agents) {
+      std::string field = "EpisodeRecorder::Begin: robots[";
+      field += std::to_string(i);
+      field += "].agent: expected -1 or an index below ";
+      throw std::invalid_argument(field + std::to_string(num_agents) + " (the infos), got " +
+                                  std::to_string(b.agent));
+    }
+    if (b.role == RobotRole::kFollower && (b.leader < 0 || b.leader >= n || b.leader == i)) {
+      std::string field = "EpisodeRecorder::Begin: robots[";
+      field += std::to_string(i);
+      field += "].leader: expected the index of another robot (0 to ";
+      throw std::invalid_argument(field + std::to_string(n - 1) + "), got " +
+                                  std::to_string(b.leader));
+    }
+  }
+
+  const WorldConfig& config = world.config();
+  record_.env.assign(env);
+  record_.seed = seed;
+  record_.dt = config.physics.control_dt;
+  record_.half_extent = config.workspace.half_extent;
+  record_.reason = TerminationReason::kNone;
+  record_.success = false;
+  record_.times.clear();
+  record_.robots.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const RobotBinding& b = bindings_[static_cast<std::size_t>(i)];
+    RobotTrack& t = record_.robots[static_cast<std::size_t>(i)];
+    t.name = config.robots[static_cast<std::size_t>(i)].name;
+    t.role = b.role;
+    t.radius = config.robots[static_cast<std::size_t>(i)].radius;
+    t.agent = b.agent >= 0;
+    if (t.agent) {
+      const std::span<const std::string> names =
+          infos[static_cast<std::size_t>(b.agent)].term_names;
+      t.term_names.assign(names.begin(), names.end());
+    } else {
+      t.term_names.clear();
+    }
+    t.samples.clear();
+    t.terms.clear();
+  }
+  record_.obstacles.resize(static_cast<std::size_t>(world.num_obstacles()));
+  for (std::size_t j = 0; j < record_.obstacles.size(); ++j) {
+    record_.obstacles[j].shape = config.obstacles[j].shape;
+    record_.obstacles[j].samples.clear();
+  }
+  agent_reasons_.assign(infos.size(), TerminationReason::kNone);
+  outcome_set_ = false;
+  ReserveTracks();
+  AppendRow(world, infos, Eigen::Matrix<double, 2, 0>(), true);
+}
+
+void EpisodeRecorder::Append(const World& world, std::span<const Info> infos,
+                             const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  if (infos.size() != agent_reasons_.size()) {
+    throw std::invalid_argument("EpisodeRecorder::Append: infos: expected " +
+                                std::to_string(agent_reasons_.size()) + " (one per agent), got " +
+                                std::to_string(infos.size()));
+  }
+  if (actions.rows() != 2 || actions.cols() != static_cast<Eigen::Index>(infos.size())) {
+    throw std::invalid_argument(
+        "EpisodeRecorder::Append: actions: expected (2 x " + std::to_string(infos.size()) +
+        "), got (" + std::to_string(actions.rows()) + " x " + std::to_string(actions.cols()) + ")");
+  }
+  if (world.num_robots() != static_cast<int>(record_.robots.size()) ||
+      world.num_obstacles() != static_cast<int>(record_.obstacles.size())) {
+    throw std::invalid_argument("EpisodeRecorder::Append: the world does not match Begin's");
+  }
+  AppendRow(world, infos, actions, false);
+}
+
+void EpisodeRecorder::Append(const World& world, const Info& info,
+                             const Eigen::Ref<const Eigen::VectorXd>& action) {
+  if (action.size() != 2) {
+    throw std::invalid_argument("EpisodeRecorder::Append: action: expected 2 values, got " +
+                                std::to_string(action.size()));
+  }
+  const Eigen::Map<const Eigen::MatrixXd> a(action.data(), 2, 1);
+  Append(world, std::span<const Info>(&info, 1), a);
+}
+
+void EpisodeRecorder::SetOutcome(TerminationReason reason, bool success) {
+  record_.reason = reason;
+  record_.success = success;
+  outcome_set_ = true;
+}
+
+void EpisodeRecorder::AppendRow(const World& world, std::span<const Info> infos,
+                                const Eigen::Ref<const Eigen::MatrixXd>& actions, bool reset_row) {
+  record_.times.push_back(world.time());
+  const std::size_t n = record_.robots.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotBinding& b = bindings_[i];
+    RobotTrack& track = record_.robots[i];
+    const RobotState s = world.robot_state(static_cast<int>(i));
+    RobotSample row;
+    row.x = s.x;
+    row.y = s.y;
+    row.theta = s.theta;
+    row.v = s.v;
+    row.omega = s.omega;
+    if (b.role == RobotRole::kFollower) {
+      SlotError(world.robot_state(b.leader), s, b.slot, &row);
+    } else {
+      row.x_rel = row.y_rel = row.theta_rel = kNaN;
+    }
+    if (b.agent >= 0) {
+      const auto a = static_cast<std::size_t>(b.agent);
+      const Info& info = infos[a];
+      if (!reset_row) {
+        row.a_force = std::clamp(actions(0, b.agent), -1.0, 1.0);
+        row.a_torque = std::clamp(actions(1, b.agent), -1.0, 1.0);
+      }
+      row.d_min = info.d_min;
+      row.d_goal = info.d_goal;
+      row.reward = info.terms.sum();
+      if (agent_reasons_[a] == TerminationReason::kNone) agent_reasons_[a] = info.reason;
+      row.reason = agent_reasons_[a];
+      if (info.terms.size() != static_cast<Eigen::Index>(track.term_names.size())) {
+        throw std::invalid_argument(
+            "EpisodeRecorder: infos[" + std::to_string(a) + "].terms: " + "expected " +
+            std::to_string(track.term_names.size()) + " values (as at Begin), got " +
+            std::to_string(info.terms.size()));
+      }
+      for (Eigen::Index j = 0; j < info.terms.size(); ++j)
+        track.terms.push_back(info.terms[j]);
+    } else {
+      world.Sense(static_cast<int>(i), &reading_);
+      row.d_min = reading_.d_min;
+      row.d_goal =
+          b.role == RobotRole::kFollower ? std::hypot(row.x_rel, row.y_rel) : std::hypot(s.x, s.y);
+      row.reward = kNaN;
+    }
+    track.samples.push_back(row);
+  }
+  for (std::size_t j = 0; j < record_.obstacles.size(); ++j) {
+    const ObstacleConfig& o = world.config().obstacles[j];
+    const ObstacleKinematics k = world.obstacle_state(static_cast<int>(j));
+    ObstacleSample row;
+    row.center = k.center;
+    row.velocity = k.velocity;
+    if (o.shape == ObstacleShape::kCircle) {
+      row.radius = o.radius;
+    } else {
+      row.size = o.size;
+      row.yaw = o.yaw;
+    }
+    record_.obstacles[j].samples.push_back(row);
+  }
+  if (outcome_set_ || agent_reasons_.empty()) return;
+  // The episode succeeds once every agent has; otherwise the first other ending names it.
+  bool all_success = true;
+  for (TerminationReason r : agent_reasons_) {
+    all_success = all_success && r == TerminationReason::kSuccess;
+    if (record_.reason == TerminationReason::kNone && r != TerminationReason::kNone &&
+        r != TerminationReason::kSuccess) {
+      record_.reason = r;
+    }
+  }
+  if (all_success) record_.reason = TerminationReason::kSuccess;
+  record_.success = all_success;
+}
+
+void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path& dir) {
+  const std::size_t steps = record.times.size();
+  if (steps == 0) throw std::invalid_argument("WriteEpisodeRecord: times: expected >= 1 step");
+  if (record.robots.empty()) throw std::invalid_argument("WriteEpisodeRecord: robots: empty");
+  // The union of the term names, first-seen order; every robot's names must follow that order.
+  std::vector<std::string> terms;
+  for (std::size_t i = 0; i < record.robots.size(); ++i) {
+    const RobotTrack& t = record.robots[i];
+    std::string field = "WriteEpisodeRecord: robots[";
+    field += std::to_string(i);
+    field += "]";
+    if (t.samples.size() != steps) {
+      throw std::invalid_argument(field + ".samples: expected " + std::to_string(steps) +
+                                  " (times), got " + std::to_string(t.samples.size()));
+    }
+    if (t.terms.size() != steps * t.term_names.size()) {
+      throw std::invalid_argument(field + ".terms: expected " +
+                                  std::to_string(steps * t.term_names.size()) + ", got " +
+                                  std::to_string(t.terms.size()));
+    }
+    if (!t.agent && !t.term_names.empty()) {
+      throw std::invalid_argument(field + ".term_names: a robot that is not an agent has no terms");
+    }
+    long previous = -1;  // position in `terms` of the robot's previous term
+    for (const std::string& name : t.term_names) {
+      if (name.empty() ||
+          std::find(kRobotColumns.begin(), kRobotColumns.end(), name) != kRobotColumns.end()) {
+        throw std::invalid_argument(field + ".term_names: " + Quote(name) +
+                                    " is empty or a fixed column name");
+      }
+      auto it = std::find(terms.begin(), terms.end(), name);
+      if (it == terms.end()) it = terms.insert(terms.end(), name);
+      const long pos = it - terms.begin();
+      if (pos <= previous) {
+        throw std::invalid_argument(field + ".term_names: " + Quote(name) +
+                                    " is repeated or out of the order the earlier robots use");
+      }
+      previous = pos;
+    }
+  }
+  for (std::size_t j = 0; j < record.obstacles.size(); ++j) {
+    if (record.obstacles[j].samples.size() != steps) {
+      throw std::invalid_argument("WriteEpisodeRecord: obstacles[" + std::to_string(j) +
+                                  "].samples: expected " + std::to_string(steps) +
+                                  " (times), got " +
+                                  std::to_string(record.obstacles[j].samples.size()));
+    }
+  }
+  std::filesystem::create_directories(dir);
+
+  CsvWriter episode(Columns(kEpisodeColumns));
+  episode.Add(std::string_view(record.env));
+  const std::string seed = record.seed ? std::to_string(*record.seed) : std::string();
+  episode.Add(std::string_view(seed));
+  episode.Add(record.dt).Add(static_cast<long>(steps)).Add(ToString(record.reason));
+  episode.Add(record.success ? 1 : 0).Add(record.half_extent.x()).Add(record.half_extent.y());
+  episode.EndRow();
+
+  std::vector<std::string> columns = Columns(kRobotColumns);
+  columns.insert(columns.end(), terms.begin(), terms.end());
+  CsvWriter robots(columns);
+  // Column of each robot's term j among `terms`.
+  std::vector<std::vector<std::size_t>> term_index(record.robots.size());
+  for (std::size_t i = 0; i < record.robots.size(); ++i) {
+    for (const std::string& name : record.robots[i].term_names) {
+      term_index[i].push_back(
+          static_cast<std::size_t>(std::find(terms.begin(), terms.end(), name) - terms.begin()));
+    }
+  }
+  auto add_or_empty = [](CsvWriter& w, bool has, double v) {
+    if (has) {
+      w.Add(v);
+    } else {
+      w.Add(std::string_view());
+    }
+  };
+  for (std::size_t k = 0; k < steps; ++k) {
+    for (std::size_t i = 0; i < record.robots.size(); ++i) {
+      const RobotTrack& t = record.robots[i];
+      const RobotSample& s = t.samples[k];
+      const bool follower = t.role == RobotRole::kFollower;
+      robots.Add(static_cast<long>(k)).Add(record.times[k]).Add(std::string_view(t.name));
+      robots.Add(ToString(t.role)).Add(t.agent ? 1 : 0).Add(t.radius);
+      robots.Add(s.x).Add(s.y).Add(s.theta).Add(s.v).Add(s.omega).Add(s.a_force).Add(s.a_torque);
+      robots.Add(s.d_min).Add(s.d_goal);
+      add_or_empty(robots, follower, s.x_rel);
+      add_or_empty(robots, follower, s.y_rel);
+      add_or_empty(robots, follower, s.theta_rel);
+      add_or_empty(robots, t.agent, s.reward);
+      robots.Add(ToString(s.reason));
+      std::size_t next = 0;  // index into term_index[i]
+      for (std::size_t c = 0; c < terms.size(); ++c) {
+        const bool has = next < term_index[i].size() && term_index[i][next] == c;
+        add_or_empty(robots, has, has ? t.term(static_cast<int>(k), static_cast<int>(next)) : 0.0);
+        if (has) ++next;
+      }
+      robots.EndRow();
+    }
+  }
+
+  CsvWriter obstacles(Columns(kObstacleColumns));
+  for (std::size_t k = 0; k < steps; ++k) {
+    for (std::size_t j = 0; j < record.obstacles.size(); ++j) {
+      const ObstacleSample& s = record.obstacles[j].samples[k];
+      obstacles.Add(static_cast<long>(k)).Add(record.times[k]).Add(static_cast<long>(j));
+      obstacles.Add(ShapeName(record.obstacles[j].shape));
+      obstacles.Add(s.center.x()).Add(s.center.y()).Add(s.velocity.x()).Add(s.velocity.y());
+      obstacles.Add(s.radius).Add(s.size.x()).Add(s.size.y()).Add(s.yaw);
+      obstacles.EndRow();
+    }
+  }
+  episode.Save(dir / kEpisodeCsv);
+  robots.Save(dir / kRobotsCsv);
+  obstacles.Save(dir / kObstaclesCsv);
+}
+
+EpisodeRecord ReadEpisodeRecord(const std::filesystem::path& dir) {
+  EpisodeRecord r = ReadEpisodeCsv(dir / kEpisodeCsv);
+  ReadRobotsCsv(dir / kRobotsCsv, &r);
+  ReadObstaclesCsv(dir / kObstaclesCsv, &r);
+  return r;
+}
+
+}  // namespace rlnav

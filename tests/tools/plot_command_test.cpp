@@ -1,0 +1,230 @@
+// `rlnav plot ...`, `rlnav video` and `rlnav metrics` end to end: a navigation episode driven by a
+// proportional controller is recorded and written, then every command runs on it; the PNGs are
+// decoded and measured, the AVI's frames counted, and bad input must exit with code 2.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/videoio.hpp>
+
+#include "rlnav/env/episode_record.h"
+#include "rlnav/env/metrics.h"
+#include "rlnav/env/navigation_env.h"
+#include "rlnav/io/file_io.h"
+#include "rlnav/render/from_records.h"
+#include "rlnav/render/image.h"
+#include "rlnav/render/video.h"
+
+namespace rlnav {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Proportional go-to-goal controller on the navigation observation [X, Y, v, w, cos, sin].
+Eigen::Vector2d GoToGoal(const Eigen::VectorXd& obs, double gain) {
+  const double theta = std::atan2(obs[5], obs[4]);
+  const double d = std::hypot(obs[0], obs[1]);
+  const double alpha = WrapAngle(std::atan2(-obs[1], -obs[0]) - theta);
+  const double force = gain * d * std::cos(alpha) - 2.0 * obs[2];
+  const double torque = 2.0 * alpha - obs[3];
+  return {std::clamp(force, -1.0, 1.0), std::clamp(torque, -1.0, 1.0)};
+}
+
+// Records one navigation episode from `start` and writes it to `dir`.
+EpisodeRecord RecordEpisode(const Pose2& start, double gain, const fs::path& dir) {
+  NavigationEnv env;
+  EpisodeRecorder recorder;
+  recorder.Reserve(env.config().max_steps);
+  env.SetNextStart(start);
+  ResetResult reset;
+  env.ResetInto(17, &reset);
+  recorder.Begin(env.world(), reset.info, env.name(), 17);
+  Eigen::VectorXd obs = reset.observation;
+  StepResult step;
+  do {
+    const Eigen::Vector2d a = GoToGoal(obs, gain);
+    env.StepInto(a, &step);
+    recorder.Append(env.world(), step.info, a);
+    obs = step.observation;
+  } while (!step.terminated && !step.truncated);
+  WriteEpisodeRecord(recorder.record(), dir);
+  return recorder.record();
+}
+
+class PlotCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string name = "rlnav_plot_";  // appended: GCC 12 -Wrestrict false positive on "x" + s
+    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::path(::testing::TempDir()) / name;
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (std::getenv("RLNAV_KEEP_TEST_OUTPUT") == nullptr) fs::remove_all(dir_);
+  }
+
+  RunResult Run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    std::string cmd = "cd '";
+    cmd += dir_.string();
+    cmd += "' && '";
+    cmd += RLNAV_BINARY;
+    cmd += "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    RunResult run;
+    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    run.out = ReadTextFile(out);
+    run.err = ReadTextFile(err);
+    return run;
+  }
+
+  void ExpectUsageError(const std::string& args, const std::string& message) {
+    const RunResult run = Run(args);
+    EXPECT_EQ(run.exit_code, 2) << args << "\n" << run.err;
+    EXPECT_NE(run.err.find(message), std::string::npos) << args << "\n" << run.err;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(PlotCommandTest, EveryCommandOnARecordedNavigationEpisode) {
+  // Two "algorithms", one episode each: a firm and a gentle controller from the same start.
+  fs::create_directories(dir_ / "firm");
+  fs::create_directories(dir_ / "gentle");
+  const EpisodeRecord firm = RecordEpisode({1.6, 1.2, -2.0}, 1.5, dir_ / "firm" / "ep0");
+  const EpisodeRecord gentle = RecordEpisode({1.6, 1.2, -2.0}, 0.6, dir_ / "gentle" / "ep0");
+  ASSERT_TRUE(firm.success);
+  ASSERT_TRUE(gentle.success);
+  ASSERT_NE(firm.num_steps(), gentle.num_steps());
+
+  // metrics: metrics.json per directory, and the markdown table on stdout.
+  for (const char* algo : {"firm", "gentle"}) {
+    std::string args = "metrics ";
+    args += algo;
+    args += "/ep0 --out ";
+    args += algo;
+    args += "/metrics.json";
+    const RunResult run = Run(args);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.out.find(std::string("| ") + algo + " | 1 | 100.00 |"), std::string::npos)
+        << run.out;
+  }
+  const AggregateMetrics m = ReadMetricsJson(dir_ / "firm" / "metrics.json");
+  EXPECT_EQ(m.episodes, 1);
+  EXPECT_EQ(m.success_rate, 1.0);
+  EXPECT_EQ(m.settling_time_mean, firm.times.back());
+  EXPECT_EQ(m.reward_mean, ComputeEpisodeMetrics(firm).robots[0].total_reward);
+
+  // plot trajectory: 1200 x 900 by default, other sizes on request.
+  RunResult run = Run("plot trajectory firm/ep0 gentle/ep0 --labels firm,gentle --out traj.png");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  render::Image image = render::ReadImage(dir_ / "traj.png");
+  EXPECT_EQ(image.width, 1200);
+  EXPECT_EQ(image.height, 900);
+  run = Run("plot trajectory firm/ep0 --out small.png --width 640 --height 480 --title Firm");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  image = render::ReadImage(dir_ / "small.png");
+  EXPECT_EQ(image.width, 640);
+  EXPECT_EQ(image.height, 480);
+
+  // plot timeseries, default and chosen panels.
+  run = Run("plot timeseries firm/ep0 gentle/ep0 --out series.png");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(render::ReadImage(dir_ / "series.png").width, 1200);
+  run = Run("plot timeseries firm/ep0 --panels v,omega --out vw.png --height 600");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(render::ReadImage(dir_ / "vw.png").height, 600);
+
+  // plot training: two logs stacked into one image.
+  std::ofstream(dir_ / "log.csv") << "episode,reward,running_average,eval_score,q0,steps\n"
+                                     "1,-50,-50,,10,300\n2,20,-15,30,12,250\n3,120,30,,15,90\n"
+                                     "4,300,97.5,310,40,60\n";
+  run = Run("plot training log.csv log.csv --labels a,b --threshold 250 --out training.png");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  image = render::ReadImage(dir_ / "training.png");
+  EXPECT_EQ(image.width, 1200);
+  EXPECT_EQ(image.height, 1800);
+
+  // plot bars: one bar per metrics.json, labelled by its directory.
+  run =
+      Run("plot bars firm/metrics.json gentle/metrics.json --metric settling_time_mean --metric "
+          "reward_mean --out bars.png");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(render::ReadImage(dir_ / "bars.png").width, 1200);
+
+  // video: the frame count of VideoFrameCount, read back from the file.
+  run = Run("video firm/ep0 --out episode.avi");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<EpisodeRecord> one{firm};
+  const int frames = render::VideoFrameCount(render::SceneFromRecords(one), {});
+  EXPECT_EQ(frames, firm.num_steps());  // 10 fps at real time: one frame per 0.1 s step
+  cv::VideoCapture video((dir_ / "episode.avi").string());
+  ASSERT_TRUE(video.isOpened());
+  int decoded = 0;
+  cv::Mat frame;
+  while (video.read(frame)) {
+    EXPECT_EQ(frame.cols, 960);
+    EXPECT_EQ(frame.rows, 720);
+    ++decoded;
+  }
+  EXPECT_EQ(decoded, frames);
+  EXPECT_NE(run.out.find(std::to_string(frames) + " frames"), std::string::npos) << run.out;
+}
+
+TEST_F(PlotCommandTest, BadInputExitsWithCodeTwo) {
+  RecordEpisode({-1.5, 0.5, 0.0}, 1.5, dir_ / "ep");
+  ExpectUsageError("plot trajectory missing --out t.png", "'missing' is not a record directory");
+  ExpectUsageError("plot trajectory ep --out t.jpg", "--out: expected a .png file, got 't.jpg'");
+  ExpectUsageError("plot trajectory ep --out nodir/t.png", "directory 'nodir' does not exist");
+  ExpectUsageError("plot trajectory ep --labels a,b --out t.png",
+                   "--labels: expected one label per input (1), got 2");
+  ExpectUsageError("plot trajectory --out t.png", "records is required");
+  ExpectUsageError("plot timeseries ep --panels x,speed --out t.png",
+                   "--panels: unknown quantity 'speed'");
+  // A navigation record has no follower: x_rel has no data.
+  ExpectUsageError("plot timeseries ep --panels x_rel --out t.png", "x_rel");
+  ExpectUsageError("plot trajectory ep --out t.png --width 10", "--width x --height");
+  ExpectUsageError("video ep --out e.avi --fps 0", "--fps and --speed");
+  ExpectUsageError("video ep --out e.mkv", "e.mkv");
+  ExpectUsageError("plot training nolog.csv --out t.png", "nolog.csv");
+
+  // A malformed record names the file, line and column.
+  std::string robots = ReadTextFile(dir_ / "ep" / "robots.csv");
+  robots.replace(robots.find("\n1,"), 3, "\n7,");
+  std::ofstream(dir_ / "ep" / "robots.csv", std::ios::trunc) << robots;
+  ExpectUsageError("plot trajectory ep --out t.png", "robots.csv:3: step: expected step 1, got 7");
+  ExpectUsageError("video ep --out e.avi", "robots.csv:3: step");
+  ExpectUsageError("metrics ep --out m.json", "robots.csv:3: step");
+  EXPECT_FALSE(fs::exists(dir_ / "t.png"));
+
+  // metrics.json: unknown metric, null metric, malformed file.
+  RecordEpisode({-1.5, 0.5, 0.0}, 1.5, dir_ / "ep");
+  ASSERT_EQ(Run("metrics ep --out m.json").exit_code, 0);
+  ExpectUsageError("plot bars m.json --metric speed --out b.png",
+                   "--metric: unknown metric 'speed'");
+  ExpectUsageError("plot bars m.json --metric tracking_error_mean --out b.png",
+                   "metric 'tracking_error_mean' of '");
+  ExpectUsageError("plot bars m.json --out b.png", "--metric is required");
+  std::ofstream(dir_ / "bad.json") << "{\n  \"episodes\": 1,\n  \"success_rate\": yes\n}\n";
+  ExpectUsageError("plot bars bad.json --metric success_rate --out b.png",
+                   "bad.json:3:19: success_rate: expected a number or null, got 'yes'");
+  ExpectUsageError("metrics ep --robot nobody --out m.json", "has no robot 'nobody'");
+}
+
+}  // namespace
+}  // namespace rlnav

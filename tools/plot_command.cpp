@@ -1,0 +1,323 @@
+// `rlnav plot trajectory|timeseries|training|bars`, `rlnav video` and `rlnav metrics`: figures,
+// episode videos and evaluation metrics from episode records (docs/records.md).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "rlnav/env/episode_record.h"
+#include "rlnav/env/metrics.h"
+#include "rlnav/io/file_io.h"
+#include "rlnav/render/from_records.h"
+#include "rlnav/render/plots.h"
+#include "rlnav/render/video.h"
+
+namespace rlnav::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FigureOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+  std::vector<std::string> labels;
+  std::string title;
+  int width = 1200;
+  int height = 0;  // 0: 900, or for time series 160 per panel + 120 if that is more
+};
+
+struct PlotOptions : FigureOptions {
+  std::vector<std::string> panels;   // timeseries
+  double threshold = std::nan("");   // training
+  std::vector<std::string> metrics;  // bars
+};
+
+struct VideoCommandOptions {
+  std::string record;
+  std::string out;
+  double fps = 10.0;
+  double speed = 1.0;
+  double trail = 0.0;
+};
+
+struct MetricsCommandOptions {
+  std::vector<std::string> records;
+  std::string out;
+  std::string robot;
+  std::string markdown;
+  std::string label;
+};
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  out += s;
+  out += '\'';
+  return out;
+}
+
+// The last non-empty component of `path` ("runs/sac/" -> "sac").
+std::string BaseName(const fs::path& path) {
+  fs::path p = path.lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
+void CheckOutput(const std::string& out, const std::string& extension) {
+  const fs::path path(out);
+  if (!extension.empty() && path.extension() != extension) {
+    throw UsageError("--out: expected a " + extension + " file, got " + Quote(out));
+  }
+  const fs::path dir = path.parent_path();
+  if (!dir.empty() && !fs::is_directory(dir)) {
+    throw UsageError("--out: directory " + Quote(dir.string()) + " does not exist");
+  }
+}
+
+std::vector<std::string> Labels(const FigureOptions& o, bool parent_of_file) {
+  if (!o.labels.empty()) {
+    if (o.labels.size() != o.inputs.size()) {
+      throw UsageError("--labels: expected one label per input (" +
+                       std::to_string(o.inputs.size()) + "), got " +
+                       std::to_string(o.labels.size()));
+    }
+    return o.labels;
+  }
+  std::vector<std::string> labels;
+  for (const std::string& input : o.inputs) {
+    const fs::path p = fs::path(input).lexically_normal();
+    std::string label = parent_of_file ? BaseName(fs::absolute(p).parent_path()) : BaseName(p);
+    if (label.empty()) label = input;
+    labels.push_back(label);
+  }
+  // Names that collide ("sac/ep0", "td3/ep0") are labelled by the path as given instead.
+  std::vector<std::string> unique = labels;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (std::count(labels.begin(), labels.end(), labels[i]) > 1) {
+      unique[i] = parent_of_file ? fs::path(o.inputs[i]).lexically_normal().parent_path().string()
+                                 : fs::path(o.inputs[i]).lexically_normal().string();
+      if (!unique[i].empty() && unique[i].back() == '/') unique[i].pop_back();
+    }
+  }
+  return unique;
+}
+
+std::vector<EpisodeRecord> ReadRecords(const std::vector<std::string>& paths) {
+  std::vector<EpisodeRecord> records;
+  for (const std::string& p : paths) {
+    if (!fs::is_directory(p)) {
+      throw UsageError(Quote(p) + " is not a record directory (expected " +
+                       std::string(kEpisodeCsv) + ", " + std::string(kRobotsCsv) + " and " +
+                       std::string(kObstaclesCsv) + " inside)");
+    }
+    records.push_back(ReadEpisodeRecord(p));
+  }
+  return records;
+}
+
+render::Style FigureStyle(const FigureOptions& o, int default_height = 900) {
+  const int height = o.height == 0 ? default_height : o.height;
+  if (o.width < 200 || height < 150) {
+    throw UsageError("--width x --height: expected at least 200 x 150, got " +
+                     std::to_string(o.width) + " x " + std::to_string(height));
+  }
+  render::Style style;
+  style.width_px = o.width;
+  style.height_px = height;
+  return style;
+}
+
+void RunTrajectory(const PlotOptions& o) {
+  CheckOutput(o.out, ".png");
+  const render::Style style = FigureStyle(o);
+  const std::vector<EpisodeRecord> records = ReadRecords(o.inputs);
+  const std::vector<std::string> labels = Labels(o, false);
+  render::Scene scene = render::SceneFromRecords(records, labels);
+  scene.title = o.title;
+  render::WritePng(render::DrawTrajectoryPlot(scene, style).image, o.out);
+}
+
+void RunTimeSeries(const PlotOptions& o) {
+  CheckOutput(o.out, ".png");
+  std::vector<render::Quantity> panels;
+  for (const std::string& name : o.panels) {
+    try {
+      panels.push_back(render::ParseQuantity(name));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--panels: ") + e.what());
+    }
+  }
+  const std::vector<EpisodeRecord> records = ReadRecords(o.inputs);
+  const std::vector<std::string> labels = Labels(o, false);
+  render::TimeSeriesPlot plot = render::TimeSeriesFromRecords(records, labels, panels);
+  plot.title = o.title;
+  const int rows = static_cast<int>(plot.panels.size());
+  const render::Style style = FigureStyle(o, std::max(900, 160 * rows + 120));
+  render::WritePng(render::DrawTimeSeries(plot, style).image, o.out);
+}
+
+// Several training logs are drawn one under the other in a single image.
+void RunTraining(const PlotOptions& o) {
+  CheckOutput(o.out, ".png");
+  const render::Style style = FigureStyle(o);
+  const std::vector<std::string> labels = Labels(o, false);
+  render::Image stacked;
+  for (std::size_t i = 0; i < o.inputs.size(); ++i) {
+    std::string title = o.title;
+    if (o.inputs.size() > 1 || title.empty()) {
+      if (!title.empty()) title += ": ";
+      title += labels[i];
+    }
+    const render::TrainingLog log = render::ReadTrainingLogCsv(o.inputs[i], o.threshold, title);
+    const render::Image image = render::DrawTrainingCurve(log, style).image;
+    if (stacked.rgb.empty()) {
+      stacked.width = image.width;
+    }
+    stacked.height += image.height;
+    stacked.rgb.insert(stacked.rgb.end(), image.rgb.begin(), image.rgb.end());
+  }
+  render::WritePng(stacked, o.out);
+}
+
+void RunBars(const PlotOptions& o) {
+  CheckOutput(o.out, ".png");
+  const render::Style style = FigureStyle(o);
+  if (o.metrics.empty()) throw UsageError("--metric: expected at least one metric name");
+  for (const std::string& m : o.metrics) {
+    try {
+      render::MetricPanel(m);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--metric: ") + e.what());
+    }
+  }
+  const std::vector<std::string> labels = Labels(o, true);
+  std::vector<LabeledMetrics> metrics;
+  for (std::size_t i = 0; i < o.inputs.size(); ++i)
+    metrics.push_back({labels[i], ReadMetricsJson(o.inputs[i])});
+  render::BarChart chart = render::BarChartFromMetrics(metrics, o.metrics);
+  chart.title = o.title;
+  render::WritePng(render::DrawBarChart(chart, style).image, o.out);
+}
+
+void RunVideo(const VideoCommandOptions& o) {
+  CheckOutput(o.out, "");
+  if (!(o.fps > 0.0) || !(o.speed > 0.0) || !(o.trail >= 0.0)) {
+    throw UsageError("--fps and --speed: expected > 0, --trail: expected >= 0");
+  }
+  const std::vector<EpisodeRecord> records = ReadRecords({o.record});
+  const std::vector<std::string> labels{BaseName(o.record)};
+  const render::Scene scene = render::SceneFromRecords(records, labels);
+  render::VideoOptions options;
+  options.fps = o.fps;
+  options.playback_speed = o.speed;
+  options.trail_s = o.trail;
+  const render::VideoInfo info = render::WriteEpisodeVideo(scene, o.out, options);
+  std::cout << o.out << ": " << info.frames << " frames, " << info.duration_s << " s\n";
+}
+
+void RunMetrics(const MetricsCommandOptions& o) {
+  CheckOutput(o.out, ".json");
+  if (!o.markdown.empty()) CheckOutput(o.markdown, ".md");
+  std::vector<EpisodeMetrics> episodes;
+  for (const EpisodeRecord& r : ReadRecords(o.records))
+    episodes.push_back(ComputeEpisodeMetrics(r));
+  const AggregateMetrics aggregate = Aggregate(episodes, o.robot);
+  WriteMetricsJson(aggregate, o.out);
+  std::string label = o.label;
+  if (label.empty())
+    label = o.robot.empty() ? BaseName(fs::absolute(o.out).parent_path()) : o.robot;
+  const std::vector<LabeledMetrics> rows{{label, aggregate}};
+  const std::string table = MetricsMarkdownTable(rows);
+  if (!o.markdown.empty()) {
+    WriteFileAtomically(o.markdown, table);
+  }
+  std::cout << table;
+}
+
+void AddFigureOptions(CLI::App* cmd, FigureOptions* o, const std::string& inputs,
+                      const std::string& what) {
+  cmd->add_option(inputs, o->inputs, what)->required();
+  cmd->add_option("--out", o->out, "FILE.png to write (atomically)")->required();
+  cmd->add_option("--labels", o->labels, "legend label per input (default: its directory name)")
+      ->delimiter(',');
+  cmd->add_option("--title", o->title, "figure title");
+  cmd->add_option("--width", o->width, "figure width, pixels (default 1200)");
+  cmd->add_option("--height", o->height,
+                  "figure height, pixels (default 900; time series: 160 a panel + 120 if more)");
+}
+
+}  // namespace
+
+void RegisterPlot(CLI::App& app) {
+  auto* plot = app.add_subcommand("plot",
+                                  "Draw a figure of episode records, training logs or "
+                                  "metrics to a PNG (docs/records.md)");
+  plot->require_subcommand(1);
+
+  auto trajectory = std::make_shared<PlotOptions>();
+  auto* t = plot->add_subcommand(
+      "trajectory", "Trajectory plot (Fig. 5.4, 5.8, 5.12, 5.16) of one or more episode records");
+  AddFigureOptions(t, trajectory.get(), "records", "RECORD directories (see `rlnav metrics`)");
+  t->callback([trajectory] { RunTrajectory(*trajectory); });
+
+  auto series = std::make_shared<PlotOptions>();
+  auto* s = plot->add_subcommand(
+      "timeseries", "Stacked time series (Fig. 5.9, 5.10, 5.13, 5.14, 5.17, 5.18) of records");
+  AddFigureOptions(s, series.get(), "records", "RECORD directories");
+  s->add_option("--panels", series->panels,
+                "comma-separated quantities: x,y,theta,v,omega,x_rel,y_rel,theta_rel (default: "
+                "x,y,theta,v,omega, plus the relative errors if a record has a follower)")
+      ->delimiter(',');
+  s->callback([series] { RunTimeSeries(*series); });
+
+  auto training = std::make_shared<PlotOptions>();
+  auto* tr = plot->add_subcommand(
+      "training", "Training curve (Fig. 5.1-5.3, 5.7, 5.11); several logs are stacked");
+  AddFigureOptions(tr, training.get(), "logs",
+                   "LOG.csv files (episode,reward,running_average,eval_score,q0)");
+  tr->add_option("--threshold", training->threshold, "stopping threshold drawn dashed");
+  tr->callback([training] { RunTraining(*training); });
+
+  auto bars = std::make_shared<PlotOptions>();
+  auto* b = plot->add_subcommand("bars",
+                                 "Bar chart (Fig. 5.5) of metrics.json files, one bar "
+                                 "per file, one panel per --metric");
+  AddFigureOptions(b, bars.get(), "metrics",
+                   "metrics.json files (labelled by their directory name by default)");
+  b->add_option("--metric", bars->metrics, "metric key, e.g. settling_time_mean (repeatable)")
+      ->required();
+  b->callback([bars] { RunBars(*bars); });
+}
+
+void RegisterVideo(CLI::App& app) {
+  auto o = std::make_shared<VideoCommandOptions>();
+  auto* cmd = app.add_subcommand(
+      "video", "Episode video of a record: .avi (MJPG) or .mp4, one frame per 1/fps s of video");
+  cmd->add_option("record", o->record, "RECORD directory")->required();
+  cmd->add_option("--out", o->out, "FILE.avi or FILE.mp4 to write (atomically)")->required();
+  cmd->add_option("--fps", o->fps, "frames per second (default 10)");
+  cmd->add_option("--speed", o->speed, "simulated seconds per video second (default 1)");
+  cmd->add_option("--trail", o->trail, "trail length, s (default 0: the whole past)");
+  cmd->callback([o] { RunVideo(*o); });
+}
+
+void RegisterMetrics(CLI::App& app) {
+  auto o = std::make_shared<MetricsCommandOptions>();
+  auto* cmd = app.add_subcommand(
+      "metrics",
+      "Aggregate metrics (Tables 5.1-5.5) of episode records to metrics.json, and "
+      "print them as a markdown table");
+  cmd->add_option("records", o->records, "RECORD directories")->required();
+  cmd->add_option("--out", o->out, "metrics.json to write (atomically)")->required();
+  cmd->add_option("--robot", o->robot, "robot to aggregate (default: each record's only agent)");
+  cmd->add_option("--markdown", o->markdown, "also write the table to this .md file");
+  cmd->add_option("--label", o->label,
+                  "row label of the table (default: --robot, else the --out directory name)");
+  cmd->callback([o] { RunMetrics(*o); });
+}
+
+}  // namespace rlnav::tools
