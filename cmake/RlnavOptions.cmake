@@ -18,10 +18,11 @@ if(RLNAV_SANITIZE)
 endif()
 
 # Eigen's alignment is part of the ABI of every public type holding an Eigen object: with AVX
-# (-march=x86-64-v3) Eigen would align to 32 bytes, a consumer built without it to 16, and memory
-# allocated on one side would be freed wrongly on the other. rlnav's Eigen-facing targets pin 16
-# bytes PUBLICly, so consumers of the installed package agree whatever flags they use (and so do
-# Debian's FCL and Bullet, built for the x86-64 baseline). AVX kernels then use unaligned loads.
-# Eigen sizes its allocator by the ISA, not by EIGEN_MAX_ALIGN_BYTES, so malloc is pinned as well.
-set(RLNAV_EIGEN_ABI_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16
-    EIGEN_MALLOC_ALREADY_ALIGNED=1)
+# (-march=x86-64-v3) Eigen aligns to 32 bytes and sizes its allocator accordingly, a consumer built
+# without it to 16, and memory allocated on one side would be freed wrongly on the other. rlnav's
+# Eigen-facing targets pin 32 bytes (and Eigen's own aligned allocator) PUBLICly, so consumers of the
+# installed package agree whatever flags they use. 32, not 16: with 16-byte buffers Eigen's AVX
+# reductions start at the first 32-byte boundary, so sums would depend on heap addresses and results
+# would not be bit-reproducible.
+set(RLNAV_EIGEN_ABI_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_BYTES=32
+    EIGEN_MALLOC_ALREADY_ALIGNED=0)
