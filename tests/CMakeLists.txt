@@ -16,6 +16,7 @@ rlnav_module(io)
 rlnav_module(env)
 rlnav_module(scenarios)
 rlnav_module(nn)
+rlnav_module(encoder)
 rlnav_module(render)
 add_subdirectory(tools)
 

@@ -4,3 +4,6 @@ install(TARGETS rlnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `rlnav plot ...`, `rlnav video`, `rlnav metrics` (docs/records.md).
 target_sources(rlnav PRIVATE plot_command.cpp)
 target_link_libraries(rlnav PRIVATE rlnav::render)
+# `rlnav encoder dataset|train|eval`.
+target_sources(rlnav PRIVATE encoder_command.cpp)
+target_link_libraries(rlnav PRIVATE rlnav::encoder)

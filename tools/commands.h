@@ -16,6 +16,7 @@ struct UsageError : std::runtime_error {
 
 void RegisterFidelity(CLI::App& app);
 void RegisterRollout(CLI::App& app);
+void RegisterEncoder(CLI::App& app);
 void RegisterPlot(CLI::App& app);     ///< `rlnav plot trajectory|timeseries|training|bars`
 void RegisterVideo(CLI::App& app);    ///< `rlnav video`
 void RegisterMetrics(CLI::App& app);  ///< `rlnav metrics`
