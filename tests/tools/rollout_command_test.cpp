@@ -37,8 +37,16 @@ struct RunResult {
 class RolloutCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    // One directory per test case: ctest runs the cases as parallel processes, and parametrised
+    // cases of different suites share names such as "Cases/0".
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = "rlnav_rollout_";  // appended: GCC 12 -Wrestrict false positive on "x" + s
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    name += info->test_suite_name();
+    name += "_";
+    name += info->name();
+    for (char& c : name) {
+      if (c == '/') c = '_';
+    }
     dir_ = fs::path(::testing::TempDir()) / name;
     fs::remove_all(dir_);
     fs::create_directories(dir_);
