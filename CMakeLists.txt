@@ -32,6 +32,7 @@ rlnav_module(env)
 rlnav_module(scenarios)
 rlnav_module(nn)
 rlnav_module(encoder)
+rlnav_module(agents)
 rlnav_module(render)
 add_subdirectory(tools)
 

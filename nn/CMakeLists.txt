@@ -23,3 +23,9 @@ install(TARGETS rlnav_nn EXPORT rlnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Keep the packing blocks of Eigen's matrix products on the stack (up to 4 MB) instead of one
+# malloc per large product: no allocation per training update at batch 512, and no dependence on
+# the heap's alignment (GCC aligns alloca to 32 bytes under AVX; a 16-byte heap made the AVX
+# kernels' aligned stores crash in Dense::Backward at batch 512). PUBLIC so that every translation
+# unit instantiating the kernels agrees.
+target_compile_definitions(rlnav_nn PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=4194304)

@@ -17,6 +17,7 @@ rlnav_module(env)
 rlnav_module(scenarios)
 rlnav_module(nn)
 rlnav_module(encoder)
+rlnav_module(agents)
 rlnav_module(render)
 add_subdirectory(tools)
 

@@ -7,3 +7,6 @@ target_link_libraries(rlnav PRIVATE rlnav::render)
 # `rlnav encoder dataset|train|eval`.
 target_sources(rlnav PRIVATE encoder_command.cpp)
 target_link_libraries(rlnav PRIVATE rlnav::encoder)
+# `rlnav train`, `rlnav eval` (docs/agents.md).
+target_sources(rlnav PRIVATE train_command.cpp eval_command.cpp)
+target_link_libraries(rlnav PRIVATE rlnav::agents)

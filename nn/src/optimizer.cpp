@@ -40,6 +40,37 @@ void Adam<T>::set_learning_rate(double learning_rate) {
 }
 
 template <typename T>
+void Adam<T>::RestoreState(std::int64_t step, std::span<const Matrix<T>> first,
+                           std::span<const Matrix<T>> second) {
+  if (step < 0) {
+    throw std::invalid_argument("Adam::RestoreState: step must be >= 0, got " +
+                                std::to_string(step));
+  }
+  for (const auto* list : {&first, &second}) {
+    if (list->size() != params_.size()) {
+      throw std::invalid_argument("Adam::RestoreState: expected " + std::to_string(params_.size()) +
+                                  " moment matrices, got " + std::to_string(list->size()));
+    }
+    for (std::size_t n = 0; n < params_.size(); ++n) {
+      const Matrix<T>& moment = (*list)[n];
+      if (moment.rows() != params_[n]->value.rows() || moment.cols() != params_[n]->value.cols()) {
+        std::string message = "Adam::RestoreState: moment of '";
+        message += params_[n]->name;
+        message += "' is " + std::to_string(moment.rows()) + "x" + std::to_string(moment.cols());
+        message += ", parameter is " + std::to_string(params_[n]->value.rows()) + "x" +
+                   std::to_string(params_[n]->value.cols());
+        throw std::invalid_argument(message);
+      }
+    }
+  }
+  step_ = step;
+  for (std::size_t n = 0; n < params_.size(); ++n) {
+    m_[n] = first[n];
+    v_[n] = second[n];
+  }
+}
+
+template <typename T>
 void Adam<T>::Step() {
   ++step_;
   const double k = static_cast<double>(step_);

@@ -261,6 +261,153 @@ void LoadParameters(std::span<Parameter<T>* const> params, const std::filesystem
     params[k]->value = std::move(values[k]);
 }
 
+namespace {
+// Optimiser state layout (docs/nn.md): the 32-byte header of a parameter file with its own magic,
+// the step count (u64), then per parameter: name, rows, cols, m values, v values; CRC-32 trailer.
+constexpr std::array<unsigned char, 8> kOptimizerMagic = {'R', 'L', 'N', 'A', 'V', 'O', 'P', 'T'};
+}  // namespace
+
+template <typename T>
+void SaveAdamState(const Adam<T>& adam, std::span<const Parameter<T>* const> params,
+                   const std::filesystem::path& path) {
+  if (adam.first_moments().size() != params.size()) {
+    Fail("SaveAdamState", path,
+         "optimiser has " + std::to_string(adam.first_moments().size()) +
+             " moment matrices, parameter list has " + std::to_string(params.size()));
+  }
+  std::vector<unsigned char> out;
+  out.insert(out.end(), kOptimizerMagic.begin(), kOptimizerMagic.end());
+  PutLe<std::uint32_t>(out, kOptimizerFileVersion);
+  PutLe<std::uint32_t>(out, sizeof(T));
+  PutLe<std::uint64_t>(out, 0);  // file size, patched below
+  PutLe<std::uint32_t>(out, static_cast<std::uint32_t>(params.size()));
+  PutLe<std::uint32_t>(out, 0);  // reserved
+  PutLe<std::uint64_t>(out, static_cast<std::uint64_t>(adam.step_count()));
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    const Parameter<T>* p = params[k];
+    PutLe<std::uint32_t>(out, static_cast<std::uint32_t>(p->name.size()));
+    out.insert(out.end(), p->name.begin(), p->name.end());
+    PutLe<std::uint64_t>(out, static_cast<std::uint64_t>(p->value.rows()));
+    PutLe<std::uint64_t>(out, static_cast<std::uint64_t>(p->value.cols()));
+    for (const Matrix<T>* moment : {&adam.first_moments()[k], &adam.second_moments()[k]}) {
+      RLNAV_NN_ASSERT(moment->rows() == p->value.rows() && moment->cols() == p->value.cols());
+      for (Index e = 0; e < moment->size(); ++e)
+        PutLe(out, std::bit_cast<Bits<T>>(moment->data()[e]));
+    }
+  }
+  const std::uint64_t size = out.size() + kTrailerBytes;
+  for (std::size_t k = 0; k < 8; ++k)
+    out[16 + k] = static_cast<unsigned char>(size >> (8 * k));
+  PutLe<std::uint32_t>(out, internal::Crc32(out));
+  WriteAtomically(path, out);
+}
+
+template <typename T>
+void LoadAdamState(Adam<T>& adam, std::span<const Parameter<T>* const> params,
+                   const std::filesystem::path& path) {
+  constexpr const char* kOp = "LoadAdamState";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(kOp, path, "cannot open file: " + Errno());
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                         std::istreambuf_iterator<char>());
+  if (in.bad()) Fail(kOp, path, "read error");
+  const std::size_t size = bytes.size();
+  if (size < kHeaderBytes + 8 + kTrailerBytes) {
+    Fail(kOp, path, "truncated: file has " + std::to_string(size) + " bytes");
+  }
+  if (!std::equal(kOptimizerMagic.begin(), kOptimizerMagic.end(), bytes.begin())) {
+    Fail(kOp, path, "bad magic: not an rlnav optimiser state file");
+  }
+  const unsigned char* p = bytes.data();
+  const auto version = GetLe<std::uint32_t>(p + 8);
+  if (version != kOptimizerFileVersion) {
+    Fail(kOp, path, "unsupported format version " + std::to_string(version));
+  }
+  const auto declared = GetLe<std::uint64_t>(p + 16);
+  if (declared != size) {
+    Fail(kOp, path,
+         "size mismatch: header declares " + std::to_string(declared) + " bytes, file has " +
+             std::to_string(size));
+  }
+  const auto stored_crc = GetLe<std::uint32_t>(p + size - kTrailerBytes);
+  const std::uint32_t crc = internal::Crc32({p, size - kTrailerBytes});
+  if (crc != stored_crc) {
+    Fail(kOp, path,
+         "checksum mismatch: stored " + Hex(stored_crc) + ", computed " + Hex(crc) +
+             " (file is corrupted)");
+  }
+  const auto scalar = GetLe<std::uint32_t>(p + 12);
+  if (scalar != sizeof(T)) {
+    Fail(kOp, path,
+         "scalar type mismatch: file holds " + ScalarNameFromCode(scalar) + ", optimiser uses " +
+             ScalarName<T>());
+  }
+  const auto count = GetLe<std::uint32_t>(p + 24);
+  if (count != params.size()) {
+    Fail(kOp, path,
+         "parameter count mismatch: file has " + std::to_string(count) + ", optimiser has " +
+             std::to_string(params.size()));
+  }
+  const std::size_t end = size - kTrailerBytes;
+  std::size_t pos = kHeaderBytes;
+  const auto step = GetLe<std::uint64_t>(p + pos);
+  pos += 8;
+  auto need = [&](std::size_t n, std::size_t k) {
+    if (n > end - pos) {
+      Fail(kOp, path,
+           "corrupt: record of parameter " + std::to_string(k) + " extends past the end");
+    }
+  };
+  std::vector<Matrix<T>> first(params.size());
+  std::vector<Matrix<T>> second(params.size());
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    const Parameter<T>& target = *params[k];
+    need(4, k);
+    const auto name_size = GetLe<std::uint32_t>(p + pos);
+    pos += 4;
+    need(name_size, k);
+    const std::string name(reinterpret_cast<const char*>(p + pos), name_size);
+    pos += name_size;
+    if (name != target.name) {
+      Fail(kOp, path,
+           "parameter " + std::to_string(k) + " name mismatch: file has '" + name +
+               "', optimiser has '" + target.name + "'");
+    }
+    need(16, k);
+    const auto rows = GetLe<std::uint64_t>(p + pos);
+    const auto cols = GetLe<std::uint64_t>(p + pos + 8);
+    pos += 16;
+    if (rows != static_cast<std::uint64_t>(target.value.rows()) ||
+        cols != static_cast<std::uint64_t>(target.value.cols())) {
+      Fail(kOp, path, "shape mismatch for parameter '" + name + "'");
+    }
+    const std::size_t n = static_cast<std::size_t>(target.value.size());
+    need(2 * n * sizeof(T), k);
+    for (Matrix<T>* moment : {&first[k], &second[k]}) {
+      moment->resize(target.value.rows(), target.value.cols());
+      for (std::size_t e = 0; e < n; ++e) {
+        moment->data()[e] = std::bit_cast<T>(GetLe<Bits<T>>(p + pos));
+        pos += sizeof(T);
+      }
+    }
+  }
+  if (pos != end) Fail(kOp, path, "corrupt: unexpected bytes after the last parameter");
+  try {
+    adam.RestoreState(static_cast<std::int64_t>(step), first, second);
+  } catch (const std::invalid_argument& e) {
+    Fail(kOp, path, e.what());
+  }
+}
+
+template void SaveAdamState<float>(const Adam<float>&, std::span<const Parameter<float>* const>,
+                                   const std::filesystem::path&);
+template void SaveAdamState<double>(const Adam<double>&, std::span<const Parameter<double>* const>,
+                                    const std::filesystem::path&);
+template void LoadAdamState<float>(Adam<float>&, std::span<const Parameter<float>* const>,
+                                   const std::filesystem::path&);
+template void LoadAdamState<double>(Adam<double>&, std::span<const Parameter<double>* const>,
+                                    const std::filesystem::path&);
+
 template void SaveParameters<float>(std::span<const Parameter<float>* const>,
                                     const std::filesystem::path&);
 template void SaveParameters<double>(std::span<const Parameter<double>* const>,

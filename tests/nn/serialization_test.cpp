@@ -3,17 +3,20 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "rlnav/nn/dense.h"
 #include "rlnav/nn/lstm.h"
+#include "rlnav/nn/optimizer.h"
 
 namespace rlnav::nn {
 namespace {
@@ -223,6 +226,70 @@ TEST_F(SerializationTest, ArchitectureAndScalarMismatchesAreErrors) {
 
   Sequential<double> as_double = MakeNet<double>(21);
   ExpectLoadError(as_double, "scalar type mismatch: file holds float32, network uses float64");
+}
+
+// Adam state: after a save/load round trip into a fresh optimiser, continuing training gives
+// bit-identical parameters to continuing with the original optimiser.
+TEST_F(SerializationTest, AdamStateRoundTripContinuesBitExactly) {
+  Sequential<float> a = MakeNet<float>(11);
+  Sequential<float> b = a;
+  Adam<float> adam_a(a.parameters(), {.learning_rate = 1e-2});
+  auto fake_gradients = [](Sequential<float>& net, int step) {
+    for (Parameter<float>* p : net.parameters())
+      for (Index e = 0; e < p->grad.size(); ++e)
+        p->grad.data()[e] = std::sin(0.37f * static_cast<float>(e + 3 * step)) + 0.1f;
+  };
+  for (int step = 0; step < 5; ++step) {
+    fake_gradients(a, step);
+    adam_a.Step();
+  }
+  const fs::path opt = dir_ / "adam.rlopt";
+  SaveAdamState(adam_a, std::as_const(a).parameters(), opt);
+  b.CopyParametersFrom(a);
+  Adam<float> adam_b(b.parameters(), {.learning_rate = 1e-2});
+  LoadAdamState(adam_b, std::as_const(b).parameters(), opt);
+  EXPECT_EQ(adam_b.step_count(), 5);
+  for (int step = 5; step < 8; ++step) {
+    fake_gradients(a, step);
+    fake_gradients(b, step);
+    adam_a.Step();
+    adam_b.Step();
+  }
+  for (Index k = 0; k < static_cast<Index>(a.parameters().size()); ++k) {
+    const auto& pa = a.parameters()[static_cast<std::size_t>(k)]->value;
+    const auto& pb = b.parameters()[static_cast<std::size_t>(k)]->value;
+    ASSERT_EQ(pa.size(), pb.size());
+    for (Index e = 0; e < pa.size(); ++e)
+      ASSERT_EQ(pa.data()[e], pb.data()[e]) << "parameter " << k << " element " << e;
+  }
+}
+
+TEST_F(SerializationTest, AdamStateCorruptionOrMismatchIsRejected) {
+  Sequential<float> net = MakeNet<float>(12);
+  Adam<float> adam(net.parameters());
+  for (Parameter<float>* p : net.parameters())
+    p->grad.setConstant(0.5f);
+  adam.Step();
+  const fs::path opt = dir_ / "adam.rlopt";
+  SaveAdamState(adam, std::as_const(net).parameters(), opt);
+  Bytes bytes = ReadAll(opt);
+  bytes[bytes.size() / 2] ^= 0x01;
+  WriteAll(opt, bytes);
+  Adam<float> fresh(net.parameters());
+  try {
+    LoadAdamState(fresh, std::as_const(net).parameters(), opt);
+    FAIL() << "corrupted optimiser file accepted";
+  } catch (const SerializationError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum mismatch"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(fresh.step_count(), 0);
+  EXPECT_EQ(fresh.first_moments()[0].cwiseAbs().maxCoeff(), 0.0f);
+  // A different architecture is rejected by name or shape.
+  SaveAdamState(adam, std::as_const(net).parameters(), opt);
+  Sequential<float> other = MakeNet<float>(12, 4);
+  Adam<float> other_adam(other.parameters());
+  EXPECT_THROW(LoadAdamState(other_adam, std::as_const(other).parameters(), opt),
+               SerializationError);
 }
 
 }  // namespace

@@ -41,6 +41,16 @@ class Adam {
   /// Changes α (e.g. for a schedule); the moments are kept.
   void set_learning_rate(double learning_rate);
 
+  /// First-moment estimates m, one per parameter in the constructor's order, same shapes.
+  std::span<const Matrix<T>> first_moments() const { return m_; }
+  /// Second-moment estimates v, one per parameter in the constructor's order, same shapes.
+  std::span<const Matrix<T>> second_moments() const { return v_; }
+  /// Restores a saved state (checkpoint resume): the step count k and both moment lists, so the
+  /// next Step equals the one the saved optimiser would have taken. Throws std::invalid_argument,
+  /// leaving the state unchanged, if `step` is negative or a list's length or a shape differs.
+  void RestoreState(std::int64_t step, std::span<const Matrix<T>> first,
+                    std::span<const Matrix<T>> second);
+
  private:
   AdamConfig config_;
   std::vector<Parameter<T>*> params_;

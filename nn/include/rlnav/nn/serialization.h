@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "rlnav/nn/optimizer.h"
 #include "rlnav/nn/sequential.h"
 
 namespace rlnav::nn {
@@ -52,6 +53,34 @@ extern template void LoadParameters<float>(std::span<Parameter<float>* const>,
                                            const std::filesystem::path&);
 extern template void LoadParameters<double>(std::span<Parameter<double>* const>,
                                             const std::filesystem::path&);
+
+/// Current version of the optimiser state file format (docs/nn.md, "Optimiser state file").
+inline constexpr std::uint32_t kOptimizerFileVersion = 1;
+
+/// Writes the state of `adam` (step count, and for every parameter its name, shape and the two
+/// moment matrices) to `path` atomically with a CRC-32, like SaveParameters. The parameter values
+/// are not included: save them with SaveParameters. Throws SerializationError on I/O failure.
+template <typename T>
+void SaveAdamState(const Adam<T>& adam, std::span<const Parameter<T>* const> params,
+                   const std::filesystem::path& path);
+
+/// Restores `adam` from a file written by SaveAdamState for the same parameter list (names and
+/// shapes checked in order, scalar type, version, CRC-32). Throws SerializationError, leaving
+/// `adam` unchanged, on any mismatch or corruption.
+template <typename T>
+void LoadAdamState(Adam<T>& adam, std::span<const Parameter<T>* const> params,
+                   const std::filesystem::path& path);
+
+extern template void SaveAdamState<float>(const Adam<float>&,
+                                          std::span<const Parameter<float>* const>,
+                                          const std::filesystem::path&);
+extern template void SaveAdamState<double>(const Adam<double>&,
+                                           std::span<const Parameter<double>* const>,
+                                           const std::filesystem::path&);
+extern template void LoadAdamState<float>(Adam<float>&, std::span<const Parameter<float>* const>,
+                                          const std::filesystem::path&);
+extern template void LoadAdamState<double>(Adam<double>&, std::span<const Parameter<double>* const>,
+                                           const std::filesystem::path&);
 
 namespace internal {
 /// CRC-32 (IEEE 802.3: reflected polynomial 0xEDB88320, init and final xor 0xFFFFFFFF) of bytes,

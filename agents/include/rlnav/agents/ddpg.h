@@ -1,0 +1,112 @@
+// DDPG and TD3 (Sections 3.3.1-3.3.2, Table 4.3): a deterministic tanh actor and one (DDPG) or
+// two (TD3) Q critics on [s; a], Polyak-averaged target networks.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "rlnav/agents/agent.h"
+#include "rlnav/agents/noise.h"
+#include "rlnav/nn/optimizer.h"
+
+namespace rlnav::agents {
+
+/// DDPG hyper-parameters (Table 4.3 defaults).
+struct DdpgConfig {
+  std::vector<int> hidden = {128, 128, 128};  ///< units per hidden ReLU layer, actor and critic
+  double actor_learning_rate = 1e-4;          ///< Adam step size of the actor
+  double critic_learning_rate = 1e-3;         ///< Adam step size of the critic
+  double gradient_threshold = 5.0;            ///< global L2 gradient-norm clip per network
+  double tau = 5e-3;                          ///< target smoothing factor (Polyak), per update
+  double gamma = 0.99;                        ///< discount per control step (MATLAB's default)
+  double exploration_std = 0.1;               ///< Gaussian action noise sigma, action units
+};
+
+/// TD3 hyper-parameters (Table 4.3 defaults).
+struct Td3Config {
+  std::vector<int> hidden = {128, 128, 128};  ///< units per hidden ReLU layer, actor and critics
+  double actor_learning_rate = 1e-4;          ///< Adam step size of the actor
+  double critic_learning_rate = 1e-3;         ///< Adam step size of both critics
+  double gradient_threshold = 5.0;            ///< global L2 gradient-norm clip per network
+  double tau = 5e-3;                      ///< target smoothing factor (Polyak), per actor update
+  double gamma = 0.99;                    ///< discount per control step (MATLAB's default)
+  OrnsteinUhlenbeckConfig exploration{};  ///< OU noise sigma 0.1, theta 0.15, dt 0.1 s
+  double target_noise = 0.2;              ///< target policy smoothing noise sigma, action units
+  double target_noise_clip = 0.5;         ///< |target noise| clip, action units
+  int policy_delay = 2;                   ///< critic updates per actor and target update
+};
+
+/// Shared implementation of DDPG (one critic, actor every update, Gaussian noise) and TD3.
+class DeterministicAgent : public Agent {
+ public:
+  std::string_view algorithm() const override { return twin_ ? "td3" : "ddpg"; }
+  void Explore(const Eigen::Ref<const Eigen::VectorXd>& observation, std::mt19937_64& rng,
+               Eigen::Ref<Eigen::VectorXd> action) override;
+  void ResetExploration() override;
+  UpdateStats Update(const Batch& batch, std::mt19937_64& rng) override;
+  double QValue(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                const Eigen::Ref<const Eigen::VectorXd>& action) override;
+  void Save(ArchiveWriter& out) const override;
+  void Load(const ArchiveReader& in) override;
+
+  /// Bellman targets (1 x B): y = r + gamma (1 - terminal) min_i Q'_i(s', a'), with
+  /// a' = clip(mu'(s') + clip(target_noise * noise, +-clip), -1, 1) for TD3 (`noise` is
+  /// standard normal, act_dim x B) and a' = mu'(s') for DDPG (`noise` ignored, may be empty).
+  void ComputeTargets(const Batch& batch, const nn::Matrix<float>& noise, nn::Matrix<float>* y);
+
+  int num_critics() const { return twin_ ? 2 : 1; }
+  nn::Sequential<float>& critic(int i) { return critics_[static_cast<std::size_t>(i)]; }
+  nn::Sequential<float>& target_critic(int i) {
+    return target_critics_[static_cast<std::size_t>(i)];
+  }
+  nn::Sequential<float>& target_actor() { return target_actor_; }
+  /// Critic updates so far.
+  long updates() const { return updates_; }
+
+ public:
+  /// What distinguishes DDPG from TD3 (filled from DdpgConfig or Td3Config).
+  struct Options {
+    bool twin = false;
+    std::vector<int> hidden;
+    double actor_lr = 1e-4, critic_lr = 1e-3, clip = 5.0, tau = 5e-3, gamma = 0.99;
+    double gaussian_std = 0.1;   // DDPG
+    OrnsteinUhlenbeckConfig ou;  // TD3
+    double target_noise = 0.0, target_noise_clip = 0.0;
+    int policy_delay = 1;
+  };
+
+ protected:
+  DeterministicAgent(int observation_dim, int action_dim, const Options& options,
+                     std::mt19937_64& rng);
+
+ private:
+  Options options_;
+  bool twin_;
+  nn::Sequential<float> target_actor_;
+  std::vector<nn::Sequential<float>> critics_;
+  std::vector<nn::Sequential<float>> target_critics_;
+  std::unique_ptr<nn::Adam<float>> actor_adam_;
+  std::vector<std::unique_ptr<nn::Adam<float>>> critic_adams_;
+  OrnsteinUhlenbeckNoise ou_;
+  long updates_ = 0;
+  // Preallocated batch buffers.
+  nn::Sequential<float>::Workspace actor_ws_, target_actor_ws_, value_ws_;
+  std::vector<nn::Sequential<float>::Workspace> critic_ws_, target_ws_;
+  nn::Matrix<float> next_action_, next_input_, input_, y_, grad_, dq_, noise_, value_input_;
+  Eigen::VectorXd explore_noise_;
+};
+
+/// DDPG with DdpgConfig; networks initialised from `rng`.
+class DdpgAgent final : public DeterministicAgent {
+ public:
+  DdpgAgent(int observation_dim, int action_dim, const DdpgConfig& config, std::mt19937_64& rng);
+};
+
+/// TD3 with Td3Config; networks initialised from `rng`.
+class Td3Agent final : public DeterministicAgent {
+ public:
+  Td3Agent(int observation_dim, int action_dim, const Td3Config& config, std::mt19937_64& rng);
+};
+
+}  // namespace rlnav::agents

@@ -1,0 +1,156 @@
+// Off-policy training loop (Section 4.3.1, Table 4.4): episodes with one env, replayed updates,
+// a periodic deterministic evaluator with a stop threshold, a per-episode CSV log, progress
+// output and resumable checkpoints.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "rlnav/agents/agent.h"
+#include "rlnav/agents/replay_buffer.h"
+#include "rlnav/env/gym.h"
+
+namespace rlnav::agents {
+
+/// Training management (Table 4.4 defaults; the SAC column for the threshold and window).
+struct TrainerConfig {
+  int max_episodes = 10000;                  ///< E_max
+  int batch_size = 512;                      ///< transitions per update (Table 4.3)
+  std::int64_t replay_capacity = 1'000'000;  ///< transitions (Table 4.3)
+  int warmup_actions = 512;                  ///< first env steps with uniform random actions
+  int update_every = 1;                      ///< env steps between update rounds
+  int updates_per_round = 1;                 ///< gradient updates per round (UTD ratio numerator)
+  int eval_every = 50;                       ///< episodes between evaluations (0: never)
+  int eval_episodes = 10;                    ///< deterministic episodes per evaluation
+  std::uint64_t eval_seed = 1'000'000;       ///< evaluation episode i resets with eval_seed + i
+  double stop_score = 505.0;                 ///< stop when an evaluation mean reaches this
+  int average_window = 100;                  ///< episodes in the running average of the log
+  std::uint64_t seed = 1;                    ///< seeds the network init, noise, replay and env
+  int checkpoint_every = 50;                 ///< episodes between checkpoints (0: never)
+  bool checkpoint_replay = true;             ///< include the replay buffer (exact resume)
+  double max_wall_seconds = 0.0;             ///< s of training before stopping (0: no limit)
+  double progress_seconds = 10.0;            ///< s between progress lines when not a TTY
+};
+
+/// TrainerConfig with the Table 4.4 threshold and window of `algorithm` ("ddpg"/"td3": 495, 50;
+/// "sac": 505, 100).
+TrainerConfig DefaultTrainerConfig(std::string_view algorithm);
+
+/// One row of the training log (train_log.csv).
+struct EpisodeLog {
+  long episode = 0;              ///< 1-based
+  long steps = 0;                ///< control steps of the episode
+  double reward = 0.0;           ///< total reward
+  double running_average = 0.0;  ///< mean reward of the last average_window episodes
+  double eval_score = std::numeric_limits<double>::quiet_NaN();  ///< NaN: no evaluation
+  double q0 = 0.0;  ///< Q_1(s_0, a_0) at the episode's first step
+  double critic_loss = std::numeric_limits<double>::quiet_NaN();  ///< mean over the updates
+  double actor_loss = std::numeric_limits<double>::quiet_NaN();   ///< mean over actor updates
+  double alpha = std::numeric_limits<double>::quiet_NaN();        ///< SAC alpha at the end
+  double wall_time = 0.0;  ///< s of training so far, including earlier sessions of a resumed run
+};
+
+/// How Run ended.
+enum class TrainOutcome { kThresholdReached, kEpisodeLimit, kWallTimeLimit, kInterrupted };
+
+struct TrainResult {
+  TrainOutcome outcome = TrainOutcome::kEpisodeLimit;
+  long episodes = 0;       ///< completed episodes in total
+  std::int64_t steps = 0;  ///< env steps in total
+  double last_eval_score = std::numeric_limits<double>::quiet_NaN();
+  long threshold_episode = 0;        ///< episode whose evaluation reached the threshold (0: none)
+  double threshold_wall_time = 0.0;  ///< s of training when it did
+};
+
+/// Where the trainer writes; empty paths are skipped.
+struct TrainerOutput {
+  std::filesystem::path log_csv;      ///< train_log.csv, rewritten atomically after each episode
+  std::filesystem::path checkpoint;   ///< checkpoint file (every checkpoint_every and at the end)
+  std::filesystem::path best_policy;  ///< policy file of the best evaluation so far
+  bool progress = false;              ///< progress bar (TTY) or periodic lines on stderr
+};
+
+/// Trains `agent` on `env`. The env is reset with seed SplitMix64(seed + episode) per episode,
+/// so its state follows from the episode number and the actions taken; the agent, replay buffer
+/// and trainer RNG are in the checkpoint. Resume(checkpoint) then Run() continues so that an
+/// interrupted run equals an uninterrupted one step for step, also when interrupted mid-episode
+/// (the episode's actions are stored and replayed into the env).
+class Trainer {
+ public:
+  /// `env` and `agent` must outlive the trainer; an evaluation env is env.Clone().
+  Trainer(Env& env, Agent& agent, const TrainerConfig& config, TrainerOutput output = {});
+  ~Trainer();
+
+  /// Trains until the threshold, the episode limit, the wall-time limit, or `*stop` becomes true
+  /// (checked between env steps; then a checkpoint is written and kInterrupted returned).
+  TrainResult Run(const std::atomic<bool>* stop = nullptr);
+
+  /// Writes the full training state to `path` (atomic, checksummed).
+  void SaveCheckpoint(const std::filesystem::path& path) const;
+  /// Restores the state SaveCheckpoint wrote. Throws CheckpointError if the file is corrupt or
+  /// belongs to another algorithm, architecture or env.
+  void Resume(const std::filesystem::path& path);
+
+  /// Runs `episodes` deterministic episodes (agent.Act) on the evaluation env with reset seeds
+  /// eval_seed + i; returns the mean total reward.
+  double Evaluate();
+
+  const std::vector<EpisodeLog>& log() const { return log_; }
+  const ReplayBuffer& replay() const { return replay_; }
+  std::int64_t total_steps() const { return total_steps_; }
+  /// Episodes completed.
+  long episodes() const { return static_cast<long>(log_.size()); }
+
+ private:
+  void BeginEpisode();
+  void WriteLog() const;
+  void Progress(bool force);
+
+  Env& env_;
+  Agent& agent_;
+  TrainerConfig config_;
+  TrainerOutput output_;
+  std::unique_ptr<Env> eval_env_;
+  ReplayBuffer replay_;
+  std::mt19937_64 rng_;
+  std::vector<EpisodeLog> log_;
+  std::int64_t total_steps_ = 0;
+  TrainResult result_;
+  // Current episode.
+  bool in_episode_ = false;
+  std::vector<double> episode_actions_;  // flattened actions of the current episode
+  double episode_reward_ = 0.0;
+  double episode_q0_ = 0.0;
+  double critic_loss_sum_ = 0.0, actor_loss_sum_ = 0.0;
+  long critic_loss_count_ = 0, actor_loss_count_ = 0;
+  double last_alpha_ = std::numeric_limits<double>::quiet_NaN();
+  double best_eval_ = -std::numeric_limits<double>::infinity();
+  double wall_offset_ = 0.0;  // s of earlier sessions
+  ResetResult reset_;
+  StepResult step_;
+  Eigen::VectorXd observation_, action_;
+  Batch batch_;
+  double session_start_ = 0.0;
+  double last_progress_ = -1e9;
+};
+
+/// Uniform [-1, 1] actions (the warm-up policy, and the "random" baseline).
+class RandomPolicy final : public Policy {
+ public:
+  explicit RandomPolicy(std::uint64_t seed) : rng_(seed) {}
+  void Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) override;
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+/// SplitMix64: decorrelated 64-bit seeds from consecutive integers.
+std::uint64_t SplitMix64(std::uint64_t x);
+
+}  // namespace rlnav::agents

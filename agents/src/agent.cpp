@@ -1,0 +1,128 @@
+#include "rlnav/agents/agent.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+#include "internal.h"
+
+namespace rlnav::agents {
+namespace internal {
+
+Net MakeNetwork(int in, const std::vector<int>& hidden, int out, nn::Activation output,
+                std::mt19937_64& rng) {
+  std::vector<nn::Index> sizes;
+  sizes.push_back(in);
+  for (int h : hidden) {
+    if (h < 1)
+      throw std::invalid_argument("hidden layer size must be >= 1, got " + std::to_string(h));
+    sizes.push_back(h);
+  }
+  sizes.push_back(out);
+  return nn::MakeMlp<float>(sizes, nn::Activation::kRelu, output, rng);
+}
+
+double FitCritic(Net& critic, Net::Workspace& ws, nn::Adam<float>& adam,
+                 const nn::Matrix<float>& input, const nn::Matrix<float>& y, double clip,
+                 nn::Matrix<float>& grad) {
+  critic.ZeroGrad();
+  const nn::Matrix<float>& prediction = critic.Forward(input, ws);
+  const double loss = nn::MseLoss<float>(prediction, y, &grad);
+  critic.Backward(grad, ws);
+  nn::ClipGradNorm<float>(critic.parameters(), clip);
+  adam.Step();
+  return loss;
+}
+
+}  // namespace internal
+
+namespace {
+
+void ActorForward(const nn::Sequential<float>& actor, nn::Sequential<float>::Workspace& ws,
+                  nn::Matrix<float>& input, ActorKind kind, int action_dim,
+                  const Eigen::Ref<const Eigen::VectorXd>& observation,
+                  Eigen::Ref<Eigen::VectorXd> action) {
+  if (observation.size() != actor.input_size()) {
+    throw std::invalid_argument("policy: expected an observation of size " +
+                                std::to_string(actor.input_size()) + ", got " +
+                                std::to_string(observation.size()));
+  }
+  if (action.size() != action_dim) {
+    throw std::invalid_argument("policy: expected an action buffer of size " +
+                                std::to_string(action_dim) + ", got " +
+                                std::to_string(action.size()));
+  }
+  input.resize(observation.size(), 1);
+  input.col(0) = observation.cast<float>();
+  const nn::Matrix<float>& out = actor.Forward(input, ws);
+  for (int i = 0; i < action_dim; ++i) {
+    const float a = kind == ActorKind::kTanhGaussian ? std::tanh(out(i, 0)) : out(i, 0);
+    action[i] = std::clamp(static_cast<double>(a), -1.0, 1.0);
+  }
+}
+
+constexpr std::string_view kPolicyKind = "rlnav-policy";
+
+}  // namespace
+
+ActorPolicy::ActorPolicy(nn::Sequential<float> actor, ActorKind kind, int action_dim)
+    : actor_(std::move(actor)), kind_(kind), action_dim_(action_dim) {}
+
+void ActorPolicy::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
+  ActorForward(actor_, workspace_, input_, kind_, action_dim_, input.observation, action);
+}
+
+Agent::Agent(int observation_dim, int action_dim, ActorKind kind, nn::Sequential<float> actor)
+    : observation_dim_(observation_dim),
+      action_dim_(action_dim),
+      kind_(kind),
+      actor_(std::move(actor)) {}
+
+void Agent::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
+  ActorForward(actor_, act_workspace_, act_input_, kind_, action_dim_, input.observation, action);
+}
+
+void Agent::SavePolicy(const std::filesystem::path& path) const {
+  ArchiveWriter out;
+  out.PutString("kind", kPolicyKind);
+  out.PutString("algorithm", algorithm());
+  out.PutInt("observation_dim", observation_dim_);
+  out.PutInt("action_dim", action_dim_);
+  std::vector<double> hidden;
+  // Dense layers alternate with activations: every Dense but the last is a hidden layer.
+  for (nn::Index i = 0; i < actor_.size(); ++i) {
+    if (actor_.layer(i).kind() == "dense") {
+      hidden.push_back(static_cast<double>(actor_.layer(i).output_size()));
+    }
+  }
+  hidden.pop_back();
+  out.PutDoubles("hidden", hidden);
+  out.PutParameters("actor", actor_.parameters());
+  out.Save(path);
+}
+
+std::unique_ptr<ActorPolicy> LoadPolicy(const std::filesystem::path& path) {
+  const ArchiveReader in = ArchiveReader::Load(path);
+  if (!in.Has("kind") || in.GetString("kind") != kPolicyKind) {
+    throw CheckpointError(path.string() + ": not an rlnav policy file (kind is not " +
+                          std::string(kPolicyKind) + ")");
+  }
+  const std::string& algorithm = in.GetString("algorithm");
+  const ActorKind kind = algorithm == "sac" ? ActorKind::kTanhGaussian : ActorKind::kDeterministic;
+  if (algorithm != "sac" && algorithm != "td3" && algorithm != "ddpg") {
+    throw CheckpointError(path.string() + ": unknown algorithm '" + algorithm + "'");
+  }
+  const int obs = static_cast<int>(in.GetInt("observation_dim"));
+  const int act = static_cast<int>(in.GetInt("action_dim"));
+  std::vector<double> hidden_d(in.DoubleCount("hidden"));
+  in.GetDoubles("hidden", hidden_d);
+  std::vector<int> hidden(hidden_d.begin(), hidden_d.end());
+  std::mt19937_64 rng(0);  // values are overwritten by the file
+  nn::Sequential<float> actor = internal::MakeNetwork(
+      obs, hidden, kind == ActorKind::kTanhGaussian ? 2 * act : act,
+      kind == ActorKind::kTanhGaussian ? nn::Activation::kNone : nn::Activation::kTanh, rng);
+  in.GetParameters("actor", actor.parameters());
+  return std::make_unique<ActorPolicy>(std::move(actor), kind, act);
+}
+
+}  // namespace rlnav::agents

@@ -1,0 +1,64 @@
+// Helpers shared by the agent implementations.
+#pragma once
+
+#include <initializer_list>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rlnav/nn/activation.h"
+#include "rlnav/nn/loss.h"
+#include "rlnav/nn/optimizer.h"
+#include "rlnav/nn/parameters.h"
+#include "rlnav/nn/sequential.h"
+
+namespace rlnav::agents::internal {
+
+using Net = nn::Sequential<float>;
+
+/// MLP in -> hidden... -> out, ReLU between layers, `output` after the last (MakeMlp).
+Net MakeNetwork(int in, const std::vector<int>& hidden, int out, nn::Activation output,
+                std::mt19937_64& rng);
+
+/// Concatenation by appending (GCC 12 -O3 reports false -Wrestrict on "literal" + std::string).
+inline std::string Cat(std::initializer_list<std::string_view> parts) {
+  std::string out;
+  for (std::string_view part : parts)
+    out += part;
+  return out;
+}
+
+inline std::string Key(std::string_view prefix, std::string_view name) {
+  std::string key(prefix);
+  key += '/';
+  key += name;
+  return key;
+}
+
+/// One regression step of `critic` towards `y` on `input`: zero grads, MSE, backward, global
+/// norm clip, Adam. Returns the loss before the step.
+double FitCritic(Net& critic, Net::Workspace& ws, nn::Adam<float>& adam,
+                 const nn::Matrix<float>& input, const nn::Matrix<float>& y, double clip,
+                 nn::Matrix<float>& grad);
+
+/// Writes [observations; actions] into `out` ((obs + act) x B).
+inline void Concat(const nn::Matrix<float>& observations, const nn::Matrix<float>& actions,
+                   nn::Matrix<float>& out) {
+  out.resize(observations.rows() + actions.rows(), observations.cols());
+  out.topRows(observations.rows()) = observations;
+  out.bottomRows(actions.rows()) = actions;
+}
+
+/// Standard normal samples into `out` (already sized), column by column.
+inline void FillNormal(std::mt19937_64& rng, nn::Matrix<float>& out) {
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  for (nn::Index e = 0; e < out.size(); ++e)
+    out.data()[e] = normal(rng);
+}
+
+inline std::span<const nn::Parameter<float>* const> ConstParams(const Net& net) {
+  return net.parameters();
+}
+
+}  // namespace rlnav::agents::internal

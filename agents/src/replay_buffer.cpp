@@ -1,0 +1,127 @@
+#include "rlnav/agents/replay_buffer.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace rlnav::agents {
+namespace {
+
+std::string Key(std::string_view prefix, std::string_view name) {
+  std::string key(prefix);
+  key += '/';
+  key += name;
+  return key;
+}
+
+}  // namespace
+
+ReplayBuffer::ReplayBuffer(int observation_dim, int action_dim, std::int64_t capacity)
+    : observation_dim_(observation_dim), action_dim_(action_dim), capacity_(capacity) {
+  if (observation_dim < 1 || action_dim < 1 || capacity < 1) {
+    throw std::invalid_argument("ReplayBuffer: dimensions and capacity must be >= 1, got obs " +
+                                std::to_string(observation_dim) + ", action " +
+                                std::to_string(action_dim) + ", capacity " +
+                                std::to_string(capacity));
+  }
+  observations_.resize(observation_dim, capacity);
+  actions_.resize(action_dim, capacity);
+  rewards_.resize(1, capacity);
+  next_observations_.resize(observation_dim, capacity);
+  terminals_.resize(1, capacity);
+}
+
+void ReplayBuffer::Add(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                       const Eigen::Ref<const Eigen::VectorXd>& action, double reward,
+                       const Eigen::Ref<const Eigen::VectorXd>& next_observation, bool terminal) {
+  if (observation.size() != observation_dim_ || next_observation.size() != observation_dim_ ||
+      action.size() != action_dim_) {
+    throw std::invalid_argument(
+        "ReplayBuffer::Add: expected observation size " + std::to_string(observation_dim_) +
+        " and action size " + std::to_string(action_dim_) + ", got " +
+        std::to_string(observation.size()) + "/" + std::to_string(next_observation.size()) +
+        " and " + std::to_string(action.size()));
+  }
+  observations_.col(next_) = observation.cast<float>();
+  actions_.col(next_) = action.cast<float>();
+  rewards_(0, next_) = static_cast<float>(reward);
+  next_observations_.col(next_) = next_observation.cast<float>();
+  terminals_(0, next_) = terminal ? 1.0f : 0.0f;
+  next_ = (next_ + 1) % capacity_;
+  if (size_ < capacity_) ++size_;
+}
+
+void ReplayBuffer::Sample(int batch_size, std::mt19937_64& rng, Batch* out) const {
+  if (size_ == 0) throw std::logic_error("ReplayBuffer::Sample: the buffer is empty");
+  if (batch_size < 1) {
+    throw std::invalid_argument("ReplayBuffer::Sample: batch_size must be >= 1, got " +
+                                std::to_string(batch_size));
+  }
+  out->observations.resize(observation_dim_, batch_size);
+  out->actions.resize(action_dim_, batch_size);
+  out->rewards.resize(1, batch_size);
+  out->next_observations.resize(observation_dim_, batch_size);
+  out->terminals.resize(1, batch_size);
+  std::uniform_int_distribution<std::int64_t> pick(0, size_ - 1);
+  for (int b = 0; b < batch_size; ++b) {
+    const std::int64_t i = pick(rng);
+    out->observations.col(b) = observations_.col(i);
+    out->actions.col(b) = actions_.col(i);
+    out->rewards(0, b) = rewards_(0, i);
+    out->next_observations.col(b) = next_observations_.col(i);
+    out->terminals(0, b) = terminals_(0, i);
+  }
+}
+
+void ReplayBuffer::Get(std::int64_t i, Batch* out) const {
+  if (i < 0 || i >= size_) {
+    throw std::out_of_range("ReplayBuffer::Get: index " + std::to_string(i) + " outside [0, " +
+                            std::to_string(size_) + ")");
+  }
+  const std::int64_t slot = size_ < capacity_ ? i : (next_ + i) % capacity_;
+  out->observations = observations_.col(slot);
+  out->actions = actions_.col(slot);
+  out->rewards = rewards_.col(slot);
+  out->next_observations = next_observations_.col(slot);
+  out->terminals = terminals_.col(slot);
+}
+
+void ReplayBuffer::Save(std::string_view prefix, ArchiveWriter& out) const {
+  out.PutInt(Key(prefix, "observation_dim"), observation_dim_);
+  out.PutInt(Key(prefix, "action_dim"), action_dim_);
+  out.PutInt(Key(prefix, "size"), size_);
+  out.PutInt(Key(prefix, "next"), next_);
+  // Only the filled slots; columns are contiguous in column-major storage.
+  auto put = [&](std::string_view name, const nn::Matrix<float>& m) {
+    out.PutFloats(Key(prefix, name), {m.data(), static_cast<std::size_t>(m.rows() * size_)});
+  };
+  put("observations", observations_);
+  put("actions", actions_);
+  put("rewards", rewards_);
+  put("next_observations", next_observations_);
+  put("terminals", terminals_);
+}
+
+void ReplayBuffer::Load(std::string_view prefix, const ArchiveReader& in) {
+  if (in.GetInt(Key(prefix, "observation_dim")) != observation_dim_ ||
+      in.GetInt(Key(prefix, "action_dim")) != action_dim_) {
+    throw CheckpointError(in.name() + ": replay buffer dimensions differ from the agent's");
+  }
+  const std::int64_t size = in.GetInt(Key(prefix, "size"));
+  const std::int64_t next = in.GetInt(Key(prefix, "next"));
+  if (size < 0 || size > capacity_ || next < 0 || next >= capacity_) {
+    throw CheckpointError(in.name() + ": replay buffer of " + std::to_string(size) +
+                          " transitions does not fit the capacity " + std::to_string(capacity_));
+  }
+  auto get = [&](std::string_view name, nn::Matrix<float>& m) {
+    in.GetFloats(Key(prefix, name), {m.data(), static_cast<std::size_t>(m.rows() * size)});
+  };
+  get("observations", observations_);
+  get("actions", actions_);
+  get("rewards", rewards_);
+  get("next_observations", next_observations_);
+  get("terminals", terminals_);
+  size_ = size;
+  next_ = next;
+}
+
+}  // namespace rlnav::agents

@@ -1,0 +1,213 @@
+#include "rlnav/agents/sac.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "internal.h"
+
+namespace rlnav::agents {
+
+SacAgent::SacAgent(int observation_dim, int action_dim, const SacConfig& config,
+                   std::mt19937_64& rng)
+    : Agent(observation_dim, action_dim, ActorKind::kTanhGaussian,
+            internal::MakeNetwork(observation_dim, config.hidden, 2 * action_dim,
+                                  nn::Activation::kNone, rng)),
+      config_(config) {
+  if (!(config.initial_alpha > 0.0)) {
+    throw std::invalid_argument("SacConfig.initial_alpha must be > 0, got " +
+                                std::to_string(config.initial_alpha));
+  }
+  if (!(config.log_std_min < config.log_std_max)) {
+    throw std::invalid_argument("SacConfig.log_std_min must be < log_std_max");
+  }
+  for (int i = 0; i < 2; ++i) {
+    critics_.push_back(internal::MakeNetwork(observation_dim + action_dim, config.hidden, 1,
+                                             nn::Activation::kNone, rng));
+  }
+  target_critics_ = critics_;
+  actor_adam_ = std::make_unique<nn::Adam<float>>(
+      actor_.parameters(), nn::AdamConfig{.learning_rate = config.actor_learning_rate});
+  for (auto& critic : critics_) {
+    critic_adams_.push_back(std::make_unique<nn::Adam<float>>(
+        critic.parameters(), nn::AdamConfig{.learning_rate = config.critic_learning_rate}));
+  }
+  log_alpha_.push_back(
+      {"log_alpha",
+       nn::Matrix<float>::Constant(1, 1, std::log(static_cast<float>(config.initial_alpha))),
+       nn::Matrix<float>::Zero(1, 1)});
+  log_alpha_ptr_.push_back(&log_alpha_[0]);
+  alpha_adam_ = std::make_unique<nn::Adam<float>>(
+      log_alpha_ptr_, nn::AdamConfig{.learning_rate = config.alpha_learning_rate});
+  critic_ws_.resize(2);
+  target_ws_.resize(2);
+}
+
+void SacAgent::Sample(const nn::Matrix<float>& out, const nn::Matrix<float>& noise) {
+  const int a_dim = action_dim_;
+  const nn::Index b = out.cols();
+  action_.resize(a_dim, b);
+  pre_tanh_.resize(a_dim, b);
+  log_std_.resize(a_dim, b);
+  log_prob_.setZero(1, b);
+  const float lo = static_cast<float>(config_.log_std_min);
+  const float hi = static_cast<float>(config_.log_std_max);
+  for (nn::Index j = 0; j < b; ++j) {
+    for (int i = 0; i < a_dim; ++i) {
+      const float mean = out(i, j);
+      const float ls = std::clamp(out(a_dim + i, j), lo, hi);
+      const float u = mean + std::exp(ls) * noise(i, j);
+      log_std_(i, j) = ls;
+      pre_tanh_(i, j) = u;
+      action_(i, j) = std::tanh(u);
+      log_prob_(0, j) += TanhGaussianLogProb(u, mean, ls);
+    }
+  }
+}
+
+void SacAgent::Explore(const Eigen::Ref<const Eigen::VectorXd>& observation, std::mt19937_64& rng,
+                       Eigen::Ref<Eigen::VectorXd> action) {
+  if (observation.size() != observation_dim_ || action.size() != action_dim_) {
+    throw std::invalid_argument("SacAgent::Explore: expected observation size " +
+                                std::to_string(observation_dim_) + " and action size " +
+                                std::to_string(action_dim_));
+  }
+  act_input_.resize(observation_dim_, 1);
+  act_input_.col(0) = observation.cast<float>();
+  const nn::Matrix<float>& out = actor_.Forward(act_input_, act_workspace_);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int i = 0; i < action_dim_; ++i) {
+    const double ls = std::clamp(static_cast<double>(out(action_dim_ + i, 0)), config_.log_std_min,
+                                 config_.log_std_max);
+    action[i] = std::tanh(static_cast<double>(out(i, 0)) + std::exp(ls) * normal(rng));
+  }
+}
+
+void SacAgent::ComputeTargets(const Batch& batch, const nn::Matrix<float>& noise,
+                              nn::Matrix<float>* y) {
+  Sample(actor_.Forward(batch.next_observations, actor_ws_), noise);
+  internal::Concat(batch.next_observations, action_, input_);
+  q_min_ = target_critics_[0].Forward(input_, target_ws_[0]);
+  q_min_ = q_min_.cwiseMin(target_critics_[1].Forward(input_, target_ws_[1]));
+  const float alpha = static_cast<float>(this->alpha());
+  const float gamma = static_cast<float>(config_.gamma);
+  *y = (batch.rewards.array() +
+        gamma * (1.0f - batch.terminals.array()) * (q_min_.array() - alpha * log_prob_.array()))
+           .matrix();
+}
+
+UpdateStats SacAgent::Update(const Batch& batch, std::mt19937_64& rng) {
+  const int b = batch.size();
+  const int a_dim = action_dim_;
+  const float inv_b = 1.0f / static_cast<float>(b);
+  UpdateStats stats;
+  noise_.resize(a_dim, b);
+  internal::FillNormal(rng, noise_);
+  ComputeTargets(batch, noise_, &y_);
+
+  internal::Concat(batch.observations, batch.actions, input_);
+  double critic_loss = 0.0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    critic_loss += internal::FitCritic(critics_[i], critic_ws_[i], *critic_adams_[i], input_, y_,
+                                       config_.gradient_threshold, grad_);
+  }
+  stats.critic_loss = critic_loss / 2.0;
+
+  // Actor: minimise E[alpha log pi(a|s) - min_i Q_i(s, a)] with a reparameterised sample.
+  const float alpha = static_cast<float>(this->alpha());
+  internal::FillNormal(rng, noise_);
+  actor_.ZeroGrad();
+  const nn::Matrix<float>& out = actor_.Forward(batch.observations, actor_ws_);
+  Sample(out, noise_);
+  internal::Concat(batch.observations, action_, input_);
+  for (int i = 0; i < 2; ++i)
+    q_[i] = critics_[static_cast<std::size_t>(i)].Forward(input_,
+                                                          critic_ws_[static_cast<std::size_t>(i)]);
+  q_min_ = q_[0].cwiseMin(q_[1]);
+  stats.actor_loss = static_cast<double>((alpha * log_prob_.array() - q_min_.array()).mean());
+  // dL/da of the -min Q term: the gradient flows through whichever critic is smaller per sample.
+  grad_.setZero(a_dim, b);
+  for (int i = 0; i < 2; ++i) {
+    dq_.resize(1, b);
+    for (int j = 0; j < b; ++j) {
+      const bool is_min = i == 0 ? q_[0](0, j) <= q_[1](0, j) : q_[1](0, j) < q_[0](0, j);
+      dq_(0, j) = is_min ? -inv_b : 0.0f;
+    }
+    const nn::Matrix<float>& dinput = critics_[static_cast<std::size_t>(i)].Backward(
+        dq_, critic_ws_[static_cast<std::size_t>(i)]);
+    grad_ += dinput.bottomRows(a_dim);
+  }
+  const float lo = static_cast<float>(config_.log_std_min);
+  const float hi = static_cast<float>(config_.log_std_max);
+  actor_grad_.resize(2 * a_dim, b);
+  for (int j = 0; j < b; ++j) {
+    for (int i = 0; i < a_dim; ++i) {
+      const float a = action_(i, j);
+      // d log pi / du = 2 tanh(u); da/du = 1 - tanh(u)^2.
+      const float d_u = alpha * inv_b * 2.0f * a + grad_(i, j) * (1.0f - a * a);
+      actor_grad_(i, j) = d_u;
+      const float raw = out(a_dim + i, j);
+      const bool clamped = raw < lo || raw > hi;
+      // u = mean + e^{ls} eps: du/dls = e^{ls} eps; log pi has a direct -ls term.
+      actor_grad_(a_dim + i, j) =
+          clamped ? 0.0f : -alpha * inv_b + d_u * std::exp(log_std_(i, j)) * noise_(i, j);
+    }
+  }
+  const double mean_log_prob = static_cast<double>(log_prob_.mean());
+  actor_.Backward(actor_grad_, actor_ws_);
+  nn::ClipGradNorm<float>(actor_.parameters(), config_.gradient_threshold);
+  actor_adam_->Step();
+
+  // Entropy weight: minimise -log(alpha) (log pi + target entropy), averaged over the batch.
+  log_alpha_[0].grad(0, 0) = static_cast<float>(-(mean_log_prob + config_.target_entropy));
+  alpha_adam_->Step();
+
+  const float tau = static_cast<float>(config_.tau);
+  for (std::size_t i = 0; i < 2; ++i)
+    target_critics_[i].SoftUpdateFrom(critics_[i], tau);
+  ++updates_;
+  stats.alpha = this->alpha();
+  return stats;
+}
+
+double SacAgent::QValue(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                        const Eigen::Ref<const Eigen::VectorXd>& action) {
+  value_input_.resize(observation_dim_ + action_dim_, 1);
+  value_input_.col(0).head(observation_dim_) = observation.cast<float>();
+  value_input_.col(0).tail(action_dim_) = action.cast<float>();
+  return static_cast<double>(critics_[0].Forward(value_input_, value_ws_)(0, 0));
+}
+
+void SacAgent::Save(ArchiveWriter& out) const {
+  out.PutString("agent/algorithm", algorithm());
+  out.PutParameters("agent/actor", actor_.parameters());
+  out.PutAdam("agent/actor_adam", *actor_adam_);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::string n = std::to_string(i);
+    out.PutParameters(internal::Cat({"agent/critic", n}), critics_[i].parameters());
+    out.PutParameters(internal::Cat({"agent/target_critic", n}), target_critics_[i].parameters());
+    out.PutAdam(internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
+  }
+  out.PutMatrix("agent/log_alpha", log_alpha_[0].value);
+  out.PutAdam("agent/alpha_adam", *alpha_adam_);
+  out.PutInt("agent/updates", updates_);
+}
+
+void SacAgent::Load(const ArchiveReader& in) {
+  if (in.GetString("agent/algorithm") != algorithm()) {
+    throw CheckpointError(in.name() + ": checkpoint holds a '" + in.GetString("agent/algorithm") +
+                          "' agent, not 'sac'");
+  }
+  in.GetParameters("agent/actor", actor_.parameters());
+  in.GetAdam("agent/actor_adam", *actor_adam_);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::string n = std::to_string(i);
+    in.GetParameters(internal::Cat({"agent/critic", n}), critics_[i].parameters());
+    in.GetParameters(internal::Cat({"agent/target_critic", n}), target_critics_[i].parameters());
+    in.GetAdam(internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
+  }
+  in.GetMatrix("agent/log_alpha", log_alpha_[0].value);
+  in.GetAdam("agent/alpha_adam", *alpha_adam_);
+  updates_ = static_cast<long>(in.GetInt("agent/updates"));
+}
+
+}  // namespace rlnav::agents

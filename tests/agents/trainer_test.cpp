@@ -1,0 +1,227 @@
+#include "rlnav/agents/trainer.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "point_env.h"
+#include "rlnav/agents/ddpg.h"
+#include "rlnav/agents/factory.h"
+#include "rlnav/agents/sac.h"
+#include "rlnav/io/csv.h"
+
+namespace rlnav::agents {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::AverageReturn;
+using testing::PointEnv;
+
+class TrainerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rlnav_trainer_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+AgentConfigs TinyConfigs() {
+  AgentConfigs c;
+  c.sac.hidden = c.td3.hidden = c.ddpg.hidden = {16, 16};
+  c.sac.target_entropy = -1.0;
+  c.sac.actor_learning_rate = c.td3.actor_learning_rate = c.ddpg.actor_learning_rate = 1e-3;
+  return c;
+}
+
+TrainerConfig TinyTrainer() {
+  TrainerConfig t;
+  t.max_episodes = 12;
+  t.batch_size = 32;
+  t.replay_capacity = 10000;
+  t.warmup_actions = 40;
+  t.eval_every = 4;
+  t.eval_episodes = 2;
+  t.stop_score = 1e9;
+  t.average_window = 5;
+  t.checkpoint_every = 0;
+  t.seed = 7;
+  return t;
+}
+
+// Everything but the wall time, bit for bit.
+void ExpectSameLog(const std::vector<EpisodeLog>& a, const std::vector<EpisodeLog>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  auto same = [](double x, double y) { return (std::isnan(x) && std::isnan(y)) || x == y; };
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].episode, b[i].episode);
+    EXPECT_EQ(a[i].steps, b[i].steps);
+    EXPECT_TRUE(same(a[i].reward, b[i].reward)) << i;
+    EXPECT_TRUE(same(a[i].running_average, b[i].running_average)) << i;
+    EXPECT_TRUE(same(a[i].eval_score, b[i].eval_score)) << i;
+    EXPECT_TRUE(same(a[i].q0, b[i].q0)) << i;
+    EXPECT_TRUE(same(a[i].critic_loss, b[i].critic_loss)) << i;
+    EXPECT_TRUE(same(a[i].actor_loss, b[i].actor_loss)) << i;
+    EXPECT_TRUE(same(a[i].alpha, b[i].alpha)) << i;
+  }
+}
+
+void ExpectSameParameters(const nn::Sequential<float>& a, const nn::Sequential<float>& b) {
+  ASSERT_EQ(a.parameters().size(), b.parameters().size());
+  for (std::size_t k = 0; k < a.parameters().size(); ++k)
+    EXPECT_EQ(a.parameters()[k]->value, b.parameters()[k]->value) << k;
+}
+
+// An interrupted (mid-episode, via the stop flag) and resumed run equals an uninterrupted one.
+TEST_F(TrainerTest, ResumedRunEqualsUninterruptedRunStepForStep) {
+  for (const char* algo : {"sac", "td3", "ddpg"}) {
+    SCOPED_TRACE(algo);
+    const AgentConfigs configs = TinyConfigs();
+    PointEnv env_a;
+    std::mt19937_64 init_a(11);
+    auto agent_a = MakeAgent(algo, 1, 1, configs, init_a);
+    Trainer a(env_a, *agent_a, TinyTrainer());
+    const TrainResult ra = a.Run();
+    EXPECT_EQ(ra.outcome, TrainOutcome::kEpisodeLimit);
+    EXPECT_EQ(ra.steps, 12 * 20);
+
+    // Interrupted at step 133: in episode 7, after the warm-up and with updates running.
+    const fs::path checkpoint = dir_ / (std::string(algo) + ".rlckpt");
+    {
+      PointEnv env_b;
+      std::atomic<bool> stop{false};
+      env_b.StopAfter(133, &stop);
+      std::mt19937_64 init_b(11);
+      auto agent_b = MakeAgent(algo, 1, 1, configs, init_b);
+      TrainerOutput output;
+      output.checkpoint = checkpoint;
+      Trainer b(env_b, *agent_b, TinyTrainer(), output);
+      const TrainResult rb = b.Run(&stop);
+      EXPECT_EQ(rb.outcome, TrainOutcome::kInterrupted);
+      EXPECT_EQ(rb.steps, 133);
+    }
+    PointEnv env_c;
+    std::mt19937_64 init_c(999);  // different init: everything must come from the checkpoint
+    auto agent_c = MakeAgent(algo, 1, 1, configs, init_c);
+    Trainer c(env_c, *agent_c, TinyTrainer());
+    c.Resume(checkpoint);
+    EXPECT_EQ(c.total_steps(), 133);
+    const TrainResult rc = c.Run();
+    EXPECT_EQ(rc.steps, ra.steps);
+    ExpectSameLog(a.log(), c.log());
+    ExpectSameParameters(agent_a->actor(), agent_c->actor());
+  }
+}
+
+TEST_F(TrainerTest, CorruptedOrMismatchedCheckpointIsRejected) {
+  const AgentConfigs configs = TinyConfigs();
+  PointEnv env;
+  std::mt19937_64 init(1);
+  auto agent = MakeAgent("sac", 1, 1, configs, init);
+  TrainerConfig tc = TinyTrainer();
+  tc.max_episodes = 3;
+  Trainer trainer(env, *agent, tc);
+  trainer.Run();
+  const fs::path path = dir_ / "ck.rlckpt";
+  trainer.SaveCheckpoint(path);
+  {
+    // A flipped byte in the middle fails the checksum.
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(path) / 2));
+    char c = 0;
+    f.read(&c, 1);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(path) / 2));
+    c = static_cast<char>(c ^ 0x10);
+    f.write(&c, 1);
+  }
+  PointEnv env2;
+  auto agent2 = MakeAgent("sac", 1, 1, configs, init);
+  Trainer other(env2, *agent2, tc);
+  try {
+    other.Resume(path);
+    FAIL() << "corrupted checkpoint accepted";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(other.total_steps(), 0);
+  // A truncated file and a checkpoint of another algorithm are rejected too.
+  trainer.SaveCheckpoint(path);
+  fs::resize_file(path, fs::file_size(path) - 7);
+  EXPECT_THROW(other.Resume(path), CheckpointError);
+  trainer.SaveCheckpoint(path);
+  auto td3 = MakeAgent("td3", 1, 1, configs, init);
+  PointEnv env3;
+  Trainer wrong(env3, *td3, tc);
+  EXPECT_THROW(wrong.Resume(path), CheckpointError);
+}
+
+TEST_F(TrainerTest, WritesTheTrainingLogWithTheDocumentedColumns) {
+  const AgentConfigs configs = TinyConfigs();
+  PointEnv env;
+  std::mt19937_64 init(1);
+  auto agent = MakeAgent("ddpg", 1, 1, configs, init);
+  TrainerOutput output;
+  output.log_csv = dir_ / "train_log.csv";
+  output.best_policy = dir_ / "best.policy";
+  TrainerConfig tc = TinyTrainer();
+  tc.max_episodes = 8;
+  Trainer trainer(env, *agent, tc, output);
+  trainer.Run();
+  CsvReader csv = CsvReader::Load(output.log_csv);
+  const std::vector<std::string> expected = {
+      "episode", "steps",       "reward",     "running_average", "eval_score",
+      "q0",      "critic_loss", "actor_loss", "alpha",           "wall_time"};
+  EXPECT_EQ(csv.header(), expected);
+  int rows = 0;
+  const int eval = csv.RequireColumn("eval_score");
+  const int avg = csv.RequireColumn("running_average");
+  double sum = 0.0;
+  while (csv.Next()) {
+    ++rows;
+    sum += csv.FiniteDouble(csv.RequireColumn("reward"));
+    // Evaluation only on episodes 4 and 8; empty elsewhere.
+    EXPECT_EQ(csv.Field(eval).empty(), rows % 4 != 0) << rows;
+    if (rows <= 5) {
+      EXPECT_NEAR(csv.FiniteDouble(avg), sum / rows, 1e-9);
+    }
+  }
+  EXPECT_EQ(rows, 8);
+  // The best evaluation's policy is loadable and acts like the agent did then.
+  auto policy = LoadPolicy(output.best_policy);
+  Eigen::VectorXd obs = Eigen::VectorXd::Constant(1, 0.5), action(1);
+  policy->Act(PolicyInput{obs, nullptr}, action);
+  EXPECT_LE(std::abs(action[0]), 1.0);
+}
+
+// Seconds-long learning check: SAC on the 1-D point must beat a random policy by far.
+TEST_F(TrainerTest, SacLearnsThePointTaskBetterThanRandom) {
+  AgentConfigs configs = TinyConfigs();
+  PointEnv env;
+  std::mt19937_64 init(5);
+  auto agent = MakeAgent("sac", 1, 1, configs, init);
+  TrainerConfig tc = TinyTrainer();
+  tc.max_episodes = 60;  // 1200 steps, about 1150 updates at batch 32
+  tc.eval_every = 0;
+  Trainer trainer(env, *agent, tc);
+  trainer.Run();
+  PointEnv eval_env;
+  RandomPolicy random(3);
+  const double random_return = AverageReturn(eval_env, random, 20);
+  const double learned_return = AverageReturn(eval_env, *agent, 20);
+  // Staying put costs about 20 * E[x^2] = 6.7, random actions more; driving to 0 costs ~1.
+  EXPECT_LT(random_return, -5.0);
+  EXPECT_GT(learned_return, 0.4 * random_return) << random_return << " " << learned_return;
+}
+
+}  // namespace
+}  // namespace rlnav::agents
