@@ -106,7 +106,9 @@ TEST(GenerateCollisionDatasetTest, SamplesFollowTheSensorContract) {
       // Centres were redrawn until the robot disc was clear: d_edge > r_robot.
       EXPECT_GT(m(r, 2), 0.10) << "sample " << i << " row " << r;
       EXPECT_NEAR(std::hypot(m(r, 0), m(r, 1)), m(r, 2), 1e-9) << "sample " << i;
-      if (r > padding) EXPECT_LE(m(r, 2), m(r - 1, 2)) << "sample " << i << " row " << r;
+      if (r > padding) {
+        EXPECT_LE(m(r, 2), m(r - 1, 2)) << "sample " << i << " row " << r;
+      }
     }
     EXPECT_TRUE(data.labels[static_cast<std::size_t>(i)] <= 1);
   }
