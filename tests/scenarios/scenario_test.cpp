@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rlnav/env/check_env.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/world_yaml.h"
 
@@ -48,7 +49,7 @@ std::string ParseError(const std::string& text) {
 
 // --- every shipped scenario ---
 
-TEST(ScenarioFilesTest, EveryFileLoadsAndBuildsItsEnv) {
+TEST(ScenarioFilesTest, EveryFileLoadsBuildsItsEnvAndPassesCheckEnv) {
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(kScenarios)) {
     if (entry.path().extension() == ".yaml") files.push_back(entry.path().stem().string());
@@ -78,6 +79,11 @@ TEST(ScenarioFilesTest, EveryFileLoadsAndBuildsItsEnv) {
     const StepResult step = env->Step(Eigen::Vector2d(0.5, 0.1));
     EXPECT_TRUE(std::isfinite(step.reward));
     EXPECT_TRUE(env->observation_space().Contains(step.observation));
+    CheckEnvOptions options;
+    options.random_steps = 600;
+    options.trajectory_steps = 100;
+    const CheckEnvReport report = CheckEnv(*env, options);
+    EXPECT_TRUE(report.passed()) << report.Summary();
   }
 }
 

@@ -1,0 +1,99 @@
+// `rlnav bench SCENARIO [--steps N]`: env steps per second of a scenario under random actions.
+#include <chrono>
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "commands.h"
+#include "rlnav/scenarios/scenario.h"
+
+namespace rlnav::tools {
+namespace {
+
+struct BenchOptions {
+  std::string scenario;
+  long steps = 10000;
+  std::uint64_t seed = 1;
+};
+
+// Steps `env` `steps` times with uniform random actions in [-1, 1]^2, resetting when an episode
+// ends; returns the episodes started.
+long RunSingle(Env& env, long steps, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  ResetResult reset;
+  StepResult step;
+  env.ResetInto(rng(), &reset);
+  long episodes = 1;
+  Eigen::Vector2d action;
+  for (long i = 0; i < steps; ++i) {
+    action << uniform(rng), uniform(rng);
+    env.StepInto(action, &step);
+    if (step.terminated || step.truncated) {
+      env.ResetInto(std::nullopt, &reset);
+      ++episodes;
+    }
+  }
+  return episodes;
+}
+
+long RunFormation(FormationEnv& env, long steps, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  MultiResetResult reset;
+  MultiStepResult step;
+  env.ResetInto(rng(), &reset);
+  long episodes = 1;
+  Eigen::MatrixXd actions(2, env.num_agents());
+  for (long i = 0; i < steps; ++i) {
+    for (Eigen::Index j = 0; j < actions.size(); ++j)
+      actions.data()[j] = uniform(rng);
+    env.StepInto(actions, &step);
+    if (step.all_done) {
+      env.ResetInto(std::nullopt, &reset);
+      ++episodes;
+    }
+  }
+  return episodes;
+}
+
+void RunBench(const BenchOptions& o) {
+  if (o.steps < 1) throw UsageError("--steps: expected >= 1, got " + std::to_string(o.steps));
+  const Scenario s = LoadScenarioByName(o.scenario);
+  std::mt19937_64 rng(o.seed);
+  std::unique_ptr<Env> env;
+  std::unique_ptr<FormationEnv> formation;
+  if (s.kind == EnvKind::kFormation) {
+    formation = MakeFormationEnv(s);
+  } else {
+    env = MakeEnv(s);
+  }
+  // A short warm-up so that first-episode allocations are not timed.
+  if (env) RunSingle(*env, 100, rng);
+  if (formation) RunFormation(*formation, 100, rng);
+  const auto start = std::chrono::steady_clock::now();
+  const long episodes =
+      env ? RunSingle(*env, o.steps, rng) : RunFormation(*formation, o.steps, rng);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "scenario: " << s.name << " (" << ToString(s.kind) << ", "
+            << s.world().obstacles.size() << " obstacles)\n";
+  std::cout << "steps: " << o.steps << " in " << episodes << " episodes, " << seconds << " s\n";
+  std::cout << "steps/s: " << static_cast<long>(static_cast<double>(o.steps) / seconds) << "\n";
+}
+
+}  // namespace
+
+void RegisterBench(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "bench",
+      "Env steps per second of a scenario (a .yaml path or a built-in name) under uniform random "
+      "actions, single thread, resetting whenever an episode ends");
+  auto options = std::make_shared<BenchOptions>();
+  cmd->add_option("SCENARIO", options->scenario, "Scenario file or built-in name")->required();
+  cmd->add_option("--steps", options->steps, "Control steps to time (default 10000)");
+  cmd->add_option("--seed", options->seed, "Seed of the actions and resets (default 1)");
+  cmd->callback([options] { RunBench(*options); });
+}
+
+}  // namespace rlnav::tools
