@@ -6,3 +6,9 @@ target_sources(rlnav PRIVATE check_command.cpp bench_command.cpp)
 # `rlnav plot ...`, `rlnav video`, `rlnav metrics` (docs/records.md).
 target_sources(rlnav PRIVATE plot_command.cpp)
 target_link_libraries(rlnav PRIVATE rlnav::render)
+# `rlnav encoder dataset|train|eval`.
+target_sources(rlnav PRIVATE encoder_command.cpp)
+target_link_libraries(rlnav PRIVATE rlnav::encoder)
+# `rlnav train`, `rlnav eval` (docs/agents.md).
+target_sources(rlnav PRIVATE train_command.cpp eval_command.cpp)
+target_link_libraries(rlnav PRIVATE rlnav::agents)

@@ -16,6 +16,9 @@ struct UsageError : std::runtime_error {
 
 void RegisterFidelity(CLI::App& app);
 void RegisterRollout(CLI::App& app);
+void RegisterTrain(CLI::App& app);  ///< `rlnav train` (docs/agents.md)
+void RegisterEval(CLI::App& app);   ///< `rlnav eval` (docs/agents.md)
+void RegisterEncoder(CLI::App& app);
 void RegisterCheck(CLI::App& app);    ///< `rlnav check SCENARIO`
 void RegisterBench(CLI::App& app);    ///< `rlnav bench SCENARIO [--steps N]`
 void RegisterPlot(CLI::App& app);     ///< `rlnav plot trajectory|timeseries|training|bars`

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "rlnav 0.1.0");
   rlnav::tools::RegisterFidelity(app);
   rlnav::tools::RegisterRollout(app);
+  rlnav::tools::RegisterTrain(app);
+  rlnav::tools::RegisterEval(app);
+  rlnav::tools::RegisterEncoder(app);
   rlnav::tools::RegisterCheck(app);
   rlnav::tools::RegisterBench(app);
   rlnav::tools::RegisterPlot(app);
