@@ -248,7 +248,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "robots:\n  - {name: a, mass: -1, pose: [0, 0, 0]}\n"},
         BadInput{"UnknownWorldKey", kHeader,
                  "world.yaml:1:11: physics.substep: unknown key (expected one of: control_dt, "
-                 "substeps)",
+                 "substeps, obstacle_substep_sync)",
                  "physics: {substep: 3}\nrobots: [{name: a, pose: [0, 0, 0]}]\n"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 
