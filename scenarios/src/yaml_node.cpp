@@ -89,7 +89,7 @@ void Walk(const YAML::Node& node, const std::string& path, const SourceLocation&
   if (node.IsMap()) {
     std::map<std::string, int> seen;  // key -> line
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node& key = it->first;
+      const YAML::Node key = it->first;  // a copy: `it->` returns a temporary proxy
       const SourceLocation key_location = ToLocation(doc->file, key.Mark());
       if (!key.IsScalar()) {
         throw InputError(key_location, path, "expected a scalar key, got a complex key");

@@ -18,13 +18,22 @@ struct CommandResult {
   std::string err;
 };
 
-const std::filesystem::path kWork =
-    std::filesystem::temp_directory_path() / "rlnav_scenario_command_test";
+// One directory per test case: ctest runs the cases as parallel processes, and a shared directory
+// let one case read another's stdout.
+std::filesystem::path WorkDir() {
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = "rlnav_scenario_command_";
+  name += info->test_suite_name();
+  name += "_";
+  name += info->name();
+  return std::filesystem::path(::testing::TempDir()) / name;
+}
 
 CommandResult Rlnav(const std::string& args) {
-  std::filesystem::create_directories(kWork);
-  const std::filesystem::path out = kWork / "stdout.txt";
-  const std::filesystem::path err = kWork / "stderr.txt";
+  const std::filesystem::path work = WorkDir();
+  std::filesystem::create_directories(work);
+  const std::filesystem::path out = work / "stdout.txt";
+  const std::filesystem::path err = work / "stderr.txt";
   std::string command = RLNAV_BINARY;
   command += " ";
   command += args;
@@ -38,8 +47,9 @@ CommandResult Rlnav(const std::string& args) {
 }
 
 std::filesystem::path WriteScenario(const std::string& name, const std::string& text) {
-  std::filesystem::create_directories(kWork);
-  const std::filesystem::path path = kWork / name;
+  const std::filesystem::path work = WorkDir();
+  std::filesystem::create_directories(work);
+  const std::filesystem::path path = work / name;
   WriteFileAtomically(path, text);
   return path;
 }
@@ -89,7 +99,7 @@ TEST(CheckCommandTest, MalformedFilesExitTwoWithTheirMessage) {
     EXPECT_EQ(run.code, 2);
     EXPECT_NE(run.err.find(c.message), std::string::npos) << run.err;
   }
-  const CommandResult missing = Rlnav("check " + (kWork / "does_not_exist.yaml").string());
+  const CommandResult missing = Rlnav("check " + (WorkDir() / "does_not_exist.yaml").string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("does_not_exist.yaml: cannot read file"), std::string::npos)
       << missing.err;
