@@ -33,9 +33,31 @@ config:
     boundary: -2000.0
     relative_bound: 5.0      # m
     collision: -2500.0
-encoder: {kind: nearest_rows, rows: 5, scale: 10.0}
-# The thesis drives the leader with the trained leader policy in inference. Until the agents
-# module provides controllers and policy files, the leader is open-loop: a constant 30 % forward
-# force, which ends episodes as truncated `leader_failed` when it reaches a bound or an obstacle.
-leader_policy: {kind: constant, action: [0.3, 0.0]}
+# Both robots observe obstacles through the frozen LSTM encoder (Section 4.4.3, Eq. 4.18's z).
+encoder: {kind: lstm, model: encoder.rlnn}
+# The thesis drives the leader with the trained SAC leader in inference (Section 4.4.3). No
+# trained leader is shipped yet, so the leader is the classical artificial-potential-field
+# controller (agents/controllers.h), which parks at the goal around the Table 4.7 obstacles. With a
+# trained leader: leader_policy: {kind: model, model: leader_sac.policy}.
+leader_policy: {kind: apf}
+# SAC-LSTM follower (Section 4.4.3): the Table 4.3 SAC with the Table 4.8 training settings.
+agent:
+  algorithm: sac
+  sac:
+    hidden: [128, 128, 128]          # 3 x 128 ReLU, actor and both critics
+    actor_learning_rate: 1.0e-4      # Adam
+    critic_learning_rate: 1.0e-3
+    gradient_threshold: 5.0          # global L2 norm clip per network
+    tau: 0.005                       # target smoothing
+    gamma: 0.99                      # not in the thesis: MATLAB's default (SPEC §7)
+    initial_alpha: 1.0               # learned entropy weight
+    alpha_learning_rate: 1.0e-4
+    target_entropy: -2.0             # -dim(action)
+training:                            # Tables 4.4, 4.8; `rlnav train` flags override each key
+  max_episodes: 10000                # E_max (the thesis's follower stopped at 4200 episodes)
+  batch_size: 512
+  replay_capacity: 1000000
+  eval_every: 50
+  eval_episodes: 10
+  stop_score: 4200                   # evaluation mean that stops training (SPEC §7)
 evaluation: {episodes: 10, seed: 4430}

@@ -33,7 +33,29 @@ config:
     proximity: -100.0
     proximity_sigma: 0.5     # m
     step: -0.5
-# The learning-free encoder until a trained LSTM model is shipped (z = the 5 nearest rows / 10 m).
-encoder: {kind: nearest_rows, rows: 5, scale: 10.0}
+# The obstacle encoder of Section 3.4 / 4.4.1: the LSTM (3 -> 32) over the 10 edge rows, z in R^16
+# (Table 4.5), trained on the encoder_dataset.yaml collision data and frozen; the shipped model
+# (models/encoder.rlnn, docs/encoder.md: 99.25 % held-out accuracy, Fig. 5.6 asks > 98 %).
+encoder: {kind: lstm, model: encoder.rlnn}
+# SAC-LSTM leader (Section 4.4.2): the Table 4.3 SAC with the Table 4.6 training settings.
+agent:
+  algorithm: sac
+  sac:
+    hidden: [128, 128, 128]          # 3 x 128 ReLU, actor and both critics
+    actor_learning_rate: 1.0e-4      # Adam
+    critic_learning_rate: 1.0e-3
+    gradient_threshold: 5.0          # global L2 norm clip per network
+    tau: 0.005                       # target smoothing
+    gamma: 0.99                      # not in the thesis: MATLAB's default (SPEC §7)
+    initial_alpha: 1.0               # learned entropy weight
+    alpha_learning_rate: 1.0e-4
+    target_entropy: -2.0             # -dim(action)
+training:                            # Tables 4.4, 4.6; `rlnav train` flags override each key
+  max_episodes: 10000                # E_max (the thesis's leader stopped at 9500 episodes)
+  batch_size: 512
+  replay_capacity: 1000000
+  eval_every: 50
+  eval_episodes: 10
+  stop_score: 1600                   # evaluation mean that stops training (SPEC §7)
 # Table 4.4: evaluation over 10 deterministic episodes.
 evaluation: {episodes: 10, seed: 4400}

@@ -26,6 +26,52 @@ config:
     distance: -0.1           # r_d = -0.1 d_t
     velocity: -1.0           # r_v = -v^2 exp(-0.5 d^2)
     angular: -0.1            # r_w = -0.1 w^2
+# Agents (Section 3.3, Table 4.3): `rlnav train navigation` trains `algorithm` (--algo overrides);
+# Table 5.1 trains all three with these settings.
+agent:
+  algorithm: sac
+  sac:                               # Section 3.3.3
+    hidden: [128, 128, 128]          # 3 x 128 ReLU, actor and both critics
+    actor_learning_rate: 1.0e-4      # Adam
+    critic_learning_rate: 1.0e-3
+    gradient_threshold: 5.0          # global L2 norm clip per network
+    tau: 0.005                       # target smoothing
+    gamma: 0.99                      # not in the thesis: MATLAB's default (SPEC §7)
+    initial_alpha: 1.0               # learned entropy weight
+    alpha_learning_rate: 1.0e-4
+    target_entropy: -2.0             # -dim(action)
+  td3:                               # Section 3.3.2
+    hidden: [128, 128, 128]
+    actor_learning_rate: 1.0e-4
+    critic_learning_rate: 1.0e-3
+    gradient_threshold: 5.0
+    tau: 0.005
+    gamma: 0.99
+    exploration: {sigma: 0.1, theta: 0.15, dt: 0.1}   # Ornstein-Uhlenbeck action noise
+    target_noise: 0.2                # target policy smoothing, clipped at +-0.5
+    target_noise_clip: 0.5
+    policy_delay: 2                  # critic updates per actor update
+  ddpg:                              # Section 3.3.1
+    hidden: [128, 128, 128]
+    actor_learning_rate: 1.0e-4
+    critic_learning_rate: 1.0e-3
+    gradient_threshold: 5.0
+    tau: 0.005
+    gamma: 0.99
+    exploration_std: 0.1             # Gaussian action noise
+# Training management (Table 4.4; `rlnav train` flags override each key). The stop threshold and
+# the running-average window are left to Table 4.4's per-algorithm values: DDPG/TD3 495 over a
+# window of 50, SAC 505 over 100 (set stop_score / average_window to change them).
+training:
+  max_episodes: 10000                # E_max
+  batch_size: 512                    # Table 4.3
+  replay_capacity: 1000000           # Table 4.3
+  warmup_actions: 512                # uniform random actions before the policy acts (SPEC §7)
+  update_every: 1                    # env steps between update rounds
+  updates_per_round: 1
+  eval_every: 50                     # episodes between evaluations
+  eval_episodes: 10                  # deterministic episodes per evaluation
+  seed: 1
 # Table 5.1: 10 trials from starts not seen in training. The thesis does not list them; these are
 # 10 poses on the 1.8 m circle, 36 degrees apart, each heading 90 degrees off the goal direction,
 # so that every controller has to turn before it can drive in.

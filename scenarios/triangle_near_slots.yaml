@@ -24,6 +24,6 @@ config:
   slots: [[-1.0, 0.75], [-1.0, -0.75]]   # m, left and right follower (Section 5.4)
   spawn: near_slots
   max_steps: 600
-encoder: {kind: nearest_rows, rows: 5, scale: 10.0}
-leader_policy: {kind: constant, action: [0.3, 0.0]}   # open-loop until agents land (see follower_train)
+encoder: {kind: lstm, model: encoder.rlnn}   # the frozen LSTM encoder, as follower_train.yaml
+leader_policy: {kind: apf}   # classical leader until a trained one is shipped (see follower_train)
 evaluation: {episodes: 10, seed: 5400}   # Table 5.5: 10 randomized trials

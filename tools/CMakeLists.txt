@@ -12,3 +12,5 @@ target_link_libraries(rlnav PRIVATE rlnav::encoder)
 # `rlnav train`, `rlnav eval` (docs/agents.md).
 target_sources(rlnav PRIVATE train_command.cpp eval_command.cpp)
 target_link_libraries(rlnav PRIVATE rlnav::agents)
+# `rlnav run SCENARIO` and what it shares with `rlnav eval`: recorded episodes, images, progress.
+target_sources(rlnav PRIVATE run_command.cpp episodes.cpp progress.cpp)

@@ -18,6 +18,7 @@ void RegisterFidelity(CLI::App& app);
 void RegisterRollout(CLI::App& app);
 void RegisterTrain(CLI::App& app);  ///< `rlnav train` (docs/agents.md)
 void RegisterEval(CLI::App& app);   ///< `rlnav eval` (docs/agents.md)
+void RegisterRun(CLI::App& app);    ///< `rlnav run SCENARIO` (docs/scenarios.md)
 void RegisterEncoder(CLI::App& app);
 void RegisterCheck(CLI::App& app);    ///< `rlnav check SCENARIO`
 void RegisterBench(CLI::App& app);    ///< `rlnav bench SCENARIO [--steps N]`

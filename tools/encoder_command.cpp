@@ -16,6 +16,7 @@
 #include "rlnav/encoder/training.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/nn/serialization.h"
+#include "rlnav/scenarios/scenario.h"
 
 namespace rlnav::tools {
 namespace {
@@ -52,27 +53,37 @@ void CheckOutputDirectory(const std::string& option, const std::string& path) {
 
 struct DatasetOptions {
   std::string recipe = "thesis";
-  int samples = 0;  // 0: the recipe's
+  std::string config;  // an encoder dataset file or name (scenarios/encoder_dataset.yaml)
+  int samples = 0;     // 0: the recipe's
   std::uint64_t seed = 1;
+  bool seed_given = false;
   std::string out;
 };
 
 void RunDataset(const DatasetOptions& options) {
   CheckOutputDirectory("--out", options.out);
   CollisionDatasetConfig config;
-  try {
-    config = EncoderRecipe::Named(options.recipe).dataset;
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--recipe: ") + e.what());
+  std::uint64_t seed = options.seed;
+  if (!options.config.empty()) {
+    // InputErrors (file:line:column: key: ...) exit with 2 as they are.
+    const EncoderDatasetSpec spec = LoadEncoderDatasetByName(options.config);
+    config = spec.dataset;
+    if (!options.seed_given) seed = spec.seed;
+  } else {
+    try {
+      config = EncoderRecipe::Named(options.recipe).dataset;
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--recipe: ") + e.what());
+    }
   }
   if (options.samples > 0) config.num_samples = options.samples;
   const Clock::time_point start = Clock::now();
-  const CollisionDataset data = GenerateCollisionDataset(config, options.seed);
+  const CollisionDataset data = GenerateCollisionDataset(config, seed);
   const double generate_seconds = SecondsSince(start);
   const Clock::time_point write_start = Clock::now();
   SaveCollisionDatasetCsv(data, options.out);
   const double write_seconds = SecondsSince(write_start);
-  std::cout << "samples " << data.size() << ", seed " << options.seed << "\n"
+  std::cout << "samples " << data.size() << ", seed " << seed << "\n"
             << "positives " << data.num_positive() << " (" << Percent(data.positive_fraction())
             << ")\n"
             << "generated in " << Fixed(generate_seconds, 3) << " s, written in "
@@ -266,12 +277,22 @@ void RegisterEncoder(CLI::App& app) {
       "dataset",
       "Draw the collision dataset with the env's edge sensor and write it as CSV "
       "(o0_dx,o0_dy,o0_d,...,o9_d,label)");
-  d->add_option("--recipe", dataset->recipe, "thesis (20,000 samples, default) or large (200,000)");
-  d->add_option("--samples", dataset->samples, "Number of samples (default: the recipe's)")
+  CLI::Option* recipe = d->add_option("--recipe", dataset->recipe,
+                                      "thesis (20,000 samples, default) or large (200,000)");
+  d->add_option("--config", dataset->config,
+                "encoder dataset file or built-in name (scenarios/encoder_dataset.yaml; "
+                "docs/scenarios.md) instead of --recipe")
+      ->excludes(recipe);
+  d->add_option("--samples", dataset->samples,
+                "Number of samples (default: the recipe's or the file's)")
       ->check(CLI::Range(1, 100000000));
-  d->add_option("--seed", dataset->seed, "Seed of the std::mt19937_64 (default 1)");
+  CLI::Option* seed = d->add_option("--seed", dataset->seed,
+                                    "Seed of the std::mt19937_64 (default 1, or the file's)");
   d->add_option("--out", dataset->out, "CSV file to write (atomically)")->required();
-  d->callback([dataset] { RunDataset(*dataset); });
+  d->callback([dataset, seed] {
+    dataset->seed_given = seed->count() > 0;
+    RunDataset(*dataset);
+  });
 
   auto train = std::make_shared<TrainOptions>();
   auto* t = encoder->add_subcommand(

@@ -1,6 +1,7 @@
 // `rlnav eval SCENARIO --policy MODEL|go-to-goal|apf|follow|random --out DIR`: deterministic
 // evaluation episodes (Table 5.1 protocol) with metrics.json, a markdown table in the thesis's
-// columns, a per-episode summary and one record per episode.
+// columns, a per-episode summary, one CSV per episode, and the trajectory and time-series images.
+// The episodes are run and recorded by episodes.h, which `rlnav run` shares.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,12 +12,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "rlnav/agents/agent.h"
-#include "rlnav/agents/controllers.h"
-#include "rlnav/agents/trainer.h"
-#include "rlnav/env/follower_env.h"
-#include "rlnav/env/leader_env.h"
-#include "rlnav/env/navigation_env.h"
+#include "episodes.h"
+#include "progress.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/scenario.h"
@@ -30,13 +27,10 @@ struct EvalOptions {
   std::string seeds;
   std::string out;
   int episodes = 0;
+  bool no_images = false;
 };
 
-// One start: a pose for navigation and leader; leader pose then follower pose for follower.
-struct Start {
-  Pose2 first;
-  Pose2 second;
-};
+using Start = EpisodeStart;
 
 std::vector<Start> ReadStarts(const std::filesystem::path& path, bool two_poses) {
   const std::string text = ReadTextFile(path);
@@ -95,20 +89,6 @@ std::vector<Start> ReadStarts(const std::filesystem::path& path, bool two_poses)
   return starts;
 }
 
-std::unique_ptr<Policy> MakePolicy(const std::string& name) {
-  if (name == "go-to-goal") return std::make_unique<agents::GoToGoalController>();
-  if (name == "apf") return std::make_unique<agents::ApfController>();
-  if (name == "follow") return std::make_unique<agents::FollowerController>();
-  if (name == "random") return std::make_unique<agents::RandomPolicy>(1);
-  if (!std::filesystem::exists(name)) {
-    std::string message = "--policy: '";
-    message += name;
-    message += "' is neither a policy file nor one of go-to-goal, apf, follow, random";
-    throw UsageError(message);
-  }
-  return agents::LoadPolicy(name);
-}
-
 struct EpisodeSummary {
   double reward = 0.0;
   bool success = false;
@@ -159,7 +139,8 @@ std::string Fixed(double v, int digits) {
 void RunEval(const EvalOptions& o) {
   const Scenario scenario = LoadScenarioByName(o.scenario);
   std::unique_ptr<Env> env = MakeEnv(scenario);
-  std::unique_ptr<Policy> policy = MakePolicy(o.policy);
+  const int obs_dim = env->observation_space().size();
+  std::unique_ptr<Policy> policy = MakeNamedPolicy(o.policy, obs_dim).policy;
   const bool follower = scenario.kind == EnvKind::kFollower;
   std::vector<Start> starts;
   if (!o.seeds.empty()) {
@@ -174,37 +155,23 @@ void RunEval(const EvalOptions& o) {
   const std::filesystem::path out = o.out;
   std::filesystem::create_directories(out / "episodes");
 
-  auto* navigation = dynamic_cast<NavigationEnv*>(env.get());
-  auto* leader = dynamic_cast<LeaderEnv*>(env.get());
-  auto* follower_env = dynamic_cast<FollowerEnv*>(env.get());
-  const int obs_dim = env->observation_space().size();
   std::vector<EpisodeSummary> summaries;
-  ResetResult reset;
-  StepResult step;
-  Eigen::VectorXd action(env->action_space().size());
+  std::vector<EpisodeRecord> records;
+  EpisodeRecorder recorder;
+  ProgressBar progress("eval " + scenario.name, episodes, "episodes");
   for (int i = 0; i < episodes; ++i) {
-    if (!starts.empty()) {
-      const Start& s = starts[static_cast<std::size_t>(i)];
-      if (navigation != nullptr) navigation->SetNextStart(s.first);
-      if (leader != nullptr) leader->SetNextStart(s.first);
-      if (follower_env != nullptr) follower_env->SetNextStart(s.first, s.second);
-    }
-    env->ResetInto(scenario.evaluation.SeedOf(i), &reset);
-    policy->Reset();
     std::vector<std::string> columns = {"step",  "time",    "reward",  "d_goal",
                                         "d_min", "a_force", "a_torque"};
     for (int k = 0; k < obs_dim; ++k)
       columns.push_back("o" + std::to_string(k));
     CsvWriter record(columns);
     EpisodeSummary summary;
-    Eigen::VectorXd observation = reset.observation;
     double distance_sum = 0.0, after_sum = 0.0;
     long after_count = 0;
     bool reached = false;
-    while (true) {
-      const EdgeReading* edges = leader != nullptr ? &leader->edges() : nullptr;
-      policy->Act(PolicyInput{observation, edges}, action);
-      env->StepInto(action, &step);
+    StepResult last;
+    const auto observe = [&](const Eigen::VectorXd& observation, const Eigen::VectorXd& action,
+                             const StepResult& step) {
       summary.reward += step.reward;
       ++summary.steps;
       if (!follower) {
@@ -223,9 +190,12 @@ void RunEval(const EvalOptions& o) {
       for (int k = 0; k < obs_dim; ++k)
         record.Add(step.observation[k]);
       record.EndRow();
-      observation = step.observation;
-      if (step.terminated || step.truncated) break;
-    }
+      last = step;
+    };
+    const Start* start = starts.empty() ? nullptr : &starts[static_cast<std::size_t>(i)];
+    records.push_back(
+        RunEpisode(*env, *policy, scenario.evaluation.SeedOf(i), start, recorder, observe));
+    const StepResult& step = last;
     summary.reason = std::string(ToString(step.info.reason));
     summary.success = step.info.reason == TerminationReason::kSuccess;
     if (summary.success) summary.settling_time = step.info.time;
@@ -238,6 +208,12 @@ void RunEval(const EvalOptions& o) {
     std::snprintf(name, sizeof name, "episode_%03d.csv", i);
     record.Save(out / "episodes" / name);
     summaries.push_back(summary);
+    progress.Update(i + 1);
+  }
+  progress.Finish();
+  if (!o.no_images) {
+    WriteEpisodeImages(records, scenario.name + ": " + o.policy, out / "trajectory.png",
+                       out / "timeseries.png");
   }
 
   std::vector<double> rewards, settling, final_distance, path, clearance, mean_d, after_d;
@@ -319,13 +295,16 @@ void RegisterEval(CLI::App& app) {
   cmd->add_option("scenario", options->scenario, "scenario name (e.g. navigation) or YAML file")
       ->required();
   cmd->add_option("--policy", options->policy,
-                  "policy file from `rlnav train`, or go-to-goal, apf, follow, random")
+                  "policy file from `rlnav train` (or a shipped model's name, e.g. "
+                  "navigation_sac.policy), or go-to-goal, apf, follow, random")
       ->required();
   cmd->add_option("--episodes", options->episodes,
                   "episodes from random starts (default: the scenario's evaluation starts)");
   cmd->add_option("--seeds", options->seeds,
                   "starts file, one per line: x,y,theta (follower: xL,yL,thL,xF,yF,thF)");
   cmd->add_option("--out", options->out, "output directory")->required();
+  cmd->add_flag("--no-images", options->no_images,
+                "do not draw trajectory.png and timeseries.png of the episodes");
   cmd->callback([options] { RunEval(*options); });
 }
 

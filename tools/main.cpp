@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   rlnav::tools::RegisterRollout(app);
   rlnav::tools::RegisterTrain(app);
   rlnav::tools::RegisterEval(app);
+  rlnav::tools::RegisterRun(app);
   rlnav::tools::RegisterEncoder(app);
   rlnav::tools::RegisterCheck(app);
   rlnav::tools::RegisterBench(app);

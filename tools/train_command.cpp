@@ -1,5 +1,6 @@
-// `rlnav train SCENARIO --algo sac|td3|ddpg`: off-policy training with the Table 4.3/4.4 settings,
-// a per-episode log, checkpoints (SIGINT writes one and exits cleanly) and the trained policy.
+// `rlnav train SCENARIO [--algo sac|td3|ddpg]`: off-policy training with the scenario file's
+// `agent:` and `training:` settings (Tables 4.3/4.4 where the file is silent), each overridden by
+// its flag, a per-episode log, checkpoints (SIGINT writes one and exits cleanly) and the policy.
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -44,6 +45,10 @@ struct TrainOptions {
   double critic_lr = 0.0;
   bool no_replay = false;
   bool quiet = false;
+  // Which flags were given: those override the scenario's values.
+  bool seed_given = false, max_episodes_given = false, max_minutes_given = false;
+  bool update_every_given = false, updates_per_round_given = false, batch_given = false;
+  bool checkpoint_every_given = false, stop_score_given = false;
 };
 
 std::string JsonNumber(double v) {
@@ -80,33 +85,40 @@ std::string LoadAverage() {
 }
 
 void RunTrain(const TrainOptions& o) {
-  if (o.algo != "sac" && o.algo != "td3" && o.algo != "ddpg") {
+  const Scenario scenario = LoadScenarioByName(o.scenario);
+  const std::string algo = o.algo.empty() ? scenario.agent.algorithm : o.algo;
+  if (algo != "sac" && algo != "td3" && algo != "ddpg") {
     std::string message = "--algo: expected sac, td3 or ddpg, got '";
-    message += o.algo;
+    message += algo;
     message += '\'';
     throw UsageError(message);
   }
-  const Scenario scenario = LoadScenarioByName(o.scenario);
   std::unique_ptr<Env> env = MakeEnv(scenario);
-  const std::string stem = scenario.name + "_" + o.algo;
+  const std::string stem = scenario.name + "_" + algo;
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path("runs") / stem : std::filesystem::path(o.out);
   std::filesystem::create_directories(out);
 
-  agents::TrainerConfig config = agents::DefaultTrainerConfig(o.algo);
-  if (scenario.kind == EnvKind::kLeader) config.stop_score = 1600.0;    // SPEC §7
-  if (scenario.kind == EnvKind::kFollower) config.stop_score = 4200.0;  // SPEC §7
-  if (o.stop_score != 0.0) config.stop_score = o.stop_score;
-  config.seed = o.seed;
-  if (o.max_episodes > 0) config.max_episodes = o.max_episodes;
-  config.max_wall_seconds = 60.0 * o.max_minutes;
-  config.update_every = o.update_every;
-  config.updates_per_round = o.updates_per_round;
-  config.batch_size = o.batch;
-  config.checkpoint_every = o.checkpoint_every;
-  config.checkpoint_replay = !o.no_replay;
+  // The scenario's training section (Table 4.4 where it is silent), then the flags given.
+  agents::TrainerConfig config = TrainerConfigFor(scenario, algo);
+  if (o.stop_score_given) config.stop_score = o.stop_score;
+  if (o.seed_given) config.seed = o.seed;
+  if (o.max_episodes_given) config.max_episodes = o.max_episodes;
+  if (o.max_minutes_given) config.max_wall_seconds = 60.0 * o.max_minutes;
+  if (o.update_every_given) config.update_every = o.update_every;
+  if (o.updates_per_round_given) config.updates_per_round = o.updates_per_round;
+  if (o.batch_given) config.batch_size = o.batch;
+  if (o.checkpoint_every_given) config.checkpoint_every = o.checkpoint_every;
+  if (o.no_replay) config.checkpoint_replay = false;
+  if (config.max_episodes < 1 || config.batch_size < 1 || config.update_every < 1 ||
+      config.updates_per_round < 1 || config.checkpoint_every < 0 ||
+      !(config.max_wall_seconds >= 0.0)) {
+    throw UsageError(
+        "--max-episodes, --batch, --update-every, --updates-per-round: expected >= 1; "
+        "--checkpoint-every, --max-minutes: expected >= 0");
+  }
 
-  agents::AgentConfigs configs;
+  agents::AgentConfigs configs = scenario.agent.configs;
   if (o.actor_lr > 0.0) {
     configs.sac.actor_learning_rate = configs.td3.actor_learning_rate =
         configs.ddpg.actor_learning_rate = o.actor_lr;
@@ -116,9 +128,9 @@ void RunTrain(const TrainOptions& o) {
         configs.ddpg.critic_learning_rate = o.critic_lr;
   }
   // The network initialisation has its own stream so that it does not shift the trainer's.
-  std::mt19937_64 init_rng(agents::SplitMix64(o.seed ^ 0x5EEDu));
+  std::mt19937_64 init_rng(agents::SplitMix64(config.seed ^ 0x5EEDu));
   std::unique_ptr<agents::Agent> agent = agents::MakeAgent(
-      o.algo, env->observation_space().size(), env->action_space().size(), configs, init_rng);
+      algo, env->observation_space().size(), env->action_space().size(), configs, init_rng);
 
   agents::TrainerOutput output;
   output.log_csv = out / "train_log.csv";
@@ -157,8 +169,8 @@ void RunTrain(const TrainOptions& o) {
     return q;
   };
   field("scenario", quoted(scenario.name));
-  field("algorithm", quoted(o.algo));
-  field("seed", std::to_string(o.seed));
+  field("algorithm", quoted(algo));
+  field("seed", std::to_string(config.seed));
   field("outcome", quoted(OutcomeName(result.outcome)));
   field("episodes", std::to_string(result.episodes));
   field("steps", std::to_string(result.steps));
@@ -187,26 +199,52 @@ void RegisterTrain(CLI::App& app) {
       "train", "Train DDPG, TD3 or SAC on a scenario (Tables 4.3, 4.4; docs/agents.md)");
   cmd->add_option("scenario", options->scenario, "scenario name (e.g. navigation) or YAML file")
       ->required();
-  cmd->add_option("--algo", options->algo, "sac, td3 or ddpg")->required();
+  cmd->add_option("--algo", options->algo,
+                  "sac, td3 or ddpg (default: the scenario's agent.algorithm)");
   cmd->add_option("--out", options->out, "output directory (default runs/<scenario>_<algo>)");
   cmd->add_option("--resume", options->resume, "continue from this checkpoint");
-  cmd->add_option("--seed", options->seed, "seed of the run (default 1)");
+  // Each flag below overrides the scenario's `training:` (or `agent:`) key named after it.
+  CLI::Option* seed = cmd->add_option("--seed", options->seed, "seed of the run (training.seed)");
   cmd->add_option("--model", options->model,
                   "policy file to write (default OUT/<scenario>_<algo>.policy)");
-  cmd->add_option("--max-episodes", options->max_episodes, "episode limit (default 10000)");
-  cmd->add_option("--max-minutes", options->max_minutes, "wall-clock limit in minutes (0: none)");
-  cmd->add_option("--update-every", options->update_every, "env steps between update rounds (1)");
-  cmd->add_option("--updates-per-round", options->updates_per_round, "updates per round (1)");
-  cmd->add_option("--batch", options->batch, "minibatch size (512)");
-  cmd->add_option("--actor-lr", options->actor_lr, "actor learning rate (1e-4)");
-  cmd->add_option("--critic-lr", options->critic_lr, "critic learning rate (1e-3)");
-  cmd->add_option("--stop-score", options->stop_score,
-                  "evaluation mean that stops training (default: Table 4.4)");
-  cmd->add_option("--checkpoint-every", options->checkpoint_every, "episodes (50; 0: only at end)");
+  CLI::Option* max_episodes = cmd->add_option("--max-episodes", options->max_episodes,
+                                              "episode limit (training.max_episodes)");
+  CLI::Option* max_minutes =
+      cmd->add_option("--max-minutes", options->max_minutes,
+                      "wall-clock limit in minutes, 0: none (training.max_wall_seconds / 60)");
+  CLI::Option* update_every =
+      cmd->add_option("--update-every", options->update_every,
+                      "env steps between update rounds (training.update_every)");
+  CLI::Option* updates_per_round =
+      cmd->add_option("--updates-per-round", options->updates_per_round,
+                      "updates per round (training.updates_per_round)");
+  CLI::Option* batch =
+      cmd->add_option("--batch", options->batch, "minibatch size (training.batch_size)");
+  cmd->add_option("--actor-lr", options->actor_lr,
+                  "actor learning rate of every algorithm (agent.<algo>.actor_learning_rate)");
+  cmd->add_option("--critic-lr", options->critic_lr,
+                  "critic learning rate of every algorithm (agent.<algo>.critic_learning_rate)");
+  CLI::Option* stop_score = cmd->add_option(
+      "--stop-score", options->stop_score,
+      "evaluation mean that stops training (training.stop_score; default Table 4.4)");
+  CLI::Option* checkpoint_every =
+      cmd->add_option("--checkpoint-every", options->checkpoint_every,
+                      "episodes, 0: only at end (training.checkpoint_every)");
   cmd->add_flag("--no-replay-checkpoint", options->no_replay,
                 "leave the replay buffer out of checkpoints (smaller; resume is then inexact)");
   cmd->add_flag("--quiet", options->quiet, "no progress output");
-  cmd->callback([options] { RunTrain(*options); });
+  cmd->callback([options, seed, max_episodes, max_minutes, update_every, updates_per_round, batch,
+                 stop_score, checkpoint_every] {
+    options->seed_given = seed->count() > 0;
+    options->max_episodes_given = max_episodes->count() > 0;
+    options->max_minutes_given = max_minutes->count() > 0;
+    options->update_every_given = update_every->count() > 0;
+    options->updates_per_round_given = updates_per_round->count() > 0;
+    options->batch_given = batch->count() > 0;
+    options->stop_score_given = stop_score->count() > 0;
+    options->checkpoint_every_given = checkpoint_every->count() > 0;
+    RunTrain(*options);
+  });
 }
 
 }  // namespace rlnav::tools

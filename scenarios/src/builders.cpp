@@ -10,6 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "rlnav/agents/agent.h"
+#include "rlnav/agents/controllers.h"
+#include "rlnav/encoder/frozen_encoder.h"
 #include "rlnav/env/nearest_rows_encoder.h"
 #include "rlnav/io/input_error.h"
 #include "rlnav/scenarios/scenario.h"
@@ -106,19 +109,160 @@ class ConstantPolicy final : public Policy {
 std::shared_ptr<const ObservationEncoder> BuildEncoder(const Scenario& s) {
   const int input_rows = s.world().sensor.max_rows;
   std::shared_ptr<const ObservationEncoder> encoder;
+  if (s.encoder.kind == EncoderSpec::Kind::kLstm) {
+    try {
+      encoder = LoadEncoder(s.encoder.model);
+    } catch (const std::exception& e) {
+      Fail("encoder.model",
+           "cannot load the encoder model '" + s.encoder.model.string() + "': " + e.what());
+    }
+    if (encoder->input_rows() != input_rows) {
+      Fail("encoder.model", "expected an encoder of " + std::to_string(input_rows) +
+                                " rows (world.sensor.max_rows), got one of " +
+                                std::to_string(encoder->input_rows()));
+    }
+    return encoder;
+  }
   Under("encoder.", "NearestRowsEncoder", [&] {
     encoder = std::make_shared<NearestRowsEncoder>(input_rows, s.encoder.rows, s.encoder.scale);
   });
   return encoder;
 }
 
-PolicyFactory BuildLeaderPolicy(const Scenario& s) {
-  const Eigen::Vector2d action = s.leader_policy.action;
+// Loads a policy file; `field` names it in messages. `observation_dim`: the size it must take.
+std::unique_ptr<agents::ActorPolicy> LoadPolicyFor(const std::filesystem::path& path,
+                                                   int observation_dim, const std::string& field) {
+  std::unique_ptr<agents::ActorPolicy> policy;
+  try {
+    policy = agents::LoadPolicy(path);
+  } catch (const std::exception& e) {
+    Fail(field, "cannot load the policy '" + path.string() + "': " + e.what());
+  }
+  const long inputs = static_cast<long>(policy->network().input_size());
+  if (inputs != observation_dim) {
+    Fail(field, "expected a policy for the " + std::to_string(observation_dim) +
+                    "-value leader observation (Eq. 3.6 with this encoder), got one for " +
+                    std::to_string(inputs));
+  }
+  return policy;
+}
+
+// `latent_dim`: the encoder's, which sets the size of the leader observation (6 + latent_dim).
+PolicyFactory BuildLeaderPolicy(const Scenario& s, int latent_dim) {
+  const LeaderPolicySpec& spec = s.leader_policy;
+  switch (spec.kind) {
+    case LeaderPolicySpec::Kind::kConstant:
+      break;
+    case LeaderPolicySpec::Kind::kGoToGoal:
+      return [] { return std::make_unique<agents::GoToGoalController>(); };
+    case LeaderPolicySpec::Kind::kApf:
+      return [] { return std::make_unique<agents::ApfController>(); };
+    case LeaderPolicySpec::Kind::kModel: {
+      const int observation_dim = 6 + latent_dim;
+      LoadPolicyFor(spec.model, observation_dim, "leader_policy.model");
+      const std::filesystem::path path = spec.model;
+      // Every env copy gets its own network (ActorPolicy keeps a workspace).
+      return [path, observation_dim]() -> std::unique_ptr<Policy> {
+        return LoadPolicyFor(path, observation_dim, "leader_policy.model");
+      };
+    }
+  }
+  const Eigen::Vector2d action = spec.action;
   if (!(std::abs(action.x()) <= 1.0 && std::abs(action.y()) <= 1.0)) {
     Fail("leader_policy.action", "expected [a_F, a_T] each in [-1, 1], got [" + Number(action.x()) +
                                      ", " + Number(action.y()) + "]");
   }
   return [action] { return std::make_unique<ConstantPolicy>(action); };
+}
+
+PolicyFactory BuildLeaderPolicy(const Scenario& s) {
+  return BuildLeaderPolicy(s, BuildEncoder(s)->latent_dim());
+}
+
+void CheckPositive(const std::string& field, double value) {
+  if (!(std::isfinite(value) && value > 0.0)) {
+    Fail(field, "expected a finite value > 0, got " + Number(value));
+  }
+}
+
+void CheckUnit(const std::string& field, double value) {
+  if (!(value > 0.0 && value <= 1.0)) Fail(field, "expected 0 < value <= 1, got " + Number(value));
+}
+
+void CheckAtLeast(const std::string& field, long value, long minimum) {
+  if (value < minimum) {
+    Fail(field, "expected >= " + std::to_string(minimum) + ", got " + std::to_string(value));
+  }
+}
+
+// The fields every algorithm shares; `prefix` is e.g. "agent.sac.".
+template <class C>
+void CheckCommon(const C& c, const std::string& prefix) {
+  if (c.hidden.empty()) Fail(prefix + "hidden", "expected at least one hidden layer, got none");
+  for (std::size_t i = 0; i < c.hidden.size(); ++i)
+    CheckAtLeast(prefix + "hidden[" + std::to_string(i) + "]", c.hidden[i], 1);
+  CheckPositive(prefix + "actor_learning_rate", c.actor_learning_rate);
+  CheckPositive(prefix + "critic_learning_rate", c.critic_learning_rate);
+  CheckPositive(prefix + "gradient_threshold", c.gradient_threshold);
+  CheckUnit(prefix + "tau", c.tau);
+  CheckUnit(prefix + "gamma", c.gamma);
+}
+
+void CheckNonNegative(const std::string& field, double value) {
+  if (!(std::isfinite(value) && value >= 0.0)) {
+    Fail(field, "expected a finite value >= 0, got " + Number(value));
+  }
+}
+
+void CheckAgent(const AgentSpec& a) {
+  if (a.algorithm != "sac" && a.algorithm != "td3" && a.algorithm != "ddpg") {
+    Fail("agent.algorithm", "expected one of: sac, td3, ddpg, got '" + a.algorithm + "'");
+  }
+  const agents::SacConfig& sac = a.configs.sac;
+  CheckCommon(sac, "agent.sac.");
+  CheckPositive("agent.sac.initial_alpha", sac.initial_alpha);
+  CheckPositive("agent.sac.alpha_learning_rate", sac.alpha_learning_rate);
+  if (!std::isfinite(sac.target_entropy)) {
+    Fail("agent.sac.target_entropy", "expected a finite value, got " + Number(sac.target_entropy));
+  }
+  if (!(std::isfinite(sac.log_std_min) && std::isfinite(sac.log_std_max) &&
+        sac.log_std_min < sac.log_std_max)) {
+    Fail("agent.sac.log_std_max", "expected a finite value > log_std_min (" +
+                                      Number(sac.log_std_min) + "), got " +
+                                      Number(sac.log_std_max));
+  }
+  const agents::Td3Config& td3 = a.configs.td3;
+  CheckCommon(td3, "agent.td3.");
+  CheckNonNegative("agent.td3.exploration.sigma", td3.exploration.sigma);
+  CheckNonNegative("agent.td3.exploration.theta", td3.exploration.theta);
+  CheckPositive("agent.td3.exploration.dt", td3.exploration.dt);
+  if (!std::isfinite(td3.exploration.mean)) {
+    Fail("agent.td3.exploration.mean",
+         "expected a finite value, got " + Number(td3.exploration.mean));
+  }
+  CheckNonNegative("agent.td3.target_noise", td3.target_noise);
+  CheckNonNegative("agent.td3.target_noise_clip", td3.target_noise_clip);
+  CheckAtLeast("agent.td3.policy_delay", td3.policy_delay, 1);
+  CheckCommon(a.configs.ddpg, "agent.ddpg.");
+  CheckNonNegative("agent.ddpg.exploration_std", a.configs.ddpg.exploration_std);
+}
+
+void CheckTraining(const TrainingSpec& t) {
+  const agents::TrainerConfig& c = t.trainer;
+  CheckAtLeast("training.max_episodes", c.max_episodes, 1);
+  CheckAtLeast("training.batch_size", c.batch_size, 1);
+  CheckAtLeast("training.replay_capacity", static_cast<long>(c.replay_capacity), c.batch_size);
+  CheckAtLeast("training.warmup_actions", c.warmup_actions, 0);
+  CheckAtLeast("training.update_every", c.update_every, 1);
+  CheckAtLeast("training.updates_per_round", c.updates_per_round, 1);
+  CheckAtLeast("training.eval_every", c.eval_every, 0);
+  CheckAtLeast("training.eval_episodes", c.eval_episodes, 1);
+  CheckAtLeast("training.checkpoint_every", c.checkpoint_every, 0);
+  CheckNonNegative("training.max_wall_seconds", c.max_wall_seconds);
+  if (t.stop_score && !std::isfinite(*t.stop_score)) {
+    Fail("training.stop_score", "expected a finite value, got " + Number(*t.stop_score));
+  }
+  if (t.average_window) CheckAtLeast("training.average_window", *t.average_window, 1);
 }
 
 void CheckLeaderPart(const LeaderConfig& c, const std::string& prefix,
@@ -158,6 +302,8 @@ void CheckEvaluation(const Scenario& s) {
 void Validate(const Scenario& s) {
   if (s.name.empty()) Fail("name", "expected a non-empty name");
   CheckEvaluation(s);
+  CheckAgent(s.agent);
+  CheckTraining(s.training);
   switch (s.kind) {
     case EnvKind::kNavigation:
       CheckWorld(s.navigation.world, "config.world");
@@ -174,7 +320,7 @@ void Validate(const Scenario& s) {
       const auto encoder = BuildEncoder(s);
       CheckLeaderPart(s.follower.leader, "config.leader.", encoder);
       CheckBody(s.follower.leader.world, s.follower.follower, "config.follower");
-      const PolicyFactory policy = BuildLeaderPolicy(s);
+      const PolicyFactory policy = BuildLeaderPolicy(s, encoder->latent_dim());
       Under("config.", "follower", [&] { FollowerEnv env(s.follower, encoder, policy); });
       return;
     }
@@ -184,7 +330,7 @@ void Validate(const Scenario& s) {
       const auto encoder = BuildEncoder(s);
       CheckLeaderPart(f.leader, "config.follower.leader.", encoder);
       CheckBody(f.leader.world, f.follower, "config.follower.follower");
-      const PolicyFactory policy = BuildLeaderPolicy(s);
+      const PolicyFactory policy = BuildLeaderPolicy(s, encoder->latent_dim());
       Under("config.", "formation", [&] { FormationEnv env(s.formation, encoder, policy); });
       return;
     }
@@ -197,6 +343,7 @@ std::shared_ptr<const ObservationEncoder> MakeEncoder(const Scenario& scenario) 
 }
 
 PolicyFactory MakeLeaderPolicy(const Scenario& scenario) {
+  CheckWorld(scenario.world(), "config.world");
   return BuildLeaderPolicy(scenario);
 }
 
@@ -207,8 +354,11 @@ std::unique_ptr<Env> MakeEnv(const Scenario& s) {
       return std::make_unique<NavigationEnv>(s.navigation);
     case EnvKind::kLeader:
       return std::make_unique<LeaderEnv>(s.leader, BuildEncoder(s));
-    case EnvKind::kFollower:
-      return std::make_unique<FollowerEnv>(s.follower, BuildEncoder(s), BuildLeaderPolicy(s));
+    case EnvKind::kFollower: {
+      const auto encoder = BuildEncoder(s);
+      return std::make_unique<FollowerEnv>(s.follower, encoder,
+                                           BuildLeaderPolicy(s, encoder->latent_dim()));
+    }
     case EnvKind::kFormation:
       break;
   }
@@ -226,7 +376,9 @@ std::unique_ptr<FormationEnv> MakeFormationEnv(const Scenario& s) {
     throw std::invalid_argument(message);
   }
   Validate(s);
-  return std::make_unique<FormationEnv>(s.formation, BuildEncoder(s), BuildLeaderPolicy(s));
+  const auto encoder = BuildEncoder(s);
+  return std::make_unique<FormationEnv>(s.formation, encoder,
+                                        BuildLeaderPolicy(s, encoder->latent_dim()));
 }
 
 // --- built-in scenarios ---
@@ -245,12 +397,75 @@ std::vector<std::string> BuiltinScenarioNames() {
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(ScenarioDirectory(), ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".yaml") {
+    if (entry.is_regular_file() && entry.path().extension() == ".yaml" &&
+        !IsEncoderDatasetFile(entry.path())) {
       names.push_back(entry.path().stem().string());
     }
   }
   std::sort(names.begin(), names.end());
   return names;
+}
+
+std::vector<std::string> BuiltinEncoderDatasetNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(ScenarioDirectory(), ec)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".yaml" &&
+        IsEncoderDatasetFile(entry.path())) {
+      names.push_back(entry.path().stem().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::filesystem::path ModelDirectory() {
+  if (const char* dir = std::getenv("RLNAV_MODEL_DIR"); dir != nullptr && *dir != '\0') {
+    return dir;
+  }
+  std::error_code ec;
+  const std::filesystem::path source = RLNAV_MODELS_SOURCE_DIR;
+  if (std::filesystem::is_directory(source, ec)) return source;
+  return RLNAV_MODELS_INSTALL_DIR;
+}
+
+std::filesystem::path ResolveModelPath(const std::string& model,
+                                       const std::filesystem::path& scenario_dir) {
+  const std::filesystem::path path(model);
+  std::error_code ec;
+  if (path.is_absolute()) {
+    if (std::filesystem::is_regular_file(path, ec)) return path.lexically_normal();
+    throw std::invalid_argument("expected an existing model file, got '" + model + "'");
+  }
+  const std::filesystem::path local = (scenario_dir / path).lexically_normal();
+  if (std::filesystem::is_regular_file(local, ec)) return local;
+  const bool bare = model.find('/') == std::string::npos;
+  if (bare && std::filesystem::is_regular_file(ModelDirectory() / path, ec)) {
+    return (ModelDirectory() / path).lexically_normal();
+  }
+  std::string message = "expected a model file relative to the scenario's directory ('";
+  message += scenario_dir.empty() ? "." : scenario_dir.string();
+  message += "')";
+  if (bare) {
+    message += " or a shipped model in '";
+    message += ModelDirectory().string();
+    message += "'";
+  }
+  message += ", got '";
+  message += model;
+  message += "'";
+  throw std::invalid_argument(message);
+}
+
+agents::TrainerConfig TrainerConfigFor(const Scenario& scenario, std::string_view algorithm) {
+  const agents::TrainerConfig defaults = agents::DefaultTrainerConfig(algorithm);
+  agents::TrainerConfig config = scenario.training.trainer;
+  config.stop_score = defaults.stop_score;
+  if (scenario.kind == EnvKind::kLeader) config.stop_score = 1600.0;    // SPEC §7
+  if (scenario.kind == EnvKind::kFollower) config.stop_score = 4200.0;  // SPEC §7
+  if (scenario.training.stop_score) config.stop_score = *scenario.training.stop_score;
+  config.average_window = scenario.training.average_window.value_or(defaults.average_window);
+  return config;
 }
 
 std::filesystem::path ScenarioPath(std::string_view name) {

@@ -32,11 +32,28 @@ constexpr std::array<EnvKind, 4> kKinds = {EnvKind::kNavigation, EnvKind::kLeade
 constexpr std::array<std::string_view, 2> kSpawnNames = {"near_slots", "thesis"};
 constexpr std::array<FormationSpawn, 2> kSpawns = {FormationSpawn::kNearSlots,
                                                    FormationSpawn::kThesis};
-constexpr std::array<std::string_view, 1> kEncoderKindNames = {"nearest_rows"};
-constexpr std::array<std::string_view, 1> kLeaderPolicyKindNames = {"constant"};
+constexpr std::array<std::string_view, 2> kEncoderKindNames = {"nearest_rows", "lstm"};
+constexpr std::array<EncoderSpec::Kind, 2> kEncoderKinds = {EncoderSpec::Kind::kNearestRows,
+                                                            EncoderSpec::Kind::kLstm};
+constexpr std::array<std::string_view, 4> kLeaderPolicyKindNames = {"constant", "go-to-goal", "apf",
+                                                                    "model"};
+constexpr std::array<LeaderPolicySpec::Kind, 4> kLeaderPolicyKinds = {
+    LeaderPolicySpec::Kind::kConstant, LeaderPolicySpec::Kind::kGoToGoal,
+    LeaderPolicySpec::Kind::kApf, LeaderPolicySpec::Kind::kModel};
+constexpr std::array<std::string_view, 3> kAlgorithmNames = {"sac", "td3", "ddpg"};
 
-constexpr std::array<std::string_view, 8> kTopLevelKeys = {
-    "name", "description", "base", "env", "config", "encoder", "leader_policy", "evaluation"};
+constexpr std::array<std::string_view, 10> kTopLevelKeys = {
+    "name",    "description",   "base",  "env",      "config",
+    "encoder", "leader_policy", "agent", "training", "evaluation"};
+
+template <class Enum, std::size_t N>
+std::string_view NameOf(Enum value, const std::array<Enum, N>& values,
+                        const std::array<std::string_view, N>& names) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (values[i] == value) return names[i];
+  }
+  return "?";
+}
 
 std::string Quote(std::string_view text) {
   std::string out = "'";
@@ -131,22 +148,103 @@ void ReadFormation(const YamlNode& node, FormationConfig* out) {
   ReadFields(node, internal::kFormationFields, out);
 }
 
-void ReadEncoder(const YamlNode& node, EncoderSpec* out) {
-  node.CheckKeys({"kind", "rows", "scale"});
-  if (auto kind = node.Find("kind")) {
-    kind->AsChoice(kEncoderKindNames);
-    out->kind = EncoderSpec::Kind::kNearestRows;
+// A `model:` value: a file found by ResolveModelPath, reported at the key otherwise.
+std::filesystem::path ReadModel(const YamlNode& node, const std::filesystem::path& dir) {
+  const std::string text = node.As<std::string>();
+  if (text.empty()) node.FailExpected("the path of a model file");
+  try {
+    return ResolveModelPath(text, dir);
+  } catch (const std::invalid_argument& e) {
+    node.Fail(e.what());
+  }
+}
+
+// `dir`: the directory of the file the node is in (model paths are relative to it).
+void ReadEncoder(const YamlNode& node, const std::filesystem::path& dir, EncoderSpec* out) {
+  node.CheckKeys({"kind", "rows", "scale", "model"});
+  if (auto kind = node.Find("kind")) out->kind = kEncoderKinds[kind->AsChoice(kEncoderKindNames)];
+  const bool lstm = out->kind == EncoderSpec::Kind::kLstm;
+  for (std::string_view key : {"rows", "scale"}) {
+    if (lstm && node.Has(key)) {
+      node.FailKey(key, "key does not apply to encoder kind 'lstm' (its size is the model's)");
+    }
+  }
+  if (!lstm && node.Has("model")) {
+    node.FailKey("model", "key does not apply to encoder kind 'nearest_rows' (use kind: lstm)");
   }
   node.Get("rows", &out->rows);
   node.Get("scale", &out->scale);
+  if (auto model = node.Find("model")) out->model = ReadModel(*model, dir);
+  if (lstm && out->model.empty()) node.Require("model");
 }
 
-void ReadLeaderPolicy(const YamlNode& node, LeaderPolicySpec* out) {
-  node.CheckKeys({"kind", "action"});
-  node.Require("kind").AsChoice(kLeaderPolicyKindNames);
-  out->kind = LeaderPolicySpec::Kind::kConstant;
-  const auto action = node.Require("action").AsNumbers<2>("[a_F, a_T]");
-  out->action = {action[0], action[1]};
+// A leader_policy map replaces the base's whole: each one names its kind.
+void ReadLeaderPolicy(const YamlNode& node, const std::filesystem::path& dir,
+                      LeaderPolicySpec* out) {
+  node.CheckKeys({"kind", "action", "model"});
+  *out = LeaderPolicySpec{};
+  out->kind = kLeaderPolicyKinds[node.Require("kind").AsChoice(kLeaderPolicyKindNames)];
+  const std::string kind(NameOf(out->kind, kLeaderPolicyKinds, kLeaderPolicyKindNames));
+  const bool constant = out->kind == LeaderPolicySpec::Kind::kConstant;
+  const bool model = out->kind == LeaderPolicySpec::Kind::kModel;
+  if (!constant && node.Has("action")) {
+    node.FailKey("action", "key does not apply to leader_policy kind '" + kind + "'");
+  }
+  if (!model && node.Has("model")) {
+    node.FailKey("model", "key does not apply to leader_policy kind '" + kind + "'");
+  }
+  if (constant) {
+    const auto action = node.Require("action").AsNumbers<2>("[a_F, a_T]");
+    out->action = {action[0], action[1]};
+  }
+  if (model) out->model = ReadModel(node.Require("model"), dir);
+}
+
+std::vector<int> ReadHidden(const YamlNode& node) {
+  std::vector<int> hidden;
+  node.ForEachListItem(
+      [&](const YamlNode& item, std::size_t) { hidden.push_back(item.As<int>()); });
+  return hidden;
+}
+
+std::uint64_t ReadSeed(const YamlNode& node);
+
+void ReadAgent(const YamlNode& node, AgentSpec* out) {
+  node.CheckKeys({"algorithm", "sac", "td3", "ddpg"});
+  if (auto algorithm = node.Find("algorithm")) {
+    out->algorithm = std::string(kAlgorithmNames[algorithm->AsChoice(kAlgorithmNames)]);
+  }
+  if (auto sac = node.Find("sac")) {
+    sac->CheckKeys(KeysOf(internal::kSacFields, {"hidden"}));
+    ReadFields(*sac, internal::kSacFields, &out->configs.sac);
+    if (auto hidden = sac->Find("hidden")) out->configs.sac.hidden = ReadHidden(*hidden);
+  }
+  if (auto td3 = node.Find("td3")) {
+    td3->CheckKeys(KeysOf(internal::kTd3Fields, {"hidden", "exploration"}));
+    ReadFields(*td3, internal::kTd3Fields, &out->configs.td3);
+    if (auto hidden = td3->Find("hidden")) out->configs.td3.hidden = ReadHidden(*hidden);
+    if (auto ou = td3->Find("exploration")) {
+      ou->CheckKeys(KeysOf(internal::kOuFields, {}));
+      ReadFields(*ou, internal::kOuFields, &out->configs.td3.exploration);
+    }
+  }
+  if (auto ddpg = node.Find("ddpg")) {
+    ddpg->CheckKeys(KeysOf(internal::kDdpgFields, {"hidden"}));
+    ReadFields(*ddpg, internal::kDdpgFields, &out->configs.ddpg);
+    if (auto hidden = ddpg->Find("hidden")) out->configs.ddpg.hidden = ReadHidden(*hidden);
+  }
+}
+
+void ReadTraining(const YamlNode& node, TrainingSpec* out) {
+  node.CheckKeys(KeysOf(internal::kTrainerFields,
+                        {"replay_capacity", "seed", "eval_seed", "stop_score", "average_window"}));
+  ReadFields(node, internal::kTrainerFields, &out->trainer);
+  if (auto capacity = node.Find("replay_capacity"))
+    out->trainer.replay_capacity = capacity->As<long>();
+  if (auto seed = node.Find("seed")) out->trainer.seed = ReadSeed(*seed);
+  if (auto seed = node.Find("eval_seed")) out->trainer.eval_seed = ReadSeed(*seed);
+  if (auto score = node.Find("stop_score")) out->stop_score = score->As<double>();
+  if (auto window = node.Find("average_window")) out->average_window = window->As<int>();
 }
 
 std::uint64_t ReadSeed(const YamlNode& node) {
@@ -272,6 +370,54 @@ void EmitConfig(YAML::Emitter& out, const Scenario& s) {
   }
 }
 
+// A model path as written back: a shipped model by its bare name (portable), anything else as
+// the absolute path it was resolved to.
+std::string ModelText(const std::filesystem::path& model) {
+  std::error_code ec;
+  const std::filesystem::path shipped = ModelDirectory() / model.filename();
+  if (std::filesystem::exists(shipped, ec) && std::filesystem::equivalent(shipped, model, ec)) {
+    return model.filename().string();
+  }
+  return std::filesystem::absolute(model).lexically_normal().string();
+}
+
+void EmitHidden(YAML::Emitter& out, const std::vector<int>& hidden) {
+  out << YAML::Key << "hidden" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int h : hidden)
+    out << h;
+  out << YAML::EndSeq;
+}
+
+void EmitAgent(YAML::Emitter& out, const AgentSpec& a) {
+  out << YAML::Key << "agent" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "algorithm" << YAML::Value << a.algorithm;
+  out << YAML::Key << "sac" << YAML::Value << YAML::BeginMap;
+  EmitHidden(out, a.configs.sac.hidden);
+  EmitFields(out, internal::kSacFields, a.configs.sac);
+  out << YAML::EndMap;
+  out << YAML::Key << "td3" << YAML::Value << YAML::BeginMap;
+  EmitHidden(out, a.configs.td3.hidden);
+  EmitFields(out, internal::kTd3Fields, a.configs.td3);
+  EmitFieldMap(out, "exploration", internal::kOuFields, a.configs.td3.exploration);
+  out << YAML::EndMap;
+  out << YAML::Key << "ddpg" << YAML::Value << YAML::BeginMap;
+  EmitHidden(out, a.configs.ddpg.hidden);
+  EmitFields(out, internal::kDdpgFields, a.configs.ddpg);
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+}
+
+void EmitTraining(YAML::Emitter& out, const TrainingSpec& t) {
+  out << YAML::Key << "training" << YAML::Value << YAML::BeginMap;
+  EmitFields(out, internal::kTrainerFields, t.trainer);
+  out << YAML::Key << "replay_capacity" << YAML::Value << t.trainer.replay_capacity;
+  out << YAML::Key << "seed" << YAML::Value << t.trainer.seed;
+  out << YAML::Key << "eval_seed" << YAML::Value << t.trainer.eval_seed;
+  if (t.stop_score) out << YAML::Key << "stop_score" << YAML::Value << FormatNumber(*t.stop_score);
+  if (t.average_window) out << YAML::Key << "average_window" << YAML::Value << *t.average_window;
+  out << YAML::EndMap;
+}
+
 // --- layered loading ---
 
 // One file of a `base:` chain, base-most first.
@@ -298,6 +444,11 @@ void CollectLayers(YamlDocument document, std::vector<std::filesystem::path>* ch
                    std::vector<Layer>* layers) {
   const YamlNode root = document.root();
   if (!root.IsMap()) root.FailExpected("a map (a scenario file)");
+  if (root.Has("dataset") && !root.Has("env")) {
+    root.FailKey("dataset",
+                 "this is an encoder dataset file, not a scenario (use it with "
+                 "`rlnav encoder dataset --config`)");
+  }
   root.CheckKeys(kTopLevelKeys);
   if (auto base = root.Find("base")) {
     const std::string text = base->As<std::string>();
@@ -442,7 +593,7 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
         root.FailKey("encoder",
                      "key does not apply to env 'navigation' (it observes no obstacles)");
       }
-      ReadEncoder(*encoder, &s.encoder);
+      ReadEncoder(*encoder, Directory(layer.document.file()), &s.encoder);
     }
     if (auto policy = root.Find("leader_policy")) {
       if (s.kind != EnvKind::kFollower && s.kind != EnvKind::kFormation) {
@@ -450,8 +601,10 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
                                           std::string(ToString(s.kind)) +
                                           "' (only follower and formation have a scripted leader)");
       }
-      ReadLeaderPolicy(*policy, &s.leader_policy);
+      ReadLeaderPolicy(*policy, Directory(layer.document.file()), &s.leader_policy);
     }
+    if (auto agent = root.Find("agent")) ReadAgent(*agent, &s.agent);
+    if (auto training = root.Find("training")) ReadTraining(*training, &s.training);
     if (auto evaluation = root.Find("evaluation")) {
       ReadEvaluation(*evaluation, s.kind, &s.evaluation);
     }
@@ -481,6 +634,45 @@ Scenario LoadDocument(YamlDocument document) {
   std::vector<Layer> layers;
   CollectLayers(std::move(document), &chain, &layers);
   return ReadLayers(layers);
+}
+
+// --- encoder dataset files ---
+
+constexpr std::array<std::string_view, 4> kDatasetTopLevelKeys = {"name", "description", "dataset",
+                                                                  "seed"};
+
+EncoderDatasetSpec ReadEncoderDataset(const YamlDocument& document) {
+  const YamlNode root = document.root();
+  if (!root.IsMap()) root.FailExpected("a map (an encoder dataset file)");
+  if (root.Has("env")) {
+    root.FailKey("env", "this is a scenario key; an encoder dataset file has `dataset:` instead");
+  }
+  root.CheckKeys(kDatasetTopLevelKeys);
+  EncoderDatasetSpec spec;
+  const YamlNode dataset = root.Require("dataset");
+  dataset.CheckKeys(KeysOf(internal::kCollisionDatasetFields, {"sensor"}));
+  ReadFields(dataset, internal::kCollisionDatasetFields, &spec.dataset);
+  if (auto sensor = dataset.Find("sensor")) internal::ReadSensorInto(*sensor, &spec.dataset.sensor);
+  if (auto seed = root.Find("seed")) spec.seed = ReadSeed(*seed);
+  if (!root.Get("name", &spec.name))
+    spec.name = std::filesystem::path(document.file()).stem().string();
+  root.Get("description", &spec.description);
+  if (spec.name.empty()) root.Require("name").FailExpected("a non-empty name");
+  try {
+    Validate(spec.dataset);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    // Validate(CollisionDatasetConfig) names fields as "CollisionDatasetConfig.<field>: ..." or
+    // "<field>: ..."; report it at the field below `dataset`.
+    std::string_view message = e.what();
+    constexpr std::string_view kPrefix = "CollisionDatasetConfig.";
+    if (message.substr(0, kPrefix.size()) == kPrefix) message.remove_prefix(kPrefix.size());
+    const std::size_t colon = message.find(": ");
+    if (colon == std::string_view::npos) dataset.Fail(std::string(message));
+    dataset.FailAt(message.substr(0, colon), std::string(message.substr(colon + 2)));
+  }
+  return spec;
 }
 
 }  // namespace
@@ -534,18 +726,32 @@ std::string EmitScenario(const Scenario& s) {
   EmitConfig(out, s);
   if (s.kind != EnvKind::kNavigation) {
     out << YAML::Key << "encoder" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "kind" << YAML::Value << std::string(kEncoderKindNames[0]);
-    out << YAML::Key << "rows" << YAML::Value << s.encoder.rows;
-    out << YAML::Key << "scale" << YAML::Value << FormatNumber(s.encoder.scale);
+    out << YAML::Key << "kind" << YAML::Value
+        << std::string(NameOf(s.encoder.kind, kEncoderKinds, kEncoderKindNames));
+    if (s.encoder.kind == EncoderSpec::Kind::kLstm) {
+      out << YAML::Key << "model" << YAML::Value << ModelText(s.encoder.model);
+    } else {
+      out << YAML::Key << "rows" << YAML::Value << s.encoder.rows;
+      out << YAML::Key << "scale" << YAML::Value << FormatNumber(s.encoder.scale);
+    }
     out << YAML::EndMap;
   }
   if (s.kind == EnvKind::kFollower || s.kind == EnvKind::kFormation) {
+    const LeaderPolicySpec& p = s.leader_policy;
     out << YAML::Key << "leader_policy" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "kind" << YAML::Value << std::string(kLeaderPolicyKindNames[0]);
-    out << YAML::Key << "action" << YAML::Value;
-    EmitVector2(out, s.leader_policy.action);
+    out << YAML::Key << "kind" << YAML::Value
+        << std::string(NameOf(p.kind, kLeaderPolicyKinds, kLeaderPolicyKindNames));
+    if (p.kind == LeaderPolicySpec::Kind::kConstant) {
+      out << YAML::Key << "action" << YAML::Value;
+      EmitVector2(out, p.action);
+    }
+    if (p.kind == LeaderPolicySpec::Kind::kModel) {
+      out << YAML::Key << "model" << YAML::Value << ModelText(p.model);
+    }
     out << YAML::EndMap;
   }
+  EmitAgent(out, s.agent);
+  EmitTraining(out, s.training);
   out << YAML::Key << "evaluation" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "episodes" << YAML::Value << s.evaluation.episodes;
   out << YAML::Key << "seed" << YAML::Value << s.evaluation.seed;
@@ -573,6 +779,72 @@ std::string EmitScenario(const Scenario& s) {
 
 void SaveScenario(const Scenario& scenario, const std::filesystem::path& path) {
   WriteFileAtomically(path, EmitScenario(scenario));
+}
+
+EncoderDatasetSpec ParseEncoderDataset(std::string_view text, std::string file) {
+  return ReadEncoderDataset(YamlDocument::Parse(text, std::move(file)));
+}
+
+EncoderDatasetSpec LoadEncoderDataset(const std::filesystem::path& path) {
+  EncoderDatasetSpec spec = ReadEncoderDataset(YamlDocument::Load(path));
+  spec.file = path;
+  return spec;
+}
+
+std::string EmitEncoderDataset(const EncoderDatasetSpec& spec) {
+  Validate(spec.dataset);
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << spec.name;
+  out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << spec.description;
+  out << YAML::Key << "dataset" << YAML::Value << YAML::BeginMap;
+  EmitFields(out, internal::kCollisionDatasetFields, spec.dataset);
+  out << YAML::Key << "sensor" << YAML::Value;
+  internal::EmitSensor(out, spec.dataset.sensor);
+  out << YAML::EndMap;
+  out << YAML::Key << "seed" << YAML::Value << spec.seed;
+  out << YAML::EndMap;
+  if (!out.good()) {
+    throw std::logic_error("EmitEncoderDataset: yaml-cpp emitter error: " + out.GetLastError());
+  }
+  std::string text = out.c_str();
+  text += '\n';
+  return text;
+}
+
+bool IsEncoderDatasetFile(const std::filesystem::path& path) {
+  try {
+    const YamlDocument document = YamlDocument::Load(path);
+    return document.root().IsMap() && document.root().Has("dataset");
+  } catch (const std::exception&) {
+    return false;  // unreadable or malformed: a scenario, whose loader reports the problem
+  }
+}
+
+EncoderDatasetSpec LoadEncoderDatasetByName(std::string_view path_or_name) {
+  const auto ends_with = [path_or_name](std::string_view suffix) {
+    return path_or_name.size() >= suffix.size() &&
+           path_or_name.substr(path_or_name.size() - suffix.size()) == suffix;
+  };
+  if (path_or_name.find('/') != std::string_view::npos || ends_with(".yaml") || ends_with(".yml")) {
+    return LoadEncoderDataset(std::filesystem::path(path_or_name));
+  }
+  const std::filesystem::path path = ScenarioDirectory() / (std::string(path_or_name) + ".yaml");
+  std::error_code ec;
+  if (path_or_name.empty() || !std::filesystem::is_regular_file(path, ec) ||
+      !IsEncoderDatasetFile(path)) {
+    std::string message = "unknown encoder dataset '";
+    message += path_or_name;
+    message += "' (built-in: ";
+    const std::vector<std::string> names = BuiltinEncoderDatasetNames();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (i > 0) message += ", ";
+      message += names[i];
+    }
+    message += "; or give the path of a .yaml file)";
+    throw std::invalid_argument(message);
+  }
+  return LoadEncoderDataset(path);
 }
 
 }  // namespace rlnav

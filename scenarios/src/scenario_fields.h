@@ -8,6 +8,11 @@
 
 #include <Eigen/Core>
 
+#include "rlnav/agents/ddpg.h"
+#include "rlnav/agents/noise.h"
+#include "rlnav/agents/sac.h"
+#include "rlnav/agents/trainer.h"
+#include "rlnav/encoder/collision_dataset.h"
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/formation_env.h"
 #include "rlnav/env/leader_env.h"
@@ -104,6 +109,80 @@ inline constexpr std::array<Field<FormationConfig>, 3> kFormationFields{{
     {"thesis_spawn_distance", &FormationConfig::thesis_spawn_distance},
     {"thesis_spawn_spacing", &FormationConfig::thesis_spawn_spacing},
     {"max_steps", &FormationConfig::max_steps},
+}};
+
+// --- agents (Table 4.3); `hidden` (a list) and TD3's `exploration` (a map) are read by hand ---
+
+inline constexpr std::array<Field<agents::DdpgConfig>, 6> kDdpgFields{{
+    {"actor_learning_rate", &agents::DdpgConfig::actor_learning_rate},
+    {"critic_learning_rate", &agents::DdpgConfig::critic_learning_rate},
+    {"gradient_threshold", &agents::DdpgConfig::gradient_threshold},
+    {"tau", &agents::DdpgConfig::tau},
+    {"gamma", &agents::DdpgConfig::gamma},
+    {"exploration_std", &agents::DdpgConfig::exploration_std},
+}};
+
+inline constexpr std::array<Field<agents::Td3Config>, 8> kTd3Fields{{
+    {"actor_learning_rate", &agents::Td3Config::actor_learning_rate},
+    {"critic_learning_rate", &agents::Td3Config::critic_learning_rate},
+    {"gradient_threshold", &agents::Td3Config::gradient_threshold},
+    {"tau", &agents::Td3Config::tau},
+    {"gamma", &agents::Td3Config::gamma},
+    {"target_noise", &agents::Td3Config::target_noise},
+    {"target_noise_clip", &agents::Td3Config::target_noise_clip},
+    {"policy_delay", &agents::Td3Config::policy_delay},
+}};
+
+inline constexpr std::array<Field<agents::OrnsteinUhlenbeckConfig>, 4> kOuFields{{
+    {"mean", &agents::OrnsteinUhlenbeckConfig::mean},
+    {"sigma", &agents::OrnsteinUhlenbeckConfig::sigma},
+    {"theta", &agents::OrnsteinUhlenbeckConfig::theta},
+    {"dt", &agents::OrnsteinUhlenbeckConfig::dt},
+}};
+
+inline constexpr std::array<Field<agents::SacConfig>, 10> kSacFields{{
+    {"actor_learning_rate", &agents::SacConfig::actor_learning_rate},
+    {"critic_learning_rate", &agents::SacConfig::critic_learning_rate},
+    {"gradient_threshold", &agents::SacConfig::gradient_threshold},
+    {"tau", &agents::SacConfig::tau},
+    {"gamma", &agents::SacConfig::gamma},
+    {"initial_alpha", &agents::SacConfig::initial_alpha},
+    {"alpha_learning_rate", &agents::SacConfig::alpha_learning_rate},
+    {"target_entropy", &agents::SacConfig::target_entropy},
+    {"log_std_min", &agents::SacConfig::log_std_min},
+    {"log_std_max", &agents::SacConfig::log_std_max},
+}};
+
+/// TrainerConfig's int, double and bool keys (Table 4.4). The 64-bit `replay_capacity`, `seed`
+/// and `eval_seed`, and the algorithm-dependent `stop_score` and `average_window`, are read by
+/// hand.
+inline constexpr std::array<Field<agents::TrainerConfig>, 10> kTrainerFields{{
+    {"max_episodes", &agents::TrainerConfig::max_episodes},
+    {"batch_size", &agents::TrainerConfig::batch_size},
+    {"warmup_actions", &agents::TrainerConfig::warmup_actions},
+    {"update_every", &agents::TrainerConfig::update_every},
+    {"updates_per_round", &agents::TrainerConfig::updates_per_round},
+    {"eval_every", &agents::TrainerConfig::eval_every},
+    {"eval_episodes", &agents::TrainerConfig::eval_episodes},
+    {"checkpoint_every", &agents::TrainerConfig::checkpoint_every},
+    {"checkpoint_replay", &agents::TrainerConfig::checkpoint_replay},
+    {"max_wall_seconds", &agents::TrainerConfig::max_wall_seconds},
+}};
+
+// --- the encoder's collision dataset (Section 4.4.1, Table 4.5); `sensor` is a map ---
+
+inline constexpr std::array<Field<CollisionDatasetConfig>, 11> kCollisionDatasetFields{{
+    {"num_samples", &CollisionDatasetConfig::num_samples},
+    {"workspace_size", &CollisionDatasetConfig::workspace_size},
+    {"min_obstacles", &CollisionDatasetConfig::min_obstacles},
+    {"max_obstacles", &CollisionDatasetConfig::max_obstacles},
+    {"min_radius", &CollisionDatasetConfig::min_radius},
+    {"max_radius", &CollisionDatasetConfig::max_radius},
+    {"robot_radius", &CollisionDatasetConfig::robot_radius},
+    {"v_sim", &CollisionDatasetConfig::v_sim},
+    {"horizon", &CollisionDatasetConfig::horizon},
+    {"rollout_dt", &CollisionDatasetConfig::rollout_dt},
+    {"d_safe", &CollisionDatasetConfig::d_safe},
 }};
 
 }  // namespace rlnav::internal

@@ -45,14 +45,6 @@ void ReadWorkspace(const YamlNode& node, WorkspaceConfig* out) {
   node.Get("half_extent", &out->half_extent);
 }
 
-void ReadSensor(const YamlNode& node, SensorConfig* out) {
-  node.CheckKeys({"max_rows", "pad_distance", "range", "robots_as_obstacles"});
-  node.Get("max_rows", &out->max_rows);
-  node.Get("pad_distance", &out->pad_distance);
-  node.Get("range", &out->range);
-  node.Get("robots_as_obstacles", &out->robots_as_obstacles);
-}
-
 RobotConfig ReadRobot(const YamlNode& node) {
   RobotConfig r;
   internal::ReadRobotInto(node, /*require_name_and_pose=*/true, &r);
@@ -125,6 +117,14 @@ void EmitKeyNumber(YAML::Emitter& out, const char* key, double value) {
 
 namespace internal {
 
+void ReadSensorInto(const YamlNode& node, SensorConfig* out) {
+  node.CheckKeys({"max_rows", "pad_distance", "range", "robots_as_obstacles"});
+  node.Get("max_rows", &out->max_rows);
+  node.Get("pad_distance", &out->pad_distance);
+  node.Get("range", &out->range);
+  node.Get("robots_as_obstacles", &out->robots_as_obstacles);
+}
+
 std::string FormatNumber(double value) {
   if (std::isnan(value)) return ".nan";
   if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
@@ -164,7 +164,7 @@ void ReadWorldInto(const YamlNode& node, WorldConfig* out) {
   WorldConfig& c = *out;
   if (auto physics = node.Find("physics")) ReadPhysics(*physics, &c.physics);
   if (auto workspace = node.Find("workspace")) ReadWorkspace(*workspace, &c.workspace);
-  if (auto sensor = node.Find("sensor")) ReadSensor(*sensor, &c.sensor);
+  if (auto sensor = node.Find("sensor")) internal::ReadSensorInto(*sensor, &c.sensor);
   if (auto robots = node.Find("robots")) {
     c.robots.clear();
     robots->ForEachListItem(
@@ -219,6 +219,16 @@ void EmitRobot(YAML::Emitter& out, const RobotConfig& r) {
   out << YAML::EndMap;
 }
 
+void EmitSensor(YAML::Emitter& out, const SensorConfig& sensor) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "max_rows" << YAML::Value << sensor.max_rows;
+  EmitKeyNumber(out, "pad_distance", sensor.pad_distance);
+  EmitKeyNumber(out, "range", sensor.range);
+  out << YAML::Key << "robots_as_obstacles" << YAML::Value
+      << (sensor.robots_as_obstacles ? "true" : "false");
+  out << YAML::EndMap;
+}
+
 void EmitWorld(YAML::Emitter& out, const WorldConfig& c) {
   out << YAML::BeginMap;
 
@@ -234,13 +244,8 @@ void EmitWorld(YAML::Emitter& out, const WorldConfig& c) {
   EmitNumbers(out, {c.workspace.half_extent.x(), c.workspace.half_extent.y()});
   out << YAML::EndMap;
 
-  out << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "max_rows" << YAML::Value << c.sensor.max_rows;
-  EmitKeyNumber(out, "pad_distance", c.sensor.pad_distance);
-  EmitKeyNumber(out, "range", c.sensor.range);
-  out << YAML::Key << "robots_as_obstacles" << YAML::Value
-      << (c.sensor.robots_as_obstacles ? "true" : "false");
-  out << YAML::EndMap;
+  out << YAML::Key << "sensor" << YAML::Value;
+  EmitSensor(out, c.sensor);
 
   out << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
   for (const RobotConfig& r : c.robots)

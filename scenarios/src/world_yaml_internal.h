@@ -21,6 +21,13 @@ void ReadWorldInto(const YamlNode& node, WorldConfig* out);
 /// drawn at reset).
 void ReadRobotInto(const YamlNode& node, bool require_name_and_pose, RobotConfig* out);
 
+/// Reads the keys present in the sensor map `node` onto `*out` (max_rows, pad_distance, range,
+/// robots_as_obstacles) without validating.
+void ReadSensorInto(const YamlNode& node, SensorConfig* out);
+
+/// Emits `sensor` as a map, every key written.
+void EmitSensor(YAML::Emitter& out, const SensorConfig& sensor);
+
 /// Emits `config` as a map, every key written (no validation).
 void EmitWorld(YAML::Emitter& out, const WorldConfig& config);
 

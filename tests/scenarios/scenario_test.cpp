@@ -1,13 +1,17 @@
 #include "rlnav/scenarios/scenario.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "rlnav/agents/agent.h"
+#include "rlnav/encoder/frozen_encoder.h"
 #include "rlnav/env/check_env.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/world_yaml.h"
@@ -47,6 +51,21 @@ std::string ParseError(const std::string& text) {
   return "(no error)";
 }
 
+// A SAC policy file for the leader observation of the default encoder (6 + 15 values) whose
+// weights are all zero, so that its action is tanh(force_bias) forward and no torque, whatever it
+// observes.
+std::filesystem::path LeaderPolicyFile(float force_bias = 0.5f) {
+  const std::filesystem::path path = TempDir("leader_policy_file") / "leader.policy";
+  std::mt19937_64 rng(3);
+  std::unique_ptr<agents::Agent> agent =
+      agents::MakeAgent("sac", 21, 2, agents::AgentConfigs{}, rng);
+  for (nn::Parameter<float>* p : agent->actor().parameters())
+    p->value.setZero();
+  agent->actor().parameters().back()->value(0, 0) = force_bias;  // mean of a_F
+  agent->SavePolicy(path);
+  return path;
+}
+
 // --- every shipped scenario ---
 
 TEST(ScenarioFilesTest, EveryFileLoadsBuildsItsEnvAndPassesCheckEnv) {
@@ -55,9 +74,15 @@ TEST(ScenarioFilesTest, EveryFileLoadsBuildsItsEnvAndPassesCheckEnv) {
     if (entry.path().extension() == ".yaml") files.push_back(entry.path().stem().string());
   }
   std::sort(files.begin(), files.end());
-  EXPECT_EQ(files, BuiltinScenarioNames());
-  ASSERT_GE(files.size(), 9u);
-  for (const std::string& name : files) {
+  // Every file is a scenario or an encoder dataset file (tested below), and each is listed once.
+  std::vector<std::string> listed = BuiltinScenarioNames();
+  const std::vector<std::string> datasets = BuiltinEncoderDatasetNames();
+  EXPECT_EQ(datasets, std::vector<std::string>{"encoder_dataset"});
+  listed.insert(listed.end(), datasets.begin(), datasets.end());
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(files, listed);
+  ASSERT_GE(BuiltinScenarioNames().size(), 9u);
+  for (const std::string& name : BuiltinScenarioNames()) {
     SCOPED_TRACE(name);
     const Scenario s = BuiltinScenario(name);
     EXPECT_EQ(s.name, name);
@@ -180,6 +205,182 @@ TEST(ScenarioFilesTest, NamesAndPaths) {
   }
   EXPECT_THROW(MakeEnv(BuiltinScenario("triangle_thesis")), std::invalid_argument);
   EXPECT_THROW(MakeFormationEnv(BuiltinScenario("navigation")), std::invalid_argument);
+}
+
+// --- encoder, leader policy, agent and training bindings ---
+
+TEST(ScenarioBindingsTest, LstmEncoderIsTheShippedFrozenModel) {
+  const Scenario s = BuiltinScenario("leader_deploy");
+  ASSERT_EQ(s.encoder.kind, EncoderSpec::Kind::kLstm);
+  EXPECT_EQ(s.encoder.model, (ModelDirectory() / "encoder.rlnn").lexically_normal());
+  std::unique_ptr<Env> env = MakeEnv(s);
+  EXPECT_EQ(env->observation_space().size(), 6 + 16);  // Eq. 3.6 with z in R^16
+  auto* leader = dynamic_cast<LeaderEnv*>(env.get());
+  ASSERT_NE(leader, nullptr);
+  const ResetResult r = env->Reset(4);
+  // The observation's z is the frozen encoder of the env's own edge matrix.
+  const auto encoder = LoadEncoder(ModelDirectory() / "encoder.rlnn");
+  Eigen::VectorXd z(16);
+  encoder->Encode(leader->edges().rows, z);
+  EXPECT_EQ(r.observation.tail(16), z);
+  EXPECT_GT(z.cwiseAbs().maxCoeff(), 0.0);
+  // The follower sees it too: Eq. 4.18 is 10 + 16 values.
+  EXPECT_EQ(MakeEnv(BuiltinScenario("follower_deploy"))->observation_space().size(), 26);
+}
+
+TEST(ScenarioBindingsTest, ModelPathsAreRelativeToTheFileThenTheShippedModels) {
+  const std::filesystem::path dir = TempDir("model_paths");
+  std::filesystem::copy_file(ModelDirectory() / "encoder_thesis.rlnn", dir / "mine.rlnn");
+  Write(dir / "local.yaml", "env: leader\nencoder: {kind: lstm, model: mine.rlnn}\n");
+  EXPECT_EQ(LoadScenario(dir / "local.yaml").encoder.model, dir / "mine.rlnn");
+  // A file beside the scenario wins over a shipped model of the same name.
+  std::filesystem::copy_file(ModelDirectory() / "encoder_thesis.rlnn", dir / "encoder.rlnn");
+  Write(dir / "shadow.yaml", "env: leader\nencoder: {kind: lstm, model: encoder.rlnn}\n");
+  EXPECT_EQ(LoadScenario(dir / "shadow.yaml").encoder.model, dir / "encoder.rlnn");
+  // Saved absolute, so that the copy loads the same model from anywhere.
+  const std::string text = EmitScenario(LoadScenario(dir / "local.yaml"));
+  EXPECT_NE(text.find("model: " + (dir / "mine.rlnn").string()), std::string::npos) << text;
+  // A shipped model is saved by its name.
+  EXPECT_NE(EmitScenario(BuiltinScenario("leader_train")).find("model: encoder.rlnn"),
+            std::string::npos);
+}
+
+// The leader of a follower scenario after `steps` steps with the follower at rest.
+RobotState LeaderAfter(const std::string& policy, int steps) {
+  Scenario s = ParseScenario("env: follower\nleader_policy: " + policy + "\n");
+  std::unique_ptr<Env> env = MakeEnv(s);
+  auto* follower = dynamic_cast<FollowerEnv*>(env.get());
+  follower->SetNextStart(Pose2{3.0, 0.5, 2.0}, Pose2{4.0, 0.5, 2.0});
+  env->Reset(1);
+  for (int i = 0; i < steps; ++i) {
+    const StepResult r = env->Step(Eigen::Vector2d::Zero());
+    if (r.terminated || r.truncated) break;
+  }
+  return follower->world().robot_state(0);
+}
+
+TEST(ScenarioBindingsTest, LeaderPolicyKindsDriveTheLeader) {
+  // Open loop: a constant full forward force from rest along theta = 2 for 1 s covers ~0.5 m.
+  const RobotState constant = LeaderAfter("{kind: constant, action: [1, 0]}", 10);
+  EXPECT_NEAR(std::hypot(constant.x - 3.0, constant.y - 0.5), 0.5, 0.06);
+  EXPECT_NEAR(constant.theta, 2.0, 1e-9);
+  // The controllers turn towards the goal at the origin and close in on it.
+  for (const char* kind : {"{kind: go-to-goal}", "{kind: apf}"}) {
+    SCOPED_TRACE(kind);
+    const RobotState s = LeaderAfter(kind, 100);
+    EXPECT_LT(std::hypot(s.x, s.y), 1.0);
+  }
+  // A model leader acts as its policy file: this one always outputs [tanh(0.5), 0], so the leader
+  // moves exactly as a constant leader with that action.
+  const std::filesystem::path file = LeaderPolicyFile();
+  std::unique_ptr<agents::ActorPolicy> policy = agents::LoadPolicy(file);
+  Eigen::VectorXd obs = Eigen::VectorXd::LinSpaced(21, -2.0, 3.0), action(2);
+  policy->Act(PolicyInput{obs, nullptr}, action);
+  EXPECT_NEAR(action[0], std::tanh(0.5), 1e-6);
+  EXPECT_EQ(action[1], 0.0);
+  char text[96];
+  std::snprintf(text, sizeof text, "{kind: constant, action: [%.17g, 0]}", action[0]);
+  const RobotState model = LeaderAfter("{kind: model, model: " + file.string() + "}", 20);
+  const RobotState same = LeaderAfter(text, 20);
+  EXPECT_EQ(model.x, same.x);
+  EXPECT_EQ(model.y, same.y);
+  EXPECT_GT(std::hypot(model.x - 3.0, model.y - 0.5), 0.5);  // it moved: 2 s at ~0.46 m/s^2
+}
+
+TEST(ScenarioBindingsTest, TrainerConfigForUsesTheFileThenTable44) {
+  const Scenario nav = ParseScenario("env: navigation\ntraining: {batch_size: 64, seed: 9}\n");
+  EXPECT_EQ(TrainerConfigFor(nav, "sac").stop_score, 505.0);  // Table 4.4
+  EXPECT_EQ(TrainerConfigFor(nav, "td3").stop_score, 495.0);
+  EXPECT_EQ(TrainerConfigFor(nav, "ddpg").average_window, 50);
+  EXPECT_EQ(TrainerConfigFor(nav, "sac").average_window, 100);
+  EXPECT_EQ(TrainerConfigFor(nav, "sac").batch_size, 64);
+  EXPECT_EQ(TrainerConfigFor(nav, "sac").seed, 9u);
+  EXPECT_EQ(TrainerConfigFor(ParseScenario("env: leader\n"), "sac").stop_score, 1600.0);
+  EXPECT_EQ(TrainerConfigFor(ParseScenario("env: follower\n"), "sac").stop_score, 4200.0);
+  const Scenario set =
+      ParseScenario("env: leader\ntraining: {stop_score: 10, average_window: 7}\n");
+  EXPECT_EQ(TrainerConfigFor(set, "td3").stop_score, 10.0);
+  EXPECT_EQ(TrainerConfigFor(set, "td3").average_window, 7);
+  EXPECT_THROW(TrainerConfigFor(nav, "ppo"), std::invalid_argument);
+}
+
+TEST(ScenarioBindingsTest, BuiltinTrainingSettingsAreTheThesisTables) {
+  const Scenario nav = BuiltinScenario("navigation");
+  EXPECT_EQ(nav.agent.algorithm, "sac");
+  for (const auto* c : {&nav.agent.configs.sac.hidden, &nav.agent.configs.td3.hidden,
+                        &nav.agent.configs.ddpg.hidden})
+    EXPECT_EQ(*c, (std::vector<int>{128, 128, 128}));  // Table 4.3
+  EXPECT_EQ(nav.agent.configs.sac.actor_learning_rate, 1e-4);
+  EXPECT_EQ(nav.agent.configs.td3.critic_learning_rate, 1e-3);
+  EXPECT_EQ(nav.agent.configs.td3.policy_delay, 2);
+  EXPECT_EQ(nav.training.trainer.batch_size, 512);
+  EXPECT_EQ(nav.training.trainer.replay_capacity, 1'000'000);
+  EXPECT_EQ(TrainerConfigFor(nav, "sac").stop_score, 505.0);
+  EXPECT_EQ(TrainerConfigFor(BuiltinScenario("leader_deploy"), "sac").stop_score, 1600.0);
+  EXPECT_EQ(TrainerConfigFor(BuiltinScenario("follower_train"), "sac").stop_score, 4200.0);
+}
+
+// --- encoder dataset files ---
+
+TEST(EncoderDatasetFileTest, TheBuiltinIsTheThesisDataset) {
+  EXPECT_EQ(BuiltinEncoderDatasetNames(), std::vector<std::string>{"encoder_dataset"});
+  const EncoderDatasetSpec spec = LoadEncoderDatasetByName("encoder_dataset");
+  const CollisionDatasetConfig thesis;  // SPEC §6 / Table 4.5 defaults
+  EXPECT_EQ(spec.name, "encoder_dataset");
+  EXPECT_FALSE(spec.description.empty());
+  EXPECT_EQ(spec.dataset.num_samples, 20000);
+  EXPECT_EQ(spec.dataset.workspace_size, thesis.workspace_size);
+  EXPECT_EQ(spec.dataset.max_obstacles, 10);
+  EXPECT_EQ(spec.dataset.d_safe, 0.25);
+  EXPECT_EQ(spec.dataset.horizon, 2.0);
+  EXPECT_EQ(spec.dataset.sensor.max_rows, 10);
+  // It draws the same data as the config struct it stands for.
+  CollisionDatasetConfig small = spec.dataset;
+  small.num_samples = 40;
+  CollisionDatasetConfig reference = thesis;
+  reference.num_samples = 40;
+  EXPECT_EQ(GenerateCollisionDataset(small, spec.seed).inputs,
+            GenerateCollisionDataset(reference, spec.seed).inputs);
+  // Not a scenario.
+  EXPECT_THROW(BuiltinScenario("encoder_dataset"), InputError);
+}
+
+TEST(EncoderDatasetFileTest, StrictLoadingAndRoundTrip) {
+  const auto error = [](const std::string& text) {
+    try {
+      ParseEncoderDataset(text, "d.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(error("dataset: {samples: 3}\n").find("d.yaml:1:11: dataset.samples: unknown key"),
+            std::string::npos)
+      << error("dataset: {samples: 3}\n");
+  EXPECT_NE(
+      error("dataset: {max_obstacles: 11}\n")
+          .find("d.yaml:1:26: dataset.max_obstacles: expected <= sensor.max_rows (10), got 11"),
+      std::string::npos)
+      << error("dataset: {max_obstacles: 11}\n");
+  EXPECT_NE(
+      error("dataset: {min_radius: -1}\n").find("d.yaml:1:23: dataset.min_radius: expected > 0"),
+      std::string::npos)
+      << error("dataset: {min_radius: -1}\n");
+  EXPECT_NE(error("seed: 3\n").find("d.yaml:1:1: dataset: missing required key"), std::string::npos)
+      << error("seed: 3\n");
+  EXPECT_NE(error("env: leader\n").find("d.yaml:1:1: env: this is a scenario key"),
+            std::string::npos);
+  EncoderDatasetSpec spec = ParseEncoderDataset(
+      "dataset: {num_samples: 500, v_sim: 0.75, sensor: {pad_distance: 8}}\nseed: 12\n", "x.yaml");
+  EXPECT_EQ(spec.name, "x");
+  EXPECT_EQ(spec.seed, 12u);
+  EXPECT_EQ(spec.dataset.v_sim, 0.75);
+  EXPECT_EQ(spec.dataset.sensor.pad_distance, 8.0);
+  const std::string text = EmitEncoderDataset(spec);
+  const EncoderDatasetSpec back = ParseEncoderDataset(text, "x.yaml");
+  EXPECT_EQ(EmitEncoderDataset(back), text);
+  EXPECT_EQ(back.dataset.num_samples, 500);
+  EXPECT_EQ(back.dataset.sensor.pad_distance, 8.0);
 }
 
 // --- defaults and inheritance ---
@@ -311,9 +512,9 @@ std::string ManyObstacles(int n) {
 INSTANTIATE_TEST_SUITE_P(
     Table, MalformedScenarioTest,
     ::testing::Values(
-        BadScenario{"UnknownTopLevelKey", "env: leader\nagent: sac\n",
-                    "s.yaml:2:1: agent: unknown key (expected one of: name, description, base, "
-                    "env, config, encoder, leader_policy, evaluation)"},
+        BadScenario{"UnknownTopLevelKey", "env: leader\npolicy: sac\n",
+                    "s.yaml:2:1: policy: unknown key (expected one of: name, description, base, "
+                    "env, config, encoder, leader_policy, agent, training, evaluation)"},
         BadScenario{"UnknownNestedKey", "env: leader\nconfig:\n  reward: {parking: 1}\n",
                     "s.yaml:3:12: config.reward.parking: unknown key (expected one of: park,"},
         BadScenario{"UnknownEnv", "env: racing\n",
@@ -365,6 +566,69 @@ INSTANTIATE_TEST_SUITE_P(
                     "env: follower\nleader_policy: {kind: constant, action: [2, 0]}\n",
                     "s.yaml:2:33: leader_policy.action: expected [a_F, a_T] each in [-1, 1], got "
                     "[2, 0]"},
+        BadScenario{"EncoderKind", "env: leader\nencoder: {kind: cnn}\n",
+                    "s.yaml:2:17: encoder.kind: expected one of: nearest_rows, lstm, got 'cnn'"},
+        BadScenario{"EncoderLstmRows",
+                    "env: leader\nencoder: {kind: lstm, model: encoder.rlnn, rows: 3}\n",
+                    "s.yaml:2:44: encoder.rows: key does not apply to encoder kind 'lstm'"},
+        BadScenario{"EncoderLstmWithoutModel", "env: leader\nencoder: {kind: lstm}\n",
+                    "s.yaml:2:1: encoder.model: missing required key"},
+        BadScenario{
+            "EncoderModelOnNearestRows", "env: leader\nencoder: {model: encoder.rlnn}\n",
+            "s.yaml:2:11: encoder.model: key does not apply to encoder kind 'nearest_rows'"},
+        BadScenario{"EncoderModelMissing",
+                    "env: leader\nencoder: {kind: lstm, model: nowhere.rlnn}\n",
+                    "s.yaml:2:30: encoder.model: expected a model file relative to the scenario's "
+                    "directory ('.') or a shipped model in '"},
+        BadScenario{"EncoderModelNotAnEncoder",
+                    "env: leader\nencoder: {kind: lstm, model: navigation_sac.policy}\n",
+                    "s.yaml:2:30: encoder.model: cannot load the encoder model '"},
+        BadScenario{"LeaderPolicyKind", "env: follower\nleader_policy: {kind: teleport}\n",
+                    "s.yaml:2:23: leader_policy.kind: expected one of: constant, go-to-goal, apf, "
+                    "model, got 'teleport'"},
+        BadScenario{"LeaderPolicyActionOnApf",
+                    "env: follower\nleader_policy: {kind: apf, action: [0, 0]}\n",
+                    "s.yaml:2:28: leader_policy.action: key does not apply to leader_policy kind "
+                    "'apf'"},
+        BadScenario{"LeaderPolicyModelWithoutFile", "env: follower\nleader_policy: {kind: model}\n",
+                    "s.yaml:2:1: leader_policy.model: missing required key"},
+        BadScenario{"LeaderPolicyModelOfTheWrongSize",
+                    "env: follower\nleader_policy: {kind: model, model: navigation_sac.policy}\n",
+                    "s.yaml:2:37: leader_policy.model: expected a policy for the 21-value leader "
+                    "observation (Eq. 3.6 with this encoder), got one for 6"},
+        BadScenario{"AgentAlgorithm", "env: leader\nagent: {algorithm: ppo}\n",
+                    "s.yaml:2:20: agent.algorithm: expected one of: sac, td3, ddpg, got 'ppo'"},
+        BadScenario{"AgentUnknownKey", "env: leader\nagent: {sac: {learning_rate: 1}}\n",
+                    "s.yaml:2:15: agent.sac.learning_rate: unknown key (expected one of: "
+                    "actor_learning_rate,"},
+        BadScenario{"AgentNegativeLearningRate",
+                    "env: leader\nagent: {sac: {actor_learning_rate: -1}}\n",
+                    "s.yaml:2:36: agent.sac.actor_learning_rate: expected a finite value > 0, got "
+                    "-1"},
+        BadScenario{"AgentNoHiddenLayer", "env: leader\nagent: {td3: {hidden: []}}\n",
+                    "s.yaml:2:15: agent.td3.hidden: expected at least one hidden layer, got none"},
+        BadScenario{"AgentHiddenNotAnInteger", "env: leader\nagent: {td3: {hidden: [128, 1.5]}}\n",
+                    "s.yaml:2:29: agent.td3.hidden[1]: expected an integer, got '1.5'"},
+        BadScenario{"AgentTau", "env: leader\nagent: {ddpg: {tau: 2}}\n",
+                    "s.yaml:2:21: agent.ddpg.tau: expected 0 < value <= 1, got 2"},
+        BadScenario{"AgentPolicyDelay", "env: leader\nagent: {td3: {policy_delay: 0}}\n",
+                    "s.yaml:2:29: agent.td3.policy_delay: expected >= 1, got 0"},
+        BadScenario{"AgentNoiseSigma", "env: leader\nagent: {td3: {exploration: {sigma: -0.1}}}\n",
+                    "s.yaml:2:36: agent.td3.exploration.sigma: expected a finite value >= 0, got "
+                    "-0.1"},
+        BadScenario{"TrainingBatch", "env: leader\ntraining: {batch_size: 0}\n",
+                    "s.yaml:2:24: training.batch_size: expected >= 1, got 0"},
+        BadScenario{"TrainingReplaySmallerThanABatch",
+                    "env: leader\ntraining: {batch_size: 512, replay_capacity: 100}\n",
+                    "s.yaml:2:46: training.replay_capacity: expected >= 512, got 100"},
+        BadScenario{"TrainingUnknownKey", "env: leader\ntraining: {episodes: 10}\n",
+                    "s.yaml:2:12: training.episodes: unknown key (expected one of: max_episodes,"},
+        BadScenario{"TrainingNegativeSeed", "env: leader\ntraining: {seed: -1}\n",
+                    "s.yaml:2:18: training.seed: expected an integer >= 0, got '-1'"},
+        BadScenario{"TrainingStopScore", "env: leader\ntraining: {stop_score: .nan}\n",
+                    "s.yaml:2:24: training.stop_score: expected a finite value, got nan"},
+        BadScenario{"EncoderDatasetFile", "dataset: {num_samples: 3}\n",
+                    "s.yaml:1:1: dataset: this is an encoder dataset file, not a scenario"},
         BadScenario{"NegativeSeed", "env: leader\nevaluation: {seed: -4}\n",
                     "s.yaml:2:20: evaluation.seed: expected an integer >= 0, got '-4'"},
         BadScenario{"SeedsPerEpisode", "env: leader\nevaluation: {episodes: 3, seeds: [1, 2]}\n",
@@ -506,6 +770,85 @@ std::vector<Perturbation> Perturbations() {
          s.evaluation.starts = std::vector<Pose2>(10, Pose2{0.1, 1.0 / 3, -2});
        }},
   };
+  // The LSTM encoder and the leader policies (a model leader: a policy file written here).
+  p.push_back({"encoder.lstm", K::kLeader, [](Scenario& s) {
+                 s.encoder.kind = EncoderSpec::Kind::kLstm;
+                 s.encoder.model = ModelDirectory() / "encoder_thesis.rlnn";
+               }});
+  p.push_back({"leader_policy.go-to-goal", K::kFollower,
+               [](Scenario& s) { s.leader_policy.kind = LeaderPolicySpec::Kind::kGoToGoal; }});
+  p.push_back({"leader_policy.apf", K::kFollower,
+               [](Scenario& s) { s.leader_policy.kind = LeaderPolicySpec::Kind::kApf; }});
+  p.push_back({"leader_policy.model", K::kFollower, [](Scenario& s) {
+                 s.leader_policy.kind = LeaderPolicySpec::Kind::kModel;
+                 s.leader_policy.model = LeaderPolicyFile();
+               }});
+  // The agent's and the trainer's keys: a changed value of each field on its own.
+  const auto changed = [](double v) { return v == 0.0 ? 0.25 : 0.5 * v; };
+  p.push_back({"agent.algorithm", K::kLeader, [](Scenario& s) { s.agent.algorithm = "td3"; }});
+  p.push_back({"agent.sac.hidden", K::kLeader, [](Scenario& s) {
+                 s.agent.configs.sac.hidden = {64, 32};
+               }});
+  p.push_back(
+      {"agent.td3.hidden", K::kLeader, [](Scenario& s) { s.agent.configs.td3.hidden = {16}; }});
+  p.push_back({"agent.ddpg.hidden", K::kLeader, [](Scenario& s) {
+                 s.agent.configs.ddpg.hidden = {128, 128};
+               }});
+  p.push_back({"agent.td3.policy_delay", K::kLeader,
+               [](Scenario& s) { s.agent.configs.td3.policy_delay = 3; }});
+  for (double agents::SacConfig::*m :
+       {&agents::SacConfig::actor_learning_rate, &agents::SacConfig::critic_learning_rate,
+        &agents::SacConfig::gradient_threshold, &agents::SacConfig::tau, &agents::SacConfig::gamma,
+        &agents::SacConfig::initial_alpha, &agents::SacConfig::alpha_learning_rate,
+        &agents::SacConfig::target_entropy, &agents::SacConfig::log_std_min,
+        &agents::SacConfig::log_std_max}) {
+    p.push_back({"agent.sac", K::kLeader, [m, changed](Scenario& s) {
+                   s.agent.configs.sac.*m = changed(s.agent.configs.sac.*m);
+                 }});
+  }
+  for (double agents::Td3Config::*m :
+       {&agents::Td3Config::actor_learning_rate, &agents::Td3Config::critic_learning_rate,
+        &agents::Td3Config::gradient_threshold, &agents::Td3Config::tau, &agents::Td3Config::gamma,
+        &agents::Td3Config::target_noise, &agents::Td3Config::target_noise_clip}) {
+    p.push_back({"agent.td3", K::kLeader, [m, changed](Scenario& s) {
+                   s.agent.configs.td3.*m = changed(s.agent.configs.td3.*m);
+                 }});
+  }
+  for (double agents::OrnsteinUhlenbeckConfig::*m :
+       {&agents::OrnsteinUhlenbeckConfig::mean, &agents::OrnsteinUhlenbeckConfig::sigma,
+        &agents::OrnsteinUhlenbeckConfig::theta, &agents::OrnsteinUhlenbeckConfig::dt}) {
+    p.push_back({"agent.td3.exploration", K::kLeader, [m, changed](Scenario& s) {
+                   s.agent.configs.td3.exploration.*m = changed(s.agent.configs.td3.exploration.*m);
+                 }});
+  }
+  for (double agents::DdpgConfig::*m :
+       {&agents::DdpgConfig::actor_learning_rate, &agents::DdpgConfig::critic_learning_rate,
+        &agents::DdpgConfig::gradient_threshold, &agents::DdpgConfig::tau,
+        &agents::DdpgConfig::gamma, &agents::DdpgConfig::exploration_std}) {
+    p.push_back({"agent.ddpg", K::kLeader, [m, changed](Scenario& s) {
+                   s.agent.configs.ddpg.*m = changed(s.agent.configs.ddpg.*m);
+                 }});
+  }
+  for (int agents::TrainerConfig::*m :
+       {&agents::TrainerConfig::max_episodes, &agents::TrainerConfig::batch_size,
+        &agents::TrainerConfig::warmup_actions, &agents::TrainerConfig::update_every,
+        &agents::TrainerConfig::updates_per_round, &agents::TrainerConfig::eval_every,
+        &agents::TrainerConfig::eval_episodes, &agents::TrainerConfig::checkpoint_every}) {
+    p.push_back({"training", K::kLeader, [m](Scenario& s) { s.training.trainer.*m += 1; }});
+  }
+  p.push_back({"training.checkpoint_replay", K::kLeader,
+               [](Scenario& s) { s.training.trainer.checkpoint_replay = false; }});
+  p.push_back({"training.max_wall_seconds", K::kLeader,
+               [](Scenario& s) { s.training.trainer.max_wall_seconds = 90.5; }});
+  p.push_back({"training.replay_capacity", K::kLeader,
+               [](Scenario& s) { s.training.trainer.replay_capacity = 4096; }});
+  p.push_back({"training.seed", K::kLeader, [](Scenario& s) { s.training.trainer.seed = 7; }});
+  p.push_back(
+      {"training.eval_seed", K::kLeader, [](Scenario& s) { s.training.trainer.eval_seed = 8; }});
+  p.push_back(
+      {"training.stop_score", K::kLeader, [](Scenario& s) { s.training.stop_score = 1650.5; }});
+  p.push_back(
+      {"training.average_window", K::kLeader, [](Scenario& s) { s.training.average_window = 20; }});
   // Every reward weight, through pointers to the reward structs' doubles.
   for (double NavigationReward::*m :
        {&NavigationReward::success, &NavigationReward::goal_tolerance, &NavigationReward::boundary,
@@ -566,7 +909,9 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  EXPECT_EQ(index, 30 + 7 + 16 + 21);
+  // 30 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
+  // keys by hand and 27 through pointers, 15 training keys, 7 + 16 + 21 reward weights.
+  EXPECT_EQ(index, 30 + 4 + 5 + 27 + 15 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

@@ -1,9 +1,10 @@
 // Scenario files: one experiment as a YAML file (keys, units, defaults and inheritance in
 // docs/scenarios.md). A scenario names the env kind and holds its whole config (the env structs of
 // rlnav::env, every field a key, the struct defaults for keys left out), the encoder the envs
-// observe obstacles through, the leader's policy for the follower and formation envs, and the
-// evaluation protocol. Loading is strict: unknown keys, wrong types, missing required keys and
-// out-of-range values are InputErrors "file:line:column: key.path: expected ..., got ...".
+// observe obstacles through, the leader's policy for the follower and formation envs, the agent's
+// hyper-parameters and the training settings, and the evaluation protocol. Loading is strict:
+// unknown keys, wrong types, missing required keys and out-of-range values are InputErrors
+// "file:line:column: key.path: expected ..., got ...".
 //
 // The named builders turn a scenario into envs, so that the tests, benchmarks, examples and the
 // `rlnav` command line share one description of each experiment:
@@ -15,12 +16,16 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "rlnav/agents/factory.h"
+#include "rlnav/agents/trainer.h"
+#include "rlnav/encoder/collision_dataset.h"
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/formation_env.h"
 #include "rlnav/env/gym.h"
@@ -45,19 +50,43 @@ inline constexpr int kMaxScenarioObstacles = 100;
 struct EncoderSpec {
   enum class Kind {
     kNearestRows,  ///< rlnav::NearestRowsEncoder (learning-free; latent_dim = 3 * rows)
+    kLstm,         ///< the trained LSTM encoder of `model` (rlnav::FrozenEncoder, latent_dim 16)
   };
   Kind kind = Kind::kNearestRows;
   int rows = 5;         ///< nearest_rows: rows kept, 1 <= rows <= world.sensor.max_rows
   double scale = 10.0;  ///< m, nearest_rows: every value is divided by this (> 0)
+  /// lstm: the model file (rlnav encoder train), as resolved by ResolveModelPath
+  std::filesystem::path model;
 };
 
 /// The Policy that drives the leader of the follower and formation envs.
 struct LeaderPolicySpec {
   enum class Kind {
     kConstant,  ///< the same action [a_F, a_T] at every step (an open-loop leader)
+    kGoToGoal,  ///< rlnav::agents::GoToGoalController (default gains)
+    kApf,       ///< rlnav::agents::ApfController (default gains), steering around obstacles
+    kModel,     ///< a trained leader policy file (`rlnav train` on a leader scenario)
   };
   Kind kind = Kind::kConstant;
   Eigen::Vector2d action{0.0, 0.0};  ///< constant: [a_F, a_T], each in [-1, 1]
+  /// model: the policy file, as resolved by ResolveModelPath
+  std::filesystem::path model;
+};
+
+/// The agent `rlnav train` trains (Section 3.3, Table 4.3): the algorithm and the hyper-parameters
+/// of every algorithm (each algorithm reads its own struct).
+struct AgentSpec {
+  std::string algorithm = "sac";  ///< "sac", "td3" or "ddpg"
+  agents::AgentConfigs configs;   ///< Table 4.3 defaults
+};
+
+/// Training management (Table 4.4) of `rlnav train`. `trainer` holds every TrainerConfig field
+/// except the stop threshold and the running-average window, whose defaults depend on the
+/// algorithm and the env (TrainerConfigFor); they are set here only if the file sets them.
+struct TrainingSpec {
+  agents::TrainerConfig trainer;      ///< stop_score and average_window ignored (below)
+  std::optional<double> stop_score;   ///< evaluation mean that stops training
+  std::optional<int> average_window;  ///< episodes in the running average of the log
 };
 
 /// How a scenario is evaluated: `episodes` episodes, episode i reset with seed seeds[i] if
@@ -84,6 +113,8 @@ struct Scenario {
   FormationConfig formation;
   EncoderSpec encoder;             ///< leader, follower, formation
   LeaderPolicySpec leader_policy;  ///< follower, formation
+  AgentSpec agent;
+  TrainingSpec training;
   EvaluationSpec evaluation;
   /// The file it was loaded from (empty if built in code or parsed from text); informative only.
   std::filesystem::path file;
@@ -114,13 +145,58 @@ std::string EmitScenario(const Scenario& scenario);
 /// Writes EmitScenario(scenario) to `path` atomically.
 void SaveScenario(const Scenario& scenario, const std::filesystem::path& path);
 
+/// The training settings of `scenario` for `algorithm`: training.trainer, with the stop
+/// threshold and window the file sets, else SPEC §7 / Table 4.4: leader 1600, follower 4200,
+/// otherwise DDPG/TD3 495 and SAC 505; window DDPG/TD3 50, SAC 100. Throws
+/// std::invalid_argument for an unknown algorithm.
+agents::TrainerConfig TrainerConfigFor(const Scenario& scenario, std::string_view algorithm);
+
+/// Where the `model:` of an encoder or leader policy is found: an absolute path as is; a
+/// relative one against `scenario_dir` if that file exists, else, for a bare file name, in
+/// ModelDirectory(). Throws std::invalid_argument naming the places looked in if there is none.
+std::filesystem::path ResolveModelPath(const std::string& model,
+                                       const std::filesystem::path& scenario_dir);
+
+/// The directory of the shipped models (encoder.rlnn, navigation_sac.policy, ...):
+/// $RLNAV_MODEL_DIR if set, else the source tree's models/ if it exists, else the installed
+/// share/rlnav/models.
+std::filesystem::path ModelDirectory();
+
+// --- encoder dataset files ---
+
+/// An encoder dataset file (scenarios/encoder_dataset.yaml, Section 4.4.1): the collision dataset
+/// `rlnav encoder dataset` draws. Keys in docs/scenarios.md; loading is strict as for scenarios.
+struct EncoderDatasetSpec {
+  std::string name;         ///< defaults to the file's stem
+  std::string description;  ///< free text, may be empty
+  CollisionDatasetConfig dataset;
+  std::uint64_t seed = 1;      ///< seed of GenerateCollisionDataset
+  std::filesystem::path file;  ///< the file it was loaded from; informative only
+};
+
+/// Parses encoder dataset text (a map with `dataset:`; `name`, `description` and `seed` optional).
+/// Throws InputError as ParseScenario, including the ranges of
+/// rlnav::Validate(CollisionDatasetConfig).
+EncoderDatasetSpec ParseEncoderDataset(std::string_view text, std::string file = "<string>");
+/// Loads an encoder dataset file.
+EncoderDatasetSpec LoadEncoderDataset(const std::filesystem::path& path);
+/// YAML text of `spec` with every key; ParseEncoderDataset gives it back.
+std::string EmitEncoderDataset(const EncoderDatasetSpec& spec);
+/// True if the YAML file at `path` is an encoder dataset file (its top-level map has `dataset`).
+bool IsEncoderDatasetFile(const std::filesystem::path& path);
+/// Names (file stems) of the encoder dataset files in ScenarioDirectory(), sorted.
+std::vector<std::string> BuiltinEncoderDatasetNames();
+/// A path (as LoadScenarioByName) is loaded as a file, a name from ScenarioDirectory().
+EncoderDatasetSpec LoadEncoderDatasetByName(std::string_view path_or_name);
+
 // --- named scenarios ---
 
 /// The directory the built-in scenarios are read from: $RLNAV_SCENARIO_DIR if set, else the
 /// source tree's scenarios/ if it exists, else the installed share/rlnav/scenarios.
 std::filesystem::path ScenarioDirectory();
 
-/// Names (file stems) of the built-in scenarios, sorted.
+/// Names (file stems) of the built-in scenarios, sorted (encoder dataset files are not scenarios
+/// and are left out: BuiltinEncoderDatasetNames).
 std::vector<std::string> BuiltinScenarioNames();
 
 /// The file of the built-in scenario `name`, e.g. "leader_deploy". Throws std::invalid_argument

@@ -1,0 +1,74 @@
+// What `rlnav run` and `rlnav eval` share: policies by name, the scenario's evaluation episodes
+// run with a policy and recorded (docs/records.md), and the images drawn from the records.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rlnav/env/episode_record.h"
+#include "rlnav/env/gym.h"
+#include "rlnav/scenarios/scenario.h"
+
+namespace rlnav::tools {
+
+/// A fixed start: a pose for navigation and leader; the leader's, then the follower's, for
+/// follower.
+struct EpisodeStart {
+  Pose2 first;
+  Pose2 second;
+};
+
+/// A policy and the name it is reported under.
+struct NamedPolicy {
+  std::unique_ptr<Policy> policy;
+  std::string label;  ///< "go-to-goal", "navigation_sac.policy", ...
+};
+
+/// The classical controllers by name: go-to-goal, apf, follow, random.
+inline constexpr const char* kControllerNames = "go-to-goal, apf, follow, random";
+
+/// `name` is a controller (kControllerNames) or a policy file (a path, or the name of a shipped
+/// model in ModelDirectory()). A policy file must take `observation_dim` values. Throws
+/// UsageError naming `option` ("--policy") for anything else.
+NamedPolicy MakeNamedPolicy(const std::string& name, int observation_dim,
+                            const std::string& option = "--policy");
+
+/// The best policy available for `env`: the first shipped model <env>_sac.policy,
+/// <env>_td3.policy, <env>_ddpg.policy in ModelDirectory() whose observation size fits, else
+/// the classical controller of the env (navigation: go-to-goal, leader: apf, follower: follow).
+NamedPolicy BestAvailablePolicy(const Env& env);
+
+/// Called after every step with the observation the action was chosen from, the action and the
+/// step's result.
+using StepObserver = std::function<void(const Eigen::VectorXd& observation,
+                                        const Eigen::VectorXd& action, const StepResult& step)>;
+
+/// Runs one episode of `env` (a navigation, leader or follower env) with `policy` until it
+/// terminates or truncates: resets with `seed` (from `start` if given), calls policy.Reset(), and
+/// records every step. Returns the record.
+EpisodeRecord RunEpisode(Env& env, Policy& policy, std::uint64_t seed, const EpisodeStart* start,
+                         EpisodeRecorder& recorder, const StepObserver& observer = {});
+
+/// The evaluation set of `scenario` with `episodes` episodes (0: evaluation.episodes): episode i
+/// is reset with evaluation.SeedOf(i), from evaluation.starts[i] where the scenario has one.
+struct EpisodePlan {
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::optional<EpisodeStart>> starts;
+};
+EpisodePlan EvaluationPlan(const Scenario& scenario, int episodes);
+
+/// Draws the trajectory plot and the stacked time series of `records` (all episodes overlaid,
+/// labelled "episode 1", ...) to `trajectory` and `timeseries` (PNG, written atomically).
+void WriteEpisodeImages(std::span<const EpisodeRecord> records, const std::string& title,
+                        const std::filesystem::path& trajectory,
+                        const std::filesystem::path& timeseries);
+
+}  // namespace rlnav::tools

@@ -1,0 +1,38 @@
+// Progress of long command-line work on stderr: a bar with rate and ETA redrawn in place on a
+// terminal (isatty(stderr)), and a plain line every few seconds otherwise (logs, CI, pipes).
+#pragma once
+
+#include <chrono>
+#include <string>
+
+namespace rlnav::tools {
+
+class ProgressBar {
+ public:
+  /// `what` starts every line ("run follower_deploy"), `total` units of `unit` ("episodes") are
+  /// expected; without a terminal a line is printed at most every `line_seconds` s.
+  ProgressBar(std::string what, long total, std::string unit, double line_seconds = 10.0);
+  /// Reports `done` of the total units completed (redraws at most 10 times a second).
+  void Update(long done);
+  /// Prints the final state (done = total) and ends the line.
+  void Finish();
+
+  /// "3.2 s", "4 min 05 s", "1 h 02 min": a duration for humans.
+  static std::string FormatDuration(double seconds);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void Print(long done, bool final);
+
+  std::string what_;
+  long total_;
+  std::string unit_;
+  double line_seconds_;
+  bool tty_;
+  Clock::time_point start_;
+  Clock::time_point last_;
+  long done_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace rlnav::tools

@@ -1,0 +1,167 @@
+// `rlnav run SCENARIO [--policy P] [--episodes N] [--out DIR] [--force]`: the scenario's evaluation
+// episodes with a policy (a trained model or a classical controller; by default the best
+// available), written as episode records with the trajectory and time-series images, metrics.json
+// and the markdown metrics table, which is also printed.
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "commands.h"
+#include "episodes.h"
+#include "progress.h"
+#include "rlnav/env/episode_record.h"
+#include "rlnav/env/metrics.h"
+#include "rlnav/io/file_io.h"
+#include "rlnav/scenarios/scenario.h"
+
+namespace rlnav::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunOptions {
+  std::string scenario;
+  std::string policy;  // empty: BestAvailablePolicy
+  int episodes = -1;   // -1: the scenario's evaluation.episodes
+  std::string out;     // empty: runs/<scenario>-<YYYYmmdd-HHMMSS>
+  bool force = false;
+  bool no_images = false;
+};
+
+// What `run` writes into its directory; --force removes exactly these before writing.
+constexpr const char* kOutputs[] = {"episodes",     "trajectory.png", "timeseries.png",
+                                    "metrics.json", "metrics.md",     "scenario.yaml"};
+
+std::string LocalTimeStamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y%m%d-%H%M%S", &local);
+  return buffer;
+}
+
+// Creates the run directory: a new one, or an empty one, or (with --force) one whose earlier run
+// outputs are removed. Never touches anything else in it.
+void PrepareRunDirectory(const fs::path& dir, bool force) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) {
+      throw UsageError("--out: '" + dir.string() + "' exists and is not a directory");
+    }
+    if (!fs::is_empty(dir, ec)) {
+      if (!force) {
+        throw UsageError("--out: '" + dir.string() +
+                         "' already holds files; choose another directory or pass --force to "
+                         "replace the run in it");
+      }
+      for (const char* name : kOutputs)
+        fs::remove_all(dir / name);
+    }
+  }
+  fs::create_directories(dir / "episodes");
+}
+
+std::string RoleLabel(const RobotMetrics& robot) {
+  std::string label = robot.robot;
+  if (!robot.agent) label += " (scripted)";
+  return label;
+}
+
+void RunRun(const RunOptions& o) {
+  if (o.episodes != -1 && o.episodes < 1) {
+    throw UsageError("--episodes: expected >= 1, got " + std::to_string(o.episodes));
+  }
+  const Scenario scenario = LoadScenarioByName(o.scenario);
+  if (scenario.kind == EnvKind::kFormation) {
+    throw UsageError("run: '" + scenario.name +
+                     "' is a formation (multi-agent) scenario; run takes navigation, leader and "
+                     "follower scenarios (check it with `rlnav check`)");
+  }
+  std::unique_ptr<Env> env = MakeEnv(scenario);
+  NamedPolicy policy = o.policy.empty()
+                           ? BestAvailablePolicy(*env)
+                           : MakeNamedPolicy(o.policy, env->observation_space().size());
+  const fs::path out =
+      o.out.empty() ? fs::path("runs") / (scenario.name + "-" + LocalTimeStamp()) : fs::path(o.out);
+  PrepareRunDirectory(out, o.force);
+
+  const EpisodePlan plan = EvaluationPlan(scenario, std::max(o.episodes, 0));
+  const long episodes = static_cast<long>(plan.seeds.size());
+  std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind) << "), policy "
+            << policy.label << ", " << episodes << " episodes -> " << out.string() << "\n";
+  std::vector<EpisodeRecord> records;
+  std::vector<EpisodeMetrics> metrics;
+  EpisodeRecorder recorder;
+  ProgressBar progress("run " + scenario.name, episodes, "episodes");
+  for (long i = 0; i < episodes; ++i) {
+    const auto index = static_cast<std::size_t>(i);
+    const EpisodeStart* start = plan.starts[index] ? &*plan.starts[index] : nullptr;
+    records.push_back(RunEpisode(*env, *policy.policy, plan.seeds[index], start, recorder));
+    metrics.push_back(ComputeEpisodeMetrics(records.back()));
+    char name[32];
+    std::snprintf(name, sizeof name, "ep%03ld", i);
+    WriteEpisodeRecord(records.back(), out / "episodes" / name);
+    progress.Update(i + 1);
+  }
+  progress.Finish();
+
+  const std::string title = scenario.name + ": " + policy.label;
+  if (!o.no_images) {
+    WriteEpisodeImages(records, title, out / "trajectory.png", out / "timeseries.png");
+  }
+  // metrics.json: the agent; the table: every robot (the agent first, then e.g. the scripted
+  // leader of a follower scenario).
+  WriteMetricsJson(Aggregate(metrics), out / "metrics.json");
+  std::vector<LabeledMetrics> rows;
+  const EpisodeMetrics& first = metrics.front();
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const RobotMetrics& robot : first.robots) {
+      if (robot.agent != (pass == 0)) continue;
+      std::string label = RoleLabel(robot);
+      if (robot.agent) label = policy.label + " (" + robot.robot + ")";
+      rows.push_back({label, Aggregate(metrics, robot.robot)});
+    }
+  }
+  std::string table = "Scenario `" + scenario.name + "`, " + std::to_string(episodes) +
+                      " episodes, policy " + policy.label + "\n\n";
+  table += MetricsMarkdownTable(rows);
+  WriteFileAtomically(out / "metrics.md", table);
+  SaveScenario(scenario, out / "scenario.yaml");
+  std::cout << table;
+  std::cerr << "run: wrote " << episodes << " records, "
+            << (o.no_images ? "" : "trajectory.png, timeseries.png, ")
+            << "metrics.json and metrics.md to " << out.string() << "\n";
+}
+
+}  // namespace
+
+void RegisterRun(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run a scenario's evaluation episodes with a policy: episode records, trajectory and "
+      "time-series images, metrics.json and the metrics table (docs/scenarios.md)");
+  cmd->add_option("scenario", o->scenario, "scenario name (e.g. follower_deploy) or YAML file")
+      ->required();
+  cmd->add_option("--policy", o->policy,
+                  "policy file (or a shipped model's name, e.g. navigation_sac.policy), or "
+                  "go-to-goal, apf, follow, random (default: a shipped <env>_sac|td3|ddpg.policy "
+                  "that fits, else the env's classical controller)");
+  cmd->add_option("--episodes", o->episodes,
+                  "episodes (default: the scenario's evaluation.episodes)");
+  cmd->add_option("--out", o->out, "run directory (default runs/<scenario>-<YYYYmmdd-HHMMSS>)");
+  cmd->add_flag("--force", o->force,
+                "replace the outputs of an earlier run in --out (otherwise a directory that "
+                "holds files is refused)");
+  cmd->add_flag("--no-images", o->no_images, "do not draw trajectory.png and timeseries.png");
+  cmd->callback([o] { RunRun(*o); });
+}
+
+}  // namespace rlnav::tools
