@@ -68,10 +68,22 @@ void PrepareRunDirectory(const fs::path& dir, bool force) {
   fs::create_directories(dir / "episodes");
 }
 
-std::string RoleLabel(const RobotMetrics& robot) {
-  std::string label = robot.robot;
-  if (!robot.agent) label += " (scripted)";
-  return label;
+// What drives the scenario's scripted leader, for the table.
+std::string LeaderPolicyLabel(const LeaderPolicySpec& spec) {
+  switch (spec.kind) {
+    case LeaderPolicySpec::Kind::kConstant: {
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "constant [%g, %g]", spec.action.x(), spec.action.y());
+      return buffer;
+    }
+    case LeaderPolicySpec::Kind::kGoToGoal:
+      return "go-to-goal";
+    case LeaderPolicySpec::Kind::kApf:
+      return "apf";
+    case LeaderPolicySpec::Kind::kModel:
+      return spec.model.filename().string();
+  }
+  return "?";
 }
 
 void RunRun(const RunOptions& o) {
@@ -124,8 +136,8 @@ void RunRun(const RunOptions& o) {
   for (int pass = 0; pass < 2; ++pass) {
     for (const RobotMetrics& robot : first.robots) {
       if (robot.agent != (pass == 0)) continue;
-      std::string label = RoleLabel(robot);
-      if (robot.agent) label = policy.label + " (" + robot.robot + ")";
+      std::string label = robot.agent ? policy.label : LeaderPolicyLabel(scenario.leader_policy);
+      label += " (" + robot.robot + (robot.agent ? ")" : ", scripted)");
       rows.push_back({label, Aggregate(metrics, robot.robot)});
     }
   }

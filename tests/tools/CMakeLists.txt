@@ -7,3 +7,10 @@ rlnav_add_test(tools_plot_command_test SOURCES plot_command_test.cpp LIBS rlnav:
 target_compile_definitions(tools_plot_command_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
 target_link_libraries(tools_plot_command_test PRIVATE opencv_core opencv_videoio)
 add_dependencies(tools_plot_command_test rlnav)
+# `rlnav run`, `rlnav eval` images, `rlnav train` defaults from the scenario, `encoder dataset
+# --config`: the binary end to end, its files read back.
+foreach(test run_command eval_command)
+  rlnav_add_test(tools_${test}_test SOURCES ${test}_test.cpp LIBS rlnav::render rlnav::env)
+  target_compile_definitions(tools_${test}_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
+  add_dependencies(tools_${test}_test rlnav)
+endforeach()
