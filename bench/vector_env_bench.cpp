@@ -1,10 +1,14 @@
-// Gym-env throughput (issue "Gym environments": navigation >= 120k steps/s single-threaded;
-// VectorEnv >= 1.8x from 1 to 2 threads). items_per_second = env steps per second of wall time.
+// Gym-env throughput (issue "Gym environments": navigation >= 120k steps/s and leader with the
+// SPEC §6 LSTM encoder >= 50k steps/s single-threaded; VectorEnv >= 1.8x from 1 to 2 threads).
+// items_per_second = env steps per second of wall time.
+#include <memory>
 #include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "rlnav/encoder/frozen_encoder.h"
+#include "rlnav/env/leader_env.h"
 #include "rlnav/env/navigation_env.h"
 #include "rlnav/env/vector_env.h"
 
@@ -43,6 +47,46 @@ void BM_NavigationStep(benchmark::State& state) {
 }
 BENCHMARK(BM_NavigationStep)->Name("navigation/step")->UseRealTime();
 
+// The shipped encoder (models/encoder.rlnn): LSTM 3 -> 32 over the 10 rows, Dense 32 -> 16.
+std::shared_ptr<const ObservationEncoder> ShippedEncoder() {
+  return LoadEncoder(RLNAV_MODELS_DIR "/encoder.rlnn");
+}
+
+// Table 4.7's five obstacles, or ten (the five plus five moving copies shifted by 4 m in y).
+LeaderConfig LeaderBenchConfig(int obstacles) {
+  LeaderConfig c;
+  if (obstacles == 10) {
+    const std::vector<ObstacleConfig> base = Table47Obstacles();
+    for (ObstacleConfig o : base) {
+      o.center.y() += (o.center.y() > 0.0 ? -4.0 : 4.0);
+      if (o.motion == ObstacleMotion::kStatic) {
+        o.motion = ObstacleMotion::kLinear;
+        o.velocity = {0.2, 0.1};
+      }
+      c.world.obstacles.push_back(o);
+    }
+  }
+  return c;
+}
+
+// The leader env (observation: the encoder's 16 latent values + 8 robot values) with the LSTM
+// encoder; arg: obstacle count (5 or 10).
+void BM_LeaderStep(benchmark::State& state) {
+  LeaderEnv env(LeaderBenchConfig(static_cast<int>(state.range(0))), ShippedEncoder());
+  const Eigen::MatrixXd actions = ActionTable(2);
+  ResetResult reset;
+  StepResult step;
+  env.ResetInto(1, &reset);
+  long k = 0;
+  for (auto _ : state) {
+    env.StepInto(actions.col(k++ % kActionTable), &step);
+    if (step.terminated || step.truncated) env.ResetInto(std::nullopt, &reset);
+    benchmark::DoNotOptimize(step.reward);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_LeaderStep)->Name("leader/step")->ArgName("obstacles")->Arg(5)->Arg(10)->UseRealTime();
+
 // N navigation envs in a VectorEnv; args: N, threads, spin rounds.
 void BM_VectorEnvStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -70,6 +114,34 @@ BENCHMARK(BM_VectorEnvStep)
     ->Args({8, 2, 0})
     ->Args({16, 1, 1000})
     ->Args({16, 2, 1000})
+    ->Args({32, 1, 1000})
+    ->Args({32, 2, 1000})
+    ->UseRealTime();
+
+// N leader envs (LSTM encoder, Table 4.7 obstacles) in a VectorEnv; args: N, threads.
+void BM_VectorLeaderStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  VectorEnv v(LeaderEnv(LeaderBenchConfig(5), ShippedEncoder()),
+              {.num_envs = n, .num_threads = static_cast<int>(state.range(1))});
+  const Eigen::MatrixXd table = ActionTable(2 * n);
+  std::vector<Eigen::MatrixXd> actions;
+  for (int j = 0; j < 64; ++j)
+    actions.push_back(table.col(j).reshaped(2, n));
+  v.Reset(1);
+  long k = 0;
+  for (auto _ : state) {
+    v.Step(actions[static_cast<std::size_t>(k++ % 64)]);
+    benchmark::DoNotOptimize(v.rewards().data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_VectorLeaderStep)
+    ->Name("vector_env/leader")
+    ->ArgNames({"envs", "threads"})
+    ->Args({8, 1})
+    ->Args({8, 2})
+    ->Args({16, 1})
+    ->Args({16, 2})
     ->UseRealTime();
 
 }  // namespace

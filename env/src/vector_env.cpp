@@ -41,7 +41,14 @@ struct alignas(64) VectorEnv::Slot {
   std::unique_ptr<Env> env;
   ResetResult reset;
   StepResult step;
-  bool needs_reset = true;   // the episode ended (or never started): reset at the next Step
+  bool needs_reset = true;  // the episode ended (or never started): reset at the next Step
+  // This env's entries of the batch, gathered into rewards_ and the flag vectors by the caller
+  // after the threads are done: the flag vectors are one byte per env, so the threads writing
+  // them directly would share (and fight over) one cache line at every step.
+  double reward = 0.0;
+  bool terminated = false;
+  bool truncated = false;
+  bool autoreset = false;
   std::exception_ptr error;  // set by RunOne, collected by Run on the calling thread
 };
 
@@ -248,8 +255,13 @@ void VectorEnv::Run(Job job) {
   actions_ = nullptr;
   std::exception_ptr first;
   for (int i = 0; i < num_envs_; ++i) {
-    if (slots_[i].error && !first) first = slots_[i].error;
-    slots_[i].error = nullptr;
+    Slot& slot = slots_[i];
+    rewards_[i] = slot.reward;
+    terminated_[i] = slot.terminated;
+    truncated_[i] = slot.truncated;
+    autoreset_[i] = slot.autoreset;
+    if (slot.error && !first) first = slot.error;
+    slot.error = nullptr;
   }
   if (first) std::rethrow_exception(first);
 }
@@ -289,28 +301,28 @@ void VectorEnv::RunOne(int i) {
     }
     observations_.col(column) = obs;
     if (reset) {
-      rewards_[column] = 0.0;
-      terminated_[column] = false;
-      truncated_[column] = false;
+      s.reward = 0.0;
+      s.terminated = false;
+      s.truncated = false;
       infos_[static_cast<std::size_t>(i)] = s.reset.info;
       s.needs_reset = false;
     } else {
-      rewards_[column] = s.step.reward;
-      terminated_[column] = s.step.terminated;
-      truncated_[column] = s.step.truncated;
+      s.reward = s.step.reward;
+      s.terminated = s.step.terminated;
+      s.truncated = s.step.truncated;
       infos_[static_cast<std::size_t>(i)] = s.step.info;
       s.needs_reset = s.step.terminated || s.step.truncated;
     }
-    autoreset_[column] = reset && job_ == Job::kStep;
+    s.autoreset = reset && job_ == Job::kStep;
   } catch (...) {
     // The env's state is unknown: report a truncated ending so that it is reset next step
     // (STYLE: a failing env ends its episode, the batch keeps running).
     s.error = std::current_exception();
     s.needs_reset = true;
-    rewards_[column] = 0.0;
-    terminated_[column] = false;
-    truncated_[column] = true;
-    autoreset_[column] = false;
+    s.reward = 0.0;
+    s.terminated = false;
+    s.truncated = true;
+    s.autoreset = false;
     infos_[static_cast<std::size_t>(i)].reason = TerminationReason::kNumerical;
   }
 }
