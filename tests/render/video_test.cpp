@@ -1,6 +1,7 @@
 #include "rlnav/render/video.h"
 
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -57,6 +58,37 @@ TEST(Video, AviHasOneFramePerFrameStepAndTheFrameSize) {
     ++frames;
   }
   EXPECT_EQ(frames, 11);
+  int files = 0;  // the temporary was renamed away
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+}
+
+// MP4 where the codec exists (Debian's OpenCV encodes through FFmpeg: "avc1" if its FFmpeg has an
+// H.264 encoder, else MPEG-4 part 2 "mp4v"); without any, the error names the file.
+TEST(Video, Mp4HasTheFrameCountAndSizeOrAClearError) {
+  const auto dir = testing::FreshDir("video_mp4");
+  const Scene s = ShortEpisode();
+  const std::filesystem::path out = dir / "ep.mp4";
+  VideoInfo info;
+  try {
+    info = WriteEpisodeVideo(s, out, Small());
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ep.mp4"), std::string::npos) << e.what();
+    EXPECT_FALSE(std::filesystem::exists(out));
+    GTEST_SKIP() << "no MP4 encoder in this OpenCV build: " << e.what();
+  }
+  EXPECT_EQ(info.frames, 21);
+  cv::VideoCapture cap(out.string());
+  ASSERT_TRUE(cap.isOpened());
+  int frames = 0;
+  cv::Mat f;
+  while (cap.read(f)) {
+    EXPECT_EQ(f.cols, 480);
+    EXPECT_EQ(f.rows, 360);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 21);
   int files = 0;  // the temporary was renamed away
   for (const auto& e : std::filesystem::directory_iterator(dir))
     files += e.is_regular_file();
