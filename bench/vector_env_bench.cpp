@@ -87,13 +87,10 @@ void BM_LeaderStep(benchmark::State& state) {
 }
 BENCHMARK(BM_LeaderStep)->Name("leader/step")->ArgName("obstacles")->Arg(5)->Arg(10)->UseRealTime();
 
-// N navigation envs in a VectorEnv; args: N, threads, spin rounds.
-void BM_VectorEnvStep(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  VectorEnv v(NavigationEnv(), {.num_envs = n,
-                                .num_threads = static_cast<int>(state.range(1)),
-                                .spin_rounds = static_cast<int>(state.range(2))});
-  // One (2 x N) block per table column group: env i takes rows 2i, 2i + 1.
+// Steps `v` (N envs, 2 actions each) with random actions: one (2 x N) block per table column group,
+// env i taking rows 2i, 2i + 1.
+void StepBatch(benchmark::State& state, VectorEnv& v) {
+  const int n = v.num_envs();
   const Eigen::MatrixXd table = ActionTable(2 * n);
   std::vector<Eigen::MatrixXd> actions;
   for (int j = 0; j < 64; ++j)
@@ -105,6 +102,14 @@ void BM_VectorEnvStep(benchmark::State& state) {
     benchmark::DoNotOptimize(v.rewards().data());
   }
   state.SetItemsProcessed(state.iterations() * n);
+}
+
+// N navigation envs in a VectorEnv; args: N, threads, spin rounds.
+void BM_VectorEnvStep(benchmark::State& state) {
+  VectorEnv v(NavigationEnv(), {.num_envs = static_cast<int>(state.range(0)),
+                                .num_threads = static_cast<int>(state.range(1)),
+                                .spin_rounds = static_cast<int>(state.range(2))});
+  StepBatch(state, v);
 }
 BENCHMARK(BM_VectorEnvStep)
     ->Name("vector_env/navigation")
@@ -120,20 +125,10 @@ BENCHMARK(BM_VectorEnvStep)
 
 // N leader envs (LSTM encoder, Table 4.7 obstacles) in a VectorEnv; args: N, threads.
 void BM_VectorLeaderStep(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
   VectorEnv v(LeaderEnv(LeaderBenchConfig(5), ShippedEncoder()),
-              {.num_envs = n, .num_threads = static_cast<int>(state.range(1))});
-  const Eigen::MatrixXd table = ActionTable(2 * n);
-  std::vector<Eigen::MatrixXd> actions;
-  for (int j = 0; j < 64; ++j)
-    actions.push_back(table.col(j).reshaped(2, n));
-  v.Reset(1);
-  long k = 0;
-  for (auto _ : state) {
-    v.Step(actions[static_cast<std::size_t>(k++ % 64)]);
-    benchmark::DoNotOptimize(v.rewards().data());
-  }
-  state.SetItemsProcessed(state.iterations() * n);
+              {.num_envs = static_cast<int>(state.range(0)),
+               .num_threads = static_cast<int>(state.range(1))});
+  StepBatch(state, v);
 }
 BENCHMARK(BM_VectorLeaderStep)
     ->Name("vector_env/leader")

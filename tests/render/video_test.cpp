@@ -31,6 +31,27 @@ Scene ShortEpisode() {
   return s;
 }
 
+// Decodes the video at `path` and expects `count` frames of width x height pixels.
+void ExpectFramesOfSize(const std::filesystem::path& path, int count, int width, int height) {
+  cv::VideoCapture cap(path.string());
+  ASSERT_TRUE(cap.isOpened()) << path;
+  int frames = 0;
+  cv::Mat f;
+  while (cap.read(f)) {
+    EXPECT_EQ(f.cols, width);
+    EXPECT_EQ(f.rows, height);
+    ++frames;
+  }
+  EXPECT_EQ(frames, count) << path;
+}
+
+int RegularFiles(const std::filesystem::path& dir) {
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    files += e.is_regular_file();
+  return files;
+}
+
 VideoOptions Small() {
   VideoOptions v;
   v.width_px = 480;
@@ -48,20 +69,8 @@ TEST(Video, AviHasOneFramePerFrameStepAndTheFrameSize) {
   const VideoInfo info = WriteEpisodeVideo(s, dir / "ep.avi", opt);
   EXPECT_EQ(info.frames, 11);
   EXPECT_DOUBLE_EQ(info.duration_s, 2.0);
-  cv::VideoCapture cap((dir / "ep.avi").string());
-  ASSERT_TRUE(cap.isOpened());
-  int frames = 0;
-  cv::Mat f;
-  while (cap.read(f)) {
-    EXPECT_EQ(f.cols, 480);
-    EXPECT_EQ(f.rows, 360);
-    ++frames;
-  }
-  EXPECT_EQ(frames, 11);
-  int files = 0;  // the temporary was renamed away
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    files += e.is_regular_file();
-  EXPECT_EQ(files, 1);
+  ExpectFramesOfSize(dir / "ep.avi", 11, 480, 360);
+  EXPECT_EQ(RegularFiles(dir), 1);  // the temporary was renamed away
 }
 
 // MP4 where the codec exists (Debian's OpenCV encodes through FFmpeg: "avc1" if its FFmpeg has an
@@ -79,20 +88,8 @@ TEST(Video, Mp4HasTheFrameCountAndSizeOrAClearError) {
     GTEST_SKIP() << "no MP4 encoder in this OpenCV build: " << e.what();
   }
   EXPECT_EQ(info.frames, 21);
-  cv::VideoCapture cap(out.string());
-  ASSERT_TRUE(cap.isOpened());
-  int frames = 0;
-  cv::Mat f;
-  while (cap.read(f)) {
-    EXPECT_EQ(f.cols, 480);
-    EXPECT_EQ(f.rows, 360);
-    ++frames;
-  }
-  EXPECT_EQ(frames, 21);
-  int files = 0;  // the temporary was renamed away
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    files += e.is_regular_file();
-  EXPECT_EQ(files, 1);
+  ExpectFramesOfSize(out, 21, 480, 360);
+  EXPECT_EQ(RegularFiles(dir), 1);  // the temporary was renamed away
 }
 
 TEST(Video, BadInputIsRejected) {
