@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "commands.h"
 #include "rlnav/agents/agent.h"
@@ -72,9 +73,12 @@ NamedPolicy MakeNamedPolicy(const std::string& name, int observation_dim,
 }
 
 NamedPolicy BestAvailablePolicy(const Env& env) {
-  const int observation_dim = env.observation_space().size();
+  return BestAvailablePolicy(env.name(), static_cast<int>(env.observation_space().size()));
+}
+
+NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim) {
   for (const char* algorithm : {"sac", "td3", "ddpg"}) {
-    std::string file(env.name());
+    std::string file(env_name);
     file += "_";
     file += algorithm;
     file += ".policy";
@@ -87,7 +91,7 @@ NamedPolicy BestAvailablePolicy(const Env& env) {
       continue;  // trained for another observation (e.g. another encoder): not a fit
     }
   }
-  const std::string_view kind = env.name();
+  const std::string_view kind = env_name;
   if (kind == "leader") return {std::make_unique<agents::ApfController>(), "apf"};
   if (kind == "follower") return {std::make_unique<agents::FollowerController>(), "follow"};
   return {std::make_unique<agents::GoToGoalController>(), "go-to-goal"};
@@ -141,6 +145,52 @@ EpisodeRecord RunEpisode(Env& env, Policy& policy, std::uint64_t seed, const Epi
     observation = step.observation;
     if (step.terminated || step.truncated) break;
   }
+  return recorder.record();
+}
+
+EpisodeRecord RunFormationEpisode(FormationEnv& env, std::span<Policy* const> policies,
+                                  std::uint64_t seed, EpisodeRecorder& recorder) {
+  const int agents = env.num_agents();
+  if (static_cast<int>(policies.size()) != agents) {
+    throw std::invalid_argument("RunFormationEpisode: expected " + std::to_string(agents) +
+                                " policies (one per follower), got " +
+                                std::to_string(policies.size()));
+  }
+  recorder.Reserve(env.config().follower.max_steps);
+  MultiResetResult reset;
+  env.ResetInto(seed, &reset);
+  std::vector<RobotBinding> bindings;
+  bindings.push_back({RobotRole::kLeader, -1, -1, Eigen::Vector2d::Zero()});
+  for (int i = 0; i < agents; ++i) {
+    bindings.push_back(
+        {RobotRole::kFollower, i, 0, env.config().slots[static_cast<std::size_t>(i)]});
+    policies[static_cast<std::size_t>(i)]->Reset();
+  }
+  recorder.Begin(env.world(), bindings, reset.infos, "formation", seed);
+  std::vector<Eigen::VectorXd> observations = reset.observations;
+  Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(2, agents);
+  Eigen::VectorXd action(2);
+  MultiStepResult step;
+  bool formation_success = false;
+  TerminationReason reason = TerminationReason::kNone;
+  while (true) {
+    for (int i = 0; i < agents; ++i) {
+      if (env.done(i)) {
+        actions.col(i).setZero();  // a follower that is done no longer acts
+        continue;
+      }
+      policies[static_cast<std::size_t>(i)]->Act(
+          PolicyInput{observations[static_cast<std::size_t>(i)], nullptr}, action);
+      actions.col(i) = action.cwiseMax(-1.0).cwiseMin(1.0);
+    }
+    env.StepInto(actions, &step);
+    recorder.Append(env.world(), step.infos, actions);
+    formation_success = formation_success || step.formation_success;
+    observations = step.observations;
+    if (step.all_done) break;
+  }
+  reason = recorder.record().reason;
+  recorder.SetOutcome(reason, formation_success);
   return recorder.record();
 }
 

@@ -9,11 +9,13 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "rlnav/env/episode_record.h"
+#include "rlnav/env/formation_env.h"
 #include "rlnav/env/gym.h"
 #include "rlnav/scenarios/scenario.h"
 
@@ -46,6 +48,10 @@ NamedPolicy MakeNamedPolicy(const std::string& name, int observation_dim,
 /// the classical controller of the env (navigation: go-to-goal, leader: apf, follower: follow).
 NamedPolicy BestAvailablePolicy(const Env& env);
 
+/// The same for an env called `env_name` ("navigation", "leader", "follower") whose agents observe
+/// `observation_dim` values: what drives each follower of a formation ("follower").
+NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim);
+
 /// Called after every step with the observation the action was chosen from, the action and the
 /// step's result.
 using StepObserver = std::function<void(const Eigen::VectorXd& observation,
@@ -56,6 +62,14 @@ using StepObserver = std::function<void(const Eigen::VectorXd& observation,
 /// records every step. Returns the record.
 EpisodeRecord RunEpisode(Env& env, Policy& policy, std::uint64_t seed, const EpisodeStart* start,
                          EpisodeRecorder& recorder, const StepObserver& observer = {});
+
+/// Runs one episode of the formation `env`, follower i driven by policies[i] (one per follower,
+/// each Reset() at the start) until every follower is done; resets with `seed`. Robot 0 of the
+/// record is the scripted leader (not an agent), robot 1 + i follower i with its slot. The
+/// record's success is the env's formation success: at some step every follower sat in its slot
+/// with the leader parked.
+EpisodeRecord RunFormationEpisode(FormationEnv& env, std::span<Policy* const> policies,
+                                  std::uint64_t seed, EpisodeRecorder& recorder);
 
 /// The evaluation set of `scenario` with `episodes` episodes (0: evaluation.episodes): episode i
 /// is reset with evaluation.SeedOf(i), from evaluation.starts[i] where the scenario has one.

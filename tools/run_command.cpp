@@ -16,6 +16,7 @@
 #include "episodes.h"
 #include "progress.h"
 #include "rlnav/env/episode_record.h"
+#include "rlnav/env/formation_env.h"
 #include "rlnav/env/metrics.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/scenario.h"
@@ -34,7 +35,8 @@ struct RunOptions {
   bool no_images = false;
 };
 
-// What `run` writes into its directory; --force removes exactly these before writing.
+// What `run` writes into its directory; --force removes exactly these (and a formation run's
+// metrics_<follower>.json) before writing.
 constexpr const char* kOutputs[] = {"episodes",     "trajectory.png", "timeseries.png",
                                     "metrics.json", "metrics.md",     "scenario.yaml"};
 
@@ -63,6 +65,10 @@ void PrepareRunDirectory(const fs::path& dir, bool force) {
       }
       for (const char* name : kOutputs)
         fs::remove_all(dir / name);
+      for (const fs::directory_entry& e : fs::directory_iterator(dir)) {  // formation metrics
+        const std::string name = e.path().filename().string();
+        if (name.starts_with("metrics_") && name.ends_with(".json")) fs::remove(e.path());
+      }
     }
   }
   fs::create_directories(dir / "episodes");
@@ -91,15 +97,25 @@ void RunRun(const RunOptions& o) {
     throw UsageError("--episodes: expected >= 1, got " + std::to_string(o.episodes));
   }
   const Scenario scenario = LoadScenarioByName(o.scenario);
-  if (scenario.kind == EnvKind::kFormation) {
-    throw UsageError("run: '" + scenario.name +
-                     "' is a formation (multi-agent) scenario; run takes navigation, leader and "
-                     "follower scenarios (check it with `rlnav check`)");
-  }
-  std::unique_ptr<Env> env = MakeEnv(scenario);
-  NamedPolicy policy = o.policy.empty()
+  const bool formation = scenario.kind == EnvKind::kFormation;
+  std::unique_ptr<Env> env;
+  std::unique_ptr<FormationEnv> formation_env;
+  // One policy for a single-agent env; one per follower (each its own instance) for formation.
+  std::vector<NamedPolicy> policies;
+  if (formation) {
+    formation_env = MakeFormationEnv(scenario);
+    const int observation_dim = static_cast<int>(formation_env->observation_space().size());
+    for (int i = 0; i < formation_env->num_agents(); ++i) {
+      policies.push_back(o.policy.empty() ? BestAvailablePolicy("follower", observation_dim)
+                                          : MakeNamedPolicy(o.policy, observation_dim));
+    }
+  } else {
+    env = MakeEnv(scenario);
+    policies.push_back(o.policy.empty()
                            ? BestAvailablePolicy(*env)
-                           : MakeNamedPolicy(o.policy, env->observation_space().size());
+                           : MakeNamedPolicy(o.policy, env->observation_space().size()));
+  }
+  const NamedPolicy& policy = policies.front();
   const fs::path out =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-" + LocalTimeStamp()) : fs::path(o.out);
   PrepareRunDirectory(out, o.force);
@@ -115,7 +131,15 @@ void RunRun(const RunOptions& o) {
   for (long i = 0; i < episodes; ++i) {
     const auto index = static_cast<std::size_t>(i);
     const EpisodeStart* start = plan.starts[index] ? &*plan.starts[index] : nullptr;
-    records.push_back(RunEpisode(*env, *policy.policy, plan.seeds[index], start, recorder));
+    if (formation) {
+      std::vector<Policy*> followers;
+      for (NamedPolicy& p : policies)
+        followers.push_back(p.policy.get());
+      records.push_back(
+          RunFormationEpisode(*formation_env, followers, plan.seeds[index], recorder));
+    } else {
+      records.push_back(RunEpisode(*env, *policy.policy, plan.seeds[index], start, recorder));
+    }
     metrics.push_back(ComputeEpisodeMetrics(records.back()));
     char name[32];
     std::snprintf(name, sizeof name, "ep%03ld", i);
@@ -128,9 +152,18 @@ void RunRun(const RunOptions& o) {
   if (!o.no_images) {
     WriteEpisodeImages(records, title, out / "trajectory.png", out / "timeseries.png");
   }
-  // metrics.json: the agent; the table: every robot (the agent first, then e.g. the scripted
-  // leader of a follower scenario).
-  WriteMetricsJson(Aggregate(metrics), out / "metrics.json");
+  // metrics.json: the agent (formation: metrics_<follower>.json for each follower); the table:
+  // every robot (the agents first, then the scripted leader of a follower or formation scenario).
+  if (formation) {
+    for (const RobotMetrics& robot : metrics.front().robots) {
+      if (robot.agent) {
+        WriteMetricsJson(Aggregate(metrics, robot.robot),
+                         out / ("metrics_" + robot.robot + ".json"));
+      }
+    }
+  } else {
+    WriteMetricsJson(Aggregate(metrics), out / "metrics.json");
+  }
   std::vector<LabeledMetrics> rows;
   const EpisodeMetrics& first = metrics.front();
   for (int pass = 0; pass < 2; ++pass) {
@@ -149,7 +182,8 @@ void RunRun(const RunOptions& o) {
   std::cout << table;
   std::cerr << "run: wrote " << episodes << " records, "
             << (o.no_images ? "" : "trajectory.png, timeseries.png, ")
-            << "metrics.json and metrics.md to " << out.string() << "\n";
+            << (formation ? "metrics_<follower>.json" : "metrics.json") << " and metrics.md to "
+            << out.string() << "\n";
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
-// `rlnav run` end to end: the binary runs a short follower scenario and the files it writes are
-// read back and checked against each other (records -> metrics.json, images), with the run
-// directory rules and the exit codes of bad input.
+// `rlnav run` end to end: the binary runs a short follower (and formation) scenario and the files
+// it writes are read back and checked against each other (records -> metrics.json, images), with
+// the run directory rules and the exit codes of bad input.
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -186,10 +186,67 @@ TEST_F(RunCommandTest, BadInputExitsTwoNamingWhatAndWhere) {
       << size.err;
   EXPECT_EQ(Run("run no_such_scenario").code, 2);
   EXPECT_EQ(Run("run short.yaml --episodes 0 --out p").code, 2);
-  const CommandResult formation = Run("run triangle_thesis --out p");
-  EXPECT_EQ(formation.code, 2);
-  EXPECT_NE(formation.err.find("is a formation (multi-agent) scenario"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "p"));
+}
+
+TEST_F(RunCommandTest, FormationRunsEveryFollowerAndWritesOneMetricsFilePerFollower) {
+  std::string text = "base: ";
+  text += (kScenarios / "triangle_near_slots.yaml").string();
+  text +=
+      "\nname: short_triangle\nconfig: {max_steps: 60}\n"
+      "evaluation: {episodes: 2, seed: 11}\n";
+  WriteFileAtomically(dir_ / "tri.yaml", text);
+  const CommandResult run = Run("run tri.yaml --out tri");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const fs::path out = dir_ / "tri";
+  std::vector<EpisodeRecord> records;
+  for (int i = 0; i < 2; ++i) {
+    records.push_back(ReadEpisodeRecord(out / "episodes" / ("ep00" + std::to_string(i))));
+    const EpisodeRecord& r = records.back();
+    EXPECT_EQ(r.env, "formation");
+    ASSERT_TRUE(r.seed.has_value());
+    EXPECT_EQ(*r.seed, 11u + static_cast<unsigned>(i));
+    ASSERT_EQ(r.robots.size(), 3u);  // the scripted leader and the two followers of the triangle
+    EXPECT_EQ(r.robots[0].role, RobotRole::kLeader);
+    EXPECT_FALSE(r.robots[0].agent);
+    for (int k = 1; k <= 2; ++k) {
+      EXPECT_EQ(r.robots[static_cast<std::size_t>(k)].role, RobotRole::kFollower);
+      EXPECT_TRUE(r.robots[static_cast<std::size_t>(k)].agent);
+      EXPECT_EQ(r.robots[static_cast<std::size_t>(k)].name, "follower_" + std::to_string(k));
+    }
+    EXPECT_LE(r.num_steps(), 61);
+    // The followers were driven: each moved away from its start.
+    for (int k = 1; k <= 2; ++k) {
+      const RobotTrack& f = r.robots[static_cast<std::size_t>(k)];
+      EXPECT_GT(std::hypot(f.samples.back().x - f.samples.front().x,
+                           f.samples.back().y - f.samples.front().y),
+                0.05);
+    }
+  }
+  // No single-agent metrics.json; one per follower, equal to its aggregate over the records.
+  EXPECT_FALSE(fs::exists(out / "metrics.json"));
+  for (int k = 1; k <= 2; ++k) {
+    const std::string name = "follower_" + std::to_string(k);
+    const AggregateMetrics m = ReadMetricsJson(out / ("metrics_" + name + ".json"));
+    EXPECT_EQ(m.episodes, 2);
+    double reward = 0.0;
+    for (const EpisodeRecord& r : records) {
+      for (const RobotSample& s : r.robots[static_cast<std::size_t>(k)].samples)
+        reward += s.reward / 2.0;
+    }
+    EXPECT_NEAR(m.reward_mean, reward, 1e-9 * (1.0 + std::abs(reward))) << name;
+  }
+  const std::string table = ReadTextFile(out / "metrics.md");
+  EXPECT_NE(table.find("| follow (follower_1) | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| follow (follower_2) | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("(leader, scripted) | 2 |"), std::string::npos) << table;
+  EXPECT_EQ(render::ReadImage(out / "trajectory.png").width, 1200);
+
+  // --force replaces the per-follower files with the new run's.
+  const CommandResult again = Run("run tri.yaml --out tri --episodes 1 --force");
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(ReadMetricsJson(out / "metrics_follower_1.json").episodes, 1);
+  EXPECT_FALSE(fs::exists(out / "episodes" / "ep001"));
 }
 
 }  // namespace
