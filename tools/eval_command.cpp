@@ -14,6 +14,8 @@
 #include "commands.h"
 #include "episodes.h"
 #include "progress.h"
+#include "rlnav/env/episode_record.h"
+#include "rlnav/env/metrics.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/scenario.h"
@@ -104,31 +106,6 @@ struct EpisodeSummary {
   std::string reason;
 };
 
-double Mean(const std::vector<double>& v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double s = 0.0;
-  for (double x : v)
-    s += x;
-  return s / static_cast<double>(v.size());
-}
-
-// Sample standard deviation (N - 1), as MATLAB's std.
-double Std(const std::vector<double>& v) {
-  if (v.size() < 2) return 0.0;
-  const double m = Mean(v);
-  double s = 0.0;
-  for (double x : v)
-    s += (x - m) * (x - m);
-  return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
-
-std::string Json(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
-}
-
 std::string Fixed(double v, int digits) {
   if (!std::isfinite(v)) return "–";
   char buffer[40];
@@ -207,6 +184,10 @@ void RunEval(const EvalOptions& o) {
     char name[32];
     std::snprintf(name, sizeof name, "episode_%03d.csv", i);
     record.Save(out / "episodes" / name);
+    // The same episode as a record directory (docs/records.md), for `rlnav plot`, `video`,
+    // `metrics`.
+    std::snprintf(name, sizeof name, "ep%03d", i);
+    WriteEpisodeRecord(records.back(), out / "records" / name);
     summaries.push_back(summary);
     progress.Update(i + 1);
   }
@@ -216,72 +197,29 @@ void RunEval(const EvalOptions& o) {
                        out / "timeseries.png");
   }
 
-  std::vector<double> rewards, settling, final_distance, path, clearance, mean_d, after_d;
-  int successes = 0, collisions = 0, boundaries = 0;
   CsvWriter table({"episode", "reward", "success", "reason", "steps", "settling_time",
                    "final_distance", "path_length", "min_clearance"});
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     const EpisodeSummary& s = summaries[i];
-    rewards.push_back(s.reward);
-    if (s.success) {
-      ++successes;
-      settling.push_back(s.settling_time);
-    }
-    collisions += s.collision ? 1 : 0;
-    boundaries += s.boundary ? 1 : 0;
-    final_distance.push_back(s.final_distance);
-    path.push_back(s.path_length);
-    if (std::isfinite(s.min_clearance)) clearance.push_back(s.min_clearance);
-    mean_d.push_back(s.mean_distance);
-    if (std::isfinite(s.mean_distance_after_reach)) after_d.push_back(s.mean_distance_after_reach);
     table.Add(static_cast<long>(i)).Add(s.reward).Add(s.success ? 1 : 0).Add(s.reason);
     table.Add(s.steps).Add(s.settling_time).Add(s.final_distance).Add(s.path_length);
     table.Add(s.min_clearance).EndRow();
   }
   table.Save(out / "episodes.csv");
-  const double n = static_cast<double>(summaries.size());
-  std::string json = "{\n";
-  auto field = [&](std::string_view key, const std::string& value) {
-    if (json.size() > 2) json += ",\n";
-    json += "  \"";
-    json += key;
-    json += "\": ";
-    json += value;
-  };
-  auto quoted = [](std::string_view s) {
-    std::string q = "\"";
-    q += s;
-    q += '"';
-    return q;
-  };
-  field("scenario", quoted(scenario.name));
-  field("policy", quoted(o.policy));
-  field("episodes", std::to_string(summaries.size()));
-  field("success_rate", Json(successes / n));
-  field("reward_mean", Json(Mean(rewards)));
-  field("reward_std", Json(Std(rewards)));
-  field("settling_time_mean", Json(Mean(settling)));
-  field("final_distance_mean", Json(Mean(final_distance)));
-  field("collision_rate", Json(collisions / n));
-  field("boundary_rate", Json(boundaries / n));
-  field("path_length_mean", Json(follower ? std::numeric_limits<double>::quiet_NaN() : Mean(path)));
-  field("min_clearance_mean", Json(Mean(clearance)));
-  if (follower) {
-    field("formation_success_rate", Json(successes / n));
-    field("formation_time_mean", Json(Mean(settling)));
-    field("tracking_error_final_mean", Json(Mean(final_distance)));
-    field("tracking_error_mean", Json(Mean(mean_d)));
-    field("tracking_error_after_reach_mean", Json(Mean(after_d)));
-  }
-  json += "\n}\n";
-  WriteFileAtomically(out / "metrics.json", json);
+  // metrics.json: the library's metrics of the records (SPEC §8, docs/records.md), the format
+  // `rlnav metrics` writes and `rlnav plot bars` reads.
+  std::vector<EpisodeMetrics> metrics;
+  for (const EpisodeRecord& r : records)
+    metrics.push_back(ComputeEpisodeMetrics(r));
+  const AggregateMetrics m = Aggregate(metrics);
+  WriteMetricsJson(m, out / "metrics.json");
 
   std::string md = "| Policy | Success Rate (%) | Avg. Reward | Reward Std. Dev. | ";
   md += "Avg. Settling Time (s) | Avg. Final Distance (m) |\n|---|---|---|---|---|---|\n| ";
   md += o.policy;
-  md += " | " + Fixed(100.0 * successes / n, 1) + " | " + Fixed(Mean(rewards), 2) + " | " +
-        Fixed(Std(rewards), 2) + " | " + Fixed(Mean(settling), 2) + " | " +
-        Fixed(Mean(final_distance), 4) + " |\n";
+  md += " | " + Fixed(100.0 * m.success_rate, 1) + " | " + Fixed(m.reward_mean, 2) + " | " +
+        Fixed(m.reward_std, 2) + " | " + Fixed(m.settling_time_mean, 2) + " | " +
+        Fixed(m.final_distance_mean, 4) + " |\n";
   WriteFileAtomically(out / "metrics.md", md);
   std::printf("%s", md.c_str());
 }

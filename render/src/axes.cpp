@@ -169,10 +169,33 @@ double TitleBand(const std::string& title, const Metrics& m) {
   return title.empty() ? 0.0 : 2.2 * m.title_font;
 }
 
+std::string FitTitle(const std::string& title, double max_width, double* size) {
+  // A title wider than the image first shrinks, down to 70 % of its size, then loses its middle
+  // to "..." (a path in a title keeps its start and its file name).
+  const double full = MeasureText(title, *size, true).width;
+  if (full <= max_width) return title;
+  const double smallest = 0.7 * *size;
+  // Text extents are whole pixels: scale, then step down until it fits.
+  *size = std::max(smallest, *size * max_width / full);
+  while (MeasureText(title, *size, true).width > max_width && *size > smallest)
+    *size = std::max(smallest, 0.98 * *size);
+  if (MeasureText(title, *size, true).width <= max_width) return title;
+  std::size_t keep = title.size();
+  std::string elided;
+  do {
+    --keep;
+    const std::size_t head = (keep + 1) / 2;
+    elided = title.substr(0, head) + "..." + title.substr(title.size() - (keep - head));
+  } while (keep > 0 && MeasureText(elided, *size, true).width > max_width);
+  return elided;
+}
+
 void DrawTitle(Canvas& canvas, const std::string& title, const Style& style, const Metrics& m) {
   if (title.empty()) return;
-  canvas.Text(title, {canvas.width() / 2.0, m.margin + 0.2 * m.title_font}, m.title_font,
-              style.text, HAlign::kCenter, VAlign::kTop, true);
+  double size = m.title_font;
+  const std::string fitted = FitTitle(title, canvas.width() - 2.0 * m.margin, &size);
+  canvas.Text(fitted, {canvas.width() / 2.0, m.margin + 0.2 * m.title_font}, size, style.text,
+              HAlign::kCenter, VAlign::kTop, true);
 }
 
 namespace {

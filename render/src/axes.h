@@ -60,6 +60,9 @@ void DrawFrame(Canvas& canvas, const AxisMap& map, const AxisSpec& x, const Axis
 double TitleBand(const std::string& title, const Metrics& m);
 /// Draws the title centred in the top band.
 void DrawTitle(Canvas& canvas, const std::string& title, const Style& style, const Metrics& m);
+/// `title` as DrawTitle draws it within `max_width` pixels: unchanged if it fits at `*size`, else
+/// at a smaller `*size` (down to 70 %), else with its middle replaced by "...".
+std::string FitTitle(const std::string& title, double max_width, double* size);
 
 /// How a legend swatch is drawn.
 enum class SwatchKind { kLine, kDashed, kDotted, kDashDot, kMarker, kCross, kDashedCircle, kDisc };

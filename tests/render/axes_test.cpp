@@ -1,6 +1,7 @@
 #include "axes.h"
 
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +52,33 @@ TEST(Ticks, NiceStepsAndLabels) {
   EXPECT_EQ(internal::FormatTick(2.5, 0.5), "2.5");
   EXPECT_EQ(internal::FormatTick(-4, 2), "-4");
   EXPECT_EQ(internal::FormatTick(0.75, 0.25), "0.75");
+}
+
+TEST(Title, FitsTheWidthByShrinkingThenEliding) {
+  const double width = internal::MeasureText("short title", 20.0, true).width;
+  double size = 20.0;
+  EXPECT_EQ(internal::FitTitle("short title", width + 1.0, &size), "short title");
+  EXPECT_EQ(size, 20.0);  // fits: unchanged
+
+  // 20 % too wide: drawn whole at a size that fits.
+  size = 20.0;
+  EXPECT_EQ(internal::FitTitle("short title", width / 1.2, &size), "short title");
+  EXPECT_LT(size, 20.0);
+  EXPECT_GE(size, 14.0);
+  EXPECT_LE(internal::MeasureText("short title", size, true).width, width / 1.2 + 1e-9);
+
+  // Far too wide: 70 % of the size, the middle elided, the start and end kept.
+  const std::string path =
+      "navigation: experiments/table_5_1/runs/sac_thesis_quiet/navigation.policy";
+  const double max_width = 0.4 * internal::MeasureText(path, 20.0, true).width;
+  size = 20.0;
+  const std::string fitted = internal::FitTitle(path, max_width, &size);
+  EXPECT_DOUBLE_EQ(size, 14.0);
+  EXPECT_LE(internal::MeasureText(fitted, size, true).width, max_width);
+  ASSERT_NE(fitted.find("..."), std::string::npos) << fitted;
+  EXPECT_EQ(fitted.substr(0, 5), "navig");
+  EXPECT_EQ(fitted.substr(fitted.size() - 6), "policy");
+  EXPECT_LT(fitted.size(), path.size());
 }
 
 TEST(Metrics, ScaleMultipliesSizesAndBadStyleIsRejected) {

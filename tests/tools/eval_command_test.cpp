@@ -1,10 +1,14 @@
 // `rlnav eval` end to end: its images (issue 6) and the records behind them.
+#include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "command_test_util.h"
+#include "rlnav/env/episode_record.h"
+#include "rlnav/env/metrics.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/render/image.h"
 
@@ -32,6 +36,28 @@ TEST(EvalCommandTest, WritesTrajectoryAndTimeSeriesImagesByDefault) {
   EXPECT_EQ(rows, 2);
   EXPECT_TRUE(fs::exists(dir / "e" / "episodes" / "episode_001.csv"));
   EXPECT_NE(run.out.find("| go-to-goal |"), std::string::npos) << run.out;
+
+  // Every episode also as a record directory; metrics.json is the library's aggregate of those
+  // records (the format `rlnav metrics` writes and `rlnav plot bars` reads), and the printed
+  // table shows the same values.
+  std::vector<EpisodeMetrics> per_episode;
+  for (int i = 0; i < 2; ++i) {
+    const EpisodeRecord r = ReadEpisodeRecord(dir / "e" / "records" / ("ep00" + std::to_string(i)));
+    EXPECT_EQ(r.env, "navigation");
+    per_episode.push_back(ComputeEpisodeMetrics(r));
+  }
+  const AggregateMetrics expected = Aggregate(per_episode);
+  const AggregateMetrics m = ReadMetricsJson(dir / "e" / "metrics.json");
+  EXPECT_EQ(m.episodes, 2);
+  EXPECT_EQ(m.success_rate, expected.success_rate);
+  EXPECT_EQ(m.reward_mean, expected.reward_mean);
+  EXPECT_EQ(m.final_distance_mean, expected.final_distance_mean);
+  char reward[32];
+  std::snprintf(reward, sizeof reward, "| %.2f |", m.reward_mean);
+  EXPECT_NE(run.out.find(reward), std::string::npos) << run.out;
+  const testing_util::CommandResult bars =
+      testing_util::RunRlnav(dir, "plot bars e/metrics.json --metric reward_mean --out bars.png");
+  EXPECT_EQ(bars.code, 0) << bars.err;
   fs::remove_all(dir);
 }
 
