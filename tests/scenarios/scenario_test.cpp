@@ -652,6 +652,11 @@ TEST(MalformedScenarioFilesTest, UnreadableFileBadBaseAndCycles) {
   EXPECT_NE(LoadError(dir / "missing.yaml").find("missing.yaml: cannot read file"),
             std::string::npos)
       << LoadError(dir / "missing.yaml");
+  // Unreadable even for root (CI runs as root, so a chmod 000 file would still be read).
+  std::filesystem::create_directories(dir / "folder.yaml");
+  EXPECT_NE(LoadError(dir / "folder.yaml").find("folder.yaml: cannot read file: is a directory"),
+            std::string::npos)
+      << LoadError(dir / "folder.yaml");
 
   Write(dir / "bad_base.yaml", "env: leader\nbase: nowhere.yaml\n");
   EXPECT_NE(LoadError(dir / "bad_base.yaml")
