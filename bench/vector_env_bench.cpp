@@ -29,10 +29,9 @@ Eigen::MatrixXd ActionTable(int rows) {
   return a;
 }
 
-// The bare env: Step with random actions, Reset when an episode ends (counted as part of the
+// Steps `env` with random actions, resetting it when an episode ends (counted as part of the
 // loop, as a training loop would see it).
-void BM_NavigationStep(benchmark::State& state) {
-  NavigationEnv env;
+void StepSingle(benchmark::State& state, Env& env) {
   const Eigen::MatrixXd actions = ActionTable(2);
   ResetResult reset;
   StepResult step;
@@ -44,6 +43,12 @@ void BM_NavigationStep(benchmark::State& state) {
     benchmark::DoNotOptimize(step.reward);
   }
   state.SetItemsProcessed(state.iterations());
+}
+
+// The bare navigation env.
+void BM_NavigationStep(benchmark::State& state) {
+  NavigationEnv env;
+  StepSingle(state, env);
 }
 BENCHMARK(BM_NavigationStep)->Name("navigation/step")->UseRealTime();
 
@@ -69,21 +74,10 @@ LeaderConfig LeaderBenchConfig(int obstacles) {
   return c;
 }
 
-// The leader env (observation: the encoder's 16 latent values + 8 robot values) with the LSTM
-// encoder; arg: obstacle count (5 or 10).
+// The leader env with the LSTM encoder; arg: obstacle count (5 or 10).
 void BM_LeaderStep(benchmark::State& state) {
   LeaderEnv env(LeaderBenchConfig(static_cast<int>(state.range(0))), ShippedEncoder());
-  const Eigen::MatrixXd actions = ActionTable(2);
-  ResetResult reset;
-  StepResult step;
-  env.ResetInto(1, &reset);
-  long k = 0;
-  for (auto _ : state) {
-    env.StepInto(actions.col(k++ % kActionTable), &step);
-    if (step.terminated || step.truncated) env.ResetInto(std::nullopt, &reset);
-    benchmark::DoNotOptimize(step.reward);
-  }
-  state.SetItemsProcessed(state.iterations());
+  StepSingle(state, env);
 }
 BENCHMARK(BM_LeaderStep)->Name("leader/step")->ArgName("obstacles")->Arg(5)->Arg(10)->UseRealTime();
 

@@ -73,20 +73,13 @@ TEST(Video, AviHasOneFramePerFrameStepAndTheFrameSize) {
   EXPECT_EQ(RegularFiles(dir), 1);  // the temporary was renamed away
 }
 
-// MP4 where the codec exists (Debian's OpenCV encodes through FFmpeg: "avc1" if its FFmpeg has an
-// H.264 encoder, else MPEG-4 part 2 "mp4v"); without any, the error names the file.
-TEST(Video, Mp4HasTheFrameCountAndSizeOrAClearError) {
+// MP4 (Debian's OpenCV encodes through FFmpeg: "avc1" if its FFmpeg has an H.264 encoder, else
+// MPEG-4 part 2 "mp4v", which Debian's FFmpeg always has).
+TEST(Video, Mp4HasTheFrameCountAndSize) {
   const auto dir = testing::FreshDir("video_mp4");
   const Scene s = ShortEpisode();
   const std::filesystem::path out = dir / "ep.mp4";
-  VideoInfo info;
-  try {
-    info = WriteEpisodeVideo(s, out, Small());
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("ep.mp4"), std::string::npos) << e.what();
-    EXPECT_FALSE(std::filesystem::exists(out));
-    GTEST_SKIP() << "no MP4 encoder in this OpenCV build: " << e.what();
-  }
+  const VideoInfo info = WriteEpisodeVideo(s, out, Small());
   EXPECT_EQ(info.frames, 21);
   ExpectFramesOfSize(out, 21, 480, 360);
   EXPECT_EQ(RegularFiles(dir), 1);  // the temporary was renamed away
