@@ -13,6 +13,8 @@ config:
       robots:
         - name: leader
           pose: [0, 0, 0]
+          v_max: 2.0         # m/s, motor saturation on every robot (SPEC §2)
+          omega_max: 4.0     # rad/s
       obstacles:             # Table 4.7
         - {center: [-4.0, 2.0], radius: 0.75, motion: linear, velocity: [0.50, 0.00]}   # 1
         - {center: [2.0, -4.0], radius: 0.50, motion: linear, velocity: [0.00, 0.25]}   # 2
@@ -21,7 +23,8 @@ config:
         - {center: [3.0, -3.0], radius: 0.80}   # 5
     start_radius: 9.0
     obstacle_jitter: 1.0
-  follower: {name: follower, radius: 0.10, mass: 1.0, inertia: 0.005}   # Table 4.2 robot
+  # Table 4.2 robot with the SPEC §2 speed limits (m/s, rad/s)
+  follower: {name: follower, radius: 0.10, mass: 1.0, inertia: 0.005, v_max: 2.0, omega_max: 4.0}
   slot: [-1.0, 0.0]          # m, leader frame: d_ref = 1 m behind (Eq. 3.13)
   max_steps: 600             # Table 4.8
   spawn_radius: 2.0          # m, follower start within this of its slot (SPEC §5)
@@ -54,7 +57,7 @@ agent:
     alpha_learning_rate: 1.0e-4
     target_entropy: -2.0             # -dim(action)
 training:                            # Tables 4.4, 4.8; `rlnav train` flags override each key
-  max_episodes: 10000                # E_max (the thesis's follower stopped at 4200 episodes)
+  max_episodes: 15000                # E_max (Table 4.8; the thesis's follower stopped at 4,200)
   batch_size: 512
   replay_capacity: 1000000
   eval_every: 50

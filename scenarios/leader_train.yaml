@@ -13,6 +13,8 @@ config:
     robots:
       - name: leader
         pose: [0, 0, 0]      # drawn at every reset
+        v_max: 2.0           # m/s, motor saturation (SPEC §2; the thesis leader's peak, Fig. 5.10)
+        omega_max: 4.0       # rad/s (SPEC §2)
     obstacles:               # Table 4.7
       - {center: [-4.0, 2.0], radius: 0.75, motion: linear, velocity: [0.50, 0.00]}   # 1, horizontal
       - {center: [2.0, -4.0], radius: 0.50, motion: linear, velocity: [0.00, 0.25]}   # 2, vertical
@@ -51,7 +53,7 @@ agent:
     alpha_learning_rate: 1.0e-4
     target_entropy: -2.0             # -dim(action)
 training:                            # Tables 4.4, 4.6; `rlnav train` flags override each key
-  max_episodes: 10000                # E_max (the thesis's leader stopped at 9500 episodes)
+  max_episodes: 15000                # E_max (Table 4.6; the thesis's leader stopped at 9,500)
   batch_size: 512
   replay_capacity: 1000000
   eval_every: 50

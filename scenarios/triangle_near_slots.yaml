@@ -13,16 +13,19 @@ config:
         robots:
           - name: leader
             pose: [0, 0, 0]
+            v_max: 2.0       # m/s, motor saturation on every robot (SPEC §2)
+            omega_max: 4.0   # rad/s
         obstacles:           # Table 4.7
           - {center: [-4.0, 2.0], radius: 0.75, motion: linear, velocity: [0.50, 0.00]}
           - {center: [2.0, -4.0], radius: 0.50, motion: linear, velocity: [0.00, 0.25]}
           - {center: [5.0, 5.0], radius: 0.35}
           - {center: [-4.0, -2.0], radius: 0.20}
           - {center: [3.0, -3.0], radius: 0.80}
-    follower: {radius: 0.10}
+    follower: {radius: 0.10, v_max: 2.0, omega_max: 4.0}   # the body of every follower
     spawn_radius: 2.0        # m
   slots: [[-1.0, 0.75], [-1.0, -0.75]]   # m, left and right follower (Section 5.4)
   spawn: near_slots
+  stop_on_failure: false     # a follower that collides keeps acting; its success is false
   max_steps: 600
 encoder: {kind: lstm, model: encoder.rlnn}   # the frozen LSTM encoder, as follower_train.yaml
 leader_policy: {kind: apf}   # classical leader until a trained one is shipped (see follower_train)

@@ -1,6 +1,7 @@
 #include "rlnav/env/fidelity.h"
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <limits>
 #include <numbers>
@@ -141,14 +142,19 @@ FidelityReport RunFidelity() {
         if (out.error_kind == "heading") sample.position_bound = 0.5 * alpha * h * t;
         sample.energy_predicted = 1.0 / (n + 1.0);
       } else if (!m.mixed) {
-        // Free circle: each substep moves along the old heading (left Riemann sum of the arc,
-        // error h v |u(0) - u(t)| / 2) and the projection scales the speed by cos(omega h)
-        // (v_n = v0 cos(omega h)^n, position deficit <= v omega^2 h t^2 / 4).
+        // Free circle: substep k moves v h along the heading at its start, k w h, and the no-slip
+        // step keeps the speed, so the end point is the geometric sum
+        //   P_n = v h sum_{k<n} e^{i k phi} = exact(t) * rho e^{-i phi / 2},
+        // phi = w h, rho = (phi / 2) / sin(phi / 2): the exact arc rotated back by phi / 2 and
+        // stretched by rho ~ 1 + phi^2 / 24. The error is |exact(t)| |rho e^{-i phi/2} - 1|,
+        // ~ h v |u(0) - u(t)| / 2 (first order, bounded in t), and the energy is kept exactly.
         const double w = m.omega0;
+        const double phi = w * h;
         const double chord = 2.0 * std::abs(std::sin(0.5 * w * t));
-        sample.position_bound = h * m.v0 * (0.5 * chord + 0.25 * w * w * t * t);
-        const double c2n = std::pow(std::cos(w * h), 2.0 * n);
-        sample.energy_predicted = 0.5 * robot.mass * m.v0 * m.v0 * (1.0 - c2n) / ke0;
+        const double rho = (0.5 * phi) / std::sin(0.5 * phi);
+        const std::complex<double> drift = rho * std::polar(1.0, -0.5 * phi) - 1.0;
+        sample.position_bound = std::abs(m.v0 / w) * chord * std::abs(drift);
+        sample.energy_predicted = 0.0;
       }
       hs.push_back(h);
       errors.push_back(out.error_kind == "heading" ? sample.heading_error : sample.position_error);
@@ -168,7 +174,7 @@ std::string FormatFidelityText(const FidelityReport& report) {
   std::ostringstream os;
   char line[256];
   os << "rlnav fidelity: Bullet unicycle (m = 1 kg, I = 0.005 kg m^2) against Eq. 3.1 + 3.3\n";
-  os << "scheme: semi-implicit Euler + no-slip projection, expected order " << report.expected_order
+  os << "scheme: semi-implicit Euler + no-slip rotation of the velocity, expected order " << report.expected_order
      << "\n\n";
   for (const FidelityManoeuvre& m : report.manoeuvres) {
     std::snprintf(line, sizeof line, "%s (%.0f s, reference: %s)\n", m.name.c_str(), m.duration,

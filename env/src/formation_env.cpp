@@ -1,5 +1,6 @@
 #include "rlnav/env/formation_env.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -32,6 +33,9 @@ struct FormationEnv::Impl {
   std::vector<internal::FollowerSituation> situations;
   std::vector<char> done;
   std::vector<char> was_terminated;
+  std::vector<char> goal_paid;                 // r_g paid once per follower per episode
+  std::vector<TerminationReason> failure;      // first collision/boundary, kNone if none
+  std::vector<int> thesis_order;               // followers by their slot's lateral offset
   std::vector<TerminationReason> reasons;
   std::vector<Eigen::VectorXd> last_obs;  // what a done agent keeps reporting
   std::optional<std::pair<Pose2, std::vector<Pose2>>> next_start;
@@ -67,6 +71,8 @@ struct FormationEnv::Impl {
         situations(static_cast<std::size_t>(k)),
         done(static_cast<std::size_t>(k), 1),
         was_terminated(static_cast<std::size_t>(k), 0),
+        goal_paid(static_cast<std::size_t>(k), 0),
+        failure(static_cast<std::size_t>(k), TerminationReason::kNone),
         reasons(static_cast<std::size_t>(k), TerminationReason::kNone),
         last_obs(static_cast<std::size_t>(k)) {
     if (!encoder) throw std::invalid_argument("formation: encoder: expected an ObservationEncoder");
@@ -78,6 +84,13 @@ struct FormationEnv::Impl {
     if (!leader_policy) throw std::invalid_argument("formation: leader_policy factory gave null");
     observation_space = internal::FollowerObservationBox(encoder->latent_dim());
     placed.reserve(static_cast<std::size_t>(k) + 1);
+    // The thesis row, right to left, in the order of the slots' lateral offsets, so that every
+    // follower starts on its own slot's side (ties keep the slot order).
+    for (int i = 0; i < k; ++i)
+      thesis_order.push_back(i);
+    std::stable_sort(thesis_order.begin(), thesis_order.end(), [&c](int a, int b) {
+      return c.slots[static_cast<std::size_t>(a)].y() < c.slots[static_cast<std::size_t>(b)].y();
+    });
   }
 
   double contact_distance() const {
@@ -121,26 +134,30 @@ struct FormationEnv::Impl {
       }
       return true;
     }
-    // Section 5.4: the followers start side by side, close together, about
-    // thesis_spawn_distance behind the leader.
+    // Section 5.4: the followers start side by side, thesis_spawn_spacing apart, in a row
+    // thesis_spawn_behind behind the slots' mean position (leader frame), each on its own
+    // slot's side; only the headings are drawn.
     const Eigen::Vector2d lim =
         fc.leader.world.workspace.half_extent.array() - fc.spawn_min_clearance - fc.follower.radius;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& slot : config.slots)
+      mean += slot;
+    mean /= k;
     for (int attempt = 0; attempt < 100; ++attempt) {
-      const Eigen::Vector2d centre =
-          internal::SlotInWorld(ls, {-config.thesis_spawn_distance, 0.0}) +
-          internal::SampleDisc(rng, 0.5);
       placed.resize(1);
       bool ok = true;
-      for (int i = 0; i < k && ok; ++i) {
-        const double lateral = (i - 0.5 * (k - 1)) * config.thesis_spawn_spacing;
-        const Eigen::Vector2d p(centre.x() - std::sin(leader.theta) * lateral,
-                                centre.y() + std::cos(leader.theta) * lateral);
-        const double theta = leader.theta + internal::SampleUniform(rng, -fc.spawn_heading_spread,
-                                                                    fc.spawn_heading_spread);
+      for (int rank = 0; rank < k && ok; ++rank) {
+        const int i = thesis_order[static_cast<std::size_t>(rank)];
+        const double lateral = mean.y() + (rank - 0.5 * (k - 1)) * config.thesis_spawn_spacing;
+        const Eigen::Vector2d p =
+            internal::SlotInWorld(ls, {mean.x() - config.thesis_spawn_behind, lateral});
+        const double theta =
+            leader.theta + internal::SampleUniform(rng, -config.thesis_spawn_heading_spread,
+                                                   config.thesis_spawn_heading_spread);
         ok = std::abs(p.x()) <= lim.x() && std::abs(p.y()) <= lim.y() &&
              internal::Clearance(follower_sensor, p) >= fc.spawn_min_clearance;
         for (const Eigen::Vector3d& o : placed) {
-          // Neighbours in the cluster may be closer than spawn_min_clearance, but never touch.
+          // Neighbours in the row may be closer than spawn_min_clearance, but never touch.
           ok = ok && (p - o.head<2>()).norm() > o.z() + fc.follower.radius;
         }
         if (ok) {
@@ -258,6 +275,8 @@ void FormationEnv::ResetInto(std::optional<std::uint64_t> seed, MultiResetResult
     out->infos[i].d_min = s.d_min;
     m.done[i] = 0;
     m.was_terminated[i] = 0;
+    m.goal_paid[i] = 0;
+    m.failure[i] = TerminationReason::kNone;
     m.reasons[i] = TerminationReason::kNone;
   }
   internal::LeaderObservation(m.world.robot_state(0), m.leader_edges, *m.encoder, &m.leader_obs);
@@ -297,14 +316,15 @@ void FormationEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
                      std::abs(leader.x) >= bound.x() || std::abs(leader.y) >= bound.y());
   const bool time_up = m.world.steps() >= m.config.max_steps;
 
-  // Formation success needs every follower in its slot with the leader at the goal.
-  bool formation = !numerical && std::hypot(leader.x, leader.y) <= r.leader_tolerance;
-  for (int i = 0; i < m.k && formation; ++i) {
-    formation = !m.done[static_cast<std::size_t>(i)] &&
-                m.situations[static_cast<std::size_t>(i)].error.distance() <= r.slot_tolerance;
+  // The formation is complete when every acting follower sits in its slot with the leader at
+  // the goal; it succeeds if, besides, no follower has failed.
+  bool complete = !numerical && std::hypot(leader.x, leader.y) <= r.leader_tolerance;
+  for (int i = 0; i < m.k && complete; ++i) {
+    complete = !m.done[static_cast<std::size_t>(i)] &&
+               m.situations[static_cast<std::size_t>(i)].error.distance() <= r.slot_tolerance;
   }
-  out->formation_success = formation;
 
+  bool any_failed = false;
   for (int i = 0; i < m.k; ++i) {
     const std::size_t u = static_cast<std::size_t>(i);
     Info& info = out->infos[u];
@@ -319,6 +339,7 @@ void FormationEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
       info.reason = m.reasons[u];
       info.d_goal = m.errors[u].distance();
       info.d_min = m.situations[u].d_min;
+      any_failed = any_failed || m.failure[u] != TerminationReason::kNone;
       continue;
     }
     if (numerical) {
@@ -333,8 +354,17 @@ void FormationEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
     }
     const internal::FollowerSituation& s = m.situations[u];
     const internal::FollowerOutcome o = internal::FollowerTerms(r, s, &info.terms);
-    // r_g only for the whole formation (one follower in its slot is not a joint success here).
-    if (!formation) info.terms[2] = 0.0;
+    // r_g once per follower: the first step the leader is at the goal with it in its slot.
+    if (o.joint_success && m.goal_paid[u]) info.terms[2] = 0.0;
+    if (o.joint_success) m.goal_paid[u] = 1;
+    // r_c once: the first failure is paid and remembered; later ones are not paid again.
+    const bool fails_now = (o.collision || o.boundary) && m.failure[u] == TerminationReason::kNone;
+    if (fails_now) {
+      m.failure[u] = o.collision ? TerminationReason::kCollision : TerminationReason::kBoundary;
+    } else {
+      info.terms[1] = 0.0;
+    }
+    any_failed = any_failed || m.failure[u] != TerminationReason::kNone;
     out->rewards[u] = info.terms.sum();
     internal::FollowerObservation(m.prev_error[u], s, m.follower_edges[u], *m.encoder,
                                   &out->observations[u]);
@@ -344,22 +374,26 @@ void FormationEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
     m.d_prev[u] = s.error.distance();
     info.d_goal = m.d_prev[u];
     info.d_min = s.d_min;
-    const bool terminated = o.collision || o.boundary || formation;
+    const bool terminated = complete || (fails_now && m.config.stop_on_failure);
     const bool truncated = !terminated && (leader_failed || time_up);
     out->terminated[u] = terminated;
     out->truncated[u] = truncated;
-    info.reason = o.collision     ? TerminationReason::kCollision
-                  : o.boundary    ? TerminationReason::kBoundary
-                  : formation     ? TerminationReason::kSuccess
-                  : leader_failed ? TerminationReason::kLeaderFailed
-                  : truncated     ? TerminationReason::kTimeLimit
-                                  : TerminationReason::kNone;
+    // A follower's failure is its reason when its episode ends (at once with stop_on_failure,
+    // else when the episode ends for everyone), so that records and metrics count it as its
+    // failure while its track, reward and tracking error run to the end; r_c marks the step.
+    const bool failed = m.failure[u] != TerminationReason::kNone;
+    info.reason = !(terminated || truncated) ? TerminationReason::kNone
+                  : failed                   ? m.failure[u]
+                  : complete                 ? TerminationReason::kSuccess
+                  : leader_failed            ? TerminationReason::kLeaderFailed
+                                             : TerminationReason::kTimeLimit;
     if (terminated || truncated) {
       m.done[u] = 1;
       m.was_terminated[u] = terminated;
       m.reasons[u] = info.reason;
     }
   }
+  out->formation_success = complete && !any_failed;
   if (!numerical) {
     internal::LeaderObservation(leader, m.leader_edges, *m.encoder, &m.leader_obs);
   }

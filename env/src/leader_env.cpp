@@ -31,12 +31,18 @@ std::vector<ObstacleConfig> Table47Obstacles() {
           Circle(3.0, -3.0, 0.80, 0.0, 0.0)};
 }
 
+RobotConfig SpeedLimitedRobot(const std::string& name) {
+  RobotConfig r;
+  r.name = name;
+  r.v_max = 2.0;      // m/s, SPEC §2
+  r.omega_max = 4.0;  // rad/s, SPEC §2
+  return r;
+}
+
 WorldConfig LeaderConfig::DefaultWorld() {
   WorldConfig w;
   w.workspace.half_extent = {10.0, 10.0};  // 20 x 20 m (Table 4.2)
-  RobotConfig r;
-  r.name = "leader";
-  w.robots.push_back(r);
+  w.robots.push_back(SpeedLimitedRobot("leader"));
   w.obstacles = Table47Obstacles();
   return w;
 }

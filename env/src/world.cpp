@@ -229,8 +229,11 @@ struct World::Impl {
     }
   }
 
-  // No-slip (Eq. 3.1) after a substep: keep only the velocity component along the heading, apply
-  // the optional speed limits, and book the work done and the lateral speed removed.
+  // No-slip (Eq. 3.1) after a substep, SPEC §2: the velocity turns with the body and keeps its
+  // signed speed, v <- (v . h_prev) h. Bullet pushed along h_prev (the heading at the start of the
+  // substep), so v . h_prev is the speed the force produced; a projection onto the new heading
+  // instead would shrink it by cos(w h) every substep and brake a turning robot. Then the optional
+  // speed limits (motor saturation), and the bookkeeping of work and removed lateral speed.
   void NoSlip(std::size_t i, double h) {
     Robot& r = robots[i];
     const RobotConfig& rc = config.robots[i];
@@ -239,9 +242,14 @@ struct World::Impl {
     const double norm = std::sqrt(basis[0][0] * basis[0][0] + basis[1][0] * basis[1][0]);
     const double ux = basis[0][0] / norm;
     const double uy = basis[1][0] / norm;
+    const double pnorm =
+        std::sqrt(r.prev_heading.x() * r.prev_heading.x() + r.prev_heading.y() * r.prev_heading.y());
+    const double px = r.prev_heading.x() / pnorm;
+    const double py = r.prev_heading.y() / pnorm;
     const btVector3 lin = r.body->getLinearVelocity();
-    double v = lin.x() * ux + lin.y() * uy;
-    const double lateral = std::abs(-lin.x() * uy + lin.y() * ux);
+    double v = lin.x() * px + lin.y() * py;
+    // What contacts (or anything but the force) added across the old heading is dropped.
+    const double lateral = std::abs(-lin.x() * py + lin.y() * px);
     if (rc.v_max > 0.0) v = std::clamp(v, -rc.v_max, rc.v_max);
     r.body->setLinearVelocity(btVector3(v * ux, v * uy, 0.0));
     double w = r.body->getAngularVelocity().z();

@@ -105,9 +105,11 @@ inline constexpr std::array<Field<FollowerConfig>, 5> kFollowerFields{{
 }};
 inline constexpr std::size_t kFollowerFieldsNotInFormation = 2;
 
-inline constexpr std::array<Field<FormationConfig>, 3> kFormationFields{{
-    {"thesis_spawn_distance", &FormationConfig::thesis_spawn_distance},
+inline constexpr std::array<Field<FormationConfig>, 5> kFormationFields{{
+    {"thesis_spawn_behind", &FormationConfig::thesis_spawn_behind},
     {"thesis_spawn_spacing", &FormationConfig::thesis_spawn_spacing},
+    {"thesis_spawn_heading_spread", &FormationConfig::thesis_spawn_heading_spread},
+    {"stop_on_failure", &FormationConfig::stop_on_failure},
     {"max_steps", &FormationConfig::max_steps},
 }};
 

@@ -43,14 +43,17 @@ TEST(Fidelity, ConstantInputsFromRestHitTheDerivedErrorExactly) {
   }
 }
 
-TEST(Fidelity, CircleStaysWithinItsBoundAndLosesTheProjectedEnergy) {
+TEST(Fidelity, CircleHitsTheDerivedErrorAndKeepsItsSpeedAndEnergy) {
   for (const FidelitySample& s : Find("circle").samples) {
-    EXPECT_LE(s.position_error, s.position_bound) << "h=" << s.substep;
-    EXPECT_GT(s.position_error, 0.25 * s.position_bound) << "bound too loose, h=" << s.substep;
-    EXPECT_NEAR(s.energy_residual, s.energy_predicted, 1e-9);
-    // Speed decays as cos(w h)^n: error v0 (1 - cos(w h)^(t/h)).
-    const double n = 10.0 / s.substep;
-    EXPECT_NEAR(s.speed_error, 0.5 * (1.0 - std::pow(std::cos(0.5 * s.substep), n)), 1e-12);
+    // The geometric-sum error of the derivation, to rounding, and about h v |u(0) - u(t)| / 2.
+    EXPECT_NEAR(s.position_error, s.position_bound, 1e-9 * s.position_bound) << "h=" << s.substep;
+    const double first_order = 0.5 * s.substep * 0.5 * 2.0 * std::abs(std::sin(0.5 * 0.5 * 10.0));
+    EXPECT_NEAR(s.position_error, first_order, 0.01 * first_order) << "h=" << s.substep;
+    // The no-slip step turns the velocity with the body: no speed is lost while turning (the old
+    // projection lost a factor cos(w h) per substep: 0.0118 m/s over this circle at h = 0.01).
+    EXPECT_LE(s.speed_error, 1e-12) << "h=" << s.substep;
+    EXPECT_NEAR(s.energy_residual, 0.0, 1e-12);
+    EXPECT_EQ(s.energy_predicted, 0.0);
     EXPECT_LE(s.max_lateral, 1e-15);
   }
 }
@@ -69,6 +72,13 @@ TEST(Fidelity, MixedProfileErrorHalvesWithTheSubstepAndEnergyResidualShrinks) {
     EXPECT_LT(std::abs(m.samples[i].energy_residual), std::abs(m.samples[i - 1].energy_residual));
     EXPECT_LE(m.samples[i].max_lateral, 1e-15);
   }
+  // SPEC §2 goal: at most 0.03 m after the 30 s profile at the default substep (the projection
+  // used before Dec 2026 left 1.63 m).
+  EXPECT_LE(m.samples[1].position_error, 0.03);
+  EXPECT_DOUBLE_EQ(m.samples[1].substep, 0.01);
+  // The force acts along the heading the velocity lies on and the no-slip step keeps the signed
+  // speed, so v integrates the piecewise-constant F / m exactly: only rounding is left.
+  EXPECT_LE(m.samples[1].speed_error, 1e-9);
 }
 
 TEST(Fidelity, TextEndsWithTheSummaryLineAndJsonIsAnObject) {

@@ -41,23 +41,56 @@ TEST(FormationEnv, TriangleHasTwoAgentsWithFollowerObservations) {
   }
 }
 
-TEST(FormationEnv, ThesisSpawnPutsTheFollowersTogetherSixMetresBehind) {
+TEST(FormationEnv, ThesisSpawnPutsEachFollowerOnItsSlotsSideInsideTheRelativeBound) {
+  // SPEC §5: side by side 0.6 m apart, each on its own slot's side, 4.5 m behind the slots, so
+  // ~5.5 m from the leader; headings the leader's +- pi/8. The preset used before Dec 2026 put
+  // follower 1 (left slot) on the right and started ~39 % of episodes past the +-5 m bound.
   FormationConfig c;
   c.spawn = FormationSpawn::kThesis;
   FormationEnv env(c, Encoder(), Zero());
-  for (int k = 0; k < 20; ++k) {
+  for (int k = 0; k < 200; ++k) {
     env.Reset();
     const RobotState L = env.world().robot_state(0);
+    const double cl = std::cos(L.theta), sl = std::sin(L.theta);
+    for (int i = 0; i < 2; ++i) {
+      const RobotState f = env.world().robot_state(1 + i);
+      // The follower in the leader frame.
+      const double fx = cl * (f.x - L.x) + sl * (f.y - L.y);
+      const double fy = -sl * (f.x - L.x) + cl * (f.y - L.y);
+      EXPECT_NEAR(fx, -1.0 - 4.5, 1e-9) << "reset " << k;
+      EXPECT_NEAR(fy, i == 0 ? 0.3 : -0.3, 1e-9) << "reset " << k;  // slot 0 is the left one
+      EXPECT_LE(std::abs(WrapAngle(f.theta - L.theta)), std::numbers::pi / 8 + 1e-12);
+      const SlotError e = env.slot_error(i);
+      EXPECT_LT(std::abs(e.x_rel), c.follower.reward.relative_bound) << "reset " << k;
+      EXPECT_LT(std::abs(e.y_rel), c.follower.reward.relative_bound) << "reset " << k;
+      EXPECT_NEAR(std::hypot(fx, fy), 5.508, 0.001);
+    }
     const RobotState a = env.world().robot_state(1);
     const RobotState b = env.world().robot_state(2);
-    const double cx = 0.5 * (a.x + b.x) - L.x, cy = 0.5 * (a.y + b.y) - L.y;
-    EXPECT_NEAR(std::hypot(cx, cy), 6.0, 0.5 + 1e-9);
     EXPECT_NEAR(std::hypot(a.x - b.x, a.y - b.y), 0.6, 1e-9);
   }
 }
 
-TEST(FormationEnv, DoneAgentsStopActingOthersGoOn) {
+TEST(FormationEnv, ThesisSpawnOrdersFollowersByTheirSlotsLateralOffset) {
+  // Three slots given right, left, centre: the row is still right to left by slot.
   FormationConfig c;
+  c.spawn = FormationSpawn::kThesis;
+  c.slots = {{-1.0, -1.0}, {-1.0, 1.0}, {-2.0, 0.0}};
+  FormationEnv env(c, Encoder(), Zero());
+  env.Reset(5);
+  const RobotState L = env.world().robot_state(0);
+  auto lateral = [&](int i) {
+    const RobotState f = env.world().robot_state(1 + i);
+    return -std::sin(L.theta) * (f.x - L.x) + std::cos(L.theta) * (f.y - L.y);
+  };
+  EXPECT_NEAR(lateral(0), -0.6, 1e-9);
+  EXPECT_NEAR(lateral(2), 0.0, 1e-9);
+  EXPECT_NEAR(lateral(1), 0.6, 1e-9);
+}
+
+TEST(FormationEnv, WithStopOnFailureDoneAgentsStopActingOthersGoOn) {
+  FormationConfig c;
+  c.stop_on_failure = true;
   c.follower.leader.world.obstacles.clear();
   c.follower.leader.obstacle_jitter = 0.0;
   FormationEnv env(c, Encoder(), Zero());
@@ -88,7 +121,45 @@ TEST(FormationEnv, DoneAgentsStopActingOthersGoOn) {
   EXPECT_THROW(env.Step(Eigen::MatrixXd::Zero(2, 3)), std::invalid_argument);
 }
 
-TEST(FormationEnv, FormationSuccessTerminatesEveryoneWithTheJointReward) {
+TEST(FormationEnv, AFailedFollowerIsPaidOnceAndKeepsActingByDefault) {
+  FormationConfig c;  // stop_on_failure = false: Section 5.4's deployment
+  ASSERT_FALSE(c.stop_on_failure);
+  c.follower.leader.world.obstacles.clear();
+  c.follower.leader.obstacle_jitter = 0.0;
+  c.max_steps = 200;
+  FormationEnv env(c, Encoder(), Zero());
+  env.Reset(2);
+  Eigen::MatrixXd actions(2, 2);
+  actions << -1.0, 0.0, 0.0, 0.0;  // follower 0 backs out past the relative bound
+  MultiStepResult s;
+  int failed_at = -1;
+  double boundary_paid = 0.0;
+  for (int k = 0; k < 200 && !s.all_done; ++k) {
+    s = env.Step(actions);
+    boundary_paid += s.infos[0].term("r_c");
+    if (s.infos[0].term("r_c") != 0.0 && failed_at < 0) {
+      failed_at = k;
+      EXPECT_EQ(s.infos[0].term("r_c"), c.follower.reward.boundary);
+      EXPECT_FALSE(s.terminated[0]);  // a failure, yet it keeps acting
+      EXPECT_FALSE(env.done(0));
+      EXPECT_GE(std::abs(env.slot_error(0).x_rel), c.follower.reward.relative_bound);
+    }
+    if (failed_at >= 0 && k == failed_at + 1) {
+      EXPECT_EQ(s.infos[0].term("r_c"), 0.0);  // still outside, not paid again
+      EXPECT_LT(env.world().robot_state(1).v, -1.0);  // it still obeys its action
+    }
+  }
+  ASSERT_GE(failed_at, 0);
+  EXPECT_EQ(boundary_paid, c.follower.reward.boundary);  // once in the whole episode
+  EXPECT_TRUE(s.all_done);
+  EXPECT_TRUE(s.truncated[0]);  // the episode ends at the step limit for everyone
+  EXPECT_TRUE(s.truncated[1]);
+  EXPECT_EQ(s.infos[0].reason, TerminationReason::kBoundary);  // counted as its failure
+  EXPECT_EQ(s.infos[1].reason, TerminationReason::kTimeLimit);
+  EXPECT_FALSE(s.formation_success);
+}
+
+TEST(FormationEnv, RgIsPaidPerFollowerOnceAndTheFormationEndsTheEpisode) {
   FormationConfig c;
   c.follower.leader.world.obstacles.clear();
   c.follower.leader.obstacle_jitter = 0.0;
@@ -97,7 +168,7 @@ TEST(FormationEnv, FormationSuccessTerminatesEveryoneWithTheJointReward) {
   c.follower.leader.start_radius = 1.02;  // leader 1.0-1.02 m from the goal
   FormationEnv env(c, Encoder(), Zero());
   env.Reset(3);
-  // Formation success needs the leader within 0.1 m: not yet, the leader is ~1 m away.
+  // r_g needs the leader within 0.1 m: not yet, the leader is ~1 m away.
   MultiStepResult s = env.Step(Eigen::MatrixXd::Zero(2, 2));
   EXPECT_FALSE(s.formation_success);
   EXPECT_EQ(s.infos[0].term("r_g"), 0.0);
@@ -115,14 +186,40 @@ TEST(FormationEnv, FormationSuccessTerminatesEveryoneWithTheJointReward) {
   }
   EXPECT_THROW(env.Step(Eigen::MatrixXd::Zero(2, 2)), std::logic_error);
 
-  // One follower in its slot, the other 0.3 m off: no joint reward for anyone, nobody done.
+  // One follower in its slot, the other 0.3 m off: r_g for the one in its slot only, once.
   env.SetNextStart(Pose2{0.05, 0.0, 0.0}, {Pose2{-0.96, 0.75, 0.0}, Pose2{-1.25, -0.75, 0.0}});
   env.Reset();
   s = env.Step(Eigen::MatrixXd::Zero(2, 2));
   EXPECT_FALSE(s.formation_success);
-  EXPECT_EQ(s.infos[0].term("r_g"), 0.0);
+  EXPECT_EQ(s.infos[0].term("r_g"), 5000.0);
+  EXPECT_EQ(s.infos[1].term("r_g"), 0.0);
   EXPECT_EQ(s.infos[0].term("r_t"), 2.0);
   EXPECT_FALSE(s.terminated[0]);
+  EXPECT_FALSE(s.terminated[1]);
+  s = env.Step(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_EQ(s.infos[0].term("r_t"), 2.0);  // still in its slot
+  EXPECT_EQ(s.infos[0].term("r_g"), 0.0);  // but paid only once
+}
+
+TEST(FormationEnv, AFormationCompletedWithAFailedFollowerIsNoSuccess) {
+  FormationConfig c;
+  c.follower.leader.world.obstacles.clear();
+  ObstacleConfig post;  // touching follower 0's start: a collision at the first step
+  post.center = {-0.96, 0.90};
+  post.radius = 0.1;
+  c.follower.leader.world.obstacles.push_back(post);
+  c.follower.leader.obstacle_jitter = 0.0;
+  FormationEnv env(c, Encoder(), Zero());
+  env.SetNextStart(Pose2{0.05, 0.0, 0.0}, {Pose2{-0.96, 0.75, 0.0}, Pose2{-0.95, -0.75, 0.0}});
+  env.Reset();
+  const MultiStepResult s = env.Step(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_TRUE(s.all_done);  // everyone is in place: the episode is over
+  EXPECT_FALSE(s.formation_success);
+  EXPECT_EQ(s.infos[0].reason, TerminationReason::kCollision);
+  EXPECT_EQ(s.infos[0].term("r_c"), c.follower.reward.collision);
+  EXPECT_EQ(s.infos[1].reason, TerminationReason::kSuccess);
+  EXPECT_TRUE(s.terminated[0]);
+  EXPECT_TRUE(s.terminated[1]);
 }
 
 }  // namespace

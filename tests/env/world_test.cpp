@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "rlnav/env/fidelity.h"
+#include "rlnav/env/leader_env.h"
 
 // Counts heap allocations while `g_counting` is set, to prove that stepping does not allocate.
 namespace {
@@ -101,14 +103,16 @@ TEST(World, OneControlStepOfConstantForceIsTheSemiImplicitEulerSum) {
 }
 
 TEST(World, FollowsTheDiscreteSchemeToRoundingOver30Seconds) {
-  // The scheme Bullet is expected to run: v += (F/m) h along the heading, w += (T/I) h,
-  // x += h v u(theta), theta += h w, then the no-slip projection v <- v . u(theta_new).
+  // The scheme Bullet is expected to run (SPEC §2): v += (F/m) h along the heading, w += (T/I) h,
+  // x += h v u(theta), theta += h w, then the no-slip step turns the velocity with the body and
+  // keeps the signed speed v (no projection onto the new heading).
   WorldConfig c;
   c.robots.push_back(RobotConfig{});
   World world(c);
   const RobotConfig r;
   const double h = 0.01;
   double x = 0, y = 0, th = 0, v = 0, w = 0;
+  double projected_v = 0;  // the same inputs under the old projection v <- v . u(theta_new)
   for (int k = 0; k < 300; ++k) {
     double af, at;
     MixedProfileAction(k, &af, &at);
@@ -116,12 +120,13 @@ TEST(World, FollowsTheDiscreteSchemeToRoundingOver30Seconds) {
     world.Step();
     for (int s = 0; s < 10; ++s) {
       const double ux = std::cos(th), uy = std::sin(th);
-      const double vn = v + af * r.force_max / r.mass * h;
+      v += af * r.force_max / r.mass * h;
+      projected_v += af * r.force_max / r.mass * h;
       w += at * r.torque_max / r.inertia * h;
-      x += h * vn * ux;
-      y += h * vn * uy;
+      x += h * v * ux;
+      y += h * v * uy;
       th += h * w;
-      v = vn * (ux * std::cos(th) + uy * std::sin(th));
+      projected_v *= std::cos(h * w);
     }
   }
   const RobotState s = world.robot_state(0);
@@ -131,8 +136,79 @@ TEST(World, FollowsTheDiscreteSchemeToRoundingOver30Seconds) {
   EXPECT_NEAR(s.v, v, 1e-9);
   EXPECT_NEAR(s.omega, w, 1e-9);
   EXPECT_GT(std::hypot(x, y), 1.0);  // the profile really moves the robot
+  EXPECT_GT(std::abs(s.v - projected_v), 1e-3);  // and the projection would differ measurably
   EXPECT_LE(world.robot_counters(0).max_lateral_residual, 1e-15);
-  EXPECT_GT(world.robot_counters(0).max_lateral_removed, 1e-4);
+  // Nothing but the force acts, so nothing across the old heading is removed.
+  EXPECT_LE(world.robot_counters(0).max_lateral_removed, 1e-15);
+}
+
+TEST(World, NoSlipTurnsTheVelocityWithTheBodyWithoutLosingSpeed) {
+  // A free robot at v = 1.5 m/s, w = 3 rad/s: the old projection lost a factor cos(w h) per
+  // substep (1 - cos(0.03)^1000 = 36 % of the speed in 10 s); the SPEC §2 step keeps it.
+  WorldConfig c;
+  RobotConfig r;
+  r.v0 = 1.5;
+  r.omega0 = 3.0;
+  c.robots.push_back(r);
+  World world(c);
+  double max_radius = 0.0;
+  double min_radius = 1e9;
+  const double cx = 0.0, cy = 1.5 / 3.0;  // the circle's centre, left of the start heading
+  for (int k = 0; k < 100; ++k) {
+    world.Step();
+    const RobotState s = world.robot_state(0);
+    EXPECT_NEAR(s.v, 1.5, 1e-12) << "step " << k;
+    EXPECT_NEAR(s.omega, 3.0, 1e-12);
+    const double radius = std::hypot(s.x - cx, s.y - cy);
+    max_radius = std::max(max_radius, radius);
+    min_radius = std::min(min_radius, radius);
+  }
+  // The substep polygon's vertices P_k = v h sum_{j<k} e^{i j phi} = A (e^{i k phi} - 1), with
+  // A = v h / (e^{i phi} - 1): a circle of radius |A| (~ r (1 + phi^2 / 24)) about -A, which is
+  // |A + i r| (~ v h / 2) from the exact centre i r. So every vertex is within
+  // ||A| - r| + |A + i r| of the exact circle, r = v / w = 0.5 m.
+  const double phi = 3.0 * 0.01;
+  const std::complex<double> A = 1.5 * 0.01 / (std::polar(1.0, phi) - 1.0);
+  const double bound = std::abs(std::abs(A) - 0.5) + std::abs(A + std::complex<double>(0.0, 0.5));
+  EXPECT_NEAR(bound, 0.5 * 1.5 * 0.01, 1e-4);
+  EXPECT_LE(max_radius - 0.5, bound + 1e-12);
+  EXPECT_LE(0.5 - min_radius, bound + 1e-12);
+  EXPECT_GT(max_radius - min_radius, 0.5 * bound);  // the polygon's offset is really there
+}
+
+TEST(World, SpecSpeedLimitsHoldAtEveryStepUnderFullCommandBothWays) {
+  // SPEC §2: v_max 2 m/s and omega_max 4 rad/s, clamped after the no-slip step of every substep.
+  WorldConfig c;
+  c.workspace.half_extent = {100.0, 100.0};
+  c.robots.push_back(SpeedLimitedRobot("leader"));
+  World world(c);
+  for (double sign : {1.0, -1.0}) {
+    world.Reset();
+    world.SetAction(0, sign, sign);
+    double peak_v = 0.0;
+    double peak_w = 0.0;
+    for (int k = 0; k < 60; ++k) {  // 1 m/s^2 and 4 rad/s^2: both limits bind after 2 s
+      world.Step();
+      peak_v = std::max(peak_v, std::abs(world.robot_state(0).v));
+      peak_w = std::max(peak_w, std::abs(world.robot_state(0).omega));
+    }
+    EXPECT_LE(peak_v, 2.0 + 1e-12) << "sign " << sign;  // the speed is read back through u
+    EXPECT_EQ(peak_w, 4.0) << "sign " << sign;
+    EXPECT_NEAR(world.robot_state(0).v, 2.0 * sign, 1e-12);
+    EXPECT_EQ(world.robot_state(0).omega, 4.0 * sign);
+    // At the limits the robot runs the v / w = 0.5 m circle and does not drift off it.
+    EXPECT_LE(world.robot_counters(0).max_lateral_residual, 1e-15);
+  }
+  // Unlimited, the same command passes both bounds.
+  WorldConfig free = c;
+  free.robots[0].v_max = 0.0;
+  free.robots[0].omega_max = 0.0;
+  World unlimited(free);
+  unlimited.SetAction(0, 1.0, 1.0);
+  for (int k = 0; k < 60; ++k)
+    unlimited.Step();
+  EXPECT_GT(unlimited.robot_state(0).v, 5.9);
+  EXPECT_GT(unlimited.robot_state(0).omega, 23.9);
 }
 
 TEST(World, IsBitReproducibleAcrossInstancesAndResets) {

@@ -135,6 +135,29 @@ TEST(ScenarioFilesTest, ThesisValuesOfTheBuiltins) {
   EXPECT_EQ(thesis.formation.slots[0], Eigen::Vector2d(-1.0, 0.75));
   EXPECT_EQ(thesis.formation.slots[1], Eigen::Vector2d(-1.0, -0.75));
   EXPECT_EQ(BuiltinScenario("triangle_near_slots").formation.spawn, FormationSpawn::kNearSlots);
+  EXPECT_EQ(thesis.formation.thesis_spawn_behind, 4.5);
+  EXPECT_FALSE(thesis.formation.stop_on_failure);
+
+  // SPEC §2: every robot of the leader, follower and formation scenarios is speed-limited
+  // (2 m/s, 4 rad/s); navigation is not (Table 5.1 is reproduced without limits).
+  for (const char* name : {"leader_train", "leader_deploy", "follower_train", "follower_deploy",
+                           "triangle_near_slots", "triangle_thesis"}) {
+    const Scenario s = BuiltinScenario(name);
+    const WorldConfig& world = s.kind == EnvKind::kLeader     ? s.leader.world
+                               : s.kind == EnvKind::kFollower ? s.follower.leader.world
+                                                              : s.formation.follower.leader.world;
+    const RobotConfig& body =
+        s.kind == EnvKind::kFollower ? s.follower.follower : s.formation.follower.follower;
+    for (const RobotConfig* r : {&world.robots[0], &body}) {
+      if (s.kind == EnvKind::kLeader && r == &body) continue;
+      EXPECT_EQ(r->v_max, 2.0) << name;
+      EXPECT_EQ(r->omega_max, 4.0) << name;
+    }
+    if (s.kind != EnvKind::kFormation) {
+      EXPECT_EQ(s.training.trainer.max_episodes, 15000) << name;
+    }
+  }
+  EXPECT_EQ(BuiltinScenario("navigation").navigation.world.robots[0].v_max, 0.0);
 
   const Scenario dense = BuiltinScenario("dense_moving");
   int moving = 0;
@@ -753,8 +776,12 @@ std::vector<Perturbation> Perturbations() {
        })},
       {"formation.spawn", K::kFormation,
        form([](FormationConfig& c) { c.spawn = FormationSpawn::kThesis; })},
-      {"formation.thesis_spawn_distance", K::kFormation,
-       form([](FormationConfig& c) { c.thesis_spawn_distance = 5.0; })},
+      {"formation.thesis_spawn_behind", K::kFormation,
+       form([](FormationConfig& c) { c.thesis_spawn_behind = 4.0; })},
+      {"formation.thesis_spawn_heading_spread", K::kFormation,
+       form([](FormationConfig& c) { c.thesis_spawn_heading_spread = 0.2; })},
+      {"formation.stop_on_failure", K::kFormation,
+       form([](FormationConfig& c) { c.stop_on_failure = true; })},
       {"formation.thesis_spawn_spacing", K::kFormation,
        form([](FormationConfig& c) { c.thesis_spawn_spacing = 0.8; })},
       {"formation.max_steps", K::kFormation, form([](FormationConfig& c) { c.max_steps = 500; })},
@@ -914,9 +941,9 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  // 30 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
+  // 32 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
   // keys by hand and 27 through pointers, 15 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 30 + 4 + 5 + 27 + 15 + 7 + 16 + 21);
+  EXPECT_EQ(index, 32 + 4 + 5 + 27 + 15 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

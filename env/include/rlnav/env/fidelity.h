@@ -18,7 +18,7 @@ struct FidelitySample {
   double work = 0.0;              ///< J, work done by F and T (plus the initial kinetic energy)
   double energy_residual = 0.0;   ///< (work - kinetic_energy) / max(|work|, kinetic_energy)
   double energy_predicted = 0.0;  ///< the residual the scheme predicts (NaN where not derived)
-  double max_lateral = 0.0;       ///< m/s, largest lateral speed left after a no-slip projection
+  double max_lateral = 0.0;       ///< m/s, largest lateral speed left after a no-slip step
 };
 
 /// One manoeuvre over all substeps.
@@ -34,7 +34,7 @@ struct FidelityManoeuvre {
 /// The whole report.
 struct FidelityReport {
   std::vector<FidelityManoeuvre> manoeuvres;
-  double expected_order = 1.0;  ///< semi-implicit Euler with velocity projection
+  double expected_order = 1.0;  ///< semi-implicit Euler with the no-slip velocity rotation
   /// m, largest end position error over all manoeuvres at the default substep 0.01 s
   double summary_position_error = 0.0;
 };

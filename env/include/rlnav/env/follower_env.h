@@ -44,7 +44,8 @@ struct FollowerConfig {
   /// The leader's world, start distribution, jitter and failure thresholds (its reward is not
   /// used). The follower robot is added to this world as a second robot.
   LeaderConfig leader;
-  RobotConfig follower;             ///< the follower's body (pose drawn at reset)
+  /// The follower's body (pose drawn at reset), speed-limited as every robot here (SPEC §2).
+  RobotConfig follower = SpeedLimitedRobot("follower");
   Eigen::Vector2d slot{-1.0, 0.0};  ///< m, goal in the leader frame (Eq. 3.13: d_ref)
   int max_steps = 600;              ///< Table 4.8
   double spawn_radius = 2.0;        ///< m, follower start uniform within this of its slot

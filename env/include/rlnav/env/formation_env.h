@@ -13,7 +13,9 @@ namespace rlnav {
 /// How the followers start.
 enum class FormationSpawn {
   kNearSlots,  ///< each follower as in `follower`: within spawn_radius of its slot
-  kThesis,     ///< all followers close together about thesis_spawn_distance from the leader
+  /// Section 5.4: side by side, thesis_spawn_spacing apart, each on its own slot's side (ordered
+  /// by the slots' lateral offset), thesis_spawn_behind behind the slots in the leader frame.
+  kThesis,
 };
 
 /// Configuration of `formation`.
@@ -24,8 +26,17 @@ struct FormationConfig {
   /// m, one slot per follower in the leader frame; default: the triangle of Section 5.4.
   std::vector<Eigen::Vector2d> slots{{-1.0, 0.75}, {-1.0, -0.75}};
   FormationSpawn spawn = FormationSpawn::kNearSlots;
-  double thesis_spawn_distance = 6.0;  ///< m, leader to the followers' cluster centre
-  double thesis_spawn_spacing = 0.6;   ///< m, between neighbouring followers in the cluster
+  /// m, `thesis` spawn: the followers' row lies this far behind the slots' mean position in the
+  /// leader frame (4.5 m puts them ~5.5 m from the leader, the thesis's "about 6 m", while the
+  /// slot error, <= hypot(4.5, lateral), stays inside the +-5 m relative bound).
+  double thesis_spawn_behind = 4.5;
+  double thesis_spawn_spacing = 0.6;  ///< m, `thesis` spawn: between neighbouring followers
+  /// rad, `thesis` spawn: each heading is the leader's +- this (pi/8)
+  double thesis_spawn_heading_spread = 0.392699081698724;
+  /// A follower's collision or boundary exit ends its episode (true: it stops acting, as in
+  /// `follower`) or only counts as its failure while it keeps acting (false, Section 5.4's
+  /// deployment, where both followers go on tracking after a collision). Paid once either way.
+  bool stop_on_failure = false;
   int max_steps = 600;
 };
 
@@ -44,14 +55,19 @@ struct MultiStepResult {
   std::vector<char> truncated;
   std::vector<Info> infos;
   bool all_done = false;
-  /// True when every follower sat in its slot with the leader parked at the same step.
+  /// True when the formation completed at this step with no follower having failed.
   bool formation_success = false;
 };
 
 /// Leader + K followers. Followers' observations and rewards are those of `follower` for their own
-/// slot. Robot-robot contact (centre distance <= sum of radii) is a collision for both robots.
-/// Formation success (every follower within slot_tolerance, leader within leader_tolerance of
-/// the goal, at the same step) terminates every remaining agent with reason `success`.
+/// slot, with two differences (SPEC §5): r_g is paid to a follower once, at the first step the
+/// leader is at the goal and that follower in its slot; r_c is paid once, at its first collision
+/// or boundary exit, which makes its success false: with stop_on_failure its episode ends there;
+/// otherwise it keeps acting and its `info.reason` names the failure when the episode ends.
+/// Robot-robot contact (centre distance <= sum of radii) is a collision for both robots.
+/// The formation is complete when every acting follower sits in its slot with the leader at the
+/// goal, at the same step: every remaining agent terminates then, with reason `success`, or its
+/// failure's reason if it failed earlier; `formation_success` is true only if none failed.
 class FormationEnv {
  public:
   FormationEnv(const FormationConfig& config, std::shared_ptr<const ObservationEncoder> encoder,

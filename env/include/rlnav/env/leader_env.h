@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "rlnav/env/gym.h"
@@ -13,6 +14,11 @@ namespace rlnav {
 
 /// Table 4.7: the leader's five training obstacles (two moving at constant velocity).
 std::vector<ObstacleConfig> Table47Obstacles();
+
+/// The robot of `leader`, `follower` and `formation` (SPEC §2): the Table 4.2 body with motor
+/// saturation v_max = 2.0 m/s (the thesis leader's peak speed, Fig. 5.10) and omega_max =
+/// 4.0 rad/s, clamped after every substep.
+RobotConfig SpeedLimitedRobot(const std::string& name);
 
 /// Reward weights and thresholds of Eq. 4.9-4.17 (thesis values as defaults).
 struct LeaderReward {

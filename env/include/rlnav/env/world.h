@@ -25,16 +25,18 @@ struct RobotState {
 struct RobotCounters {
   double work_force = 0.0;   ///< J, sum over substeps of F * (heading . displacement)
   double work_torque = 0.0;  ///< J, sum over substeps of T * heading change
-  /// m/s, largest lateral speed removed by the no-slip projection in one substep
+  /// m/s, largest speed across the substep's start heading removed by the no-slip step in one
+  /// substep (zero up to rounding unless a contact pushed the robot sideways)
   double max_lateral_removed = 0.0;
-  /// m/s, largest lateral speed left after the projection (zero up to rounding)
+  /// m/s, largest lateral speed left after the no-slip step (zero up to rounding)
   double max_lateral_residual = 0.0;
   double path_length = 0.0;  ///< m
 };
 
 /// Owns every Bullet object of one simulation. Robots are dynamic bodies driven by a force along
-/// their heading and a torque about z, with the lateral velocity removed after every substep
-/// (Eq. 3.1, 3.3); obstacles are kinematic bodies following closed-form motions.
+/// their heading and a torque about z, whose velocity is turned with the body after every substep
+/// keeping its signed speed (no-slip, Eq. 3.1, 3.3, SPEC §2); obstacles are kinematic bodies
+/// following closed-form motions.
 class World {
  public:
   /// Validates and builds. Throws std::invalid_argument on a bad config.
