@@ -9,7 +9,7 @@ target_include_directories(rlnav_agents PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rlnav_agents
   PUBLIC rlnav::env rlnav::nn
-  PRIVATE rlnav::io $<BUILD_INTERFACE:rlnav_build_flags>)
+  PRIVATE rlnav::io Threads::Threads $<BUILD_INTERFACE:rlnav_build_flags>)
 install(TARGETS rlnav_agents EXPORT rlnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

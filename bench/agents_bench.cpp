@@ -1,11 +1,18 @@
 // Agent costs at the thesis's sizes (Table 4.3): one gradient update at batch 512 with 3x128
-// networks and the navigation observation (6), and batch-1 action selection.
+// networks and the navigation observation (6), and batch-1 action selection; then the phases of
+// one `leader_train` training step (Section 4.4.2: the env step, the LSTM encoder inside it, the
+// exploration action, the replay sample, the SAC update at the batch sizes used, on 1 and 2
+// threads), so that where a leader training step goes is measured, not guessed.
 #include <memory>
 #include <random>
 
 #include <benchmark/benchmark.h>
 
 #include "rlnav/agents/factory.h"
+#include "rlnav/agents/replay_buffer.h"
+#include "rlnav/encoder/frozen_encoder.h"
+#include "rlnav/env/edge_sensor.h"
+#include "rlnav/env/leader_env.h"
 
 namespace {
 
@@ -60,6 +67,91 @@ void Explore(benchmark::State& state, const char* algorithm) {
     benchmark::DoNotOptimize(action.data());
   }
 }
+
+// --- one leader training step, phase by phase (obs 22 = 6 + z16) ---
+
+constexpr int kLeaderObs = 22;
+
+std::shared_ptr<const rlnav::ObservationEncoder> ShippedEncoder() {
+  return rlnav::LoadEncoder(RLNAV_MODELS_DIR "/encoder.rlnn");
+}
+
+// The leader env step (10 Bullet substeps, FCL sensor, LSTM encoder, reward) with random actions.
+void LeaderEnvStep(benchmark::State& state) {
+  rlnav::LeaderEnv env(rlnav::LeaderConfig{}, ShippedEncoder());
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  rlnav::StepResult step;
+  rlnav::ResetResult reset;
+  env.ResetInto(1, &reset);
+  Eigen::VectorXd action(2);
+  for (auto _ : state) {
+    action << u(rng), u(rng);
+    env.StepInto(action, &step);
+    if (step.terminated || step.truncated) env.ResetInto(std::nullopt, &reset);
+  }
+}
+
+// The encoder alone on the leader's edge matrix (part of LeaderEnvStep).
+void LeaderEncoder(benchmark::State& state) {
+  rlnav::LeaderEnv env(rlnav::LeaderConfig{}, ShippedEncoder());
+  env.Reset(1);
+  const auto encoder = ShippedEncoder();
+  Eigen::VectorXd z(encoder->latent_dim());
+  for (auto _ : state) {
+    encoder->Encode(env.edges().rows, z);
+    benchmark::DoNotOptimize(z.data());
+  }
+}
+
+void LeaderExplore(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  auto agent = MakeAgent("sac", kLeaderObs, 2, AgentConfigs{}, rng);
+  Eigen::VectorXd obs = Eigen::VectorXd::Constant(kLeaderObs, 0.3), action(2);
+  for (auto _ : state) {
+    agent->Explore(obs, rng, action);
+    benchmark::DoNotOptimize(action.data());
+  }
+}
+
+// A minibatch drawn from a replay buffer holding 200k leader transitions; arg: batch size.
+void LeaderReplaySample(benchmark::State& state) {
+  const int b = static_cast<int>(state.range(0));
+  rlnav::agents::ReplayBuffer replay(kLeaderObs, 2, 1'000'000);
+  std::mt19937_64 rng(1);
+  Eigen::VectorXd o = Eigen::VectorXd::Constant(kLeaderObs, 0.1), a = Eigen::VectorXd::Zero(2);
+  for (int i = 0; i < 200'000; ++i)
+    replay.Add(o, a, 0.5, o, false);
+  Batch batch;
+  for (auto _ : state) {
+    replay.Sample(b, rng, &batch);
+    benchmark::DoNotOptimize(batch.observations.data());
+  }
+}
+
+// The SAC update with the leader's observation; args: batch size, update threads.
+void LeaderSacUpdate(benchmark::State& state) {
+  const int b = static_cast<int>(state.range(0));
+  std::mt19937_64 rng(1);
+  auto agent = MakeAgent("sac", kLeaderObs, 2, AgentConfigs{}, rng);
+  agent->SetUpdateThreads(static_cast<int>(state.range(1)));
+  const Batch batch = RandomBatch(kLeaderObs, 2, b, rng);
+  agent->Update(batch, rng);
+  for (auto _ : state) {
+    auto stats = agent->Update(batch, rng);
+    benchmark::DoNotOptimize(stats);
+  }
+}
+
+BENCHMARK(LeaderEnvStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(LeaderEncoder)->Unit(benchmark::kMicrosecond);
+BENCHMARK(LeaderExplore)->Unit(benchmark::kMicrosecond);
+BENCHMARK(LeaderReplaySample)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(LeaderSacUpdate)
+    ->ArgsProduct({{128, 256, 512}, {1, 2}})
+    ->ArgNames({"batch", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(Update, sac_batch512, "sac")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Update, td3_batch512, "td3")->Unit(benchmark::kMillisecond);

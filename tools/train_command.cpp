@@ -38,6 +38,7 @@ struct TrainOptions {
   double max_minutes = 0.0;
   int update_every = 1;
   int updates_per_round = 1;
+  int threads = 1;
   int batch = 512;
   int checkpoint_every = 50;
   double stop_score = 0.0;
@@ -48,7 +49,7 @@ struct TrainOptions {
   // Which flags were given: those override the scenario's values.
   bool seed_given = false, max_episodes_given = false, max_minutes_given = false;
   bool update_every_given = false, updates_per_round_given = false, batch_given = false;
-  bool checkpoint_every_given = false, stop_score_given = false;
+  bool checkpoint_every_given = false, stop_score_given = false, threads_given = false;
 };
 
 std::string JsonNumber(double v) {
@@ -108,14 +109,16 @@ void RunTrain(const TrainOptions& o) {
   if (o.update_every_given) config.update_every = o.update_every;
   if (o.updates_per_round_given) config.updates_per_round = o.updates_per_round;
   if (o.batch_given) config.batch_size = o.batch;
+  if (o.threads_given) config.update_threads = o.threads;
   if (o.checkpoint_every_given) config.checkpoint_every = o.checkpoint_every;
   if (o.no_replay) config.checkpoint_replay = false;
   if (config.max_episodes < 1 || config.batch_size < 1 || config.update_every < 1 ||
       config.updates_per_round < 1 || config.checkpoint_every < 0 ||
-      !(config.max_wall_seconds >= 0.0)) {
+      !(config.max_wall_seconds >= 0.0) ||
+      (config.update_threads != 1 && config.update_threads != 2)) {
     throw UsageError(
         "--max-episodes, --batch, --update-every, --updates-per-round: expected >= 1; "
-        "--checkpoint-every, --max-minutes: expected >= 0");
+        "--checkpoint-every, --max-minutes: expected >= 0; --threads: expected 1 or 2");
   }
 
   agents::AgentConfigs configs = scenario.agent.configs;
@@ -182,6 +185,7 @@ void RunTrain(const TrainOptions& o) {
   field("batch_size", std::to_string(config.batch_size));
   field("update_every", std::to_string(config.update_every));
   field("updates_per_round", std::to_string(config.updates_per_round));
+  field("update_threads", std::to_string(config.update_threads));
   field("load_average_at_end", quoted(LoadAverage()));
   field("model", quoted(model.string()), true);
   json += "}\n";
@@ -220,6 +224,9 @@ void RegisterTrain(CLI::App& app) {
                       "updates per round (training.updates_per_round)");
   CLI::Option* batch =
       cmd->add_option("--batch", options->batch, "minibatch size (training.batch_size)");
+  CLI::Option* threads = cmd->add_option(
+      "--threads", options->threads,
+      "1 or 2: SAC's twin critics updated in parallel, same results (training.update_threads)");
   cmd->add_option("--actor-lr", options->actor_lr,
                   "actor learning rate of every algorithm (agent.<algo>.actor_learning_rate)");
   cmd->add_option("--critic-lr", options->critic_lr,
@@ -234,13 +241,14 @@ void RegisterTrain(CLI::App& app) {
                 "leave the replay buffer out of checkpoints (smaller; resume is then inexact)");
   cmd->add_flag("--quiet", options->quiet, "no progress output");
   cmd->callback([options, seed, max_episodes, max_minutes, update_every, updates_per_round, batch,
-                 stop_score, checkpoint_every] {
+                 stop_score, checkpoint_every, threads] {
     options->seed_given = seed->count() > 0;
     options->max_episodes_given = max_episodes->count() > 0;
     options->max_minutes_given = max_minutes->count() > 0;
     options->update_every_given = update_every->count() > 0;
     options->updates_per_round_given = updates_per_round->count() > 0;
     options->batch_given = batch->count() > 0;
+    options->threads_given = threads->count() > 0;
     options->stop_score_given = stop_score->count() > 0;
     options->checkpoint_every_given = checkpoint_every->count() > 0;
     RunTrain(*options);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "internal.h"
+#include "pair_runner.h"
 
 namespace rlnav::agents {
 
@@ -40,6 +41,17 @@ SacAgent::SacAgent(int observation_dim, int action_dim, const SacConfig& config,
       log_alpha_ptr_, nn::AdamConfig{.learning_rate = config.alpha_learning_rate});
   critic_ws_.resize(2);
   target_ws_.resize(2);
+  pair_ = std::make_unique<internal::PairRunner>();
+}
+
+SacAgent::~SacAgent() = default;
+
+void SacAgent::SetUpdateThreads(int threads) {
+  if (threads != 1 && threads != 2) {
+    throw std::invalid_argument("SacAgent: update threads: expected 1 or 2, got " +
+                                std::to_string(threads));
+  }
+  pair_->SetThreaded(threads == 2);
 }
 
 void SacAgent::Sample(const nn::Matrix<float>& out, const nn::Matrix<float>& noise) {
@@ -86,8 +98,12 @@ void SacAgent::ComputeTargets(const Batch& batch, const nn::Matrix<float>& noise
                               nn::Matrix<float>* y) {
   Sample(actor_.Forward(batch.next_observations, actor_ws_), noise);
   internal::Concat(batch.next_observations, action_, input_);
-  q_min_ = target_critics_[0].Forward(input_, target_ws_[0]);
-  q_min_ = q_min_.cwiseMin(target_critics_[1].Forward(input_, target_ws_[1]));
+  const nn::Matrix<float>* q_target[2] = {nullptr, nullptr};
+  pair_->Run([&](int i) {
+    const auto u = static_cast<std::size_t>(i);
+    q_target[i] = &target_critics_[u].Forward(input_, target_ws_[u]);
+  });
+  q_min_ = q_target[0]->cwiseMin(*q_target[1]);
   const float alpha = static_cast<float>(this->alpha());
   const float gamma = static_cast<float>(config_.gamma);
   *y = (batch.rewards.array() +
@@ -105,11 +121,15 @@ UpdateStats SacAgent::Update(const Batch& batch, std::mt19937_64& rng) {
   ComputeTargets(batch, noise_, &y_);
 
   internal::Concat(batch.observations, batch.actions, input_);
+  double losses[2] = {0.0, 0.0};
+  pair_->Run([&](int i) {
+    const auto u = static_cast<std::size_t>(i);
+    losses[i] = internal::FitCritic(critics_[u], critic_ws_[u], *critic_adams_[u], input_, y_,
+                                    config_.gradient_threshold, critic_grad_[i]);
+  });
   double critic_loss = 0.0;
-  for (std::size_t i = 0; i < 2; ++i) {
-    critic_loss += internal::FitCritic(critics_[i], critic_ws_[i], *critic_adams_[i], input_, y_,
-                                       config_.gradient_threshold, grad_);
-  }
+  critic_loss += losses[0];
+  critic_loss += losses[1];
   stats.critic_loss = critic_loss / 2.0;
 
   // Actor: minimise E[alpha log pi(a|s) - min_i Q_i(s, a)] with a reparameterised sample.
@@ -119,23 +139,28 @@ UpdateStats SacAgent::Update(const Batch& batch, std::mt19937_64& rng) {
   const nn::Matrix<float>& out = actor_.Forward(batch.observations, actor_ws_);
   Sample(out, noise_);
   internal::Concat(batch.observations, action_, input_);
-  for (int i = 0; i < 2; ++i)
-    q_[i] = critics_[static_cast<std::size_t>(i)].Forward(input_,
-                                                          critic_ws_[static_cast<std::size_t>(i)]);
+  pair_->Run([&](int i) {
+    const auto u = static_cast<std::size_t>(i);
+    q_[i] = critics_[u].Forward(input_, critic_ws_[u]);
+  });
   q_min_ = q_[0].cwiseMin(q_[1]);
   stats.actor_loss = static_cast<double>((alpha * log_prob_.array() - q_min_.array()).mean());
   // dL/da of the -min Q term: the gradient flows through whichever critic is smaller per sample.
-  grad_.setZero(a_dim, b);
   for (int i = 0; i < 2; ++i) {
-    dq_.resize(1, b);
+    critic_dq_[i].resize(1, b);
     for (int j = 0; j < b; ++j) {
       const bool is_min = i == 0 ? q_[0](0, j) <= q_[1](0, j) : q_[1](0, j) < q_[0](0, j);
-      dq_(0, j) = is_min ? -inv_b : 0.0f;
+      critic_dq_[i](0, j) = is_min ? -inv_b : 0.0f;
     }
-    const nn::Matrix<float>& dinput = critics_[static_cast<std::size_t>(i)].Backward(
-        dq_, critic_ws_[static_cast<std::size_t>(i)]);
-    grad_ += dinput.bottomRows(a_dim);
   }
+  const nn::Matrix<float>* dinput[2] = {nullptr, nullptr};
+  pair_->Run([&](int i) {
+    const auto u = static_cast<std::size_t>(i);
+    dinput[i] = &critics_[u].Backward(critic_dq_[i], critic_ws_[u]);
+  });
+  grad_.setZero(a_dim, b);
+  for (int i = 0; i < 2; ++i)
+    grad_ += dinput[i]->bottomRows(a_dim);
   const float lo = static_cast<float>(config_.log_std_min);
   const float hi = static_cast<float>(config_.log_std_max);
   actor_grad_.resize(2 * a_dim, b);

@@ -87,6 +87,11 @@ Trainer::Trainer(Env& env, Agent& agent, const TrainerConfig& config, TrainerOut
         "TrainerConfig: batch_size, update_every, average_window and eval_episodes must be >= 1 "
         "and updates_per_round >= 0");
   }
+  if (config.update_threads != 1 && config.update_threads != 2) {
+    throw std::invalid_argument("TrainerConfig: update_threads: expected 1 or 2, got " +
+                                std::to_string(config.update_threads));
+  }
+  agent.SetUpdateThreads(config.update_threads);
   action_.resize(agent.action_dim());
 }
 

@@ -1,8 +1,10 @@
 #include "rlnav/agents/sac.h"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -122,6 +124,60 @@ TEST(SacTest, DeterministicActionIsTanhOfTheMean) {
     sum += std::atanh(action[0]);
   }
   EXPECT_NEAR(sum / 4000, 0.7, 0.02);
+}
+
+TEST(SacTest, TwoThreadUpdatesAreBitIdenticalToOneThread) {
+  // Random batches through 20 updates; every parameter of the actor and both critics, every loss
+  // and alpha must match exactly, and they must have moved (the test would pass vacuously if the
+  // update did nothing).
+  auto run = [](int threads, std::vector<float>* params, std::vector<double>* losses) {
+    std::mt19937_64 rng(11);
+    SacAgent agent(5, 2, {.hidden = {32, 32}}, rng);
+    agent.SetUpdateThreads(threads);
+    std::normal_distribution<float> normal(0.0f, 1.0f);
+    Batch batch;
+    auto fill = [&](nn::Matrix<float>& m, int rows) {
+      m.resize(rows, 64);
+      for (Eigen::Index k = 0; k < m.size(); ++k)
+        m.data()[k] = normal(rng);
+    };
+    for (int i = 0; i < 20; ++i) {
+      fill(batch.observations, 5);
+      fill(batch.actions, 2);
+      batch.actions = batch.actions.array().tanh().matrix();
+      fill(batch.rewards, 1);
+      fill(batch.next_observations, 5);
+      batch.terminals = (batch.rewards.array() > 1.0f).cast<float>().matrix();
+      const UpdateStats stats = agent.Update(batch, rng);
+      losses->insert(losses->end(), {stats.critic_loss, stats.actor_loss, stats.alpha});
+    }
+    for (nn::Sequential<float>* net : {&agent.actor(), &agent.critic(0), &agent.critic(1),
+                                       &agent.target_critic(0), &agent.target_critic(1)}) {
+      for (const nn::Parameter<float>* p : net->parameters())
+        params->insert(params->end(), p->value.data(), p->value.data() + p->value.size());
+    }
+  };
+  std::vector<float> one, two;
+  std::vector<double> losses_one, losses_two;
+  run(1, &one, &losses_one);
+  run(2, &two, &losses_two);
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(losses_one, losses_two);
+  std::vector<float> fresh;
+  {
+    std::mt19937_64 rng(11);
+    SacAgent agent(5, 2, {.hidden = {32, 32}}, rng);
+    for (nn::Sequential<float>* net : {&agent.actor(), &agent.critic(0), &agent.critic(1),
+                                       &agent.target_critic(0), &agent.target_critic(1)}) {
+      for (const nn::Parameter<float>* p : net->parameters())
+        fresh.insert(fresh.end(), p->value.data(), p->value.data() + p->value.size());
+    }
+  }
+  ASSERT_EQ(fresh.size(), one.size());
+  EXPECT_NE(fresh, one);
+  EXPECT_THROW(SacAgent(5, 2, {}, *std::make_unique<std::mt19937_64>(1)).SetUpdateThreads(3),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -865,7 +865,8 @@ std::vector<Perturbation> Perturbations() {
        {&agents::TrainerConfig::max_episodes, &agents::TrainerConfig::batch_size,
         &agents::TrainerConfig::warmup_actions, &agents::TrainerConfig::update_every,
         &agents::TrainerConfig::updates_per_round, &agents::TrainerConfig::eval_every,
-        &agents::TrainerConfig::eval_episodes, &agents::TrainerConfig::checkpoint_every}) {
+        &agents::TrainerConfig::eval_episodes, &agents::TrainerConfig::checkpoint_every,
+        &agents::TrainerConfig::update_threads}) {
     p.push_back({"training", K::kLeader, [m](Scenario& s) { s.training.trainer.*m += 1; }});
   }
   p.push_back({"training.checkpoint_replay", K::kLeader,
@@ -942,8 +943,8 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
   // 32 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
-  // keys by hand and 27 through pointers, 15 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 32 + 4 + 5 + 27 + 15 + 7 + 16 + 21);
+  // keys by hand and 27 through pointers, 16 training keys, 7 + 16 + 21 reward weights.
+  EXPECT_EQ(index, 32 + 4 + 5 + 27 + 16 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

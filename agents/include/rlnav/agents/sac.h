@@ -12,6 +12,10 @@
 
 namespace rlnav::agents {
 
+namespace internal {
+class PairRunner;
+}  // namespace internal
+
 /// SAC hyper-parameters (Table 4.3 defaults).
 struct SacConfig {
   std::vector<int> hidden = {128, 128, 128};  ///< units per hidden ReLU layer, actor and critics
@@ -42,12 +46,15 @@ T TanhGaussianLogProb(T u, T mean, T log_std) {
 class SacAgent final : public Agent {
  public:
   SacAgent(int observation_dim, int action_dim, const SacConfig& config, std::mt19937_64& rng);
+  ~SacAgent() override;
 
   std::string_view algorithm() const override { return "sac"; }
   /// A sample tanh(mean + std * N) of the current policy.
   void Explore(const Eigen::Ref<const Eigen::VectorXd>& observation, std::mt19937_64& rng,
                Eigen::Ref<Eigen::VectorXd> action) override;
   UpdateStats Update(const Batch& batch, std::mt19937_64& rng) override;
+  /// 2: each critic's share of an update (targets, fit, actor gradient) runs on its own thread.
+  void SetUpdateThreads(int threads) override;
   double QValue(const Eigen::Ref<const Eigen::VectorXd>& observation,
                 const Eigen::Ref<const Eigen::VectorXd>& action) override;
   void Save(ArchiveWriter& out) const override;
@@ -71,6 +78,7 @@ class SacAgent final : public Agent {
   void Sample(const nn::Matrix<float>& out, const nn::Matrix<float>& noise);
 
   SacConfig config_;
+  std::unique_ptr<internal::PairRunner> pair_;
   std::vector<nn::Sequential<float>> critics_;
   std::vector<nn::Sequential<float>> target_critics_;
   std::unique_ptr<nn::Adam<float>> actor_adam_;
@@ -84,6 +92,7 @@ class SacAgent final : public Agent {
   nn::Matrix<float> action_, pre_tanh_, log_std_, log_prob_, noise_;
   nn::Matrix<float> input_, y_, grad_, dq_, actor_grad_, q_min_, value_input_;
   nn::Matrix<float> q_[2];
+  nn::Matrix<float> critic_grad_[2], critic_dq_[2];
 };
 
 }  // namespace rlnav::agents

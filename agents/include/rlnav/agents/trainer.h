@@ -26,6 +26,8 @@ struct TrainerConfig {
   int warmup_actions = 512;                  ///< first env steps with uniform random actions
   int update_every = 1;                      ///< env steps between update rounds
   int updates_per_round = 1;                 ///< gradient updates per round (UTD ratio numerator)
+  /// Threads of each update (1 or 2: SAC's twin critics in parallel); bit-identical results.
+  int update_threads = 1;
   int eval_every = 50;                       ///< episodes between evaluations (0: never)
   int eval_episodes = 10;                    ///< deterministic episodes per evaluation
   std::uint64_t eval_seed = 1'000'000;       ///< evaluation episode i resets with eval_seed + i
