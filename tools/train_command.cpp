@@ -1,6 +1,7 @@
 // `rlnav train SCENARIO [--algo sac|td3|ddpg]`: off-policy training with the scenario file's
 // `agent:` and `training:` settings (Tables 4.3/4.4 where the file is silent), each overridden by
 // its flag, a per-episode log, checkpoints (SIGINT writes one and exits cleanly) and the policy.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -14,6 +15,7 @@
 #include "commands.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/agents/trainer.h"
+#include "rlnav/env/leader_env.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/scenario.h"
 
@@ -39,6 +41,8 @@ struct TrainOptions {
   int update_every = 1;
   int updates_per_round = 1;
   int threads = 1;
+  int curriculum_episodes = 0;
+  double curriculum_start_radius = 2.0;
   int batch = 512;
   int checkpoint_every = 50;
   double stop_score = 0.0;
@@ -50,6 +54,7 @@ struct TrainOptions {
   bool seed_given = false, max_episodes_given = false, max_minutes_given = false;
   bool update_every_given = false, updates_per_round_given = false, batch_given = false;
   bool checkpoint_every_given = false, stop_score_given = false, threads_given = false;
+  bool curriculum_episodes_given = false, curriculum_start_radius_given = false;
 };
 
 std::string JsonNumber(double v) {
@@ -110,6 +115,12 @@ void RunTrain(const TrainOptions& o) {
   if (o.updates_per_round_given) config.updates_per_round = o.updates_per_round;
   if (o.batch_given) config.batch_size = o.batch;
   if (o.threads_given) config.update_threads = o.threads;
+  if (o.curriculum_episodes_given) config.curriculum_episodes = o.curriculum_episodes;
+  if (o.curriculum_start_radius_given) config.curriculum_start_radius = o.curriculum_start_radius;
+  if (config.curriculum_episodes < 0) {
+    throw UsageError("--curriculum-episodes: expected >= 0, got " +
+                     std::to_string(config.curriculum_episodes));
+  }
   if (o.checkpoint_every_given) config.checkpoint_every = o.checkpoint_every;
   if (o.no_replay) config.checkpoint_replay = false;
   if (config.max_episodes < 1 || config.batch_size < 1 || config.update_every < 1 ||
@@ -141,6 +152,27 @@ void RunTrain(const TrainOptions& o) {
   output.best_policy = out / "best.policy";
   output.progress = !o.quiet;
   agents::Trainer trainer(*env, *agent, config, output);
+  if (config.curriculum_episodes > 0) {
+    // Start-distance curriculum (a training aid): the trainer's evaluation env, cloned above,
+    // keeps the scenario's own start radius.
+    auto* leader = dynamic_cast<LeaderEnv*>(env.get());
+    if (leader == nullptr) {
+      throw UsageError("training.curriculum_episodes: the start curriculum is for env 'leader', "
+                       "this scenario's env is '" + std::string(env->name()) + "'");
+    }
+    const double from = config.curriculum_start_radius;
+    const double to = leader->config().start_radius;
+    if (!(from > leader->config().start_min_goal_distance) || !(from <= to)) {
+      throw UsageError("training.curriculum_start_radius: expected in (" +
+                       std::to_string(leader->config().start_min_goal_distance) + ", " +
+                       std::to_string(to) + "], got " + std::to_string(from));
+    }
+    const int n = config.curriculum_episodes;
+    trainer.SetEpisodeHook([leader, from, to, n](long episode) {
+      const double f = std::min(1.0, static_cast<double>(episode) / n);
+      leader->SetStartRadius(from + f * (to - from));
+    });
+  }
   if (!o.resume.empty()) {
     trainer.Resume(o.resume);
     std::cerr << "train: resumed " << o.resume << " at episode " << trainer.episodes() << ", step "
@@ -186,6 +218,8 @@ void RunTrain(const TrainOptions& o) {
   field("update_every", std::to_string(config.update_every));
   field("updates_per_round", std::to_string(config.updates_per_round));
   field("update_threads", std::to_string(config.update_threads));
+  field("curriculum_episodes", std::to_string(config.curriculum_episodes));
+  field("curriculum_start_radius", JsonNumber(config.curriculum_start_radius));
   field("load_average_at_end", quoted(LoadAverage()));
   field("model", quoted(model.string()), true);
   json += "}\n";
@@ -227,6 +261,13 @@ void RegisterTrain(CLI::App& app) {
   CLI::Option* threads = cmd->add_option(
       "--threads", options->threads,
       "1 or 2: SAC's twin critics updated in parallel, same results (training.update_threads)");
+  CLI::Option* curriculum_episodes = cmd->add_option(
+      "--curriculum-episodes", options->curriculum_episodes,
+      "leader: episodes over which the start radius grows to the env's, 0: off "
+      "(training.curriculum_episodes)");
+  CLI::Option* curriculum_start_radius = cmd->add_option(
+      "--curriculum-start-radius", options->curriculum_start_radius,
+      "m, the curriculum's first start radius (training.curriculum_start_radius)");
   cmd->add_option("--actor-lr", options->actor_lr,
                   "actor learning rate of every algorithm (agent.<algo>.actor_learning_rate)");
   cmd->add_option("--critic-lr", options->critic_lr,
@@ -241,7 +282,8 @@ void RegisterTrain(CLI::App& app) {
                 "leave the replay buffer out of checkpoints (smaller; resume is then inexact)");
   cmd->add_flag("--quiet", options->quiet, "no progress output");
   cmd->callback([options, seed, max_episodes, max_minutes, update_every, updates_per_round, batch,
-                 stop_score, checkpoint_every, threads] {
+                 stop_score, checkpoint_every, threads, curriculum_episodes,
+                 curriculum_start_radius] {
     options->seed_given = seed->count() > 0;
     options->max_episodes_given = max_episodes->count() > 0;
     options->max_minutes_given = max_minutes->count() > 0;
@@ -249,6 +291,8 @@ void RegisterTrain(CLI::App& app) {
     options->updates_per_round_given = updates_per_round->count() > 0;
     options->batch_given = batch->count() > 0;
     options->threads_given = threads->count() > 0;
+    options->curriculum_episodes_given = curriculum_episodes->count() > 0;
+    options->curriculum_start_radius_given = curriculum_start_radius->count() > 0;
     options->stop_score_given = stop_score->count() > 0;
     options->checkpoint_every_given = checkpoint_every->count() > 0;
     RunTrain(*options);

@@ -10,10 +10,13 @@ namespace {
 // training step (an env step, ~10 us), far shorter than anything a user would notice.
 constexpr std::chrono::microseconds kSpin{2000};
 
-inline void Relax() {
+// One poll of a spin loop: a pause, and every 64th poll a yield, so that on a machine with more
+// runnable threads than cores the spinner hands its core to the thread it is waiting for.
+inline void Relax(int& polls) {
 #if defined(__x86_64__) || defined(__i386__)
   __builtin_ia32_pause();
 #endif
+  if (++polls % 64 == 0) std::this_thread::yield();
 }
 
 }  // namespace
@@ -54,8 +57,9 @@ void PairRunner::Run(const std::function<void(int)>& task) {
   } catch (...) {
     mine = std::current_exception();
   }
+  int polls = 0;
   while (finished_.load(std::memory_order_acquire) != ticket)
-    Relax();
+    Relax(polls);
   task_ = nullptr;
   if (mine) std::rethrow_exception(mine);
   if (error_) std::rethrow_exception(error_);
@@ -68,8 +72,8 @@ void PairRunner::Loop() {
     const auto until = std::chrono::steady_clock::now() + kSpin;
     int polls = 0;
     while (posted_.load(std::memory_order_acquire) == seen) {
-      Relax();
-      if (++polls % 256 == 0 && std::chrono::steady_clock::now() > until) break;
+      Relax(polls);
+      if (polls % 256 == 0 && std::chrono::steady_clock::now() > until) break;
     }
     if (posted_.load(std::memory_order_acquire) == seen) {
       std::unique_lock<std::mutex> lock(mutex_);

@@ -98,6 +98,7 @@ Trainer::Trainer(Env& env, Agent& agent, const TrainerConfig& config, TrainerOut
 Trainer::~Trainer() = default;
 
 void Trainer::BeginEpisode() {
+  if (episode_hook_) episode_hook_(episodes());
   env_.ResetInto(SplitMix64(config_.seed + static_cast<std::uint64_t>(episodes())), &reset_);
   observation_ = reset_.observation;
   agent_.ResetExploration();
@@ -372,6 +373,7 @@ void Trainer::Resume(const std::filesystem::path& path) {
   in.GetDoubles("trainer/episode_actions", episode_actions_);
   if (in_episode_) {
     // Rebuild the env's mid-episode state: same reset seed, same actions.
+    if (episode_hook_) episode_hook_(episodes());
     env_.ResetInto(SplitMix64(config_.seed + static_cast<std::uint64_t>(episodes())), &reset_);
     observation_ = reset_.observation;
     const int a = agent_.action_dim();

@@ -150,6 +150,15 @@ void LeaderEnv::SetNextStart(const Pose2& start) {
   impl_->next_start = start;
 }
 
+void LeaderEnv::SetStartRadius(double radius) {
+  if (!(radius > impl_->config.start_min_goal_distance) || !std::isfinite(radius)) {
+    throw std::invalid_argument("leader: start radius: expected a finite value > " +
+                                std::to_string(impl_->config.start_min_goal_distance) + ", got " +
+                                std::to_string(radius));
+  }
+  impl_->config.start_radius = radius;
+}
+
 std::unique_ptr<Env> LeaderEnv::Clone() const {
   return std::make_unique<LeaderEnv>(impl_->config, impl_->encoder);
 }

@@ -24,6 +24,7 @@ class PointEnv final : public Env {
 
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
     if (seed) rng_.seed(*seed);
+    ++resets_;
     x_ = std::uniform_real_distribution<double>(-1.0, 1.0)(rng_);
     step_ = 0;
     out->observation.resize(1);
@@ -48,6 +49,9 @@ class PointEnv final : public Env {
   }
   std::unique_ptr<Env> Clone() const override { return std::make_unique<PointEnv>(); }
 
+  /// ResetInto calls so far.
+  long resets() const { return resets_; }
+
   /// Sets *flag after `steps` StepInto calls in total (to interrupt a trainer mid-episode).
   void StopAfter(long steps, std::atomic<bool>* flag) {
     stop_after_ = steps;
@@ -59,6 +63,7 @@ class PointEnv final : public Env {
   std::mt19937_64 rng_;
   double x_ = 0.0;
   long step_ = 0;
+  long resets_ = 0;
   long total_steps_ = 0;
   long stop_after_ = 0;
   std::atomic<bool>* stop_flag_ = nullptr;

@@ -123,6 +123,39 @@ TEST_F(TrainerTest, ResumedRunEqualsUninterruptedRunStepForStep) {
   }
 }
 
+// The episode hook sees every episode's 0-based index before its reset, and a resumed run calls
+// it again for the episode it replays, so a schedule of the episode alone resumes exactly.
+TEST_F(TrainerTest, EpisodeHookRunsBeforeEveryResetAndAgainForAResumedEpisode) {
+  const AgentConfigs configs = TinyConfigs();
+  std::vector<long> seen;
+  const fs::path checkpoint = dir_ / "hook.rlckpt";
+  {
+    PointEnv env;
+    std::atomic<bool> stop{false};
+    env.StopAfter(133, &stop);  // inside episode 7 (index 6): 20 steps per episode
+    std::mt19937_64 init(11);
+    auto agent = MakeAgent("sac", 1, 1, configs, init);
+    TrainerOutput output;
+    output.checkpoint = checkpoint;
+    Trainer t(env, *agent, TinyTrainer(), output);
+    t.SetEpisodeHook([&seen, &env](long episode) {
+      seen.push_back(episode);
+      EXPECT_EQ(env.resets(), episode);  // called before the reset of that episode
+    });
+    t.Run(&stop);
+  }
+  EXPECT_EQ(seen, (std::vector<long>{0, 1, 2, 3, 4, 5, 6}));
+  seen.clear();
+  PointEnv env;
+  std::mt19937_64 init(11);
+  auto agent = MakeAgent("sac", 1, 1, configs, init);
+  Trainer t(env, *agent, TinyTrainer());
+  t.SetEpisodeHook([&seen](long episode) { seen.push_back(episode); });
+  t.Resume(checkpoint);
+  t.Run();
+  EXPECT_EQ(seen, (std::vector<long>{6, 7, 8, 9, 10, 11}));
+}
+
 TEST_F(TrainerTest, CorruptedOrMismatchedCheckpointIsRejected) {
   const AgentConfigs configs = TinyConfigs();
   PointEnv env;

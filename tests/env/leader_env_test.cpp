@@ -179,6 +179,28 @@ TEST(LeaderEnv, StartsFollowSection422AndObstaclesAreJittered) {
   EXPECT_TRUE(moved);
 }
 
+TEST(LeaderEnv, SetStartRadiusShrinksTheStartDiscFromTheNextResetAndClonesKeepTheirs) {
+  LeaderEnv env(LeaderConfig{}, Encoder());
+  const std::unique_ptr<Env> before = env.Clone();
+  env.SetStartRadius(2.0);
+  const std::unique_ptr<Env> after = env.Clone();
+  double far_before = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const ResetResult r = env.Reset();
+    const double d = std::hypot(r.observation[0], r.observation[1]);
+    EXPECT_GE(d, 1.0);
+    EXPECT_LE(d, 2.0);
+    const ResetResult a = after->Reset();
+    EXPECT_LE(std::hypot(a.observation[0], a.observation[1]), 2.0);
+    const ResetResult b = before->Reset();
+    far_before = std::max(far_before, std::hypot(b.observation[0], b.observation[1]));
+  }
+  EXPECT_GT(far_before, 5.0);  // the clone made before still draws from the 9 m disc
+  EXPECT_EQ(env.config().start_radius, 2.0);
+  EXPECT_THROW(env.SetStartRadius(1.0), std::invalid_argument);  // not > start_min_goal_distance
+  EXPECT_THROW(env.SetStartRadius(std::nan("")), std::invalid_argument);
+}
+
 TEST(LeaderEnv, SameSeedSameRolloutDifferentSeedDifferent) {
   auto rollout = [](std::uint64_t seed) {
     LeaderEnv env(LeaderConfig{}, Encoder());

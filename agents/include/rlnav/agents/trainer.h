@@ -28,6 +28,11 @@ struct TrainerConfig {
   int updates_per_round = 1;                 ///< gradient updates per round (UTD ratio numerator)
   /// Threads of each update (1 or 2: SAC's twin critics in parallel); bit-identical results.
   int update_threads = 1;
+  /// Start-distance curriculum (a training aid; evaluation always uses the env's own starts):
+  /// over the first curriculum_episodes episodes the start radius grows linearly from
+  /// curriculum_start_radius to the env's own (`leader` only; 0 episodes: off).
+  int curriculum_episodes = 0;
+  double curriculum_start_radius = 2.0;  ///< m, the radius of episode 1
   int eval_every = 50;                       ///< episodes between evaluations (0: never)
   int eval_episodes = 10;                    ///< deterministic episodes per evaluation
   std::uint64_t eval_seed = 1'000'000;       ///< evaluation episode i resets with eval_seed + i
@@ -99,6 +104,11 @@ class Trainer {
   /// belongs to another algorithm, architecture or env.
   void Resume(const std::filesystem::path& path);
 
+  /// Called with the 0-based index of every training episode just before its reset (also when a
+  /// resumed checkpoint replays its unfinished episode), so that a schedule such as the start
+  /// curriculum can depend on the episode alone and a resumed run stays exact.
+  void SetEpisodeHook(std::function<void(long episode)> hook) { episode_hook_ = std::move(hook); }
+
   /// Runs `episodes` deterministic episodes (agent.Act) on the evaluation env with reset seeds
   /// eval_seed + i; returns the mean total reward.
   double Evaluate();
@@ -119,6 +129,7 @@ class Trainer {
   TrainerConfig config_;
   TrainerOutput output_;
   std::unique_ptr<Env> eval_env_;
+  std::function<void(long)> episode_hook_;
   ReplayBuffer replay_;
   std::mt19937_64 rng_;
   std::vector<EpisodeLog> log_;

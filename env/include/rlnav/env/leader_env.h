@@ -74,6 +74,9 @@ class LeaderEnv final : public Env {
 
   /// Starts the next episode from `start` instead of a random pose.
   void SetNextStart(const Pose2& start);
+  /// m, the radius of the start disc from the next reset on (a training curriculum; clones made
+  /// before keep theirs). Throws std::invalid_argument unless start_min_goal_distance < radius.
+  void SetStartRadius(double radius);
   const LeaderConfig& config() const;
   const World& world() const;
   /// The robot's last edge reading (what the encoder saw).
