@@ -43,6 +43,7 @@ struct TrainOptions {
   int threads = 1;
   int curriculum_episodes = 0;
   double curriculum_start_radius = 2.0;
+  int n_step = 1;
   int batch = 512;
   int checkpoint_every = 50;
   double stop_score = 0.0;
@@ -55,6 +56,7 @@ struct TrainOptions {
   bool update_every_given = false, updates_per_round_given = false, batch_given = false;
   bool checkpoint_every_given = false, stop_score_given = false, threads_given = false;
   bool curriculum_episodes_given = false, curriculum_start_radius_given = false;
+  bool n_step_given = false;
 };
 
 std::string JsonNumber(double v) {
@@ -116,6 +118,10 @@ void RunTrain(const TrainOptions& o) {
   if (o.batch_given) config.batch_size = o.batch;
   if (o.threads_given) config.update_threads = o.threads;
   if (o.curriculum_episodes_given) config.curriculum_episodes = o.curriculum_episodes;
+  if (o.n_step_given) config.n_step = o.n_step;
+  if (config.n_step < 1 || config.n_step > 1000) {
+    throw UsageError("--n-step: expected in [1, 1000], got " + std::to_string(config.n_step));
+  }
   if (o.curriculum_start_radius_given) config.curriculum_start_radius = o.curriculum_start_radius;
   if (config.curriculum_episodes < 0) {
     throw UsageError("--curriculum-episodes: expected >= 0, got " +
@@ -219,6 +225,7 @@ void RunTrain(const TrainOptions& o) {
   field("updates_per_round", std::to_string(config.updates_per_round));
   field("update_threads", std::to_string(config.update_threads));
   field("curriculum_episodes", std::to_string(config.curriculum_episodes));
+  field("n_step", std::to_string(config.n_step));
   field("curriculum_start_radius", JsonNumber(config.curriculum_start_radius));
   field("load_average_at_end", quoted(LoadAverage()));
   field("model", quoted(model.string()), true);
@@ -261,6 +268,9 @@ void RegisterTrain(CLI::App& app) {
   CLI::Option* threads = cmd->add_option(
       "--threads", options->threads,
       "1 or 2: SAC's twin critics updated in parallel, same results (training.update_threads)");
+  CLI::Option* n_step = cmd->add_option(
+      "--n-step", options->n_step,
+      "n-step returns: transitions span n env steps, 1: one-step TD (training.n_step)");
   CLI::Option* curriculum_episodes = cmd->add_option(
       "--curriculum-episodes", options->curriculum_episodes,
       "leader: episodes over which the start radius grows to the env's, 0: off "
@@ -283,7 +293,7 @@ void RegisterTrain(CLI::App& app) {
   cmd->add_flag("--quiet", options->quiet, "no progress output");
   cmd->callback([options, seed, max_episodes, max_minutes, update_every, updates_per_round, batch,
                  stop_score, checkpoint_every, threads, curriculum_episodes,
-                 curriculum_start_radius] {
+                 curriculum_start_radius, n_step] {
     options->seed_given = seed->count() > 0;
     options->max_episodes_given = max_episodes->count() > 0;
     options->max_minutes_given = max_minutes->count() > 0;
@@ -292,6 +302,7 @@ void RegisterTrain(CLI::App& app) {
     options->batch_given = batch->count() > 0;
     options->threads_given = threads->count() > 0;
     options->curriculum_episodes_given = curriculum_episodes->count() > 0;
+    options->n_step_given = n_step->count() > 0;
     options->curriculum_start_radius_given = curriculum_start_radius->count() > 0;
     options->stop_score_given = stop_score->count() > 0;
     options->checkpoint_every_given = checkpoint_every->count() > 0;

@@ -73,6 +73,12 @@ void DeterministicAgent::ComputeTargets(const Batch& batch, const nn::Matrix<flo
     *y = y->cwiseMin(target_critics_[1].Forward(next_input_, target_ws_[1]));
   }
   const float gamma = static_cast<float>(options_.gamma);
+  if (internal::IsMultiStep(batch)) {  // n-step returns: the bootstrap is discounted by gamma^m
+    *y = (batch.rewards.array() + internal::Discounts(batch, gamma).array() *
+                                      (1.0f - batch.terminals.array()) * y->array())
+             .matrix();
+    return;
+  }
   *y = (batch.rewards.array() + gamma * (1.0f - batch.terminals.array()) * y->array()).matrix();
 }
 

@@ -1,12 +1,14 @@
 // Helpers shared by the agent implementations.
 #pragma once
 
+#include <cmath>
 #include <initializer_list>
 #include <random>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "rlnav/agents/replay_buffer.h"
 #include "rlnav/nn/activation.h"
 #include "rlnav/nn/loss.h"
 #include "rlnav/nn/optimizer.h"
@@ -48,6 +50,16 @@ inline void Concat(const nn::Matrix<float>& observations, const nn::Matrix<float
   out.resize(observations.rows() + actions.rows(), observations.cols());
   out.topRows(observations.rows()) = observations;
   out.bottomRows(actions.rows()) = actions;
+}
+
+/// True if `batch` holds n-step transitions (a `steps` row with a value other than 1).
+inline bool IsMultiStep(const Batch& batch) {
+  return batch.steps.size() == batch.rewards.size() && (batch.steps.array() != 1.0f).any();
+}
+
+/// gamma^m per transition (1 x B) for the n-step bootstrap.
+inline nn::Matrix<float> Discounts(const Batch& batch, float gamma) {
+  return batch.steps.unaryExpr([gamma](float m) { return std::pow(gamma, m); });
 }
 
 /// Standard normal samples into `out` (already sized), column by column.

@@ -28,11 +28,13 @@ ReplayBuffer::ReplayBuffer(int observation_dim, int action_dim, std::int64_t cap
   rewards_.resize(1, capacity);
   next_observations_.resize(observation_dim, capacity);
   terminals_.resize(1, capacity);
+  steps_.resize(1, capacity);
 }
 
 void ReplayBuffer::Add(const Eigen::Ref<const Eigen::VectorXd>& observation,
                        const Eigen::Ref<const Eigen::VectorXd>& action, double reward,
-                       const Eigen::Ref<const Eigen::VectorXd>& next_observation, bool terminal) {
+                       const Eigen::Ref<const Eigen::VectorXd>& next_observation, bool terminal,
+                       int steps) {
   if (observation.size() != observation_dim_ || next_observation.size() != observation_dim_ ||
       action.size() != action_dim_) {
     throw std::invalid_argument(
@@ -41,11 +43,16 @@ void ReplayBuffer::Add(const Eigen::Ref<const Eigen::VectorXd>& observation,
         std::to_string(observation.size()) + "/" + std::to_string(next_observation.size()) +
         " and " + std::to_string(action.size()));
   }
+  if (steps < 1) {
+    throw std::invalid_argument("ReplayBuffer::Add: steps: expected >= 1, got " +
+                                std::to_string(steps));
+  }
   observations_.col(next_) = observation.cast<float>();
   actions_.col(next_) = action.cast<float>();
   rewards_(0, next_) = static_cast<float>(reward);
   next_observations_.col(next_) = next_observation.cast<float>();
   terminals_(0, next_) = terminal ? 1.0f : 0.0f;
+  steps_(0, next_) = static_cast<float>(steps);
   next_ = (next_ + 1) % capacity_;
   if (size_ < capacity_) ++size_;
 }
@@ -61,6 +68,7 @@ void ReplayBuffer::Sample(int batch_size, std::mt19937_64& rng, Batch* out) cons
   out->rewards.resize(1, batch_size);
   out->next_observations.resize(observation_dim_, batch_size);
   out->terminals.resize(1, batch_size);
+  out->steps.resize(1, batch_size);
   std::uniform_int_distribution<std::int64_t> pick(0, size_ - 1);
   for (int b = 0; b < batch_size; ++b) {
     const std::int64_t i = pick(rng);
@@ -69,6 +77,7 @@ void ReplayBuffer::Sample(int batch_size, std::mt19937_64& rng, Batch* out) cons
     out->rewards(0, b) = rewards_(0, i);
     out->next_observations.col(b) = next_observations_.col(i);
     out->terminals(0, b) = terminals_(0, i);
+    out->steps(0, b) = steps_(0, i);
   }
 }
 
@@ -83,6 +92,7 @@ void ReplayBuffer::Get(std::int64_t i, Batch* out) const {
   out->rewards = rewards_.col(slot);
   out->next_observations = next_observations_.col(slot);
   out->terminals = terminals_.col(slot);
+  out->steps = steps_.col(slot);
 }
 
 void ReplayBuffer::Save(std::string_view prefix, ArchiveWriter& out) const {
@@ -99,6 +109,7 @@ void ReplayBuffer::Save(std::string_view prefix, ArchiveWriter& out) const {
   put("rewards", rewards_);
   put("next_observations", next_observations_);
   put("terminals", terminals_);
+  put("steps", steps_);
 }
 
 void ReplayBuffer::Load(std::string_view prefix, const ArchiveReader& in) {
@@ -120,6 +131,12 @@ void ReplayBuffer::Load(std::string_view prefix, const ArchiveReader& in) {
   get("rewards", rewards_);
   get("next_observations", next_observations_);
   get("terminals", terminals_);
+  // Checkpoints written before n-step returns existed hold one-step transitions only.
+  if (in.Has(Key(prefix, "steps"))) {
+    get("steps", steps_);
+  } else {
+    steps_.leftCols(size).setOnes();
+  }
   size_ = size;
   next_ = next;
 }

@@ -106,6 +106,13 @@ void SacAgent::ComputeTargets(const Batch& batch, const nn::Matrix<float>& noise
   q_min_ = q_target[0]->cwiseMin(*q_target[1]);
   const float alpha = static_cast<float>(this->alpha());
   const float gamma = static_cast<float>(config_.gamma);
+  if (internal::IsMultiStep(batch)) {  // n-step returns: the bootstrap is discounted by gamma^m
+    *y = (batch.rewards.array() + internal::Discounts(batch, gamma).array() *
+                                      (1.0f - batch.terminals.array()) *
+                                      (q_min_.array() - alpha * log_prob_.array()))
+             .matrix();
+    return;
+  }
   *y = (batch.rewards.array() +
         gamma * (1.0f - batch.terminals.array()) * (q_min_.array() - alpha * log_prob_.array()))
            .matrix();

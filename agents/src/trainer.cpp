@@ -92,6 +92,15 @@ Trainer::Trainer(Env& env, Agent& agent, const TrainerConfig& config, TrainerOut
                                 std::to_string(config.update_threads));
   }
   agent.SetUpdateThreads(config.update_threads);
+  if (config.n_step < 1 || config.n_step > 1000) {
+    throw std::invalid_argument("TrainerConfig: n_step: expected in [1, 1000], got " +
+                                std::to_string(config.n_step));
+  }
+  pending_.resize(static_cast<std::size_t>(config.n_step));
+  for (Pending& p : pending_) {
+    p.observation.resize(agent.observation_dim());
+    p.action.resize(agent.action_dim());
+  }
   action_.resize(agent.action_dim());
 }
 
@@ -104,6 +113,7 @@ void Trainer::BeginEpisode() {
   agent_.ResetExploration();
   in_episode_ = true;
   episode_actions_.clear();
+  pending_head_ = pending_size_ = 0;
   episode_reward_ = 0.0;
   episode_q0_ = 0.0;
   critic_loss_sum_ = actor_loss_sum_ = 0.0;
@@ -154,6 +164,40 @@ void Trainer::WriteLog() const {
     csv.EndRow();
   }
   csv.Save(output_.log_csv);
+}
+
+void Trainer::Record(const Eigen::VectorXd& observation, const StepResult& step) {
+  if (config_.n_step == 1) {
+    replay_.Add(observation, action_, step.reward, step.observation, step.terminated);
+    return;
+  }
+  const std::size_t n = pending_.size();
+  Pending& slot = pending_[(pending_head_ + pending_size_) % n];
+  slot.observation = observation;
+  slot.action = action_;
+  slot.reward = step.reward;
+  ++pending_size_;
+  if (pending_size_ == n) EmitPending(step.observation, step.terminated);
+  if (step.terminated || step.truncated) {
+    while (pending_size_ > 0)
+      EmitPending(step.observation, step.terminated);
+  }
+}
+
+void Trainer::EmitPending(const Eigen::VectorXd& next_observation, bool terminal) {
+  const std::size_t n = pending_.size();
+  const double gamma = agent_.discount();
+  double ret = 0.0;
+  double weight = 1.0;
+  for (std::size_t k = 0; k < pending_size_; ++k) {
+    ret += weight * pending_[(pending_head_ + k) % n].reward;
+    weight *= gamma;
+  }
+  const Pending& oldest = pending_[pending_head_];
+  replay_.Add(oldest.observation, oldest.action, ret, next_observation, terminal,
+              static_cast<int>(pending_size_));
+  pending_head_ = (pending_head_ + 1) % n;
+  --pending_size_;
 }
 
 void Trainer::Progress(bool force) {
@@ -212,7 +256,7 @@ TrainResult Trainer::Run(const std::atomic<bool>* stop) {
     }
     if (episode_actions_.empty()) episode_q0_ = agent_.QValue(observation_, action_);
     env_.StepInto(action_, &step_);
-    replay_.Add(observation_, action_, step_.reward, step_.observation, step_.terminated);
+    Record(observation_, step_);
     episode_actions_.insert(episode_actions_.end(), action_.data(),
                             action_.data() + action_.size());
     episode_reward_ += step_.reward;
@@ -377,9 +421,23 @@ void Trainer::Resume(const std::filesystem::path& path) {
     env_.ResetInto(SplitMix64(config_.seed + static_cast<std::uint64_t>(episodes())), &reset_);
     observation_ = reset_.observation;
     const int a = agent_.action_dim();
+    pending_head_ = pending_size_ = 0;
     for (std::size_t k = 0; k + static_cast<std::size_t>(a) <= episode_actions_.size();
          k += static_cast<std::size_t>(a)) {
-      env_.StepInto(Eigen::Map<const Eigen::VectorXd>(episode_actions_.data() + k, a), &step_);
+      const Eigen::Map<const Eigen::VectorXd> action(episode_actions_.data() + k, a);
+      env_.StepInto(action, &step_);
+      if (config_.n_step > 1) {
+        // Rebuild the n-step window; what it had emitted is already in the saved replay.
+        const std::size_t n = pending_.size();
+        Pending& slot = pending_[(pending_head_ + pending_size_) % n];
+        slot.observation = observation_;
+        slot.action = action;
+        slot.reward = step_.reward;
+        if (++pending_size_ == n) {
+          pending_head_ = (pending_head_ + 1) % n;
+          --pending_size_;
+        }
+      }
       observation_ = step_.observation;
     }
   }

@@ -158,7 +158,7 @@ inline constexpr std::array<Field<agents::SacConfig>, 10> kSacFields{{
 /// TrainerConfig's int, double and bool keys (Table 4.4). The 64-bit `replay_capacity`, `seed`
 /// and `eval_seed`, and the algorithm-dependent `stop_score` and `average_window`, are read by
 /// hand.
-inline constexpr std::array<Field<agents::TrainerConfig>, 13> kTrainerFields{{
+inline constexpr std::array<Field<agents::TrainerConfig>, 14> kTrainerFields{{
     {"max_episodes", &agents::TrainerConfig::max_episodes},
     {"batch_size", &agents::TrainerConfig::batch_size},
     {"warmup_actions", &agents::TrainerConfig::warmup_actions},
@@ -167,6 +167,7 @@ inline constexpr std::array<Field<agents::TrainerConfig>, 13> kTrainerFields{{
     {"update_threads", &agents::TrainerConfig::update_threads},
     {"curriculum_episodes", &agents::TrainerConfig::curriculum_episodes},
     {"curriculum_start_radius", &agents::TrainerConfig::curriculum_start_radius},
+    {"n_step", &agents::TrainerConfig::n_step},
     {"eval_every", &agents::TrainerConfig::eval_every},
     {"eval_episodes", &agents::TrainerConfig::eval_episodes},
     {"checkpoint_every", &agents::TrainerConfig::checkpoint_every},

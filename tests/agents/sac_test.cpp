@@ -80,6 +80,18 @@ TEST(SacTest, SoftBellmanTargetsMatchHandComputedValues) {
     const double q = std::min(0.3 * s - 0.7 * a + 0.2, 0.1 * s + 0.4 * a - 0.1);
     EXPECT_NEAR(y(0, j), batch.rewards(0, j) + 0.99 * (q - 0.5 * log_pi), 2e-5) << j;
   }
+  // n-step transitions (3 and 1 steps): the bootstrap is discounted by gamma^m.
+  nn::Matrix<float> y1 = y;
+  batch.steps.resize(1, 2);
+  batch.steps << 3.0f, 1.0f;
+  agent.ComputeTargets(batch, noise, &y);
+  const double tail0 = (y1(0, 0) - batch.rewards(0, 0)) / 0.99;  // q - alpha log pi of column 0
+  EXPECT_NEAR(y(0, 0), batch.rewards(0, 0) + std::pow(0.99, 3) * tail0, 2e-5);
+  EXPECT_NEAR(y(0, 1), y1(0, 1), 1e-6);
+  // A terminal n-step transition does not bootstrap at all.
+  batch.terminals << 1.0f, 0.0f;
+  agent.ComputeTargets(batch, noise, &y);
+  EXPECT_FLOAT_EQ(y(0, 0), batch.rewards(0, 0));
 }
 
 // alpha falls when the policy's entropy is above the target and rises when it is below.

@@ -156,6 +156,85 @@ TEST_F(TrainerTest, EpisodeHookRunsBeforeEveryResetAndAgainForAResumedEpisode) {
   EXPECT_EQ(seen, (std::vector<long>{6, 7, 8, 9, 10, 11}));
 }
 
+// n-step returns: every stored transition spans min(n, steps to the episode's end) steps, its
+// reward is the discounted sum of those rewards and s' the observation after them; a resumed
+// n-step run equals an uninterrupted one.
+TEST_F(TrainerTest, NStepTransitionsSpanTheWindowAndResumeExactly) {
+  const AgentConfigs configs = TinyConfigs();
+  TrainerConfig tc = TinyTrainer();
+  tc.n_step = 3;
+  tc.max_episodes = 2;
+  PointEnv env;
+  std::mt19937_64 init(11);
+  auto agent = MakeAgent("sac", 1, 1, configs, init);
+  Trainer t(env, *agent, tc);
+  t.Run();
+  ASSERT_EQ(t.replay().size(), 40);  // one transition per env step, 2 episodes of 20
+  // Episode 1's transitions: the window length, then each sum against the env's own rewards.
+  const double g = agent->discount();
+  Batch b;
+  std::vector<double> r(20), x(21);
+  for (int i = 0; i < 20; ++i) {
+    t.replay().Get(i, &b);
+    EXPECT_EQ(b.steps(0, 0), i <= 17 ? 3.0f : static_cast<float>(20 - i)) << i;
+    EXPECT_EQ(b.terminals(0, 0), 0.0f);  // PointEnv only truncates
+    x[static_cast<std::size_t>(i)] = b.observations(0, 0);
+  }
+  // PointEnv's reward is -x'^2 of the state after the step: recompute each window's sum from the
+  // stored starting states (x_{t+1} is the start of transition t+1) and the episode's last s'.
+  t.replay().Get(19, &b);
+  x[20] = b.next_observations(0, 0);
+  for (int i = 0; i < 20; ++i)
+    r[static_cast<std::size_t>(i)] = -static_cast<double>(x[static_cast<std::size_t>(i) + 1]) *
+                                     static_cast<double>(x[static_cast<std::size_t>(i) + 1]);
+  for (int i = 0; i < 20; ++i) {
+    t.replay().Get(i, &b);
+    const int m = std::min(3, 20 - i);
+    double want = 0.0;
+    for (int k = 0; k < m; ++k)
+      want += std::pow(g, k) * r[static_cast<std::size_t>(i + k)];
+    EXPECT_NEAR(b.rewards(0, 0), want, 1e-5 * (1.0 + std::abs(want))) << i;
+    EXPECT_EQ(b.next_observations(0, 0), static_cast<float>(x[static_cast<std::size_t>(i + m)]))
+        << i;
+  }
+
+  // Interrupted mid-window (step 33 = episode 2, step 13) and resumed: the same log and actor.
+  tc.max_episodes = 4;
+  PointEnv env_a;
+  std::mt19937_64 init_a(11);
+  auto agent_a = MakeAgent("sac", 1, 1, configs, init_a);
+  Trainer a(env_a, *agent_a, tc);
+  a.Run();
+  const fs::path checkpoint = dir_ / "nstep.rlckpt";
+  {
+    PointEnv env_b;
+    std::atomic<bool> stop{false};
+    env_b.StopAfter(33, &stop);
+    std::mt19937_64 init_b(11);
+    auto agent_b = MakeAgent("sac", 1, 1, configs, init_b);
+    TrainerOutput output;
+    output.checkpoint = checkpoint;
+    Trainer b2(env_b, *agent_b, tc, output);
+    b2.Run(&stop);
+  }
+  PointEnv env_c;
+  std::mt19937_64 init_c(5);
+  auto agent_c = MakeAgent("sac", 1, 1, configs, init_c);
+  Trainer c(env_c, *agent_c, tc);
+  c.Resume(checkpoint);
+  c.Run();
+  ExpectSameLog(a.log(), c.log());
+  ExpectSameParameters(agent_a->actor(), agent_c->actor());
+  ASSERT_EQ(a.replay().size(), c.replay().size());
+  for (std::int64_t i = 0; i < a.replay().size(); ++i) {
+    Batch ba, bc;
+    a.replay().Get(i, &ba);
+    c.replay().Get(i, &bc);
+    EXPECT_EQ(ba.rewards, bc.rewards) << i;
+    EXPECT_EQ(ba.steps, bc.steps) << i;
+  }
+}
+
 TEST_F(TrainerTest, CorruptedOrMismatchedCheckpointIsRejected) {
   const AgentConfigs configs = TinyConfigs();
   PointEnv env;

@@ -866,7 +866,8 @@ std::vector<Perturbation> Perturbations() {
         &agents::TrainerConfig::warmup_actions, &agents::TrainerConfig::update_every,
         &agents::TrainerConfig::updates_per_round, &agents::TrainerConfig::eval_every,
         &agents::TrainerConfig::eval_episodes, &agents::TrainerConfig::checkpoint_every,
-        &agents::TrainerConfig::update_threads, &agents::TrainerConfig::curriculum_episodes}) {
+        &agents::TrainerConfig::update_threads, &agents::TrainerConfig::curriculum_episodes,
+        &agents::TrainerConfig::n_step}) {
     p.push_back({"training", K::kLeader, [m](Scenario& s) { s.training.trainer.*m += 1; }});
   }
   p.push_back({"training.checkpoint_replay", K::kLeader,
@@ -945,8 +946,8 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
   // 32 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
-  // keys by hand and 27 through pointers, 18 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 32 + 4 + 5 + 27 + 18 + 7 + 16 + 21);
+  // keys by hand and 27 through pointers, 19 training keys, 7 + 16 + 21 reward weights.
+  EXPECT_EQ(index, 32 + 4 + 5 + 27 + 19 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

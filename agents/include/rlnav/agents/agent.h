@@ -73,6 +73,8 @@ class Agent : public Policy {
   /// One gradient update of the critics (and, when due, the actor, entropy weight and targets)
   /// on `batch`.
   virtual UpdateStats Update(const Batch& batch, std::mt19937_64& rng) = 0;
+  /// The discount per env step its Bellman targets use (n-step returns need it).
+  virtual double discount() const = 0;
   /// Threads an Update may use: 1, or 2 to run the twin critics' halves of the update at once
   /// (SAC). The results are bit-identical for either value; agents with one critic ignore it.
   virtual void SetUpdateThreads(int threads) { (void)threads; }

@@ -41,6 +41,7 @@ struct Td3Config {
 class DeterministicAgent : public Agent {
  public:
   std::string_view algorithm() const override { return twin_ ? "td3" : "ddpg"; }
+  double discount() const override { return options_.gamma; }
   void Explore(const Eigen::Ref<const Eigen::VectorXd>& observation, std::mt19937_64& rng,
                Eigen::Ref<Eigen::VectorXd> action) override;
   void ResetExploration() override;

@@ -19,6 +19,9 @@ struct Batch {
   nn::Matrix<float> rewards;            ///< (1 x B) r
   nn::Matrix<float> next_observations;  ///< (obs_dim x B) s'
   nn::Matrix<float> terminals;          ///< (1 x B) 1 if s' is terminal (no bootstrap), else 0
+  /// (1 x B) env steps m from s to s' (n-step returns: r is then the discounted sum of m
+  /// rewards and the bootstrap is discounted by gamma^m); empty or all 1 for one-step returns.
+  nn::Matrix<float> steps;
 
   int size() const { return static_cast<int>(rewards.cols()); }
 };
@@ -31,10 +34,12 @@ class ReplayBuffer {
   ReplayBuffer(int observation_dim, int action_dim, std::int64_t capacity = 1'000'000);
 
   /// Stores one transition (doubles are rounded to float). `terminal` is the env's
-  /// `terminated` (not `truncated`: time limits still bootstrap).
+  /// `terminated` (not `truncated`: time limits still bootstrap); `steps` >= 1 is the number of
+  /// env steps it spans (n-step returns).
   void Add(const Eigen::Ref<const Eigen::VectorXd>& observation,
            const Eigen::Ref<const Eigen::VectorXd>& action, double reward,
-           const Eigen::Ref<const Eigen::VectorXd>& next_observation, bool terminal);
+           const Eigen::Ref<const Eigen::VectorXd>& next_observation, bool terminal,
+           int steps = 1);
 
   /// Fills `out` with `batch_size` transitions drawn uniformly with replacement. Throws
   /// std::logic_error if the buffer is empty.
@@ -64,6 +69,7 @@ class ReplayBuffer {
   nn::Matrix<float> rewards_;
   nn::Matrix<float> next_observations_;
   nn::Matrix<float> terminals_;
+  nn::Matrix<float> steps_;
 };
 
 }  // namespace rlnav::agents

@@ -49,6 +49,7 @@ class SacAgent final : public Agent {
   ~SacAgent() override;
 
   std::string_view algorithm() const override { return "sac"; }
+  double discount() const override { return config_.gamma; }
   /// A sample tanh(mean + std * N) of the current policy.
   void Explore(const Eigen::Ref<const Eigen::VectorXd>& observation, std::mt19937_64& rng,
                Eigen::Ref<Eigen::VectorXd> action) override;

@@ -32,6 +32,10 @@ struct TrainerConfig {
   /// over the first curriculum_episodes episodes the start radius grows linearly from
   /// curriculum_start_radius to the env's own (`leader` only; 0 episodes: off).
   int curriculum_episodes = 0;
+  /// Transitions of n-step returns (a training aid): r is the discounted sum of the next n
+  /// rewards (fewer at the end of an episode) and the target bootstraps gamma^n later; 1 is
+  /// one-step TD (Table 4.3), bit-identical to before this option existed.
+  int n_step = 1;
   double curriculum_start_radius = 2.0;  ///< m, the radius of episode 1
   int eval_every = 50;                       ///< episodes between evaluations (0: never)
   int eval_episodes = 10;                    ///< deterministic episodes per evaluation
@@ -121,6 +125,10 @@ class Trainer {
 
  private:
   void BeginEpisode();
+  // n-step returns: stores the oldest pending transition, spanning the rest of the window.
+  void EmitPending(const Eigen::VectorXd& next_observation, bool terminal);
+  // Adds the step just taken to the replay buffer (directly, or through the n-step window).
+  void Record(const Eigen::VectorXd& observation, const StepResult& step);
   void WriteLog() const;
   void Progress(bool force);
 
@@ -130,6 +138,12 @@ class Trainer {
   TrainerOutput output_;
   std::unique_ptr<Env> eval_env_;
   std::function<void(long)> episode_hook_;
+  struct Pending {
+    Eigen::VectorXd observation, action;
+    double reward = 0.0;
+  };
+  std::vector<Pending> pending_;  // ring of the last n_step (s, a, r) of the episode
+  std::size_t pending_head_ = 0, pending_size_ = 0;
   ReplayBuffer replay_;
   std::mt19937_64 rng_;
   std::vector<EpisodeLog> log_;
