@@ -38,11 +38,10 @@ config:
     collision: -2500.0
 # Both robots observe obstacles through the frozen LSTM encoder (Section 4.4.3, Eq. 4.18's z).
 encoder: {kind: lstm, model: encoder.rlnn}
-# The thesis drives the leader with the trained SAC leader in inference (Section 4.4.3). No
-# trained leader is shipped yet, so the leader is the classical artificial-potential-field
-# controller (agents/controllers.h), which parks at the goal around the Table 4.7 obstacles. With a
-# trained leader: leader_policy: {kind: model, model: leader_sac.policy}.
-leader_policy: {kind: apf}
+# The leader is the shipped trained SAC-LSTM leader in inference (Section 4.4.3: the follower
+# trains behind the pre-trained leader; models/leader_sac.policy, docs/results.md Table 5.2).
+# The classical artificial-potential-field leader stays as a baseline: leader_policy: {kind: apf}.
+leader_policy: {kind: model, model: leader_sac.policy}
 # SAC-LSTM follower (Section 4.4.3): the Table 4.3 SAC with the Table 4.8 training settings.
 agent:
   algorithm: sac

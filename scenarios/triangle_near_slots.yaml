@@ -28,5 +28,5 @@ config:
   stop_on_failure: false     # a follower that collides keeps acting; its success is false
   max_steps: 600
 encoder: {kind: lstm, model: encoder.rlnn}   # the frozen LSTM encoder, as follower_train.yaml
-leader_policy: {kind: apf}   # classical leader until a trained one is shipped (see follower_train)
+leader_policy: {kind: model, model: leader_sac.policy}   # the trained SAC-LSTM leader (Table 5.2)
 evaluation: {episodes: 10, seed: 5400}   # Table 5.5: 10 randomized trials

@@ -170,7 +170,7 @@ void RunRun(const RunOptions& o) {
     for (const RobotMetrics& robot : first.robots) {
       if (robot.agent != (pass == 0)) continue;
       std::string label = robot.agent ? policy.label : LeaderPolicyLabel(scenario.leader_policy);
-      label += " (" + robot.robot + (robot.agent ? ")" : ", scripted)");
+      label += " (" + robot.robot + (robot.agent ? ")" : ", env-driven)");
       rows.push_back({label, Aggregate(metrics, robot.robot)});
     }
   }

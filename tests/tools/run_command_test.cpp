@@ -89,7 +89,7 @@ TEST_F(RunCommandTest, WritesRecordsImagesAndMetricsThatAgree) {
   const std::string table = ReadTextFile(out / "metrics.md");
   EXPECT_NE(run.out.find(table), std::string::npos);
   const std::size_t follower_row = table.find("| follow (follower) | 3 |");
-  const std::size_t leader_row = table.find("| apf (leader, scripted) | 3 |");
+  const std::size_t leader_row = table.find("| leader_sac.policy (leader, env-driven) | 3 |");
   ASSERT_NE(follower_row, std::string::npos) << table;
   ASSERT_NE(leader_row, std::string::npos) << table;
   EXPECT_LT(follower_row, leader_row);
@@ -239,7 +239,7 @@ TEST_F(RunCommandTest, FormationRunsEveryFollowerAndWritesOneMetricsFilePerFollo
   const std::string table = ReadTextFile(out / "metrics.md");
   EXPECT_NE(table.find("| follow (follower_1) | 2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| follow (follower_2) | 2 |"), std::string::npos) << table;
-  EXPECT_NE(table.find("(leader, scripted) | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("(leader, env-driven) | 2 |"), std::string::npos) << table;
   EXPECT_EQ(render::ReadImage(out / "trajectory.png").width, 1200);
 
   // --force replaces the per-follower files with the new run's.
