@@ -147,4 +147,27 @@ void FollowerController::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorX
   action[1] = std::clamp(alpha / m.limits.max_angular_acceleration, -1.0, 1.0);
 }
 
+HoldPolicy::HoldPolicy(std::unique_ptr<Policy> inner, int hold_steps)
+    : inner_(std::move(inner)), hold_steps_(hold_steps) {
+  if (!inner_) throw std::invalid_argument("HoldPolicy: inner policy: expected a policy, got null");
+  if (hold_steps < 0) {
+    throw std::invalid_argument("HoldPolicy: hold_steps: expected >= 0, got " +
+                                std::to_string(hold_steps));
+  }
+}
+
+void HoldPolicy::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
+  if (step_ < hold_steps_) {
+    ++step_;
+    action.setZero();
+    return;
+  }
+  inner_->Act(input, action);
+}
+
+void HoldPolicy::Reset() {
+  step_ = 0;
+  inner_->Reset();
+}
+
 }  // namespace rlnav::agents

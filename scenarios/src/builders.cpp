@@ -147,8 +147,22 @@ std::unique_ptr<agents::ActorPolicy> LoadPolicyFor(const std::filesystem::path& 
   return policy;
 }
 
+PolicyFactory BuildUnheldLeaderPolicy(const Scenario& s, int latent_dim);
+
 // `latent_dim`: the encoder's, which sets the size of the leader observation (6 + latent_dim).
 PolicyFactory BuildLeaderPolicy(const Scenario& s, int latent_dim) {
+  const int hold = s.leader_policy.hold_steps;
+  if (hold < 0 || hold > 600) {
+    Fail("leader_policy.hold_steps", "expected an integer in [0, 600], got " + std::to_string(hold));
+  }
+  PolicyFactory inner = BuildUnheldLeaderPolicy(s, latent_dim);
+  if (hold == 0) return inner;
+  return [inner, hold]() -> std::unique_ptr<Policy> {
+    return std::make_unique<agents::HoldPolicy>(inner(), hold);
+  };
+}
+
+PolicyFactory BuildUnheldLeaderPolicy(const Scenario& s, int latent_dim) {
   const LeaderPolicySpec& spec = s.leader_policy;
   switch (spec.kind) {
     case LeaderPolicySpec::Kind::kConstant:

@@ -181,8 +181,9 @@ void ReadEncoder(const YamlNode& node, const std::filesystem::path& dir, Encoder
 // A leader_policy map replaces the base's whole: each one names its kind.
 void ReadLeaderPolicy(const YamlNode& node, const std::filesystem::path& dir,
                       LeaderPolicySpec* out) {
-  node.CheckKeys({"kind", "action", "model"});
+  node.CheckKeys({"kind", "action", "model", "hold_steps"});
   *out = LeaderPolicySpec{};
+  node.Get("hold_steps", &out->hold_steps);
   out->kind = kLeaderPolicyKinds[node.Require("kind").AsChoice(kLeaderPolicyKindNames)];
   const std::string kind(NameOf(out->kind, kLeaderPolicyKinds, kLeaderPolicyKindNames));
   const bool constant = out->kind == LeaderPolicySpec::Kind::kConstant;
@@ -748,6 +749,7 @@ std::string EmitScenario(const Scenario& s) {
     if (p.kind == LeaderPolicySpec::Kind::kModel) {
       out << YAML::Key << "model" << YAML::Value << ModelText(p.model);
     }
+    if (p.hold_steps != 0) out << YAML::Key << "hold_steps" << YAML::Value << p.hold_steps;
     out << YAML::EndMap;
   }
   EmitAgent(out, s.agent);

@@ -1,6 +1,7 @@
 #include "rlnav/agents/controllers.h"
 
 #include <cmath>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -123,6 +124,45 @@ TEST(ControllersTest, FollowerControllerReachesTheSlotOfAParkedLeader) {
     reached += best <= 0.05 ? 1 : 0;
   }
   EXPECT_EQ(reached, 5);
+}
+
+// The leader stands still for hold_steps, then the inner policy acts, from its own first step;
+// Reset starts the schedule (and the inner policy) again.
+TEST(HoldPolicyTest, ZeroForTheHeldStepsThenTheInnerPolicyAndAgainAfterReset) {
+  class Counting final : public Policy {
+   public:
+    explicit Counting(int* resets) : resets_(resets) {}
+    void Act(const PolicyInput&, Eigen::Ref<Eigen::VectorXd> action) override {
+      action << 0.5, static_cast<double>(++calls_);
+    }
+    void Reset() override {
+      ++*resets_;
+      calls_ = 0;
+    }
+
+   private:
+    int* resets_;
+    int calls_ = 0;
+  };
+  int resets = 0;
+  HoldPolicy hold(std::make_unique<Counting>(&resets), 3);
+  const Eigen::VectorXd obs = Eigen::VectorXd::Zero(22);
+  Eigen::VectorXd a(2);
+  for (int episode = 0; episode < 2; ++episode) {
+    hold.Reset();
+    EXPECT_EQ(resets, episode + 1);
+    for (int k = 0; k < 3; ++k) {
+      a << 9.0, 9.0;
+      hold.Act(PolicyInput{obs, nullptr}, a);
+      EXPECT_EQ(a, Eigen::Vector2d(0.0, 0.0)) << "held step " << k;
+    }
+    hold.Act(PolicyInput{obs, nullptr}, a);
+    EXPECT_EQ(a, Eigen::Vector2d(0.5, 1.0));  // the inner policy's first step
+    hold.Act(PolicyInput{obs, nullptr}, a);
+    EXPECT_EQ(a, Eigen::Vector2d(0.5, 2.0));
+  }
+  EXPECT_THROW(HoldPolicy(nullptr, 1), std::invalid_argument);
+  EXPECT_THROW(HoldPolicy(std::make_unique<Counting>(&resets), -1), std::invalid_argument);
 }
 
 }  // namespace

@@ -789,6 +789,8 @@ std::vector<Perturbation> Perturbations() {
        form([](FormationConfig& c) { c.follower.spawn_radius = 1.0; })},
       {"encoder.rows", K::kLeader, [](Scenario& s) { s.encoder.rows = 2; }},
       {"encoder.scale", K::kLeader, [](Scenario& s) { s.encoder.scale = 2.5; }},
+      {"leader_policy.hold_steps", K::kFollower,
+       [](Scenario& s) { s.leader_policy.hold_steps = 30; }},
       {"leader_policy.action", K::kFollower,
        [](Scenario& s) {
          s.leader_policy.action = {0.25, -0.5};
@@ -945,9 +947,9 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  // 32 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
+  // 33 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
   // keys by hand and 27 through pointers, 19 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 32 + 4 + 5 + 27 + 19 + 7 + 16 + 21);
+  EXPECT_EQ(index, 33 + 4 + 5 + 27 + 19 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

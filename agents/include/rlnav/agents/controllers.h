@@ -2,6 +2,8 @@
 // baselines for `rlnav eval` and scripted leaders for the follower env.
 #pragma once
 
+#include <memory>
+
 #include "rlnav/env/gym.h"
 
 namespace rlnav::agents {
@@ -87,6 +89,23 @@ class FollowerController final : public Policy {
 
  private:
   FollowerControllerConfig config_;
+};
+
+/// A start schedule around another policy: zero action ([0, 0]) for the first `hold_steps` control
+/// steps of every episode, then `inner`. A leader at rest stays at rest while its followers close
+/// in on their slots (the triangle's thesis spawn starts them 4.5 m behind). `inner` is reset at
+/// every episode start and only sees the steps it acts on.
+class HoldPolicy final : public Policy {
+ public:
+  /// Throws std::invalid_argument if `inner` is null or hold_steps < 0.
+  HoldPolicy(std::unique_ptr<Policy> inner, int hold_steps);
+  void Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) override;
+  void Reset() override;
+
+ private:
+  std::unique_ptr<Policy> inner_;
+  int hold_steps_;
+  int step_ = 0;
 };
 
 }  // namespace rlnav::agents

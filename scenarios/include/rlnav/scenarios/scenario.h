@@ -71,6 +71,9 @@ struct LeaderPolicySpec {
   Eigen::Vector2d action{0.0, 0.0};  ///< constant: [a_F, a_T], each in [-1, 1]
   /// model: the policy file, as resolved by ResolveModelPath
   std::filesystem::path model;
+  /// Control steps the leader stands still at the start of every episode (any kind; a formation
+  /// schedule, agents::HoldPolicy), 0..600.
+  int hold_steps = 0;
 };
 
 /// The agent `rlnav train` trains (Section 3.3, Table 4.3): the algorithm and the hyper-parameters
