@@ -77,23 +77,30 @@ NamedPolicy BestAvailablePolicy(const Env& env) {
 }
 
 NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim) {
-  for (const char* algorithm : {"sac", "td3", "ddpg"}) {
-    std::string file(env_name);
-    file += "_";
-    file += algorithm;
-    file += ".policy";
-    const fs::path path = ModelDirectory() / file;
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) continue;
-    try {
-      return {LoadSized(path, observation_dim, "--policy"), file};
-    } catch (const UsageError&) {
-      continue;  // trained for another observation (e.g. another encoder): not a fit
+  // A formation's followers take a shipped formation follower first, else the follower's.
+  std::vector<std::string_view> prefixes{env_name};
+  if (env_name == "formation") prefixes.push_back("follower");
+  for (std::string_view prefix : prefixes) {
+    for (const char* algorithm : {"sac", "td3", "ddpg"}) {
+      std::string file(prefix);
+      file += "_";
+      file += algorithm;
+      file += ".policy";
+      const fs::path path = ModelDirectory() / file;
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec)) continue;
+      try {
+        return {LoadSized(path, observation_dim, "--policy"), file};
+      } catch (const UsageError&) {
+        continue;  // trained for another observation (e.g. another encoder): not a fit
+      }
     }
   }
   const std::string_view kind = env_name;
   if (kind == "leader") return {std::make_unique<agents::ApfController>(), "apf"};
-  if (kind == "follower") return {std::make_unique<agents::FollowerController>(), "follow"};
+  if (kind == "follower" || kind == "formation") {
+    return {std::make_unique<agents::FollowerController>(), "follow"};
+  }
   return {std::make_unique<agents::GoToGoalController>(), "go-to-goal"};
 }
 

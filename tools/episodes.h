@@ -48,8 +48,9 @@ NamedPolicy MakeNamedPolicy(const std::string& name, int observation_dim,
 /// the classical controller of the env (navigation: go-to-goal, leader: apf, follower: follow).
 NamedPolicy BestAvailablePolicy(const Env& env);
 
-/// The same for an env called `env_name` ("navigation", "leader", "follower") whose agents observe
-/// `observation_dim` values: what drives each follower of a formation ("follower").
+/// The same for an env called `env_name` ("navigation", "leader", "follower", "formation") whose
+/// agents observe `observation_dim` values. "formation" (what drives each follower of a formation)
+/// looks for formation_<algo>.policy first, then follower_<algo>.policy, else `follow`.
 NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim);
 
 /// Called after every step with the observation the action was chosen from, the action and the

@@ -106,7 +106,7 @@ void RunRun(const RunOptions& o) {
     formation_env = MakeFormationEnv(scenario);
     const int observation_dim = static_cast<int>(formation_env->observation_space().size());
     for (int i = 0; i < formation_env->num_agents(); ++i) {
-      policies.push_back(o.policy.empty() ? BestAvailablePolicy("follower", observation_dim)
+      policies.push_back(o.policy.empty() ? BestAvailablePolicy("formation", observation_dim)
                                           : MakeNamedPolicy(o.policy, observation_dim));
     }
   } else {
