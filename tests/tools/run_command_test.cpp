@@ -146,8 +146,8 @@ TEST_F(RunCommandTest, DefaultOutputIsATimeStampedRunDirectory) {
   EXPECT_EQ(name[15 + 8], '-') << name;
   EXPECT_TRUE(fs::exists(dir_ / "runs" / name / "metrics.json"));
   EXPECT_FALSE(fs::exists(dir_ / "runs" / name / "trajectory.png"));  // --no-images
-  // No shipped follower model: the follower's classical controller is the best available.
-  EXPECT_NE(run.out.find("| follow (follower) |"), std::string::npos) << run.out;
+  // The shipped follower model (models/follower_sac.policy) is the best available.
+  EXPECT_NE(run.out.find("| follower_sac.policy (follower) |"), std::string::npos) << run.out;
 }
 
 TEST_F(RunCommandTest, NavigationUsesTheShippedModelAndTheFixedStarts) {
@@ -237,8 +237,9 @@ TEST_F(RunCommandTest, FormationRunsEveryFollowerAndWritesOneMetricsFilePerFollo
     EXPECT_NEAR(m.reward_mean, reward, 1e-9 * (1.0 + std::abs(reward))) << name;
   }
   const std::string table = ReadTextFile(out / "metrics.md");
-  EXPECT_NE(table.find("| follow (follower_1) | 2 |"), std::string::npos) << table;
-  EXPECT_NE(table.find("| follow (follower_2) | 2 |"), std::string::npos) << table;
+  // Each follower runs its own instance of the shipped follower (no formation model shipped).
+  EXPECT_NE(table.find("| follower_sac.policy (follower_1) | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| follower_sac.policy (follower_2) | 2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("(leader, env-driven) | 2 |"), std::string::npos) << table;
   EXPECT_EQ(render::ReadImage(out / "trajectory.png").width, 1200);
 
