@@ -1,10 +1,14 @@
 #include "rlnav/io/file_io.h"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <charconv>
+#include <climits>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -16,14 +20,29 @@
 namespace rlnav {
 namespace {
 
+namespace fs = std::filesystem;
+
 [[noreturn]] void ThrowErrno(int error, const std::string& what) {
   throw std::system_error(error, std::generic_category(), what);
+}
+
+fs::path DirectoryOf(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
+const char* FileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  return "an unusual file";
 }
 
 // Closes the descriptor and removes the temporary unless released (after the rename succeeded).
 class TempFile {
  public:
-  TempFile(int fd, std::filesystem::path path) : fd_(fd), path_(std::move(path)) {}
+  TempFile(int fd, fs::path path) : fd_(fd), path_(std::move(path)) {}
   ~TempFile() {
     if (fd_ >= 0) ::close(fd_);
     if (!released_) ::unlink(path_.c_str());
@@ -32,7 +51,7 @@ class TempFile {
   TempFile& operator=(const TempFile&) = delete;
 
   int fd() const { return fd_; }
-  const std::filesystem::path& path() const { return path_; }
+  const fs::path& path() const { return path_; }
   int Close() {
     const int rc = ::close(fd_);
     fd_ = -1;
@@ -42,15 +61,68 @@ class TempFile {
 
  private:
   int fd_;
-  std::filesystem::path path_;
+  fs::path path_;
   bool released_ = false;
 };
 
+// Makes a rename in `dir` durable; not every file system supports fsync on a directory.
+void SyncDirectory(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// Flushes, closes and renames `file` onto `target` (already resolved); `shown` names the output
+// in messages as the caller gave it.
+void Commit(TempFile& file, const fs::path& target, const fs::path& shown) {
+  if (::fsync(file.fd()) != 0) ThrowErrno(errno, "cannot write " + shown.string());
+  if (file.Close() != 0) ThrowErrno(errno, "cannot write " + shown.string());
+  if (::rename(file.path().c_str(), target.c_str()) != 0) {
+    ThrowErrno(errno, "cannot rename " + file.path().string() + " to " + target.string());
+  }
+  file.Release();
+  SyncDirectory(DirectoryOf(target));
+}
+
+// The process id and counter of a TemporarySibling name, or false for any other name.
+bool ParseTemporaryName(const std::string& name, long* pid) {
+  if (name.size() < 2 || name.front() != '.') return false;
+  std::string_view rest(name);
+  std::size_t tmp = rest.rfind(".tmp");
+  if (tmp == std::string_view::npos) return false;
+  const std::string_view suffix = rest.substr(tmp + 4);
+  if (!suffix.empty() && (suffix.front() != '.' || suffix.find('.', 1) != std::string_view::npos ||
+                          suffix.size() < 2)) {
+    return false;
+  }
+  rest = rest.substr(0, tmp);  // ".<file name>.<pid>.<n>"
+  long fields[2] = {0, 0};
+  for (long& field : fields) {
+    const std::size_t dot = rest.rfind('.');
+    if (dot == std::string_view::npos || dot + 1 == rest.size()) return false;
+    const std::string_view digits = rest.substr(dot + 1);
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), field);
+    if (ec != std::errc() || end != digits.data() + digits.size() || field < 0) return false;
+    rest = rest.substr(0, dot);
+  }
+  if (rest.size() < 2) return false;  // "." and a file name
+  *pid = fields[1];
+  return *pid > 0;
+}
+
+bool ProcessRuns(long pid) {
+  if (pid == static_cast<long>(::getpid())) return true;
+  if (pid > INT_MAX) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
 }  // namespace
 
-std::string ReadTextFile(const std::filesystem::path& path) {
+std::string ReadTextFile(const fs::path& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
+  if (fs::is_directory(path, ec)) {
     throw InputError({path.string()}, "", "cannot read file: is a directory");
   }
   std::ifstream in(path, std::ios::binary);
@@ -65,46 +137,109 @@ std::string ReadTextFile(const std::filesystem::path& path) {
   return std::move(buffer).str();
 }
 
-void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents) {
-  // A process-wide counter and the pid make the temporary name unique among concurrent writers;
-  // O_EXCL guarantees it. The temporary lives beside the target so that rename(2) is atomic.
+fs::path ResolveOutputPath(const fs::path& path) {
+  if (path.empty()) throw InputError({}, "", "expected an output file name, got an empty path");
+  fs::path p = path;
+  for (int links = 0; links <= 40; ++links) {
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0) {
+      if (errno == ENOENT) return p;  // a new file (or a dangling link's target)
+      ThrowErrno(errno, "cannot write " + path.string());
+    }
+    if (S_ISREG(st.st_mode)) return p;
+    if (!S_ISLNK(st.st_mode)) {
+      std::string detail = "is ";
+      detail += FileKind(st.st_mode);
+      if (p != path) detail += " (the target of the link, " + p.string() + ")";
+      detail += ", not a regular file; refusing to replace it";
+      throw InputError({path.string()}, "", detail);
+    }
+    std::string target(static_cast<std::size_t>(PATH_MAX), '\0');
+    const ssize_t n = ::readlink(p.c_str(), target.data(), target.size());
+    if (n < 0) ThrowErrno(errno, "cannot read the link " + p.string());
+    target.resize(static_cast<std::size_t>(n));
+    // /dev/stdout and /dev/fd/N lead to /proc/self/fd/N: an open file of this process (a
+    // terminal, a pipe, or a shell redirection's file, which a rename would unlink under it).
+    if (target.starts_with("/proc/")) {
+      throw InputError({path.string()}, "",
+                       "is a link to an open file descriptor (" + target +
+                           "), not a regular file; refusing to replace it (name a file instead)");
+    }
+    const fs::path next(target);
+    p = next.is_absolute() ? next : DirectoryOf(p) / next;
+  }
+  throw InputError({path.string()}, "", "too many levels of symbolic links");
+}
+
+fs::path TemporarySibling(const fs::path& path, std::string_view suffix) {
+  // A process-wide counter and the pid make the name unique among concurrent writers.
   static std::atomic<unsigned> counter{0};
-  const std::filesystem::path dir =
-      path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  std::string name = ".";
+  name += path.filename().string();
+  name += '.';
+  name += std::to_string(::getpid());
+  name += '.';
+  name += std::to_string(counter.fetch_add(1));
+  name += ".tmp";
+  name += suffix;
+  return DirectoryOf(path) / name;
+}
+
+void WriteFileAtomically(const fs::path& path, std::string_view contents) {
+  const fs::path target = ResolveOutputPath(path);
+  // The temporary lives beside the target so that rename(2) is atomic; O_EXCL guarantees that
+  // no other writer's file is reused.
   int fd = -1;
-  std::filesystem::path temp;
+  fs::path temp;
   for (int attempt = 0; fd < 0; ++attempt) {
-    std::string name = ".";
-    name += path.filename().string();
-    name += '.';
-    name += std::to_string(::getpid());
-    name += '.';
-    name += std::to_string(counter.fetch_add(1));
-    name += ".tmp";
-    temp = dir / name;
+    temp = TemporarySibling(target);
     fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 && (errno != EEXIST || attempt > 100)) {
       ThrowErrno(errno, "cannot write " + path.string() + ": cannot create " + temp.string());
     }
   }
   TempFile file(fd, temp);
+  struct stat st {};
+  if (::stat(target.c_str(), &st) == 0 && ::fchmod(file.fd(), st.st_mode & 07777) != 0) {
+    ThrowErrno(errno, "cannot write " + path.string() + ": cannot set the permissions");
+  }
   const char* data = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {
     const ssize_t n = ::write(file.fd(), data, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      ThrowErrno(errno, "cannot write " + temp.string());
+      ThrowErrno(errno, "cannot write " + path.string());
     }
     data += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(file.fd()) != 0) ThrowErrno(errno, "cannot flush " + temp.string());
-  if (file.Close() != 0) ThrowErrno(errno, "cannot close " + temp.string());
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    ThrowErrno(errno, "cannot rename " + temp.string() + " to " + path.string());
+  Commit(file, target, path);
+}
+
+void CommitTemporaryFile(const fs::path& temp, const fs::path& path) {
+  const int fd = ::open(temp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int error = errno;
+    ::unlink(temp.c_str());
+    ThrowErrno(error, "cannot write " + path.string() + ": cannot reopen " + temp.string());
   }
-  file.Release();
+  TempFile file(fd, temp);
+  Commit(file, ResolveOutputPath(path), path);
+}
+
+int RemoveStaleTemporaries(const fs::path& dir) {
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec);
+  if (ec) return 0;
+  int removed = 0;
+  for (const fs::directory_entry& entry : it) {
+    long pid = 0;
+    if (!ParseTemporaryName(entry.path().filename().string(), &pid)) continue;
+    if (!entry.is_regular_file(ec) || ProcessRuns(pid)) continue;
+    if (fs::remove(entry.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 }  // namespace rlnav

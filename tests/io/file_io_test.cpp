@@ -1,9 +1,16 @@
 #include "rlnav/io/file_io.h"
 
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -66,11 +73,154 @@ TEST_F(FileIoTest, MissingDirectoryThrowsAndLeavesNothing) {
   EXPECT_EQ(EntriesInDir(), 0);
 }
 
-TEST_F(FileIoTest, RenameOntoADirectoryFailsAndRemovesTheTemporary) {
+TEST_F(FileIoTest, ADirectoryIsRefusedAndLeftAlone) {
   fs::create_directories(dir_ / "target" / "child");
-  EXPECT_THROW(WriteFileAtomically(dir_ / "target", "x"), std::system_error);
+  try {
+    WriteFileAtomically(dir_ / "target", "x");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir_ / "target").string() +
+                                         ": is a directory, not a regular file; refusing to "
+                                         "replace it");
+  }
   EXPECT_EQ(EntriesInDir(), 1);  // only the directory itself
-  EXPECT_TRUE(fs::is_directory(dir_ / "target"));
+  EXPECT_TRUE(fs::is_directory(dir_ / "target" / "child"));
+}
+
+// Issue 14 item 1: `--out L` with L a symlink, a FIFO or a device turned it into a regular file.
+TEST_F(FileIoTest, WritesThroughASymlinkAndKeepsTheLink) {
+  { std::ofstream(dir_ / "real.txt") << "old\n"; }
+  fs::create_symlink("real.txt", dir_ / "link.txt");
+  WriteFileAtomically(dir_ / "link.txt", "new\n");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "link.txt")));
+  EXPECT_EQ(fs::read_symlink(dir_ / "link.txt"), fs::path("real.txt"));
+  EXPECT_EQ(ReadTextFile(dir_ / "real.txt"), "new\n");
+  EXPECT_EQ(EntriesInDir(), 2) << "a temporary file was left behind";
+}
+
+TEST_F(FileIoTest, ADanglingSymlinkCreatesItsTargetInTheLinksDirectory) {
+  fs::create_directories(dir_ / "sub");
+  fs::create_symlink("new.txt", dir_ / "sub" / "link.txt");  // relative to sub/
+  WriteFileAtomically(dir_ / "sub" / "link.txt", "x");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "sub" / "link.txt")));
+  EXPECT_EQ(ReadTextFile(dir_ / "sub" / "new.txt"), "x");
+}
+
+TEST_F(FileIoTest, AFifoIsRefusedAndLeftAlone) {
+  const fs::path fifo = dir_ / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    WriteFileAtomically(fifo, "x");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              fifo.string() + ": is a FIFO, not a regular file; refusing to replace it");
+  }
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo)));
+  EXPECT_EQ(EntriesInDir(), 1);
+}
+
+TEST_F(FileIoTest, ASymlinkToADeviceIsRefusedNamingTheTarget) {
+  fs::create_symlink("/dev/null", dir_ / "out");
+  try {
+    WriteFileAtomically(dir_ / "out", "x");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir_ / "out").string() +
+                                         ": is a character device (the target of the link, "
+                                         "/dev/null), not a regular file; refusing to replace it");
+  }
+  EXPECT_TRUE(fs::is_character_file(fs::status("/dev/null")));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "out")));
+}
+
+// `--out /dev/stdout`: a link to an open descriptor of this process, whatever it is open on (a
+// terminal, a pipe, or a redirection's file, which a rename would unlink under the shell).
+TEST_F(FileIoTest, ALinkToAFileDescriptorIsRefused) {
+  for (const char* path : {"/dev/stdout", "/dev/stderr"}) {
+    try {
+      WriteFileAtomically(path, "x");
+      FAIL() << "no error for " << path;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is a link to an open file descriptor (/proc/self/fd/"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST_F(FileIoTest, ALinkLoopIsRefused) {
+  fs::create_symlink("b", dir_ / "a");
+  fs::create_symlink("a", dir_ / "b");
+  EXPECT_THROW(WriteFileAtomically(dir_ / "a", "x"), InputError);
+  EXPECT_EQ(EntriesInDir(), 2);
+}
+
+TEST_F(FileIoTest, AnEmptyPathIsAnInputError) {
+  EXPECT_THROW(WriteFileAtomically("", "x"), InputError);
+}
+
+TEST_F(FileIoTest, AReplacedFileKeepsItsPermissions) {
+  { std::ofstream(dir_ / "secret.txt") << "old\n"; }
+  fs::permissions(dir_ / "secret.txt", fs::perms::owner_read | fs::perms::owner_write);
+  WriteFileAtomically(dir_ / "secret.txt", "new\n");
+  EXPECT_EQ(fs::status(dir_ / "secret.txt").permissions(),
+            fs::perms::owner_read | fs::perms::owner_write);
+}
+
+// Issue 14 item 3: a write that fails part-way (here: the file size limit, as a full disk would)
+// is an error with the reason, the old file is untouched and no temporary is left.
+TEST_F(FileIoTest, AFailedWriteNamesTheReasonAndKeepsTheOldFile) {
+  { std::ofstream(dir_ / "out.txt") << "old\n"; }
+  struct rlimit old_limit {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  void (*old_handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit limit = old_limit;
+  limit.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  std::string error;
+  try {
+    WriteFileAtomically(dir_ / "out.txt", std::string(100000, 'x'));
+  } catch (const std::system_error& e) {
+    error = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old_limit);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(error, "cannot write " + (dir_ / "out.txt").string() + ": File too large");
+  EXPECT_EQ(ReadTextFile(dir_ / "out.txt"), "old\n");
+  EXPECT_EQ(EntriesInDir(), 1) << "a temporary file was left behind";
+}
+
+TEST_F(FileIoTest, TemporarySiblingsAreHiddenUniqueAndKeepASuffix) {
+  const fs::path a = TemporarySibling(dir_ / "video.avi", ".avi");
+  const fs::path b = TemporarySibling(dir_ / "video.avi", ".avi");
+  EXPECT_NE(a, b);
+  EXPECT_EQ(a.parent_path(), dir_);
+  EXPECT_EQ(a.extension(), ".avi");
+  EXPECT_TRUE(a.filename().string().starts_with(".video.avi." + std::to_string(::getpid()) + "."))
+      << a;
+}
+
+// Issue 14 item 7: SIGKILL leaves the temporary of an atomic write; the next start removes it.
+TEST_F(FileIoTest, RemovesTheTemporariesOfDeadWritersOnly) {
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // a pid that no longer runs
+  const std::string dead = std::to_string(child);
+  const std::string alive = std::to_string(::getpid());
+  for (const std::string& name : std::vector<std::string>{
+           ".checkpoint.rlckpt." + dead + ".0.tmp", ".video.avi." + dead + ".3.tmp.avi",
+           ".metrics.json." + alive + ".1.tmp", "notes.tmp", ".hidden", ".x." + dead + ".tmp",
+           "checkpoint.rlckpt"}) {
+    std::ofstream(dir_ / name) << "x";
+  }
+  EXPECT_EQ(RemoveStaleTemporaries(dir_), 2);
+  EXPECT_FALSE(fs::exists(dir_ / (".checkpoint.rlckpt." + dead + ".0.tmp")));
+  EXPECT_FALSE(fs::exists(dir_ / (".video.avi." + dead + ".3.tmp.avi")));
+  EXPECT_TRUE(fs::exists(dir_ / (".metrics.json." + alive + ".1.tmp")));
+  EXPECT_EQ(EntriesInDir(), 5);
+  EXPECT_EQ(RemoveStaleTemporaries(dir_ / "missing"), 0);
 }
 
 TEST_F(FileIoTest, ReadingAMissingFileIsAnInputError) {

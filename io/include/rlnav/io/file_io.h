@@ -1,4 +1,5 @@
-// Whole-file input and atomic output shared by the loaders and the command-line tools.
+// Whole-file input and atomic output shared by the loaders, the writers of every module and the
+// command-line tools.
 #pragma once
 
 #include <filesystem>
@@ -11,10 +12,36 @@ namespace rlnav {
 /// <reason>") if it does not exist, is a directory or cannot be read.
 std::string ReadTextFile(const std::filesystem::path& path);
 
+/// Where an atomic write of `path` goes: `path` itself if it does not exist or is a regular file;
+/// for a symbolic link (or a chain of them, at most 40) the file it finally names, so that the
+/// write replaces the link's target and keeps the link. Throws InputError ("<path>: is a FIFO,
+/// not a regular file; refusing to replace it") for a directory, FIFO, socket or device node, for a
+/// link into /proc (/dev/stdout, /dev/fd/N: a file this process has open) and for a link loop.
+std::filesystem::path ResolveOutputPath(const std::filesystem::path& path);
+
+/// A fresh name beside `path` for a temporary that will be renamed onto it:
+/// ".<file name>.<pid>.<n>.tmp<suffix>" (`suffix` is for writers that pick a format by the
+/// extension, e.g. ".avi"). RemoveStaleTemporaries recognises these names.
+std::filesystem::path TemporarySibling(const std::filesystem::path& path,
+                                       std::string_view suffix = "");
+
 /// Writes `contents` to `path` so that readers see either the old file or the complete new one:
-/// the bytes go to a fresh temporary file in the same directory, are flushed to disk, and the
-/// temporary is renamed over `path`. Throws std::system_error naming the path on failure, leaving
-/// no temporary behind.
+/// the bytes go to a fresh temporary file (TemporarySibling) in the directory of
+/// ResolveOutputPath(path), every write is checked, the file is flushed to disk and renamed over
+/// the target, and the directory is flushed. A replaced file keeps its permission bits. Throws
+/// InputError as ResolveOutputPath, and std::system_error naming the path and the reason ("No
+/// space left on device") on failure, leaving no temporary behind and the old file untouched.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents);
+
+/// Completes a temporary a third-party writer filled (a video encoder): flushes `temp` to disk,
+/// renames it onto ResolveOutputPath(path) and flushes the directory. `temp` must be in the
+/// target's directory (TemporarySibling of the resolved path). Throws as WriteFileAtomically and
+/// removes `temp` on failure.
+void CommitTemporaryFile(const std::filesystem::path& temp, const std::filesystem::path& path);
+
+/// Removes the temporaries (TemporarySibling names) in `dir` whose writer process no longer runs
+/// (killed before it could rename or remove them), and returns how many it removed. Temporaries
+/// of live processes are left alone; a missing directory removes nothing.
+int RemoveStaleTemporaries(const std::filesystem::path& dir);
 
 }  // namespace rlnav
