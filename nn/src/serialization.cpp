@@ -1,9 +1,5 @@
 #include "rlnav/nn/serialization.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <array>
 #include <bit>
 #include <cerrno>
@@ -11,10 +7,13 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
 #include "check.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav::nn {
 namespace {
@@ -67,45 +66,14 @@ std::string Errno() {
   return std::strerror(errno);
 }
 
-// Writes all bytes to a temporary file beside `path`, fsyncs it and renames it over `path`.
+// io's atomic writer (temporary beside the target, every write checked, fsync, rename); its
+// I/O errors become SerializationErrors, a refused target (a FIFO, a device) stays an InputError.
 void WriteAtomically(const std::filesystem::path& path, const std::vector<unsigned char>& bytes) {
-  std::string temp = path.string() + ".tmp.XXXXXX";
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0)
-    Fail("SaveParameters", path, "cannot create temporary file '" + temp + "': " + Errno());
-  auto fail = [&](const std::string& what) {
-    const std::string reason = what + ": " + Errno();
-    ::close(fd);
-    ::unlink(temp.c_str());
-    Fail("SaveParameters", path, reason);
-  };
-  if (::fchmod(fd, 0644) != 0) fail("cannot set permissions of '" + temp + "'");
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("write to '" + temp + "' failed");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail("fsync of '" + temp + "' failed");
-  if (::close(fd) != 0) {
-    const std::string reason = "close of '" + temp + "' failed: " + Errno();
-    ::unlink(temp.c_str());
-    Fail("SaveParameters", path, reason);
-  }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const std::string reason = "rename of '" + temp + "' failed: " + Errno();
-    ::unlink(temp.c_str());
-    Fail("SaveParameters", path, reason);
-  }
-  // Make the rename itself durable; not every file system supports fsync on a directory.
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
+  try {
+    WriteFileAtomically(
+        path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const std::system_error& e) {
+    Fail("SaveParameters", path, e.what());
   }
 }
 

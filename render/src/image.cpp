@@ -1,17 +1,15 @@
 #include "rlnav/render/image.h"
 
-#include <atomic>
-#include <fstream>
 #include <stdexcept>
 #include <string>
-
-#include <unistd.h>
+#include <string_view>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "files.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav::render {
 
@@ -34,19 +32,6 @@ void RequireWritableTarget(const std::filesystem::path& path) {
   if (!std::filesystem::is_directory(dir)) {
     throw std::invalid_argument("output directory '" + dir.string() + "' does not exist");
   }
-}
-
-std::filesystem::path TempSibling(const std::filesystem::path& path) {
-  static std::atomic<unsigned> counter{0};
-  // Built by appending: GCC 12 warns falsely (-Wrestrict) on a chain of operator+ here.
-  std::string name(".");
-  name.append(path.stem().string());
-  name.append(".tmp-");
-  name.append(std::to_string(::getpid()));
-  name.append("-");
-  name.append(std::to_string(counter++));
-  name.append(path.extension().string());
-  return path.parent_path() / name;
 }
 
 }  // namespace internal
@@ -72,18 +57,8 @@ std::vector<std::uint8_t> EncodePng(const Image& image) {
 void WritePng(const Image& image, const std::filesystem::path& path) {
   internal::RequireWritableTarget(path);
   const std::vector<std::uint8_t> bytes = EncodePng(image);
-  const std::filesystem::path tmp = internal::TempSibling(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("writing '" + tmp.string() + "' failed");
-    }
-  }
-  std::filesystem::rename(tmp, path);
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 Image ReadImage(const std::filesystem::path& path) {

@@ -1,16 +1,24 @@
 #include "rlnav/render/video.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <opencv2/videoio.hpp>
 
 #include "axes.h"
 #include "canvas.h"
 #include "files.h"
+#include "rlnav/io/file_io.h"
 #include "rlnav/render/plots.h"
 #include "scene_internal.h"
 #include "world.h"
@@ -19,8 +27,10 @@ namespace rlnav::render {
 namespace {
 
 void ValidateOptions(const VideoOptions& o) {
-  if (!(o.fps > 0) || !std::isfinite(o.fps)) {
-    throw std::invalid_argument("VideoOptions.fps must be positive, got " + std::to_string(o.fps));
+  if (!(o.fps > 0 && o.fps <= kMaxVideoFps)) {
+    throw std::invalid_argument(
+        "VideoOptions.fps: expected 0 < fps <= " + std::to_string(static_cast<int>(kMaxVideoFps)) +
+        ", got " + std::to_string(o.fps));
   }
   if (!(o.playback_speed > 0) || !std::isfinite(o.playback_speed)) {
     throw std::invalid_argument("VideoOptions.playback_speed must be positive, got " +
@@ -42,6 +52,60 @@ double FrameStep(const VideoOptions& o) {
   return o.playback_speed / o.fps;
 }
 
+// OpenCV's writer does not report failed writes (a full disk leaves a truncated file), so the
+// reason is asked of the file system: writes and flushes 1 MiB beside `path` and returns the
+// error it meets ("No space left on device"), or "" if the probe succeeds.
+std::string WriteProbeError(const std::filesystem::path& path) {
+  const std::filesystem::path probe = TemporarySibling(path, ".probe");
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) return std::strerror(errno);
+  std::string error;
+  const std::vector<char> block(1 << 16, 0);
+  for (int i = 0; i < 16 && error.empty(); ++i) {
+    std::size_t done = 0;
+    while (done < block.size()) {
+      const ssize_t n = ::write(fd, block.data() + done, block.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        error = std::strerror(errno);
+        break;
+      }
+      done += static_cast<std::size_t>(n);
+    }
+  }
+  if (error.empty() && ::fsync(fd) != 0) error = std::strerror(errno);
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return error;
+}
+
+// Removes the temporary unless the video was committed.
+class TempVideo {
+ public:
+  explicit TempVideo(std::filesystem::path path) : path_(std::move(path)) {}
+  ~TempVideo() {
+    if (!committed_) ::unlink(path_.c_str());
+  }
+  TempVideo(const TempVideo&) = delete;
+  TempVideo& operator=(const TempVideo&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  void Committed() { committed_ = true; }
+
+ private:
+  std::filesystem::path path_;
+  bool committed_ = false;
+};
+
+// Decodes `file` and returns its number of frames (0 if it cannot be opened).
+int CountFrames(const std::filesystem::path& file) {
+  cv::VideoCapture capture(file.string(), cv::CAP_FFMPEG);
+  if (!capture.isOpened()) return 0;
+  int frames = 0;
+  while (capture.grab())
+    ++frames;
+  return frames;
+}
+
 }  // namespace
 
 int VideoFrameCount(const Scene& scene, const VideoOptions& options) {
@@ -49,7 +113,13 @@ int VideoFrameCount(const Scene& scene, const VideoOptions& options) {
   internal::ValidateScene(scene);
   const Eigen::Vector2d span = internal::TimeSpan(scene);
   // A small tolerance so that a span of exactly k frame steps gives k + 1 frames.
-  return int(std::floor((span.y() - span.x()) / FrameStep(options) + 1e-9)) + 1;
+  const double frames = std::floor((span.y() - span.x()) / FrameStep(options) + 1e-9) + 1.0;
+  if (!(frames <= kMaxVideoFrames)) {
+    throw std::invalid_argument("video: expected at most " + std::to_string(kMaxVideoFrames) +
+                                " frames, got " + std::to_string(frames) +
+                                " (lower the fps or raise the playback speed)");
+  }
+  return static_cast<int>(frames);
 }
 
 VideoInfo WriteEpisodeVideo(const Scene& scene, const std::filesystem::path& path,
@@ -97,18 +167,21 @@ VideoInfo WriteEpisodeVideo(const Scene& scene, const std::filesystem::path& pat
   internal::DrawTitle(base, scene.title, style, m);
   internal::DrawLegend(base, items, L.legend, L.legend_x, L.legend_y, style, m);
 
-  const std::filesystem::path tmp = internal::TempSibling(path);
+  // The encoder writes a temporary beside the (link-resolved) target; it is renamed into place
+  // only after it has been read back whole.
+  const std::filesystem::path target = ResolveOutputPath(path);
+  TempVideo tmp(TemporarySibling(target, ext));
   cv::VideoWriter writer;
   for (int fourcc : codecs) {
-    if (writer.open(tmp.string(), cv::CAP_FFMPEG, fourcc, options.fps,
+    if (writer.open(tmp.path().string(), cv::CAP_FFMPEG, fourcc, options.fps,
                     cv::Size(m.width, m.height))) {
       break;
     }
   }
   if (!writer.isOpened()) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("no video encoder available for '" + path.string() + "'");
+    const std::string reason = WriteProbeError(target);
+    throw std::runtime_error("cannot write '" + path.string() +
+                             "': " + (reason.empty() ? "no video encoder available" : reason));
   }
 
   const Eigen::Vector2d span = internal::TimeSpan(scene);
@@ -143,7 +216,17 @@ VideoInfo WriteEpisodeVideo(const Scene& scene, const std::filesystem::path& pat
     writer.write(frame.mat());
   }
   writer.release();
-  std::filesystem::rename(tmp, path);
+  const int written = CountFrames(tmp.path());
+  if (written != frames) {
+    const std::string reason = WriteProbeError(target);
+    throw std::runtime_error(
+        "cannot write '" + path.string() +
+        "': " + (reason.empty() ? "the video encoder" : reason + "; the encoder") +
+        " left a file with " + std::to_string(written) + " of the " + std::to_string(frames) +
+        " frames readable; nothing was written under the final name");
+  }
+  CommitTemporaryFile(tmp.path(), path);
+  tmp.Committed();
   return {frames, span.y() - span.x()};
 }
 

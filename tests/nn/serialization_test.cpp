@@ -1,5 +1,6 @@
 #include "rlnav/nn/serialization.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -150,9 +152,27 @@ TEST_F(SerializationTest, SaveIntoAMissingDirectoryNamesTheFile) {
     Save(MakeNet<float>(9), path_);
     FAIL() << "expected SerializationError";
   } catch (const SerializationError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot create temporary file"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cannot create"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find(path_.string()), std::string::npos);
   }
+}
+
+// Issue 14 item 1 (`train --model L`, `encoder train --out L`): a link's target is replaced and the
+// link kept; a FIFO or a device is refused as bad input and left as it is.
+TEST_F(SerializationTest, SaveWritesThroughALinkAndRefusesNonRegularFiles) {
+  fs::create_symlink("net.rlnn", dir_ / "link.rlnn");
+  Save(MakeNet<float>(12), dir_ / "link.rlnn");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "link.rlnn")));
+  Sequential<float> net = MakeNet<float>(13);
+  Load(net, path_);
+  EXPECT_EQ(net.parameters()[0]->value, MakeNet<float>(12).parameters()[0]->value);
+
+  ASSERT_EQ(::mkfifo((dir_ / "pipe").c_str(), 0600), 0);
+  EXPECT_THROW(Save(MakeNet<float>(12), dir_ / "pipe"), std::invalid_argument);
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(dir_ / "pipe")));
+  EXPECT_THROW(Save(MakeNet<float>(12), "/dev/null"), std::invalid_argument);
+  EXPECT_TRUE(fs::is_character_file(fs::status("/dev/null")));
 }
 
 TEST_F(SerializationTest, MissingFileIsAnError) {

@@ -1,6 +1,12 @@
 #include "rlnav/render/image.h"
 
+#include <sys/resource.h>
+
+#include <csignal>
+#include <filesystem>
 #include <stdexcept>
+#include <string>
+#include <system_error>
 
 #include <gtest/gtest.h>
 
@@ -59,6 +65,41 @@ TEST(Image, BadInputIsRejectedWithAReason) {
     EXPECT_NE(std::string(e.what()).find("nonexistent_dir_rlnav"), std::string::npos);
   }
   EXPECT_THROW(ReadImage("/nonexistent_dir_rlnav/x.png"), std::invalid_argument);
+}
+
+// Issue 14 items 1 and 3: PNGs go through io's atomic writer: a failed write names its reason
+// (here the file size limit, as a full disk would) and keeps the old file; a link's target is
+// replaced; a device is refused.
+TEST(Image, AFailedWriteNamesTheReasonAndKeepsTheOldImage) {
+  const auto dir = testing::FreshDir("image_full");
+  WritePng(Gradient(8, 8), dir / "g.png");
+  const Image old_image = ReadImage(dir / "g.png");
+  struct rlimit old_limit {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  void (*old_handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit limit = old_limit;
+  limit.rlim_cur = 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  std::string error;
+  try {
+    WritePng(Gradient(400, 300), dir / "g.png");  // ~20 KB
+  } catch (const std::system_error& e) {
+    error = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old_limit);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(error, "cannot write " + (dir / "g.png").string() + ": File too large");
+  EXPECT_EQ(ReadImage(dir / "g.png").rgb, old_image.rgb);
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir))
+    ++files;
+  EXPECT_EQ(files, 1);
+
+  std::filesystem::create_symlink("g.png", dir / "link.png");
+  WritePng(Gradient(40, 30), dir / "link.png");
+  EXPECT_TRUE(std::filesystem::is_symlink(std::filesystem::symlink_status(dir / "link.png")));
+  EXPECT_EQ(ReadImage(dir / "g.png").width, 40);
+  EXPECT_THROW(WritePng(Gradient(4, 4), "/dev/null"), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,5 +1,9 @@
 #include "rlnav/render/video.h"
 
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+#include <csignal>
 #include <stdexcept>
 #include <string>
 
@@ -96,6 +100,58 @@ TEST(Video, BadInputIsRejected) {
   EXPECT_THROW(VideoFrameCount(ShortEpisode(), fps), std::invalid_argument);
   EXPECT_THROW(WriteEpisodeVideo(Scene{}, dir / "ep.avi", Small()), std::invalid_argument);
   EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+// Issue 14 item 5: --fps 1e9 gave -2147483647 frames and "success".
+TEST(Video, FpsAndFrameCountAreBounded) {
+  VideoOptions o = Small();
+  o.fps = 1e9;
+  EXPECT_THROW(VideoFrameCount(ShortEpisode(), o), std::invalid_argument);
+  o.fps = kMaxVideoFps;
+  EXPECT_EQ(VideoFrameCount(ShortEpisode(), o), 481);  // 2 s at 240 fps, both ends
+  o.playback_speed = 1e-6;                             // 2 s of episode over 23 days of video
+  EXPECT_THROW(VideoFrameCount(ShortEpisode(), o), std::invalid_argument);
+}
+
+// Issue 14 item 3: OpenCV's writer ignores failed writes; on a full disk (here: the file size
+// limit, which fails writes the same way) the video is read back, found short, and nothing is left
+// under the final name or beside it.
+TEST(Video, AVideoThatCannotBeWrittenWholeIsAnErrorWithTheReason) {
+  const auto dir = testing::FreshDir("video_full");
+  struct rlimit old_limit {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  void (*old_handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit limit = old_limit;
+  limit.rlim_cur = 16 * 1024;  // a few frames of the ~500 KB video
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  std::string error;
+  try {
+    WriteEpisodeVideo(ShortEpisode(), dir / "ep.avi", Small());
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old_limit);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(error.find("cannot write '" + (dir / "ep.avi").string() + "': File too large"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find(" of the 21 frames readable; nothing was written under the final name"),
+            std::string::npos)
+      << error;
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+// Issue 14 item 1: the video goes to a link's target; a FIFO is refused.
+TEST(Video, WritesThroughALinkAndRefusesAFifo) {
+  const auto dir = testing::FreshDir("video_link");
+  std::filesystem::create_symlink("real.avi", dir / "link.avi");
+  WriteEpisodeVideo(ShortEpisode(), dir / "link.avi", Small());
+  EXPECT_TRUE(std::filesystem::is_symlink(std::filesystem::symlink_status(dir / "link.avi")));
+  ExpectFramesOfSize(dir / "real.avi", 21, 480, 360);
+  ASSERT_EQ(::mkfifo((dir / "pipe.avi").c_str(), 0600), 0);
+  EXPECT_THROW(WriteEpisodeVideo(ShortEpisode(), dir / "pipe.avi", Small()), std::invalid_argument);
+  EXPECT_TRUE(std::filesystem::is_fifo(std::filesystem::symlink_status(dir / "pipe.avi")));
+  EXPECT_EQ(RegularFiles(dir), 2);  // real.avi, and the link to it: no temporary
 }
 
 }  // namespace
