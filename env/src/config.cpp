@@ -15,6 +15,18 @@ namespace {
   throw std::invalid_argument(os.str());
 }
 
+// Upper bounds (docs/world_yaml.md): a control step longer than 1 s cannot be steered (a robot at
+// its 2 m/s limit crosses the thesis's 5 m workspace in 2.5 s); 1000 substeps is a 0.1 ms Bullet
+// step at 10 Hz, a hundred times finer than the thesis's, and keeps a step near 1 ms instead of
+// hanging; a scenario holds at most 100 obstacles, so further encoder rows could only be padding.
+constexpr double kMaxControlDt = 1.0;
+constexpr int kMaxSubsteps = 1000;
+constexpr int kMaxSensorRows = 100;
+
+[[noreturn]] void FailInteger(const std::string& field, const std::string& expected, long actual) {
+  throw std::invalid_argument(field + ": expected " + expected + ", got " + std::to_string(actual));
+}
+
 void RequirePositive(const std::string& field, double value) {
   if (!(std::isfinite(value) && value > 0.0)) Fail(field, "a finite value > 0", value);
 }
@@ -37,14 +49,19 @@ double WrapAngle(double angle) {
 }
 
 void Validate(const WorldConfig& config) {
-  RequirePositive("physics.control_dt", config.physics.control_dt);
-  if (config.physics.substeps < 1) {
-    Fail("physics.substeps", "an integer >= 1", config.physics.substeps);
+  if (!(config.physics.control_dt > 0.0 && config.physics.control_dt <= kMaxControlDt)) {
+    Fail("physics.control_dt", "0 < value <= 1 (s)", config.physics.control_dt);
+  }
+  if (config.physics.substeps < 1 || config.physics.substeps > kMaxSubsteps) {
+    FailInteger("physics.substeps", "an integer in [1, " + std::to_string(kMaxSubsteps) + "]",
+                config.physics.substeps);
   }
   RequirePositive("workspace.half_extent[0]", config.workspace.half_extent.x());
   RequirePositive("workspace.half_extent[1]", config.workspace.half_extent.y());
-  if (config.sensor.max_rows < 1)
-    Fail("sensor.max_rows", "an integer >= 1", config.sensor.max_rows);
+  if (config.sensor.max_rows < 1 || config.sensor.max_rows > kMaxSensorRows) {
+    FailInteger("sensor.max_rows", "an integer in [1, " + std::to_string(kMaxSensorRows) + "]",
+                config.sensor.max_rows);
+  }
   RequireFinite("sensor.pad_distance", config.sensor.pad_distance);
   if (!(config.sensor.range > 0.0)) Fail("sensor.range", "a value > 0", config.sensor.range);
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "rlnav/agents/agent.h"
@@ -16,6 +17,7 @@
 #include "rlnav/env/nearest_rows_encoder.h"
 #include "rlnav/io/input_error.h"
 #include "rlnav/scenarios/scenario.h"
+#include "scenario_fields.h"
 
 namespace rlnav {
 namespace {
@@ -209,12 +211,20 @@ void CheckAtLeast(const std::string& field, long value, long minimum) {
   }
 }
 
+void CheckAtMost(const std::string& field, long value, long maximum) {
+  if (value > maximum) {
+    Fail(field, "expected <= " + std::to_string(maximum) + ", got " + std::to_string(value));
+  }
+}
+
 // The fields every algorithm shares; `prefix` is e.g. "agent.sac.".
 template <class C>
 void CheckCommon(const C& c, const std::string& prefix) {
   if (c.hidden.empty()) Fail(prefix + "hidden", "expected at least one hidden layer, got none");
-  for (std::size_t i = 0; i < c.hidden.size(); ++i)
+  for (std::size_t i = 0; i < c.hidden.size(); ++i) {
     CheckAtLeast(prefix + "hidden[" + std::to_string(i) + "]", c.hidden[i], 1);
+    CheckAtMost(prefix + "hidden[" + std::to_string(i) + "]", c.hidden[i], kMaxHiddenSize);
+  }
   CheckPositive(prefix + "actor_learning_rate", c.actor_learning_rate);
   CheckPositive(prefix + "critic_learning_rate", c.critic_learning_rate);
   CheckPositive(prefix + "gradient_threshold", c.gradient_threshold);
@@ -273,15 +283,138 @@ void CheckTraining(const TrainingSpec& t) {
   CheckAtLeast("training.eval_episodes", c.eval_episodes, 1);
   CheckAtLeast("training.checkpoint_every", c.checkpoint_every, 0);
   CheckNonNegative("training.max_wall_seconds", c.max_wall_seconds);
+  CheckAtMost("training.replay_capacity", static_cast<long>(c.replay_capacity), kMaxReplayCapacity);
+  if (c.update_threads != 1 && c.update_threads != 2) {
+    Fail("training.update_threads", "expected 1 or 2, got " + std::to_string(c.update_threads));
+  }
   if (t.stop_score && !std::isfinite(*t.stop_score)) {
     Fail("training.stop_score", "expected a finite value, got " + Number(*t.stop_score));
   }
   if (t.average_window) CheckAtLeast("training.average_window", *t.average_window, 1);
 }
 
+void CheckRange(const std::string& field, double value, double low, double high,
+                const std::string& what = "") {
+  if (!(value >= low && value <= high)) {
+    Fail(field, "expected " + Number(low) + " <= value <= " + Number(high) + what + ", got " +
+                    Number(value));
+  }
+}
+
+void CheckFinite(const std::string& field, double value) {
+  if (!std::isfinite(value)) Fail(field, "expected a finite value, got " + Number(value));
+}
+
+// Every number and 2-vector of a field table must be finite (a NaN reward weight turns every
+// return into NaN, an infinite one every metric into inf); `prefix` is e.g. "config.reward.".
+template <class S, std::size_t N>
+void CheckFiniteFields(const std::array<internal::Field<S>, N>& fields, const S& value,
+                       const std::string& prefix, std::size_t first = 0) {
+  for (std::size_t i = first; i < N; ++i) {
+    const std::string field = prefix + std::string(fields[i].key);
+    std::visit(
+        [&](auto member) {
+          const auto& v = value.*member;
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, double>) {
+            CheckFinite(field, v);
+          } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
+            CheckFinite(field + "[0]", v.x());
+            CheckFinite(field + "[1]", v.y());
+          }
+        },
+        fields[i].member);
+  }
+}
+
+double SmallerHalfExtent(const WorldConfig& world) {
+  return std::min(world.workspace.half_extent.x(), world.workspace.half_extent.y());
+}
+
+// The start disc of navigation and leader is centred on the goal at the origin; it must lie
+// inside the workspace or starts are drawn outside it (start_radius: 100 in a 2.5 m world).
+void CheckStartDisc(const WorldConfig& world, double start_radius, double min_goal_distance,
+                    const std::string& prefix) {
+  const double bound = SmallerHalfExtent(world);
+  if (!(start_radius > 0.0 && start_radius < bound)) {
+    Fail(prefix + "start_radius",
+         "expected 0 < value < " + Number(bound) +
+             " (the smaller workspace.half_extent: starts are drawn in this disc), got " +
+             Number(start_radius));
+  }
+  // (The env itself requires start_radius > start_min_goal_distance, reported at start_radius.)
+  CheckNonNegative(prefix + "start_min_goal_distance", min_goal_distance);
+}
+
+void CheckMaxSteps(const std::string& field, int max_steps) {
+  CheckAtLeast(field, max_steps, 1);
+  CheckAtMost(field, max_steps, kMaxEpisodeSteps);
+}
+
+void CheckNavigation(const NavigationConfig& c) {
+  CheckMaxSteps("config.max_steps", c.max_steps);
+  CheckStartDisc(c.world, c.start_radius, c.start_min_goal_distance, "config.");
+  CheckFiniteFields(internal::kNavigationRewardFields, c.reward, "config.reward.");
+  CheckPositive("config.reward.goal_tolerance", c.reward.goal_tolerance);
+}
+
+// `prefix` is the path of the leader config ("config.", "config.leader.").
+void CheckLeaderRanges(const LeaderConfig& c, const std::string& prefix) {
+  CheckMaxSteps(prefix + "max_steps", c.max_steps);
+  CheckStartDisc(c.world, c.start_radius, c.start_min_goal_distance, prefix);
+  CheckNonNegative(prefix + "start_min_clearance", c.start_min_clearance);
+  CheckRange(prefix + "obstacle_jitter", c.obstacle_jitter, 0.0, SmallerHalfExtent(c.world),
+             " (the smaller workspace.half_extent)");
+  const std::string r = prefix + "reward.";
+  CheckFiniteFields(internal::kLeaderRewardFields, c.reward, r);
+  CheckPositive(r + "goal_tolerance", c.reward.goal_tolerance);
+  CheckPositive(r + "park_v", c.reward.park_v);
+  CheckPositive(r + "park_omega", c.reward.park_omega);
+  CheckNonNegative(r + "collision_distance", c.reward.collision_distance);
+  CheckPositive(r + "proximity_sigma", c.reward.proximity_sigma);
+  CheckNonNegative(r + "proximity_range", c.reward.proximity_range);
+}
+
+// `prefix`: "config." (follower) or "config.follower." (formation, which has no slot and step
+// limit of its own here).
+void CheckFollowerRanges(const FollowerConfig& c, const std::string& prefix, bool in_formation) {
+  if (!in_formation) CheckMaxSteps(prefix + "max_steps", c.max_steps);
+  CheckFiniteFields(internal::kFollowerFields, c, prefix,
+                    in_formation ? internal::kFollowerFieldsNotInFormation : 0);
+  const double bound = SmallerHalfExtent(c.leader.world);
+  CheckRange(prefix + "spawn_radius", c.spawn_radius, 0.0, bound,
+             " (the smaller workspace.half_extent)");
+  CheckRange(prefix + "spawn_heading_spread", c.spawn_heading_spread, 0.0, 3.141592653589793,
+             " (pi)");
+  CheckNonNegative(prefix + "spawn_min_clearance", c.spawn_min_clearance);
+  const std::string r = prefix + "reward.";
+  CheckFiniteFields(internal::kFollowerRewardFields, c.reward, r);
+  CheckPositive(r + "leader_tolerance", c.reward.leader_tolerance);
+  CheckPositive(r + "slot_tolerance", c.reward.slot_tolerance);
+  CheckPositive(r + "relative_bound", c.reward.relative_bound);
+  CheckNonNegative(r + "collision_distance", c.reward.collision_distance);
+  CheckPositive(r + "proximity_sigma", c.reward.proximity_sigma);
+  CheckNonNegative(r + "proximity_range", c.reward.proximity_range);
+  CheckNonNegative(r + "aligned_y", c.reward.aligned_y);
+}
+
+void CheckFormationRanges(const FormationConfig& c) {
+  CheckMaxSteps("config.max_steps", c.max_steps);
+  CheckFiniteFields(internal::kFormationFields, c, "config.");
+  CheckNonNegative("config.thesis_spawn_behind", c.thesis_spawn_behind);
+  CheckNonNegative("config.thesis_spawn_spacing", c.thesis_spawn_spacing);
+  CheckRange("config.thesis_spawn_heading_spread", c.thesis_spawn_heading_spread, 0.0,
+             3.141592653589793, " (pi)");
+  for (std::size_t i = 0; i < c.slots.size(); ++i) {
+    CheckFinite("config.slots[" + std::to_string(i) + "][0]", c.slots[i].x());
+    CheckFinite("config.slots[" + std::to_string(i) + "][1]", c.slots[i].y());
+  }
+}
+
 void CheckLeaderPart(const LeaderConfig& c, const std::string& prefix,
                      const std::shared_ptr<const ObservationEncoder>& encoder) {
   CheckWorld(c.world, prefix + "world");
+  CheckLeaderRanges(c, prefix);
   Under(prefix, "leader", [&] { LeaderEnv env(c, encoder); });
 }
 
@@ -289,6 +422,7 @@ void CheckEvaluation(const Scenario& s) {
   const EvaluationSpec& e = s.evaluation;
   if (e.episodes < 1)
     Fail("evaluation.episodes", "expected >= 1, got " + std::to_string(e.episodes));
+  CheckAtMost("evaluation.episodes", e.episodes, kMaxEvaluationEpisodes);
   const std::string episodes = " (episodes: " + std::to_string(e.episodes) + ")";
   if (!e.seeds.empty() && e.seeds.size() != static_cast<std::size_t>(e.episodes)) {
     Fail("evaluation.seeds",
@@ -299,19 +433,47 @@ void CheckEvaluation(const Scenario& s) {
     Fail("evaluation.starts",
          "expected one start per episode" + episodes + ", got " + std::to_string(e.starts.size()));
   }
-  const Eigen::Vector2d bound = s.world().workspace.half_extent;
+  const WorldConfig& world = s.world();
+  const double radius = world.robots.empty() ? 0.0 : world.robots[0].radius;
   for (std::size_t i = 0; i < e.starts.size(); ++i) {
-    const Pose2& p = e.starts[i];
-    if (!(std::abs(p.x) < bound.x() && std::abs(p.y) < bound.y() && std::isfinite(p.theta))) {
-      Fail("evaluation.starts[" + std::to_string(i) + "]",
-           "expected a finite pose inside the workspace (|x| < " + Number(bound.x()) + ", |y| < " +
-               Number(bound.y()) + "), got [" + Number(p.x) + ", " + Number(p.y) + ", " +
-               Number(p.theta) + "]");
-    }
+    Under("evaluation.starts[" + std::to_string(i) + "]", "",
+          [&] { CheckStartPose(world, radius, e.starts[i]); });
   }
 }
 
 }  // namespace
+
+void CheckStartPose(const WorldConfig& world, double robot_radius, const Pose2& p) {
+  const Eigen::Vector2d bound = world.workspace.half_extent;
+  const auto pose = [&] {
+    return "[" + Number(p.x) + ", " + Number(p.y) + ", " + Number(p.theta) + "]";
+  };
+  if (!(std::abs(p.x) < bound.x() && std::abs(p.y) < bound.y() && std::isfinite(p.theta))) {
+    throw std::invalid_argument("expected a finite pose inside the workspace (|x| < " +
+                                Number(bound.x()) + ", |y| < " + Number(bound.y()) + "), got " +
+                                pose());
+  }
+  const Eigen::Vector2d q(p.x, p.y);
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const ObstacleConfig& o = world.obstacles[i];
+    double distance = 0.0;  // from the robot's centre to the obstacle's outline (0 inside)
+    if (o.shape == ObstacleShape::kCircle) {
+      distance = std::max(0.0, (q - o.center).norm() - o.radius);
+    } else {
+      // The point in the box frame, then its distance to the axis-aligned half-size box.
+      const Eigen::Vector2d d = q - o.center;
+      const double c = std::cos(o.yaw), s = std::sin(o.yaw);
+      const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+      const Eigen::Vector2d out = (local.cwiseAbs() - 0.5 * o.size).cwiseMax(0.0);
+      distance = out.norm();
+    }
+    if (distance <= robot_radius) {
+      throw std::invalid_argument("expected a start clear of the obstacles, got " + pose() +
+                                  ", which overlaps obstacles[" + std::to_string(i) +
+                                  "] at t = 0 (robot radius " + Number(robot_radius) + " m)");
+    }
+  }
+}
 
 void Validate(const Scenario& s) {
   if (s.name.empty()) Fail("name", "expected a non-empty name");
@@ -321,10 +483,12 @@ void Validate(const Scenario& s) {
   switch (s.kind) {
     case EnvKind::kNavigation:
       CheckWorld(s.navigation.world, "config.world");
+      CheckNavigation(s.navigation);
       Under("config.", "navigation", [&] { NavigationEnv env(s.navigation); });
       return;
     case EnvKind::kLeader: {
       CheckWorld(s.leader.world, "config.world");
+      CheckLeaderRanges(s.leader, "config.");
       const auto encoder = BuildEncoder(s);
       Under("config.", "leader", [&] { LeaderEnv env(s.leader, encoder); });
       return;
@@ -334,6 +498,7 @@ void Validate(const Scenario& s) {
       const auto encoder = BuildEncoder(s);
       CheckLeaderPart(s.follower.leader, "config.leader.", encoder);
       CheckBody(s.follower.leader.world, s.follower.follower, "config.follower");
+      CheckFollowerRanges(s.follower, "config.", false);
       const PolicyFactory policy = BuildLeaderPolicy(s, encoder->latent_dim());
       Under("config.", "follower", [&] { FollowerEnv env(s.follower, encoder, policy); });
       return;
@@ -344,6 +509,8 @@ void Validate(const Scenario& s) {
       const auto encoder = BuildEncoder(s);
       CheckLeaderPart(f.leader, "config.follower.leader.", encoder);
       CheckBody(f.leader.world, f.follower, "config.follower.follower");
+      CheckFollowerRanges(f, "config.follower.", true);
+      CheckFormationRanges(s.formation);
       const PolicyFactory policy = BuildLeaderPolicy(s, encoder->latent_dim());
       Under("config.", "formation", [&] { FormationEnv env(s.formation, encoder, policy); });
       return;

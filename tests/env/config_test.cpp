@@ -56,11 +56,38 @@ TEST(Validate, NamesTheFieldExpectedAndActual) {
 
   c = OneRobot();
   c.physics.substeps = 0;
-  EXPECT_EQ(ErrorOf(c), "physics.substeps: expected an integer >= 1, got 0");
+  EXPECT_EQ(ErrorOf(c), "physics.substeps: expected an integer in [1, 1000], got 0");
 
   c = OneRobot();
   c.robots.push_back(RobotConfig{});
   EXPECT_EQ(ErrorOf(c), "robots[1].name: expected a unique name, got duplicate 'robot'");
+}
+
+// Values that would hang a step or allocate without bound (issue 14, items 5 and 6).
+TEST(Validate, BoundsTheStepAndTheSensorFromAbove) {
+  WorldConfig c = OneRobot();
+  c.physics.substeps = 100000000;
+  EXPECT_EQ(ErrorOf(c), "physics.substeps: expected an integer in [1, 1000], got 100000000");
+  c.physics.substeps = 1000;
+  EXPECT_EQ(ErrorOf(c), "");
+
+  c = OneRobot();
+  c.physics.control_dt = 1e6;
+  EXPECT_EQ(ErrorOf(c), "physics.control_dt: expected 0 < value <= 1 (s), got 1e+06");
+  c.physics.control_dt = std::nan("");
+  EXPECT_EQ(ErrorOf(c), "physics.control_dt: expected 0 < value <= 1 (s), got nan");
+  c.physics.control_dt = 1.0;
+  EXPECT_EQ(ErrorOf(c), "");
+
+  c = OneRobot();
+  c.sensor.max_rows = 100000000;
+  EXPECT_EQ(ErrorOf(c), "sensor.max_rows: expected an integer in [1, 100], got 100000000");
+  c.sensor.max_rows = 100;
+  EXPECT_EQ(ErrorOf(c), "");
+}
+
+TEST(Validate, NamesTheFieldOfRobotsAndObstacles) {
+  WorldConfig c = OneRobot();
 
   c = OneRobot();
   c.robots.clear();

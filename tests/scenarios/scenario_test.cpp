@@ -563,7 +563,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "      - {name: r}\n",
                     "s.yaml:5:9: config.world.robots[0].pose: missing required key"},
         BadScenario{"EnvRangeCheck", "env: leader\nconfig:\n  obstacle_jitter: -1\n",
-                    "s.yaml:3:20: config.obstacle_jitter: expected >= 0"},
+                    "s.yaml:3:20: config.obstacle_jitter: expected 0 <= value <= 10 (the smaller "
+                    "workspace.half_extent), got -1"},
         BadScenario{"StartRadius", "env: navigation\nconfig: {start_radius: 0.5}\n",
                     "s.yaml:2:24: config.start_radius: expected > start_min_goal_distance"},
         BadScenario{"FollowerBody",
@@ -664,6 +665,63 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"StartsOnFollower",
                     "env: follower\nevaluation:\n  episodes: 1\n  starts: [[0, 0, 0]]\n",
                     "s.yaml:4:3: evaluation.starts: key does not apply to env 'follower'"},
+        // Issue 14 items 5, 6, 8: nonsense that loaded and misbehaved at run time.
+        BadScenario{"RewardNan", "env: navigation\nconfig:\n  reward: {success: .nan}\n",
+                    "s.yaml:3:21: config.reward.success: expected a finite value, got nan"},
+        BadScenario{"RewardInfinite", "env: leader\nconfig:\n  reward: {step: -.inf}\n",
+                    "s.yaml:3:18: config.reward.step: expected a finite value, got -inf"},
+        BadScenario{"NegativeGoalTolerance",
+                    "env: navigation\nconfig:\n  reward: {goal_tolerance: -0.1}\n",
+                    "s.yaml:3:28: config.reward.goal_tolerance: expected a finite value > 0, got "
+                    "-0.1"},
+        BadScenario{
+            "FollowerSlotTolerance", "env: follower\nconfig:\n  reward: {slot_tolerance: 0}\n",
+            "s.yaml:3:28: config.reward.slot_tolerance: expected a finite value > 0, got 0"},
+        BadScenario{"StartRadiusBeyondTheWorkspace",
+                    "env: navigation\nconfig: {start_radius: 100}\n",
+                    "s.yaml:2:24: config.start_radius: expected 0 < value < 2.5 (the smaller "
+                    "workspace.half_extent: starts are drawn in this disc), got 100"},
+        BadScenario{"StartRadiusInfinite", "env: leader\nconfig: {start_radius: .inf}\n",
+                    "s.yaml:2:24: config.start_radius: expected 0 < value < 10 (the smaller "
+                    "workspace.half_extent: starts are drawn in this disc), got inf"},
+        BadScenario{"ObstacleJitterInfinite", "env: leader\nconfig: {obstacle_jitter: .inf}\n",
+                    "s.yaml:2:27: config.obstacle_jitter: expected 0 <= value <= 10 (the smaller "
+                    "workspace.half_extent), got inf"},
+        BadScenario{"SpawnRadiusNan", "env: follower\nconfig: {spawn_radius: .nan}\n",
+                    "s.yaml:2:24: config.spawn_radius: expected a finite value, got nan"},
+        BadScenario{"FormationSlotNan", "env: formation\nconfig: {slots: [[-1, .nan]]}\n",
+                    "s.yaml:2:23: config.slots[0][1]: expected a finite value, got nan"},
+        BadScenario{"MaxStepsHuge", "env: navigation\nconfig: {max_steps: 2000000000}\n",
+                    "s.yaml:2:21: config.max_steps: expected <= 100000, got 2000000000"},
+        BadScenario{"ControlDtHuge",
+                    "env: navigation\nconfig:\n  world: {physics: {control_dt: 1e6}}\n",
+                    "s.yaml:3:33: config.world.physics.control_dt: expected 0 < value <= 1 (s), "
+                    "got 1e+06"},
+        BadScenario{"SubstepsHuge",
+                    "env: navigation\nconfig:\n  world: {physics: {substeps: 100000000}}\n",
+                    "s.yaml:3:31: config.world.physics.substeps: expected an integer in [1, "
+                    "1000], got 100000000"},
+        BadScenario{"SensorRowsHuge",
+                    "env: navigation\nconfig:\n  world: {sensor: {max_rows: 100000000}}\n",
+                    "s.yaml:3:30: config.world.sensor.max_rows: expected an integer in [1, 100], "
+                    "got 100000000"},
+        BadScenario{"TooManyEvaluationEpisodes", "env: navigation\nevaluation: {episodes: 20000}\n",
+                    "s.yaml:2:24: evaluation.episodes: expected <= 10000, got 20000"},
+        BadScenario{"HiddenLayerHuge", "env: leader\nagent: {sac: {hidden: [100000000]}}\n",
+                    "s.yaml:2:24: agent.sac.hidden[0]: expected <= 4096, got 100000000"},
+        BadScenario{"UpdateThreads", "env: leader\ntraining: {update_threads: 3}\n",
+                    "s.yaml:2:28: training.update_threads: expected 1 or 2, got 3"},
+        BadScenario{"StartInsideAnObstacle",
+                    "env: navigation\nconfig:\n  world:\n    obstacles: [{center: [1, 0], radius: "
+                    "0.5}]\nevaluation:\n  episodes: 1\n  starts: [[1.2, 0, 0]]\n",
+                    "s.yaml:7:12: evaluation.starts[0]: expected a start clear of the obstacles, "
+                    "got [1.2, 0, 0], which overlaps obstacles[0] at t = 0 (robot radius 0.1 m)"},
+        BadScenario{"StartInsideARotatedBox",
+                    "env: leader\nconfig:\n  world:\n    obstacles: [{shape: box, center: [3, 3], "
+                    "size: [2, 0.2], yaw: 0.7853981634}]\nevaluation:\n  episodes: 1\n  starts: "
+                    "[[3.6, 3.6, 0]]\n",
+                    "evaluation.starts[0]: expected a start clear of the obstacles, got [3.6, 3.6, "
+                    "0], which overlaps obstacles[0]"},
         BadScenario{"TopLevelList", "- env: leader\n",
                     "s.yaml:1:1: expected a map (a scenario file), got a list of 1 item"},
         BadScenario{"BaseNotAString", "base: [a]\nenv: leader\n",

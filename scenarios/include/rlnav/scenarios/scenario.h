@@ -92,12 +92,22 @@ struct TrainingSpec {
   std::optional<int> average_window;  ///< episodes in the running average of the log
 };
 
+/// The most episodes `evaluation.episodes` (and `rlnav run|eval --episodes`) may ask for.
+inline constexpr int kMaxEvaluationEpisodes = 10000;
+/// The longest episode a scenario's `max_steps` may set: 10,000 s at the 10 Hz control rate (the
+/// recorder reserves this many steps up front; the thesis's longest is 600).
+inline constexpr int kMaxEpisodeSteps = 100000;
+/// The largest `training.replay_capacity` (the thesis's is 10^6; the buffer grows to it).
+inline constexpr long kMaxReplayCapacity = 100'000'000;
+/// The widest hidden layer `agent.<algo>.hidden` may ask for (the thesis's is 128 or 256).
+inline constexpr int kMaxHiddenSize = 4096;
+
 /// How a scenario is evaluated: `episodes` episodes, episode i reset with seed seeds[i] if
 /// `seeds` is given and seed + i otherwise, and, for navigation and leader, started from
 /// starts[i] if `starts` is given (Table 5.1's fixed unseen starts).
 struct EvaluationSpec {
-  int episodes = 10;                 ///< >= 1 (Table 4.4: 10 evaluation episodes)
-  std::uint64_t seed = 1;            ///< first seed when `seeds` is empty
+  int episodes = 10;       ///< 1..kMaxEvaluationEpisodes (Table 4.4: 10 evaluation episodes)
+  std::uint64_t seed = 1;  ///< first seed when `seeds` is empty
   std::vector<std::uint64_t> seeds;  ///< empty, or one per episode
   std::vector<Pose2> starts;         ///< empty, or one per episode: [x, y, theta] in m, m, rad
 
@@ -132,6 +142,12 @@ struct Scenario {
 /// build its env. The env's own checks are used: the config is validated by rlnav::Validate and by
 /// constructing the env.
 void Validate(const Scenario& scenario);
+
+/// Throws std::invalid_argument "expected a finite pose inside the workspace (|x| < 2.5, |y| <
+/// 2.5) and clear of the obstacles, got [x, y, theta] (...)" unless a robot of radius
+/// `robot_radius` can start at `pose` in `world`: strictly inside the workspace bounds and not
+/// overlapping any obstacle at t = 0. What evaluation.starts and `rlnav eval --seeds` are held to.
+void CheckStartPose(const WorldConfig& world, double robot_radius, const Pose2& pose);
 
 /// Parses scenario text; `file` names it in messages, and relative paths in it (`base`) are
 /// resolved against the directory of `file`.
