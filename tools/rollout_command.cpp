@@ -70,6 +70,9 @@ ActionTable ReadActions(const std::filesystem::path& path, const WorldConfig& wo
 
   while (csv.Next()) {
     const long s = csv.Integer(c_step);
+    // A negative step is refused before anything else: -1 equals the "no step yet" marker, and
+    // skipping the step change with it indexed the table at -num_robots.
+    if (s < 0) csv.Fail(c_step, "expected a step >= 0, got " + std::to_string(s));
     if (s != step) {
       if (step < 0 && s != 0) {
         csv.Fail(c_step, "expected the first step to be 0, got " + std::to_string(s));

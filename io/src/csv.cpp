@@ -12,6 +12,9 @@
 namespace rlnav {
 namespace {
 
+// The UTF-8 byte order mark that spreadsheet exports write at the start of a file.
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
 std::string Quote(std::string_view text) {
   // Appended rather than "'" + std::string(text): GCC 12 warns falsely (-Wrestrict) on the latter.
   std::string out = "'";
@@ -48,7 +51,10 @@ std::string Join(std::span<const std::string_view> names) {
 // --- CsvReader ---
 
 CsvReader::CsvReader(std::string text, std::string file)
-    : text_(std::move(text)), file_(std::move(file)) {}
+    : text_(std::move(text)), file_(std::move(file)) {
+  // A byte order mark is not part of the first column name.
+  if (text_.starts_with(kUtf8Bom)) pos_ = kUtf8Bom.size();
+}
 
 CsvReader CsvReader::Parse(std::string text, std::string file) {
   CsvReader reader(std::move(text), std::move(file));

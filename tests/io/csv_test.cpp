@@ -53,6 +53,20 @@ TEST(CsvReaderTest, CrLfAndNoFinalNewline) {
   EXPECT_FALSE(csv.Next());
 }
 
+// Issue 14 item 8: a spreadsheet's UTF-8 byte order mark made the first column unknown.
+TEST(CsvReaderTest, ALeadingUtf8ByteOrderMarkIsSkipped) {
+  CsvReader csv = CsvReader::Parse("\xEF\xBB\xBFstep,robot\n0,a\n", "t.csv");
+  EXPECT_EQ(csv.header().front(), "step");
+  EXPECT_EQ(csv.FindColumn("step"), 0);
+  ASSERT_TRUE(csv.Next());
+  EXPECT_EQ(csv.line(), 2);
+  EXPECT_EQ(csv.Integer(0), 0);
+  // Only at the very start: elsewhere the bytes are data.
+  CsvReader inner = CsvReader::Parse("a\n\xEF\xBB\xBFx\n", "t.csv");
+  ASSERT_TRUE(inner.Next());
+  EXPECT_EQ(inner.Field(0), "\xEF\xBB\xBFx");
+}
+
 TEST(CsvReaderTest, QuotedFields) {
   CsvReader csv = CsvReader::Parse("name,note\n\"a,b\",\"say \"\"hi\"\"\"\n\"\",x\nq,\n", "t.csv");
   ASSERT_TRUE(csv.Next());

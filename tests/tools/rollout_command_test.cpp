@@ -1,5 +1,6 @@
 // `rlnav rollout` end to end: the binary is run on small files and its TRAJ.csv and exit codes are
 // checked against closed forms and the documented messages.
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -182,6 +183,44 @@ TEST_F(RolloutCommandTest, OutputIsReplacedWholeAndNoTemporaryIsLeft) {
   }
 }
 
+// Issue 14 item 8: a spreadsheet's byte order mark before the header is accepted.
+TEST_F(RolloutCommandTest, AUtf8ByteOrderMarkIsAccepted) {
+  const RunResult run =
+      RolloutActions("\xEF\xBB\xBFstep,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(ReadTextFile(dir_ / "traj.csv").rfind("t,robot,x,", 0), 0u);
+}
+
+// Issue 14 item 1: --out through a symlink writes its target; a FIFO or a device is refused and
+// stays what it was.
+TEST_F(RolloutCommandTest, OutputThroughALinkWritesItsTargetAndOtherFilesAreRefused) {
+  Write("actions.csv", "step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n");
+  Write("real.csv", "old\n");
+  fs::create_symlink("real.csv", dir_ / "link.csv");
+  RunResult run = Rollout("--world world.yaml --actions actions.csv --out link.csv");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "link.csv")));
+  EXPECT_EQ(ReadTextFile(dir_ / "real.csv").rfind("t,robot,x,", 0), 0u);
+
+  ASSERT_EQ(::mkfifo((dir_ / "pipe").c_str(), 0600), 0);
+  run = Rollout("--world world.yaml --actions actions.csv --out pipe");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("pipe: is a FIFO, not a regular file; refusing to replace it"),
+            std::string::npos)
+      << run.err;
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(dir_ / "pipe")));
+
+  run = Rollout("--world world.yaml --actions actions.csv --out /dev/null");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("/dev/null: is a character device, not a regular file"), std::string::npos)
+      << run.err;
+  EXPECT_TRUE(fs::is_character_file(fs::symlink_status("/dev/null")));
+  run = Rollout("--world world.yaml --actions actions.csv --out ''");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("expected an output file name, got an empty path"), std::string::npos)
+      << run.err;
+}
+
 struct BadInput {
   const char* name;
   const char* actions;  // ACTIONS.csv text; the world is kWorld unless `world` is set
@@ -225,6 +264,15 @@ INSTANTIATE_TEST_SUITE_P(
                  "actions.csv:2: expected 4 fields (one per column), got 3"},
         BadInput{"UnknownRobot", "step,robot,a_force,a_torque\n0,c,1,0\n",
                  "actions.csv:2: robot: unknown robot 'c' (the world's robots: a, b)"},
+        // Issue 14 item 2: this crashed (exit 139) indexing the action table at -2.
+        BadInput{"FirstStepNegative", "step,robot,a_force,a_torque\n-1,a,0.5,0\n",
+                 "actions.csv:2: step: expected a step >= 0, got -1"},
+        BadInput{"NegativeStepLater", "step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n-1,a,0,0\n",
+                 "actions.csv:4: step: expected a step >= 0, got -1"},
+        BadInput{"SensorRowsHuge", kHeader,
+                 "world.yaml:1:20: sensor.max_rows: expected an integer in [1, 100], got "
+                 "100000000",
+                 "sensor: {max_rows: 100000000}\nrobots: [{name: a, pose: [0, 0, 0]}]\n"},
         BadInput{"FirstStepNotZero", "step,robot,a_force,a_torque\n1,a,1,0\n",
                  "actions.csv:2: step: expected the first step to be 0, got 1"},
         BadInput{"StepsOutOfOrder",
