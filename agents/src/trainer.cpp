@@ -350,6 +350,8 @@ void Trainer::SaveCheckpoint(const std::filesystem::path& path) const {
   }
   out.PutDoubles("trainer/log", rows);
   out.PutInt("trainer/in_episode", in_episode_ ? 1 : 0);
+  // The seed decides the reset of the episode in progress, which Resume replays.
+  out.PutString("trainer/seed", std::to_string(config_.seed));
   out.PutDoubles("trainer/episode_actions", episode_actions_);
   out.PutDoubles(
       "trainer/episode",
@@ -416,15 +418,24 @@ void Trainer::Resume(const std::filesystem::path& path) {
   episode_actions_.assign(in.DoubleCount("trainer/episode_actions"), 0.0);
   in.GetDoubles("trainer/episode_actions", episode_actions_);
   if (in_episode_) {
-    // Rebuild the env's mid-episode state: same reset seed, same actions.
+    // Rebuild the env's mid-episode state: same reset seed, same actions. Another seed resets
+    // another episode, which the recorded actions would drive somewhere else (or end early).
+    if (in.Has("trainer/seed") && in.GetString("trainer/seed") != std::to_string(config_.seed)) {
+      throw CheckpointError(path.string() + ": the checkpoint was written in the middle of an " +
+                            "episode of a run with seed " + in.GetString("trainer/seed") +
+                            ", this run has seed " + std::to_string(config_.seed) +
+                            "; resume with the same seed (--seed " + in.GetString("trainer/seed") +
+                            ")");
+    }
     if (episode_hook_) episode_hook_(episodes());
     env_.ResetInto(SplitMix64(config_.seed + static_cast<std::uint64_t>(episodes())), &reset_);
     observation_ = reset_.observation;
     const int a = agent_.action_dim();
     pending_head_ = pending_size_ = 0;
-    for (std::size_t k = 0; k + static_cast<std::size_t>(a) <= episode_actions_.size();
-         k += static_cast<std::size_t>(a)) {
-      const Eigen::Map<const Eigen::VectorXd> action(episode_actions_.data() + k, a);
+    const std::size_t steps = episode_actions_.size() / static_cast<std::size_t>(a);
+    for (std::size_t k = 0; k < steps; ++k) {
+      const Eigen::Map<const Eigen::VectorXd> action(
+          episode_actions_.data() + k * static_cast<std::size_t>(a), a);
       env_.StepInto(action, &step_);
       if (config_.n_step > 1) {
         // Rebuild the n-step window; what it had emitted is already in the saved replay.
@@ -439,6 +450,14 @@ void Trainer::Resume(const std::filesystem::path& path) {
         }
       }
       observation_ = step_.observation;
+      // The episode was in progress when the checkpoint was written: none of its steps ended it.
+      if (step_.terminated || step_.truncated) {
+        throw CheckpointError(path.string() +
+                              ": replaying the episode in progress ended it after " +
+                              std::to_string(k + 1) + " of its " + std::to_string(steps) +
+                              " recorded steps: the env or the seed differs from the run that " +
+                              "wrote the checkpoint");
+      }
     }
   }
 }

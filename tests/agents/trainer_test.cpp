@@ -235,6 +235,46 @@ TEST_F(TrainerTest, NStepTransitionsSpanTheWindowAndResumeExactly) {
   }
 }
 
+// Issue 14 item 8: resuming a mid-episode checkpoint under another seed replayed its actions in
+// another episode and failed inside the env ("Step called on a finished episode").
+TEST_F(TrainerTest, MidEpisodeCheckpointUnderAnotherSeedIsAClearError) {
+  const AgentConfigs configs = TinyConfigs();
+  const fs::path checkpoint = dir_ / "mid.rlckpt";
+  {
+    PointEnv env;
+    std::atomic<bool> stop{false};
+    env.StopAfter(133, &stop);  // in episode 7
+    std::mt19937_64 init(11);
+    auto agent = MakeAgent("sac", 1, 1, configs, init);
+    TrainerOutput output;
+    output.checkpoint = checkpoint;
+    Trainer t(env, *agent, TinyTrainer(), output);
+    ASSERT_EQ(t.Run(&stop).outcome, TrainOutcome::kInterrupted);
+  }
+  PointEnv env;
+  std::mt19937_64 init(11);
+  auto agent = MakeAgent("sac", 1, 1, configs, init);
+  TrainerConfig other_seed = TinyTrainer();
+  other_seed.seed = 8;
+  Trainer t(env, *agent, other_seed);
+  try {
+    t.Resume(checkpoint);
+    FAIL() << "no error";
+  } catch (const CheckpointError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              checkpoint.string() +
+                  ": the checkpoint was written in the middle of an episode of a run with seed 7, "
+                  "this run has seed 8; resume with the same seed (--seed 7)");
+  }
+  // The same seed resumes.
+  PointEnv env_same;
+  std::mt19937_64 init_same(11);
+  auto agent_same = MakeAgent("sac", 1, 1, configs, init_same);
+  Trainer same(env_same, *agent_same, TinyTrainer());
+  same.Resume(checkpoint);
+  EXPECT_EQ(same.total_steps(), 133);
+}
+
 TEST_F(TrainerTest, CorruptedOrMismatchedCheckpointIsRejected) {
   const AgentConfigs configs = TinyConfigs();
   PointEnv env;
