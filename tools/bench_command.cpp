@@ -58,7 +58,12 @@ long RunFormation(FormationEnv& env, long steps, std::mt19937_64& rng) {
 }
 
 void RunBench(const BenchOptions& o) {
-  if (o.steps < 1) throw UsageError("--steps: expected >= 1, got " + std::to_string(o.steps));
+  // 10^9 steps are hours even for the fastest env; more is a typo, not a benchmark.
+  constexpr long kMaxSteps = 1'000'000'000;
+  if (o.steps < 1 || o.steps > kMaxSteps) {
+    throw UsageError("--steps: expected 1 to " + std::to_string(kMaxSteps) + ", got " +
+                     std::to_string(o.steps));
+  }
   const Scenario s = LoadScenarioByName(o.scenario);
   std::mt19937_64 rng(o.seed);
   std::unique_ptr<Env> env;

@@ -21,6 +21,13 @@
 
 namespace rlnav::tools {
 
+/// The most episodes `rlnav run` and `rlnav eval` run in one command (each writes a record of
+/// about 0.1 MB; the thesis evaluates 10 or 20).
+inline constexpr int kMaxEpisodes = kMaxEvaluationEpisodes;
+/// The images of a run or an evaluation overlay at most this many episodes (the first ones): more
+/// cannot be told apart, and the records of every episode would otherwise stay in memory.
+inline constexpr int kMaxImageEpisodes = 100;
+
 /// A fixed start: a pose for navigation and leader; the leader's, then the follower's, for
 /// follower.
 struct EpisodeStart {

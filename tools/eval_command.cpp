@@ -9,16 +9,19 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.h"
 #include "episodes.h"
+#include "interrupt.h"
 #include "progress.h"
 #include "rlnav/env/episode_record.h"
 #include "rlnav/env/metrics.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/scenario.h"
+#include "run_directory.h"
 
 namespace rlnav::tools {
 namespace {
@@ -29,13 +32,22 @@ struct EvalOptions {
   std::string seeds;
   std::string out;
   int episodes = 0;
+  bool episodes_given = false;
+  bool force = false;
   bool no_images = false;
 };
 
 using Start = EpisodeStart;
 
-std::vector<Start> ReadStarts(const std::filesystem::path& path, bool two_poses) {
-  const std::string text = ReadTextFile(path);
+// The UTF-8 byte order mark that spreadsheet exports write at the start of a file.
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+// Each start is held to what evaluation.starts is (CheckStartPose): inside the workspace and clear
+// of the obstacles; `world` holds the robots (leader, then follower for two poses).
+std::vector<Start> ReadStarts(const std::filesystem::path& path, bool two_poses,
+                              const WorldConfig& world, double follower_radius) {
+  std::string text = ReadTextFile(path);
+  if (text.starts_with(kUtf8Bom)) text.erase(0, kUtf8Bom.size());
   std::vector<Start> starts;
   std::size_t pos = 0;
   int line = 0;
@@ -80,6 +92,19 @@ std::vector<Start> ReadStarts(const std::filesystem::path& path, bool two_poses)
     Start s;
     s.first = {values[0], values[1], values[2]};
     if (two_poses) s.second = {values[3], values[4], values[5]};
+    const auto check = [&](const Pose2& pose, double radius, const char* which) {
+      try {
+        CheckStartPose(world, radius, pose);
+      } catch (const std::invalid_argument& e) {
+        std::string message = path.string();
+        message += ":" + std::to_string(line) + ": ";
+        message += which;
+        message += e.what();
+        throw UsageError(message);
+      }
+    };
+    check(s.first, world.robots.front().radius, two_poses ? "leader start: " : "");
+    if (two_poses) check(s.second, follower_radius, "follower start: ");
     starts.push_back(s);
     if (end == text.size()) break;
   }
@@ -114,6 +139,11 @@ std::string Fixed(double v, int digits) {
 }
 
 void RunEval(const EvalOptions& o) {
+  if (o.episodes_given && (o.episodes < 1 || o.episodes > kMaxEpisodes)) {
+    throw UsageError("--episodes: expected 1 to " + std::to_string(kMaxEpisodes) + ", got " +
+                     std::to_string(o.episodes));
+  }
+  if (o.out.empty()) throw UsageError("--out: expected a directory, got an empty path");
   const Scenario scenario = LoadScenarioByName(o.scenario);
   std::unique_ptr<Env> env = MakeEnv(scenario);
   const int obs_dim = env->observation_space().size();
@@ -121,22 +151,33 @@ void RunEval(const EvalOptions& o) {
   const bool follower = scenario.kind == EnvKind::kFollower;
   std::vector<Start> starts;
   if (!o.seeds.empty()) {
-    starts = ReadStarts(o.seeds, follower);
-  } else if (o.episodes == 0) {
+    starts = ReadStarts(o.seeds, follower, scenario.world(), scenario.follower.follower.radius);
+    if (starts.size() > static_cast<std::size_t>(kMaxEpisodes)) {
+      throw UsageError("--seeds: expected at most " + std::to_string(kMaxEpisodes) +
+                       " starts, got " + std::to_string(starts.size()));
+    }
+  } else if (!o.episodes_given) {
     for (const Pose2& p : scenario.evaluation.starts)
       starts.push_back({p, {}});
   }
-  const int episodes = !starts.empty()  ? static_cast<int>(starts.size())
-                       : o.episodes > 0 ? o.episodes
-                                        : scenario.evaluation.episodes;
+  const int episodes = !starts.empty()    ? static_cast<int>(starts.size())
+                       : o.episodes_given ? o.episodes
+                                          : scenario.evaluation.episodes;
   const std::filesystem::path out = o.out;
-  std::filesystem::create_directories(out / "episodes");
+  RunDirectory directory(
+      out, "--out", o.force ? RunDirectory::Existing::kReplace : RunDirectory::Existing::kRefuse,
+      {"episodes", "records", "episodes.csv", "trajectory.png", "timeseries.png", "metrics.json",
+       "metrics.md"},
+      {"episodes", "records"});
 
   std::vector<EpisodeSummary> summaries;
+  // Only the first kMaxImageEpisodes records stay in memory, for the images.
   std::vector<EpisodeRecord> records;
+  std::vector<EpisodeMetrics> metrics;
   EpisodeRecorder recorder;
+  const InterruptGuard interrupt;
   ProgressBar progress("eval " + scenario.name, episodes, "episodes");
-  for (int i = 0; i < episodes; ++i) {
+  for (int i = 0; i < episodes && !interrupt.requested(); ++i) {
     std::vector<std::string> columns = {"step",  "time",    "reward",  "d_goal",
                                         "d_min", "a_force", "a_torque"};
     for (int k = 0; k < obs_dim; ++k)
@@ -170,8 +211,8 @@ void RunEval(const EvalOptions& o) {
       last = step;
     };
     const Start* start = starts.empty() ? nullptr : &starts[static_cast<std::size_t>(i)];
-    records.push_back(
-        RunEpisode(*env, *policy, scenario.evaluation.SeedOf(i), start, recorder, observe));
+    EpisodeRecord episode_record =
+        RunEpisode(*env, *policy, scenario.evaluation.SeedOf(i), start, recorder, observe);
     const StepResult& step = last;
     summary.reason = std::string(ToString(step.info.reason));
     summary.success = step.info.reason == TerminationReason::kSuccess;
@@ -187,11 +228,21 @@ void RunEval(const EvalOptions& o) {
     // The same episode as a record directory (docs/records.md), for `rlnav plot`, `video`,
     // `metrics`.
     std::snprintf(name, sizeof name, "ep%03d", i);
-    WriteEpisodeRecord(records.back(), out / "records" / name);
+    WriteEpisodeRecord(episode_record, out / "records" / name);
+    directory.Keep();
     summaries.push_back(summary);
+    metrics.push_back(ComputeEpisodeMetrics(episode_record));
+    if (static_cast<int>(records.size()) < kMaxImageEpisodes) {
+      records.push_back(std::move(episode_record));
+    }
     progress.Update(i + 1);
   }
   progress.Finish();
+  if (summaries.empty()) {
+    throw Interrupted(interrupt.signal(), "eval: " + interrupt.signal_name() +
+                                              " before the first episode completed; nothing "
+                                              "written");
+  }
   if (!o.no_images) {
     WriteEpisodeImages(records, scenario.name + ": " + o.policy, out / "trajectory.png",
                        out / "timeseries.png");
@@ -208,9 +259,6 @@ void RunEval(const EvalOptions& o) {
   table.Save(out / "episodes.csv");
   // metrics.json: the library's metrics of the records (SPEC §8, docs/records.md), the format
   // `rlnav metrics` writes and `rlnav plot bars` reads.
-  std::vector<EpisodeMetrics> metrics;
-  for (const EpisodeRecord& r : records)
-    metrics.push_back(ComputeEpisodeMetrics(r));
   const AggregateMetrics m = Aggregate(metrics);
   WriteMetricsJson(m, out / "metrics.json");
 
@@ -220,8 +268,19 @@ void RunEval(const EvalOptions& o) {
   md += " | " + Fixed(100.0 * m.success_rate, 1) + " | " + Fixed(m.reward_mean, 2) + " | " +
         Fixed(m.reward_std, 2) + " | " + Fixed(m.settling_time_mean, 2) + " | " +
         Fixed(m.final_distance_mean, 4) + " |\n";
+  const int completed = static_cast<int>(summaries.size());
+  if (completed < episodes) {
+    md += "\nInterrupted by " + interrupt.signal_name() + " after " + std::to_string(completed) +
+          " of " + std::to_string(episodes) + " episodes.\n";
+  }
   WriteFileAtomically(out / "metrics.md", md);
   std::printf("%s", md.c_str());
+  if (completed < episodes) {
+    throw Interrupted(interrupt.signal(), "eval: " + interrupt.signal_name() + " after " +
+                                              std::to_string(completed) + " of " +
+                                              std::to_string(episodes) +
+                                              " episodes; their records and metrics are written");
+  }
 }
 
 }  // namespace
@@ -236,14 +295,22 @@ void RegisterEval(CLI::App& app) {
                   "policy file from `rlnav train` (or a shipped model's name, e.g. "
                   "navigation_sac.policy), or go-to-goal, apf, follow, random")
       ->required();
-  cmd->add_option("--episodes", options->episodes,
-                  "episodes from random starts (default: the scenario's evaluation starts)");
+  CLI::Option* episodes =
+      cmd->add_option("--episodes", options->episodes,
+                      "episodes from random starts, 1 to 10000 (default: the scenario's "
+                      "evaluation starts)");
   cmd->add_option("--seeds", options->seeds,
                   "starts file, one per line: x,y,theta (follower: xL,yL,thL,xF,yF,thF)");
-  cmd->add_option("--out", options->out, "output directory")->required();
+  cmd->add_option("--out", options->out, "output directory (new or empty)")->required();
+  cmd->add_flag("--force", options->force,
+                "replace the outputs of an earlier evaluation in --out (otherwise a directory "
+                "that holds files is refused)");
   cmd->add_flag("--no-images", options->no_images,
                 "do not draw trajectory.png and timeseries.png of the episodes");
-  cmd->callback([options] { RunEval(*options); });
+  cmd->callback([options, episodes] {
+    options->episodes_given = episodes->count() > 0;
+    RunEval(*options);
+  });
 }
 
 }  // namespace rlnav::tools

@@ -2,6 +2,7 @@
 // episode videos and evaluation metrics from episode records (docs/records.md).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -58,6 +59,12 @@ std::string Quote(const std::string& s) {
   out += s;
   out += '\'';
   return out;
+}
+
+std::string Number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
 }
 
 // The last non-empty component of `path` ("runs/sac/" -> "sac").
@@ -205,8 +212,15 @@ void RunBars(const PlotOptions& o) {
 
 void RunVideo(const VideoCommandOptions& o) {
   CheckOutput(o.out, "");
-  if (!(o.fps > 0.0) || !(o.speed > 0.0) || !(o.trail >= 0.0)) {
-    throw UsageError("--fps and --speed: expected > 0, --trail: expected >= 0");
+  if (!(o.fps > 0.0 && o.fps <= render::kMaxVideoFps)) {
+    throw UsageError("--fps: expected 0 < fps <= " + Number(render::kMaxVideoFps) + ", got " +
+                     Number(o.fps));
+  }
+  if (!(o.speed > 0.0 && std::isfinite(o.speed))) {
+    throw UsageError("--speed: expected a finite value > 0, got " + Number(o.speed));
+  }
+  if (!(o.trail >= 0.0)) {
+    throw UsageError("--trail: expected a value >= 0, got " + Number(o.trail));
   }
   const std::vector<EpisodeRecord> records = ReadRecords({o.record});
   const std::vector<std::string> labels{BaseName(o.record)};
@@ -215,6 +229,11 @@ void RunVideo(const VideoCommandOptions& o) {
   options.fps = o.fps;
   options.playback_speed = o.speed;
   options.trail_s = o.trail;
+  try {
+    render::VideoFrameCount(scene, options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--fps, --speed: ") + e.what());
+  }
   const render::VideoInfo info = render::WriteEpisodeVideo(scene, o.out, options);
   std::cout << o.out << ": " << info.frames << " frames, " << info.duration_s << " s\n";
 }
@@ -299,7 +318,7 @@ void RegisterVideo(CLI::App& app) {
       "video", "Episode video of a record: .avi (MJPG) or .mp4, one frame per 1/fps s of video");
   cmd->add_option("record", o->record, "RECORD directory")->required();
   cmd->add_option("--out", o->out, "FILE.avi or FILE.mp4 to write (atomically)")->required();
-  cmd->add_option("--fps", o->fps, "frames per second (default 10)");
+  cmd->add_option("--fps", o->fps, "frames per second, at most 240 (default 10)");
   cmd->add_option("--speed", o->speed, "simulated seconds per video second (default 1)");
   cmd->add_option("--trail", o->trail, "trail length, s (default 0: the whole past)");
   cmd->callback([o] { RunVideo(*o); });

@@ -14,12 +14,14 @@
 
 #include "commands.h"
 #include "episodes.h"
+#include "interrupt.h"
 #include "progress.h"
 #include "rlnav/env/episode_record.h"
 #include "rlnav/env/formation_env.h"
 #include "rlnav/env/metrics.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/scenario.h"
+#include "run_directory.h"
 
 namespace rlnav::tools {
 namespace {
@@ -29,16 +31,12 @@ namespace fs = std::filesystem;
 struct RunOptions {
   std::string scenario;
   std::string policy;  // empty: BestAvailablePolicy
-  int episodes = -1;   // -1: the scenario's evaluation.episodes
-  std::string out;     // empty: runs/<scenario>-<YYYYmmdd-HHMMSS>
+  int episodes = 0;    // if !episodes_given: the scenario's evaluation.episodes
+  bool episodes_given = false;
+  std::string out;  // empty: runs/<scenario>-<YYYYmmdd-HHMMSS>
   bool force = false;
   bool no_images = false;
 };
-
-// What `run` writes into its directory; --force removes exactly these (and a formation run's
-// metrics_<follower>.json) before writing.
-constexpr const char* kOutputs[] = {"episodes",     "trajectory.png", "timeseries.png",
-                                    "metrics.json", "metrics.md",     "scenario.yaml"};
 
 std::string LocalTimeStamp() {
   const std::time_t now = std::time(nullptr);
@@ -47,31 +45,6 @@ std::string LocalTimeStamp() {
   char buffer[32];
   std::strftime(buffer, sizeof buffer, "%Y%m%d-%H%M%S", &local);
   return buffer;
-}
-
-// Creates the run directory: a new one, or an empty one, or (with --force) one whose earlier run
-// outputs are removed. Never touches anything else in it.
-void PrepareRunDirectory(const fs::path& dir, bool force) {
-  std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) {
-      throw UsageError("--out: '" + dir.string() + "' exists and is not a directory");
-    }
-    if (!fs::is_empty(dir, ec)) {
-      if (!force) {
-        throw UsageError("--out: '" + dir.string() +
-                         "' already holds files; choose another directory or pass --force to "
-                         "replace the run in it");
-      }
-      for (const char* name : kOutputs)
-        fs::remove_all(dir / name);
-      for (const fs::directory_entry& e : fs::directory_iterator(dir)) {  // formation metrics
-        const std::string name = e.path().filename().string();
-        if (name.starts_with("metrics_") && name.ends_with(".json")) fs::remove(e.path());
-      }
-    }
-  }
-  fs::create_directories(dir / "episodes");
 }
 
 // What drives the scenario's scripted leader, for the table.
@@ -93,8 +66,9 @@ std::string LeaderPolicyLabel(const LeaderPolicySpec& spec) {
 }
 
 void RunRun(const RunOptions& o) {
-  if (o.episodes != -1 && o.episodes < 1) {
-    throw UsageError("--episodes: expected >= 1, got " + std::to_string(o.episodes));
+  if (o.episodes_given && (o.episodes < 1 || o.episodes > kMaxEpisodes)) {
+    throw UsageError("--episodes: expected 1 to " + std::to_string(kMaxEpisodes) + ", got " +
+                     std::to_string(o.episodes));
   }
   const Scenario scenario = LoadScenarioByName(o.scenario);
   const bool formation = scenario.kind == EnvKind::kFormation;
@@ -118,35 +92,52 @@ void RunRun(const RunOptions& o) {
   const NamedPolicy& policy = policies.front();
   const fs::path out =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-" + LocalTimeStamp()) : fs::path(o.out);
-  PrepareRunDirectory(out, o.force);
+  // What `run` writes into its directory; --force removes exactly these (and a formation run's
+  // metrics_<follower>.json) before writing.
+  RunDirectory directory(
+      out, "--out", o.force ? RunDirectory::Existing::kReplace : RunDirectory::Existing::kRefuse,
+      {"episodes", "trajectory.png", "timeseries.png", "metrics.json", "metrics.md",
+       "scenario.yaml", "metrics_*"},
+      {"episodes"});
 
-  const EpisodePlan plan = EvaluationPlan(scenario, std::max(o.episodes, 0));
+  const EpisodePlan plan = EvaluationPlan(scenario, o.episodes_given ? o.episodes : 0);
   const long episodes = static_cast<long>(plan.seeds.size());
   std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind) << "), policy "
             << policy.label << ", " << episodes << " episodes -> " << out.string() << "\n";
+  // Records are written as they complete; only the first kMaxImageEpisodes are kept for the
+  // images, so that memory does not grow with the episode count.
   std::vector<EpisodeRecord> records;
   std::vector<EpisodeMetrics> metrics;
   EpisodeRecorder recorder;
+  const InterruptGuard interrupt;
   ProgressBar progress("run " + scenario.name, episodes, "episodes");
-  for (long i = 0; i < episodes; ++i) {
+  for (long i = 0; i < episodes && !interrupt.requested(); ++i) {
     const auto index = static_cast<std::size_t>(i);
     const EpisodeStart* start = plan.starts[index] ? &*plan.starts[index] : nullptr;
+    EpisodeRecord record;
     if (formation) {
       std::vector<Policy*> followers;
       for (NamedPolicy& p : policies)
         followers.push_back(p.policy.get());
-      records.push_back(
-          RunFormationEpisode(*formation_env, followers, plan.seeds[index], recorder));
+      record = RunFormationEpisode(*formation_env, followers, plan.seeds[index], recorder);
     } else {
-      records.push_back(RunEpisode(*env, *policy.policy, plan.seeds[index], start, recorder));
+      record = RunEpisode(*env, *policy.policy, plan.seeds[index], start, recorder);
     }
-    metrics.push_back(ComputeEpisodeMetrics(records.back()));
+    metrics.push_back(ComputeEpisodeMetrics(record));
     char name[32];
     std::snprintf(name, sizeof name, "ep%03ld", i);
-    WriteEpisodeRecord(records.back(), out / "episodes" / name);
+    WriteEpisodeRecord(record, out / "episodes" / name);
+    directory.Keep();
+    if (static_cast<int>(records.size()) < kMaxImageEpisodes) records.push_back(std::move(record));
     progress.Update(i + 1);
   }
   progress.Finish();
+  if (metrics.empty()) {
+    throw Interrupted(interrupt.signal(), "run: " + interrupt.signal_name() +
+                                              " before the first episode completed; nothing "
+                                              "written");
+  }
+  const long completed = static_cast<long>(metrics.size());
 
   const std::string title = scenario.name + ": " + policy.label;
   if (!o.no_images) {
@@ -174,16 +165,27 @@ void RunRun(const RunOptions& o) {
       rows.push_back({label, Aggregate(metrics, robot.robot)});
     }
   }
-  std::string table = "Scenario `" + scenario.name + "`, " + std::to_string(episodes) +
-                      " episodes, policy " + policy.label + "\n\n";
+  std::string table = "Scenario `" + scenario.name + "`, " + std::to_string(completed) +
+                      " episodes, policy " + policy.label;
+  if (completed < episodes) {
+    table += " (interrupted by " + interrupt.signal_name() + " after " + std::to_string(completed) +
+             " of " + std::to_string(episodes) + ")";
+  }
+  table += "\n\n";
   table += MetricsMarkdownTable(rows);
   WriteFileAtomically(out / "metrics.md", table);
   SaveScenario(scenario, out / "scenario.yaml");
   std::cout << table;
-  std::cerr << "run: wrote " << episodes << " records, "
+  std::cerr << "run: wrote " << completed << " records, "
             << (o.no_images ? "" : "trajectory.png, timeseries.png, ")
             << (formation ? "metrics_<follower>.json" : "metrics.json") << " and metrics.md to "
             << out.string() << "\n";
+  if (completed < episodes) {
+    throw Interrupted(interrupt.signal(), "run: " + interrupt.signal_name() + " after " +
+                                              std::to_string(completed) + " of " +
+                                              std::to_string(episodes) +
+                                              " episodes; their records and metrics are written");
+  }
 }
 
 }  // namespace
@@ -200,14 +202,18 @@ void RegisterRun(CLI::App& app) {
                   "policy file (or a shipped model's name, e.g. navigation_sac.policy), or "
                   "go-to-goal, apf, follow, random (default: a shipped <env>_sac|td3|ddpg.policy "
                   "that fits, else the env's classical controller)");
-  cmd->add_option("--episodes", o->episodes,
-                  "episodes (default: the scenario's evaluation.episodes)");
+  CLI::Option* episodes =
+      cmd->add_option("--episodes", o->episodes,
+                      "episodes, 1 to 10000 (default: the scenario's evaluation.episodes)");
   cmd->add_option("--out", o->out, "run directory (default runs/<scenario>-<YYYYmmdd-HHMMSS>)");
   cmd->add_flag("--force", o->force,
                 "replace the outputs of an earlier run in --out (otherwise a directory that "
                 "holds files is refused)");
   cmd->add_flag("--no-images", o->no_images, "do not draw trajectory.png and timeseries.png");
-  cmd->callback([o] { RunRun(*o); });
+  cmd->callback([o, episodes] {
+    o->episodes_given = episodes->count() > 0;
+    RunRun(*o);
+  });
 }
 
 }  // namespace rlnav::tools

@@ -1,33 +1,28 @@
 // `rlnav train SCENARIO [--algo sac|td3|ddpg]`: off-policy training with the scenario file's
 // `agent:` and `training:` settings (Tables 4.3/4.4 where the file is silent), each overridden by
-// its flag, a per-episode log, checkpoints (SIGINT writes one and exits cleanly) and the policy.
+// its flag, a per-episode log, checkpoints (SIGINT writes one and exits 130) and the policy.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <random>
 #include <string>
+#include <system_error>
 
 #include "commands.h"
+#include "interrupt.h"
+#include "rlnav/agents/archive.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/agents/trainer.h"
 #include "rlnav/env/leader_env.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/scenario.h"
+#include "run_directory.h"
 
 namespace rlnav::tools {
 namespace {
-
-// Set by SIGINT/SIGTERM, read by the trainer between env steps.
-std::atomic<bool> g_stop{false};
-
-extern "C" void OnSignal(int) {
-  g_stop.store(true);
-}
 
 struct TrainOptions {
   std::string scenario;
@@ -49,6 +44,7 @@ struct TrainOptions {
   double stop_score = 0.0;
   double actor_lr = 0.0;
   double critic_lr = 0.0;
+  bool force = false;
   bool no_replay = false;
   bool quiet = false;
   // Which flags were given: those override the scenario's values.
@@ -57,6 +53,28 @@ struct TrainOptions {
   bool checkpoint_every_given = false, stop_score_given = false, threads_given = false;
   bool curriculum_episodes_given = false, curriculum_start_radius_given = false;
   bool n_step_given = false;
+  bool actor_lr_given = false, critic_lr_given = false;
+  bool out_given = false, model_given = false, resume_given = false;
+};
+
+// The scenario key each override flag sets, so that a value the scenario's checks refuse is
+// reported under the flag that gave it.
+struct FlagKey {
+  const char* flag;
+  const char* key;  // a prefix of the path in the Validate message
+};
+constexpr FlagKey kFlagKeys[] = {
+    {"--max-episodes", "training.max_episodes"},
+    {"--batch", "training.batch_size"},
+    {"--batch", "training.replay_capacity"},
+    {"--update-every", "training.update_every"},
+    {"--updates-per-round", "training.updates_per_round"},
+    {"--threads", "training.update_threads"},
+    {"--checkpoint-every", "training.checkpoint_every"},
+    {"--max-minutes", "training.max_wall_seconds"},
+    {"--stop-score", "training.stop_score"},
+    {"--actor-lr", ".actor_learning_rate"},
+    {"--critic-lr", ".critic_learning_rate"},
 };
 
 std::string JsonNumber(double v) {
@@ -101,56 +119,92 @@ void RunTrain(const TrainOptions& o) {
     message += '\'';
     throw UsageError(message);
   }
-  std::unique_ptr<Env> env = MakeEnv(scenario);
-  const std::string stem = scenario.name + "_" + algo;
-  const std::filesystem::path out =
-      o.out.empty() ? std::filesystem::path("runs") / stem : std::filesystem::path(o.out);
-  std::filesystem::create_directories(out);
-
-  // The scenario's training section (Table 4.4 where it is silent), then the flags given.
-  agents::TrainerConfig config = TrainerConfigFor(scenario, algo);
-  if (o.stop_score_given) config.stop_score = o.stop_score;
-  if (o.seed_given) config.seed = o.seed;
-  if (o.max_episodes_given) config.max_episodes = o.max_episodes;
-  if (o.max_minutes_given) config.max_wall_seconds = 60.0 * o.max_minutes;
-  if (o.update_every_given) config.update_every = o.update_every;
-  if (o.updates_per_round_given) config.updates_per_round = o.updates_per_round;
-  if (o.batch_given) config.batch_size = o.batch;
-  if (o.threads_given) config.update_threads = o.threads;
-  if (o.curriculum_episodes_given) config.curriculum_episodes = o.curriculum_episodes;
-  if (o.n_step_given) config.n_step = o.n_step;
-  if (config.n_step < 1 || config.n_step > 1000) {
-    throw UsageError("--n-step: expected in [1, 1000], got " + std::to_string(config.n_step));
+  if (o.out_given && o.out.empty()) {
+    throw UsageError("--out: expected a directory, got an empty path");
   }
-  if (o.curriculum_start_radius_given) config.curriculum_start_radius = o.curriculum_start_radius;
-  if (config.curriculum_episodes < 0) {
-    throw UsageError("--curriculum-episodes: expected >= 0, got " +
-                     std::to_string(config.curriculum_episodes));
+  if (o.model_given && o.model.empty()) {
+    throw UsageError("--model: expected a file name, got an empty path");
   }
-  if (o.checkpoint_every_given) config.checkpoint_every = o.checkpoint_every;
-  if (o.no_replay) config.checkpoint_replay = false;
-  if (config.max_episodes < 1 || config.batch_size < 1 || config.update_every < 1 ||
-      config.updates_per_round < 1 || config.checkpoint_every < 0 ||
-      !(config.max_wall_seconds >= 0.0) ||
-      (config.update_threads != 1 && config.update_threads != 2)) {
+  if (o.resume_given && o.resume.empty()) {
+    throw UsageError("--resume: expected a checkpoint file, got an empty path");
+  }
+  if (o.force && !o.resume.empty()) {
     throw UsageError(
-        "--max-episodes, --batch, --update-every, --updates-per-round: expected >= 1; "
-        "--checkpoint-every, --max-minutes: expected >= 0; --threads: expected 1 or 2");
+        "--force and --resume exclude each other (--resume continues the run in "
+        "--out, --force replaces it)");
   }
-
-  agents::AgentConfigs configs = scenario.agent.configs;
-  if (o.actor_lr > 0.0) {
+  // The flags given override the scenario's training and agent sections (Table 4.4 / 4.3 where
+  // it is silent), and the result is checked as a scenario file is: one set of ranges.
+  Scenario trained = scenario;
+  agents::TrainerConfig& t = trained.training.trainer;
+  if (o.stop_score_given) trained.training.stop_score = o.stop_score;
+  if (o.seed_given) t.seed = o.seed;
+  if (o.max_episodes_given) t.max_episodes = o.max_episodes;
+  if (o.max_minutes_given) t.max_wall_seconds = 60.0 * o.max_minutes;
+  if (o.update_every_given) t.update_every = o.update_every;
+  if (o.updates_per_round_given) t.updates_per_round = o.updates_per_round;
+  if (o.batch_given) t.batch_size = o.batch;
+  if (o.threads_given) t.update_threads = o.threads;
+  if (o.curriculum_episodes_given) t.curriculum_episodes = o.curriculum_episodes;
+  if (o.n_step_given) t.n_step = o.n_step;
+  if (t.n_step < 1 || t.n_step > 1000) {
+    throw UsageError("--n-step: expected in [1, 1000], got " + std::to_string(t.n_step));
+  }
+  if (o.curriculum_start_radius_given) t.curriculum_start_radius = o.curriculum_start_radius;
+  if (t.curriculum_episodes < 0) {
+    throw UsageError("--curriculum-episodes: expected >= 0, got " +
+                     std::to_string(t.curriculum_episodes));
+  }
+  if (o.checkpoint_every_given) t.checkpoint_every = o.checkpoint_every;
+  if (o.no_replay) t.checkpoint_replay = false;
+  agents::AgentConfigs& configs = trained.agent.configs;
+  if (o.actor_lr_given) {
     configs.sac.actor_learning_rate = configs.td3.actor_learning_rate =
         configs.ddpg.actor_learning_rate = o.actor_lr;
   }
-  if (o.critic_lr > 0.0) {
+  if (o.critic_lr_given) {
     configs.sac.critic_learning_rate = configs.td3.critic_learning_rate =
         configs.ddpg.critic_learning_rate = o.critic_lr;
   }
+  try {
+    Validate(trained);
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    for (const FlagKey& f : kFlagKeys) {
+      if (message.find(f.key) != std::string::npos && message.find(f.key) < message.find(": ")) {
+        throw UsageError(std::string(f.flag) + ": " + message);
+      }
+    }
+    throw;
+  }
+  const agents::TrainerConfig config = TrainerConfigFor(trained, algo);
+  std::unique_ptr<Env> env = MakeEnv(trained);
+  const std::string stem = scenario.name + "_" + algo;
+  const std::filesystem::path out =
+      o.out.empty() ? std::filesystem::path("runs") / stem : std::filesystem::path(o.out);
   // The network initialisation has its own stream so that it does not shift the trainer's.
   std::mt19937_64 init_rng(agents::SplitMix64(config.seed ^ 0x5EEDu));
   std::unique_ptr<agents::Agent> agent = agents::MakeAgent(
       algo, env->observation_space().size(), env->action_space().size(), configs, init_rng);
+
+  const std::filesystem::path model =
+      o.model.empty() ? out / (stem + ".policy") : std::filesystem::path(o.model);
+  if (!o.model.empty()) {
+    const std::filesystem::path dir = model.parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+      throw UsageError("--model: directory '" + dir.string() + "' does not exist");
+    }
+    ResolveOutputPath(model);  // a FIFO or a device is refused before training, not after
+  }
+  // A resumed run continues in its directory; a new one needs a new or empty one (--force: the
+  // earlier run's files are replaced).
+  const RunDirectory::Existing existing = !o.resume.empty() ? RunDirectory::Existing::kReuse
+                                          : o.force         ? RunDirectory::Existing::kReplace
+                                                            : RunDirectory::Existing::kRefuse;
+  RunDirectory directory(
+      out, "--out", existing,
+      {"train_log.csv", "checkpoint.rlckpt", "best.policy", "summary.json", "*.policy"});
 
   agents::TrainerOutput output;
   output.log_csv = out / "train_log.csv";
@@ -163,8 +217,10 @@ void RunTrain(const TrainOptions& o) {
     // keeps the scenario's own start radius.
     auto* leader = dynamic_cast<LeaderEnv*>(env.get());
     if (leader == nullptr) {
-      throw UsageError("training.curriculum_episodes: the start curriculum is for env 'leader', "
-                       "this scenario's env is '" + std::string(env->name()) + "'");
+      throw UsageError(
+          "training.curriculum_episodes: the start curriculum is for env 'leader', "
+          "this scenario's env is '" +
+          std::string(env->name()) + "'");
     }
     const double from = config.curriculum_start_radius;
     const double to = leader->config().start_radius;
@@ -180,19 +236,18 @@ void RunTrain(const TrainOptions& o) {
     });
   }
   if (!o.resume.empty()) {
-    trainer.Resume(o.resume);
+    try {
+      trainer.Resume(o.resume);
+    } catch (const agents::CheckpointError& e) {
+      throw UsageError(std::string("--resume: ") + e.what());
+    }
     std::cerr << "train: resumed " << o.resume << " at episode " << trainer.episodes() << ", step "
               << trainer.total_steps() << "\n";
   }
-  g_stop.store(false);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  const agents::TrainResult result = trainer.Run(&g_stop);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  directory.Keep();
+  const InterruptGuard interrupt;
+  const agents::TrainResult result = trainer.Run(&InterruptGuard::flag());
 
-  const std::filesystem::path model =
-      o.model.empty() ? out / (stem + ".policy") : std::filesystem::path(o.model);
   agent->SavePolicy(model);
   const double wall = trainer.log().empty() ? 0.0 : trainer.log().back().wall_time;
   std::string json = "{\n";
@@ -234,6 +289,12 @@ void RunTrain(const TrainOptions& o) {
   std::cerr << "train: " << OutcomeName(result.outcome) << " after " << result.episodes
             << " episodes (" << result.steps << " steps, " << wall << " s); policy " << model
             << ", checkpoint " << output.checkpoint.string() << "\n";
+  if (result.outcome == agents::TrainOutcome::kInterrupted) {
+    throw Interrupted(interrupt.signal(), "train: " + interrupt.signal_name() + " after " +
+                                              std::to_string(result.episodes) +
+                                              " episodes; the checkpoint, log, policy and "
+                                              "summary are written (continue with --resume)");
+  }
 }
 
 }  // namespace
@@ -246,12 +307,18 @@ void RegisterTrain(CLI::App& app) {
       ->required();
   cmd->add_option("--algo", options->algo,
                   "sac, td3 or ddpg (default: the scenario's agent.algorithm)");
-  cmd->add_option("--out", options->out, "output directory (default runs/<scenario>_<algo>)");
-  cmd->add_option("--resume", options->resume, "continue from this checkpoint");
+  CLI::Option* out = cmd->add_option(
+      "--out", options->out,
+      "output directory, new or empty unless --resume or --force (default runs/<scenario>_<algo>)");
+  CLI::Option* resume =
+      cmd->add_option("--resume", options->resume, "continue from this checkpoint (in --out)");
+  cmd->add_flag("--force", options->force,
+                "replace the outputs of an earlier training in --out (otherwise a directory that "
+                "holds files is refused)");
   // Each flag below overrides the scenario's `training:` (or `agent:`) key named after it.
   CLI::Option* seed = cmd->add_option("--seed", options->seed, "seed of the run (training.seed)");
-  cmd->add_option("--model", options->model,
-                  "policy file to write (default OUT/<scenario>_<algo>.policy)");
+  CLI::Option* model = cmd->add_option(
+      "--model", options->model, "policy file to write (default OUT/<scenario>_<algo>.policy)");
   CLI::Option* max_episodes = cmd->add_option("--max-episodes", options->max_episodes,
                                               "episode limit (training.max_episodes)");
   CLI::Option* max_minutes =
@@ -271,17 +338,19 @@ void RegisterTrain(CLI::App& app) {
   CLI::Option* n_step = cmd->add_option(
       "--n-step", options->n_step,
       "n-step returns: transitions span n env steps, 1: one-step TD (training.n_step)");
-  CLI::Option* curriculum_episodes = cmd->add_option(
-      "--curriculum-episodes", options->curriculum_episodes,
-      "leader: episodes over which the start radius grows to the env's, 0: off "
-      "(training.curriculum_episodes)");
-  CLI::Option* curriculum_start_radius = cmd->add_option(
-      "--curriculum-start-radius", options->curriculum_start_radius,
-      "m, the curriculum's first start radius (training.curriculum_start_radius)");
-  cmd->add_option("--actor-lr", options->actor_lr,
-                  "actor learning rate of every algorithm (agent.<algo>.actor_learning_rate)");
-  cmd->add_option("--critic-lr", options->critic_lr,
-                  "critic learning rate of every algorithm (agent.<algo>.critic_learning_rate)");
+  CLI::Option* curriculum_episodes =
+      cmd->add_option("--curriculum-episodes", options->curriculum_episodes,
+                      "leader: episodes over which the start radius grows to the env's, 0: off "
+                      "(training.curriculum_episodes)");
+  CLI::Option* curriculum_start_radius =
+      cmd->add_option("--curriculum-start-radius", options->curriculum_start_radius,
+                      "m, the curriculum's first start radius (training.curriculum_start_radius)");
+  CLI::Option* actor_lr = cmd->add_option(
+      "--actor-lr", options->actor_lr,
+      "actor learning rate of every algorithm, > 0 (agent.<algo>.actor_learning_rate)");
+  CLI::Option* critic_lr = cmd->add_option(
+      "--critic-lr", options->critic_lr,
+      "critic learning rate of every algorithm, > 0 (agent.<algo>.critic_learning_rate)");
   CLI::Option* stop_score = cmd->add_option(
       "--stop-score", options->stop_score,
       "evaluation mean that stops training (training.stop_score; default Table 4.4)");
@@ -293,7 +362,12 @@ void RegisterTrain(CLI::App& app) {
   cmd->add_flag("--quiet", options->quiet, "no progress output");
   cmd->callback([options, seed, max_episodes, max_minutes, update_every, updates_per_round, batch,
                  stop_score, checkpoint_every, threads, curriculum_episodes,
-                 curriculum_start_radius, n_step] {
+                 curriculum_start_radius, n_step, actor_lr, critic_lr, out, model, resume] {
+    options->actor_lr_given = actor_lr->count() > 0;
+    options->critic_lr_given = critic_lr->count() > 0;
+    options->out_given = out->count() > 0;
+    options->model_given = model->count() > 0;
+    options->resume_given = resume->count() > 0;
     options->seed_given = seed->count() > 0;
     options->max_episodes_given = max_episodes->count() > 0;
     options->max_minutes_given = max_minutes->count() > 0;

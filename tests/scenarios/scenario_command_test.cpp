@@ -132,7 +132,8 @@ TEST(BenchCommandTest, PrintsStepsPerSecond) {
 
   const CommandResult zero = Rlnav("bench navigation --steps 0");
   EXPECT_EQ(zero.code, 2);
-  EXPECT_NE(zero.err.find("--steps: expected >= 1, got 0"), std::string::npos) << zero.err;
+  EXPECT_NE(zero.err.find("--steps: expected 1 to 1000000000, got 0"), std::string::npos)
+      << zero.err;
   const CommandResult help = Rlnav("bench --help");
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--steps"), std::string::npos) << help.out;

@@ -14,3 +14,7 @@ foreach(test run_command eval_command)
   target_compile_definitions(tools_${test}_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
   add_dependencies(tools_${test}_test rlnav)
 endforeach()
+# Issue 14: what careless or hostile input does to every command that writes (docs/reliability.md).
+rlnav_add_test(tools_reliability_test SOURCES reliability_test.cpp LIBS rlnav::env)
+target_compile_definitions(tools_reliability_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
+add_dependencies(tools_reliability_test rlnav)

@@ -199,7 +199,7 @@ TEST_F(PlotCommandTest, BadInputExitsWithCodeTwo) {
   // A navigation record has no follower: x_rel has no data.
   ExpectUsageError("plot timeseries ep --panels x_rel --out t.png", "x_rel");
   ExpectUsageError("plot trajectory ep --out t.png --width 10", "--width x --height");
-  ExpectUsageError("video ep --out e.avi --fps 0", "--fps and --speed");
+  ExpectUsageError("video ep --out e.avi --fps 0", "--fps: expected 0 < fps <= 240, got 0");
   ExpectUsageError("video ep --out e.mkv", "e.mkv");
   ExpectUsageError("plot training nolog.csv --out t.png", "nolog.csv");
 

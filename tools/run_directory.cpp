@@ -1,0 +1,116 @@
+#include "run_directory.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <system_error>
+#include <utility>
+
+#include "commands.h"
+#include "rlnav/io/file_io.h"
+
+namespace rlnav::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Quote(const fs::path& p) {
+  std::string out = "'";
+  out += p.string();
+  out += '\'';
+  return out;
+}
+
+bool Matches(const std::string& name, std::string_view pattern) {
+  if (!pattern.empty() && pattern.back() == '*') {
+    return name.starts_with(pattern.substr(0, pattern.size() - 1));
+  }
+  return name == pattern;
+}
+
+}  // namespace
+
+RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
+                           std::initializer_list<std::string_view> outputs,
+                           std::initializer_list<std::string_view> subdirs)
+    : dir_(std::move(dir)) {
+  if (dir_.empty()) throw UsageError(option + ": expected a directory, got an empty path");
+  std::error_code ec;
+  const fs::file_status status = fs::status(dir_, ec);
+  if (fs::exists(status) && !fs::is_directory(status)) {
+    throw UsageError(option + ": " + Quote(dir_) + " exists and is not a directory");
+  }
+  // The directories that do not exist yet, outermost first, so that a failure can remove them.
+  for (fs::path p = dir_; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    created_.insert(created_.begin(), p);
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(dir_, ec);
+  if (ec) throw UsageError(option + ": cannot create " + Quote(dir_) + ": " + ec.message());
+
+  // An flock on the directory itself: no lock file to leave behind, released when the process
+  // ends however it ends.
+  lock_fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (lock_fd_ < 0) {
+    throw UsageError(option + ": cannot open " + Quote(dir_) + ": " + std::strerror(errno));
+  }
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    if (error == EWOULDBLOCK) {
+      throw UsageError(option + ": " + Quote(dir_) +
+                       " is in use: another rlnav command is writing into it");
+    }
+    throw UsageError(option + ": cannot lock " + Quote(dir_) + ": " + std::strerror(error));
+  }
+
+  // Temporaries of writers that were killed (SIGKILL, power loss), here and one level down
+  // (episode records, run/episodes/epNNN).
+  RemoveStaleTemporaries(dir_);
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir_, ec)) {
+    if (e.is_directory(ec)) RemoveStaleTemporaries(e.path());
+  }
+
+  if (!fs::is_empty(dir_, ec)) {
+    if (existing == Existing::kRefuse) {
+      const std::string holder = Quote(dir_);
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      throw UsageError(option + ": " + holder +
+                       " already holds files; choose another directory or pass --force to "
+                       "replace the run in it");
+    }
+    if (existing == Existing::kReplace) {
+      for (const fs::directory_entry& e : fs::directory_iterator(dir_)) {
+        const std::string name = e.path().filename().string();
+        for (std::string_view pattern : outputs) {
+          if (Matches(name, pattern)) {
+            fs::remove_all(e.path());
+            break;
+          }
+        }
+      }
+    }
+  }
+  for (std::string_view sub : subdirs) {
+    if (!fs::exists(dir_ / sub, ec)) {
+      fs::create_directories(dir_ / sub);
+      created_.push_back(dir_ / sub);
+    }
+  }
+}
+
+RunDirectory::~RunDirectory() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+  if (keep_) return;
+  // fs::remove removes only empty directories: anything written stays.
+  std::error_code ec;
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it)
+    fs::remove(*it, ec);
+}
+
+}  // namespace rlnav::tools
