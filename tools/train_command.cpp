@@ -70,6 +70,9 @@ constexpr FlagKey kFlagKeys[] = {
     {"--update-every", "training.update_every"},
     {"--updates-per-round", "training.updates_per_round"},
     {"--threads", "training.update_threads"},
+    {"--n-step", "training.n_step"},
+    {"--curriculum-episodes", "training.curriculum_episodes"},
+    {"--curriculum-start-radius", "training.curriculum_start_radius"},
     {"--checkpoint-every", "training.checkpoint_every"},
     {"--max-minutes", "training.max_wall_seconds"},
     {"--stop-score", "training.stop_score"},
@@ -147,14 +150,7 @@ void RunTrain(const TrainOptions& o) {
   if (o.threads_given) t.update_threads = o.threads;
   if (o.curriculum_episodes_given) t.curriculum_episodes = o.curriculum_episodes;
   if (o.n_step_given) t.n_step = o.n_step;
-  if (t.n_step < 1 || t.n_step > 1000) {
-    throw UsageError("--n-step: expected in [1, 1000], got " + std::to_string(t.n_step));
-  }
   if (o.curriculum_start_radius_given) t.curriculum_start_radius = o.curriculum_start_radius;
-  if (t.curriculum_episodes < 0) {
-    throw UsageError("--curriculum-episodes: expected >= 0, got " +
-                     std::to_string(t.curriculum_episodes));
-  }
   if (o.checkpoint_every_given) t.checkpoint_every = o.checkpoint_every;
   if (o.no_replay) t.checkpoint_replay = false;
   agents::AgentConfigs& configs = trained.agent.configs;

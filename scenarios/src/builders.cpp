@@ -287,6 +287,11 @@ void CheckTraining(const TrainingSpec& t) {
   if (c.update_threads != 1 && c.update_threads != 2) {
     Fail("training.update_threads", "expected 1 or 2, got " + std::to_string(c.update_threads));
   }
+  CheckAtLeast("training.n_step", c.n_step, 1);
+  CheckAtMost("training.n_step", c.n_step, 1000);
+  CheckAtLeast("training.curriculum_episodes", c.curriculum_episodes, 0);
+  // Its relation to the leader's start radius is checked where the curriculum is set up.
+  CheckPositive("training.curriculum_start_radius", c.curriculum_start_radius);
   if (t.stop_score && !std::isfinite(*t.stop_score)) {
     Fail("training.stop_score", "expected a finite value, got " + Number(*t.stop_score));
   }

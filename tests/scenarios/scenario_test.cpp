@@ -711,6 +711,14 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:2:24: agent.sac.hidden[0]: expected <= 4096, got 100000000"},
         BadScenario{"UpdateThreads", "env: leader\ntraining: {update_threads: 3}\n",
                     "s.yaml:2:28: training.update_threads: expected 1 or 2, got 3"},
+        BadScenario{"NStep", "env: leader\ntraining: {n_step: 0}\n",
+                    "s.yaml:2:20: training.n_step: expected >= 1, got 0"},
+        BadScenario{"CurriculumEpisodes", "env: leader\ntraining: {curriculum_episodes: -1}\n",
+                    "s.yaml:2:33: training.curriculum_episodes: expected >= 0, got -1"},
+        BadScenario{"CurriculumStartRadius",
+                    "env: leader\ntraining: {curriculum_start_radius: .nan}\n",
+                    "s.yaml:2:37: training.curriculum_start_radius: expected a finite value > 0, "
+                    "got nan"},
         BadScenario{"StartInsideAnObstacle",
                     "env: navigation\nconfig:\n  world:\n    obstacles: [{center: [1, 0], radius: "
                     "0.5}]\nevaluation:\n  episodes: 1\n  starts: [[1.2, 0, 0]]\n",

@@ -277,6 +277,8 @@ TEST_F(ReliabilityTest, NonsenseFlagValuesExitTwoNamingTheFlag) {
       {"train tiny.yaml --threads 3 --out t",
        "--threads: training.update_threads: expected 1 or 2, got 3"},
       {"train tiny.yaml --batch 0 --out t", "--batch: training.batch_size: expected >= 1, got 0"},
+      {"train tiny.yaml --n-step 5000 --out t",
+       "--n-step: training.n_step: expected <= 1000, got 5000"},
       {"train tiny.yaml --model /dev/null --out t",
        "/dev/null: is a character device, not a regular file; refusing to replace it"},
   };
