@@ -15,6 +15,7 @@
 #include "rlnav/encoder/collision_dataset.h"
 #include "rlnav/encoder/training.h"
 #include "rlnav/io/csv.h"
+#include "rlnav/io/file_io.h"
 #include "rlnav/nn/serialization.h"
 #include "rlnav/scenarios/scenario.h"
 
@@ -49,6 +50,8 @@ void CheckOutputDirectory(const std::string& option, const std::string& path) {
     message += "' does not exist";
     throw UsageError(message);
   }
+  // A FIFO, a device or /dev/stdout is refused before the work, not after it.
+  ResolveOutputPath(path);
 }
 
 struct DatasetOptions {

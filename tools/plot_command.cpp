@@ -83,6 +83,8 @@ void CheckOutput(const std::string& out, const std::string& extension) {
   if (!dir.empty() && !fs::is_directory(dir)) {
     throw UsageError("--out: directory " + Quote(dir.string()) + " does not exist");
   }
+  // A FIFO, a device or /dev/stdout is refused before the work, not after it.
+  ResolveOutputPath(path);
 }
 
 std::vector<std::string> Labels(const FigureOptions& o, bool parent_of_file) {

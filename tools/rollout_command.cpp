@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "rlnav/env/world.h"
 #include "rlnav/io/csv.h"
+#include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/world_yaml.h"
 
 namespace rlnav::tools {
@@ -139,6 +140,8 @@ void RunRollout(const RolloutOptions& options) {
   if (!out_dir.empty() && !std::filesystem::is_directory(out_dir)) {
     throw UsageError("--out: directory '" + out_dir.string() + "' does not exist");
   }
+  // A FIFO, a device or /dev/stdout is refused before the rollout, not after it.
+  ResolveOutputPath(out_path);
   const WorldConfig config = LoadWorldYaml(options.world);
   const ActionTable table = ReadActions(options.actions, config);
 

@@ -2,14 +2,13 @@
 // episodes with a policy (a trained model or a classical controller; by default the best
 // available), written as episode records with the trajectory and time-series images, metrics.json
 // and the markdown metrics table, which is also printed.
-#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
-#include <system_error>
+#include <utility>
 #include <vector>
 
 #include "commands.h"

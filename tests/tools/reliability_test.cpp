@@ -3,6 +3,7 @@
 // what it leaves on disk. Cases specific to one reader live in its own test (rollout, scenarios).
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -164,6 +165,36 @@ TEST_F(ReliabilityTest, ADirectoryAnotherCommandWritesIsRefused) {
   EXPECT_TRUE(Entries(dir_ / "busy").empty());
   ::close(fd);
   EXPECT_EQ(Run("eval navigation --policy go-to-goal --episodes 1 --no-images --out busy").code, 0);
+}
+
+// Issue 14 item 1 for every command that writes a file: a FIFO is refused (exit 2) before the
+// command does its work, and stays a FIFO.
+TEST_F(ReliabilityTest, EveryFileWriterRefusesAFifo) {
+  ASSERT_EQ(Run("eval navigation --policy go-to-goal --episodes 1 --no-images --out e").code, 0);
+  ASSERT_EQ(Run("encoder dataset --samples 10 --out data.csv").code, 0);
+  for (const char* name : {"p.png", "m.json", "d.csv", "v.avi", "n.rlnn", "t.policy"}) {
+    ASSERT_EQ(::mkfifo((dir_ / name).c_str(), 0600), 0) << name;
+  }
+  const char* commands[] = {
+      "plot trajectory e/records/ep000 --out p.png",
+      "metrics e/records/ep000 --out m.json",
+      "encoder dataset --samples 10 --out d.csv",
+      "video e/records/ep000 --out v.avi",
+      "encoder train --data data.csv --out n.rlnn",
+      "train tiny.yaml --quiet --model t.policy --out t",
+  };
+  for (const char* command : commands) {
+    const CommandResult r = Run(command);
+    EXPECT_EQ(r.code, 2) << command << "\n" << r.err;
+    EXPECT_NE(r.err.find("is a FIFO, not a regular file; refusing to replace it"),
+              std::string::npos)
+        << command << "\n"
+        << r.err;
+  }
+  for (const char* name : {"p.png", "m.json", "d.csv", "v.avi", "n.rlnn", "t.policy"}) {
+    EXPECT_TRUE(fs::is_fifo(fs::symlink_status(dir_ / name))) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "t"));
 }
 
 // --- item 7: debris ---
