@@ -387,6 +387,10 @@ TEST_F(ReliabilityTest, AnUnknownCommandSuggestsTheNearest) {
 }
 
 TEST_F(ReliabilityTest, RunningOutOfMemoryIsAClearFailure) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "under AddressSanitizer a failed operator new aborts the process instead of "
+                  "throwing std::bad_alloc, so there is no exception to report";
+#endif
   ASSERT_EQ(Run("eval navigation --policy go-to-goal --episodes 1 --no-images --out e").code, 0);
   // An episode.csv that claims 10^15 steps: the reader reserves them before reading any.
   const fs::path record = dir_ / "e" / "records" / "ep000";
