@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/leader_env.h"
 #include "rlnav/env/navigation_env.h"
+#include "rlnav/io/file_io.h"
 #include "rlnav/render/from_records.h"
 #include "rlnav/render/plots.h"
 
@@ -214,6 +216,18 @@ EpisodePlan EvaluationPlan(const Scenario& scenario, int episodes) {
     }
   }
   return plan;
+}
+
+void WriteRecordAtomically(const EpisodeRecord& record, const fs::path& dir) {
+  const fs::path temp = TemporarySibling(dir);
+  std::error_code ec;
+  try {
+    WriteEpisodeRecord(record, temp);
+    fs::rename(temp, dir);
+  } catch (...) {
+    fs::remove_all(temp, ec);
+    throw;
+  }
 }
 
 void WriteEpisodeImages(std::span<const EpisodeRecord> records, const std::string& title,

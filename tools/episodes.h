@@ -87,6 +87,12 @@ struct EpisodePlan {
 };
 EpisodePlan EvaluationPlan(const Scenario& scenario, int episodes);
 
+/// Writes `record` as the record directory `dir` (WriteEpisodeRecord) so that `dir` appears only
+/// complete: into a temporary sibling directory first, renamed into place at the end. A failed or
+/// killed write leaves no partial record under `dir` (RemoveStaleTemporaries removes a killed
+/// one's temporary). `dir` must not exist.
+void WriteRecordAtomically(const EpisodeRecord& record, const std::filesystem::path& dir);
+
 /// Draws the trajectory plot and the stacked time series of `records` (all episodes overlaid,
 /// labelled "episode 1", ...) to `trajectory` and `timeseries` (PNG, written atomically).
 void WriteEpisodeImages(std::span<const EpisodeRecord> records, const std::string& title,

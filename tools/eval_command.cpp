@@ -229,7 +229,7 @@ void RunEval(const EvalOptions& o) {
     // The same episode as a record directory (docs/records.md), for `rlnav plot`, `video`,
     // `metrics`.
     std::snprintf(name, sizeof name, "ep%03d", i);
-    WriteEpisodeRecord(episode_record, out / "records" / name);
+    WriteRecordAtomically(episode_record, out / "records" / name);
     directory.Keep();
     summaries.push_back(summary);
     metrics.push_back(ComputeEpisodeMetrics(episode_record));

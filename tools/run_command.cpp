@@ -125,7 +125,7 @@ void RunRun(const RunOptions& o) {
     metrics.push_back(ComputeEpisodeMetrics(record));
     char name[32];
     std::snprintf(name, sizeof name, "ep%03ld", i);
-    WriteEpisodeRecord(record, out / "episodes" / name);
+    WriteRecordAtomically(record, out / "episodes" / name);
     directory.Keep();
     if (static_cast<int>(records.size()) < kMaxImageEpisodes) records.push_back(std::move(record));
     progress.Update(i + 1);

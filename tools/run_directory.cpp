@@ -31,6 +31,15 @@ bool Matches(const std::string& name, std::string_view pattern) {
   return name == pattern;
 }
 
+// True if `dir` holds anything but (empty) directories: an earlier run's outputs.
+bool HoldsFiles(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir, ec)) {
+    if (!e.is_directory(ec) || e.is_symlink(ec)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
@@ -70,12 +79,17 @@ RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
 
   // Temporaries of writers that were killed (SIGKILL, power loss), here and one level down
   // (episode records, run/episodes/epNNN).
-  RemoveStaleTemporaries(dir_);
+  // The directories are listed first: removing a temporary record directory while iterating
+  // would pull it from under the iterator.
+  std::vector<fs::path> dirs{dir_};
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir_, ec)) {
-    if (e.is_directory(ec)) RemoveStaleTemporaries(e.path());
+    if (e.is_directory(ec) && !e.is_symlink(ec)) dirs.push_back(e.path());
+  }
+  for (const fs::path& d : dirs) {
+    if (fs::is_directory(d, ec)) RemoveStaleTemporaries(d);
   }
 
-  if (!fs::is_empty(dir_, ec)) {
+  if (HoldsFiles(dir_)) {
     if (existing == Existing::kRefuse) {
       const std::string holder = Quote(dir_);
       ::close(lock_fd_);

@@ -24,7 +24,8 @@ class RunDirectory {
   /// Opens `dir` for a command whose output option is `option` ("--out"). `outputs` are the names
   /// the command writes directly in it (removed by kReplace; a name ending in '*' is a prefix),
   /// `subdirs` the directories it creates in it. Throws UsageError (exit 2) for an empty path, a
-  /// path that is not a directory, a directory holding files under kRefuse, and a directory that
+  /// path that is not a directory, a directory holding files (anything but empty directories)
+  /// under kRefuse, and a directory that
   /// another process holds (an exclusive flock on the directory, held until destruction). The
   /// temporaries of writers that were killed (RemoveStaleTemporaries) are removed from it and its
   /// subdirectories first.

@@ -236,8 +236,12 @@ int RemoveStaleTemporaries(const fs::path& dir) {
   for (const fs::directory_entry& entry : it) {
     long pid = 0;
     if (!ParseTemporaryName(entry.path().filename().string(), &pid)) continue;
-    if (!entry.is_regular_file(ec) || ProcessRuns(pid)) continue;
-    if (fs::remove(entry.path(), ec)) ++removed;
+    if (entry.is_symlink(ec) || ProcessRuns(pid)) continue;
+    if (entry.is_regular_file(ec)) {
+      if (fs::remove(entry.path(), ec)) ++removed;
+    } else if (entry.is_directory(ec)) {  // a record directory written whole, then renamed
+      if (fs::remove_all(entry.path(), ec) > 0 && !ec) ++removed;
+    }
   }
   return removed;
 }

@@ -215,7 +215,10 @@ TEST_F(FileIoTest, RemovesTheTemporariesOfDeadWritersOnly) {
            "checkpoint.rlckpt"}) {
     std::ofstream(dir_ / name) << "x";
   }
-  EXPECT_EQ(RemoveStaleTemporaries(dir_), 2);
+  fs::create_directories(dir_ / (".ep003." + dead + ".4.tmp") / "sub");  // a record being written
+  std::ofstream(dir_ / (".ep003." + dead + ".4.tmp") / "episode.csv") << "x";
+  EXPECT_EQ(RemoveStaleTemporaries(dir_), 3);
+  EXPECT_FALSE(fs::exists(dir_ / (".ep003." + dead + ".4.tmp")));
   EXPECT_FALSE(fs::exists(dir_ / (".checkpoint.rlckpt." + dead + ".0.tmp")));
   EXPECT_FALSE(fs::exists(dir_ / (".video.avi." + dead + ".3.tmp.avi")));
   EXPECT_TRUE(fs::exists(dir_ / (".metrics.json." + alive + ".1.tmp")));

@@ -203,10 +203,14 @@ TEST_F(ReliabilityTest, TheTemporariesOfAKilledWriterAreRemovedOnTheNextStart) {
   fs::create_directories(dir_ / "e");
   const std::string dead = DeadPid();
   WriteFileAtomically(dir_ / "e" / (".metrics.json." + dead + ".0.tmp"), std::string(5000, 'x'));
+  // A record directory being written when its writer was killed (records appear whole or not).
+  fs::create_directories(dir_ / "e" / "records" / (".ep000." + dead + ".3.tmp"));
+  WriteFileAtomically(dir_ / "e" / "records" / (".ep000." + dead + ".3.tmp") / "episode.csv", "x");
   const CommandResult r =
       Run("eval navigation --policy go-to-goal --episodes 1 --no-images --out e");
   ASSERT_EQ(r.code, 0) << r.err;  // the directory held only debris: not an earlier run
   EXPECT_EQ(Temporaries(dir_ / "e"), 0);
+  EXPECT_EQ(Entries(dir_ / "e" / "records"), std::vector<std::string>{"ep000"});
 
   // A checkpoint's temporary next to the checkpoint of a run that is resumed.
   ASSERT_EQ(Run("train tiny.yaml --out t --quiet").code, 0);

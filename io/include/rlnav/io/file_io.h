@@ -39,8 +39,9 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 /// removes `temp` on failure.
 void CommitTemporaryFile(const std::filesystem::path& temp, const std::filesystem::path& path);
 
-/// Removes the temporaries (TemporarySibling names) in `dir` whose writer process no longer runs
-/// (killed before it could rename or remove them), and returns how many it removed. Temporaries
+/// Removes the temporaries (TemporarySibling names: files, and directories written whole before
+/// a rename) in `dir` whose writer process no longer runs (killed before it could rename or remove
+/// them), and returns how many it removed. Temporaries
 /// of live processes are left alone; a missing directory removes nothing.
 int RemoveStaleTemporaries(const std::filesystem::path& dir);
 
