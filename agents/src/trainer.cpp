@@ -171,17 +171,21 @@ void Trainer::Record(const Eigen::VectorXd& observation, const StepResult& step)
     replay_.Add(observation, action_, step.reward, step.observation, step.terminated);
     return;
   }
-  const std::size_t n = pending_.size();
-  Pending& slot = pending_[(pending_head_ + pending_size_) % n];
-  slot.observation = observation;
-  slot.action = action_;
-  slot.reward = step.reward;
-  ++pending_size_;
-  if (pending_size_ == n) EmitPending(step.observation, step.terminated);
+  PushPending(observation, action_, step.reward);
+  if (pending_size_ == pending_.size()) EmitPending(step.observation, step.terminated);
   if (step.terminated || step.truncated) {
     while (pending_size_ > 0)
       EmitPending(step.observation, step.terminated);
   }
+}
+
+void Trainer::PushPending(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                          const Eigen::Ref<const Eigen::VectorXd>& action, double reward) {
+  Pending& slot = pending_[(pending_head_ + pending_size_) % pending_.size()];
+  slot.observation = observation;
+  slot.action = action;
+  slot.reward = reward;
+  ++pending_size_;
 }
 
 void Trainer::EmitPending(const Eigen::VectorXd& next_observation, bool terminal) {
@@ -439,13 +443,9 @@ void Trainer::Resume(const std::filesystem::path& path) {
       env_.StepInto(action, &step_);
       if (config_.n_step > 1) {
         // Rebuild the n-step window; what it had emitted is already in the saved replay.
-        const std::size_t n = pending_.size();
-        Pending& slot = pending_[(pending_head_ + pending_size_) % n];
-        slot.observation = observation_;
-        slot.action = action;
-        slot.reward = step_.reward;
-        if (++pending_size_ == n) {
-          pending_head_ = (pending_head_ + 1) % n;
+        PushPending(observation_, action, step_.reward);
+        if (pending_size_ == pending_.size()) {
+          pending_head_ = (pending_head_ + 1) % pending_.size();
           --pending_size_;
         }
       }

@@ -37,16 +37,16 @@ struct TrainerConfig {
   /// one-step TD (Table 4.3), bit-identical to before this option existed.
   int n_step = 1;
   double curriculum_start_radius = 2.0;  ///< m, the radius of episode 1
-  int eval_every = 50;                       ///< episodes between evaluations (0: never)
-  int eval_episodes = 10;                    ///< deterministic episodes per evaluation
-  std::uint64_t eval_seed = 1'000'000;       ///< evaluation episode i resets with eval_seed + i
-  double stop_score = 505.0;                 ///< stop when an evaluation mean reaches this
-  int average_window = 100;                  ///< episodes in the running average of the log
-  std::uint64_t seed = 1;                    ///< seeds the network init, noise, replay and env
-  int checkpoint_every = 50;                 ///< episodes between checkpoints (0: never)
-  bool checkpoint_replay = true;             ///< include the replay buffer (exact resume)
-  double max_wall_seconds = 0.0;             ///< s of training before stopping (0: no limit)
-  double progress_seconds = 10.0;            ///< s between progress lines when not a TTY
+  int eval_every = 50;                   ///< episodes between evaluations (0: never)
+  int eval_episodes = 10;                ///< deterministic episodes per evaluation
+  std::uint64_t eval_seed = 1'000'000;   ///< evaluation episode i resets with eval_seed + i
+  double stop_score = 505.0;             ///< stop when an evaluation mean reaches this
+  int average_window = 100;              ///< episodes in the running average of the log
+  std::uint64_t seed = 1;                ///< seeds the network init, noise, replay and env
+  int checkpoint_every = 50;             ///< episodes between checkpoints (0: never)
+  bool checkpoint_replay = true;         ///< include the replay buffer (exact resume)
+  double max_wall_seconds = 0.0;         ///< s of training before stopping (0: no limit)
+  double progress_seconds = 10.0;        ///< s between progress lines when not a TTY
 };
 
 /// TrainerConfig with the Table 4.4 threshold and window of `algorithm` ("ddpg"/"td3": 495, 50;
@@ -125,6 +125,9 @@ class Trainer {
 
  private:
   void BeginEpisode();
+  // n-step returns: appends (s, a, r) to the window (which must not be full).
+  void PushPending(const Eigen::Ref<const Eigen::VectorXd>& observation,
+                   const Eigen::Ref<const Eigen::VectorXd>& action, double reward);
   // n-step returns: stores the oldest pending transition, spanning the rest of the window.
   void EmitPending(const Eigen::VectorXd& next_observation, bool terminal);
   // Adds the step just taken to the replay buffer (directly, or through the n-step window).
