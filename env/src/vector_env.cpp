@@ -222,8 +222,21 @@ const Env& VectorEnv::env(int i) const {
 
 void VectorEnv::Reset(std::optional<std::uint64_t> seed) {
   seed_ = seed;
+  seeds_ = {};
   ready_ = true;  // even if an env fails: it is marked for reset at the next Step
   Run(Job::kReset);
+}
+
+void VectorEnv::Reset(std::span<const std::optional<std::uint64_t>> seeds) {
+  if (static_cast<int>(seeds.size()) != num_envs_) {
+    throw std::invalid_argument("vector env: seeds: expected " + std::to_string(num_envs_) +
+                                " seeds (one per env), got " + std::to_string(seeds.size()));
+  }
+  seed_.reset();
+  seeds_ = seeds;
+  ready_ = true;
+  Run(Job::kReset);
+  seeds_ = {};
 }
 
 void VectorEnv::Step(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
@@ -283,6 +296,7 @@ void VectorEnv::RunOne(int i) {
     if (reset) {
       std::optional<std::uint64_t> seed;
       if (job_ == Job::kReset && seed_) seed = *seed_ + static_cast<std::uint64_t>(i);
+      if (job_ == Job::kReset && !seeds_.empty()) seed = seeds_[static_cast<std::size_t>(i)];
       s.needs_reset = true;  // until the reset has succeeded
       s.env->ResetInto(seed, &s.reset);
     } else {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <new>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -375,6 +376,36 @@ TEST(VectorEnv, ResetSeedsEnvIWithSeedPlusIAndUnseededResetContinues) {
   EXPECT_EQ(v.observations().col(0), first.col(1));  // env 0 now has seed 101
   EXPECT_FALSE(v.autoreset().any());
   EXPECT_TRUE((v.rewards().array() == 0.0).all());
+}
+
+TEST(VectorEnv, ResetWithOneSeedPerEnvSeedsEachAndAnEmptyEntryContinuesItsRng) {
+  VectorEnv v(NavigationEnv(), {.num_envs = 3, .num_threads = 2});
+  std::vector<std::unique_ptr<NavigationEnv>> singles;
+  for (int i = 0; i < 3; ++i)
+    singles.push_back(std::make_unique<NavigationEnv>());
+  v.Reset(50);
+  for (int i = 0; i < 3; ++i)
+    singles[i]->Reset(50 + i);
+  const std::vector<std::optional<std::uint64_t>> seeds = {9, std::nullopt, 3};
+  v.Reset(seeds);
+  EXPECT_EQ(v.observations().col(0), singles[0]->Reset(9).observation);
+  EXPECT_EQ(v.observations().col(1), singles[1]->Reset().observation);  // continues seed 51's RNG
+  EXPECT_EQ(v.observations().col(2), singles[2]->Reset(3).observation);
+  EXPECT_NE(v.observations().col(0), v.observations().col(2));
+  // A later seed-less or single-seed Reset no longer sees the list.
+  v.Reset(50);
+  EXPECT_EQ(v.observations().col(1), singles[1]->Reset(51).observation);
+  const std::vector<std::optional<std::uint64_t>> two = {1, 2};
+  EXPECT_THROW(
+      {
+        try {
+          v.Reset(two);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_STREQ(e.what(), "vector env: seeds: expected 3 seeds (one per env), got 2");
+          throw;
+        }
+      },
+      std::invalid_argument);
 }
 
 TEST(VectorEnv, RejectsBadActionsBeforeAnyEnvMoves) {

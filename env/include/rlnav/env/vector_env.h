@@ -82,6 +82,9 @@ class VectorEnv {
   /// continues its own RNG. The batch then holds the reset observations and infos, rewards 0,
   /// all flags false.
   void Reset(std::optional<std::uint64_t> seed = std::nullopt);
+  /// Resets every env, env i with `seeds[i]` (an empty entry continues that env's RNG), as
+  /// Gymnasium's `reset(seed=[...])`. Throws std::invalid_argument unless seeds has N entries.
+  void Reset(std::span<const std::optional<std::uint64_t>> seeds);
 
   /// Steps every env with its column of `actions` ((action size x N), column i for env i; a
   /// column-major matrix binds without a copy). Envs that ended at the previous step are reset
@@ -132,6 +135,7 @@ class VectorEnv {
   // The job being run: read by the workers between the pool's start and finish barriers.
   Job job_ = Job::kStep;
   std::optional<std::uint64_t> seed_;
+  std::span<const std::optional<std::uint64_t>> seeds_;  // per-env seeds, if not empty
   const Eigen::Ref<const Eigen::MatrixXd>* actions_ = nullptr;
 
   std::unique_ptr<Pool> pool_;  // last: joined first on destruction
