@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages rlnav builds with, only those that are missing (idempotent).
+# Installs the Debian packages rlnav builds with, only those that are missing (idempotent). The
+# Python packages (PyPI) go into a venv: scripts/python-env.sh.
 set -euo pipefail
 
 packages=(
@@ -7,6 +8,7 @@ packages=(
   libbullet-dev libfcl-dev libeigen3-dev libyaml-cpp-dev libcli11-dev
   libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-dev python3-venv
 )
 
 missing=()

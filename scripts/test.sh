@@ -1,15 +1,21 @@
 #!/usr/bin/env bash
 # The README's second command: installs what is missing, then builds and runs the whole test suite
-# in the release preset and again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# in the release preset (the C++ tests, then the Python package built from the same tree and its
+# pytest suite) and again under AddressSanitizer + UndefinedBehaviorSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+python=$(scripts/python-env.sh)
 jobs=$(nproc)
 
-echo "== release build and tests"
-cmake --preset release >/dev/null
+echo "== release build and tests (the Python extension is built in the same tree)"
+cmake --preset release -DRLNAV_BUILD_PYTHON=ON -DPython_EXECUTABLE="$python" >/dev/null
 cmake --build --preset release -j "$jobs"
 ctest --preset release -j "$jobs"
+
+echo "== python tests"
+PYTHONPATH="$PWD/build/release/python" RLNAV_CLI="$PWD/build/release/tools/rlnav" \
+  "$python" -m pytest -q -p no:cacheprovider tests/python
 
 echo "== asan + ubsan build and tests"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

@@ -1,0 +1,119 @@
+"""The formation env as a PettingZoo ``ParallelEnv``: a policy-driven leader and K learned
+followers, one agent per follower ("follower_0", ...)."""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from pettingzoo import ParallelEnv
+
+from rlnav import _rlnav
+from rlnav.env import _box
+
+
+class FormationParallelEnv(ParallelEnv):
+    """A formation scenario (``env: formation``, e.g. ``triangle_near_slots``).
+
+    The leader is driven by the scenario's leader policy inside the env; the agents are the
+    followers, each observing and acting as in the follower env for its own slot. An agent that
+    is done (terminated or truncated) leaves ``agents``; the episode ends when every agent is
+    done. ``infos[agent]`` holds the agent's reward terms, ``d_min``, ``d_goal``, ``reason``,
+    ``time``, ``step`` and ``formation_success`` (the formation completed with no follower
+    failed). Spaces are made once per agent. ``reset`` ignores ``options`` (it has none). ``record=True`` records every episode
+    (:meth:`episode_record`).
+    """
+
+    metadata = {"name": "rlnav_formation_v0", "render_modes": [], "is_parallelizable": True}
+
+    def __init__(self, scenario: str | os.PathLike = "triangle_near_slots", record: bool = False):
+        self._core = _rlnav.FormationEnv(os.fspath(scenario))
+        self._core.recording = record
+        self.scenario = os.fspath(scenario)
+        self.possible_agents = [f"follower_{i}" for i in range(self._core.num_agents)]
+        self._index = {agent: i for i, agent in enumerate(self.possible_agents)}
+        low, high = self._core.observation_low, self._core.observation_high
+        alow, ahigh = self._core.action_low, self._core.action_high
+        self.observation_spaces = {a: _box(low, high) for a in self.possible_agents}
+        self.action_spaces = {a: _box(alow, ahigh) for a in self.possible_agents}
+        self.agents: list[str] = []
+        self.render_mode = None
+        self._actions = np.zeros((len(self.possible_agents), 2))
+        self._np_random: np.random.Generator | None = None
+        self._seeded = False
+
+    @property
+    def max_steps(self) -> int:
+        return self._core.max_steps
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Box:
+        return self.action_spaces[agent]
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
+        if seed is not None:
+            self._np_random, _ = seeding.np_random(seed)
+        elif not self._seeded:
+            if self._np_random is None:
+                self._np_random, _ = seeding.np_random()
+            seed = int(self._np_random.integers(0, 2**63))
+        if seed is not None:
+            self._seeded = True
+        observations, infos = self._core.reset(seed)
+        self.agents = list(self.possible_agents)
+        for info in infos:
+            info["formation_success"] = False
+        return dict(zip(self.agents, observations)), dict(zip(self.agents, infos))
+
+    def step(self, actions: dict[str, np.ndarray]):
+        if not self.agents:
+            raise RuntimeError("step: the episode has ended (every agent is done); call reset()")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"actions: expected an action for every live agent, missing {missing}")
+        extra = [a for a in actions if a not in self.agents]
+        if extra:
+            raise ValueError(f"actions: {extra} are not live agents (live: {self.agents})")
+        self._actions[:] = 0.0
+        for agent, action in actions.items():
+            a = np.asarray(action, dtype=np.float64)
+            if a.shape != (2,):
+                raise ValueError(f"actions[{agent!r}]: expected shape (2,), got {a.shape}")
+            self._actions[self._index[agent]] = a
+        obs, rewards, terminated, truncated, infos, all_done, success = self._core.step(
+            self._actions
+        )
+        live = self.agents
+        out = (
+            {a: obs[self._index[a]] for a in live},
+            {a: rewards[self._index[a]] for a in live},
+            {a: terminated[self._index[a]] for a in live},
+            {a: truncated[self._index[a]] for a in live},
+            {a: {**infos[self._index[a]], "formation_success": success} for a in live},
+        )
+        self.agents = [a for a in live if not (terminated[self._index[a]] or truncated[self._index[a]])]
+        if all_done:
+            self.agents = []
+        return out
+
+    def episode_record(self) -> _rlnav.EpisodeRecord:
+        return self._core.record()
+
+    def render(self) -> None:
+        return None
+
+    def close(self) -> None:
+        pass
+
+    def __reduce__(self):
+        raise TypeError(
+            "rlnav.FormationParallelEnv cannot be pickled: it holds a C++ simulation. Pickle "
+            "the scenario name and build the env where it runs."
+        )

@@ -1,0 +1,101 @@
+"""The native vector env: a Gymnasium ``VectorEnv`` over the C++ ``rlnav::VectorEnv``."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Sequence
+
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from rlnav import _rlnav
+from rlnav.env import RlnavEnv
+
+
+class RlnavVectorEnv(VectorEnv):
+    """``num_envs`` copies of a scenario's env, stepped by ``num_threads`` C++ threads with the
+    GIL released. Every ``reset``/``step`` returns fresh numpy arrays (nothing the C++ side
+    reuses is handed out). Autoreset is Gymnasium's ``NEXT_STEP``: the step after an env ended
+    resets it (its action is ignored) and reports the reset observation with reward 0 and both
+    flags False. ``reset(seed=s)`` seeds env i with ``s + i``; ``seed=[...]`` one seed per env
+    (``None`` entries continue that env's RNG). Infos are Gymnasium's vector form: every key an
+    (N) array and ``"_<key>"`` its mask (every env reports every key at every step, so the masks
+    are all True; they are one shared read-only array).
+    """
+
+    def __init__(
+        self,
+        scenario: str | os.PathLike = "navigation",
+        num_envs: int = 8,
+        num_threads: int | None = None,
+        spin_rounds: int = 1000,
+        autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
+    ) -> None:
+        if AutoresetMode(autoreset_mode) != AutoresetMode.NEXT_STEP:
+            raise ValueError(
+                f"autoreset_mode: rlnav's vector env implements NEXT_STEP only, got "
+                f"{AutoresetMode(autoreset_mode)} (use gymnasium.vector.SyncVectorEnv over "
+                f"rlnav.EnvFactory for the other modes)"
+            )
+        if num_threads is None:
+            num_threads = min(os.cpu_count() or 1, num_envs)
+        prototype = RlnavEnv(scenario)
+        self._core = _rlnav.VectorEnv(prototype.core, num_envs, num_threads, spin_rounds)
+        self.scenario = os.fspath(scenario)
+        self.num_envs = num_envs
+        self.single_observation_space = prototype.observation_space
+        self.single_action_space = prototype.action_space
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.metadata = {
+            "autoreset_mode": AutoresetMode.NEXT_STEP,
+            "render_modes": [],
+            "render_fps": prototype.metadata["render_fps"],
+        }
+        self.render_mode = None
+        self._seeded = False
+
+    @property
+    def num_threads(self) -> int:
+        """C++ threads stepping the envs, the caller's included."""
+        return self._core.num_threads
+
+    def reset(
+        self,
+        *,
+        seed: int | Sequence[int | None] | None = None,
+        options: dict[str, Any] | None = None,
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        if options:
+            raise ValueError(f"options: rlnav's vector env takes none, got {sorted(options)}")
+        if isinstance(seed, (list, tuple)):
+            if len(seed) != self.num_envs:
+                raise ValueError(
+                    f"seed: expected {self.num_envs} seeds (one per env), got {len(seed)}"
+                )
+            super().reset(seed=seed[0])
+            seed = [None if s is None else int(s) for s in seed]
+        else:
+            super().reset(seed=seed)
+            if seed is None and not self._seeded:
+                seed = int(self.np_random.integers(0, 2**63))
+        if seed is not None:
+            self._seeded = True
+        return self._core.reset(seed)
+
+    def step(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        return self._core.step(actions)
+
+    @property
+    def autoreset(self) -> np.ndarray:
+        """(N) bool: env i was reset by the last step (its action was ignored)."""
+        return self._core.autoreset
+
+    def __reduce__(self):
+        raise TypeError(
+            "rlnav.RlnavVectorEnv cannot be pickled: it holds C++ threads and simulations. "
+            "Pickle its arguments and build it where it runs."
+        )

@@ -1,0 +1,73 @@
+"""rlnav.formation: the formation env checked by PettingZoo's own tests and a multi-step seed test."""
+
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test, parallel_seed_test
+
+import rlnav
+
+
+def test_pettingzoo_parallel_api_test_passes():
+    parallel_api_test(rlnav.FormationParallelEnv("triangle_near_slots"), num_cycles=200)
+
+
+def test_pettingzoo_seed_test_passes():
+    parallel_seed_test(lambda: rlnav.FormationParallelEnv("triangle_near_slots"), num_cycles=50)
+
+
+def rollout(seed, steps=250):
+    env = rlnav.FormationParallelEnv("triangle_near_slots")
+    obs, _ = env.reset(seed=seed)
+    trace = []
+    for k in range(steps):
+        if not env.agents:
+            break
+        actions = {a: np.array([0.5 * np.cos(0.1 * k + i), 0.4 * np.sin(0.07 * k)])
+                   for i, a in enumerate(env.agents)}
+        obs, rewards, terminated, truncated, infos = env.step(actions)
+        trace.append((sorted(obs.items(), key=lambda kv: kv[0]),
+                      sorted(rewards.items()), sorted(terminated.items())))
+    return trace
+
+
+def test_same_seed_gives_the_same_multi_step_episode_and_another_seed_does_not():
+    a, b, c = rollout(8), rollout(8), rollout(9)
+    assert len(a) == len(b) and len(a) > 10
+    for (oa, ra, ta), (ob, rb, tb) in zip(a, b):
+        assert ra == rb and ta == tb
+        for (ka, va), (kb, vb) in zip(oa, ob):
+            assert ka == kb and np.array_equal(va, vb)
+    assert not np.array_equal(a[0][0][0][1], c[0][0][0][1])
+
+
+def test_agents_spaces_and_infos():
+    env = rlnav.FormationParallelEnv("triangle_near_slots")
+    assert env.possible_agents == ["follower_0", "follower_1"]
+    assert env.observation_space("follower_0") is env.observation_space("follower_0")
+    obs, infos = env.reset(seed=1)
+    assert set(obs) == set(env.possible_agents)
+    assert obs["follower_1"] in env.observation_space("follower_1")
+    assert {"r_g", "d_goal", "reason", "formation_success"} <= set(infos["follower_0"])
+    with pytest.raises(ValueError, match="missing"):
+        env.step({"follower_0": np.zeros(2)})
+    with pytest.raises(ValueError, match=r"expected shape \(2,\)"):
+        env.step({"follower_0": np.zeros(3), "follower_1": np.zeros(2)})
+
+
+def test_a_done_agent_leaves_agents_and_the_episode_ends_when_all_are_done():
+    env = rlnav.FormationParallelEnv("triangle_near_slots")
+    env.reset(seed=2)
+    seen_done = set()
+    for _ in range(env.max_steps + 1):
+        if not env.agents:
+            break
+        live = list(env.agents)
+        _, _, terminated, truncated, _ = env.step({a: np.zeros(2) for a in live})
+        assert set(terminated) == set(live)
+        for a in live:
+            if terminated[a] or truncated[a]:
+                seen_done.add(a)
+                assert a not in env.agents
+    assert env.agents == [] and seen_done == set(env.possible_agents)
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.step({})
