@@ -1,12 +1,12 @@
 """Step rates of rlnav's envs from Python against the C++ rates of the same run (issue 12 targets:
 single env >= 0.5x C++; native vector env of 16 navigation envs >= 0.9x C++ VectorEnv and >= 5x
-Gymnasium's SyncVectorEnv over the same envs).
+Gymnasium's SyncVectorEnv over the same envs), with 1 and with 2 threads.
 
 Usage: env_step_bench.py OUT_CSV [VECTOR_ENV_BENCH]. VECTOR_ENV_BENCH is the C++ benchmark
 program (default build/release/bench/vector_env_bench); its navigation/step and
-vector_env/navigation/envs:16/threads:2 rows are run in the same session, interleaved with the
-Python rounds, so that the shared machine's load affects both alike. Python rates are the best of
-ROUNDS rounds; the C++ rates Google Benchmark's median of its repetitions.
+vector_env/navigation/envs:16/threads:{1,2} rows are run in the same session, interleaved with the
+Python rounds, so that the shared machine's load affects both alike. Every rate is the best of
+ROUNDS rounds (for C++, of Google Benchmark's per-round medians).
 """
 
 import csv
@@ -57,7 +57,7 @@ def vector_rate(env) -> float:
 
 def cpp_rates(program: pathlib.Path) -> dict:
     out = subprocess.run(
-        [program, "--benchmark_filter=^navigation/step/real_time$|^vector_env/navigation/envs:16/threads:2/spin:1000",
+        [program, "--benchmark_filter=^navigation/step/real_time$|^vector_env/navigation/envs:16/threads:[12]/spin:1000",
          "--benchmark_format=json", "--benchmark_repetitions=3", "--benchmark_min_time=0.3"],
         check=True, capture_output=True, text=True).stdout
     rates = {}
@@ -73,26 +73,31 @@ def main() -> None:
                            ROOT / "build" / "release" / "bench" / "vector_env_bench")
     made = gymnasium.make("rlnav/Navigation-v0")           # what a user gets: with wrappers
     raw = rlnav.RlnavEnv("navigation")                     # the env alone
-    native = rlnav.RlnavVectorEnv("navigation", num_envs=NUM_ENVS, num_threads=2)
+    native1 = rlnav.RlnavVectorEnv("navigation", num_envs=NUM_ENVS, num_threads=1)
+    native2 = rlnav.RlnavVectorEnv("navigation", num_envs=NUM_ENVS, num_threads=2)
     sync = SyncVectorEnv([rlnav.EnvFactory("navigation")] * NUM_ENVS)
-    best = {"made": 0.0, "raw": 0.0, "native": 0.0, "sync": 0.0}
-    cpp = {"single": [], "vector": []}
+    best = {"made": 0.0, "raw": 0.0, "native1": 0.0, "native2": 0.0, "sync": 0.0}
+    cpp = {"single": 0.0, "vector1": 0.0, "vector2": 0.0}
+    prefix = "vector_env/navigation/envs:16/threads:"
     for _ in range(ROUNDS):
         rates = cpp_rates(program)
-        cpp["single"].append(rates["navigation/step/real_time"])
-        cpp["vector"].append(rates["vector_env/navigation/envs:16/threads:2/spin:1000/real_time"])
+        cpp["single"] = max(cpp["single"], rates["navigation/step/real_time"])
+        cpp["vector1"] = max(cpp["vector1"], rates[prefix + "1/spin:1000/real_time"])
+        cpp["vector2"] = max(cpp["vector2"], rates[prefix + "2/spin:1000/real_time"])
         best["made"] = max(best["made"], single_rate(made))
         best["raw"] = max(best["raw"], single_rate(raw))
-        best["native"] = max(best["native"], vector_rate(native))
+        best["native1"] = max(best["native1"], vector_rate(native1))
+        best["native2"] = max(best["native2"], vector_rate(native2))
         best["sync"] = max(best["sync"], vector_rate(sync))
-    cpp_single, cpp_vector = max(cpp["single"]), max(cpp["vector"])
     rows = [
-        ("navigation step, C++ (vector_env_bench navigation/step)", cpp_single, 1.0),
-        ("navigation step, Python gymnasium.make (wrappers)", best["made"], best["made"] / cpp_single),
-        ("navigation step, Python RlnavEnv", best["raw"], best["raw"] / cpp_single),
-        ("16 navigation envs 2 threads, C++ VectorEnv", cpp_vector, 1.0),
-        ("16 navigation envs 2 threads, Python RlnavVectorEnv", best["native"], best["native"] / cpp_vector),
-        ("16 navigation envs, Python SyncVectorEnv over RlnavEnv", best["sync"], best["sync"] / cpp_vector),
+        ("navigation step, C++ (vector_env_bench navigation/step)", cpp["single"], 1.0),
+        ("navigation step, Python gymnasium.make (wrappers)", best["made"], best["made"] / cpp["single"]),
+        ("navigation step, Python RlnavEnv", best["raw"], best["raw"] / cpp["single"]),
+        ("16 navigation envs 1 thread, C++ VectorEnv", cpp["vector1"], 1.0),
+        ("16 navigation envs 1 thread, Python RlnavVectorEnv", best["native1"], best["native1"] / cpp["vector1"]),
+        ("16 navigation envs 2 threads, C++ VectorEnv", cpp["vector2"], 1.0),
+        ("16 navigation envs 2 threads, Python RlnavVectorEnv", best["native2"], best["native2"] / cpp["vector2"]),
+        ("16 navigation envs, Python SyncVectorEnv over RlnavEnv", best["sync"], best["sync"] / cpp["vector2"]),
     ]
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
     with open(tmp, "w", newline="") as f:
@@ -101,11 +106,11 @@ def main() -> None:
         w.writerow(["what", "env_steps_per_second", "ratio_to_cpp"])
         for what, rate, ratio in rows:
             w.writerow([what, f"{rate:.0f}", f"{ratio:.3f}"])
-        w.writerow(["native / SyncVectorEnv", "", f"{best['native'] / best['sync']:.2f}"])
+        w.writerow(["native 2 threads / SyncVectorEnv", "", f"{best['native2'] / best['sync']:.2f}"])
     os.replace(tmp, out)
     for what, rate, ratio in rows:
         print(f"{what:60s} {rate:10.0f} steps/s  {ratio:.3f}x")
-    print(f"native / SyncVectorEnv: {best['native'] / best['sync']:.2f}x")
+    print(f"native 2 threads / SyncVectorEnv: {best['native2'] / best['sync']:.2f}x")
 
 
 if __name__ == "__main__":

@@ -93,9 +93,14 @@ py::dict InfoKeys::Dict(const Info& info) const {
 
 py::dict InfoKeys::VectorDict(std::span<const Info> infos) const {
   const auto n = static_cast<py::ssize_t>(infos.size());
-  py::array_t<bool> mask(n);
-  std::memset(mask.mutable_data(), 1, static_cast<std::size_t>(n));
-  mask.attr("flags").attr("writeable") = false;
+  if (mask_.size() != n) {
+    // Every env reports every key at every step: one all-True mask, read-only, serves every key
+    // of every step.
+    mask_ = py::array_t<bool>(n);
+    std::memset(mask_.mutable_data(), 1, static_cast<std::size_t>(n));
+    mask_.attr("flags").attr("writeable") = false;
+  }
+  const py::array_t<bool>& mask = mask_;
   py::dict d;
   auto column = [&](const py::str& key, const py::str& mask_key, auto value) {
     py::array_t<double> a(n);
@@ -111,7 +116,8 @@ py::dict InfoKeys::VectorDict(std::span<const Info> infos) const {
   }
   column(d_min_, d_min_mask_, [](const Info& info) { return info.d_min; });
   column(d_goal_, d_goal_mask_, [](const Info& info) { return info.d_goal; });
-  py::array reasons(py::dtype("O"), std::vector<py::ssize_t>{n});
+  static const auto* object_dtype = new py::dtype("O");  // leaked: outlives the interpreter
+  py::array reasons(*object_dtype, std::vector<py::ssize_t>{n});
   auto** objects = static_cast<PyObject**>(reasons.mutable_data());
   for (py::ssize_t i = 0; i < n; ++i) {
     py::str s = ReasonString(infos[static_cast<std::size_t>(i)].reason);

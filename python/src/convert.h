@@ -46,7 +46,8 @@ class InfoKeys {
   py::dict Dict(const Info& info) const;
   /// Gymnasium's vector-info form of `infos` (one per env): every key maps to an (N) array
   /// (float64, int64 for "step", object for "reason") and "_<key>" to an (N) bool mask, all True
-  /// (every env reports every key at every step). The masks are one read-only array.
+  /// (every env reports every key at every step). The masks are one read-only array, the same
+  /// object at every step.
   py::dict VectorDict(std::span<const Info> infos) const;
   /// True if `term_names` are the names these keys were made for.
   bool Matches(std::span<const std::string> term_names) const;
@@ -57,6 +58,7 @@ class InfoKeys {
   std::vector<py::str> term_masks_;
   py::str d_min_, d_goal_, reason_, time_, step_;
   py::str d_min_mask_, d_goal_mask_, reason_mask_, time_mask_, step_mask_;
+  mutable py::array_t<bool> mask_{py::array_t<bool>(0)};  // made at the first VectorDict
 };
 
 /// The Python string of a termination reason ("success", "time_limit", ...), made once.

@@ -94,6 +94,9 @@ def test_info_masks_mark_every_key_of_every_env():
         assert info[key].shape == (4,)
         assert info["_" + key].dtype == bool and info["_" + key].all()
     assert info["reason"].dtype == object and info["step"].dtype == np.int64
+    assert not info["_r_s"].flags.writeable  # one shared, constant mask
+    _, _, _, _, later = env.step(np.zeros((4, 2)))
+    assert later["_r_s"].all() and later["r_p"] is not info["r_p"]
 
 
 def test_returned_arrays_are_fresh_copies():
