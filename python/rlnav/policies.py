@@ -28,10 +28,11 @@ def load_encoder(path: str | os.PathLike = "encoder.rlnn") -> _rlnav.Encoder:
 
 def run_episodes(
     scenario: str | os.PathLike,
-    policy: _rlnav.Policy,
+    policy: Any,
     episodes: int | None = None,
 ) -> list[_rlnav.EpisodeRecord]:
-    """Runs the scenario's evaluation protocol with ``policy`` and returns one record per
+    """Runs the scenario's evaluation protocol with ``policy`` (anything with ``act(obs)``)
+    and returns one record per
     episode: episode i is reset with the scenario's seed i and, if the scenario lists starts,
     from start i (as ``rlnav eval``). ``episodes`` defaults to the scenario's count."""
     env = RlnavEnv(scenario, record=True)
@@ -54,11 +55,13 @@ def run_episodes(
 
 def evaluate(
     scenario: str | os.PathLike,
-    policy: _rlnav.Policy | str | os.PathLike,
+    policy: Any,
     episodes: int | None = None,
 ) -> dict[str, Any]:
     """The metrics (``metrics.json`` keys: success_rate, reward_mean, settling_time_mean, ...) of
-    ``policy`` on the scenario's evaluation protocol: the same numbers ``rlnav eval`` gives."""
-    if not isinstance(policy, _rlnav.Policy):
+    ``policy`` on the scenario's evaluation protocol: the same numbers ``rlnav eval`` gives.
+    ``policy`` is a policy file or name, or any object with ``act(obs) -> action`` (e.g. a
+    Stable-Baselines3 model behind an adapter, examples/python/sb3_sac_navigation.py)."""
+    if isinstance(policy, (str, os.PathLike)):
         policy = load_policy(policy)
     return _rlnav.aggregate_metrics(run_episodes(scenario, policy, episodes))
