@@ -47,7 +47,13 @@ class FormationParallelEnv(ParallelEnv):
 
     @property
     def max_steps(self) -> int:
+        """Control steps after which every agent is truncated."""
         return self._core.max_steps
+
+    @property
+    def evaluation_seeds(self) -> list[int]:
+        """The reset seed of each evaluation episode of the scenario (as ``rlnav run`` uses)."""
+        return self._core.evaluation_seeds
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self.observation_spaces[agent]

@@ -144,6 +144,14 @@ void BindFormation(py::module_& m) {
                              [](const PyFormationEnv& e) {
                                return e.env().config().follower.leader.world.physics.control_dt;
                              })
+      .def_property_readonly("evaluation_seeds",
+                             [](const PyFormationEnv& e) {
+                               const EvaluationSpec& ev = e.scenario().evaluation;
+                               std::vector<std::uint64_t> seeds;
+                               for (int i = 0; i < ev.episodes; ++i)
+                                 seeds.push_back(ev.SeedOf(i));
+                               return seeds;
+                             })
       .def("reset", &PyFormationEnv::Reset, py::arg("seed") = py::none())
       .def("step", &PyFormationEnv::Step, py::arg("actions"))
       .def("done", [](const PyFormationEnv& e, int agent) { return e.env().done(agent); })

@@ -1,5 +1,7 @@
 """rlnav.formation: the formation env checked by PettingZoo's own tests and a multi-step seed test."""
 
+import subprocess
+
 import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test, parallel_seed_test
@@ -71,3 +73,26 @@ def test_a_done_agent_leaves_agents_and_the_episode_ends_when_all_are_done():
     assert env.agents == [] and seen_done == set(env.possible_agents)
     with pytest.raises(RuntimeError, match="call reset"):
         env.step({})
+
+
+def test_python_formation_episode_equals_rlnav_run_bit_for_bit(rlnav_cli, tmp_path):
+    """The shipped follower policy on both followers, through PettingZoo and through `rlnav run`."""
+    out = tmp_path / "run"
+    subprocess.run([rlnav_cli, "run", "triangle_near_slots", "--policy", "follower_sac.policy",
+                    "--episodes", "1", "--out", out, "--no-images"],
+                   check=True, capture_output=True)
+    cpp = rlnav.read_record(out / "episodes" / "ep000")
+    policy = rlnav.load_policy("follower_sac.policy")
+    env = rlnav.FormationParallelEnv("triangle_near_slots", record=True)
+    obs, _ = env.reset(seed=env.evaluation_seeds[0])
+    while env.agents:
+        obs, *_ = env.step({a: policy.act(obs[a]) for a in env.agents})
+    py = env.episode_record()
+    assert [r.role for r in py.robots] == ["leader", "follower", "follower"]
+    assert (py.num_steps, py.reason, py.success) == (cpp.num_steps, cpp.reason, cpp.success)
+    for robot in range(3):
+        for field in ("x", "y", "theta", "v", "omega", "a_force", "a_torque", "x_rel", "y_rel"):
+            a, b = getattr(cpp.robots[robot], field), getattr(py.robots[robot], field)
+            assert np.array_equal(a, b, equal_nan=True), (robot, field)
+    for robot in (1, 2):
+        assert np.array_equal(cpp.robots[robot].terms, py.robots[robot].terms)
