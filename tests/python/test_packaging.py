@@ -33,11 +33,19 @@ def test_every_dependency_is_pinned_and_the_venv_uses_the_same_pins():
 
 
 def test_the_installed_versions_are_the_pinned_ones():
+    """The run-time dependencies and pytest are always installed; the build tools only in the
+    venv of scripts/test.sh (pip builds a wheel in an isolated environment of its own)."""
     import importlib.metadata
 
     venv = pins((ROOT / "python" / "requirements-dev.txt").read_text().splitlines())
+    build_only = {"pybind11", "scikit-build-core"}
     for name, version in venv.items():
-        assert importlib.metadata.version(name) == version, name
+        try:
+            installed = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            assert name in build_only, name
+            continue
+        assert installed == version, name
 
 
 def test_registered_ids_and_data_directories():
