@@ -5,14 +5,16 @@ Gymnasium's SyncVectorEnv over the same envs), with 1 and with 2 threads.
 Usage: env_step_bench.py OUT_CSV [VECTOR_ENV_BENCH]. VECTOR_ENV_BENCH is the C++ benchmark
 program (default build/release/bench/vector_env_bench); its navigation/step and
 vector_env/navigation/envs:16/threads:{1,2} rows are run in the same session, interleaved with the
-Python rounds, so that the shared machine's load affects both alike. Every rate is the best of
-ROUNDS rounds (for C++, of Google Benchmark's per-round medians).
+Python rounds, so that the shared machine's load affects both alike. The CSV has the median
+over ROUNDS rounds of each rate (for C++, of Google Benchmark's per-round medians) and the median
+of the per-round ratios.
 """
 
 import csv
 import json
 import os
 import pathlib
+import statistics
 import subprocess
 import sys
 import time
@@ -23,7 +25,7 @@ from gymnasium.vector import SyncVectorEnv
 
 import rlnav
 
-ROUNDS = 5
+ROUNDS = 7
 SINGLE_STEPS = 20_000
 VECTOR_STEPS = 2_000
 NUM_ENVS = 16
@@ -76,41 +78,49 @@ def main() -> None:
     native1 = rlnav.RlnavVectorEnv("navigation", num_envs=NUM_ENVS, num_threads=1)
     native2 = rlnav.RlnavVectorEnv("navigation", num_envs=NUM_ENVS, num_threads=2)
     sync = SyncVectorEnv([rlnav.EnvFactory("navigation")] * NUM_ENVS)
-    best = {"made": 0.0, "raw": 0.0, "native1": 0.0, "native2": 0.0, "sync": 0.0}
-    cpp = {"single": 0.0, "vector1": 0.0, "vector2": 0.0}
+    runs = {k: [] for k in ("cpp_single", "cpp1", "cpp2", "made", "raw", "native1", "native2",
+                            "sync")}
     prefix = "vector_env/navigation/envs:16/threads:"
     for _ in range(ROUNDS):
         rates = cpp_rates(program)
-        cpp["single"] = max(cpp["single"], rates["navigation/step/real_time"])
-        cpp["vector1"] = max(cpp["vector1"], rates[prefix + "1/spin:1000/real_time"])
-        cpp["vector2"] = max(cpp["vector2"], rates[prefix + "2/spin:1000/real_time"])
-        best["made"] = max(best["made"], single_rate(made))
-        best["raw"] = max(best["raw"], single_rate(raw))
-        best["native1"] = max(best["native1"], vector_rate(native1))
-        best["native2"] = max(best["native2"], vector_rate(native2))
-        best["sync"] = max(best["sync"], vector_rate(sync))
+        runs["cpp_single"].append(rates["navigation/step/real_time"])
+        runs["cpp1"].append(rates[prefix + "1/spin:1000/real_time"])
+        runs["cpp2"].append(rates[prefix + "2/spin:1000/real_time"])
+        runs["made"].append(single_rate(made))
+        runs["raw"].append(single_rate(raw))
+        runs["native1"].append(vector_rate(native1))
+        runs["native2"].append(vector_rate(native2))
+        runs["sync"].append(vector_rate(sync))
+
+    def ratio(a, b):  # median over the rounds of the rate ratio within each round
+        return statistics.median(x / y for x, y in zip(runs[a], runs[b]))
+
+    def rate(a):
+        return statistics.median(runs[a])
+
     rows = [
-        ("navigation step, C++ (vector_env_bench navigation/step)", cpp["single"], 1.0),
-        ("navigation step, Python gymnasium.make (wrappers)", best["made"], best["made"] / cpp["single"]),
-        ("navigation step, Python RlnavEnv", best["raw"], best["raw"] / cpp["single"]),
-        ("16 navigation envs 1 thread, C++ VectorEnv", cpp["vector1"], 1.0),
-        ("16 navigation envs 1 thread, Python RlnavVectorEnv", best["native1"], best["native1"] / cpp["vector1"]),
-        ("16 navigation envs 2 threads, C++ VectorEnv", cpp["vector2"], 1.0),
-        ("16 navigation envs 2 threads, Python RlnavVectorEnv", best["native2"], best["native2"] / cpp["vector2"]),
-        ("16 navigation envs, Python SyncVectorEnv over RlnavEnv", best["sync"], best["sync"] / cpp["vector2"]),
+        ("navigation step, C++ (vector_env_bench navigation/step)", rate("cpp_single"), 1.0),
+        ("navigation step, Python gymnasium.make (wrappers)", rate("made"), ratio("made", "cpp_single")),
+        ("navigation step, Python RlnavEnv", rate("raw"), ratio("raw", "cpp_single")),
+        ("16 navigation envs 1 thread, C++ VectorEnv", rate("cpp1"), 1.0),
+        ("16 navigation envs 1 thread, Python RlnavVectorEnv", rate("native1"), ratio("native1", "cpp1")),
+        ("16 navigation envs 2 threads, C++ VectorEnv", rate("cpp2"), 1.0),
+        ("16 navigation envs 2 threads, Python RlnavVectorEnv", rate("native2"), ratio("native2", "cpp2")),
+        ("16 navigation envs, Python SyncVectorEnv over RlnavEnv", rate("sync"), ratio("sync", "cpp2")),
     ]
+    native_over_sync = ratio("native2", "sync")
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
     with open(tmp, "w", newline="") as f:
         f.write(f"# {time.strftime('%Y-%m-%dT%H:%M:%S%z')} load average {os.getloadavg()}\n")
         w = csv.writer(f)
-        w.writerow(["what", "env_steps_per_second", "ratio_to_cpp"])
+        w.writerow(["what", "env_steps_per_second_median", "ratio_to_cpp_median"])
         for what, rate, ratio in rows:
             w.writerow([what, f"{rate:.0f}", f"{ratio:.3f}"])
-        w.writerow(["native 2 threads / SyncVectorEnv", "", f"{best['native2'] / best['sync']:.2f}"])
+        w.writerow(["native 2 threads / SyncVectorEnv", "", f"{native_over_sync:.2f}"])
     os.replace(tmp, out)
     for what, rate, ratio in rows:
         print(f"{what:60s} {rate:10.0f} steps/s  {ratio:.3f}x")
-    print(f"native 2 threads / SyncVectorEnv: {best['native2'] / best['sync']:.2f}x")
+    print(f"native 2 threads / SyncVectorEnv: {native_over_sync:.2f}x")
 
 
 if __name__ == "__main__":
