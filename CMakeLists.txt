@@ -29,6 +29,7 @@ endmacro()
 
 rlnav_module(io)
 rlnav_module(env)
+rlnav_module(eval)
 rlnav_module(scenarios)
 rlnav_module(nn)
 rlnav_module(encoder)

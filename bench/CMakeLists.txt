@@ -5,7 +5,7 @@ function(rlnav_add_bench name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark rlnav_build_flags)
 endfunction()
 
-rlnav_add_bench(env_bench SOURCES env_bench.cpp LIBS rlnav::env rlnav::bullet fcl)
+rlnav_add_bench(env_bench SOURCES env_bench.cpp LIBS rlnav::env rlnav::eval rlnav::bullet fcl)
 if(TARGET rlnav::nn)
   rlnav_add_bench(nn_bench SOURCES nn_bench.cpp LIBS rlnav::nn)
 endif()

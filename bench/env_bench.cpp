@@ -9,9 +9,9 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
 
-#include "rlnav/env/fidelity.h"
-#include "rlnav/env/unicycle_reference.h"
 #include "rlnav/env/world.h"
+#include "rlnav/eval/fidelity.h"
+#include "rlnav/eval/unicycle_reference.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 # rlnav::render -- plots and episode videos. The only target that links OpenCV; its public headers
-# show only our types, std and Eigen. It reads env's episode records and metrics (from_records.h).
+# show only our types, std and Eigen. It reads eval's episode records and metrics (from_records.h).
 add_library(rlnav_render STATIC
   src/axes.cpp
   src/bar_chart.cpp
@@ -18,7 +18,7 @@ target_include_directories(rlnav_render PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rlnav_render
-  PUBLIC Eigen3::Eigen rlnav::env
+  PUBLIC Eigen3::Eigen rlnav::eval
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
           $<BUILD_INTERFACE:rlnav_build_flags>)
 

@@ -14,6 +14,7 @@ endfunction()
 
 rlnav_module(io)
 rlnav_module(env)
+rlnav_module(eval)
 rlnav_module(scenarios)
 rlnav_module(nn)
 rlnav_module(encoder)

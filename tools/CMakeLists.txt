@@ -1,5 +1,6 @@
 add_executable(rlnav main.cpp fidelity_command.cpp rollout_command.cpp)
-target_link_libraries(rlnav PRIVATE rlnav::env rlnav::scenarios CLI11::CLI11 rlnav_build_flags)
+target_link_libraries(rlnav PRIVATE rlnav::env rlnav::eval rlnav::scenarios CLI11::CLI11
+                                    rlnav_build_flags)
 install(TARGETS rlnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `rlnav check SCENARIO`, `rlnav bench SCENARIO` (docs/scenarios.md).
 target_sources(rlnav PRIVATE check_command.cpp bench_command.cpp)

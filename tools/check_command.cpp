@@ -6,7 +6,7 @@
 #include <string>
 
 #include "commands.h"
-#include "rlnav/env/check_env.h"
+#include "rlnav/eval/check_env.h"
 #include "rlnav/scenarios/scenario.h"
 
 namespace rlnav::tools {

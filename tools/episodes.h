@@ -1,10 +1,9 @@
-// What `rlnav run` and `rlnav eval` share: policies by name, the scenario's evaluation episodes
-// run with a policy and recorded (docs/records.md), and the images drawn from the records.
+// What `rlnav run` and `rlnav eval` share beyond the episode runner (rlnav/eval/episode_runner.h):
+// policies by name, the scenario's evaluation episodes, and the images drawn from the records.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -12,11 +11,9 @@
 #include <string_view>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "rlnav/env/episode_record.h"
-#include "rlnav/env/formation_env.h"
 #include "rlnav/env/gym.h"
+#include "rlnav/eval/episode_record.h"
+#include "rlnav/eval/episode_runner.h"
 #include "rlnav/scenarios/scenario.h"
 
 namespace rlnav::tools {
@@ -27,13 +24,6 @@ inline constexpr int kMaxEpisodes = kMaxEvaluationEpisodes;
 /// The images of a run or an evaluation overlay at most this many episodes (the first ones): more
 /// cannot be told apart, and the records of every episode would otherwise stay in memory.
 inline constexpr int kMaxImageEpisodes = 100;
-
-/// A fixed start: a pose for navigation and leader; the leader's, then the follower's, for
-/// follower.
-struct EpisodeStart {
-  Pose2 first;
-  Pose2 second;
-};
 
 /// A policy and the name it is reported under.
 struct NamedPolicy {
@@ -60,25 +50,6 @@ NamedPolicy BestAvailablePolicy(const Env& env);
 /// looks for formation_<algo>.policy first, then follower_<algo>.policy, else `follow`.
 NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim);
 
-/// Called after every step with the observation the action was chosen from, the action and the
-/// step's result.
-using StepObserver = std::function<void(const Eigen::VectorXd& observation,
-                                        const Eigen::VectorXd& action, const StepResult& step)>;
-
-/// Runs one episode of `env` (a navigation, leader or follower env) with `policy` until it
-/// terminates or truncates: resets with `seed` (from `start` if given), calls policy.Reset(), and
-/// records every step. Returns the record.
-EpisodeRecord RunEpisode(Env& env, Policy& policy, std::uint64_t seed, const EpisodeStart* start,
-                         EpisodeRecorder& recorder, const StepObserver& observer = {});
-
-/// Runs one episode of the formation `env`, follower i driven by policies[i] (one per follower,
-/// each Reset() at the start) until every follower is done; resets with `seed`. Robot 0 of the
-/// record is the scripted leader (not an agent), robot 1 + i follower i with its slot. The
-/// record's success is the env's formation success: at some step every follower sat in its slot
-/// with the leader parked.
-EpisodeRecord RunFormationEpisode(FormationEnv& env, std::span<Policy* const> policies,
-                                  std::uint64_t seed, EpisodeRecorder& recorder);
-
 /// The evaluation set of `scenario` with `episodes` episodes (0: evaluation.episodes): episode i
 /// is reset with evaluation.SeedOf(i), from evaluation.starts[i] where the scenario has one.
 struct EpisodePlan {
@@ -86,12 +57,6 @@ struct EpisodePlan {
   std::vector<std::optional<EpisodeStart>> starts;
 };
 EpisodePlan EvaluationPlan(const Scenario& scenario, int episodes);
-
-/// Writes `record` as the record directory `dir` (WriteEpisodeRecord) so that `dir` appears only
-/// complete: into a temporary sibling directory first, renamed into place at the end. A failed or
-/// killed write leaves no partial record under `dir` (RemoveStaleTemporaries removes a killed
-/// one's temporary). `dir` must not exist.
-void WriteRecordAtomically(const EpisodeRecord& record, const std::filesystem::path& dir);
 
 /// Draws the trajectory plot and the stacked time series of `records` (all episodes overlaid,
 /// labelled "episode 1", ...) to `trajectory` and `timeseries` (PNG, written atomically).

@@ -2,7 +2,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "rlnav/env/fidelity.h"
+#include "rlnav/eval/fidelity.h"
 
 namespace rlnav::tools {
 

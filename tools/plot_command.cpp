@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "rlnav/env/episode_record.h"
-#include "rlnav/env/metrics.h"
+#include "rlnav/eval/episode_record.h"
+#include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/render/from_records.h"
 #include "rlnav/render/plots.h"

@@ -4,3 +4,5 @@ foreach(source ${RLNAV_ENV_TESTS})
   get_filename_component(stem ${source} NAME_WE)
   rlnav_add_test(env_${stem} SOURCES ${source} LIBS rlnav::env)
 endforeach()
+# The golden trajectory drives the robot with fidelity's mixed force/torque profile.
+target_link_libraries(env_world_test PRIVATE rlnav::eval)

@@ -13,8 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "rlnav/env/fidelity.h"
 #include "rlnav/env/leader_env.h"
+#include "rlnav/eval/fidelity.h"
 
 // Counts heap allocations while `g_counting` is set, to prove that stepping does not allocate.
 namespace {
@@ -135,7 +135,7 @@ TEST(World, FollowsTheDiscreteSchemeToRoundingOver30Seconds) {
   EXPECT_NEAR(s.theta, WrapAngle(th), 1e-9);
   EXPECT_NEAR(s.v, v, 1e-9);
   EXPECT_NEAR(s.omega, w, 1e-9);
-  EXPECT_GT(std::hypot(x, y), 1.0);  // the profile really moves the robot
+  EXPECT_GT(std::hypot(x, y), 1.0);              // the profile really moves the robot
   EXPECT_GT(std::abs(s.v - projected_v), 1e-3);  // and the projection would differ measurably
   EXPECT_LE(world.robot_counters(0).max_lateral_residual, 1e-15);
   // Nothing but the force acts, so nothing across the old heading is removed.

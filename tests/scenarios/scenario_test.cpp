@@ -12,7 +12,7 @@
 
 #include "rlnav/agents/agent.h"
 #include "rlnav/encoder/frozen_encoder.h"
-#include "rlnav/env/check_env.h"
+#include "rlnav/eval/check_env.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/world_yaml.h"
 

@@ -3,18 +3,18 @@ rlnav_add_test(tools_rollout_command_test SOURCES rollout_command_test.cpp LIBS 
 target_compile_definitions(tools_rollout_command_test PRIVATE
   RLNAV_BINARY="$<TARGET_FILE:rlnav>")
 add_dependencies(tools_rollout_command_test rlnav)
-rlnav_add_test(tools_plot_command_test SOURCES plot_command_test.cpp LIBS rlnav::render rlnav::env)
+rlnav_add_test(tools_plot_command_test SOURCES plot_command_test.cpp LIBS rlnav::render rlnav::eval)
 target_compile_definitions(tools_plot_command_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
 target_link_libraries(tools_plot_command_test PRIVATE opencv_core opencv_videoio)
 add_dependencies(tools_plot_command_test rlnav)
 # `rlnav run`, `rlnav eval` images, `rlnav train` defaults from the scenario, `encoder dataset
 # --config`: the binary end to end, its files read back.
 foreach(test run_command eval_command)
-  rlnav_add_test(tools_${test}_test SOURCES ${test}_test.cpp LIBS rlnav::render rlnav::env)
+  rlnav_add_test(tools_${test}_test SOURCES ${test}_test.cpp LIBS rlnav::render rlnav::eval)
   target_compile_definitions(tools_${test}_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
   add_dependencies(tools_${test}_test rlnav)
 endforeach()
 # Issue 14: what careless or hostile input does to every command that writes (docs/reliability.md).
-rlnav_add_test(tools_reliability_test SOURCES reliability_test.cpp LIBS rlnav::env)
+rlnav_add_test(tools_reliability_test SOURCES reliability_test.cpp LIBS rlnav::eval)
 target_compile_definitions(tools_reliability_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
 add_dependencies(tools_reliability_test rlnav)

@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "command_test_util.h"
-#include "rlnav/env/episode_record.h"
-#include "rlnav/env/metrics.h"
+#include "rlnav/eval/episode_record.h"
+#include "rlnav/eval/metrics.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/render/image.h"
 

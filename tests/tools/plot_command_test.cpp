@@ -14,9 +14,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
 
-#include "rlnav/env/episode_record.h"
-#include "rlnav/env/metrics.h"
 #include "rlnav/env/navigation_env.h"
+#include "rlnav/eval/episode_record.h"
+#include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/render/from_records.h"
 #include "rlnav/render/image.h"

@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "command_test_util.h"
-#include "rlnav/env/metrics.h"
+#include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
 
 namespace rlnav {

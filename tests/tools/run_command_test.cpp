@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "command_test_util.h"
-#include "rlnav/env/episode_record.h"
-#include "rlnav/env/metrics.h"
+#include "rlnav/eval/episode_record.h"
+#include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/render/image.h"
 

@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "rlnav/env/episode_record.h"
-#include "rlnav/env/metrics.h"
+#include "rlnav/eval/episode_record.h"
+#include "rlnav/eval/metrics.h"
 #include "rlnav/render/bar_chart.h"
 #include "rlnav/render/scene.h"
 

@@ -1,4 +1,4 @@
-#include "rlnav/env/fidelity.h"
+#include "rlnav/eval/fidelity.h"
 
 #include <cmath>
 #include <string>

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "rlnav/env/episode_record.h"
+#include "rlnav/eval/episode_record.h"
 
 namespace rlnav {
 

@@ -1,4 +1,4 @@
-#include "rlnav/env/metrics.h"
+#include "rlnav/eval/metrics.h"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "rlnav/env/check_env.h"
+#include "rlnav/eval/check_env.h"
 
 #include <algorithm>
 #include <cmath>

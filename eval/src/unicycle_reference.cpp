@@ -1,4 +1,4 @@
-#include "rlnav/env/unicycle_reference.h"
+#include "rlnav/eval/unicycle_reference.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "rlnav/env/episode_record.h"
+#include "rlnav/eval/episode_record.h"
 
 #include <algorithm>
 #include <array>

@@ -1,6 +1,6 @@
 // Metrics on hand-built records whose every value is worked out by hand in the comments, the
 // metrics.json round trip and its located errors, and the markdown table.
-#include "rlnav/env/metrics.h"
+#include "rlnav/eval/metrics.h"
 
 #include <cmath>
 #include <limits>

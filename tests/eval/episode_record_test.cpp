@@ -1,6 +1,6 @@
 // Episode records: what the recorder captures against the env and world it reads, the slot error
 // against hand-computed frames, allocation-free appends, exact CSV round trips and located errors.
-#include "rlnav/env/episode_record.h"
+#include "rlnav/eval/episode_record.h"
 
 #include <algorithm>
 #include <atomic>

@@ -1,4 +1,4 @@
-#include "rlnav/env/fidelity.h"
+#include "rlnav/eval/fidelity.h"
 
 #include <cmath>
 #include <complex>
@@ -7,8 +7,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "rlnav/env/unicycle_reference.h"
 #include "rlnav/env/world.h"
+#include "rlnav/eval/unicycle_reference.h"
 
 namespace rlnav {
 namespace {
@@ -174,8 +174,8 @@ std::string FormatFidelityText(const FidelityReport& report) {
   std::ostringstream os;
   char line[256];
   os << "rlnav fidelity: Bullet unicycle (m = 1 kg, I = 0.005 kg m^2) against Eq. 3.1 + 3.3\n";
-  os << "scheme: semi-implicit Euler + no-slip rotation of the velocity, expected order " << report.expected_order
-     << "\n\n";
+  os << "scheme: semi-implicit Euler + no-slip rotation of the velocity, expected order "
+     << report.expected_order << "\n\n";
   for (const FidelityManoeuvre& m : report.manoeuvres) {
     std::snprintf(line, sizeof line, "%s (%.0f s, reference: %s)\n", m.name.c_str(), m.duration,
                   m.reference.c_str());
