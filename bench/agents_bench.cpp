@@ -99,7 +99,7 @@ void LeaderEncoder(benchmark::State& state) {
   const auto encoder = ShippedEncoder();
   Eigen::VectorXd z(encoder->latent_dim());
   for (auto _ : state) {
-    encoder->Encode(env.edges().rows, z);
+    encoder->Encode(env.edges(0)->rows, z);
     benchmark::DoNotOptimize(z.data());
   }
 }

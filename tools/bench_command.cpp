@@ -5,6 +5,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "rlnav/scenarios/scenario.h"
@@ -18,39 +19,24 @@ struct BenchOptions {
   std::uint64_t seed = 1;
 };
 
-// Steps `env` `steps` times with uniform random actions in [-1, 1]^2, resetting when an episode
-// ends; returns the episodes started.
-long RunSingle(Env& env, long steps, std::mt19937_64& rng) {
+// Steps `env` `steps` times with uniform random actions in [-1, 1] for every agent, resetting
+// when the episode ends (every agent done); returns the episodes started.
+long RunEpisodes(EnvBase& env, long steps, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  ResetResult reset;
-  StepResult step;
-  env.ResetInto(rng(), &reset);
+  std::vector<ResetResult> reset;
+  std::vector<StepResult> step;
+  env.ResetAgentsInto(rng(), &reset);
   long episodes = 1;
-  Eigen::Vector2d action;
-  for (long i = 0; i < steps; ++i) {
-    action << uniform(rng), uniform(rng);
-    env.StepInto(action, &step);
-    if (step.terminated || step.truncated) {
-      env.ResetInto(std::nullopt, &reset);
-      ++episodes;
-    }
-  }
-  return episodes;
-}
-
-long RunFormation(FormationEnv& env, long steps, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  MultiResetResult reset;
-  MultiStepResult step;
-  env.ResetInto(rng(), &reset);
-  long episodes = 1;
-  Eigen::MatrixXd actions(2, env.num_agents());
+  Eigen::MatrixXd actions(env.action_space().size(), env.num_agents());
   for (long i = 0; i < steps; ++i) {
     for (Eigen::Index j = 0; j < actions.size(); ++j)
       actions.data()[j] = uniform(rng);
-    env.StepInto(actions, &step);
-    if (step.all_done) {
-      env.ResetInto(std::nullopt, &reset);
+    env.StepAgentsInto(actions, &step);
+    bool all_done = true;
+    for (const StepResult& agent : step)
+      all_done = all_done && (agent.terminated || agent.truncated);
+    if (all_done) {
+      env.ResetAgentsInto(std::nullopt, &reset);
       ++episodes;
     }
   }
@@ -66,19 +52,15 @@ void RunBench(const BenchOptions& o) {
   }
   const Scenario s = LoadScenarioByName(o.scenario);
   std::mt19937_64 rng(o.seed);
-  std::unique_ptr<Env> env;
-  std::unique_ptr<FormationEnv> formation;
+  std::unique_ptr<EnvBase> env;
   if (s.kind == EnvKind::kFormation) {
-    formation = MakeFormationEnv(s);
+    env = MakeFormationEnv(s);
   } else {
     env = MakeEnv(s);
   }
-  // A short warm-up so that first-episode allocations are not timed.
-  if (env) RunSingle(*env, 100, rng);
-  if (formation) RunFormation(*formation, 100, rng);
+  RunEpisodes(*env, 100, rng);  // a short warm-up so that first-episode allocations are not timed
   const auto start = std::chrono::steady_clock::now();
-  const long episodes =
-      env ? RunSingle(*env, o.steps, rng) : RunFormation(*formation, o.steps, rng);
+  const long episodes = RunEpisodes(*env, o.steps, rng);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "scenario: " << s.name << " (" << ToString(s.kind) << ", "

@@ -4,6 +4,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "rlnav/eval/check_env.h"
@@ -25,26 +26,27 @@ void PrintScenario(const Scenario& s, std::ostream& out) {
       << (s.evaluation.starts.empty() ? "" : " from fixed starts") << "\n";
 }
 
-// A formation is not a single-agent Env: reset it and step it with zero actions until it ends
-// or for `steps` steps, checking that every reward is finite.
+// A formation is not a single-agent Env, which CheckEnv checks: reset it and step it with zero
+// actions until it ends or for 50 steps, checking that every reward is finite.
 void CheckFormation(const Scenario& s, std::ostream& out) {
   std::unique_ptr<FormationEnv> env = MakeFormationEnv(s);
-  const MultiResetResult reset = env->Reset(s.evaluation.SeedOf(0));
+  const std::vector<ResetResult> reset = env->ResetAgents(s.evaluation.SeedOf(0));
   const Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(2, env->num_agents());
   int steps = 0;
   for (; steps < 50; ++steps) {
-    const MultiStepResult r = env->Step(actions);
-    for (double reward : r.rewards) {
-      if (!std::isfinite(reward)) {
+    const std::vector<StepResult> r = env->StepAgents(actions);
+    bool all_done = true;
+    for (const StepResult& agent : r) {
+      if (!std::isfinite(agent.reward)) {
         throw std::runtime_error("formation step " + std::to_string(steps) + ": non-finite reward");
       }
+      all_done = all_done && (agent.terminated || agent.truncated);
     }
-    if (r.all_done) break;
+    if (all_done) break;
   }
   out << "formation: " << env->num_agents() << " followers, observation "
       << env->observation_space().size() << ", action " << env->action_space().size() << ", "
-      << reset.observations.size() << " observations at reset, " << steps
-      << " steps with finite rewards\n";
+      << reset.size() << " observations at reset, " << steps << " steps with finite rewards\n";
 }
 
 }  // namespace

@@ -70,7 +70,7 @@ NamedPolicy MakeNamedPolicy(const std::string& name, int observation_dim,
   return {LoadSized(path, observation_dim, option), name};
 }
 
-NamedPolicy BestAvailablePolicy(const Env& env) {
+NamedPolicy BestAvailablePolicy(const EnvBase& env) {
   return BestAvailablePolicy(env.name(), static_cast<int>(env.observation_space().size()));
 }
 
@@ -109,9 +109,9 @@ EpisodePlan EvaluationPlan(const Scenario& scenario, int episodes) {
   for (int i = 0; i < n; ++i) {
     plan.seeds.push_back(e.SeedOf(i));
     if (static_cast<std::size_t>(i) < e.starts.size()) {
-      plan.starts.push_back(EpisodeStart{e.starts[static_cast<std::size_t>(i)], {}});
+      plan.starts.push_back({e.starts[static_cast<std::size_t>(i)]});
     } else {
-      plan.starts.push_back(std::nullopt);
+      plan.starts.emplace_back();
     }
   }
   return plan;

@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
-#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -43,7 +42,7 @@ NamedPolicy MakeNamedPolicy(const std::string& name, int observation_dim,
 /// The best policy available for `env`: the first shipped model <env>_sac.policy,
 /// <env>_td3.policy, <env>_ddpg.policy in ModelDirectory() whose observation size fits, else
 /// the classical controller of the env (navigation: go-to-goal, leader: apf, follower: follow).
-NamedPolicy BestAvailablePolicy(const Env& env);
+NamedPolicy BestAvailablePolicy(const EnvBase& env);
 
 /// The same for an env called `env_name` ("navigation", "leader", "follower", "formation") whose
 /// agents observe `observation_dim` values. "formation" (what drives each follower of a formation)
@@ -51,10 +50,11 @@ NamedPolicy BestAvailablePolicy(const Env& env);
 NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim);
 
 /// The evaluation set of `scenario` with `episodes` episodes (0: evaluation.episodes): episode i
-/// is reset with evaluation.SeedOf(i), from evaluation.starts[i] where the scenario has one.
+/// is reset with evaluation.SeedOf(i), from evaluation.starts[i] where the scenario has one
+/// (starts[i] then holds that pose, else nothing: a drawn start).
 struct EpisodePlan {
   std::vector<std::uint64_t> seeds;
-  std::vector<std::optional<EpisodeStart>> starts;
+  std::vector<std::vector<Pose2>> starts;
 };
 EpisodePlan EvaluationPlan(const Scenario& scenario, int episodes);
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -38,7 +39,8 @@ struct EvalOptions {
   bool no_images = false;
 };
 
-using Start = EpisodeStart;
+// One pose per world robot: the robot's, or the leader's then the follower's.
+using Start = std::vector<Pose2>;
 
 // The UTF-8 byte order mark that spreadsheet exports write at the start of a file.
 constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
@@ -90,9 +92,8 @@ std::vector<Start> ReadStarts(const std::filesystem::path& path, bool two_poses,
                  std::to_string(values.size());
       throw UsageError(message);
     }
-    Start s;
-    s.first = {values[0], values[1], values[2]};
-    if (two_poses) s.second = {values[3], values[4], values[5]};
+    Start s{Pose2{values[0], values[1], values[2]}};
+    if (two_poses) s.push_back(Pose2{values[3], values[4], values[5]});
     const auto check = [&](const Pose2& pose, double radius, const char* which) {
       try {
         CheckStartPose(world, radius, pose);
@@ -104,8 +105,8 @@ std::vector<Start> ReadStarts(const std::filesystem::path& path, bool two_poses,
         throw UsageError(message);
       }
     };
-    check(s.first, world.robots.front().radius, two_poses ? "leader start: " : "");
-    if (two_poses) check(s.second, follower_radius, "follower start: ");
+    check(s[0], world.robots.front().radius, two_poses ? "leader start: " : "");
+    if (two_poses) check(s[1], follower_radius, "follower start: ");
     starts.push_back(s);
     if (end == text.size()) break;
   }
@@ -159,7 +160,7 @@ void RunEval(const EvalOptions& o) {
     }
   } else if (!o.episodes_given) {
     for (const Pose2& p : scenario.evaluation.starts)
-      starts.push_back({p, {}});
+      starts.push_back({p});
   }
   const int episodes = !starts.empty()    ? static_cast<int>(starts.size())
                        : o.episodes_given ? o.episodes
@@ -189,7 +190,7 @@ void RunEval(const EvalOptions& o) {
     long after_count = 0;
     bool reached = false;
     StepResult last;
-    const auto observe = [&](const Eigen::VectorXd& observation, const Eigen::VectorXd& action,
+    const auto observe = [&](int, const Eigen::VectorXd& observation, const Eigen::VectorXd& action,
                              const StepResult& step) {
       summary.reward += step.reward;
       ++summary.steps;
@@ -211,7 +212,8 @@ void RunEval(const EvalOptions& o) {
       record.EndRow();
       last = step;
     };
-    const Start* start = starts.empty() ? nullptr : &starts[static_cast<std::size_t>(i)];
+    const std::span<const Pose2> start =
+        starts.empty() ? std::span<const Pose2>() : starts[static_cast<std::size_t>(i)];
     EpisodeRecord episode_record =
         RunEpisode(*env, *policy, scenario.evaluation.SeedOf(i), start, recorder, observe);
     const StepResult& step = last;

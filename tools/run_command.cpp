@@ -15,7 +15,6 @@
 #include "episodes.h"
 #include "interrupt.h"
 #include "progress.h"
-#include "rlnav/env/formation_env.h"
 #include "rlnav/eval/episode_record.h"
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
@@ -71,22 +70,18 @@ void RunRun(const RunOptions& o) {
   }
   const Scenario scenario = LoadScenarioByName(o.scenario);
   const bool formation = scenario.kind == EnvKind::kFormation;
-  std::unique_ptr<Env> env;
-  std::unique_ptr<FormationEnv> formation_env;
-  // One policy for a single-agent env; one per follower (each its own instance) for formation.
-  std::vector<NamedPolicy> policies;
+  std::unique_ptr<EnvBase> env;
   if (formation) {
-    formation_env = MakeFormationEnv(scenario);
-    const int observation_dim = static_cast<int>(formation_env->observation_space().size());
-    for (int i = 0; i < formation_env->num_agents(); ++i) {
-      policies.push_back(o.policy.empty() ? BestAvailablePolicy("formation", observation_dim)
-                                          : MakeNamedPolicy(o.policy, observation_dim));
-    }
+    env = MakeFormationEnv(scenario);
   } else {
     env = MakeEnv(scenario);
-    policies.push_back(o.policy.empty()
-                           ? BestAvailablePolicy(*env)
-                           : MakeNamedPolicy(o.policy, env->observation_space().size()));
+  }
+  // One policy per agent, each its own instance (a formation's followers each get one).
+  std::vector<NamedPolicy> policies;
+  const int observation_dim = env->observation_space().size();
+  for (int i = 0; i < env->num_agents(); ++i) {
+    policies.push_back(o.policy.empty() ? BestAvailablePolicy(*env)
+                                        : MakeNamedPolicy(o.policy, observation_dim));
   }
   const NamedPolicy& policy = policies.front();
   const fs::path out =
@@ -112,16 +107,11 @@ void RunRun(const RunOptions& o) {
   ProgressBar progress("run " + scenario.name, episodes, "episodes");
   for (long i = 0; i < episodes && !interrupt.requested(); ++i) {
     const auto index = static_cast<std::size_t>(i);
-    const EpisodeStart* start = plan.starts[index] ? &*plan.starts[index] : nullptr;
-    EpisodeRecord record;
-    if (formation) {
-      std::vector<Policy*> followers;
-      for (NamedPolicy& p : policies)
-        followers.push_back(p.policy.get());
-      record = RunFormationEpisode(*formation_env, followers, plan.seeds[index], recorder);
-    } else {
-      record = RunEpisode(*env, *policy.policy, plan.seeds[index], start, recorder);
-    }
+    std::vector<Policy*> agents;
+    for (NamedPolicy& p : policies)
+      agents.push_back(p.policy.get());
+    EpisodeRecord record =
+        RunEpisode(*env, agents, plan.seeds[index], plan.starts[index], recorder);
     metrics.push_back(ComputeEpisodeMetrics(record));
     char name[32];
     std::snprintf(name, sizeof name, "ep%03ld", i);

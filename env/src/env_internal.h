@@ -23,6 +23,49 @@ constexpr std::uint64_t kDefaultSeed = 0x5eed5eedULL;
 /// Attempts to draw a valid start before giving up with std::runtime_error.
 constexpr int kMaxStartAttempts = 10000;
 
+/// The state and the step bookkeeping every rlnav env shares; each env's Impl derives from it.
+struct EnvCore {
+  EnvSpec spec;
+  std::mt19937_64 rng{kDefaultSeed};
+  std::optional<std::vector<Pose2>> next_start;  // one pose per robot, from SetNextStart
+  bool over = true;                              // the episode ended (or never started)
+
+  /// Reseeds the RNG if a seed is given (a reset without one continues the RNG).
+  void Seed(std::optional<std::uint64_t> seed) {
+    if (seed) rng.seed(*seed);
+  }
+  /// Stores `poses` for the next reset; throws std::invalid_argument unless one per robot.
+  void SetNextStart(std::span<const Pose2> poses);
+  /// Throws std::logic_error if the episode is over ("<env>: Step called on a finished
+  /// episode; call Reset").
+  void CheckRunning() const;
+  /// Starts a step's Info: the env's term names, zeroed terms, the world's step count and time.
+  void BeginInfo(std::span<const std::string> term_names, long step, double time, Info* info) const;
+};
+
+/// Ends a step as a numerical truncation (STYLE tier 3: never throw from the hot loop): reward 0,
+/// truncated, reason kNumerical; the observation keeps its last finite value.
+void EndNumerical(StepResult* out);
+
+/// What ends an agent's episode at a step. The reason is the first that holds, in this order
+/// (SPEC §5): collision, boundary and success terminate; a failed leader and the step limit
+/// truncate.
+struct Ending {
+  bool collision = false;
+  bool boundary = false;
+  bool success = false;
+  bool leader_failed = false;
+  bool time_up = false;
+
+  bool terminates() const { return collision || boundary || success; }
+  bool truncates() const { return !terminates() && (leader_failed || time_up); }
+  /// The first condition that holds, kNone if none does.
+  TerminationReason reason() const;
+};
+
+/// Writes terminated, truncated and info.reason from `ending`.
+void Finish(const Ending& ending, StepResult* out);
+
 /// Throws std::invalid_argument unless `action` has `dim` finite values; returns it clipped to
 /// [-1, 1].
 Eigen::Vector2d CheckedAction(const Eigen::Ref<const Eigen::VectorXd>& action, const char* env);

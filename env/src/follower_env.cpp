@@ -114,7 +114,7 @@ std::optional<Pose2> DrawFollowerStart(const FollowerConfig& c, const Eigen::Vec
 
 }  // namespace internal
 
-struct FollowerEnv::Impl {
+struct FollowerEnv::Impl : internal::EnvCore {
   FollowerConfig config;
   std::shared_ptr<const ObservationEncoder> encoder;
   PolicyFactory factory;
@@ -123,18 +123,13 @@ struct FollowerEnv::Impl {
   World world;
   EdgeSensor leader_sensor;    // obstacles at t = 0, leader radius (start rejection)
   EdgeSensor follower_sensor;  // the same for the follower's radius
-  std::mt19937_64 rng{internal::kDefaultSeed};
-  Box observation_space;
-  Box action_space = Box::Uniform(2, -1.0, 1.0);
   EdgeReading leader_edges;
   EdgeReading follower_edges;
   Eigen::VectorXd leader_obs;
   Eigen::VectorXd leader_action = Eigen::VectorXd::Zero(2);
-  std::optional<std::pair<Pose2, Pose2>> next_start;
   Eigen::Vector2d prev_error{0.0, 0.0};
   double d_prev = 0.0;
   SlotError error;
-  bool done = true;
 
   static WorldConfig TwoRobots(const FollowerConfig& c) {
     internal::CheckLeaderConfig(c.leader, "follower");
@@ -161,7 +156,14 @@ struct FollowerEnv::Impl {
     leader_policy = factory();
     if (!leader_policy) throw std::invalid_argument("follower: leader_policy factory gave null");
     if (c.max_steps < 1) throw std::invalid_argument("follower: max_steps: expected >= 1");
-    observation_space = internal::FollowerObservationBox(encoder->latent_dim());
+    spec.name = "follower";
+    spec.observation_space = internal::FollowerObservationBox(encoder->latent_dim());
+    spec.action_space = Box::Uniform(2, -1.0, 1.0);
+    spec.robots = {RobotSpec{episode_world.robots[0].name, RobotRole::kLeader, -1},
+                   RobotSpec{episode_world.robots[1].name, RobotRole::kFollower, 0, 0, c.slot}};
+    spec.reward_terms.assign(kTerms.begin(), kTerms.end());
+    spec.max_steps = c.max_steps;
+    spec.control_period = c.leader.world.physics.control_dt;
   }
 
   internal::FollowerSituation Situation() {
@@ -186,23 +188,28 @@ FollowerEnv::FollowerEnv(const FollowerConfig& config,
     : impl_(std::make_unique<Impl>(config, std::move(encoder), std::move(leader_policy))) {}
 FollowerEnv::~FollowerEnv() = default;
 
-const Box& FollowerEnv::observation_space() const {
-  return impl_->observation_space;
+const EnvSpec& FollowerEnv::spec() const {
+  return impl_->spec;
 }
-const Box& FollowerEnv::action_space() const {
-  return impl_->action_space;
+const World* FollowerEnv::world() const {
+  return &impl_->world;
+}
+const EdgeReading* FollowerEnv::edges(int agent) const {
+  impl_->spec.AgentRobot(agent);  // throws for anything but 0
+  return &impl_->follower_edges;
+}
+void FollowerEnv::SetNextStart(std::span<const Pose2> poses) {
+  impl_->SetNextStart(poses);
+}
+void FollowerEnv::SetNextStart(const Pose2& leader, const Pose2& follower) {
+  const Pose2 poses[] = {leader, follower};
+  impl_->SetNextStart(poses);
 }
 const FollowerConfig& FollowerEnv::config() const {
   return impl_->config;
 }
-const World& FollowerEnv::world() const {
-  return impl_->world;
-}
 SlotError FollowerEnv::slot_error() const {
   return impl_->error;
-}
-void FollowerEnv::SetNextStart(const Pose2& leader, const Pose2& follower) {
-  impl_->next_start = std::make_pair(leader, follower);
 }
 
 std::unique_ptr<Env> FollowerEnv::Clone() const {
@@ -211,7 +218,7 @@ std::unique_ptr<Env> FollowerEnv::Clone() const {
 
 void FollowerEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) {
   Impl& m = *impl_;
-  if (seed) m.rng.seed(*seed);
+  m.Seed(seed);
   const LeaderConfig& lc = m.config.leader;
   internal::JitterObstacles(lc.world.obstacles, lc.obstacle_jitter, lc.world.workspace, m.rng,
                             &m.episode_world.obstacles);
@@ -219,7 +226,8 @@ void FollowerEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out)
   internal::PlaceObstacles(m.episode_world.obstacles, &m.follower_sensor);
   Pose2 leader, follower;
   if (m.next_start) {
-    std::tie(leader, follower) = *m.next_start;
+    leader = (*m.next_start)[0];
+    follower = (*m.next_start)[1];
     m.next_start.reset();
   } else {
     for (int attempt = 0;; ++attempt) {
@@ -255,30 +263,25 @@ void FollowerEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out)
   internal::InitInfo(kTerms, &out->info);
   out->info.d_goal = m.d_prev;
   out->info.d_min = s.d_min;
-  m.done = false;
+  m.over = false;
 }
 
 void FollowerEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) {
   Impl& m = *impl_;
-  if (m.done) throw std::logic_error("follower: Step called on a finished episode; call Reset");
+  m.CheckRunning();
   const Eigen::Vector2d a = internal::CheckedAction(action, "follower");
   m.leader_policy->Act(PolicyInput{m.leader_obs, &m.leader_edges}, m.leader_action);
-  Info& info = out->info;
-  internal::InitInfo(kTerms, &info);
   const bool leader_finite = m.leader_action.allFinite();
   if (leader_finite) {
     m.world.SetAction(0, m.leader_action[0], m.leader_action[1]);
     m.world.SetAction(1, a[0], a[1]);
     m.world.Step();
   }
-  info.step = m.world.steps();
-  info.time = m.world.time();
+  Info& info = out->info;
+  m.BeginInfo(kTerms, m.world.steps(), m.world.time(), &info);
   if (!leader_finite || m.world.numerical_failure()) {
-    out->reward = 0.0;
-    out->terminated = false;
-    out->truncated = true;
-    info.reason = TerminationReason::kNumerical;
-    m.done = true;
+    internal::EndNumerical(out);
+    m.over = true;
     return;
   }
   const internal::FollowerSituation s = m.Situation();
@@ -293,17 +296,15 @@ void FollowerEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, Step
   info.d_min = s.d_min;
   const LeaderConfig& lc = m.config.leader;
   const Eigen::Vector2d bound = lc.world.workspace.half_extent;
-  const bool leader_failed = m.leader_edges.d_min <= lc.reward.collision_distance ||
-                             std::abs(s.leader.x) >= bound.x() || std::abs(s.leader.y) >= bound.y();
-  out->terminated = o.collision || o.boundary || o.joint_success;
-  out->truncated = !out->terminated && (leader_failed || m.world.steps() >= m.config.max_steps);
-  info.reason = o.collision       ? TerminationReason::kCollision
-                : o.boundary      ? TerminationReason::kBoundary
-                : o.joint_success ? TerminationReason::kSuccess
-                : leader_failed   ? TerminationReason::kLeaderFailed
-                : out->truncated  ? TerminationReason::kTimeLimit
-                                  : TerminationReason::kNone;
-  m.done = out->terminated || out->truncated;
+  internal::Ending ending;
+  ending.collision = o.collision;
+  ending.boundary = o.boundary;
+  ending.success = o.joint_success;
+  ending.leader_failed = m.leader_edges.d_min <= lc.reward.collision_distance ||
+                         std::abs(s.leader.x) >= bound.x() || std::abs(s.leader.y) >= bound.y();
+  ending.time_up = m.world.steps() >= m.config.max_steps;
+  internal::Finish(ending, out);
+  m.over = out->terminated || out->truncated;
 }
 
 }  // namespace rlnav

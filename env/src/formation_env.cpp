@@ -10,7 +10,22 @@
 
 namespace rlnav {
 
-struct FormationEnv::Impl {
+struct FormationEnv::Impl : internal::EnvCore {
+  // What the env keeps of one follower between steps.
+  struct Follower {
+    EdgeReading edges;
+    internal::FollowerSituation situation;
+    SlotError error;
+    Eigen::Vector2d prev_error{0.0, 0.0};
+    double d_prev = 0.0;
+    bool done = true;
+    bool was_terminated = false;
+    bool goal_paid = false;                                // r_g paid once per episode
+    TerminationReason failure = TerminationReason::kNone;  // first collision/boundary
+    TerminationReason reason = TerminationReason::kNone;
+    Eigen::VectorXd last_obs;  // what a done follower keeps reporting
+  };
+
   FormationConfig config;
   std::shared_ptr<const ObservationEncoder> encoder;
   PolicyFactory factory;
@@ -20,27 +35,12 @@ struct FormationEnv::Impl {
   World world;
   EdgeSensor leader_sensor;
   EdgeSensor follower_sensor;
-  std::mt19937_64 rng{internal::kDefaultSeed};
-  Box observation_space;
-  Box action_space = Box::Uniform(2, -1.0, 1.0);
   EdgeReading leader_edges;
-  std::vector<EdgeReading> follower_edges;
   Eigen::VectorXd leader_obs;
   Eigen::VectorXd leader_action = Eigen::VectorXd::Zero(2);
-  std::vector<Eigen::Vector2d> prev_error;
-  std::vector<double> d_prev;
-  std::vector<SlotError> errors;
-  std::vector<internal::FollowerSituation> situations;
-  std::vector<char> done;
-  std::vector<char> was_terminated;
-  std::vector<char> goal_paid;                 // r_g paid once per follower per episode
-  std::vector<TerminationReason> failure;      // first collision/boundary, kNone if none
-  std::vector<int> thesis_order;               // followers by their slot's lateral offset
-  std::vector<TerminationReason> reasons;
-  std::vector<Eigen::VectorXd> last_obs;  // what a done agent keeps reporting
-  std::optional<std::pair<Pose2, std::vector<Pose2>>> next_start;
+  std::vector<Follower> followers;
+  std::vector<int> thesis_order;        // followers by their slot's lateral offset
   std::vector<Eigen::Vector3d> placed;  // spawn scratch: (x, y, radius) of robots placed so far
-  bool over = true;
 
   static WorldConfig Robots(const FormationConfig& c) {
     internal::CheckLeaderConfig(c.follower.leader, "formation");
@@ -64,17 +64,7 @@ struct FormationEnv::Impl {
         world(episode_world),
         leader_sensor(c.follower.leader.world.sensor, c.follower.leader.world.robots[0].radius),
         follower_sensor(c.follower.leader.world.sensor, c.follower.follower.radius),
-        follower_edges(static_cast<std::size_t>(k)),
-        prev_error(static_cast<std::size_t>(k), Eigen::Vector2d::Zero()),
-        d_prev(static_cast<std::size_t>(k), 0.0),
-        errors(static_cast<std::size_t>(k)),
-        situations(static_cast<std::size_t>(k)),
-        done(static_cast<std::size_t>(k), 1),
-        was_terminated(static_cast<std::size_t>(k), 0),
-        goal_paid(static_cast<std::size_t>(k), 0),
-        failure(static_cast<std::size_t>(k), TerminationReason::kNone),
-        reasons(static_cast<std::size_t>(k), TerminationReason::kNone),
-        last_obs(static_cast<std::size_t>(k)) {
+        followers(static_cast<std::size_t>(k)) {
     if (!encoder) throw std::invalid_argument("formation: encoder: expected an ObservationEncoder");
     if (encoder->input_rows() != c.follower.leader.world.sensor.max_rows) {
       throw std::invalid_argument("formation: encoder rows differ from world.sensor.max_rows");
@@ -82,7 +72,19 @@ struct FormationEnv::Impl {
     if (!factory) throw std::invalid_argument("formation: leader_policy: expected a factory");
     leader_policy = factory();
     if (!leader_policy) throw std::invalid_argument("formation: leader_policy factory gave null");
-    observation_space = internal::FollowerObservationBox(encoder->latent_dim());
+    spec.name = "formation";
+    spec.observation_space = internal::FollowerObservationBox(encoder->latent_dim());
+    spec.action_space = Box::Uniform(2, -1.0, 1.0);
+    spec.robots.push_back(RobotSpec{episode_world.robots[0].name, RobotRole::kLeader, -1});
+    for (int i = 0; i < k; ++i) {
+      spec.robots.push_back(RobotSpec{episode_world.robots[static_cast<std::size_t>(1 + i)].name,
+                                      RobotRole::kFollower, i, 0,
+                                      c.slots[static_cast<std::size_t>(i)]});
+    }
+    const std::span<const std::string> terms = internal::FollowerTermNames();
+    spec.reward_terms.assign(terms.begin(), terms.end());
+    spec.max_steps = c.max_steps;
+    spec.control_period = c.follower.leader.world.physics.control_dt;
     placed.reserve(static_cast<std::size_t>(k) + 1);
     // The thesis row, right to left, in the order of the slots' lateral offsets, so that every
     // follower starts on its own slot's side (ties keep the slot order).
@@ -102,15 +104,16 @@ struct FormationEnv::Impl {
     const RobotState leader = world.robot_state(0);
     world.Sense(0, &leader_edges);
     for (int i = 0; i < k; ++i) {
-      internal::FollowerSituation& s = situations[static_cast<std::size_t>(i)];
+      Follower& f = followers[static_cast<std::size_t>(i)];
+      internal::FollowerSituation& s = f.situation;
       s.leader = leader;
       s.follower = world.robot_state(1 + i);
-      world.Sense(1 + i, &follower_edges[static_cast<std::size_t>(i)]);
+      world.Sense(1 + i, &f.edges);
       s.error = ComputeSlotError(s.leader, s.follower, config.slots[static_cast<std::size_t>(i)]);
       s.leader_d_goal = std::hypot(leader.x, leader.y);
-      s.d_min = follower_edges[static_cast<std::size_t>(i)].d_min;
+      s.d_min = f.edges.d_min;
       s.robot_contact = world.NearestRobotDistance(1 + i) <= contact_distance();
-      s.d_prev = d_prev[static_cast<std::size_t>(i)];
+      s.d_prev = f.d_prev;
     }
   }
 
@@ -170,15 +173,6 @@ struct FormationEnv::Impl {
     }
     return false;
   }
-
-  void InitResults(MultiStepResult* out) const {
-    const std::size_t n = static_cast<std::size_t>(k);
-    out->observations.resize(n);
-    out->rewards.resize(n);
-    out->terminated.resize(n);
-    out->truncated.resize(n);
-    out->infos.resize(n);
-  }
 };
 
 FormationEnv::FormationEnv(const FormationConfig& config,
@@ -187,51 +181,44 @@ FormationEnv::FormationEnv(const FormationConfig& config,
     : impl_(std::make_unique<Impl>(config, std::move(encoder), std::move(leader_policy))) {}
 FormationEnv::~FormationEnv() = default;
 
-int FormationEnv::num_agents() const {
-  return impl_->k;
+const EnvSpec& FormationEnv::spec() const {
+  return impl_->spec;
 }
-const Box& FormationEnv::observation_space() const {
-  return impl_->observation_space;
+const World* FormationEnv::world() const {
+  return &impl_->world;
 }
-const Box& FormationEnv::action_space() const {
-  return impl_->action_space;
+const EdgeReading* FormationEnv::edges(int agent) const {
+  impl_->spec.AgentRobot(agent);  // throws for no such agent
+  return &impl_->followers[static_cast<std::size_t>(agent)].edges;
+}
+void FormationEnv::SetNextStart(std::span<const Pose2> poses) {
+  impl_->SetNextStart(poses);
 }
 void FormationEnv::SetNextStart(const Pose2& leader, const std::vector<Pose2>& followers) {
   if (static_cast<int>(followers.size()) != impl_->k) {
     throw std::invalid_argument("formation: SetNextStart: expected " + std::to_string(impl_->k) +
                                 " follower poses, got " + std::to_string(followers.size()));
   }
-  impl_->next_start = std::make_pair(leader, followers);
+  std::vector<Pose2> poses{leader};
+  poses.insert(poses.end(), followers.begin(), followers.end());
+  impl_->SetNextStart(poses);
 }
-
 bool FormationEnv::done(int agent) const {
-  return impl_->done.at(static_cast<std::size_t>(agent)) != 0;
+  impl_->spec.AgentRobot(agent);  // throws for no such agent
+  return impl_->followers[static_cast<std::size_t>(agent)].done;
 }
 const FormationConfig& FormationEnv::config() const {
   return impl_->config;
 }
-const World& FormationEnv::world() const {
-  return impl_->world;
-}
 SlotError FormationEnv::slot_error(int agent) const {
-  return impl_->errors.at(static_cast<std::size_t>(agent));
+  impl_->spec.AgentRobot(agent);  // throws for no such agent
+  return impl_->followers[static_cast<std::size_t>(agent)].error;
 }
 
-MultiResetResult FormationEnv::Reset(std::optional<std::uint64_t> seed) {
-  MultiResetResult r;
-  ResetInto(seed, &r);
-  return r;
-}
-
-MultiStepResult FormationEnv::Step(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
-  MultiStepResult r;
-  StepInto(actions, &r);
-  return r;
-}
-
-void FormationEnv::ResetInto(std::optional<std::uint64_t> seed, MultiResetResult* out) {
+void FormationEnv::ResetAgentsInto(std::optional<std::uint64_t> seed,
+                                   std::vector<ResetResult>* out) {
   Impl& m = *impl_;
-  if (seed) m.rng.seed(*seed);
+  m.Seed(seed);
   const LeaderConfig& lc = m.config.follower.leader;
   internal::JitterObstacles(lc.world.obstacles, lc.obstacle_jitter, lc.world.workspace, m.rng,
                             &m.episode_world.obstacles);
@@ -248,53 +235,51 @@ void FormationEnv::ResetInto(std::optional<std::uint64_t> seed, MultiResetResult
     }
   }
   if (m.next_start) {
-    m.episode_world.robots[0].pose = m.next_start->first;
-    for (int i = 0; i < m.k; ++i) {
-      m.episode_world.robots[static_cast<std::size_t>(1 + i)].pose =
-          m.next_start->second[static_cast<std::size_t>(i)];
-    }
+    for (std::size_t i = 0; i < m.next_start->size(); ++i)
+      m.episode_world.robots[i].pose = (*m.next_start)[i];
     m.next_start.reset();
   }
   m.world.Reset(m.episode_world);
   m.leader_policy->Reset();
-  std::fill(m.d_prev.begin(), m.d_prev.end(), 0.0);
+  for (Impl::Follower& f : m.followers)
+    f.d_prev = 0.0;
   m.Sense();
   const std::size_t n = static_cast<std::size_t>(m.k);
-  out->observations.resize(n);
-  out->infos.resize(n);
+  out->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const internal::FollowerSituation& s = m.situations[i];
-    m.errors[i] = s.error;
-    m.prev_error[i] = {s.error.x_rel, s.error.y_rel};
-    m.d_prev[i] = s.error.distance();
-    internal::FollowerObservation(m.prev_error[i], s, m.follower_edges[i], *m.encoder,
-                                  &out->observations[i]);
-    m.last_obs[i] = out->observations[i];
-    internal::InitInfo(internal::FollowerTermNames(), &out->infos[i]);
-    out->infos[i].d_goal = m.d_prev[i];
-    out->infos[i].d_min = s.d_min;
-    m.done[i] = 0;
-    m.was_terminated[i] = 0;
-    m.goal_paid[i] = 0;
-    m.failure[i] = TerminationReason::kNone;
-    m.reasons[i] = TerminationReason::kNone;
+    Impl::Follower& f = m.followers[i];
+    ResetResult& r = (*out)[i];
+    const internal::FollowerSituation& s = f.situation;
+    f.error = s.error;
+    f.prev_error = {s.error.x_rel, s.error.y_rel};
+    f.d_prev = s.error.distance();
+    internal::FollowerObservation(f.prev_error, s, f.edges, *m.encoder, &r.observation);
+    f.last_obs = r.observation;
+    internal::InitInfo(internal::FollowerTermNames(), &r.info);
+    r.info.d_goal = f.d_prev;
+    r.info.d_min = s.d_min;
+    f.done = false;
+    f.was_terminated = false;
+    f.goal_paid = false;
+    f.failure = TerminationReason::kNone;
+    f.reason = TerminationReason::kNone;
   }
   internal::LeaderObservation(m.world.robot_state(0), m.leader_edges, *m.encoder, &m.leader_obs);
   m.over = false;
 }
 
-void FormationEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
-                            MultiStepResult* out) {
+void FormationEnv::StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                                  std::vector<StepResult>* out) {
   Impl& m = *impl_;
-  if (m.over) throw std::logic_error("formation: Step called on a finished episode; call Reset");
+  m.CheckRunning();
   if (actions.rows() != 2 || actions.cols() != m.k) {
     throw std::invalid_argument("formation: actions: expected a (2 x " + std::to_string(m.k) +
                                 ") matrix, got (" + std::to_string(actions.rows()) + " x " +
                                 std::to_string(actions.cols()) + ")");
   }
-  m.InitResults(out);
+  out->resize(static_cast<std::size_t>(m.k));
   for (int i = 0; i < m.k; ++i) {
-    const Eigen::Vector2d a = m.done[static_cast<std::size_t>(i)]
+    const Eigen::Vector2d a = m.followers[static_cast<std::size_t>(i)].done
                                   ? Eigen::Vector2d::Zero()
                                   : internal::CheckedAction(actions.col(i), "formation");
     m.world.SetAction(1 + i, a[0], a[1]);  // agents that are done stop acting
@@ -317,91 +302,84 @@ void FormationEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
   const bool time_up = m.world.steps() >= m.config.max_steps;
 
   // The formation is complete when every acting follower sits in its slot with the leader at
-  // the goal; it succeeds if, besides, no follower has failed.
+  // the goal.
   bool complete = !numerical && std::hypot(leader.x, leader.y) <= r.leader_tolerance;
   for (int i = 0; i < m.k && complete; ++i) {
-    complete = !m.done[static_cast<std::size_t>(i)] &&
-               m.situations[static_cast<std::size_t>(i)].error.distance() <= r.slot_tolerance;
+    const Impl::Follower& f = m.followers[static_cast<std::size_t>(i)];
+    complete = !f.done && f.situation.error.distance() <= r.slot_tolerance;
   }
 
-  bool any_failed = false;
+  bool all_done = true;
   for (int i = 0; i < m.k; ++i) {
     const std::size_t u = static_cast<std::size_t>(i);
-    Info& info = out->infos[u];
-    internal::InitInfo(internal::FollowerTermNames(), &info);
-    info.step = m.world.steps();
-    info.time = m.world.time();
-    if (m.done[u]) {  // keeps its last observation, reward 0, its flags and reason
-      out->observations[u] = m.last_obs[u];
-      out->rewards[u] = 0.0;
-      out->terminated[u] = m.was_terminated[u];
-      out->truncated[u] = !m.was_terminated[u];
-      info.reason = m.reasons[u];
-      info.d_goal = m.errors[u].distance();
-      info.d_min = m.situations[u].d_min;
-      any_failed = any_failed || m.failure[u] != TerminationReason::kNone;
+    Impl::Follower& f = m.followers[u];
+    StepResult& step = (*out)[u];
+    Info& info = step.info;
+    m.BeginInfo(internal::FollowerTermNames(), m.world.steps(), m.world.time(), &info);
+    if (f.done) {  // keeps its last observation, reward 0, its flags and reason
+      step.observation = f.last_obs;
+      step.reward = 0.0;
+      step.terminated = f.was_terminated;
+      step.truncated = !f.was_terminated;
+      info.reason = f.reason;
+      info.d_goal = f.error.distance();
+      info.d_min = f.situation.d_min;
       continue;
     }
     if (numerical) {
-      out->observations[u] = m.last_obs[u];
-      out->rewards[u] = 0.0;
-      out->terminated[u] = 0;
-      out->truncated[u] = 1;
-      info.reason = TerminationReason::kNumerical;
-      m.done[u] = 1;
-      m.reasons[u] = info.reason;
+      step.observation = f.last_obs;
+      internal::EndNumerical(&step);
+      f.done = true;
+      f.reason = info.reason;
       continue;
     }
-    const internal::FollowerSituation& s = m.situations[u];
+    const internal::FollowerSituation& s = f.situation;
     const internal::FollowerOutcome o = internal::FollowerTerms(r, s, &info.terms);
     // r_g once per follower: the first step the leader is at the goal with it in its slot.
-    if (o.joint_success && m.goal_paid[u]) info.terms[2] = 0.0;
-    if (o.joint_success) m.goal_paid[u] = 1;
+    if (o.joint_success && f.goal_paid) info.terms[2] = 0.0;
+    if (o.joint_success) f.goal_paid = true;
     // r_c once: the first failure is paid and remembered; later ones are not paid again.
-    const bool fails_now = (o.collision || o.boundary) && m.failure[u] == TerminationReason::kNone;
+    const bool fails_now = (o.collision || o.boundary) && f.failure == TerminationReason::kNone;
     if (fails_now) {
-      m.failure[u] = o.collision ? TerminationReason::kCollision : TerminationReason::kBoundary;
+      f.failure = o.collision ? TerminationReason::kCollision : TerminationReason::kBoundary;
     } else {
       info.terms[1] = 0.0;
     }
-    any_failed = any_failed || m.failure[u] != TerminationReason::kNone;
-    out->rewards[u] = info.terms.sum();
-    internal::FollowerObservation(m.prev_error[u], s, m.follower_edges[u], *m.encoder,
-                                  &out->observations[u]);
-    m.last_obs[u] = out->observations[u];
-    m.prev_error[u] = {s.error.x_rel, s.error.y_rel};
-    m.errors[u] = s.error;
-    m.d_prev[u] = s.error.distance();
-    info.d_goal = m.d_prev[u];
+    step.reward = info.terms.sum();
+    internal::FollowerObservation(f.prev_error, s, f.edges, *m.encoder, &step.observation);
+    f.last_obs = step.observation;
+    f.prev_error = {s.error.x_rel, s.error.y_rel};
+    f.error = s.error;
+    f.d_prev = s.error.distance();
+    info.d_goal = f.d_prev;
     info.d_min = s.d_min;
-    const bool terminated = complete || (fails_now && m.config.stop_on_failure);
-    const bool truncated = !terminated && (leader_failed || time_up);
-    out->terminated[u] = terminated;
-    out->truncated[u] = truncated;
-    // A follower's failure is its reason when its episode ends (at once with stop_on_failure,
-    // else when the episode ends for everyone), so that records and metrics count it as its
-    // failure while its track, reward and tracking error run to the end; r_c marks the step.
-    const bool failed = m.failure[u] != TerminationReason::kNone;
-    info.reason = !(terminated || truncated) ? TerminationReason::kNone
-                  : failed                   ? m.failure[u]
-                  : complete                 ? TerminationReason::kSuccess
-                  : leader_failed            ? TerminationReason::kLeaderFailed
-                                             : TerminationReason::kTimeLimit;
-    if (terminated || truncated) {
-      m.done[u] = 1;
-      m.was_terminated[u] = terminated;
-      m.reasons[u] = info.reason;
+    // The follower's episode ends with the formation (terminated), or at its failure with
+    // stop_on_failure; else it is truncated by a failed leader or the step limit. A failure is
+    // its reason whenever its episode ends (at once with stop_on_failure, else when the episode
+    // ends for everyone), so that records and metrics count it as its failure while its track,
+    // reward and tracking error run to the end; r_c marks the step.
+    internal::Ending ending;
+    ending.collision = f.failure == TerminationReason::kCollision;
+    ending.boundary = f.failure == TerminationReason::kBoundary;
+    ending.success = complete;
+    ending.leader_failed = leader_failed;
+    ending.time_up = time_up;
+    step.terminated = complete || (fails_now && m.config.stop_on_failure);
+    step.truncated = !step.terminated && (leader_failed || time_up);
+    const bool ended = step.terminated || step.truncated;
+    info.reason = ended ? ending.reason() : TerminationReason::kNone;
+    if (ended) {
+      f.done = true;
+      f.was_terminated = step.terminated;
+      f.reason = info.reason;
     }
   }
-  out->formation_success = complete && !any_failed;
   if (!numerical) {
     internal::LeaderObservation(leader, m.leader_edges, *m.encoder, &m.leader_obs);
   }
-  bool all = true;
-  for (char d : m.done)
-    all = all && d;
-  out->all_done = all;
-  m.over = all;
+  for (const Impl::Follower& f : m.followers)
+    all_done = all_done && f.done;
+  m.over = all_done;
 }
 
 }  // namespace rlnav

@@ -68,6 +68,63 @@ double Info::term(std::string_view name) const {
   throw std::invalid_argument("no reward term '" + std::string(name) + "' (terms: " + known + ")");
 }
 
+std::string_view ToString(RobotRole role) {
+  switch (role) {
+    case RobotRole::kRobot:
+      return "robot";
+    case RobotRole::kLeader:
+      return "leader";
+    case RobotRole::kFollower:
+      return "follower";
+  }
+  return "robot";
+}
+
+RobotRole ParseRobotRole(std::string_view name) {
+  for (RobotRole role : {RobotRole::kRobot, RobotRole::kLeader, RobotRole::kFollower}) {
+    if (ToString(role) == name) return role;
+  }
+  std::string message = "unknown robot role '";
+  message += name;
+  message += "' (expected robot, leader or follower)";
+  throw std::invalid_argument(message);
+}
+
+int EnvSpec::num_agents() const {
+  int n = 0;
+  for (const RobotSpec& r : robots)
+    n += r.agent >= 0 ? 1 : 0;
+  return n;
+}
+
+int EnvSpec::AgentRobot(int agent) const {
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    if (robots[i].agent == agent && agent >= 0) return static_cast<int>(i);
+  }
+  throw std::out_of_range(name + ": agent: expected 0.." + std::to_string(num_agents() - 1) +
+                          ", got " + std::to_string(agent));
+}
+
+const EdgeReading* EnvBase::edges(int) const {
+  return nullptr;
+}
+
+void EnvBase::SetNextStart(std::span<const Pose2>) {
+  throw std::logic_error(std::string(name()) + ": SetNextStart: this env takes no start poses");
+}
+
+std::vector<ResetResult> EnvBase::ResetAgents(std::optional<std::uint64_t> seed) {
+  std::vector<ResetResult> r;
+  ResetAgentsInto(seed, &r);
+  return r;
+}
+
+std::vector<StepResult> EnvBase::StepAgents(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  std::vector<StepResult> r;
+  StepAgentsInto(actions, &r);
+  return r;
+}
+
 ResetResult Env::Reset(std::optional<std::uint64_t> seed) {
   ResetResult r;
   ResetInto(seed, &r);
@@ -80,7 +137,68 @@ StepResult Env::Step(const Eigen::Ref<const Eigen::VectorXd>& action) {
   return r;
 }
 
+void Env::ResetAgentsInto(std::optional<std::uint64_t> seed, std::vector<ResetResult>* out) {
+  out->resize(1);
+  ResetInto(seed, &out->front());
+}
+
+void Env::StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                         std::vector<StepResult>* out) {
+  if (actions.cols() != 1) {
+    throw std::invalid_argument(std::string(name()) + ": actions: expected (" +
+                                std::to_string(actions.rows()) + " x 1) for the one agent, got (" +
+                                std::to_string(actions.rows()) + " x " +
+                                std::to_string(actions.cols()) + ")");
+  }
+  out->resize(1);
+  StepInto(actions.col(0), &out->front());
+}
+
 namespace internal {
+
+void EnvCore::SetNextStart(std::span<const Pose2> poses) {
+  if (poses.size() != spec.robots.size()) {
+    throw std::invalid_argument(spec.name + ": SetNextStart: expected " +
+                                std::to_string(spec.robots.size()) +
+                                " poses (one per robot), got " + std::to_string(poses.size()));
+  }
+  next_start.emplace(poses.begin(), poses.end());
+}
+
+void EnvCore::CheckRunning() const {
+  if (over) {
+    throw std::logic_error(spec.name + ": Step called on a finished episode; call Reset");
+  }
+}
+
+void EnvCore::BeginInfo(std::span<const std::string> term_names, long step, double time,
+                        Info* info) const {
+  InitInfo(term_names, info);
+  info->step = step;
+  info->time = time;
+}
+
+void EndNumerical(StepResult* out) {
+  out->reward = 0.0;
+  out->terminated = false;
+  out->truncated = true;
+  out->info.reason = TerminationReason::kNumerical;
+}
+
+TerminationReason Ending::reason() const {
+  return collision       ? TerminationReason::kCollision
+         : boundary      ? TerminationReason::kBoundary
+         : success       ? TerminationReason::kSuccess
+         : leader_failed ? TerminationReason::kLeaderFailed
+         : time_up       ? TerminationReason::kTimeLimit
+                         : TerminationReason::kNone;
+}
+
+void Finish(const Ending& ending, StepResult* out) {
+  out->terminated = ending.terminates();
+  out->truncated = ending.truncates();
+  out->info.reason = ending.reason();
+}
 
 Eigen::Vector2d CheckedAction(const Eigen::Ref<const Eigen::VectorXd>& action, const char* env) {
   if (action.size() != 2) {

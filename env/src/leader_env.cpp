@@ -89,36 +89,36 @@ void LeaderObservation(const RobotState& s, const EdgeReading& edges,
 
 }  // namespace internal
 
-struct LeaderEnv::Impl {
+struct LeaderEnv::Impl : internal::EnvCore {
   LeaderConfig config;
   std::shared_ptr<const ObservationEncoder> encoder;
   WorldConfig episode_world;  // config.world with this episode's jittered obstacles and start
   World world;
   EdgeSensor start_sensor;  // obstacles at t = 0, for start rejection
-  std::mt19937_64 rng{internal::kDefaultSeed};
-  Box observation_space;
-  Box action_space = Box::Uniform(2, -1.0, 1.0);
   EdgeReading edges;
-  std::optional<Pose2> next_start;
   Eigen::Vector2d prev_action{0.0, 0.0};
   double d_prev = 0.0;
-  bool done = true;
-  int obs_dim;
 
   Impl(const LeaderConfig& c, std::shared_ptr<const ObservationEncoder> e)
       : config(c),
         encoder(std::move(e)),
         episode_world(c.world),
         world((internal::CheckLeaderConfig(c, "leader"), c.world)),
-        start_sensor(c.world.sensor, c.world.robots[0].radius),
-        obs_dim(6 + (encoder ? encoder->latent_dim() : 0)) {
+        start_sensor(c.world.sensor, c.world.robots[0].radius) {
     if (!encoder) throw std::invalid_argument("leader: encoder: expected an ObservationEncoder");
     if (encoder->input_rows() != c.world.sensor.max_rows) {
       throw std::invalid_argument(
           "leader: encoder expects " + std::to_string(encoder->input_rows()) +
           " rows but world.sensor.max_rows is " + std::to_string(c.world.sensor.max_rows));
     }
-    observation_space = internal::ObservationBox(obs_dim, {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
+    spec.name = "leader";
+    spec.observation_space =
+        internal::ObservationBox(6 + encoder->latent_dim(), {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
+    spec.action_space = Box::Uniform(2, -1.0, 1.0);
+    spec.robots = {RobotSpec{c.world.robots[0].name, RobotRole::kLeader, 0}};
+    spec.reward_terms.assign(kTerms.begin(), kTerms.end());
+    spec.max_steps = c.max_steps;
+    spec.control_period = c.world.physics.control_dt;
   }
 
   void Observe(Eigen::VectorXd* obs) {
@@ -131,23 +131,24 @@ LeaderEnv::LeaderEnv(const LeaderConfig& config, std::shared_ptr<const Observati
     : impl_(std::make_unique<Impl>(config, std::move(encoder))) {}
 LeaderEnv::~LeaderEnv() = default;
 
-const Box& LeaderEnv::observation_space() const {
-  return impl_->observation_space;
+const EnvSpec& LeaderEnv::spec() const {
+  return impl_->spec;
 }
-const Box& LeaderEnv::action_space() const {
-  return impl_->action_space;
+const World* LeaderEnv::world() const {
+  return &impl_->world;
+}
+const EdgeReading* LeaderEnv::edges(int agent) const {
+  impl_->spec.AgentRobot(agent);  // throws for anything but 0
+  return &impl_->edges;
+}
+void LeaderEnv::SetNextStart(std::span<const Pose2> poses) {
+  impl_->SetNextStart(poses);
+}
+void LeaderEnv::SetNextStart(const Pose2& start) {
+  impl_->SetNextStart({&start, 1});
 }
 const LeaderConfig& LeaderEnv::config() const {
   return impl_->config;
-}
-const World& LeaderEnv::world() const {
-  return impl_->world;
-}
-const EdgeReading& LeaderEnv::edges() const {
-  return impl_->edges;
-}
-void LeaderEnv::SetNextStart(const Pose2& start) {
-  impl_->next_start = start;
 }
 
 void LeaderEnv::SetStartRadius(double radius) {
@@ -165,13 +166,13 @@ std::unique_ptr<Env> LeaderEnv::Clone() const {
 
 void LeaderEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) {
   Impl& m = *impl_;
-  if (seed) m.rng.seed(*seed);
+  m.Seed(seed);
   internal::JitterObstacles(m.config.world.obstacles, m.config.obstacle_jitter,
                             m.config.world.workspace, m.rng, &m.episode_world.obstacles);
   internal::PlaceObstacles(m.episode_world.obstacles, &m.start_sensor);
   Pose2 start;
   if (m.next_start) {
-    start = *m.next_start;
+    start = m.next_start->front();
     m.next_start.reset();
   } else {
     start = internal::DrawLeaderStart(m.config, m.start_sensor, m.rng);
@@ -184,26 +185,21 @@ void LeaderEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) {
   m.prev_action.setZero();
   out->info.d_goal = m.d_prev;
   out->info.d_min = m.edges.d_min;
-  m.done = false;
+  m.over = false;
 }
 
 void LeaderEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) {
   Impl& m = *impl_;
-  if (m.done) throw std::logic_error("leader: Step called on a finished episode; call Reset");
+  m.CheckRunning();
   const Eigen::Vector2d a = internal::CheckedAction(action, "leader");
   m.world.SetAction(0, a[0], a[1]);
   m.world.Step();
   Info& info = out->info;
-  internal::InitInfo(kTerms, &info);
-  info.step = m.world.steps();
-  info.time = m.world.time();
+  m.BeginInfo(kTerms, m.world.steps(), m.world.time(), &info);
   if (m.world.numerical_failure()) {
-    out->reward = 0.0;
-    out->terminated = false;
-    out->truncated = true;
-    info.reason = TerminationReason::kNumerical;
+    internal::EndNumerical(out);
     info.d_min = m.edges.d_min;
-    m.done = true;
+    m.over = true;
     return;
   }
   m.Observe(&out->observation);
@@ -231,14 +227,13 @@ void LeaderEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepRe
   m.d_prev = d;
   info.d_goal = d;
   info.d_min = d_min;
-  out->terminated = parked || boundary || collision;
-  out->truncated = !out->terminated && m.world.steps() >= m.config.max_steps;
-  info.reason = collision        ? TerminationReason::kCollision
-                : boundary       ? TerminationReason::kBoundary
-                : parked         ? TerminationReason::kSuccess
-                : out->truncated ? TerminationReason::kTimeLimit
-                                 : TerminationReason::kNone;
-  m.done = out->terminated || out->truncated;
+  internal::Ending ending;
+  ending.collision = collision;
+  ending.boundary = boundary;
+  ending.success = parked;
+  ending.time_up = m.world.steps() >= m.config.max_steps;
+  internal::Finish(ending, out);
+  m.over = out->terminated || out->truncated;
 }
 
 }  // namespace rlnav

@@ -21,17 +21,20 @@ WorldConfig NavigationConfig::DefaultWorld() {
   return w;
 }
 
-struct NavigationEnv::Impl {
+struct NavigationEnv::Impl : internal::EnvCore {
   NavigationConfig config;
   World world;
-  std::mt19937_64 rng{internal::kDefaultSeed};
-  Box observation_space = internal::ObservationBox(6, {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
-  Box action_space = Box::Uniform(2, -1.0, 1.0);
-  std::optional<Pose2> next_start;
   double d_prev = 0.0;
-  bool done = true;
 
-  explicit Impl(const NavigationConfig& c) : config(c), world(Checked(c)) {}
+  explicit Impl(const NavigationConfig& c) : config(c), world(Checked(c)) {
+    spec.name = "navigation";
+    spec.observation_space = internal::ObservationBox(6, {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
+    spec.action_space = Box::Uniform(2, -1.0, 1.0);
+    spec.robots = {RobotSpec{c.world.robots[0].name, RobotRole::kRobot, 0}};
+    spec.reward_terms.assign(kTerms.begin(), kTerms.end());
+    spec.max_steps = c.max_steps;
+    spec.control_period = c.world.physics.control_dt;
+  }
 
   static const WorldConfig& Checked(const NavigationConfig& c) {
     if (c.world.robots.size() != 1) {
@@ -61,20 +64,20 @@ NavigationEnv::NavigationEnv(const NavigationConfig& config)
     : impl_(std::make_unique<Impl>(config)) {}
 NavigationEnv::~NavigationEnv() = default;
 
-const Box& NavigationEnv::observation_space() const {
-  return impl_->observation_space;
+const EnvSpec& NavigationEnv::spec() const {
+  return impl_->spec;
 }
-const Box& NavigationEnv::action_space() const {
-  return impl_->action_space;
+const World* NavigationEnv::world() const {
+  return &impl_->world;
+}
+void NavigationEnv::SetNextStart(std::span<const Pose2> poses) {
+  impl_->SetNextStart(poses);
+}
+void NavigationEnv::SetNextStart(const Pose2& start) {
+  impl_->SetNextStart({&start, 1});
 }
 const NavigationConfig& NavigationEnv::config() const {
   return impl_->config;
-}
-const World& NavigationEnv::world() const {
-  return impl_->world;
-}
-void NavigationEnv::SetNextStart(const Pose2& start) {
-  impl_->next_start = start;
 }
 
 std::unique_ptr<Env> NavigationEnv::Clone() const {
@@ -83,10 +86,10 @@ std::unique_ptr<Env> NavigationEnv::Clone() const {
 
 void NavigationEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) {
   Impl& m = *impl_;
-  if (seed) m.rng.seed(*seed);
+  m.Seed(seed);
   Pose2 start;
   if (m.next_start) {
-    start = *m.next_start;
+    start = m.next_start->front();
     m.next_start.reset();
   } else {
     Eigen::Vector2d p;
@@ -103,27 +106,21 @@ void NavigationEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* ou
   m.d_prev = std::hypot(start.x, start.y);
   out->info.d_goal = m.d_prev;
   out->info.d_min = std::numeric_limits<double>::infinity();
-  m.done = false;
+  m.over = false;
 }
 
 void NavigationEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) {
   Impl& m = *impl_;
-  if (m.done) throw std::logic_error("navigation: Step called on a finished episode; call Reset");
+  m.CheckRunning();
   const Eigen::Vector2d a = internal::CheckedAction(action, "navigation");
   m.world.SetAction(0, a[0], a[1]);
   m.world.Step();
   Info& info = out->info;
-  internal::InitInfo(kTerms, &info);
-  info.step = m.world.steps();
-  info.time = m.world.time();
+  m.BeginInfo(kTerms, m.world.steps(), m.world.time(), &info);
   info.d_min = std::numeric_limits<double>::infinity();
   if (m.world.numerical_failure()) {
-    // Keep the last finite observation; end the episode as truncated (STYLE: never throw here).
-    out->reward = 0.0;
-    out->terminated = false;
-    out->truncated = true;
-    info.reason = TerminationReason::kNumerical;
-    m.done = true;
+    internal::EndNumerical(out);  // keeps the last finite observation
+    m.over = true;
     return;
   }
   const RobotState s = m.world.robot_state(0);
@@ -143,13 +140,12 @@ void NavigationEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, St
   m.Observe(&out->observation);
   m.d_prev = d;
   info.d_goal = d;
-  out->terminated = success || boundary;
-  out->truncated = !out->terminated && m.world.steps() >= m.config.max_steps;
-  info.reason = boundary         ? TerminationReason::kBoundary
-                : success        ? TerminationReason::kSuccess
-                : out->truncated ? TerminationReason::kTimeLimit
-                                 : TerminationReason::kNone;
-  m.done = out->terminated || out->truncated;
+  internal::Ending ending;
+  ending.boundary = boundary;
+  ending.success = success;
+  ending.time_up = m.world.steps() >= m.config.max_steps;
+  internal::Finish(ending, out);
+  m.over = out->terminated || out->truncated;
 }
 
 }  // namespace rlnav

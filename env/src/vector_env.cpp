@@ -174,6 +174,10 @@ void VectorEnv::Init(const EnvFactory& factory, const VectorEnvConfig& config) {
     slots_[i].env = factory(i);
     const std::string where = "vector env: env " + std::to_string(i);
     if (!slots_[i].env) throw std::invalid_argument(where + ": the factory returned null");
+    if (const int agents = slots_[i].env->num_agents(); agents != 1) {
+      throw std::invalid_argument(where + ": spec: expected 1 agent, got " +
+                                  std::to_string(agents));
+    }
     if (i == 0) continue;
     const Env& first = *slots_[0].env;
     const Env& e = *slots_[i].env;
@@ -198,6 +202,9 @@ void VectorEnv::Init(const EnvFactory& factory, const VectorEnvConfig& config) {
   pool_ = std::make_unique<Pool>(this, num_threads_, config.spin_rounds);
 }
 
+const EnvSpec& VectorEnv::spec() const {
+  return slots_[0].env->spec();
+}
 const Box& VectorEnv::single_observation_space() const {
   return slots_[0].env->observation_space();
 }

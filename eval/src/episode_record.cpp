@@ -343,28 +343,6 @@ void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
 
 }  // namespace
 
-std::string_view ToString(RobotRole role) {
-  switch (role) {
-    case RobotRole::kRobot:
-      return "robot";
-    case RobotRole::kLeader:
-      return "leader";
-    case RobotRole::kFollower:
-      return "follower";
-  }
-  return "robot";
-}
-
-RobotRole ParseRobotRole(std::string_view name) {
-  for (RobotRole role : {RobotRole::kRobot, RobotRole::kLeader, RobotRole::kFollower}) {
-    if (ToString(role) == name) return role;
-  }
-  std::string message = "unknown robot role ";
-  message += Quote(name);
-  message += " (expected robot, leader or follower)";
-  throw std::invalid_argument(message);
-}
-
 int EpisodeRecord::FindRobot(std::string_view name) const {
   for (std::size_t i = 0; i < robots.size(); ++i) {
     if (robots[i].name == name) return static_cast<int>(i);
@@ -392,7 +370,38 @@ void EpisodeRecorder::ReserveTracks() {
     t.samples.reserve(rows);
 }
 
-void EpisodeRecorder::Begin(const World& world, std::span<const RobotBinding> robots,
+namespace {
+
+const World& WorldOf(const EnvBase& env) {
+  const World* world = env.world();
+  if (world == nullptr) {
+    throw std::invalid_argument("EpisodeRecorder: env '" + std::string(env.name()) +
+                                "' has no world to record");
+  }
+  return *world;
+}
+
+}  // namespace
+
+void EpisodeRecorder::Begin(const EnvBase& env, std::span<const ResetResult> resets,
+                            std::optional<std::uint64_t> seed) {
+  const World& world = WorldOf(env);
+  infos_.resize(resets.size());
+  for (std::size_t i = 0; i < resets.size(); ++i)
+    infos_[i] = resets[i].info;
+  Begin(world, env.spec().robots, infos_, env.name(), seed);
+}
+
+void EpisodeRecorder::Append(const EnvBase& env, std::span<const StepResult> steps,
+                             const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  const World& world = WorldOf(env);
+  infos_.resize(steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    infos_[i] = steps[i].info;
+  Append(world, infos_, actions);
+}
+
+void EpisodeRecorder::Begin(const World& world, std::span<const RobotSpec> robots,
                             std::span<const Info> reset_infos, std::string_view env,
                             std::optional<std::uint64_t> seed) {
   bindings_.assign(robots.begin(), robots.end());
@@ -403,7 +412,7 @@ void EpisodeRecorder::Begin(const World& world, const Info& reset_info, std::str
                             std::optional<std::uint64_t> seed, RobotRole role) {
   bindings_.resize(static_cast<std::size_t>(world.num_robots()));
   for (std::size_t i = 0; i < bindings_.size(); ++i) {
-    bindings_[i] = RobotBinding{};
+    bindings_[i] = RobotSpec{};
     bindings_[i].role = i == 0 ? role : RobotRole::kRobot;
     bindings_[i].agent = i == 0 ? 0 : -1;
   }
@@ -422,7 +431,7 @@ void EpisodeRecorder::Start(const World& world, std::span<const Info> infos, std
   // Every info is bound to exactly one robot (quadratic, but without allocating).
   for (int a = 0; a < num_agents; ++a) {
     int count = 0;
-    for (const RobotBinding& b : bindings_)
+    for (const RobotSpec& b : bindings_)
       count += b.agent == a ? 1 : 0;
     if (count != 1) {
       throw std::invalid_argument("EpisodeRecorder::Begin: info " + std::to_string(a) +
@@ -431,7 +440,7 @@ void EpisodeRecorder::Start(const World& world, std::span<const Info> infos, std
     }
   }
   for (int i = 0; i < n; ++i) {
-    const RobotBinding& b = bindings_[static_cast<std::size_t>(i)];
+    const RobotSpec& b = bindings_[static_cast<std::size_t>(i)];
     if (b.agent < -1 || b.agent >= num_agents) {
       std::string field = "EpisodeRecorder::Begin: robots[";
       field += std::to_string(i);
@@ -458,7 +467,7 @@ void EpisodeRecorder::Start(const World& world, std::span<const Info> infos, std
   record_.times.clear();
   record_.robots.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    const RobotBinding& b = bindings_[static_cast<std::size_t>(i)];
+    const RobotSpec& b = bindings_[static_cast<std::size_t>(i)];
     RobotTrack& t = record_.robots[static_cast<std::size_t>(i)];
     t.name = config.robots[static_cast<std::size_t>(i)].name;
     t.role = b.role;
@@ -525,7 +534,7 @@ void EpisodeRecorder::AppendRow(const World& world, std::span<const Info> infos,
   record_.times.push_back(world.time());
   const std::size_t n = record_.robots.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const RobotBinding& b = bindings_[i];
+    const RobotSpec& b = bindings_[i];
     RobotTrack& track = record_.robots[i];
     const RobotState s = world.robot_state(static_cast<int>(i));
     RobotSample row;

@@ -5,110 +5,71 @@
 #include <system_error>
 #include <vector>
 
-#include "rlnav/env/follower_env.h"
-#include "rlnav/env/leader_env.h"
-#include "rlnav/env/navigation_env.h"
+#include "rlnav/env/world.h"
 #include "rlnav/io/file_io.h"
 
 namespace rlnav {
 
 namespace fs = std::filesystem;
 
-EpisodeRecord RunEpisode(Env& env, Policy& policy, std::uint64_t seed, const EpisodeStart* start,
-                         EpisodeRecorder& recorder, const StepObserver& observer) {
-  auto* navigation = dynamic_cast<NavigationEnv*>(&env);
-  auto* leader = dynamic_cast<LeaderEnv*>(&env);
-  auto* follower = dynamic_cast<FollowerEnv*>(&env);
-  if (navigation == nullptr && leader == nullptr && follower == nullptr) {
-    throw std::invalid_argument("RunEpisode: env '" + std::string(env.name()) +
-                                "' is not a navigation, leader or follower env");
+EpisodeRecord RunEpisode(EnvBase& env, std::span<Policy* const> policies, std::uint64_t seed,
+                         std::span<const Pose2> start, EpisodeRecorder& recorder,
+                         const StepObserver& observer) {
+  const EnvSpec& spec = env.spec();
+  const int agents = spec.num_agents();
+  if (static_cast<int>(policies.size()) != agents) {
+    throw std::invalid_argument("RunEpisode: env '" + spec.name + "': expected " +
+                                std::to_string(agents) + " policies (one per agent), got " +
+                                std::to_string(policies.size()));
   }
-  if (start != nullptr) {
-    if (navigation != nullptr) navigation->SetNextStart(start->first);
-    if (leader != nullptr) leader->SetNextStart(start->first);
-    if (follower != nullptr) follower->SetNextStart(start->first, start->second);
+  if (env.world() == nullptr) {
+    throw std::invalid_argument("RunEpisode: env '" + spec.name + "' has no world to record");
   }
-  const World& world = navigation != nullptr ? navigation->world()
-                       : leader != nullptr   ? leader->world()
-                                             : follower->world();
-  const int max_steps = navigation != nullptr ? navigation->config().max_steps
-                        : leader != nullptr   ? leader->config().max_steps
-                                              : follower->config().max_steps;
-  recorder.Reserve(max_steps);
-  ResetResult reset;
-  env.ResetInto(seed, &reset);
-  policy.Reset();
-  if (follower != nullptr) {
-    // Robot 0 is the scripted leader (not an agent), robot 1 the follower holding its slot.
-    const RobotBinding bindings[] = {
-        {RobotRole::kLeader, -1, -1, Eigen::Vector2d::Zero()},
-        {RobotRole::kFollower, 0, 0, follower->config().slot},
-    };
-    const Info infos[] = {reset.info};
-    recorder.Begin(world, bindings, infos, env.name(), seed);
-  } else {
-    recorder.Begin(world, reset.info, env.name(), seed,
-                   leader != nullptr ? RobotRole::kLeader : RobotRole::kRobot);
-  }
-  Eigen::VectorXd observation = reset.observation;
-  Eigen::VectorXd action(env.action_space().size());
-  StepResult step;
+  if (!start.empty()) env.SetNextStart(start);
+  recorder.Reserve(spec.max_steps);
+  std::vector<ResetResult> resets;
+  env.ResetAgentsInto(seed, &resets);
+  for (Policy* policy : policies)
+    policy->Reset();
+  recorder.Begin(env, resets, seed);
+  const auto n = static_cast<std::size_t>(agents);
+  std::vector<Eigen::VectorXd> observations(n);
+  std::vector<Eigen::VectorXd> agent_actions(n, Eigen::VectorXd(spec.action_space.size()));
+  std::vector<bool> done(n, false);
+  for (std::size_t i = 0; i < n; ++i)
+    observations[i] = resets[i].observation;
+  Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(spec.action_space.size(), agents);
+  std::vector<StepResult> steps;
   while (true) {
-    const EdgeReading* edges = leader != nullptr ? &leader->edges() : nullptr;
-    policy.Act(PolicyInput{observation, edges}, action);
-    env.StepInto(action, &step);
-    recorder.Append(world, step.info, action.cwiseMax(-1.0).cwiseMin(1.0));
-    if (observer) observer(observation, action, step);
-    observation = step.observation;
-    if (step.terminated || step.truncated) break;
+    for (int i = 0; i < agents; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      if (done[u]) {
+        actions.col(i).setZero();  // an agent that is done no longer acts
+        continue;
+      }
+      policies[u]->Act(PolicyInput{observations[u], env.edges(i)}, agent_actions[u]);
+      actions.col(i) = agent_actions[u];
+    }
+    env.StepAgentsInto(actions, &steps);
+    recorder.Append(env, steps, actions);
+    bool all_done = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (done[i]) continue;
+      if (observer) observer(static_cast<int>(i), observations[i], agent_actions[i], steps[i]);
+      observations[i] = steps[i].observation;
+      done[i] = steps[i].terminated || steps[i].truncated;
+      all_done = all_done && done[i];
+    }
+    if (all_done) break;
   }
   return recorder.record();
 }
 
-EpisodeRecord RunFormationEpisode(FormationEnv& env, std::span<Policy* const> policies,
-                                  std::uint64_t seed, EpisodeRecorder& recorder) {
-  const int agents = env.num_agents();
-  if (static_cast<int>(policies.size()) != agents) {
-    throw std::invalid_argument("RunFormationEpisode: expected " + std::to_string(agents) +
-                                " policies (one per follower), got " +
-                                std::to_string(policies.size()));
-  }
-  recorder.Reserve(env.config().follower.max_steps);
-  MultiResetResult reset;
-  env.ResetInto(seed, &reset);
-  std::vector<RobotBinding> bindings;
-  bindings.push_back({RobotRole::kLeader, -1, -1, Eigen::Vector2d::Zero()});
-  for (int i = 0; i < agents; ++i) {
-    bindings.push_back(
-        {RobotRole::kFollower, i, 0, env.config().slots[static_cast<std::size_t>(i)]});
-    policies[static_cast<std::size_t>(i)]->Reset();
-  }
-  recorder.Begin(env.world(), bindings, reset.infos, "formation", seed);
-  std::vector<Eigen::VectorXd> observations = reset.observations;
-  Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(2, agents);
-  Eigen::VectorXd action(2);
-  MultiStepResult step;
-  bool formation_success = false;
-  TerminationReason reason = TerminationReason::kNone;
-  while (true) {
-    for (int i = 0; i < agents; ++i) {
-      if (env.done(i)) {
-        actions.col(i).setZero();  // a follower that is done no longer acts
-        continue;
-      }
-      policies[static_cast<std::size_t>(i)]->Act(
-          PolicyInput{observations[static_cast<std::size_t>(i)], nullptr}, action);
-      actions.col(i) = action.cwiseMax(-1.0).cwiseMin(1.0);
-    }
-    env.StepInto(actions, &step);
-    recorder.Append(env.world(), step.infos, actions);
-    formation_success = formation_success || step.formation_success;
-    observations = step.observations;
-    if (step.all_done) break;
-  }
-  reason = recorder.record().reason;
-  recorder.SetOutcome(reason, formation_success);
-  return recorder.record();
+EpisodeRecord RunEpisode(EnvBase& env, Policy& policy, std::uint64_t seed,
+                         std::span<const Pose2> start, EpisodeRecorder& recorder,
+                         const StepObserver& observer) {
+  Policy* const policies[] = {&policy};
+  return RunEpisode(env, policies, seed, start, recorder, observer);
 }
 
 void WriteRecordAtomically(const EpisodeRecord& record, const fs::path& dir) {

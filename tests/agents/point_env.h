@@ -15,12 +15,13 @@ namespace rlnav::agents::testing {
 class PointEnv final : public Env {
  public:
   PointEnv() {
-    observation_space_ = Box::Uniform(1, -2.0, 2.0);
-    action_space_ = Box::Uniform(1, -1.0, 1.0);
+    spec_.name = "point";
+    spec_.observation_space = Box::Uniform(1, -2.0, 2.0);
+    spec_.action_space = Box::Uniform(1, -1.0, 1.0);
+    spec_.robots = {RobotSpec{.name = "point"}};
+    spec_.max_steps = 20;
   }
-  const Box& observation_space() const override { return observation_space_; }
-  const Box& action_space() const override { return action_space_; }
-  std::string_view name() const override { return "point"; }
+  const EnvSpec& spec() const override { return spec_; }
 
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
     if (seed) rng_.seed(*seed);
@@ -59,7 +60,7 @@ class PointEnv final : public Env {
   }
 
  private:
-  Box observation_space_, action_space_;
+  EnvSpec spec_;
   std::mt19937_64 rng_;
   double x_ = 0.0;
   long step_ = 0;

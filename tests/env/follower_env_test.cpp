@@ -84,8 +84,8 @@ TEST(FollowerEnv, ObservationLayoutIsEq418) {
   EXPECT_DOUBLE_EQ(r.observation[0], e0.x_rel);
   EXPECT_DOUBLE_EQ(r.observation[1], e0.y_rel);
   const StepResult s = env.Step(Eigen::Vector2d(0.5, -0.2));
-  const RobotState L = env.world().robot_state(0);
-  const RobotState F = env.world().robot_state(1);
+  const RobotState L = env.world()->robot_state(0);
+  const RobotState F = env.world()->robot_state(1);
   const SlotError e = ComputeSlotError(L, F, Eigen::Vector2d(-1.0, 0.0));
   const Eigen::VectorXd& o = s.observation;
   ASSERT_EQ(o.size(), 25);
@@ -215,7 +215,7 @@ TEST(FollowerEnv, SpawnsNearTheSlotClearOfObstaclesAndReproducesBySeed) {
     EXPECT_LE(e.distance(), 2.0 + 1e-12);
     EXPECT_LE(std::abs(e.theta_rel), std::numbers::pi / 4.0 + 1e-12);
     EdgeReading r;
-    env.world().Sense(1, &r);
+    env.world()->Sense(1, &r);
     EXPECT_GE(r.d_min, 0.5);
   }
   auto rollout = [](std::uint64_t seed) {

@@ -24,20 +24,36 @@ std::shared_ptr<const ObservationEncoder> Encoder() {
   return std::make_shared<NearestRowsEncoder>(10, 5, 10.0);
 }
 
+// The episode is over: every agent is done.
+bool AllDone(const std::vector<StepResult>& s) {
+  bool all = !s.empty();
+  for (const StepResult& a : s)
+    all = all && (a.terminated || a.truncated);
+  return all;
+}
+
+// The formation succeeded: every agent's episode ended with success.
+bool FormationSucceeded(const std::vector<StepResult>& s) {
+  bool all = AllDone(s);
+  for (const StepResult& a : s)
+    all = all && a.info.reason == TerminationReason::kSuccess;
+  return all;
+}
+
 TEST(FormationEnv, TriangleHasTwoAgentsWithFollowerObservations) {
   FormationEnv env(FormationConfig{}, Encoder(), Zero());
   EXPECT_EQ(env.num_agents(), 2);
   EXPECT_EQ(env.config().slots[0], Eigen::Vector2d(-1.0, 0.75));
   EXPECT_EQ(env.config().slots[1], Eigen::Vector2d(-1.0, -0.75));
-  const MultiResetResult r = env.Reset(1);
-  ASSERT_EQ(r.observations.size(), 2u);
+  const std::vector<ResetResult> r = env.ResetAgents(1);
+  ASSERT_EQ(r.size(), 2u);
   for (int i = 0; i < 2; ++i) {
-    EXPECT_EQ(r.observations[static_cast<std::size_t>(i)].size(), 25);
-    EXPECT_TRUE(env.observation_space().Contains(r.observations[static_cast<std::size_t>(i)]));
+    EXPECT_EQ(r[static_cast<std::size_t>(i)].observation.size(), 25);
+    EXPECT_TRUE(env.observation_space().Contains(r[static_cast<std::size_t>(i)].observation));
     EXPECT_LE(env.slot_error(i).distance(), 2.0 + 1e-12);  // near_slots spawn
-    const SlotError e = ComputeSlotError(env.world().robot_state(0), env.world().robot_state(1 + i),
-                                         env.config().slots[i]);
-    EXPECT_DOUBLE_EQ(r.observations[static_cast<std::size_t>(i)][0], e.x_rel);
+    const SlotError e = ComputeSlotError(env.world()->robot_state(0),
+                                         env.world()->robot_state(1 + i), env.config().slots[i]);
+    EXPECT_DOUBLE_EQ(r[static_cast<std::size_t>(i)].observation[0], e.x_rel);
   }
 }
 
@@ -49,11 +65,11 @@ TEST(FormationEnv, ThesisSpawnPutsEachFollowerOnItsSlotsSideInsideTheRelativeBou
   c.spawn = FormationSpawn::kThesis;
   FormationEnv env(c, Encoder(), Zero());
   for (int k = 0; k < 200; ++k) {
-    env.Reset();
-    const RobotState L = env.world().robot_state(0);
+    env.ResetAgents();
+    const RobotState L = env.world()->robot_state(0);
     const double cl = std::cos(L.theta), sl = std::sin(L.theta);
     for (int i = 0; i < 2; ++i) {
-      const RobotState f = env.world().robot_state(1 + i);
+      const RobotState f = env.world()->robot_state(1 + i);
       // The follower in the leader frame.
       const double fx = cl * (f.x - L.x) + sl * (f.y - L.y);
       const double fy = -sl * (f.x - L.x) + cl * (f.y - L.y);
@@ -65,8 +81,8 @@ TEST(FormationEnv, ThesisSpawnPutsEachFollowerOnItsSlotsSideInsideTheRelativeBou
       EXPECT_LT(std::abs(e.y_rel), c.follower.reward.relative_bound) << "reset " << k;
       EXPECT_NEAR(std::hypot(fx, fy), 5.508, 0.001);
     }
-    const RobotState a = env.world().robot_state(1);
-    const RobotState b = env.world().robot_state(2);
+    const RobotState a = env.world()->robot_state(1);
+    const RobotState b = env.world()->robot_state(2);
     EXPECT_NEAR(std::hypot(a.x - b.x, a.y - b.y), 0.6, 1e-9);
   }
 }
@@ -77,10 +93,10 @@ TEST(FormationEnv, ThesisSpawnOrdersFollowersByTheirSlotsLateralOffset) {
   c.spawn = FormationSpawn::kThesis;
   c.slots = {{-1.0, -1.0}, {-1.0, 1.0}, {-2.0, 0.0}};
   FormationEnv env(c, Encoder(), Zero());
-  env.Reset(5);
-  const RobotState L = env.world().robot_state(0);
+  env.ResetAgents(5);
+  const RobotState L = env.world()->robot_state(0);
   auto lateral = [&](int i) {
-    const RobotState f = env.world().robot_state(1 + i);
+    const RobotState f = env.world()->robot_state(1 + i);
     return -std::sin(L.theta) * (f.x - L.x) + std::cos(L.theta) * (f.y - L.y);
   };
   EXPECT_NEAR(lateral(0), -0.6, 1e-9);
@@ -94,31 +110,31 @@ TEST(FormationEnv, WithStopOnFailureDoneAgentsStopActingOthersGoOn) {
   c.follower.leader.world.obstacles.clear();
   c.follower.leader.obstacle_jitter = 0.0;
   FormationEnv env(c, Encoder(), Zero());
-  env.Reset(2);
+  env.ResetAgents(2);
   // Follower 0 backs away from the formation at full thrust (relative boundary after a while);
   // follower 1 idles.
   Eigen::MatrixXd actions(2, 2);
   actions << -1.0, 0.0, 0.0, 0.0;
-  MultiStepResult s;
+  std::vector<StepResult> s;
   int steps = 0;
   do {
-    s = env.Step(actions);
+    s = env.StepAgents(actions);
     ++steps;
-  } while (!s.terminated[0] && !s.truncated[0] && steps < 600);
+  } while (!s[0].terminated && !s[0].truncated && steps < 600);
   ASSERT_TRUE(env.done(0));
-  EXPECT_EQ(s.infos[0].reason, TerminationReason::kBoundary);
+  EXPECT_EQ(s[0].info.reason, TerminationReason::kBoundary);
   EXPECT_FALSE(env.done(1));
-  EXPECT_FALSE(s.all_done);
-  const Eigen::VectorXd last = s.observations[0];
-  const RobotState before = env.world().robot_state(2);  // follower 1 is robot 2
-  ASSERT_EQ(before.v, 0.0);                              // nobody touched it
-  s = env.Step(actions);  // agent 0's action is ignored now; agent 1 still steps
-  EXPECT_EQ(s.rewards[0], 0.0);
-  EXPECT_EQ(s.observations[0], last);
-  EXPECT_TRUE(s.terminated[0] || s.truncated[0]);
-  EXPECT_NE(s.rewards[1], 0.0);
-  EXPECT_EQ(env.world().robot_state(2).x, before.x);  // the idle follower stays
-  EXPECT_THROW(env.Step(Eigen::MatrixXd::Zero(2, 3)), std::invalid_argument);
+  EXPECT_FALSE(AllDone(s));
+  const Eigen::VectorXd last = s[0].observation;
+  const RobotState before = env.world()->robot_state(2);  // follower 1 is robot 2
+  ASSERT_EQ(before.v, 0.0);                               // nobody touched it
+  s = env.StepAgents(actions);  // agent 0's action is ignored now; agent 1 still steps
+  EXPECT_EQ(s[0].reward, 0.0);
+  EXPECT_EQ(s[0].observation, last);
+  EXPECT_TRUE(s[0].terminated || s[0].truncated);
+  EXPECT_NE(s[1].reward, 0.0);
+  EXPECT_EQ(env.world()->robot_state(2).x, before.x);  // the idle follower stays
+  EXPECT_THROW(env.StepAgents(Eigen::MatrixXd::Zero(2, 3)), std::invalid_argument);
 }
 
 TEST(FormationEnv, AFailedFollowerIsPaidOnceAndKeepsActingByDefault) {
@@ -128,35 +144,35 @@ TEST(FormationEnv, AFailedFollowerIsPaidOnceAndKeepsActingByDefault) {
   c.follower.leader.obstacle_jitter = 0.0;
   c.max_steps = 200;
   FormationEnv env(c, Encoder(), Zero());
-  env.Reset(2);
+  env.ResetAgents(2);
   Eigen::MatrixXd actions(2, 2);
   actions << -1.0, 0.0, 0.0, 0.0;  // follower 0 backs out past the relative bound
-  MultiStepResult s;
+  std::vector<StepResult> s;
   int failed_at = -1;
   double boundary_paid = 0.0;
-  for (int k = 0; k < 200 && !s.all_done; ++k) {
-    s = env.Step(actions);
-    boundary_paid += s.infos[0].term("r_c");
-    if (s.infos[0].term("r_c") != 0.0 && failed_at < 0) {
+  for (int k = 0; k < 200 && !AllDone(s); ++k) {
+    s = env.StepAgents(actions);
+    boundary_paid += s[0].info.term("r_c");
+    if (s[0].info.term("r_c") != 0.0 && failed_at < 0) {
       failed_at = k;
-      EXPECT_EQ(s.infos[0].term("r_c"), c.follower.reward.boundary);
-      EXPECT_FALSE(s.terminated[0]);  // a failure, yet it keeps acting
+      EXPECT_EQ(s[0].info.term("r_c"), c.follower.reward.boundary);
+      EXPECT_FALSE(s[0].terminated);  // a failure, yet it keeps acting
       EXPECT_FALSE(env.done(0));
       EXPECT_GE(std::abs(env.slot_error(0).x_rel), c.follower.reward.relative_bound);
     }
     if (failed_at >= 0 && k == failed_at + 1) {
-      EXPECT_EQ(s.infos[0].term("r_c"), 0.0);  // still outside, not paid again
-      EXPECT_LT(env.world().robot_state(1).v, -1.0);  // it still obeys its action
+      EXPECT_EQ(s[0].info.term("r_c"), 0.0);           // still outside, not paid again
+      EXPECT_LT(env.world()->robot_state(1).v, -1.0);  // it still obeys its action
     }
   }
   ASSERT_GE(failed_at, 0);
   EXPECT_EQ(boundary_paid, c.follower.reward.boundary);  // once in the whole episode
-  EXPECT_TRUE(s.all_done);
-  EXPECT_TRUE(s.truncated[0]);  // the episode ends at the step limit for everyone
-  EXPECT_TRUE(s.truncated[1]);
-  EXPECT_EQ(s.infos[0].reason, TerminationReason::kBoundary);  // counted as its failure
-  EXPECT_EQ(s.infos[1].reason, TerminationReason::kTimeLimit);
-  EXPECT_FALSE(s.formation_success);
+  EXPECT_TRUE(AllDone(s));
+  EXPECT_TRUE(s[0].truncated);  // the episode ends at the step limit for everyone
+  EXPECT_TRUE(s[1].truncated);
+  EXPECT_EQ(s[0].info.reason, TerminationReason::kBoundary);  // counted as its failure
+  EXPECT_EQ(s[1].info.reason, TerminationReason::kTimeLimit);
+  EXPECT_FALSE(FormationSucceeded(s));
 }
 
 TEST(FormationEnv, RgIsPaidPerFollowerOnceAndTheFormationEndsTheEpisode) {
@@ -167,38 +183,38 @@ TEST(FormationEnv, RgIsPaidPerFollowerOnceAndTheFormationEndsTheEpisode) {
   c.follower.spawn_heading_spread = 0.0;
   c.follower.leader.start_radius = 1.02;  // leader 1.0-1.02 m from the goal
   FormationEnv env(c, Encoder(), Zero());
-  env.Reset(3);
+  env.ResetAgents(3);
   // r_g needs the leader within 0.1 m: not yet, the leader is ~1 m away.
-  MultiStepResult s = env.Step(Eigen::MatrixXd::Zero(2, 2));
-  EXPECT_FALSE(s.formation_success);
-  EXPECT_EQ(s.infos[0].term("r_g"), 0.0);
+  std::vector<StepResult> s = env.StepAgents(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_FALSE(FormationSucceeded(s));
+  EXPECT_EQ(s[0].info.term("r_g"), 0.0);
 
   // Leader parked at (0.05, 0) facing +x, both followers 1 cm from their slots.
   env.SetNextStart(Pose2{0.05, 0.0, 0.0}, {Pose2{-0.96, 0.75, 0.0}, Pose2{-0.95, -0.75, 0.0}});
-  env.Reset();
-  s = env.Step(Eigen::MatrixXd::Zero(2, 2));
-  EXPECT_TRUE(s.formation_success);
-  EXPECT_TRUE(s.all_done);
+  env.ResetAgents();
+  s = env.StepAgents(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_TRUE(FormationSucceeded(s));
+  EXPECT_TRUE(AllDone(s));
   for (int i = 0; i < 2; ++i) {
-    EXPECT_TRUE(s.terminated[static_cast<std::size_t>(i)]);
-    EXPECT_EQ(s.infos[static_cast<std::size_t>(i)].reason, TerminationReason::kSuccess);
-    EXPECT_EQ(s.infos[static_cast<std::size_t>(i)].term("r_g"), 5000.0);
+    EXPECT_TRUE(s[static_cast<std::size_t>(i)].terminated);
+    EXPECT_EQ(s[static_cast<std::size_t>(i)].info.reason, TerminationReason::kSuccess);
+    EXPECT_EQ(s[static_cast<std::size_t>(i)].info.term("r_g"), 5000.0);
   }
-  EXPECT_THROW(env.Step(Eigen::MatrixXd::Zero(2, 2)), std::logic_error);
+  EXPECT_THROW(env.StepAgents(Eigen::MatrixXd::Zero(2, 2)), std::logic_error);
 
   // One follower in its slot, the other 0.3 m off: r_g for the one in its slot only, once.
   env.SetNextStart(Pose2{0.05, 0.0, 0.0}, {Pose2{-0.96, 0.75, 0.0}, Pose2{-1.25, -0.75, 0.0}});
-  env.Reset();
-  s = env.Step(Eigen::MatrixXd::Zero(2, 2));
-  EXPECT_FALSE(s.formation_success);
-  EXPECT_EQ(s.infos[0].term("r_g"), 5000.0);
-  EXPECT_EQ(s.infos[1].term("r_g"), 0.0);
-  EXPECT_EQ(s.infos[0].term("r_t"), 2.0);
-  EXPECT_FALSE(s.terminated[0]);
-  EXPECT_FALSE(s.terminated[1]);
-  s = env.Step(Eigen::MatrixXd::Zero(2, 2));
-  EXPECT_EQ(s.infos[0].term("r_t"), 2.0);  // still in its slot
-  EXPECT_EQ(s.infos[0].term("r_g"), 0.0);  // but paid only once
+  env.ResetAgents();
+  s = env.StepAgents(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_FALSE(FormationSucceeded(s));
+  EXPECT_EQ(s[0].info.term("r_g"), 5000.0);
+  EXPECT_EQ(s[1].info.term("r_g"), 0.0);
+  EXPECT_EQ(s[0].info.term("r_t"), 2.0);
+  EXPECT_FALSE(s[0].terminated);
+  EXPECT_FALSE(s[1].terminated);
+  s = env.StepAgents(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_EQ(s[0].info.term("r_t"), 2.0);  // still in its slot
+  EXPECT_EQ(s[0].info.term("r_g"), 0.0);  // but paid only once
 }
 
 TEST(FormationEnv, AFormationCompletedWithAFailedFollowerIsNoSuccess) {
@@ -211,15 +227,15 @@ TEST(FormationEnv, AFormationCompletedWithAFailedFollowerIsNoSuccess) {
   c.follower.leader.obstacle_jitter = 0.0;
   FormationEnv env(c, Encoder(), Zero());
   env.SetNextStart(Pose2{0.05, 0.0, 0.0}, {Pose2{-0.96, 0.75, 0.0}, Pose2{-0.95, -0.75, 0.0}});
-  env.Reset();
-  const MultiStepResult s = env.Step(Eigen::MatrixXd::Zero(2, 2));
-  EXPECT_TRUE(s.all_done);  // everyone is in place: the episode is over
-  EXPECT_FALSE(s.formation_success);
-  EXPECT_EQ(s.infos[0].reason, TerminationReason::kCollision);
-  EXPECT_EQ(s.infos[0].term("r_c"), c.follower.reward.collision);
-  EXPECT_EQ(s.infos[1].reason, TerminationReason::kSuccess);
-  EXPECT_TRUE(s.terminated[0]);
-  EXPECT_TRUE(s.terminated[1]);
+  env.ResetAgents();
+  const std::vector<StepResult> s = env.StepAgents(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_TRUE(AllDone(s));  // everyone is in place: the episode is over
+  EXPECT_FALSE(FormationSucceeded(s));
+  EXPECT_EQ(s[0].info.reason, TerminationReason::kCollision);
+  EXPECT_EQ(s[0].info.term("r_c"), c.follower.reward.collision);
+  EXPECT_EQ(s[1].info.reason, TerminationReason::kSuccess);
+  EXPECT_TRUE(s[0].terminated);
+  EXPECT_TRUE(s[1].terminated);
 }
 
 }  // namespace

@@ -113,7 +113,7 @@ TEST(LeaderEnv, EffortUsesThePreviousActionAndStepPenaltyIsConstant) {
   s = env.Step(Eigen::Vector2d(0.0, 0.0));
   EXPECT_EQ(s.info.term("r_e"), 0.0);
   // Progress, distance, velocity and angular terms at the state reached.
-  const RobotState st = env.world().robot_state(0);
+  const RobotState st = env.world()->robot_state(0);
   const double d = std::hypot(st.x, st.y);
   EXPECT_NEAR(s.info.term("r_d"), -d, 1e-12);
   EXPECT_NEAR(s.info.term("r_w"), -0.1 * st.omega * st.omega, 1e-12);
@@ -171,7 +171,7 @@ TEST(LeaderEnv, StartsFollowSection422AndObstaclesAreJittered) {
     EXPECT_GE(r.info.d_min, 0.5);
     for (int j = 0; j < 5; ++j) {
       const Eigen::Vector2d shift =
-          env.world().obstacle_state(j).center - LeaderConfig{}.world.obstacles[j].center;
+          env.world()->obstacle_state(j).center - LeaderConfig{}.world.obstacles[j].center;
       EXPECT_LE(shift.cwiseAbs().maxCoeff(), 1.0);
       moved = moved || shift.norm() > 0.1;
     }

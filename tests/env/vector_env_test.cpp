@@ -93,9 +93,7 @@ class CounterEnv final : public Env {
   explicit CounterEnv(int length = 3, long throw_at = -1, std::string message = "")
       : length_(length), throw_at_(throw_at), message_(std::move(message)) {}
 
-  const Box& observation_space() const override { return obs_space_; }
-  const Box& action_space() const override { return action_space_; }
-  std::string_view name() const override { return "counter"; }
+  const EnvSpec& spec() const override { return spec_; }
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
     if (seed) rng_.seed(*seed);
     x_ = std::uniform_real_distribution<double>(-1.0, 1.0)(rng_);
@@ -132,8 +130,6 @@ class CounterEnv final : public Env {
   }
 
   inline static const std::vector<std::string> names_{"r_x"};
-  Box obs_space_ = Box::Uniform(2, -1e9, 1e9);
-  Box action_space_ = Box::Uniform(2, -1.0, 1.0);
   int length_;
   long throw_at_;
   std::string message_;
@@ -142,6 +138,12 @@ class CounterEnv final : public Env {
   long k_ = 0;
   long life_steps_ = 0;
   bool done_ = true;
+  EnvSpec spec_{.name = "counter",
+                .observation_space = Box::Uniform(2, -1e9, 1e9),
+                .action_space = Box::Uniform(2, -1.0, 1.0),
+                .robots = {{.name = "robot"}},
+                .reward_terms = names_,
+                .max_steps = length_};
 };
 
 // The whole batch after one call, for bit-for-bit comparison.

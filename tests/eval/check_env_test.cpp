@@ -67,18 +67,21 @@ class PointEnv final : public Env {
   explicit PointEnv(Defects d = {}, double gain = 0.2, int length = 50)
       : d_(d), gain_(gain), length_(length) {
     // Element by element: GCC 12 warns falsely on fixed-size temporaries copied into these.
-    obs_space_ = Box::Uniform(d.obs_high_too_long ? 4 : 3, -3.0, 3.0);
-    obs_space_.low.conservativeResize(3);
-    obs_space_.low[2] = 0.0;
-    obs_space_.high[2] = 1.0;
-    action_space_ =
+    spec_.name = "point";
+    Box& obs = spec_.observation_space;
+    obs = Box::Uniform(d.obs_high_too_long ? 4 : 3, -3.0, 3.0);
+    obs.low.conservativeResize(3);
+    obs.low[2] = 0.0;
+    obs.high[2] = 1.0;
+    spec_.action_space =
         Box::Uniform(2, d.wide_action_space ? -2.0 : -1.0, d.wide_action_space ? 2.0 : 1.0);
     names_ = {"r_pos", d.duplicate_term ? "r_pos" : d.empty_term ? "" : "r_time"};
+    spec_.robots = {RobotSpec{.name = "point"}};
+    spec_.reward_terms = names_;
+    spec_.max_steps = length;
   }
 
-  const Box& observation_space() const override { return obs_space_; }
-  const Box& action_space() const override { return action_space_; }
-  std::string_view name() const override { return "point"; }
+  const EnvSpec& spec() const override { return spec_; }
 
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
     if (seed && !d_.ignores_seed) rng_.seed(*seed);
@@ -148,8 +151,7 @@ class PointEnv final : public Env {
   Defects d_;
   double gain_;
   int length_;
-  Box obs_space_;
-  Box action_space_;
+  EnvSpec spec_;
   std::vector<std::string> names_;
   std::mt19937_64 rng_{11};
   Eigen::Vector2d p_ = Eigen::Vector2d::Zero();
@@ -308,9 +310,8 @@ TEST(CheckEnv, MessagesLocateTheViolation) {
 // checker itself does not throw.
 class ThrowsOnStepEnv final : public Env {
  public:
-  const Box& observation_space() const override { return inner_.observation_space(); }
-  const Box& action_space() const override { return inner_.action_space(); }
-  std::string_view name() const override { return "throws"; }
+  ThrowsOnStepEnv() { spec_.name = "throws"; }
+  const EnvSpec& spec() const override { return spec_; }
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
     inner_.ResetInto(seed, out);
   }
@@ -321,6 +322,7 @@ class ThrowsOnStepEnv final : public Env {
 
  private:
   NavigationEnv inner_;
+  EnvSpec spec_ = inner_.spec();
 };
 
 TEST(CheckEnv, UnexpectedExceptionsFailChecksWithTheirMessage) {

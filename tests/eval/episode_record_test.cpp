@@ -144,13 +144,13 @@ std::vector<StepResult> RunNavigation(NavigationEnv& env, EpisodeRecorder& recor
                                       const Pose2& start, std::uint64_t seed) {
   env.SetNextStart(start);
   const ResetResult reset = env.Reset(seed);
-  recorder.Begin(env.world(), reset.info, env.name(), seed);
+  recorder.Begin(*env.world(), reset.info, env.name(), seed);
   std::vector<StepResult> steps;
   Eigen::VectorXd obs = reset.observation;
   for (;;) {
     const Eigen::Vector2d a = GoToGoal(obs);
     steps.push_back(env.Step(a));
-    recorder.Append(env.world(), steps.back().info, a);
+    recorder.Append(*env.world(), steps.back().info, a);
     obs = steps.back().observation;
     if (steps.back().terminated || steps.back().truncated) break;
   }
@@ -211,15 +211,15 @@ TEST_F(EpisodeRecordTest, RecordsTheClippedAction) {
   NavigationEnv env;
   EpisodeRecorder recorder;
   const ResetResult reset = env.Reset(1);
-  recorder.Begin(env.world(), reset.info, "navigation", std::nullopt);
+  recorder.Begin(*env.world(), reset.info, "navigation", std::nullopt);
   const Eigen::Vector2d a(3.0, -0.25);
   const StepResult s = env.Step(a);
-  recorder.Append(env.world(), s.info, a);
+  recorder.Append(*env.world(), s.info, a);
   EXPECT_EQ(recorder.record().robots[0].samples[1].a_force, 1.0);
   EXPECT_EQ(recorder.record().robots[0].samples[1].a_torque, -0.25);
   EXPECT_FALSE(recorder.record().seed.has_value());
   EXPECT_EQ(recorder.record().reason, TerminationReason::kNone);
-  EXPECT_THROW(recorder.Append(env.world(), s.info, Eigen::Vector3d(0, 0, 0)),
+  EXPECT_THROW(recorder.Append(*env.world(), s.info, Eigen::Vector3d(0, 0, 0)),
                std::invalid_argument);
 }
 
@@ -236,14 +236,14 @@ TEST_F(EpisodeRecordTest, AppendDoesNotAllocateOnceReserved) {
     Eigen::VectorXd obs = reset.observation;
     g_allocations = 0;
     g_counting = episode == 1;
-    recorder.Begin(env.world(), reset.info, env.name(), 3);
+    recorder.Begin(*env.world(), reset.info, env.name(), 3);
     for (int k = 0; k < env.config().max_steps; ++k) {
       g_counting = false;
       const Eigen::Vector2d a = GoToGoal(obs);
       env.StepInto(a, &step);
       obs = step.observation;
       g_counting = episode == 1;
-      recorder.Append(env.world(), step.info, a);
+      recorder.Append(*env.world(), step.info, a);
       if (step.terminated || step.truncated) break;
     }
     g_counting = false;
@@ -294,18 +294,18 @@ Info FollowerInfo(double d_goal, TerminationReason reason, double r_t) {
   return info;
 }
 
-std::vector<RobotBinding> FormationBindings() {
-  std::vector<RobotBinding> b(3);
-  b[0] = {RobotRole::kLeader, -1, -1, Eigen::Vector2d::Zero()};
-  b[1] = {RobotRole::kFollower, 0, 0, Eigen::Vector2d(-1.0, 0.0)};
-  b[2] = {RobotRole::kFollower, 1, 0, Eigen::Vector2d(-1.0, 0.0)};
+std::vector<RobotSpec> FormationBindings() {
+  std::vector<RobotSpec> b(3);
+  b[0] = {"leader", RobotRole::kLeader, -1, -1, {0.0, 0.0}};
+  b[1] = {"follower_1", RobotRole::kFollower, 0, 0, {-1.0, 0.0}};
+  b[2] = {"follower_2", RobotRole::kFollower, 1, 0, {-1.0, 0.0}};
   return b;
 }
 
 TEST_F(EpisodeRecordTest, FollowerSlotErrorIsInTheFollowerFrame) {
   World world(Formation());
   EpisodeRecorder recorder;
-  const std::vector<RobotBinding> bindings = FormationBindings();
+  const std::vector<RobotSpec> bindings = FormationBindings();
   const std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 0.0),
                                 FollowerInfo(1.0, TerminationReason::kNone, 0.0)};
   recorder.Begin(world, bindings, infos, "formation", 42);
@@ -354,7 +354,7 @@ TEST_F(EpisodeRecordTest, SlotErrorMatchesTheFollowerEnvs) {
     for (RobotConfig& r : w.robots)
       r.pose = {u(rng), u(rng), u(rng)};
     World world(w);
-    std::vector<RobotBinding> b = FormationBindings();
+    std::vector<RobotSpec> b = FormationBindings();
     b[1].slot = {u(rng), u(rng)};
     b[2].slot = {u(rng), u(rng)};
     const std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 0.0),
@@ -374,7 +374,7 @@ TEST_F(EpisodeRecordTest, SlotErrorMatchesTheFollowerEnvs) {
 
 TEST_F(EpisodeRecordTest, EpisodeOutcomeFollowsTheAgents) {
   World world(Formation());
-  const std::vector<RobotBinding> bindings = FormationBindings();
+  const std::vector<RobotSpec> bindings = FormationBindings();
   std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 1.0),
                           FollowerInfo(1.0, TerminationReason::kNone, 2.0)};
   Eigen::Matrix2d actions;
@@ -418,7 +418,7 @@ TEST_F(EpisodeRecordTest, BeginRejectsBindingsThatDoNotFit) {
   const std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 0.0),
                                 FollowerInfo(1.0, TerminationReason::kNone, 0.0)};
   EpisodeRecorder recorder;
-  std::vector<RobotBinding> b = FormationBindings();
+  std::vector<RobotSpec> b = FormationBindings();
   b.pop_back();
   EXPECT_THROW(recorder.Begin(world, b, infos, "formation", 1), std::invalid_argument);
   b = FormationBindings();
@@ -464,7 +464,7 @@ TEST_F(EpisodeRecordTest, NavigationRecordRoundTripsExactly) {
 
 TEST_F(EpisodeRecordTest, FormationRecordRoundTripsExactly) {
   World world(Formation());
-  const std::vector<RobotBinding> bindings = FormationBindings();
+  const std::vector<RobotSpec> bindings = FormationBindings();
   std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 1.0 / 3.0),
                           FollowerInfo(0.7, TerminationReason::kNone, -0.0)};
   infos[1].d_min = kInf;

@@ -89,12 +89,13 @@ TEST(ScenarioFilesTest, EveryFileLoadsBuildsItsEnvAndPassesCheckEnv) {
     EXPECT_FALSE(s.description.empty());
     if (s.kind == EnvKind::kFormation) {
       std::unique_ptr<FormationEnv> env = MakeFormationEnv(s);
-      const MultiResetResult r = env->Reset(1);
-      ASSERT_EQ(static_cast<int>(r.observations.size()), env->num_agents());
+      const std::vector<ResetResult> r = env->ResetAgents(1);
+      ASSERT_EQ(static_cast<int>(r.size()), env->num_agents());
+      EXPECT_EQ(env->name(), ToString(s.kind));
       const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(2, env->num_agents());
-      const MultiStepResult step = env->Step(zero);
-      EXPECT_EQ(step.rewards.size(), r.observations.size());
-      EXPECT_TRUE(std::isfinite(step.rewards[0]));
+      const std::vector<StepResult> step = env->StepAgents(zero);
+      EXPECT_EQ(step.size(), r.size());
+      EXPECT_TRUE(std::isfinite(step[0].reward));
       continue;
     }
     std::unique_ptr<Env> env = MakeEnv(s);
@@ -238,13 +239,12 @@ TEST(ScenarioBindingsTest, LstmEncoderIsTheShippedFrozenModel) {
   EXPECT_EQ(s.encoder.model, (ModelDirectory() / "encoder.rlnn").lexically_normal());
   std::unique_ptr<Env> env = MakeEnv(s);
   EXPECT_EQ(env->observation_space().size(), 6 + 16);  // Eq. 3.6 with z in R^16
-  auto* leader = dynamic_cast<LeaderEnv*>(env.get());
-  ASSERT_NE(leader, nullptr);
+  ASSERT_EQ(env->name(), "leader");
   const ResetResult r = env->Reset(4);
   // The observation's z is the frozen encoder of the env's own edge matrix.
   const auto encoder = LoadEncoder(ModelDirectory() / "encoder.rlnn");
   Eigen::VectorXd z(16);
-  encoder->Encode(leader->edges().rows, z);
+  encoder->Encode(env->edges(0)->rows, z);
   EXPECT_EQ(r.observation.tail(16), z);
   EXPECT_GT(z.cwiseAbs().maxCoeff(), 0.0);
   // The follower sees it too: Eq. 4.18 is 10 + 16 values.
@@ -272,14 +272,14 @@ TEST(ScenarioBindingsTest, ModelPathsAreRelativeToTheFileThenTheShippedModels) {
 RobotState LeaderAfter(const std::string& policy, int steps) {
   Scenario s = ParseScenario("env: follower\nleader_policy: " + policy + "\n");
   std::unique_ptr<Env> env = MakeEnv(s);
-  auto* follower = dynamic_cast<FollowerEnv*>(env.get());
-  follower->SetNextStart(Pose2{3.0, 0.5, 2.0}, Pose2{4.0, 0.5, 2.0});
+  const Pose2 start[] = {{3.0, 0.5, 2.0}, {4.0, 0.5, 2.0}};  // leader, follower
+  env->SetNextStart(start);
   env->Reset(1);
   for (int i = 0; i < steps; ++i) {
     const StepResult r = env->Step(Eigen::Vector2d::Zero());
     if (r.terminated || r.truncated) break;
   }
-  return follower->world().robot_state(0);
+  return env->world()->robot_state(0);
 }
 
 TEST(ScenarioBindingsTest, LeaderPolicyKindsDriveTheLeader) {

@@ -51,13 +51,13 @@ EpisodeRecord RecordEpisode(const Pose2& start, double gain, const fs::path& dir
   env.SetNextStart(start);
   ResetResult reset;
   env.ResetInto(17, &reset);
-  recorder.Begin(env.world(), reset.info, env.name(), 17);
+  recorder.Begin(*env.world(), reset.info, env.name(), 17);
   Eigen::VectorXd obs = reset.observation;
   StepResult step;
   do {
     const Eigen::Vector2d a = GoToGoal(obs, gain);
     env.StepInto(a, &step);
-    recorder.Append(env.world(), step.info, a);
+    recorder.Append(*env.world(), step.info, a);
     obs = step.observation;
   } while (!step.terminated && !step.truncated);
   WriteEpisodeRecord(recorder.record(), dir);

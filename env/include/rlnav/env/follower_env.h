@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "rlnav/env/gym.h"
 #include "rlnav/env/leader_env.h"
@@ -76,9 +77,15 @@ class FollowerEnv final : public Env {
               PolicyFactory leader_policy);
   ~FollowerEnv() override;
 
-  const Box& observation_space() const override;
-  const Box& action_space() const override;
-  std::string_view name() const override { return "follower"; }
+  /// Name "follower", one agent: robot 0 is the leader (role leader, driven by the env, agent
+  /// -1), robot 1 the follower (role follower, agent 0, `slot`). Observation (10 + latent),
+  /// action (2).
+  const EnvSpec& spec() const override;
+  const World* world() const override;  ///< never null; robot 0 the leader, robot 1 the follower
+  /// The follower's last edge reading; `agent` must be 0.
+  const EdgeReading* edges(int agent) const override;
+  /// Two poses: the leader's, then the follower's.
+  void SetNextStart(std::span<const Pose2> poses) override;
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override;
   void StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) override;
   std::unique_ptr<Env> Clone() const override;
@@ -86,7 +93,6 @@ class FollowerEnv final : public Env {
   /// Starts the next episode from these poses instead of random ones.
   void SetNextStart(const Pose2& leader, const Pose2& follower);
   const FollowerConfig& config() const;
-  const World& world() const;  ///< robot 0 is the leader, robot 1 the follower
   SlotError slot_error() const;
 
  private:

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "rlnav/env/follower_env.h"
@@ -40,54 +41,40 @@ struct FormationConfig {
   int max_steps = 600;
 };
 
-/// Per-agent results of one Reset.
-struct MultiResetResult {
-  std::vector<Eigen::VectorXd> observations;  ///< one per follower, layout of `follower`
-  std::vector<Info> infos;
-};
-
-/// Per-agent results of one Step. An agent that is done (terminated or truncated) keeps its last
-/// observation, gets reward 0 and no longer acts; the episode ends when every agent is done.
-struct MultiStepResult {
-  std::vector<Eigen::VectorXd> observations;
-  std::vector<double> rewards;
-  std::vector<char> terminated;
-  std::vector<char> truncated;
-  std::vector<Info> infos;
-  bool all_done = false;
-  /// True when the formation completed at this step with no follower having failed.
-  bool formation_success = false;
-};
-
-/// Leader + K followers. Followers' observations and rewards are those of `follower` for their own
-/// slot, with two differences (SPEC §5): r_g is paid to a follower once, at the first step the
-/// leader is at the goal and that follower in its slot; r_c is paid once, at its first collision
-/// or boundary exit, which makes its success false: with stop_on_failure its episode ends there;
-/// otherwise it keeps acting and its `info.reason` names the failure when the episode ends.
-/// Robot-robot contact (centre distance <= sum of radii) is a collision for both robots.
-/// The formation is complete when every acting follower sits in its slot with the leader at the
-/// goal, at the same step: every remaining agent terminates then, with reason `success`, or its
-/// failure's reason if it failed earlier; `formation_success` is true only if none failed.
-class FormationEnv {
+/// Leader + K followers with the parallel API of EnvBase: agent i is follower i (world robot
+/// 1 + i, role follower, its slot); robot 0 is the leader (role leader, agent -1), driven by the
+/// env. Followers' observations and rewards are those of `follower` for their own slot, with two
+/// differences (SPEC §5): r_g is paid to a follower once, at the first step the leader is at the
+/// goal and that follower in its slot; r_c is paid once, at its first collision or boundary exit,
+/// which makes its success false: with stop_on_failure its episode ends there; otherwise it keeps
+/// acting and its `info.reason` names the failure when the episode ends. Robot-robot contact
+/// (centre distance <= sum of radii) is a collision for both robots. The formation is complete
+/// when every acting follower sits in its slot with the leader at the goal, at the same step:
+/// every remaining agent terminates then, with reason `success`, or its failure's reason if it
+/// failed earlier. So the formation succeeded exactly when every agent's episode ended with
+/// reason `success`.
+class FormationEnv final : public EnvBase {
  public:
   FormationEnv(const FormationConfig& config, std::shared_ptr<const ObservationEncoder> encoder,
                PolicyFactory leader_policy);
-  ~FormationEnv();
+  ~FormationEnv() override;
 
-  int num_agents() const;
-  const Box& observation_space() const;  ///< per agent
-  const Box& action_space() const;       ///< per agent
-  void ResetInto(std::optional<std::uint64_t> seed, MultiResetResult* out);
-  /// `actions` is (2 x num_agents), column i for follower i (ignored once it is done).
-  void StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions, MultiStepResult* out);
-  MultiResetResult Reset(std::optional<std::uint64_t> seed = std::nullopt);
-  MultiStepResult Step(const Eigen::Ref<const Eigen::MatrixXd>& actions);
+  /// Name "formation", one agent per slot; observation (10 + latent) and action (2) per agent.
+  const EnvSpec& spec() const override;
+  const World* world() const override;  ///< never null; robot 0 the leader, 1 + i follower i
+  /// Follower `agent`'s last edge reading; throws std::out_of_range for no such agent.
+  const EdgeReading* edges(int agent) const override;
+  /// 1 + K poses: the leader's, then one per follower.
+  void SetNextStart(std::span<const Pose2> poses) override;
+  void ResetAgentsInto(std::optional<std::uint64_t> seed, std::vector<ResetResult>* out) override;
+  /// `actions` is (2 x num_agents()), column i for follower i (ignored once it is done).
+  void StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                      std::vector<StepResult>* out) override;
 
   /// Starts the next episode from these poses (one per follower) instead of random ones.
   void SetNextStart(const Pose2& leader, const std::vector<Pose2>& followers);
   bool done(int agent) const;
   const FormationConfig& config() const;
-  const World& world() const;  ///< robot 0 is the leader, robot 1 + i follower i
   SlotError slot_error(int agent) const;
 
  private:

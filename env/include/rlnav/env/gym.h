@@ -1,5 +1,7 @@
-// The gym contract shared by every rlnav environment (Gymnasium's reset/step API, SPEC §5), and the
-// interfaces that keep env free of neural networks: ObservationEncoder and Policy.
+// The gym contract shared by every rlnav environment (Gymnasium's reset/step API and PettingZoo's
+// parallel one, SPEC §5): the spaces, the results, EnvSpec (an env described as data), EnvBase
+// (every env) and Env (a single-agent env); and the interfaces that keep env free of neural
+// networks: ObservationEncoder and Policy.
 #pragma once
 
 #include <cstdint>
@@ -12,9 +14,12 @@
 
 #include <Eigen/Core>
 
+#include "rlnav/env/config.h"
 #include "rlnav/env/edge_sensor.h"
 
 namespace rlnav {
+
+class World;
 
 /// A box-shaped space: a vector of `size()` values, each within [low, high] (may be infinite).
 struct Box {
@@ -78,19 +83,99 @@ struct StepResult {
   Info info;
 };
 
+/// What a robot is in its env.
+enum class RobotRole {
+  kRobot,     ///< a lone agent (navigation)
+  kLeader,    ///< the leader of a formation (an agent in `leader`, driven by the env in `follower`)
+  kFollower,  ///< a follower holding a slot in its leader's frame
+};
+
+/// "robot", "leader", "follower".
+std::string_view ToString(RobotRole role);
+/// Inverse of ToString; throws std::invalid_argument on an unknown name.
+RobotRole ParseRobotRole(std::string_view name);
+
+/// One robot of an env's world.
+struct RobotSpec {
+  std::string name;  ///< the robot's name in the world ("robot", "leader", "follower_1", ...)
+  RobotRole role = RobotRole::kRobot;
+  /// Index of the agent this robot is (its observation, action column and Info), or -1 for a
+  /// robot the env drives itself (the leader of `follower` and `formation`).
+  int agent = 0;
+  int leader = -1;  ///< followers: world index of the leader whose frame holds the slot
+  Eigen::Vector2d slot{-1.0, 0.0};  ///< m, followers: slot offset in the leader frame
+};
+
+/// An env described as data: everything a vectoriser, a recorder, an episode runner or a language
+/// binding needs to drive an env without knowing its type. Fixed when the env is built.
+struct EnvSpec {
+  std::string name;               ///< the env kind: "navigation", "leader", "follower", "formation"
+  Box observation_space;          ///< of one agent (all agents of an env observe alike)
+  Box action_space;               ///< of one agent: [a_F, a_T] in [-1, 1]^2 for rlnav's envs
+  std::vector<RobotSpec> robots;  ///< every robot of the world, in world order
+  /// Every agent's reward term names (Info::term_names), e.g. "r_s", "r_c", "r_p".
+  std::vector<std::string> reward_terms;
+  int max_steps = 0;            ///< control steps after which an episode truncates (time_limit)
+  double control_period = 0.1;  ///< s of simulated time per Step (WorldConfig physics.control_dt)
+
+  /// The robots that are agents.
+  int num_agents() const;
+  /// World index of agent `agent`'s robot; throws std::out_of_range if there is no such agent.
+  int AgentRobot(int agent) const;
+};
+
+/// What every env is, single- or multi-agent: its spec, its world and sensor readings for
+/// observers, fixed start poses, and the parallel (PettingZoo-style) reset and step of all its
+/// agents. A vectoriser, a recorder, an episode runner or a binding needs nothing else.
+class EnvBase {
+ public:
+  virtual ~EnvBase() = default;
+
+  /// The env as data; the same object for the env's lifetime.
+  virtual const EnvSpec& spec() const = 0;
+  std::string_view name() const { return spec().name; }
+  const Box& observation_space() const { return spec().observation_space; }  ///< per agent
+  const Box& action_space() const { return spec().action_space; }            ///< per agent
+  int num_agents() const { return spec().num_agents(); }
+
+  /// The physics world, read-only (rendering and records; robot i is spec().robots[i]), or
+  /// nullptr for an env without one (the default, e.g. a test double).
+  virtual const World* world() const { return nullptr; }
+  /// Agent `agent`'s latest edge reading: what a classical controller reads besides the
+  /// observation (PolicyInput::edges). nullptr if the env keeps none for it (the default;
+  /// `navigation` has no obstacles).
+  virtual const EdgeReading* edges(int agent) const;
+  /// The next reset starts the robots at `poses`, one per world robot in spec().robots order,
+  /// instead of drawing them (obstacles are still drawn). Throws std::invalid_argument unless
+  /// there is one pose per robot; the default throws std::logic_error (no fixed starts).
+  virtual void SetNextStart(std::span<const Pose2> poses);
+
+  /// Starts an episode of every agent; `out` gets one ResetResult per agent (no allocation once
+  /// `out` has been used). With a seed the episode is bit-reproducible; without, the env's RNG
+  /// continues.
+  virtual void ResetAgentsInto(std::optional<std::uint64_t> seed,
+                               std::vector<ResetResult>* out) = 0;
+  /// Advances one control step: `actions` is (action size x num_agents()), column i for agent i;
+  /// `out` gets one StepResult per agent. An agent that is done (terminated or truncated) keeps
+  /// reporting its last observation, its flags and reason with reward 0, and its column is
+  /// ignored. The episode is over once every agent is done; stepping then throws
+  /// std::logic_error until the next reset. Throws std::invalid_argument for a wrong shape or a
+  /// non-finite action of an agent that acts.
+  virtual void StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                              std::vector<StepResult>* out) = 0;
+
+  /// Convenience forms of ResetAgentsInto and StepAgentsInto that return fresh results.
+  std::vector<ResetResult> ResetAgents(std::optional<std::uint64_t> seed = std::nullopt);
+  std::vector<StepResult> StepAgents(const Eigen::Ref<const Eigen::MatrixXd>& actions);
+};
+
 /// A single-agent environment with the Gymnasium contract. Reset without a seed continues the
 /// env's own RNG; with a seed it is bit-reproducible. Step throws std::invalid_argument on an
 /// action of the wrong size or with a non-finite value, and clips finite values to the action
-/// space. Stepping after the episode ended without a Reset throws std::logic_error.
-class Env {
+/// space. Stepping after the episode ended without a Reset throws std::logic_error. Its spec has
+/// exactly one agent; the parallel form of EnvBase is this one agent's reset and step.
+class Env : public EnvBase {
  public:
-  virtual ~Env() = default;
-
-  virtual const Box& observation_space() const = 0;
-  virtual const Box& action_space() const = 0;
-  /// Name of the env kind: "navigation", "leader", "follower".
-  virtual std::string_view name() const = 0;
-
   /// Starts an episode; writes into `out` (no allocation once `out` has been used).
   virtual void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) = 0;
   /// Advances one control step; writes into `out` (no allocation once `out` has been used).
@@ -103,6 +188,12 @@ class Env {
   /// A new env with the same configuration and encoder, in the state after construction (its
   /// RNG unseeded-default): what VectorEnv uses to make its copies.
   virtual std::unique_ptr<Env> Clone() const = 0;
+
+  /// ResetInto for the one agent.
+  void ResetAgentsInto(std::optional<std::uint64_t> seed, std::vector<ResetResult>* out) final;
+  /// StepInto with column 0 of `actions`, which must have one column.
+  void StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                      std::vector<StepResult>* out) final;
 };
 
 /// Maps the (N_max x 3) edge matrix of SPEC §4 to a latent vector z (Eq. 3.6). Implementations

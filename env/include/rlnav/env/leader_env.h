@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,9 +66,12 @@ class LeaderEnv final : public Env {
   LeaderEnv(const LeaderConfig& config, std::shared_ptr<const ObservationEncoder> encoder);
   ~LeaderEnv() override;
 
-  const Box& observation_space() const override;
-  const Box& action_space() const override;
-  std::string_view name() const override { return "leader"; }
+  /// Name "leader", one agent (robot 0, role leader), observation (6 + latent), action (2).
+  const EnvSpec& spec() const override;
+  const World* world() const override;  ///< never null
+  /// The robot's last edge reading (what the encoder saw); `agent` must be 0.
+  const EdgeReading* edges(int agent) const override;
+  void SetNextStart(std::span<const Pose2> poses) override;  ///< one pose: the leader's
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override;
   void StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) override;
   std::unique_ptr<Env> Clone() const override;
@@ -78,9 +82,6 @@ class LeaderEnv final : public Env {
   /// before keep theirs). Throws std::invalid_argument unless start_min_goal_distance < radius.
   void SetStartRadius(double radius);
   const LeaderConfig& config() const;
-  const World& world() const;
-  /// The robot's last edge reading (what the encoder saw).
-  const EdgeReading& edges() const;
 
  private:
   struct Impl;

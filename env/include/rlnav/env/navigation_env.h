@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <span>
 
 #include "rlnav/env/gym.h"
 #include "rlnav/env/world.h"
@@ -41,9 +42,11 @@ class NavigationEnv final : public Env {
   explicit NavigationEnv(const NavigationConfig& config = {});
   ~NavigationEnv() override;
 
-  const Box& observation_space() const override;
-  const Box& action_space() const override;
-  std::string_view name() const override { return "navigation"; }
+  /// Name "navigation", one agent (robot 0, role robot), observation (6), action (2).
+  const EnvSpec& spec() const override;
+  /// The physics world (read-only: rendering and records); never null.
+  const World* world() const override;
+  void SetNextStart(std::span<const Pose2> poses) override;  ///< one pose: the robot's
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override;
   void StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) override;
   std::unique_ptr<Env> Clone() const override;
@@ -51,8 +54,6 @@ class NavigationEnv final : public Env {
   /// Starts the next episode from `start` instead of a random pose (evaluation on fixed starts).
   void SetNextStart(const Pose2& start);
   const NavigationConfig& config() const;
-  /// The physics world (read-only: rendering and records).
-  const World& world() const;
 
  private:
   struct Impl;

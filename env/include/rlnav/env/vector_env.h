@@ -58,8 +58,9 @@ class VectorEnv {
  public:
   /// N copies made with `prototype.Clone()` (the prototype itself is not used afterwards).
   VectorEnv(const Env& prototype, const VectorEnvConfig& config);
-  /// N envs made by `factory(i)`, i = 0..N-1. All must have the same observation and action
-  /// sizes; throws std::invalid_argument naming the first env that differs or is null.
+  /// N envs made by `factory(i)`, i = 0..N-1. Each must have one agent and all the same
+  /// observation and action sizes; throws std::invalid_argument naming the first env that differs
+  /// or is null.
   VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config);
   /// Stops and joins the worker threads.
   ~VectorEnv();
@@ -69,6 +70,8 @@ class VectorEnv {
   int num_envs() const { return num_envs_; }
   /// Threads stepping the envs, the caller included (config.num_threads clamped to [1, N]).
   int num_threads() const { return num_threads_; }
+  /// Env 0's spec: what every env of the batch is (the same spaces, one agent each).
+  const EnvSpec& spec() const;
   /// The space of one env's observation (env 0's).
   const Box& single_observation_space() const;
   /// The space of one env's action (env 0's): [-1, 1]^2 for rlnav's envs.

@@ -20,18 +20,6 @@
 
 namespace rlnav {
 
-/// What a robot is in its episode.
-enum class RobotRole {
-  kRobot,     ///< a lone agent (navigation)
-  kLeader,    ///< the leader of a formation (an agent in `leader`, scripted in `follower`)
-  kFollower,  ///< a follower holding a slot in its leader's frame
-};
-
-/// "robot", "leader", "follower".
-std::string_view ToString(RobotRole role);
-/// Inverse of ToString; throws std::invalid_argument on an unknown name.
-RobotRole ParseRobotRole(std::string_view name);
-
 /// One robot at one recorded step. Row k is the state after k control steps; its action and
 /// reward are those of the step that led to it (row 0: action 0, reward 0).
 struct RobotSample {
@@ -106,33 +94,33 @@ struct EpisodeRecord {
   int FindRobot(std::string_view name) const;
 };
 
-/// How a world robot is recorded.
-struct RobotBinding {
-  RobotRole role = RobotRole::kRobot;
-  /// Index of this robot's Info and action in what Begin/Append receive; -1 for a robot that is
-  /// not an agent (its d_goal is its distance to the origin and its d_min is sensed).
-  int agent = 0;
-  int leader = -1;  ///< followers: world index of the leader whose frame holds the slot
-  Eigen::Vector2d slot{-1.0, 0.0};  ///< m, followers: slot offset in the leader frame
-};
-
-/// Builds an EpisodeRecord step by step from a World and the env's Info. After Reserve(max_steps)
-/// and one episode of that length, recording further episodes of the same world does not
-/// allocate (Begin reuses the buffers):
+/// Builds an EpisodeRecord step by step from an env (its world, spec and results) or from a World
+/// and Infos. After Reserve(max_steps) and one episode of that length, recording further episodes
+/// of the same world does not allocate (Begin reuses the buffers):
 ///
-///   recorder.Reserve(env.config().max_steps);
-///   env.ResetInto(seed, &reset);
-///   recorder.Begin(env.world(), reset.info, "navigation", seed);
-///   while (!done) { env.StepInto(a, &step); recorder.Append(env.world(), step.info, a); }
+///   recorder.Reserve(env.spec().max_steps);
+///   env.ResetAgentsInto(seed, &resets);
+///   recorder.Begin(env, resets, seed);
+///   while (!done) { env.StepAgentsInto(actions, &steps); recorder.Append(env, steps, actions); }
 class EpisodeRecorder {
  public:
   /// Reserves room for episodes of up to `max_steps` control steps (max_steps + 1 rows).
   void Reserve(int max_steps);
 
+  /// Starts a record of `env`'s episode right after its reset: the robots as env.spec().robots
+  /// says, one ResetResult per agent. Throws std::invalid_argument if the env has no world.
+  void Begin(const EnvBase& env, std::span<const ResetResult> resets,
+             std::optional<std::uint64_t> seed);
+  /// Records the state after one step of `env`: one StepResult per agent, `actions` as given to
+  /// the env ((2 x agents); recorded clipped to [-1, 1]).
+  void Append(const EnvBase& env, std::span<const StepResult> steps,
+              const Eigen::Ref<const Eigen::MatrixXd>& actions);
+
   /// Starts a record from the state right after a reset and records row 0. `robots` has one
-  /// binding per world robot; `reset_infos` one Info per agent (its term names are copied).
-  /// Throws std::invalid_argument for bindings that do not fit the world or the infos.
-  void Begin(const World& world, std::span<const RobotBinding> robots,
+  /// entry per world robot (its role, the agent it is or -1, a follower's leader and slot; the
+  /// names come from the world); `reset_infos` one Info per agent (its term names are copied).
+  /// Throws std::invalid_argument for robots that do not fit the world or the infos.
+  void Begin(const World& world, std::span<const RobotSpec> robots,
              std::span<const Info> reset_infos, std::string_view env,
              std::optional<std::uint64_t> seed);
   /// Single-agent form: robot 0 is the agent with `role`; any other robot is a non-agent.
@@ -165,7 +153,8 @@ class EpisodeRecorder {
   void ReserveTracks();
 
   EpisodeRecord record_;
-  std::vector<RobotBinding> bindings_;
+  std::vector<RobotSpec> bindings_;
+  std::vector<Info> infos_;  // Begin/Append(env, ...): the results' infos, gathered
   std::vector<TerminationReason> agent_reasons_;
   EdgeReading reading_;
   int max_steps_ = 0;

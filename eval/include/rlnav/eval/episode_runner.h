@@ -1,5 +1,6 @@
-// The episode runner that `rlnav run` and `rlnav eval` share: one episode of an env run with a
-// policy and recorded (docs/records.md), and a record directory written so that it appears whole.
+// The episode runner that `rlnav run` and `rlnav eval` share: one episode of any env (single- or
+// multi-agent) run with one policy per agent and recorded (docs/records.md), written against the
+// EnvBase interface alone; and a record directory written so that it appears whole.
 #pragma once
 
 #include <cstdint>
@@ -9,37 +10,32 @@
 
 #include <Eigen/Core>
 
-#include "rlnav/env/formation_env.h"
 #include "rlnav/env/gym.h"
 #include "rlnav/eval/episode_record.h"
 
 namespace rlnav {
 
-/// A fixed start: a pose for navigation and leader; the leader's, then the follower's, for
-/// follower.
-struct EpisodeStart {
-  Pose2 first;
-  Pose2 second;
-};
-
-/// Called after every step with the observation the action was chosen from, the action and the
-/// step's result.
-using StepObserver = std::function<void(const Eigen::VectorXd& observation,
+/// Called after every step for every agent that acted in it, with the observation its action was
+/// chosen from, the action as the policy gave it (before clipping) and its step result.
+using StepObserver = std::function<void(int agent, const Eigen::VectorXd& observation,
                                         const Eigen::VectorXd& action, const StepResult& step)>;
 
-/// Runs one episode of `env` (a navigation, leader or follower env) with `policy` until it
-/// terminates or truncates: resets with `seed` (from `start` if given), calls policy.Reset(), and
-/// records every step. Returns the record.
-EpisodeRecord RunEpisode(Env& env, Policy& policy, std::uint64_t seed, const EpisodeStart* start,
-                         EpisodeRecorder& recorder, const StepObserver& observer = {});
+/// Runs one episode of `env` until every agent is done, agent i driven by policies[i] (one per
+/// agent, each Reset() after the env's reset), and records every step: resets with `seed`, from
+/// `start` (one pose per world robot, env.spec().robots order) unless it is empty. Each policy
+/// sees its agent's observation and edge reading (env.edges(i)); an agent that is done no longer
+/// acts (its action column is zero). The recorder is reserved for env.spec().max_steps steps.
+/// Returns the record, whose success is every agent's episode ending with success (for
+/// `formation`, the formation's success). Throws std::invalid_argument for a policy count other
+/// than env.num_agents() and for an env without a world.
+EpisodeRecord RunEpisode(EnvBase& env, std::span<Policy* const> policies, std::uint64_t seed,
+                         std::span<const Pose2> start, EpisodeRecorder& recorder,
+                         const StepObserver& observer = {});
 
-/// Runs one episode of the formation `env`, follower i driven by policies[i] (one per follower,
-/// each Reset() at the start) until every follower is done; resets with `seed`. Robot 0 of the
-/// record is the scripted leader (not an agent), robot 1 + i follower i with its slot. The
-/// record's success is the env's formation success: at some step every follower sat in its slot
-/// with the leader parked.
-EpisodeRecord RunFormationEpisode(FormationEnv& env, std::span<Policy* const> policies,
-                                  std::uint64_t seed, EpisodeRecorder& recorder);
+/// The same with one policy for an env of one agent.
+EpisodeRecord RunEpisode(EnvBase& env, Policy& policy, std::uint64_t seed,
+                         std::span<const Pose2> start, EpisodeRecorder& recorder,
+                         const StepObserver& observer = {});
 
 /// Writes `record` as the record directory `dir` (WriteEpisodeRecord) so that `dir` appears only
 /// complete: into a temporary sibling directory first, renamed into place at the end. A failed or
