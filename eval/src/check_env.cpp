@@ -196,6 +196,7 @@ class Checker {
 
   CheckEnvReport Run() {
     CheckSpaces();
+    CheckSpec();
     CheckResets();
     CheckRandomRun();
     CheckStepDeterminism();
@@ -277,6 +278,54 @@ class Checker {
       }
       return std::string();
     });
+  }
+
+  void CheckSpec() {
+    Add("spec", {},
+        "one agent, robots consistent, reward_terms as the Info's term names, max_steps >= 1, "
+        "control_period > 0",
+        [&]() -> std::string {
+          const EnvSpec& spec = env_.spec();
+          if (spec.name.empty()) return "the name is empty";
+          if (spec.num_agents() != 1) {
+            return "expected 1 agent (robots with agent >= 0), got " +
+                   std::to_string(spec.num_agents());
+          }
+          for (std::size_t i = 0; i < spec.robots.size(); ++i) {
+            const RobotSpec& r = spec.robots[i];
+            const std::string where = "robots[" + std::to_string(i) + "]";
+            if (r.agent < -1 || r.agent > 0) {
+              return where + ".agent: expected -1 or 0, got " + std::to_string(r.agent);
+            }
+            const int n = static_cast<int>(spec.robots.size());
+            if (r.role == RobotRole::kFollower &&
+                (r.leader < 0 || r.leader >= n || r.leader == static_cast<int>(i))) {
+              return where + ".leader: expected the index of another robot, got " +
+                     std::to_string(r.leader);
+            }
+          }
+          if (spec.max_steps < 1) {
+            return "max_steps: expected >= 1, got " + std::to_string(spec.max_steps);
+          }
+          if (!(spec.control_period > 0.0) || !std::isfinite(spec.control_period)) {
+            return "control_period: expected a finite value > 0, got " + Num(spec.control_period);
+          }
+          const ResetResult r = env_.Reset(options_.seed);
+          const std::vector<std::string> names(r.info.term_names.begin(), r.info.term_names.end());
+          if (names != spec.reward_terms) {
+            std::string m = "reward_terms has " + std::to_string(spec.reward_terms.size());
+            m += " names, the reset Info " + std::to_string(names.size());
+            for (std::size_t j = 0; j < names.size() && j < spec.reward_terms.size(); ++j) {
+              if (names[j] != spec.reward_terms[j]) {
+                m += "; term " + std::to_string(j) + " is '" + spec.reward_terms[j] +
+                     "' in the spec, '" + names[j] + "' in the Info";
+                break;
+              }
+            }
+            return m;
+          }
+          return std::string();
+        });
   }
 
   void CheckResets() {

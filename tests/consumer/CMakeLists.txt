@@ -7,6 +7,9 @@ set(RLNAV_EXAMPLES_DIR "" CACHE PATH "rlnav's examples/ directory")
 find_package(rlnav 0.1 REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE rlnav::env)
+# An episode recorded through rlnav::eval's runner.
+add_executable(record record.cpp)
+target_link_libraries(record PRIVATE rlnav::eval)
 # The README's C++ example, built exactly as a user would build it.
 add_executable(navigate ${RLNAV_EXAMPLES_DIR}/navigate.cpp)
 target_link_libraries(navigate PRIVATE rlnav::env)

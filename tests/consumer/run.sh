@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the build tree into a scratch prefix, then configures, builds and runs the consumer
-# programs: a World check and the README's example (which must reach the goal).
+# programs: a World check, an episode recorded with rlnav::eval, and the README's example (which
+# must reach the goal).
 set -euo pipefail
 build_dir=$1
 work=$2
@@ -11,4 +12,5 @@ cmake -S "$src" -B "$work/build" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
   -DCMAKE_BUILD_TYPE=Release -DRLNAV_EXAMPLES_DIR="$src/../../examples" >/dev/null
 cmake --build "$work/build" >/dev/null
 "$work/build/consumer"
+"$work/build/record"
 "$work/build/navigate"

@@ -74,6 +74,33 @@ TEST(SlotError, Eq316AtSeveralHeadings) {
   EXPECT_NEAR(e.y_rel, 0.0, 1e-15);
 }
 
+TEST(FollowerEnv, SpecNamesTheScriptedLeaderAndTheFollowerWithItsSlot) {
+  FollowerConfig c;
+  c.slot = {-1.5, 0.25};
+  FollowerEnv env(c, Encoder(), Constant(0.0, 0.0));
+  const EnvSpec& spec = env.spec();
+  EXPECT_EQ(spec.name, "follower");
+  EXPECT_EQ(spec.max_steps, c.max_steps);  // the follower's limit, not the leader's
+  ASSERT_EQ(spec.robots.size(), 2u);
+  EXPECT_EQ(spec.robots[0].role, RobotRole::kLeader);
+  EXPECT_EQ(spec.robots[0].agent, -1);
+  EXPECT_EQ(spec.robots[1].role, RobotRole::kFollower);
+  EXPECT_EQ(spec.robots[1].agent, 0);
+  EXPECT_EQ(spec.robots[1].leader, 0);
+  EXPECT_EQ(spec.robots[1].slot, c.slot);
+  EXPECT_EQ(spec.robots[1].name, env.world()->config().robots[1].name);
+  EXPECT_EQ(spec.num_agents(), 1);
+  EXPECT_EQ(spec.AgentRobot(0), 1);
+  EXPECT_EQ(spec.reward_terms.size(), 11u);
+  EXPECT_EQ(spec.observation_space.size(), 10 + 15);
+  env.Reset(2);
+  // The follower's own reading: its d_min is what its Info reports.
+  const StepResult step = env.Step(Eigen::Vector2d::Zero());
+  ASSERT_NE(env.edges(0), nullptr);
+  EXPECT_EQ(env.edges(0)->d_min, step.info.d_min);
+  EXPECT_THROW(env.edges(1), std::out_of_range);
+}
+
 TEST(FollowerEnv, ObservationLayoutIsEq418) {
   FollowerEnv env(Open(), Encoder(), Constant(0.3, 0.1));
   EXPECT_EQ(env.observation_space().size(), 10 + 15);

@@ -57,6 +57,46 @@ TEST(FormationEnv, TriangleHasTwoAgentsWithFollowerObservations) {
   }
 }
 
+TEST(FormationEnv, SpecHasOneAgentPerSlotAndTheFormationsStepLimit) {
+  FormationConfig c;
+  c.slots = {{-1.0, 1.0}, {-1.0, -1.0}, {-2.0, 0.0}};
+  c.max_steps = 321;
+  c.follower.max_steps = 600;  // not the formation's limit
+  FormationEnv env(c, Encoder(), Zero());
+  const EnvSpec& spec = env.spec();
+  EXPECT_EQ(spec.name, "formation");
+  EXPECT_EQ(spec.max_steps, 321);
+  EXPECT_EQ(spec.num_agents(), 3);
+  ASSERT_EQ(spec.robots.size(), 4u);
+  EXPECT_EQ(spec.robots[0].agent, -1);
+  for (int i = 0; i < 3; ++i) {
+    const RobotSpec& r = spec.robots[static_cast<std::size_t>(1 + i)];
+    EXPECT_EQ(r.role, RobotRole::kFollower);
+    EXPECT_EQ(r.agent, i);
+    EXPECT_EQ(r.leader, 0);
+    EXPECT_EQ(r.slot, c.slots[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(r.name, "follower_" + std::to_string(i + 1));
+    EXPECT_EQ(spec.AgentRobot(i), 1 + i);
+  }
+  // The episode truncates at spec.max_steps for everyone (idle robots, no obstacles).
+  c.follower.leader.world.obstacles.clear();
+  c.follower.leader.obstacle_jitter = 0.0;
+  c.max_steps = 25;
+  FormationEnv idle(c, Encoder(), Zero());
+  idle.ResetAgents(4);
+  std::vector<StepResult> s;
+  int steps = 0;
+  do {
+    s = idle.StepAgents(Eigen::MatrixXd::Zero(2, 3));
+    ++steps;
+  } while (!AllDone(s));
+  EXPECT_EQ(steps, 25);
+  for (const StepResult& a : s)
+    EXPECT_EQ(a.info.reason, TerminationReason::kTimeLimit);
+  const std::vector<Pose2> too_few{Pose2{}, Pose2{}};
+  EXPECT_THROW(idle.SetNextStart(too_few), std::invalid_argument);
+}
+
 TEST(FormationEnv, ThesisSpawnPutsEachFollowerOnItsSlotsSideInsideTheRelativeBound) {
   // SPEC §5: side by side 0.6 m apart, each on its own slot's side, 4.5 m behind the slots, so
   // ~5.5 m from the leader; headings the leader's +- pi/8. The preset used before Dec 2026 put

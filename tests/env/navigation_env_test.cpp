@@ -1,7 +1,10 @@
 #include "rlnav/env/navigation_env.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -105,6 +108,66 @@ TEST(NavigationEnv, StartsAreInTheDiscAwayFromTheGoalAndSeedsReproduce) {
   }
   EXPECT_EQ(env.Reset(42).observation, env.Reset(42).observation);
   EXPECT_NE(env.Reset(42).observation, env.Reset(43).observation);
+}
+
+TEST(NavigationEnv, SpecDescribesTheEnvAsData) {
+  NavigationConfig c;
+  c.max_steps = 123;
+  c.world.physics.control_dt = 0.05;
+  NavigationEnv env(c);
+  const EnvSpec& spec = env.spec();
+  EXPECT_EQ(spec.name, "navigation");
+  EXPECT_EQ(env.name(), "navigation");
+  EXPECT_EQ(spec.max_steps, 123);
+  EXPECT_EQ(spec.control_period, 0.05);
+  ASSERT_EQ(spec.robots.size(), 1u);
+  EXPECT_EQ(spec.robots[0].name, c.world.robots[0].name);
+  EXPECT_EQ(spec.robots[0].role, RobotRole::kRobot);
+  EXPECT_EQ(spec.num_agents(), 1);
+  EXPECT_EQ(spec.AgentRobot(0), 0);
+  EXPECT_THROW(spec.AgentRobot(1), std::out_of_range);
+  EXPECT_EQ(spec.reward_terms,
+            (std::vector<std::string>{"r_s", "r_c", "r_p", "r_d", "r_v", "r_w"}));
+  EXPECT_EQ(&env.observation_space(), &spec.observation_space);
+  EXPECT_EQ(env.world()->config().physics.control_dt, 0.05);
+  EXPECT_EQ(env.edges(0), nullptr);  // no obstacles, no sensor reading
+  // Truncation at spec.max_steps: idle in the middle, nothing else ends the episode.
+  env.SetNextStart(Pose2{1.0, 1.0, 0.0});
+  env.Reset(1);
+  StepResult step;
+  int steps = 0;
+  do {
+    step = env.Step(Eigen::Vector2d::Zero());
+    ++steps;
+  } while (!step.terminated && !step.truncated);
+  EXPECT_EQ(steps, spec.max_steps);
+  EXPECT_EQ(step.info.reason, TerminationReason::kTimeLimit);
+  EXPECT_NEAR(step.info.time, spec.max_steps * spec.control_period, 1e-12);
+}
+
+TEST(NavigationEnv, TheParallelFormIsTheSingleAgentsResetAndStep) {
+  NavigationEnv single, parallel;
+  const std::array<Pose2, 1> start{Pose2{1.0, -0.5, 0.3}};
+  single.SetNextStart(start);
+  parallel.SetNextStart(start);
+  const ResetResult r = single.Reset(9);
+  const std::vector<ResetResult> rs = parallel.ResetAgents(9);
+  ASSERT_EQ(rs.size(), 1u);
+  EXPECT_EQ(rs[0].observation, r.observation);
+  Eigen::MatrixXd actions(2, 1);
+  actions << 0.7, -0.4;
+  for (int k = 0; k < 5; ++k) {
+    const StepResult s = single.Step(actions.col(0));
+    const std::vector<StepResult> ss = parallel.StepAgents(actions);
+    ASSERT_EQ(ss.size(), 1u);
+    EXPECT_EQ(ss[0].observation, s.observation);
+    EXPECT_EQ(ss[0].reward, s.reward);
+    EXPECT_EQ(ss[0].info.terms, s.info.terms);
+  }
+  EXPECT_THROW(parallel.StepAgents(Eigen::MatrixXd::Zero(2, 2)), std::invalid_argument);
+  // A start needs one pose per robot.
+  const std::array<Pose2, 2> two{Pose2{}, Pose2{}};
+  EXPECT_THROW(parallel.SetNextStart(two), std::invalid_argument);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ namespace {
 
 const std::vector<std::string> kAllChecks{"observation_space",
                                           "action_space",
+                                          "spec",
                                           "reset_determinism",
                                           "observation_in_space",
                                           "reward_finite",
@@ -41,6 +42,8 @@ const std::vector<std::string> kAllChecks{"observation_space",
 struct Defects {
   bool obs_high_too_long = false;      // observation_space: high has an extra element
   bool wide_action_space = false;      // action_space: declares [-2, 2]^2
+  bool spec_misnames_term = false;     // spec: reward_terms differ from the Info's term names
+  bool spec_two_agents = false;        // spec: a second robot claims to be an agent
   bool ignores_seed = false;           // reset_determinism: Reset(seed) does not reseed
   bool obs_time_out_of_range = false;  // observation_in_space: time fraction scaled by 2
   bool infinite_term = false;          // reward_finite: a term is +inf at step 7
@@ -77,7 +80,9 @@ class PointEnv final : public Env {
         Box::Uniform(2, d.wide_action_space ? -2.0 : -1.0, d.wide_action_space ? 2.0 : 1.0);
     names_ = {"r_pos", d.duplicate_term ? "r_pos" : d.empty_term ? "" : "r_time"};
     spec_.robots = {RobotSpec{.name = "point"}};
+    if (d.spec_two_agents) spec_.robots.push_back(RobotSpec{.name = "other", .agent = 1});
     spec_.reward_terms = names_;
+    if (d.spec_misnames_term) spec_.reward_terms[1] = "r_t";
     spec_.max_steps = length;
   }
 
@@ -267,6 +272,8 @@ INSTANTIATE_TEST_SUITE_P(
                    "observation_space",
                    {"observation_in_space"}},
         BrokenCase{"wide_action_space", {.wide_action_space = true}, "action_space", {}},
+        BrokenCase{"spec_misnames_term", {.spec_misnames_term = true}, "spec", {}},
+        BrokenCase{"spec_two_agents", {.spec_two_agents = true}, "spec", {}},
         BrokenCase{
             "ignores_seed", {.ignores_seed = true}, "reset_determinism", NeedResetDeterminism()},
         BrokenCase{
@@ -294,6 +301,9 @@ INSTANTIATE_TEST_SUITE_P(
     [](const testing::TestParamInfo<BrokenCase>& info) { return std::string(info.param.label); });
 
 TEST(CheckEnv, MessagesLocateTheViolation) {
+  PointEnv misnamed({.spec_misnames_term = true});
+  const std::string t = CheckEnv(misnamed).check("spec").message;
+  EXPECT_NE(t.find("term 1 is 'r_t' in the spec, 'r_time' in the Info"), std::string::npos) << t;
   PointEnv outside({.obs_time_out_of_range = true});
   const std::string m = CheckEnv(outside).check("observation_in_space").message;
   // The time fraction 2 k / 50 first exceeds 1 at step 26 of the first episode.

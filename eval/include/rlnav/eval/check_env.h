@@ -67,7 +67,7 @@ class CheckEnvError : public std::runtime_error {
 /// Runs every check on `env` (which it resets and steps many times: call Reset before using it
 /// again) and reports each as passed, failed or skipped. Exceptions thrown by the env where the
 /// contract does not ask for one fail the check that was running. Checks, in order:
-/// observation_space, action_space, reset_determinism, observation_in_space, reward_finite,
+/// observation_space, action_space, spec, reset_determinism, observation_in_space, reward_finite,
 /// reward_equals_terms, info_terms, info_fields, termination_semantics, step_determinism,
 /// action_wrong_size, action_non_finite, rejected_action_no_effect, action_clipping,
 /// step_after_done, clone.
