@@ -99,12 +99,6 @@ Figure DrawTimeSeries(const TimeSeriesPlot& plot, const Style& style) {
   }
   const std::vector<Color> colors = SeriesColors(plot.robots, style);
 
-  std::vector<internal::LegendItem> items;
-  for (std::size_t i = 0; i < plot.robots.size(); ++i) {
-    items.push_back(
-        {plot.robots[i].name.empty() ? "robot " + std::to_string(i + 1) : plot.robots[i].name,
-         colors[i], KindOf(plot.robots[i].pattern)});
-  }
 
   // Value range of every panel; a panel no series carries is an error.
   const std::size_t n = plot.panels.size();
@@ -128,6 +122,16 @@ Figure DrawTimeSeries(const TimeSeriesPlot& plot, const Style& style) {
     ys[p].step = internal::NiceStep(r.hi - r.lo, 5);
     ys[p].ticks = internal::TicksIn(r.lo, r.hi, ys[p].step);
     ys[p].grid = ys[p].ticks;
+  }
+  // The legend lists the series drawn in at least one panel (a leader has no relative error).
+  std::vector<internal::LegendItem> items;
+  for (std::size_t i = 0; i < plot.robots.size(); ++i) {
+    bool drawn = false;
+    for (std::size_t p = 0; p < n; ++p) drawn = drawn || !values[p][i].empty();
+    if (!drawn) continue;
+    items.push_back(
+        {plot.robots[i].name.empty() ? "robot " + std::to_string(i + 1) : plot.robots[i].name,
+         colors[i], KindOf(plot.robots[i].pattern)});
   }
   const internal::Range tr{t_lo, t_hi > t_lo ? t_hi : t_lo + 1.0};
   internal::AxisSpec x;

@@ -64,6 +64,19 @@ TEST(TimeSeries, EachRunIsDrawnInItsColourWhereItsDataIs) {
   EXPECT_EQ(CountNear(f.image, c[0], int(tl.x()), int(tl.y()), int(br.x()), int(br.y()), 40), 0);
 }
 
+TEST(TimeSeries, TheLegendListsOnlyTheSeriesDrawnInSomePanel) {
+  TimeSeriesPlot p;
+  p.panels = {Quantity::kXRel, Quantity::kYRel};
+  RobotSeries follower = Ramp("follower", 1.0);
+  follower.x_rel = follower.v;
+  follower.y_rel = follower.v;
+  p.robots = {Ramp("leader", 1.0), follower};  // the leader has no relative error
+  const Figure only = DrawTimeSeries(p, TestStyle());
+  EXPECT_EQ(only.legend.size(), 1u);
+  p.panels = {Quantity::kX, Quantity::kXRel};  // both robots have x
+  EXPECT_EQ(DrawTimeSeries(p, TestStyle()).legend.size(), 2u);
+}
+
 TEST(TimeSeries, MissingQuantityOrEmptyInputIsAnError) {
   TimeSeriesPlot p;
   p.robots = {Ramp("a", 1.0)};
