@@ -33,6 +33,24 @@ def _box(low: np.ndarray, high: np.ndarray) -> spaces.Box:
     )
 
 
+def _set_start(core: _rlnav.Env, options: dict[str, Any]) -> None:
+    """Applies reset options "poses" (one per world robot) or "start" (a one-robot world)."""
+    unknown = set(options) - {"start", "poses"}
+    if unknown:
+        raise ValueError(f"options: unknown keys {sorted(unknown)} (expected 'start' or 'poses')")
+    if "start" in options and "poses" in options:
+        raise ValueError("options: expected 'start' or 'poses', got both")
+    if "start" in options:
+        if len(core.robots) != 1:
+            raise ValueError(
+                f"options['start']: env '{core.name}' has {len(core.robots)} robots: give "
+                f"options['poses'], one [x, y, theta] per robot"
+            )
+        core.set_next_start([options["start"]])
+    elif "poses" in options:
+        core.set_next_start([list(p) for p in options["poses"]])
+
+
 class RlnavEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     """A scenario's single-agent env (its ``env:`` is navigation, leader or follower).
 
@@ -40,9 +58,13 @@ class RlnavEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     and actions are float64 arrays; actions are clipped to the action space by the env, a wrong
     shape or a non-finite value raises ValueError with the C++ message. ``info`` holds every
     reward term by name (their sum is the reward), ``d_min``, ``d_goal``, ``reason``, ``time``
-    and ``step``. ``reset(options={"start": [x, y, theta]})`` starts the episode from a pose
-    (follower env: also ``"follower_start"``). With ``render_mode="rgb_array"`` (or
-    ``record=True``) every episode is recorded and :meth:`render` draws it so far.
+    and ``step``. ``reset(options={"poses": [[x, y, theta], ...]})`` starts the episode from
+    one pose per world robot (``env.core.robots`` order; the follower env's leader first), and
+    ``options={"start": [x, y, theta]}`` is the same for a one-robot world. With
+    ``render_mode="rgb_array"`` (or ``record=True``) every episode is recorded and
+    :meth:`render` draws it so far. Built and driven through the generic ``rlnav::EnvBase``
+    interface and its ``EnvSpec`` alone; a multi-agent scenario is refused (use
+    :class:`rlnav.RlnavParallelEnv`).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -57,12 +79,18 @@ class RlnavEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self._core = _rlnav.Env(os.fspath(scenario))
+        if self._core.num_agents != 1:
+            raise ValueError(
+                f"scenario {os.fspath(scenario)!r}: env '{self._core.name}' has "
+                f"{self._core.num_agents} agents: expected a single-agent env (use "
+                f"rlnav.RlnavParallelEnv)"
+            )
         self.scenario = os.fspath(scenario)
         self.observation_space = _box(self._core.observation_low, self._core.observation_high)
         self.action_space = _box(self._core.action_low, self._core.action_high)
         self.render_mode = render_mode
         self.render_size = render_size
-        self.metadata = {**self.metadata, "render_fps": round(1.0 / self._core.control_dt)}
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / self._core.control_period)}
         self._core.recording = record or render_mode == "rgb_array"
         self._seeded = False
 
@@ -81,13 +109,7 @@ class RlnavEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         if options:
-            unknown = set(options) - {"start", "follower_start"}
-            if unknown:
-                raise ValueError(
-                    f"options: unknown keys {sorted(unknown)} (expected 'start', 'follower_start')"
-                )
-            if "start" in options:
-                self._core.set_next_start(options["start"], options.get("follower_start"))
+            _set_start(self._core, options)
         if seed is None and not self._seeded:
             # A first reset without a seed draws one from np_random (seeded from entropy), as
             # Gymnasium's own envs do; later unseeded resets continue the env's own RNG.

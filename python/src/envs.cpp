@@ -1,102 +1,113 @@
 #include "envs.h"
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <pybind11/stl.h>
 
-#include "rlnav/env/follower_env.h"
-#include "rlnav/env/leader_env.h"
-#include "rlnav/env/navigation_env.h"
+#include "rlnav/env/vector_env.h"
 
 namespace rlnav::python {
 
-EnvView ViewOf(const Env& env) {
-  EnvView view;
-  if (const auto* nav = dynamic_cast<const NavigationEnv*>(&env)) {
-    view.world = &nav->world();
-    view.max_steps = nav->config().max_steps;
-    view.control_dt = nav->config().world.physics.control_dt;
-    view.robots = {{RobotRole::kRobot, 0, -1, Eigen::Vector2d::Zero()}};
-  } else if (const auto* leader = dynamic_cast<const LeaderEnv*>(&env)) {
-    view.world = &leader->world();
-    view.max_steps = leader->config().max_steps;
-    view.control_dt = leader->config().world.physics.control_dt;
-    view.robots = {{RobotRole::kLeader, 0, -1, Eigen::Vector2d::Zero()}};
-  } else if (const auto* follower = dynamic_cast<const FollowerEnv*>(&env)) {
-    view.world = &follower->world();
-    view.max_steps = follower->config().max_steps;
-    view.control_dt = follower->config().leader.world.physics.control_dt;
-    // Robot 0 is the scripted leader (not an agent), robot 1 the follower holding its slot.
-    view.robots = {{RobotRole::kLeader, -1, -1, Eigen::Vector2d::Zero()},
-                   {RobotRole::kFollower, 0, 0, follower->config().slot}};
+PyEnv::PyEnv(const Scenario& scenario) : scenario_(scenario) {
+  if (scenario_.kind == EnvKind::kFormation) {
+    env_ = MakeFormationEnv(scenario_);
   } else {
-    throw std::invalid_argument("env '" + std::string(env.name()) +
-                                "': expected a navigation, leader or follower env");
+    std::unique_ptr<Env> env = MakeEnv(scenario_);
+    single_ = env.get();
+    env_ = std::move(env);
   }
-  return view;
 }
 
-PyEnv::PyEnv(const Scenario& scenario)
-    : scenario_(scenario), env_(MakeEnv(scenario_)), view_(ViewOf(*env_)) {
-  clipped_.resize(env_->action_space().size());
+const Env& PyEnv::single() const {
+  if (single_ == nullptr) {
+    throw std::invalid_argument(
+        "env '" + std::string(env_->name()) + "' has " + std::to_string(env_->num_agents()) +
+        " agents: expected a single-agent env (use rlnav.RlnavParallelEnv)");
+  }
+  return *single_;
 }
 
-PyEnv::PyEnv(const PyEnv& other)
-    : scenario_(other.scenario_), env_(other.env_->Clone()), view_(ViewOf(*env_)) {
-  clipped_.resize(env_->action_space().size());
-  recording_ = other.recording_;
+void PyEnv::ResetInto(std::optional<std::uint64_t> seed) {
+  py::gil_scoped_release release;
+  env_->ResetAgentsInto(seed, &resets_);
+  recorded_ = false;
+  if (recording_) {
+    recorder_.Reserve(env_->spec().max_steps);
+    recorder_.Begin(*env_, resets_, seed);
+    recorded_ = true;
+  }
+}
+
+void PyEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  py::gil_scoped_release release;
+  env_->StepAgentsInto(actions, &steps_);
+  if (recorded_) recorder_.Append(*env_, steps_, actions);
+}
+
+const InfoKeys& PyEnv::Keys(const Info& info) {
+  if (!keys_ || !keys_->Matches(info.term_names))
+    keys_ = std::make_unique<InfoKeys>(info.term_names);
+  return *keys_;
 }
 
 py::tuple PyEnv::Reset(std::optional<std::uint64_t> seed) {
-  {
-    py::gil_scoped_release release;
-    env_->ResetInto(seed, &reset_);
-    recorded_ = false;
-    if (recording_) {
-      recorder_.Reserve(view_.max_steps);
-      const Info infos[] = {reset_.info};
-      recorder_.Begin(*view_.world, view_.robots, infos, env_->name(), seed);
-      recorded_ = true;
-    }
-  }
-  seed_ = seed;
-  if (!keys_ || !keys_->Matches(reset_.info.term_names))
-    keys_ = std::make_unique<InfoKeys>(reset_.info.term_names);
-  return py::make_tuple(CopyVector(reset_.observation), keys_->Dict(reset_.info));
+  single();
+  ResetInto(seed);
+  const ResetResult& r = resets_[0];
+  return py::make_tuple(CopyVector(r.observation), Keys(r.info).Dict(r.info));
 }
 
 py::tuple PyEnv::Step(const DoubleArray& action) {
-  const Eigen::Map<const Eigen::VectorXd> a = ActionView(action, env_->action_space().size());
-  {
-    py::gil_scoped_release release;
-    env_->StepInto(a, &step_);
-    if (recorded_) {
-      const Box& space = env_->action_space();
-      clipped_ = a.cwiseMax(space.low).cwiseMin(space.high);
-      recorder_.Append(*view_.world, step_.info, clipped_);
-    }
-  }
-  if (!keys_) keys_ = std::make_unique<InfoKeys>(step_.info.term_names);
-  return py::make_tuple(CopyVector(step_.observation), py::float_(step_.reward),
-                        py::bool_(step_.terminated), py::bool_(step_.truncated),
-                        keys_->Dict(step_.info));
+  const Env& env = single();
+  const Eigen::Map<const Eigen::VectorXd> a = ActionView(action, env.action_space().size());
+  StepInto(Eigen::Map<const Eigen::MatrixXd>(a.data(), a.size(), 1));
+  const StepResult& s = steps_[0];
+  return py::make_tuple(CopyVector(s.observation), py::float_(s.reward), py::bool_(s.terminated),
+                        py::bool_(s.truncated), Keys(s.info).Dict(s.info));
 }
 
-void PyEnv::SetNextStart(const Pose2& pose, std::optional<Pose2> follower) {
-  if (auto* nav = dynamic_cast<NavigationEnv*>(env_.get())) {
-    if (follower) throw std::invalid_argument("set_next_start: navigation has no follower pose");
-    nav->SetNextStart(pose);
-  } else if (auto* leader = dynamic_cast<LeaderEnv*>(env_.get())) {
-    if (follower) throw std::invalid_argument("set_next_start: leader has no follower pose");
-    leader->SetNextStart(pose);
-  } else if (auto* f = dynamic_cast<FollowerEnv*>(env_.get())) {
-    if (!follower) {
-      throw std::invalid_argument(
-          "set_next_start: follower: expected the leader's and the follower's pose");
-    }
-    f->SetNextStart(pose, *follower);
+py::tuple PyEnv::ResetAgents(std::optional<std::uint64_t> seed) {
+  ResetInto(seed);
+  py::list observations, infos;
+  for (const ResetResult& r : resets_) {
+    observations.append(CopyVector(r.observation));
+    infos.append(Keys(r.info).Dict(r.info));
   }
+  return py::make_tuple(observations, infos);
+}
+
+py::tuple PyEnv::StepAgents(const DoubleArray& actions) {
+  const int agents = env_->num_agents();
+  const int dim = env_->action_space().size();
+  if (actions.ndim() != 2 || actions.shape(0) != agents || actions.shape(1) != dim) {
+    throw std::invalid_argument("actions: expected shape (" + std::to_string(agents) + ", " +
+                                std::to_string(dim) + "), got " + ShapeString(actions));
+  }
+  // A C-contiguous (agents x dim) array is the column-major (dim x agents) matrix the env takes.
+  StepInto(Eigen::Map<const Eigen::MatrixXd>(actions.data(), dim, agents));
+  py::list observations, rewards, terminated, truncated, infos;
+  for (const StepResult& s : steps_) {
+    observations.append(CopyVector(s.observation));
+    rewards.append(py::float_(s.reward));
+    terminated.append(py::bool_(s.terminated));
+    truncated.append(py::bool_(s.truncated));
+    infos.append(Keys(s.info).Dict(s.info));
+  }
+  return py::make_tuple(observations, rewards, terminated, truncated, infos);
+}
+
+void PyEnv::SetNextStart(const std::vector<std::vector<double>>& poses) {
+  std::vector<Pose2> p;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (poses[i].size() != 3) {
+      throw std::invalid_argument("poses[" + std::to_string(i) + "]: expected [x, y, theta], got " +
+                                  std::to_string(poses[i].size()) + " values");
+    }
+    p.push_back({poses[i][0], poses[i][1], poses[i][2]});
+  }
+  env_->SetNextStart(p);
 }
 
 const EpisodeRecord& PyEnv::record() const {
@@ -110,19 +121,11 @@ const EpisodeRecord& PyEnv::record() const {
 
 namespace {
 
-Pose2 PoseFrom(const std::vector<double>& p, const char* what) {
-  if (p.size() != 3) {
-    throw std::invalid_argument(std::string(what) + ": expected [x, y, theta], got " +
-                                std::to_string(p.size()) + " values");
-  }
-  return {p[0], p[1], p[2]};
-}
-
 /// Gymnasium's vector env over rlnav::VectorEnv: the batch is copied out into fresh arrays.
 class PyVectorEnv {
  public:
   PyVectorEnv(const PyEnv& prototype, const VectorEnvConfig& config)
-      : vector_(prototype.env(), config), actions_(2, config.num_envs) {}
+      : vector_(prototype.single(), config) {}
 
   int num_envs() const { return vector_.num_envs(); }
   int num_threads() const { return vector_.num_threads(); }
@@ -140,9 +143,8 @@ class PyVectorEnv {
       py::gil_scoped_release release;
       vector_.Reset(seeds_);
     }
-    Keys();
     return py::make_tuple(CopyColumnsAsRows(vector_.observations()),
-                          keys_->VectorDict(vector_.infos()));
+                          Keys().VectorDict(vector_.infos()));
   }
 
   py::tuple Step(const DoubleArray& actions) {
@@ -157,35 +159,56 @@ class PyVectorEnv {
       py::gil_scoped_release release;
       vector_.Step(batch);
     }
-    Keys();
     return py::make_tuple(CopyColumnsAsRows(vector_.observations()), CopyVector(vector_.rewards()),
                           CopyFlags(vector_.terminated()), CopyFlags(vector_.truncated()),
-                          keys_->VectorDict(vector_.infos()));
+                          Keys().VectorDict(vector_.infos()));
   }
 
   py::array_t<bool> autoreset() const { return CopyFlags(vector_.autoreset()); }
 
  private:
-  void Keys() {
+  const InfoKeys& Keys() {
     const Info& info = vector_.infos()[0];
     if (!keys_ || !keys_->Matches(info.term_names))
       keys_ = std::make_unique<InfoKeys>(info.term_names);
+    return *keys_;
   }
 
   VectorEnv vector_;
-  Eigen::MatrixXd actions_;
   std::vector<std::optional<std::uint64_t>> seeds_;
   std::unique_ptr<InfoKeys> keys_;
 };
 
-py::array_t<double> BoxBound(const Eigen::VectorXd& v) {
-  return CopyVector(v);
+py::list RobotsOf(const EnvSpec& spec) {
+  py::list robots;
+  for (const RobotSpec& r : spec.robots) {
+    py::dict d;
+    d["name"] = r.name;
+    d["role"] = std::string(ToString(r.role));
+    d["agent"] = r.agent;
+    robots.append(d);
+  }
+  return robots;
+}
+
+std::vector<std::uint64_t> EvaluationSeeds(const Scenario& s) {
+  std::vector<std::uint64_t> seeds;
+  for (int i = 0; i < s.evaluation.episodes; ++i)
+    seeds.push_back(s.evaluation.SeedOf(i));
+  return seeds;
+}
+
+std::vector<std::vector<double>> EvaluationStarts(const Scenario& s) {
+  std::vector<std::vector<double>> starts;
+  for (const Pose2& p : s.evaluation.starts)
+    starts.push_back({p.x, p.y, p.theta});
+  return starts;
 }
 
 }  // namespace
 
 void BindEnvs(py::module_& m) {
-  py::class_<PyEnv>(m, "Env", "A single-agent rlnav env (navigation, leader, follower).")
+  py::class_<PyEnv>(m, "Env", "A scenario's env, single- or multi-agent (rlnav::EnvBase).")
       .def(py::init([](const std::string& scenario) {
              return std::make_unique<PyEnv>(LoadScenarioByName(scenario));
            }),
@@ -197,49 +220,39 @@ void BindEnvs(py::module_& m) {
             return std::make_unique<PyEnv>(ParseScenario(text, file));
           },
           py::arg("text"), py::arg("file") = "<string>", "The env of a scenario given as text.")
-      .def("clone", [](const PyEnv& env) { return std::make_unique<PyEnv>(env); })
-      .def_property_readonly("name", [](const PyEnv& e) { return std::string(e.env().name()); })
+      .def_property_readonly("name", [](const PyEnv& e) { return e.spec().name; })
       .def_property_readonly("scenario_name", [](const PyEnv& e) { return e.scenario().name; })
       .def_property_readonly("scenario_yaml",
                              [](const PyEnv& e) { return EmitScenario(e.scenario()); })
+      .def_property_readonly("num_agents", [](const PyEnv& e) { return e.spec().num_agents(); })
+      .def_property_readonly(
+          "robots", [](const PyEnv& e) { return RobotsOf(e.spec()); },
+          "Every world robot: {'name', 'role', 'agent'} (agent -1: driven by "
+          "the env).")
+      .def_property_readonly("reward_terms", [](const PyEnv& e) { return e.spec().reward_terms; })
       .def_property_readonly(
           "observation_low",
-          [](const PyEnv& e) { return BoxBound(e.env().observation_space().low); })
+          [](const PyEnv& e) { return CopyVector(e.spec().observation_space.low); })
       .def_property_readonly(
           "observation_high",
-          [](const PyEnv& e) { return BoxBound(e.env().observation_space().high); })
+          [](const PyEnv& e) { return CopyVector(e.spec().observation_space.high); })
       .def_property_readonly("action_low",
-                             [](const PyEnv& e) { return BoxBound(e.env().action_space().low); })
+                             [](const PyEnv& e) { return CopyVector(e.spec().action_space.low); })
       .def_property_readonly("action_high",
-                             [](const PyEnv& e) { return BoxBound(e.env().action_space().high); })
-      .def_property_readonly("max_steps", [](const PyEnv& e) { return e.view().max_steps; })
-      .def_property_readonly("control_dt", [](const PyEnv& e) { return e.view().control_dt; })
+                             [](const PyEnv& e) { return CopyVector(e.spec().action_space.high); })
+      .def_property_readonly("max_steps", [](const PyEnv& e) { return e.spec().max_steps; })
+      .def_property_readonly("control_period",
+                             [](const PyEnv& e) { return e.spec().control_period; })
       .def_property_readonly("evaluation_seeds",
-                             [](const PyEnv& e) {
-                               const EvaluationSpec& ev = e.scenario().evaluation;
-                               std::vector<std::uint64_t> seeds;
-                               for (int i = 0; i < ev.episodes; ++i)
-                                 seeds.push_back(ev.SeedOf(i));
-                               return seeds;
-                             })
+                             [](const PyEnv& e) { return EvaluationSeeds(e.scenario()); })
       .def_property_readonly("evaluation_starts",
-                             [](const PyEnv& e) {
-                               std::vector<std::vector<double>> starts;
-                               for (const Pose2& p : e.scenario().evaluation.starts)
-                                 starts.push_back({p.x, p.y, p.theta});
-                               return starts;
-                             })
+                             [](const PyEnv& e) { return EvaluationStarts(e.scenario()); })
       .def("reset", &PyEnv::Reset, py::arg("seed") = py::none())
       .def("step", &PyEnv::Step, py::arg("action"))
-      .def(
-          "set_next_start",
-          [](PyEnv& e, const std::vector<double>& pose,
-             const std::optional<std::vector<double>>& follower) {
-            std::optional<Pose2> f;
-            if (follower) f = PoseFrom(*follower, "follower");
-            e.SetNextStart(PoseFrom(pose, "pose"), f);
-          },
-          py::arg("pose"), py::arg("follower") = py::none())
+      .def("reset_agents", &PyEnv::ResetAgents, py::arg("seed") = py::none())
+      .def("step_agents", &PyEnv::StepAgents, py::arg("actions"))
+      .def("set_next_start", &PyEnv::SetNextStart, py::arg("poses"),
+           "The next reset starts the robots at `poses`, one [x, y, theta] per world robot.")
       .def_property("recording", &PyEnv::recording, &PyEnv::set_recording)
       .def("record", &PyEnv::record, py::return_value_policy::copy,
            "A copy of the episode recorded so far (an EpisodeRecord).");

@@ -5,13 +5,11 @@
 
 namespace rlnav::python {
 void BindEnvs(pybind11::module_& m);
-void BindFormation(pybind11::module_& m);
 void BindTools(pybind11::module_& m);
 }  // namespace rlnav::python
 
 PYBIND11_MODULE(_rlnav, m) {
   m.doc() = "rlnav's C++ core (see the rlnav package and docs/python.md)";
   rlnav::python::BindEnvs(m);
-  rlnav::python::BindFormation(m);
   rlnav::python::BindTools(m);
 }

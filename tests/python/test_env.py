@@ -146,6 +146,22 @@ def test_reset_options_start_the_episode_from_a_pose():
         env.reset(options={"begin": [0, 0, 0]})
 
 
+def test_follower_env_starts_from_one_pose_per_robot_and_refuses_a_single_start():
+    env = rlnav.RlnavEnv("follower_train", record=True)
+    assert [r["role"] for r in env.core.robots] == ["leader", "follower"]
+    env.reset(seed=1, options={"poses": [[1.0, 2.0, 0.5], [0.2, 2.1, 0.4]]})
+    record = env.episode_record()
+    assert (record.robots[0].x[0], record.robots[0].y[0]) == (1.0, 2.0)
+    assert (record.robots[1].x[0], record.robots[1].y[0]) == (0.2, 2.1)
+    with pytest.raises(ValueError, match="has 2 robots"):
+        env.reset(options={"start": [0.0, 0.0, 0.0]})
+
+
+def test_a_multi_agent_scenario_is_refused_by_the_gymnasium_env():
+    with pytest.raises(ValueError, match="formation.*2 agents.*RlnavParallelEnv"):
+        rlnav.RlnavEnv("triangle_near_slots")
+
+
 def test_rgb_array_render_draws_the_episode_so_far():
     env = rlnav.RlnavEnv("leader_train", render_mode="rgb_array", render_size=(480, 360))
     env.reset(seed=7)

@@ -1,5 +1,5 @@
-"""The formation env as a PettingZoo ``ParallelEnv``: a policy-driven leader and K learned
-followers, one agent per follower ("follower_0", ...)."""
+"""Any rlnav env as a PettingZoo ``ParallelEnv``: the formation env's followers (a policy-driven
+leader and K learned followers), or a single-agent env as one agent."""
 
 from __future__ import annotations
 
@@ -12,28 +12,32 @@ from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 
 from rlnav import _rlnav
-from rlnav.env import _box
+from rlnav.env import _box, _set_start
 
 
-class FormationParallelEnv(ParallelEnv):
-    """A formation scenario (``env: formation``, e.g. ``triangle_near_slots``).
+class RlnavParallelEnv(ParallelEnv):
+    """A scenario's env in PettingZoo's parallel API (default ``triangle_near_slots``).
 
-    The leader is driven by the scenario's leader policy inside the env; the agents are the
-    followers, each observing and acting as in the follower env for its own slot. An agent that
-    is done (terminated or truncated) leaves ``agents``; the episode ends when every agent is
-    done. ``infos[agent]`` holds the agent's reward terms, ``d_min``, ``d_goal``, ``reason``,
-    ``time``, ``step`` and ``formation_success`` (the formation completed with no follower
-    failed). Spaces are made once per agent. ``reset`` ignores ``options`` (it has none). ``record=True`` records every episode
-    (:meth:`episode_record`).
+    The agents are the env's agent robots, named as in the world (``follower_1``, ``follower_2``
+    in ``formation``, whose leader the scenario's leader policy drives inside the env; ``robot``,
+    ``leader`` or ``follower`` for a single-agent env). Each observes and is rewarded as in the
+    follower env for its own slot. An agent that is done (terminated or truncated) leaves
+    ``agents``; the episode ends when every agent is done. ``infos[agent]`` holds the agent's
+    reward terms, ``d_min``, ``d_goal``, ``reason``, ``time``, ``step`` and
+    ``formation_success`` (the episode is over and every agent ended with success). Spaces are
+    made once per agent. ``reset`` takes ``options={"poses": [...]}`` (one pose per world
+    robot) and ignores other keys (PettingZoo's API test passes some). ``record=True`` records
+    every episode (:meth:`episode_record`). Driven through ``rlnav::EnvBase`` alone.
     """
 
-    metadata = {"name": "rlnav_formation_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "rlnav_parallel_v0", "render_modes": [], "is_parallelizable": True}
 
     def __init__(self, scenario: str | os.PathLike = "triangle_near_slots", record: bool = False):
-        self._core = _rlnav.FormationEnv(os.fspath(scenario))
+        self._core = _rlnav.Env(os.fspath(scenario))
         self._core.recording = record
         self.scenario = os.fspath(scenario)
-        self.possible_agents = [f"follower_{i}" for i in range(self._core.num_agents)]
+        robots = sorted((r for r in self._core.robots if r["agent"] >= 0), key=lambda r: r["agent"])
+        self.possible_agents = [r["name"] for r in robots]
         self._index = {agent: i for i, agent in enumerate(self.possible_agents)}
         low, high = self._core.observation_low, self._core.observation_high
         alow, ahigh = self._core.action_low, self._core.action_high
@@ -41,9 +45,14 @@ class FormationParallelEnv(ParallelEnv):
         self.action_spaces = {a: _box(alow, ahigh) for a in self.possible_agents}
         self.agents: list[str] = []
         self.render_mode = None
-        self._actions = np.zeros((len(self.possible_agents), 2))
+        self._actions = np.zeros((len(self.possible_agents), len(alow)))
         self._np_random: np.random.Generator | None = None
         self._seeded = False
+
+    @property
+    def core(self) -> _rlnav.Env:
+        """The C++ env (``rlnav._rlnav.Env``)."""
+        return self._core
 
     @property
     def max_steps(self) -> int:
@@ -64,15 +73,18 @@ class FormationParallelEnv(ParallelEnv):
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
+        if options and "poses" in options:
+            _set_start(self._core, {"poses": options["poses"]})
         if seed is not None:
             self._np_random, _ = seeding.np_random(seed)
         elif not self._seeded:
+            # A first reset without a seed draws one from an entropy-seeded generator.
             if self._np_random is None:
                 self._np_random, _ = seeding.np_random()
             seed = int(self._np_random.integers(0, 2**63))
         if seed is not None:
             self._seeded = True
-        observations, infos = self._core.reset(seed)
+        observations, infos = self._core.reset_agents(seed)
         self.agents = list(self.possible_agents)
         for info in infos:
             info["formation_success"] = False
@@ -87,15 +99,17 @@ class FormationParallelEnv(ParallelEnv):
         extra = [a for a in actions if a not in self.agents]
         if extra:
             raise ValueError(f"actions: {extra} are not live agents (live: {self.agents})")
-        self._actions[:] = 0.0
+        self._actions[:] = 0.0  # a done agent's row is ignored by the env
         for agent, action in actions.items():
             a = np.asarray(action, dtype=np.float64)
-            if a.shape != (2,):
-                raise ValueError(f"actions[{agent!r}]: expected shape (2,), got {a.shape}")
+            if a.shape != self._actions.shape[1:]:
+                raise ValueError(
+                    f"actions[{agent!r}]: expected shape {self._actions.shape[1:]}, got {a.shape}"
+                )
             self._actions[self._index[agent]] = a
-        obs, rewards, terminated, truncated, infos, all_done, success = self._core.step(
-            self._actions
-        )
+        obs, rewards, terminated, truncated, infos = self._core.step_agents(self._actions)
+        over = all(t or u for t, u in zip(terminated, truncated))
+        success = over and all(info["reason"] == "success" for info in infos)
         live = self.agents
         out = (
             {a: obs[self._index[a]] for a in live},
@@ -105,11 +119,10 @@ class FormationParallelEnv(ParallelEnv):
             {a: {**infos[self._index[a]], "formation_success": success} for a in live},
         )
         self.agents = [a for a in live if not (terminated[self._index[a]] or truncated[self._index[a]])]
-        if all_done:
-            self.agents = []
         return out
 
     def episode_record(self) -> _rlnav.EpisodeRecord:
+        """The episode recorded so far (needs ``record=True``)."""
         return self._core.record()
 
     def render(self) -> None:
@@ -120,6 +133,10 @@ class FormationParallelEnv(ParallelEnv):
 
     def __reduce__(self):
         raise TypeError(
-            "rlnav.FormationParallelEnv cannot be pickled: it holds a C++ simulation. Pickle "
-            "the scenario name and build the env where it runs."
+            "rlnav.RlnavParallelEnv cannot be pickled: it holds a C++ simulation. Pickle the "
+            "scenario name and build the env where it runs."
         )
+
+
+#: The formation env's name for the same class.
+FormationParallelEnv = RlnavParallelEnv

@@ -1,4 +1,4 @@
-"""rlnav.formation: the formation env checked by PettingZoo's own tests and a multi-step seed test."""
+"""rlnav.parallel: the formation env checked by PettingZoo's own tests and a multi-step seed test."""
 
 import subprocess
 
@@ -10,15 +10,15 @@ import rlnav
 
 
 def test_pettingzoo_parallel_api_test_passes():
-    parallel_api_test(rlnav.FormationParallelEnv("triangle_near_slots"), num_cycles=200)
+    parallel_api_test(rlnav.RlnavParallelEnv("triangle_near_slots"), num_cycles=200)
 
 
 def test_pettingzoo_seed_test_passes():
-    parallel_seed_test(lambda: rlnav.FormationParallelEnv("triangle_near_slots"), num_cycles=50)
+    parallel_seed_test(lambda: rlnav.RlnavParallelEnv("triangle_near_slots"), num_cycles=50)
 
 
 def rollout(seed, steps=250):
-    env = rlnav.FormationParallelEnv("triangle_near_slots")
+    env = rlnav.RlnavParallelEnv("triangle_near_slots")
     obs, _ = env.reset(seed=seed)
     trace = []
     for k in range(steps):
@@ -43,21 +43,22 @@ def test_same_seed_gives_the_same_multi_step_episode_and_another_seed_does_not()
 
 
 def test_agents_spaces_and_infos():
-    env = rlnav.FormationParallelEnv("triangle_near_slots")
-    assert env.possible_agents == ["follower_0", "follower_1"]
-    assert env.observation_space("follower_0") is env.observation_space("follower_0")
+    assert rlnav.FormationParallelEnv is rlnav.RlnavParallelEnv
+    env = rlnav.RlnavParallelEnv("triangle_near_slots")
+    assert env.possible_agents == ["follower_1", "follower_2"]
+    assert env.observation_space("follower_1") is env.observation_space("follower_1")
     obs, infos = env.reset(seed=1)
     assert set(obs) == set(env.possible_agents)
-    assert obs["follower_1"] in env.observation_space("follower_1")
-    assert {"r_g", "d_goal", "reason", "formation_success"} <= set(infos["follower_0"])
+    assert obs["follower_2"] in env.observation_space("follower_2")
+    assert {"r_g", "d_goal", "reason", "formation_success"} <= set(infos["follower_1"])
     with pytest.raises(ValueError, match="missing"):
-        env.step({"follower_0": np.zeros(2)})
+        env.step({"follower_1": np.zeros(2)})
     with pytest.raises(ValueError, match=r"expected shape \(2,\)"):
-        env.step({"follower_0": np.zeros(3), "follower_1": np.zeros(2)})
+        env.step({"follower_1": np.zeros(3), "follower_2": np.zeros(2)})
 
 
 def test_a_done_agent_leaves_agents_and_the_episode_ends_when_all_are_done():
-    env = rlnav.FormationParallelEnv("triangle_near_slots")
+    env = rlnav.RlnavParallelEnv("triangle_near_slots")
     env.reset(seed=2)
     seen_done = set()
     for _ in range(env.max_steps + 1):
@@ -83,7 +84,7 @@ def test_python_formation_episode_equals_rlnav_run_bit_for_bit(rlnav_cli, tmp_pa
                    check=True, capture_output=True)
     cpp = rlnav.read_record(out / "episodes" / "ep000")
     policy = rlnav.load_policy("follower_sac.policy")
-    env = rlnav.FormationParallelEnv("triangle_near_slots", record=True)
+    env = rlnav.RlnavParallelEnv("triangle_near_slots", record=True)
     obs, _ = env.reset(seed=env.evaluation_seeds[0])
     while env.agents:
         obs, *_ = env.step({a: policy.act(obs[a]) for a in env.agents})
@@ -96,3 +97,33 @@ def test_python_formation_episode_equals_rlnav_run_bit_for_bit(rlnav_cli, tmp_pa
             assert np.array_equal(a, b, equal_nan=True), (robot, field)
     for robot in (1, 2):
         assert np.array_equal(cpp.robots[robot].terms, py.robots[robot].terms)
+
+
+def test_a_single_agent_env_is_a_one_agent_parallel_env_with_the_same_episode():
+    parallel = rlnav.RlnavParallelEnv("navigation")
+    single = rlnav.RlnavEnv("navigation")
+    assert parallel.possible_agents == ["robot"]
+    obs, _ = parallel.reset(seed=4)
+    obs_single, _ = single.reset(seed=4)
+    assert np.array_equal(obs["robot"], obs_single)
+    steps = 0
+    while parallel.agents:
+        a = np.array([0.7, 0.2 * np.cos(steps)])
+        obs, rewards, terminated, truncated, _ = parallel.step({"robot": a})
+        obs_single, reward, term_single, trunc_single, _ = single.step(a)
+        assert np.array_equal(obs["robot"], obs_single) and rewards["robot"] == reward
+        assert (terminated["robot"], truncated["robot"]) == (term_single, trunc_single)
+        steps += 1
+    assert term_single or trunc_single
+    assert steps > 5
+
+
+def test_formation_starts_from_given_poses():
+    env = rlnav.RlnavParallelEnv("triangle_near_slots", record=True)
+    poses = [[0.0, 0.0, 0.0], [-1.0, 0.75, 0.1], [-1.0, -0.75, -0.1]]
+    env.reset(seed=1, options={"poses": poses})
+    record = env.episode_record()
+    for robot, pose in zip(record.robots, poses):
+        assert [robot.x[0], robot.y[0], robot.theta[0]] == pytest.approx(pose, abs=1e-12)
+    with pytest.raises(ValueError, match="pose"):
+        env.reset(seed=1, options={"poses": poses[:2]})
