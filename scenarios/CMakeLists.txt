@@ -6,6 +6,7 @@
 # hyper-parameters and training settings as the agents' own config structs.
 add_library(rlnav_scenarios
   src/builders.cpp
+  src/config_yaml.cpp
   src/scenario.cpp
   src/world_yaml.cpp
   src/yaml_node.cpp)

@@ -5,6 +5,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "commands.h"
 #include "rlnav/scenarios/scenario.h"
@@ -68,11 +69,9 @@ void RunBench(const BenchOptions& o) {
   std::mt19937_64 rng(o.seed);
   std::unique_ptr<Env> env;
   std::unique_ptr<FormationEnv> formation;
-  if (s.kind == EnvKind::kFormation) {
-    formation = MakeFormationEnv(s);
-  } else {
-    env = MakeEnv(s);
-  }
+  BuiltScenario built = Build(s);
+  env = std::move(built.env);
+  formation = std::move(built.formation_env);
   // A short warm-up so that first-episode allocations are not timed.
   if (env) RunSingle(*env, 100, rng);
   if (formation) RunFormation(*formation, 100, rng);
@@ -81,7 +80,7 @@ void RunBench(const BenchOptions& o) {
       env ? RunSingle(*env, o.steps, rng) : RunFormation(*formation, o.steps, rng);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "scenario: " << s.name << " (" << ToString(s.kind) << ", "
+  std::cout << "scenario: " << s.name << " (" << ToString(s.kind()) << ", "
             << s.world().obstacles.size() << " obstacles)\n";
   std::cout << "steps: " << o.steps << " in " << episodes << " episodes, " << seconds << " s\n";
   std::cout << "steps/s: " << static_cast<long>(static_cast<double>(o.steps) / seconds) << "\n";

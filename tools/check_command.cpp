@@ -18,7 +18,7 @@ void PrintScenario(const Scenario& s, std::ostream& out) {
   if (!s.file.empty()) out << " (" << s.file.string() << ")";
   out << "\n";
   if (!s.description.empty()) out << "description: " << s.description << "\n";
-  out << "env: " << ToString(s.kind) << "\n";
+  out << "env: " << ToString(s.kind()) << "\n";
   out << "workspace: +-" << w.workspace.half_extent.x() << " x +-" << w.workspace.half_extent.y()
       << " m, " << w.obstacles.size() << " obstacles, sensor rows " << w.sensor.max_rows << "\n";
   out << "evaluation: " << s.evaluation.episodes << " episodes"
@@ -28,7 +28,7 @@ void PrintScenario(const Scenario& s, std::ostream& out) {
 // A formation is not a single-agent Env: reset it and step it with zero actions until it ends
 // or for `steps` steps, checking that every reward is finite.
 void CheckFormation(const Scenario& s, std::ostream& out) {
-  std::unique_ptr<FormationEnv> env = MakeFormationEnv(s);
+  std::unique_ptr<FormationEnv> env = Build(s).formation_env;
   const MultiResetResult reset = env->Reset(s.evaluation.SeedOf(0));
   const Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(2, env->num_agents());
   int steps = 0;
@@ -61,11 +61,11 @@ void RegisterCheck(CLI::App& app) {
   cmd->callback([scenario] {
     const Scenario s = LoadScenarioByName(*scenario);
     PrintScenario(s, std::cout);
-    if (s.kind == EnvKind::kFormation) {
+    if (s.kind() == EnvKind::kFormation) {
       CheckFormation(s, std::cout);
       return;
     }
-    std::unique_ptr<Env> env = MakeEnv(s);
+    std::unique_ptr<Env> env = Build(s).env;
     std::cout << "observation: " << env->observation_space().size()
               << ", action: " << env->action_space().size() << "\n";
     CheckEnvOptions options;

@@ -146,13 +146,20 @@ void RunEval(const EvalOptions& o) {
   }
   if (o.out.empty()) throw UsageError("--out: expected a directory, got an empty path");
   const Scenario scenario = LoadScenarioByName(o.scenario);
-  std::unique_ptr<Env> env = MakeEnv(scenario);
+  std::unique_ptr<Env> env = Build(scenario).env;
+  if (!env) {
+    throw UsageError("scenario '" + scenario.name +
+                     "' is a formation (multi-agent) scenario: eval runs single-agent envs; use "
+                     "rlnav run");
+  }
   const int obs_dim = env->observation_space().size();
   std::unique_ptr<Policy> policy = MakeNamedPolicy(o.policy, obs_dim).policy;
-  const bool follower = scenario.kind == EnvKind::kFollower;
+  const bool follower = scenario.kind() == EnvKind::kFollower;
   std::vector<Start> starts;
   if (!o.seeds.empty()) {
-    starts = ReadStarts(o.seeds, follower, scenario.world(), scenario.follower.follower.radius);
+    const double follower_radius =
+        follower ? std::get<FollowerConfig>(scenario.config).follower.radius : 0.0;
+    starts = ReadStarts(o.seeds, follower, scenario.world(), follower_radius);
     if (starts.size() > static_cast<std::size_t>(kMaxEpisodes)) {
       throw UsageError("--seeds: expected at most " + std::to_string(kMaxEpisodes) +
                        " starts, got " + std::to_string(starts.size()));

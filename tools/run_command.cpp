@@ -70,20 +70,21 @@ void RunRun(const RunOptions& o) {
                      std::to_string(o.episodes));
   }
   const Scenario scenario = LoadScenarioByName(o.scenario);
-  const bool formation = scenario.kind == EnvKind::kFormation;
+  const bool formation = scenario.kind() == EnvKind::kFormation;
   std::unique_ptr<Env> env;
   std::unique_ptr<FormationEnv> formation_env;
   // One policy for a single-agent env; one per follower (each its own instance) for formation.
   std::vector<NamedPolicy> policies;
+  BuiltScenario built = Build(scenario);
   if (formation) {
-    formation_env = MakeFormationEnv(scenario);
+    formation_env = std::move(built.formation_env);
     const int observation_dim = static_cast<int>(formation_env->observation_space().size());
     for (int i = 0; i < formation_env->num_agents(); ++i) {
       policies.push_back(o.policy.empty() ? BestAvailablePolicy("formation", observation_dim)
                                           : MakeNamedPolicy(o.policy, observation_dim));
     }
   } else {
-    env = MakeEnv(scenario);
+    env = std::move(built.env);
     policies.push_back(o.policy.empty()
                            ? BestAvailablePolicy(*env)
                            : MakeNamedPolicy(o.policy, env->observation_space().size()));
@@ -101,7 +102,7 @@ void RunRun(const RunOptions& o) {
 
   const EpisodePlan plan = EvaluationPlan(scenario, o.episodes_given ? o.episodes : 0);
   const long episodes = static_cast<long>(plan.seeds.size());
-  std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind) << "), policy "
+  std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind()) << "), policy "
             << policy.label << ", " << episodes << " episodes -> " << out.string() << "\n";
   // Records are written as they complete; only the first kMaxImageEpisodes are kept for the
   // images, so that memory does not grow with the episode count.

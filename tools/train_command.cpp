@@ -174,7 +174,11 @@ void RunTrain(const TrainOptions& o) {
     throw;
   }
   const agents::TrainerConfig config = TrainerConfigFor(trained, algo);
-  std::unique_ptr<Env> env = MakeEnv(trained);
+  std::unique_ptr<Env> env = Build(trained).env;
+  if (!env) {
+    throw UsageError("scenario '" + scenario.name +
+                     "' is a formation (multi-agent) scenario: train trains a single-agent env");
+  }
   const std::string stem = scenario.name + "_" + algo;
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path("runs") / stem : std::filesystem::path(o.out);

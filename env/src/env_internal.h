@@ -60,15 +60,23 @@ Box ObservationBox(int n, std::initializer_list<std::tuple<int, double, double>>
 
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/leader_env.h"
+#include "rlnav/env/schema.h"
 
 namespace rlnav::internal {
 
-/// Throws std::invalid_argument naming the field if `c` cannot drive a leader.
-void CheckLeaderConfig(const LeaderConfig& c, const char* env);
+/// ValidateConfig(c), its message prefixed with the env's name ("leader: max_steps: ...").
+template <class Config>
+void CheckConfig(const Config& c, const char* env) {
+  try {
+    ValidateConfig(c);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(env) + ": " + e.what());
+  }
+}
 
 /// A leader start per Section 4.2.2: uniform in the start disc, away from the goal and from the
 /// obstacles of `sensor` (placed at t = 0), heading uniform.
-Pose2 DrawLeaderStart(const LeaderConfig& c, const EdgeSensor& sensor, std::mt19937_64& rng);
+Pose2 DrawLeaderStart(const LeaderScene& c, const EdgeSensor& sensor, std::mt19937_64& rng);
 
 /// Writes the leader observation of Eq. 3.6 for `s` and `edges` into `obs` (6 + latent values).
 void LeaderObservation(const RobotState& s, const EdgeReading& edges,
@@ -112,7 +120,7 @@ Box FollowerObservationBox(int latent);
 /// clear of obstacles (`sensor`) and of the robots listed in `others` (centre, radius) by
 /// spawn_min_clearance, inside the workspace less that clearance. Returns nullopt after
 /// `attempts` failures.
-std::optional<Pose2> DrawFollowerStart(const FollowerConfig& c, const Eigen::Vector2d& slot_world,
+std::optional<Pose2> DrawFollowerStart(const FollowerPart& c, const Eigen::Vector2d& slot_world,
                                        double leader_theta, double follower_radius,
                                        const EdgeSensor& sensor,
                                        std::span<const Eigen::Vector3d> others, int attempts,

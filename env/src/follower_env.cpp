@@ -88,7 +88,7 @@ Box FollowerObservationBox(int latent) {
   return ObservationBox(10 + latent, {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
 }
 
-std::optional<Pose2> DrawFollowerStart(const FollowerConfig& c, const Eigen::Vector2d& slot_world,
+std::optional<Pose2> DrawFollowerStart(const FollowerPart& c, const Eigen::Vector2d& slot_world,
                                        double leader_theta, double follower_radius,
                                        const EdgeSensor& sensor,
                                        std::span<const Eigen::Vector3d> others, int attempts,
@@ -137,10 +137,11 @@ struct FollowerEnv::Impl {
   bool done = true;
 
   static WorldConfig TwoRobots(const FollowerConfig& c) {
-    internal::CheckLeaderConfig(c.leader, "follower");
+    internal::CheckConfig(c, "follower");
     WorldConfig w = c.leader.world;
-    RobotConfig f = c.follower;
-    if (f.name == w.robots[0].name) f.name = "follower";
+    RobotConfig f;
+    static_cast<RobotBody&>(f) = c.follower;
+    f.name = c.follower_name == w.robots[0].name ? "follower" : c.follower_name;
     w.robots.push_back(f);
     return w;
   }
@@ -160,7 +161,6 @@ struct FollowerEnv::Impl {
     if (!factory) throw std::invalid_argument("follower: leader_policy: expected a factory");
     leader_policy = factory();
     if (!leader_policy) throw std::invalid_argument("follower: leader_policy factory gave null");
-    if (c.max_steps < 1) throw std::invalid_argument("follower: max_steps: expected >= 1");
     observation_space = internal::FollowerObservationBox(encoder->latent_dim());
   }
 
@@ -212,7 +212,7 @@ std::unique_ptr<Env> FollowerEnv::Clone() const {
 void FollowerEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) {
   Impl& m = *impl_;
   if (seed) m.rng.seed(*seed);
-  const LeaderConfig& lc = m.config.leader;
+  const FollowerLeader& lc = m.config.leader;
   internal::JitterObstacles(lc.world.obstacles, lc.obstacle_jitter, lc.world.workspace, m.rng,
                             &m.episode_world.obstacles);
   internal::PlaceObstacles(m.episode_world.obstacles, &m.leader_sensor);
@@ -291,7 +291,7 @@ void FollowerEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, Step
   m.d_prev = s.error.distance();
   info.d_goal = m.d_prev;
   info.d_min = s.d_min;
-  const LeaderConfig& lc = m.config.leader;
+  const FollowerLeader& lc = m.config.leader;
   const Eigen::Vector2d bound = lc.world.workspace.half_extent;
   const bool leader_failed = m.leader_edges.d_min <= lc.reward.collision_distance ||
                              std::abs(s.leader.x) >= bound.x() || std::abs(s.leader.y) >= bound.y();

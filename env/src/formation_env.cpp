@@ -43,12 +43,11 @@ struct FormationEnv::Impl {
   bool over = true;
 
   static WorldConfig Robots(const FormationConfig& c) {
-    internal::CheckLeaderConfig(c.follower.leader, "formation");
-    if (c.slots.empty()) throw std::invalid_argument("formation: slots: expected at least one");
-    if (c.max_steps < 1) throw std::invalid_argument("formation: max_steps: expected >= 1");
+    internal::CheckConfig(c, "formation");
     WorldConfig w = c.follower.leader.world;
     for (std::size_t i = 0; i < c.slots.size(); ++i) {
-      RobotConfig f = c.follower.follower;
+      RobotConfig f;
+      static_cast<RobotBody&>(f) = c.follower.follower;
       f.name = "follower_" + std::to_string(i + 1);
       w.robots.push_back(f);
     }
@@ -116,7 +115,7 @@ struct FormationEnv::Impl {
 
   // Places the followers for the drawn leader pose; false if no valid placement was found.
   bool SpawnFollowers(const Pose2& leader) {
-    const FollowerConfig& fc = config.follower;
+    const FollowerPart& fc = config.follower;
     RobotState ls;
     ls.x = leader.x;
     ls.y = leader.y;
@@ -232,7 +231,7 @@ MultiStepResult FormationEnv::Step(const Eigen::Ref<const Eigen::MatrixXd>& acti
 void FormationEnv::ResetInto(std::optional<std::uint64_t> seed, MultiResetResult* out) {
   Impl& m = *impl_;
   if (seed) m.rng.seed(*seed);
-  const LeaderConfig& lc = m.config.follower.leader;
+  const FollowerLeader& lc = m.config.follower.leader;
   internal::JitterObstacles(lc.world.obstacles, lc.obstacle_jitter, lc.world.workspace, m.rng,
                             &m.episode_world.obstacles);
   internal::PlaceObstacles(m.episode_world.obstacles, &m.leader_sensor);
@@ -308,7 +307,7 @@ void FormationEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
   const bool numerical = !leader_finite || m.world.numerical_failure();
   if (!numerical) m.Sense();
   const FollowerReward& r = m.config.follower.reward;
-  const LeaderConfig& lc = m.config.follower.leader;
+  const FollowerLeader& lc = m.config.follower.leader;
   const RobotState leader = m.world.robot_state(0);
   const Eigen::Vector2d bound = lc.world.workspace.half_extent;
   const bool leader_failed =

@@ -39,7 +39,7 @@ RobotConfig SpeedLimitedRobot(const std::string& name) {
   return r;
 }
 
-WorldConfig LeaderConfig::DefaultWorld() {
+WorldConfig LeaderScene::DefaultWorld() {
   WorldConfig w;
   w.workspace.half_extent = {10.0, 10.0};  // 20 x 20 m (Table 4.2)
   w.robots.push_back(SpeedLimitedRobot("leader"));
@@ -49,24 +49,7 @@ WorldConfig LeaderConfig::DefaultWorld() {
 
 namespace internal {
 
-void CheckLeaderConfig(const LeaderConfig& c, const char* env) {
-  auto fail = [env](const std::string& what) {
-    std::string msg(env);
-    msg += ": ";
-    msg += what;
-    throw std::invalid_argument(msg);
-  };
-  if (c.world.robots.size() != 1) fail("world.robots: expected exactly 1 robot (the leader)");
-  if (c.max_steps < 1) fail("max_steps: expected >= 1");
-  if (!(c.start_radius > c.start_min_goal_distance)) {
-    fail("start_radius: expected > start_min_goal_distance");
-  }
-  if (!(c.obstacle_jitter >= 0.0)) fail("obstacle_jitter: expected >= 0");
-  if (!(c.reward.proximity_sigma > 0.0)) fail("reward.proximity_sigma: expected > 0");
-  Validate(c.world);
-}
-
-Pose2 DrawLeaderStart(const LeaderConfig& c, const EdgeSensor& sensor, std::mt19937_64& rng) {
+Pose2 DrawLeaderStart(const LeaderScene& c, const EdgeSensor& sensor, std::mt19937_64& rng) {
   for (int attempt = 0; attempt < kMaxStartAttempts; ++attempt) {
     const Eigen::Vector2d p = SampleDisc(rng, c.start_radius);
     if (p.norm() < c.start_min_goal_distance) continue;
@@ -109,7 +92,7 @@ struct LeaderEnv::Impl {
       : config(c),
         encoder(std::move(e)),
         episode_world(c.world),
-        world((internal::CheckLeaderConfig(c, "leader"), c.world)),
+        world((internal::CheckConfig(c, "leader"), c.world)),
         start_sensor(c.world.sensor, c.world.robots[0].radius),
         obs_dim(6 + (encoder ? encoder->latent_dim() : 0)) {
     if (!encoder) throw std::invalid_argument("leader: encoder: expected an ObservationEncoder");

@@ -31,24 +31,8 @@ struct NavigationEnv::Impl {
   double d_prev = 0.0;
   bool done = true;
 
-  explicit Impl(const NavigationConfig& c) : config(c), world(Checked(c)) {}
-
-  static const WorldConfig& Checked(const NavigationConfig& c) {
-    if (c.world.robots.size() != 1) {
-      throw std::invalid_argument("navigation: world.robots: expected exactly 1 robot, got " +
-                                  std::to_string(c.world.robots.size()));
-    }
-    if (c.max_steps < 1) {
-      throw std::invalid_argument("navigation: max_steps: expected >= 1, got " +
-                                  std::to_string(c.max_steps));
-    }
-    if (!(c.start_radius > c.start_min_goal_distance)) {
-      throw std::invalid_argument(
-          "navigation: start_radius: expected > start_min_goal_distance, got " +
-          std::to_string(c.start_radius));
-    }
-    return c.world;
-  }
+  explicit Impl(const NavigationConfig& c)
+      : config(c), world((internal::CheckConfig(c, "navigation"), c.world)) {}
 
   void Observe(Eigen::VectorXd* obs) const {
     const RobotState s = world.robot_state(0);

@@ -1,6 +1,7 @@
 #include "rlnav/env/world.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -297,8 +298,18 @@ struct World::Impl {
   }
 };
 
+namespace {
+// Diagnostics only (World::constructed_count); relaxed: nothing is ordered by it.
+std::atomic<long> g_worlds_constructed{0};
+}  // namespace
+
 World::World(const WorldConfig& config) : impl_(std::make_unique<Impl>()) {
+  g_worlds_constructed.fetch_add(1, std::memory_order_relaxed);
   Reset(config);
+}
+
+long World::constructed_count() {
+  return g_worlds_constructed.load(std::memory_order_relaxed);
 }
 World::~World() = default;
 World::World(World&&) noexcept = default;

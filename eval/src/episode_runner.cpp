@@ -73,7 +73,7 @@ EpisodeRecord RunFormationEpisode(FormationEnv& env, std::span<Policy* const> po
                                 " policies (one per follower), got " +
                                 std::to_string(policies.size()));
   }
-  recorder.Reserve(env.config().follower.max_steps);
+  recorder.Reserve(env.config().max_steps);
   MultiResetResult reset;
   env.ResetInto(seed, &reset);
   std::vector<RobotBinding> bindings;

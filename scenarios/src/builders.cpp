@@ -18,6 +18,7 @@
 #include "rlnav/io/input_error.h"
 #include "rlnav/scenarios/scenario.h"
 #include "scenario_fields.h"
+#include "scenario_source.h"
 
 namespace rlnav {
 namespace {
@@ -59,39 +60,6 @@ void Under(std::string_view prefix, std::string_view tag, F&& check) {
       rooted += message;
     } else {
       if (!rooted.empty() && rooted.back() == '.') rooted.pop_back();
-      rooted += ": ";
-      rooted += message;
-    }
-    throw std::invalid_argument(rooted);
-  }
-}
-
-// `prefix` is the path of the world, e.g. "config.world".
-void CheckWorld(const WorldConfig& world, const std::string& prefix) {
-  if (world.obstacles.size() > static_cast<std::size_t>(kMaxScenarioObstacles)) {
-    Fail(prefix + ".obstacles", "expected at most " + std::to_string(kMaxScenarioObstacles) +
-                                    " obstacles, got " + std::to_string(world.obstacles.size()));
-  }
-  Under(prefix + ".", "", [&] { Validate(world); });
-}
-
-// The follower's body, validated as the only robot of its world; `prefix` is its path.
-void CheckBody(const WorldConfig& leader_world, const RobotConfig& body,
-               const std::string& prefix) {
-  WorldConfig w;
-  w.workspace = leader_world.workspace;
-  w.robots = {body};
-  w.robots[0].pose = Pose2{};  // drawn at reset
-  try {
-    Validate(w);
-  } catch (const std::invalid_argument& e) {
-    std::string_view message = e.what();
-    constexpr std::string_view kRobot = "robots[0]";
-    std::string rooted = prefix;
-    if (message.substr(0, kRobot.size()) == kRobot) {
-      message.remove_prefix(kRobot.size());
-      rooted += message;
-    } else {
       rooted += ": ";
       rooted += message;
     }
@@ -154,9 +122,6 @@ PolicyFactory BuildUnheldLeaderPolicy(const Scenario& s, int latent_dim);
 // `latent_dim`: the encoder's, which sets the size of the leader observation (6 + latent_dim).
 PolicyFactory BuildLeaderPolicy(const Scenario& s, int latent_dim) {
   const int hold = s.leader_policy.hold_steps;
-  if (hold < 0 || hold > 600) {
-    Fail("leader_policy.hold_steps", "expected an integer in [0, 600], got " + std::to_string(hold));
-  }
   PolicyFactory inner = BuildUnheldLeaderPolicy(s, latent_dim);
   if (hold == 0) return inner;
   return [inner, hold]() -> std::unique_ptr<Policy> {
@@ -174,25 +139,29 @@ PolicyFactory BuildUnheldLeaderPolicy(const Scenario& s, int latent_dim) {
     case LeaderPolicySpec::Kind::kApf:
       return [] { return std::make_unique<agents::ApfController>(); };
     case LeaderPolicySpec::Kind::kModel: {
-      const int observation_dim = 6 + latent_dim;
-      LoadPolicyFor(spec.model, observation_dim, "leader_policy.model");
-      const std::filesystem::path path = spec.model;
-      // Every env copy gets its own network (ActorPolicy keeps a workspace).
-      return [path, observation_dim]() -> std::unique_ptr<Policy> {
-        return LoadPolicyFor(path, observation_dim, "leader_policy.model");
+      // The file is read once; every env copy gets its own copy of the network (ActorPolicy
+      // keeps a workspace).
+      const std::shared_ptr<const agents::ActorPolicy> prototype =
+          LoadPolicyFor(spec.model, 6 + latent_dim, "leader_policy.model");
+      return [prototype]() -> std::unique_ptr<Policy> {
+        return std::make_unique<agents::ActorPolicy>(*prototype);
       };
     }
   }
   const Eigen::Vector2d action = spec.action;
-  if (!(std::abs(action.x()) <= 1.0 && std::abs(action.y()) <= 1.0)) {
-    Fail("leader_policy.action", "expected [a_F, a_T] each in [-1, 1], got [" + Number(action.x()) +
-                                     ", " + Number(action.y()) + "]");
-  }
   return [action] { return std::make_unique<ConstantPolicy>(action); };
 }
 
-PolicyFactory BuildLeaderPolicy(const Scenario& s) {
-  return BuildLeaderPolicy(s, BuildEncoder(s)->latent_dim());
+void CheckLeaderPolicy(const LeaderPolicySpec& p) {
+  if (p.hold_steps < 0 || p.hold_steps > 600) {
+    Fail("leader_policy.hold_steps",
+         "expected an integer in [0, 600], got " + std::to_string(p.hold_steps));
+  }
+  if (p.kind == LeaderPolicySpec::Kind::kConstant &&
+      !(std::abs(p.action.x()) <= 1.0 && std::abs(p.action.y()) <= 1.0)) {
+    Fail("leader_policy.action", "expected [a_F, a_T] each in [-1, 1], got [" +
+                                     Number(p.action.x()) + ", " + Number(p.action.y()) + "]");
+  }
 }
 
 void CheckPositive(const std::string& field, double value) {
@@ -298,131 +267,6 @@ void CheckTraining(const TrainingSpec& t) {
   if (t.average_window) CheckAtLeast("training.average_window", *t.average_window, 1);
 }
 
-void CheckRange(const std::string& field, double value, double low, double high,
-                const std::string& what = "") {
-  if (!(value >= low && value <= high)) {
-    Fail(field, "expected " + Number(low) + " <= value <= " + Number(high) + what + ", got " +
-                    Number(value));
-  }
-}
-
-void CheckFinite(const std::string& field, double value) {
-  if (!std::isfinite(value)) Fail(field, "expected a finite value, got " + Number(value));
-}
-
-// Every number and 2-vector of a field table must be finite (a NaN reward weight turns every
-// return into NaN, an infinite one every metric into inf); `prefix` is e.g. "config.reward.".
-template <class S, std::size_t N>
-void CheckFiniteFields(const std::array<internal::Field<S>, N>& fields, const S& value,
-                       const std::string& prefix, std::size_t first = 0) {
-  for (std::size_t i = first; i < N; ++i) {
-    const std::string field = prefix + std::string(fields[i].key);
-    std::visit(
-        [&](auto member) {
-          const auto& v = value.*member;
-          using T = std::decay_t<decltype(v)>;
-          if constexpr (std::is_same_v<T, double>) {
-            CheckFinite(field, v);
-          } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
-            CheckFinite(field + "[0]", v.x());
-            CheckFinite(field + "[1]", v.y());
-          }
-        },
-        fields[i].member);
-  }
-}
-
-double SmallerHalfExtent(const WorldConfig& world) {
-  return std::min(world.workspace.half_extent.x(), world.workspace.half_extent.y());
-}
-
-// The start disc of navigation and leader is centred on the goal at the origin; it must lie
-// inside the workspace or starts are drawn outside it (start_radius: 100 in a 2.5 m world).
-void CheckStartDisc(const WorldConfig& world, double start_radius, double min_goal_distance,
-                    const std::string& prefix) {
-  const double bound = SmallerHalfExtent(world);
-  if (!(start_radius > 0.0 && start_radius < bound)) {
-    Fail(prefix + "start_radius",
-         "expected 0 < value < " + Number(bound) +
-             " (the smaller workspace.half_extent: starts are drawn in this disc), got " +
-             Number(start_radius));
-  }
-  // (The env itself requires start_radius > start_min_goal_distance, reported at start_radius.)
-  CheckNonNegative(prefix + "start_min_goal_distance", min_goal_distance);
-}
-
-void CheckMaxSteps(const std::string& field, int max_steps) {
-  CheckAtLeast(field, max_steps, 1);
-  CheckAtMost(field, max_steps, kMaxEpisodeSteps);
-}
-
-void CheckNavigation(const NavigationConfig& c) {
-  CheckMaxSteps("config.max_steps", c.max_steps);
-  CheckStartDisc(c.world, c.start_radius, c.start_min_goal_distance, "config.");
-  CheckFiniteFields(internal::kNavigationRewardFields, c.reward, "config.reward.");
-  CheckPositive("config.reward.goal_tolerance", c.reward.goal_tolerance);
-}
-
-// `prefix` is the path of the leader config ("config.", "config.leader.").
-void CheckLeaderRanges(const LeaderConfig& c, const std::string& prefix) {
-  CheckMaxSteps(prefix + "max_steps", c.max_steps);
-  CheckStartDisc(c.world, c.start_radius, c.start_min_goal_distance, prefix);
-  CheckNonNegative(prefix + "start_min_clearance", c.start_min_clearance);
-  CheckRange(prefix + "obstacle_jitter", c.obstacle_jitter, 0.0, SmallerHalfExtent(c.world),
-             " (the smaller workspace.half_extent)");
-  const std::string r = prefix + "reward.";
-  CheckFiniteFields(internal::kLeaderRewardFields, c.reward, r);
-  CheckPositive(r + "goal_tolerance", c.reward.goal_tolerance);
-  CheckPositive(r + "park_v", c.reward.park_v);
-  CheckPositive(r + "park_omega", c.reward.park_omega);
-  CheckNonNegative(r + "collision_distance", c.reward.collision_distance);
-  CheckPositive(r + "proximity_sigma", c.reward.proximity_sigma);
-  CheckNonNegative(r + "proximity_range", c.reward.proximity_range);
-}
-
-// `prefix`: "config." (follower) or "config.follower." (formation, which has no slot and step
-// limit of its own here).
-void CheckFollowerRanges(const FollowerConfig& c, const std::string& prefix, bool in_formation) {
-  if (!in_formation) CheckMaxSteps(prefix + "max_steps", c.max_steps);
-  CheckFiniteFields(internal::kFollowerFields, c, prefix,
-                    in_formation ? internal::kFollowerFieldsNotInFormation : 0);
-  const double bound = SmallerHalfExtent(c.leader.world);
-  CheckRange(prefix + "spawn_radius", c.spawn_radius, 0.0, bound,
-             " (the smaller workspace.half_extent)");
-  CheckRange(prefix + "spawn_heading_spread", c.spawn_heading_spread, 0.0, 3.141592653589793,
-             " (pi)");
-  CheckNonNegative(prefix + "spawn_min_clearance", c.spawn_min_clearance);
-  const std::string r = prefix + "reward.";
-  CheckFiniteFields(internal::kFollowerRewardFields, c.reward, r);
-  CheckPositive(r + "leader_tolerance", c.reward.leader_tolerance);
-  CheckPositive(r + "slot_tolerance", c.reward.slot_tolerance);
-  CheckPositive(r + "relative_bound", c.reward.relative_bound);
-  CheckNonNegative(r + "collision_distance", c.reward.collision_distance);
-  CheckPositive(r + "proximity_sigma", c.reward.proximity_sigma);
-  CheckNonNegative(r + "proximity_range", c.reward.proximity_range);
-  CheckNonNegative(r + "aligned_y", c.reward.aligned_y);
-}
-
-void CheckFormationRanges(const FormationConfig& c) {
-  CheckMaxSteps("config.max_steps", c.max_steps);
-  CheckFiniteFields(internal::kFormationFields, c, "config.");
-  CheckNonNegative("config.thesis_spawn_behind", c.thesis_spawn_behind);
-  CheckNonNegative("config.thesis_spawn_spacing", c.thesis_spawn_spacing);
-  CheckRange("config.thesis_spawn_heading_spread", c.thesis_spawn_heading_spread, 0.0,
-             3.141592653589793, " (pi)");
-  for (std::size_t i = 0; i < c.slots.size(); ++i) {
-    CheckFinite("config.slots[" + std::to_string(i) + "][0]", c.slots[i].x());
-    CheckFinite("config.slots[" + std::to_string(i) + "][1]", c.slots[i].y());
-  }
-}
-
-void CheckLeaderPart(const LeaderConfig& c, const std::string& prefix,
-                     const std::shared_ptr<const ObservationEncoder>& encoder) {
-  CheckWorld(c.world, prefix + "world");
-  CheckLeaderRanges(c, prefix);
-  Under(prefix, "leader", [&] { LeaderEnv env(c, encoder); });
-}
-
 void CheckEvaluation(const Scenario& s) {
   const EvaluationSpec& e = s.evaluation;
   if (e.episodes < 1)
@@ -485,86 +329,55 @@ void Validate(const Scenario& s) {
   CheckEvaluation(s);
   CheckAgent(s.agent);
   CheckTraining(s.training);
-  switch (s.kind) {
-    case EnvKind::kNavigation:
-      CheckWorld(s.navigation.world, "config.world");
-      CheckNavigation(s.navigation);
-      Under("config.", "navigation", [&] { NavigationEnv env(s.navigation); });
-      return;
-    case EnvKind::kLeader: {
-      CheckWorld(s.leader.world, "config.world");
-      CheckLeaderRanges(s.leader, "config.");
-      const auto encoder = BuildEncoder(s);
-      Under("config.", "leader", [&] { LeaderEnv env(s.leader, encoder); });
-      return;
-    }
-    case EnvKind::kFollower: {
-      CheckWorld(s.follower.leader.world, "config.leader.world");
-      const auto encoder = BuildEncoder(s);
-      CheckLeaderPart(s.follower.leader, "config.leader.", encoder);
-      CheckBody(s.follower.leader.world, s.follower.follower, "config.follower");
-      CheckFollowerRanges(s.follower, "config.", false);
-      const PolicyFactory policy = BuildLeaderPolicy(s, encoder->latent_dim());
-      Under("config.", "follower", [&] { FollowerEnv env(s.follower, encoder, policy); });
-      return;
-    }
-    case EnvKind::kFormation: {
-      const FollowerConfig& f = s.formation.follower;
-      CheckWorld(f.leader.world, "config.follower.leader.world");
-      const auto encoder = BuildEncoder(s);
-      CheckLeaderPart(f.leader, "config.follower.leader.", encoder);
-      CheckBody(f.leader.world, f.follower, "config.follower.follower");
-      CheckFollowerRanges(f, "config.follower.", true);
-      CheckFormationRanges(s.formation);
-      const PolicyFactory policy = BuildLeaderPolicy(s, encoder->latent_dim());
-      Under("config.", "formation", [&] { FormationEnv env(s.formation, encoder, policy); });
-      return;
-    }
+  CheckLeaderPolicy(s.leader_policy);
+  std::visit([](const auto& c) { ValidateConfig(c, "config."); }, s.config);
+}
+
+namespace {
+
+BuiltScenario BuildValidated(const Scenario& s) {
+  BuiltScenario built;
+  const EnvKind kind = s.kind();
+  if (kind != EnvKind::kNavigation) built.encoder = BuildEncoder(s);
+  if (kind == EnvKind::kFollower || kind == EnvKind::kFormation) {
+    built.leader_policy = BuildLeaderPolicy(s, built.encoder->latent_dim());
   }
-}
-
-std::shared_ptr<const ObservationEncoder> MakeEncoder(const Scenario& scenario) {
-  CheckWorld(scenario.world(), "config.world");
-  return BuildEncoder(scenario);
-}
-
-PolicyFactory MakeLeaderPolicy(const Scenario& scenario) {
-  CheckWorld(scenario.world(), "config.world");
-  return BuildLeaderPolicy(scenario);
-}
-
-std::unique_ptr<Env> MakeEnv(const Scenario& s) {
-  Validate(s);
-  switch (s.kind) {
-    case EnvKind::kNavigation:
-      return std::make_unique<NavigationEnv>(s.navigation);
-    case EnvKind::kLeader:
-      return std::make_unique<LeaderEnv>(s.leader, BuildEncoder(s));
-    case EnvKind::kFollower: {
-      const auto encoder = BuildEncoder(s);
-      return std::make_unique<FollowerEnv>(s.follower, encoder,
-                                           BuildLeaderPolicy(s, encoder->latent_dim()));
+  // The env constructors check their config again (for C++ callers); what only they can see (the
+  // encoder's rows against the sensor's) is reported at the config's keys.
+  const std::string tag(ToString(kind));
+  Under("config.", tag, [&] {
+    switch (kind) {
+      case EnvKind::kNavigation:
+        built.env = std::make_unique<NavigationEnv>(std::get<NavigationConfig>(s.config));
+        break;
+      case EnvKind::kLeader:
+        built.env = std::make_unique<LeaderEnv>(std::get<LeaderConfig>(s.config), built.encoder);
+        break;
+      case EnvKind::kFollower:
+        built.env = std::make_unique<FollowerEnv>(std::get<FollowerConfig>(s.config), built.encoder,
+                                                  built.leader_policy);
+        break;
+      case EnvKind::kFormation:
+        built.formation_env = std::make_unique<FormationEnv>(std::get<FormationConfig>(s.config),
+                                                             built.encoder, built.leader_policy);
+        break;
     }
-    case EnvKind::kFormation:
-      break;
-  }
-  throw std::invalid_argument("MakeEnv: scenario '" + s.name +
-                              "' is a formation (multi-agent): use MakeFormationEnv");
+  });
+  return built;
 }
 
-std::unique_ptr<FormationEnv> MakeFormationEnv(const Scenario& s) {
-  if (s.kind != EnvKind::kFormation) {
-    std::string message = "MakeFormationEnv: scenario '";
-    message += s.name;
-    message += "' is a ";
-    message += ToString(s.kind);
-    message += " scenario: use MakeEnv";
-    throw std::invalid_argument(message);
+}  // namespace
+
+BuiltScenario Build(const Scenario& s) {
+  try {
+    Validate(s);
+    return BuildValidated(s);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    if (s.source == nullptr || s.source->layers.empty()) throw;
+    internal::RethrowInLayers(e, s.source->layers);
   }
-  Validate(s);
-  const auto encoder = BuildEncoder(s);
-  return std::make_unique<FormationEnv>(s.formation, encoder,
-                                        BuildLeaderPolicy(s, encoder->latent_dim()));
 }
 
 // --- built-in scenarios ---
@@ -647,8 +460,8 @@ agents::TrainerConfig TrainerConfigFor(const Scenario& scenario, std::string_vie
   const agents::TrainerConfig defaults = agents::DefaultTrainerConfig(algorithm);
   agents::TrainerConfig config = scenario.training.trainer;
   config.stop_score = defaults.stop_score;
-  if (scenario.kind == EnvKind::kLeader) config.stop_score = 1600.0;    // SPEC §7
-  if (scenario.kind == EnvKind::kFollower) config.stop_score = 4200.0;  // SPEC §7
+  if (scenario.kind() == EnvKind::kLeader) config.stop_score = 1600.0;    // SPEC §7
+  if (scenario.kind() == EnvKind::kFollower) config.stop_score = 4200.0;  // SPEC §7
   if (scenario.training.stop_score) config.stop_score = *scenario.training.stop_score;
   config.average_window = scenario.training.average_window.value_or(defaults.average_window);
   return config;

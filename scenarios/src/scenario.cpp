@@ -14,9 +14,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "config_yaml.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/yaml_node.h"
 #include "scenario_fields.h"
+#include "scenario_source.h"
 #include "world_yaml_internal.h"
 
 namespace rlnav {
@@ -29,9 +31,6 @@ constexpr std::array<std::string_view, 4> kKindNames = {"navigation", "leader", 
                                                         "formation"};
 constexpr std::array<EnvKind, 4> kKinds = {EnvKind::kNavigation, EnvKind::kLeader,
                                            EnvKind::kFollower, EnvKind::kFormation};
-constexpr std::array<std::string_view, 2> kSpawnNames = {"near_slots", "thesis"};
-constexpr std::array<FormationSpawn, 2> kSpawns = {FormationSpawn::kNearSlots,
-                                                   FormationSpawn::kThesis};
 constexpr std::array<std::string_view, 2> kEncoderKindNames = {"nearest_rows", "lstm"};
 constexpr std::array<EncoderSpec::Kind, 2> kEncoderKinds = {EncoderSpec::Kind::kNearestRows,
                                                             EncoderSpec::Kind::kLstm};
@@ -82,70 +81,6 @@ void ReadFields(const YamlNode& node, const std::array<Field<S>, N>& fields, S* 
   for (std::size_t i = first; i < N; ++i) {
     std::visit([&](auto member) { node.Get(fields[i].key, &(out->*member)); }, fields[i].member);
   }
-}
-
-void ReadNavigationReward(const YamlNode& node, NavigationReward* out) {
-  node.CheckKeys(KeysOf(internal::kNavigationRewardFields, {}));
-  ReadFields(node, internal::kNavigationRewardFields, out);
-}
-
-void ReadLeaderReward(const YamlNode& node, LeaderReward* out) {
-  node.CheckKeys(KeysOf(internal::kLeaderRewardFields, {}));
-  ReadFields(node, internal::kLeaderRewardFields, out);
-}
-
-void ReadFollowerReward(const YamlNode& node, FollowerReward* out) {
-  node.CheckKeys(KeysOf(internal::kFollowerRewardFields, {}));
-  ReadFields(node, internal::kFollowerRewardFields, out);
-}
-
-void ReadNavigation(const YamlNode& node, NavigationConfig* out) {
-  node.CheckKeys(KeysOf(internal::kNavigationFields, {"world", "reward"}));
-  if (auto world = node.Find("world")) internal::ReadWorldInto(*world, &out->world);
-  ReadFields(node, internal::kNavigationFields, out);
-  if (auto reward = node.Find("reward")) ReadNavigationReward(*reward, &out->reward);
-}
-
-void ReadLeader(const YamlNode& node, LeaderConfig* out) {
-  node.CheckKeys(KeysOf(internal::kLeaderFields, {"world", "reward"}));
-  if (auto world = node.Find("world")) internal::ReadWorldInto(*world, &out->world);
-  ReadFields(node, internal::kLeaderFields, out);
-  if (auto reward = node.Find("reward")) ReadLeaderReward(*reward, &out->reward);
-}
-
-// `in_formation`: the section is a formation's `follower`, which has no slot and no step limit.
-void ReadFollower(const YamlNode& node, bool in_formation, FollowerConfig* out) {
-  const std::size_t first = in_formation ? internal::kFollowerFieldsNotInFormation : 0;
-  if (in_formation) {
-    for (std::size_t i = 0; i < first; ++i) {
-      const std::string_view key = internal::kFollowerFields[i].key;
-      if (node.Has(key)) {
-        node.FailKey(key,
-                     std::string("key does not apply to env 'formation' (use the formation's ") +
-                         (key == "slot" ? "`slots`" : "own `max_steps`") + ")");
-      }
-    }
-  }
-  node.CheckKeys(KeysOf(internal::kFollowerFields, {"leader", "follower", "reward"}, first));
-  if (auto leader = node.Find("leader")) ReadLeader(*leader, &out->leader);
-  if (auto body = node.Find("follower")) {
-    internal::ReadRobotInto(*body, /*require_name_and_pose=*/false, &out->follower);
-  }
-  ReadFields(node, internal::kFollowerFields, out, first);
-  if (auto reward = node.Find("reward")) ReadFollowerReward(*reward, &out->reward);
-}
-
-void ReadFormation(const YamlNode& node, FormationConfig* out) {
-  node.CheckKeys(KeysOf(internal::kFormationFields, {"follower", "slots", "spawn"}));
-  if (auto follower = node.Find("follower")) ReadFollower(*follower, true, &out->follower);
-  if (auto slots = node.Find("slots")) {
-    out->slots.clear();
-    slots->ForEachListItem([out](const YamlNode& item, std::size_t) {
-      out->slots.push_back(item.As<Eigen::Vector2d>());
-    });
-  }
-  if (auto spawn = node.Find("spawn")) out->spawn = kSpawns[spawn->AsChoice(kSpawnNames)];
-  ReadFields(node, internal::kFormationFields, out);
 }
 
 // A `model:` value: a file found by ResolveModelPath, reported at the key otherwise.
@@ -317,58 +252,9 @@ void EmitFieldMap(YAML::Emitter& out, const char* key, const std::array<Field<S>
   out << YAML::EndMap;
 }
 
-void EmitLeader(YAML::Emitter& out, const LeaderConfig& c) {
-  out << YAML::BeginMap;
-  out << YAML::Key << "world" << YAML::Value;
-  internal::EmitWorld(out, c.world);
-  EmitFields(out, internal::kLeaderFields, c);
-  EmitFieldMap(out, "reward", internal::kLeaderRewardFields, c.reward);
-  out << YAML::EndMap;
-}
-
-void EmitFollower(YAML::Emitter& out, const FollowerConfig& c, bool in_formation) {
-  out << YAML::BeginMap;
-  out << YAML::Key << "leader" << YAML::Value;
-  EmitLeader(out, c.leader);
-  out << YAML::Key << "follower" << YAML::Value;
-  internal::EmitRobot(out, c.follower);
-  EmitFields(out, internal::kFollowerFields, c,
-             in_formation ? internal::kFollowerFieldsNotInFormation : 0);
-  EmitFieldMap(out, "reward", internal::kFollowerRewardFields, c.reward);
-  out << YAML::EndMap;
-}
-
 void EmitConfig(YAML::Emitter& out, const Scenario& s) {
   out << YAML::Key << "config" << YAML::Value;
-  switch (s.kind) {
-    case EnvKind::kNavigation:
-      out << YAML::BeginMap;
-      out << YAML::Key << "world" << YAML::Value;
-      internal::EmitWorld(out, s.navigation.world);
-      EmitFields(out, internal::kNavigationFields, s.navigation);
-      EmitFieldMap(out, "reward", internal::kNavigationRewardFields, s.navigation.reward);
-      out << YAML::EndMap;
-      break;
-    case EnvKind::kLeader:
-      EmitLeader(out, s.leader);
-      break;
-    case EnvKind::kFollower:
-      EmitFollower(out, s.follower, false);
-      break;
-    case EnvKind::kFormation:
-      out << YAML::BeginMap;
-      out << YAML::Key << "follower" << YAML::Value;
-      EmitFollower(out, s.formation.follower, true);
-      out << YAML::Key << "slots" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-      for (const Eigen::Vector2d& slot : s.formation.slots)
-        EmitVector2(out, slot);
-      out << YAML::EndSeq;
-      out << YAML::Key << "spawn" << YAML::Value
-          << std::string(kSpawnNames[s.formation.spawn == FormationSpawn::kThesis ? 1 : 0]);
-      EmitFields(out, internal::kFormationFields, s.formation);
-      out << YAML::EndMap;
-      break;
-  }
+  std::visit([&out](auto c) { internal::YamlEmitArchive::EmitStruct(&out, &c); }, s.config);
 }
 
 // A model path as written back: a shipped model by its bare name (portable), anything else as
@@ -421,11 +307,7 @@ void EmitTraining(YAML::Emitter& out, const TrainingSpec& t) {
 
 // --- layered loading ---
 
-// One file of a `base:` chain, base-most first.
-struct Layer {
-  YamlDocument document;
-  YamlNode root;
-};
+using internal::Layer;
 
 std::filesystem::path Directory(const std::string& file) {
   return std::filesystem::path(file).parent_path();
@@ -525,6 +407,10 @@ PathMatch MatchPath(const YamlNode& root, std::string_view path) {
 // Reports a Validate error "<path>: <detail>" in the layer whose value it concerns: the topmost
 // layer that set the value (or replaced a list or scalar on its path), else the one holding most
 // of the path.
+}  // namespace
+
+namespace internal {
+
 [[noreturn]] void RethrowInLayers(const std::invalid_argument& error,
                                   const std::vector<Layer>& layers) {
   const std::string_view message = error.what();
@@ -551,6 +437,12 @@ PathMatch MatchPath(const YamlNode& root, std::string_view path) {
   best->root.FailAt(field, std::string(message.substr(colon + 2)));
 }
 
+}  // namespace internal
+
+namespace {
+
+using internal::RethrowInLayers;
+
 Scenario ReadLayers(const std::vector<Layer>& layers) {
   const YamlNode& top = layers.back().root;
   Scenario s;
@@ -569,37 +461,24 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
     }
   }
   if (!kind) throw InputError(top.location(), "env", "missing required key");
-  s.kind = *kind;
+  s.config = DefaultEnvConfig(*kind);
+  const EnvKind k = *kind;
 
   for (const Layer& layer : layers) {
     const YamlNode& root = layer.root;
     if (auto config = root.Find("config")) {
-      switch (s.kind) {
-        case EnvKind::kNavigation:
-          ReadNavigation(*config, &s.navigation);
-          break;
-        case EnvKind::kLeader:
-          ReadLeader(*config, &s.leader);
-          break;
-        case EnvKind::kFollower:
-          ReadFollower(*config, false, &s.follower);
-          break;
-        case EnvKind::kFormation:
-          ReadFormation(*config, &s.formation);
-          break;
-      }
+      std::visit([&](auto& c) { internal::YamlReadArchive::ReadStruct(*config, &c); }, s.config);
     }
     if (auto encoder = root.Find("encoder")) {
-      if (s.kind == EnvKind::kNavigation) {
+      if (k == EnvKind::kNavigation) {
         root.FailKey("encoder",
                      "key does not apply to env 'navigation' (it observes no obstacles)");
       }
       ReadEncoder(*encoder, Directory(layer.document.file()), &s.encoder);
     }
     if (auto policy = root.Find("leader_policy")) {
-      if (s.kind != EnvKind::kFollower && s.kind != EnvKind::kFormation) {
-        root.FailKey("leader_policy", "key does not apply to env '" +
-                                          std::string(ToString(s.kind)) +
+      if (k != EnvKind::kFollower && k != EnvKind::kFormation) {
+        root.FailKey("leader_policy", "key does not apply to env '" + std::string(ToString(k)) +
                                           "' (only follower and formation have a scripted leader)");
       }
       ReadLeaderPolicy(*policy, Directory(layer.document.file()), &s.leader_policy);
@@ -607,7 +486,7 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
     if (auto agent = root.Find("agent")) ReadAgent(*agent, &s.agent);
     if (auto training = root.Find("training")) ReadTraining(*training, &s.training);
     if (auto evaluation = root.Find("evaluation")) {
-      ReadEvaluation(*evaluation, s.kind, &s.evaluation);
+      ReadEvaluation(*evaluation, k, &s.evaluation);
     }
   }
   // Name and description describe the file itself and are not inherited.
@@ -625,6 +504,7 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
   } catch (const std::invalid_argument& e) {
     RethrowInLayers(e, layers);
   }
+  s.source = std::make_shared<const ScenarioSource>(ScenarioSource{layers});
   return s;
 }
 
@@ -692,18 +572,30 @@ std::uint64_t EvaluationSpec::SeedOf(int episode) const {
   return seed + static_cast<std::uint64_t>(episode);
 }
 
-const WorldConfig& Scenario::world() const {
+EnvConfig DefaultEnvConfig(EnvKind kind) {
   switch (kind) {
     case EnvKind::kNavigation:
-      return navigation.world;
+      return NavigationConfig{};
     case EnvKind::kLeader:
-      return leader.world;
+      return LeaderConfig{};
     case EnvKind::kFollower:
-      return follower.leader.world;
+      return FollowerConfig{};
     case EnvKind::kFormation:
-      return formation.follower.leader.world;
+      return FormationConfig{};
   }
-  return navigation.world;
+  throw std::invalid_argument("DefaultEnvConfig: unknown env kind");
+}
+
+const WorldConfig& Scenario::world() const {
+  struct WorldOf {
+    const WorldConfig& operator()(const NavigationConfig& c) const { return c.world; }
+    const WorldConfig& operator()(const LeaderConfig& c) const { return c.world; }
+    const WorldConfig& operator()(const FollowerConfig& c) const { return c.leader.world; }
+    const WorldConfig& operator()(const FormationConfig& c) const {
+      return c.follower.leader.world;
+    }
+  };
+  return std::visit(WorldOf{}, config);
 }
 
 Scenario ParseScenario(std::string_view text, std::string file) {
@@ -723,9 +615,9 @@ std::string EmitScenario(const Scenario& s) {
   out << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << s.name;
   out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << s.description;
-  out << YAML::Key << "env" << YAML::Value << std::string(ToString(s.kind));
+  out << YAML::Key << "env" << YAML::Value << std::string(ToString(s.kind()));
   EmitConfig(out, s);
-  if (s.kind != EnvKind::kNavigation) {
+  if (s.kind() != EnvKind::kNavigation) {
     out << YAML::Key << "encoder" << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "kind" << YAML::Value
         << std::string(NameOf(s.encoder.kind, kEncoderKinds, kEncoderKindNames));
@@ -737,7 +629,7 @@ std::string EmitScenario(const Scenario& s) {
     }
     out << YAML::EndMap;
   }
-  if (s.kind == EnvKind::kFollower || s.kind == EnvKind::kFormation) {
+  if (s.kind() == EnvKind::kFollower || s.kind() == EnvKind::kFormation) {
     const LeaderPolicySpec& p = s.leader_policy;
     out << YAML::Key << "leader_policy" << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "kind" << YAML::Value
@@ -761,7 +653,7 @@ std::string EmitScenario(const Scenario& s) {
   for (std::uint64_t seed : s.evaluation.seeds)
     out << seed;
   out << YAML::EndSeq;
-  if (s.kind == EnvKind::kNavigation || s.kind == EnvKind::kLeader) {
+  if (s.kind() == EnvKind::kNavigation || s.kind() == EnvKind::kLeader) {
     out << YAML::Key << "starts" << YAML::Value << YAML::BeginSeq;
     for (const Pose2& p : s.evaluation.starts) {
       out << YAML::Flow << YAML::BeginSeq << FormatNumber(p.x) << FormatNumber(p.y)

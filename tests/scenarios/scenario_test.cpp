@@ -1,12 +1,20 @@
 #include "rlnav/scenarios/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <random>
+#include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
+
+#include <sys/inotify.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -42,13 +50,40 @@ std::string LoadError(const std::filesystem::path& path) {
   return "(no error)";
 }
 
+// The error of loading `text` and building it (what only building shows, such as a model file of
+// the wrong size, Build reports, at the same file:line:column).
 std::string ParseError(const std::string& text) {
   try {
-    ParseScenario(text, "s.yaml");
+    Build(ParseScenario(text, "s.yaml"));
   } catch (const InputError& e) {
     return e.what();
   }
   return "(no error)";
+}
+
+NavigationConfig& Nav(Scenario& s) {
+  return std::get<NavigationConfig>(s.config);
+}
+LeaderConfig& Lead(Scenario& s) {
+  return std::get<LeaderConfig>(s.config);
+}
+FollowerConfig& Fol(Scenario& s) {
+  return std::get<FollowerConfig>(s.config);
+}
+FormationConfig& Form(Scenario& s) {
+  return std::get<FormationConfig>(s.config);
+}
+const NavigationConfig& Nav(const Scenario& s) {
+  return std::get<NavigationConfig>(s.config);
+}
+const LeaderConfig& Lead(const Scenario& s) {
+  return std::get<LeaderConfig>(s.config);
+}
+const FollowerConfig& Fol(const Scenario& s) {
+  return std::get<FollowerConfig>(s.config);
+}
+const FormationConfig& Form(const Scenario& s) {
+  return std::get<FormationConfig>(s.config);
 }
 
 // A SAC policy file for the leader observation of the default encoder (6 + 15 values) whose
@@ -64,6 +99,10 @@ std::filesystem::path LeaderPolicyFile(float force_bias = 0.5f) {
   agent->actor().parameters().back()->value(0, 0) = force_bias;  // mean of a_F
   agent->SavePolicy(path);
   return path;
+}
+
+std::unique_ptr<Env> BuildEnv(const Scenario& s) {
+  return Build(s).env;
 }
 
 // --- every shipped scenario ---
@@ -87,8 +126,8 @@ TEST(ScenarioFilesTest, EveryFileLoadsBuildsItsEnvAndPassesCheckEnv) {
     const Scenario s = BuiltinScenario(name);
     EXPECT_EQ(s.name, name);
     EXPECT_FALSE(s.description.empty());
-    if (s.kind == EnvKind::kFormation) {
-      std::unique_ptr<FormationEnv> env = MakeFormationEnv(s);
+    if (s.kind() == EnvKind::kFormation) {
+      std::unique_ptr<FormationEnv> env = Build(s).formation_env;
       const MultiResetResult r = env->Reset(1);
       ASSERT_EQ(static_cast<int>(r.observations.size()), env->num_agents());
       const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(2, env->num_agents());
@@ -97,8 +136,8 @@ TEST(ScenarioFilesTest, EveryFileLoadsBuildsItsEnvAndPassesCheckEnv) {
       EXPECT_TRUE(std::isfinite(step.rewards[0]));
       continue;
     }
-    std::unique_ptr<Env> env = MakeEnv(s);
-    EXPECT_EQ(env->name(), ToString(s.kind));
+    std::unique_ptr<Env> env = BuildEnv(s);
+    EXPECT_EQ(env->name(), ToString(s.kind()));
     const ResetResult r = env->Reset(s.evaluation.SeedOf(0));
     EXPECT_TRUE(env->observation_space().Contains(r.observation));
     const StepResult step = env->Step(Eigen::Vector2d(0.5, 0.1));
@@ -112,62 +151,78 @@ TEST(ScenarioFilesTest, EveryFileLoadsBuildsItsEnvAndPassesCheckEnv) {
   }
 }
 
+// The scenario files of experiments/ (many of them `scenario.yaml` files `rlnav run` wrote before
+// the configs lost their unused fields) load as they are, and save and load back.
+TEST(ScenarioFilesTest, EveryExperimentFileLoads) {
+  const std::filesystem::path root = std::filesystem::path(RLNAV_SOURCE_DIR) / "experiments";
+  const std::filesystem::path dir = TempDir("experiments");
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.path().extension() != ".yaml" || IsEncoderDatasetFile(entry.path())) continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario s = LoadScenario(entry.path());
+    SaveScenario(s, dir / "back.yaml");
+    EXPECT_EQ(EmitScenario(LoadScenario(dir / "back.yaml")), EmitScenario(s));
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 20);
+}
+
 TEST(ScenarioFilesTest, ThesisValuesOfTheBuiltins) {
   const Scenario nav = BuiltinScenario("navigation");
-  EXPECT_EQ(nav.kind, EnvKind::kNavigation);
-  EXPECT_EQ(nav.navigation.world.workspace.half_extent, Eigen::Vector2d(2.5, 2.5));
-  EXPECT_EQ(nav.navigation.max_steps, 300);
-  EXPECT_EQ(nav.navigation.reward.success, 500.0);
+  EXPECT_EQ(nav.kind(), EnvKind::kNavigation);
+  EXPECT_EQ(Nav(nav).world.workspace.half_extent, Eigen::Vector2d(2.5, 2.5));
+  EXPECT_EQ(Nav(nav).max_steps, 300);
+  EXPECT_EQ(Nav(nav).reward.success, 500.0);
   ASSERT_EQ(nav.evaluation.starts.size(), 10u);  // Table 5.1: 10 trials
   EXPECT_EQ(nav.evaluation.starts[2].y, 1.8);
 
   const Scenario leader = BuiltinScenario("leader_train");
-  ASSERT_EQ(leader.leader.world.obstacles.size(), 5u);  // Table 4.7
-  EXPECT_EQ(leader.leader.world.obstacles[0].velocity, Eigen::Vector2d(0.5, 0.0));
-  EXPECT_EQ(leader.leader.world.obstacles[4].radius, 0.8);
-  EXPECT_EQ(leader.leader.obstacle_jitter, 1.0);
-  EXPECT_EQ(leader.leader.reward.park, 2000.0);
+  ASSERT_EQ(Lead(leader).world.obstacles.size(), 5u);  // Table 4.7
+  EXPECT_EQ(Lead(leader).world.obstacles[0].velocity, Eigen::Vector2d(0.5, 0.0));
+  EXPECT_EQ(Lead(leader).world.obstacles[4].radius, 0.8);
+  EXPECT_EQ(Lead(leader).obstacle_jitter, 1.0);
+  EXPECT_EQ(Lead(leader).reward.park, 2000.0);
 
   const Scenario thesis = BuiltinScenario("triangle_thesis");
-  EXPECT_EQ(thesis.kind, EnvKind::kFormation);
-  EXPECT_EQ(thesis.formation.spawn, FormationSpawn::kThesis);
-  ASSERT_EQ(thesis.formation.slots.size(), 2u);
-  EXPECT_EQ(thesis.formation.slots[0], Eigen::Vector2d(-1.0, 0.75));
-  EXPECT_EQ(thesis.formation.slots[1], Eigen::Vector2d(-1.0, -0.75));
-  EXPECT_EQ(BuiltinScenario("triangle_near_slots").formation.spawn, FormationSpawn::kNearSlots);
-  EXPECT_EQ(thesis.formation.thesis_spawn_behind, 4.5);
-  EXPECT_FALSE(thesis.formation.stop_on_failure);
+  EXPECT_EQ(thesis.kind(), EnvKind::kFormation);
+  EXPECT_EQ(Form(thesis).spawn, FormationSpawn::kThesis);
+  ASSERT_EQ(Form(thesis).slots.size(), 2u);
+  EXPECT_EQ(Form(thesis).slots[0], Eigen::Vector2d(-1.0, 0.75));
+  EXPECT_EQ(Form(thesis).slots[1], Eigen::Vector2d(-1.0, -0.75));
+  EXPECT_EQ(Form(BuiltinScenario("triangle_near_slots")).spawn, FormationSpawn::kNearSlots);
+  EXPECT_EQ(Form(thesis).thesis_spawn_behind, 4.5);
+  EXPECT_FALSE(Form(thesis).stop_on_failure);
 
   // SPEC §2: every robot of the leader, follower and formation scenarios is speed-limited
   // (2 m/s, 4 rad/s); navigation is not (Table 5.1 is reproduced without limits).
   for (const char* name : {"leader_train", "leader_deploy", "follower_train", "follower_deploy",
                            "triangle_near_slots", "triangle_thesis"}) {
     const Scenario s = BuiltinScenario(name);
-    const WorldConfig& world = s.kind == EnvKind::kLeader     ? s.leader.world
-                               : s.kind == EnvKind::kFollower ? s.follower.leader.world
-                                                              : s.formation.follower.leader.world;
-    const RobotConfig& body =
-        s.kind == EnvKind::kFollower ? s.follower.follower : s.formation.follower.follower;
-    for (const RobotConfig* r : {&world.robots[0], &body}) {
-      if (s.kind == EnvKind::kLeader && r == &body) continue;
+    const WorldConfig& world = s.world();
+    const RobotBody& body = s.kind() == EnvKind::kFollower    ? Fol(s).follower
+                            : s.kind() == EnvKind::kFormation ? Form(s).follower.follower
+                                                              : world.robots[0];
+    for (const RobotBody* r : {static_cast<const RobotBody*>(&world.robots[0]), &body}) {
       EXPECT_EQ(r->v_max, 2.0) << name;
       EXPECT_EQ(r->omega_max, 4.0) << name;
     }
-    if (s.kind != EnvKind::kFormation) {
+    if (s.kind() != EnvKind::kFormation) {
       EXPECT_EQ(s.training.trainer.max_episodes, 15000) << name;
     }
   }
-  EXPECT_EQ(BuiltinScenario("navigation").navigation.world.robots[0].v_max, 0.0);
+  EXPECT_EQ(Nav(BuiltinScenario("navigation")).world.robots[0].v_max, 0.0);
 
   const Scenario dense = BuiltinScenario("dense_moving");
   int moving = 0;
-  for (const ObstacleConfig& o : dense.leader.world.obstacles)
+  for (const ObstacleConfig& o : Lead(dense).world.obstacles)
     moving += o.motion != ObstacleMotion::kStatic;
   EXPECT_GE(moving, 10);
-  EXPECT_GT(static_cast<int>(dense.leader.world.obstacles.size()),
-            dense.leader.world.sensor.max_rows);
+  EXPECT_GT(static_cast<int>(Lead(dense).world.obstacles.size()),
+            Lead(dense).world.sensor.max_rows);
   int boxes = 0;
-  for (const ObstacleConfig& o : BuiltinScenario("corridor_boxes").leader.world.obstacles)
+  const Scenario corridor = BuiltinScenario("corridor_boxes");
+  for (const ObstacleConfig& o : Lead(corridor).world.obstacles)
     boxes += o.shape == ObstacleShape::kBox;
   EXPECT_EQ(boxes, 5);
 }
@@ -183,16 +238,16 @@ std::string ConfigText(Scenario s) {
 TEST(ScenarioFilesTest, LeaderDeployDiffersFromTrainExactlyAsSpec5) {
   const Scenario train = BuiltinScenario("leader_train");
   Scenario deploy = BuiltinScenario("leader_deploy");
-  EXPECT_EQ(deploy.kind, EnvKind::kLeader);
+  EXPECT_EQ(deploy.kind(), EnvKind::kLeader);
   EXPECT_EQ(deploy.evaluation.episodes, 20);  // Table 5.2
-  std::vector<ObstacleConfig>& obstacles = deploy.leader.world.obstacles;
+  std::vector<ObstacleConfig>& obstacles = Lead(deploy).world.obstacles;
   ASSERT_EQ(obstacles.size(), 4u);
   // Obstacle 1 at 0.75 m/s (was 0.50), obstacle 3 removed.
   EXPECT_EQ(obstacles[0].velocity, Eigen::Vector2d(0.75, 0.0));
   EXPECT_EQ(obstacles[2].center, Eigen::Vector2d(-4.0, -2.0));
   // Undo exactly those two changes: what is left must equal the training scenario.
   obstacles[0].velocity = {0.5, 0.0};
-  obstacles.insert(obstacles.begin() + 2, train.leader.world.obstacles[2]);
+  obstacles.insert(obstacles.begin() + 2, Lead(train).world.obstacles[2]);
   EXPECT_EQ(ConfigText(deploy), ConfigText(train));
 }
 
@@ -200,7 +255,7 @@ TEST(ScenarioFilesTest, FollowerDeployDiffersFromTrainExactlyAsSpec5) {
   const Scenario train = BuiltinScenario("follower_train");
   Scenario deploy = BuiltinScenario("follower_deploy");
   EXPECT_EQ(deploy.evaluation.episodes, 20);  // Table 5.3
-  std::vector<ObstacleConfig>& obstacles = deploy.follower.leader.world.obstacles;
+  std::vector<ObstacleConfig>& obstacles = Fol(deploy).leader.world.obstacles;
   ASSERT_EQ(obstacles.size(), 5u);
   // Obstacle 2 at 0.40 m/s (was 0.25), obstacle 5 radius 0.60 (was 0.80).
   EXPECT_EQ(obstacles[1].velocity, Eigen::Vector2d(0.0, 0.40));
@@ -209,13 +264,13 @@ TEST(ScenarioFilesTest, FollowerDeployDiffersFromTrainExactlyAsSpec5) {
   obstacles[4].radius = 0.80;
   EXPECT_EQ(ConfigText(deploy), ConfigText(train));
   // The follower's own settings are inherited from the train file.
-  EXPECT_EQ(deploy.follower.max_steps, 600);
-  EXPECT_EQ(deploy.follower.slot, Eigen::Vector2d(-1.0, 0.0));
+  EXPECT_EQ(Fol(deploy).max_steps, 600);
+  EXPECT_EQ(Fol(deploy).slot, Eigen::Vector2d(-1.0, 0.0));
 }
 
 TEST(ScenarioFilesTest, NamesAndPaths) {
   EXPECT_EQ(ScenarioPath("navigation"), ScenarioDirectory() / "navigation.yaml");
-  EXPECT_EQ(LoadScenarioByName("leader_deploy").leader.world.obstacles.size(), 4u);
+  EXPECT_EQ(Lead(LoadScenarioByName("leader_deploy")).world.obstacles.size(), 4u);
   EXPECT_EQ(LoadScenarioByName((kScenarios / "leader_deploy.yaml").string()).name, "leader_deploy");
   try {
     ScenarioPath("no_such_scenario");
@@ -226,8 +281,9 @@ TEST(ScenarioFilesTest, NamesAndPaths) {
         << e.what();
     EXPECT_NE(std::string(e.what()).find("leader_train"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(MakeEnv(BuiltinScenario("triangle_thesis")), std::invalid_argument);
-  EXPECT_THROW(MakeFormationEnv(BuiltinScenario("navigation")), std::invalid_argument);
+  EXPECT_EQ(Build(BuiltinScenario("triangle_thesis")).env, nullptr);
+  EXPECT_NE(Build(BuiltinScenario("triangle_thesis")).formation_env, nullptr);
+  EXPECT_EQ(Build(BuiltinScenario("navigation")).formation_env, nullptr);
 }
 
 // --- encoder, leader policy, agent and training bindings ---
@@ -236,7 +292,7 @@ TEST(ScenarioBindingsTest, LstmEncoderIsTheShippedFrozenModel) {
   const Scenario s = BuiltinScenario("leader_deploy");
   ASSERT_EQ(s.encoder.kind, EncoderSpec::Kind::kLstm);
   EXPECT_EQ(s.encoder.model, (ModelDirectory() / "encoder.rlnn").lexically_normal());
-  std::unique_ptr<Env> env = MakeEnv(s);
+  std::unique_ptr<Env> env = BuildEnv(s);
   EXPECT_EQ(env->observation_space().size(), 6 + 16);  // Eq. 3.6 with z in R^16
   auto* leader = dynamic_cast<LeaderEnv*>(env.get());
   ASSERT_NE(leader, nullptr);
@@ -248,7 +304,7 @@ TEST(ScenarioBindingsTest, LstmEncoderIsTheShippedFrozenModel) {
   EXPECT_EQ(r.observation.tail(16), z);
   EXPECT_GT(z.cwiseAbs().maxCoeff(), 0.0);
   // The follower sees it too: Eq. 4.18 is 10 + 16 values.
-  EXPECT_EQ(MakeEnv(BuiltinScenario("follower_deploy"))->observation_space().size(), 26);
+  EXPECT_EQ(BuildEnv(BuiltinScenario("follower_deploy"))->observation_space().size(), 26);
 }
 
 TEST(ScenarioBindingsTest, ModelPathsAreRelativeToTheFileThenTheShippedModels) {
@@ -271,7 +327,7 @@ TEST(ScenarioBindingsTest, ModelPathsAreRelativeToTheFileThenTheShippedModels) {
 // The leader of a follower scenario after `steps` steps with the follower at rest.
 RobotState LeaderAfter(const std::string& policy, int steps) {
   Scenario s = ParseScenario("env: follower\nleader_policy: " + policy + "\n");
-  std::unique_ptr<Env> env = MakeEnv(s);
+  std::unique_ptr<Env> env = BuildEnv(s);
   auto* follower = dynamic_cast<FollowerEnv*>(env.get());
   follower->SetNextStart(Pose2{3.0, 0.5, 2.0}, Pose2{4.0, 0.5, 2.0});
   env->Reset(1);
@@ -414,20 +470,19 @@ TEST(ScenarioTest, KeysLeftOutKeepTheStructDefaults) {
   const LeaderConfig defaults;
   EXPECT_EQ(ConfigText(s), [&] {
     Scenario d;
-    d.kind = EnvKind::kLeader;
-    d.leader = defaults;
+    d.config = defaults;
     return ConfigText(d);
   }());
-  EXPECT_EQ(s.leader.world.obstacles.size(), 5u);  // LeaderConfig's default world: Table 4.7
+  EXPECT_EQ(Lead(s).world.obstacles.size(), 5u);  // LeaderConfig's default world: Table 4.7
   EXPECT_EQ(s.encoder.rows, 5);
   EXPECT_EQ(s.evaluation.episodes, 10);
   EXPECT_EQ(s.evaluation.SeedOf(3), 4u);  // seed 1 + 3
 
   // A partial world overrides the default world key by key: the robot and obstacles stay.
   const Scenario n = ParseScenario("env: navigation\nconfig: {world: {sensor: {range: 3}}}\n");
-  EXPECT_EQ(n.navigation.world.workspace.half_extent, Eigen::Vector2d(2.5, 2.5));
-  EXPECT_EQ(n.navigation.world.robots.size(), 1u);
-  EXPECT_EQ(n.navigation.world.sensor.range, 3.0);
+  EXPECT_EQ(Nav(n).world.workspace.half_extent, Eigen::Vector2d(2.5, 2.5));
+  EXPECT_EQ(Nav(n).world.robots.size(), 1u);
+  EXPECT_EQ(Nav(n).world.sensor.range, 3.0);
 }
 
 TEST(ScenarioTest, BaseOverridesNestedKeysAndReplacesLists) {
@@ -454,16 +509,16 @@ TEST(ScenarioTest, BaseOverridesNestedKeysAndReplacesLists) {
         "    obstacles:\n"
         "      - {center: [5, 5], radius: 0.6}\n");
   const Scenario s = LoadScenario(dir / "sub/derived.yaml");
-  EXPECT_EQ(s.kind, EnvKind::kLeader);             // inherited
-  EXPECT_EQ(s.name, "derived");                    // not inherited
-  EXPECT_EQ(s.description, "");                    // not inherited
-  EXPECT_EQ(s.leader.max_steps, 123);              // inherited scalar
-  EXPECT_EQ(s.leader.reward.park, 1.0);            // sibling of an overridden key, kept
-  EXPECT_EQ(s.leader.reward.step, -3.0);           // nested key overridden
-  EXPECT_EQ(s.leader.reward.progress, 40.0);       // default
-  EXPECT_EQ(s.leader.world.sensor.range, 4.0);     // nested map merged
-  ASSERT_EQ(s.leader.world.obstacles.size(), 1u);  // list replaced, not appended
-  EXPECT_EQ(s.leader.world.obstacles[0].radius, 0.6);
+  EXPECT_EQ(s.kind(), EnvKind::kLeader);          // inherited
+  EXPECT_EQ(s.name, "derived");                   // not inherited
+  EXPECT_EQ(s.description, "");                   // not inherited
+  EXPECT_EQ(Lead(s).max_steps, 123);              // inherited scalar
+  EXPECT_EQ(Lead(s).reward.park, 1.0);            // sibling of an overridden key, kept
+  EXPECT_EQ(Lead(s).reward.step, -3.0);           // nested key overridden
+  EXPECT_EQ(Lead(s).reward.progress, 40.0);       // default
+  EXPECT_EQ(Lead(s).world.sensor.range, 4.0);     // nested map merged
+  ASSERT_EQ(Lead(s).world.obstacles.size(), 1u);  // list replaced, not appended
+  EXPECT_EQ(Lead(s).world.obstacles[0].radius, 0.6);
   EXPECT_EQ(s.encoder.rows, 3);
   EXPECT_EQ(s.evaluation.SeedOf(1), 8u);
 }
@@ -571,10 +626,28 @@ INSTANTIATE_TEST_SUITE_P(
                     "env: follower\nleader_policy: {kind: constant, action: [0, "
                     "0]}\nconfig:\n  follower: {mass: -1}\n",
                     "s.yaml:4:20: config.follower.mass: expected a finite value > 0, got -1"},
-        BadScenario{"FollowerLeaderPart", "env: follower\nconfig:\n  leader: {max_steps: 0}\n",
-                    "s.yaml:3:23: config.leader.max_steps: expected >= 1"},
+        BadScenario{"FollowerLeaderPart", "env: follower\nconfig:\n  leader: {start_radius: 0}\n",
+                    "s.yaml:3:26: config.leader.start_radius: expected 0 < value < 10"},
+        // The leader of a follower has no step limit or reward of its own: older files list them
+        // at their defaults (accepted), any other value would be ignored (refused).
+        BadScenario{"FollowerLeaderMaxSteps", "env: follower\nconfig:\n  leader: {max_steps: 0}\n",
+                    "s.yaml:3:23: config.leader.max_steps: key has no effect in this env (the "
+                    "follower's own max_steps applies); expected it left out or 300 as older "
+                    "files write it, got 0"},
+        BadScenario{"FollowerLeaderReward",
+                    "env: follower\nconfig:\n  leader: {reward: {park: 1, collision: -1000}}\n",
+                    "s.yaml:3:27: config.leader.reward.park: key has no effect in this env (the "
+                    "follower and formation envs pay no leader reward); expected it left out or "
+                    "2000 as older files write it, got 1"},
+        BadScenario{"FormationFollowerName",
+                    "env: formation\nconfig:\n  follower: {follower: {name: f}}\n",
+                    "s.yaml:3:31: config.follower.follower.name: key has no effect in this env"},
+        BadScenario{"FollowerBodyPose", "env: follower\nconfig:\n  follower: {pose: [1, 0, 0]}\n",
+                    "s.yaml:3:14: config.follower.pose: key has no effect in this env (the env "
+                    "places the follower at every reset)"},
         BadScenario{"FormationSlotKey", "env: formation\nconfig:\n  follower: {slot: [1, 2]}\n",
-                    "s.yaml:3:14: config.follower.slot: key does not apply to env 'formation'"},
+                    "s.yaml:3:14: config.follower.slot: unknown key (expected one of: leader, "
+                    "follower, spawn_radius, spawn_heading_spread, spawn_min_clearance, reward)"},
         BadScenario{"FormationNoSlots", "env: formation\nconfig: {slots: []}\n",
                     "s.yaml:2:10: config.slots: expected at least one"},
         BadScenario{"FormationSpawn", "env: formation\nconfig: {spawn: far}\n",
@@ -688,7 +761,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:2:27: config.obstacle_jitter: expected 0 <= value <= 10 (the smaller "
                     "workspace.half_extent), got inf"},
         BadScenario{"SpawnRadiusNan", "env: follower\nconfig: {spawn_radius: .nan}\n",
-                    "s.yaml:2:24: config.spawn_radius: expected a finite value, got nan"},
+                    "s.yaml:2:24: config.spawn_radius: expected 0 <= value <= 10 (the smaller "
+                    "workspace.half_extent), got nan"},
         BadScenario{"FormationSlotNan", "env: formation\nconfig: {slots: [[-1, .nan]]}\n",
                     "s.yaml:2:23: config.slots[0][1]: expected a finite value, got nan"},
         BadScenario{"MaxStepsHuge", "env: navigation\nconfig: {max_steps: 2000000000}\n",
@@ -790,7 +864,7 @@ TEST(ScenarioRoundTripTest, EveryBuiltinSavesAndLoadsBack) {
     EXPECT_EQ(EmitScenario(back), text);
     EXPECT_EQ(back.name, s.name);
     EXPECT_EQ(back.description, s.description);
-    EXPECT_EQ(back.kind, s.kind);
+    EXPECT_EQ(back.kind(), s.kind());
     EXPECT_EQ(EmitWorldYaml(back.world()), EmitWorldYaml(s.world()));
   }
 }
@@ -805,10 +879,10 @@ struct Perturbation {
 
 std::vector<Perturbation> Perturbations() {
   using K = EnvKind;
-  auto nav = [](auto f) { return [f](Scenario& s) { f(s.navigation); }; };
-  auto lead = [](auto f) { return [f](Scenario& s) { f(s.leader); }; };
-  auto fol = [](auto f) { return [f](Scenario& s) { f(s.follower); }; };
-  auto form = [](auto f) { return [f](Scenario& s) { f(s.formation); }; };
+  auto nav = [](auto f) { return [f](Scenario& s) { f(Nav(s)); }; };
+  auto lead = [](auto f) { return [f](Scenario& s) { f(Lead(s)); }; };
+  auto fol = [](auto f) { return [f](Scenario& s) { f(Fol(s)); }; };
+  auto form = [](auto f) { return [f](Scenario& s) { f(Form(s)); }; };
   std::vector<Perturbation> p = {
       {"navigation.max_steps", K::kNavigation, nav([](NavigationConfig& c) { c.max_steps = 77; })},
       {"navigation.start_radius", K::kNavigation,
@@ -836,7 +910,12 @@ std::vector<Perturbation> Perturbations() {
       {"follower.spawn_min_clearance", K::kFollower,
        fol([](FollowerConfig& c) { c.spawn_min_clearance = 0.4; })},
       {"follower.follower", K::kFollower, fol([](FollowerConfig& c) { c.follower.mass = 1.25; })},
-      {"follower.leader", K::kFollower, fol([](FollowerConfig& c) { c.leader.max_steps = 250; })},
+      {"follower.leader", K::kFollower,
+       fol([](FollowerConfig& c) { c.leader.start_min_clearance = 0.25; })},
+      {"follower.leader.reward", K::kFollower,
+       fol([](FollowerConfig& c) { c.leader.reward.collision_distance = 0.2; })},
+      {"follower.follower_name", K::kFollower,
+       fol([](FollowerConfig& c) { c.follower_name = "tracker"; })},
       {"formation.slots", K::kFormation, form([](FormationConfig& c) {
          c.slots.push_back({-2.0, 0.0});
        })},
@@ -958,8 +1037,8 @@ std::vector<Perturbation> Perturbations() {
        {&NavigationReward::success, &NavigationReward::goal_tolerance, &NavigationReward::boundary,
         &NavigationReward::progress, &NavigationReward::distance, &NavigationReward::velocity,
         &NavigationReward::angular}) {
-    p.push_back({"navigation.reward", K::kNavigation,
-                 [m](Scenario& s) { s.navigation.reward.*m += 0.125; }});
+    p.push_back(
+        {"navigation.reward", K::kNavigation, [m](Scenario& s) { Nav(s).reward.*m += 0.125; }});
   }
   for (double LeaderReward::*m :
        {&LeaderReward::park, &LeaderReward::near_goal, &LeaderReward::goal_tolerance,
@@ -968,7 +1047,7 @@ std::vector<Perturbation> Perturbations() {
         &LeaderReward::velocity, &LeaderReward::angular, &LeaderReward::effort,
         &LeaderReward::proximity, &LeaderReward::proximity_sigma, &LeaderReward::proximity_range,
         &LeaderReward::step}) {
-    p.push_back({"leader.reward", K::kLeader, [m](Scenario& s) { s.leader.reward.*m += 0.125; }});
+    p.push_back({"leader.reward", K::kLeader, [m](Scenario& s) { Lead(s).reward.*m += 0.125; }});
   }
   for (double FollowerReward::*m : {&FollowerReward::joint_success,
                                     &FollowerReward::leader_tolerance,
@@ -991,8 +1070,7 @@ std::vector<Perturbation> Perturbations() {
                                     &FollowerReward::orientation,
                                     &FollowerReward::velocity,
                                     &FollowerReward::angular}) {
-    p.push_back(
-        {"follower.reward", K::kFollower, [m](Scenario& s) { s.follower.reward.*m += 0.125; }});
+    p.push_back({"follower.reward", K::kFollower, [m](Scenario& s) { Fol(s).reward.*m += 0.125; }});
   }
   return p;
 }
@@ -1004,7 +1082,7 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SCOPED_TRACE(std::string(p.field) + " #" + std::to_string(index));
     Scenario base;
     base.name = "fields";
-    base.kind = p.kind;
+    base.config = DefaultEnvConfig(p.kind);
     Scenario changed = base;
     p.apply(changed);
     const std::string text = EmitScenario(changed);
@@ -1013,20 +1091,293 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  // 33 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
+  // 35 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
   // keys by hand and 27 through pointers, 19 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 33 + 4 + 5 + 27 + 19 + 7 + 16 + 21);
+  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 19 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {
   Scenario s;
   s.name = "bad";
-  s.navigation.max_steps = 0;
+  Nav(s).max_steps = 0;
   try {
     EmitScenario(s);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "config.max_steps: expected >= 1, got 0");
+  }
+}
+
+// --- building once ---
+
+// Counts the opens of files through inotify: what the kernel saw, not what the code reports.
+class OpenCounter {
+ public:
+  OpenCounter() : fd_(inotify_init1(IN_NONBLOCK | IN_CLOEXEC)) {}
+  ~OpenCounter() { close(fd_); }
+  OpenCounter(const OpenCounter&) = delete;
+  OpenCounter& operator=(const OpenCounter&) = delete;
+
+  void Watch(const std::filesystem::path& file) {
+    const int wd = inotify_add_watch(fd_, file.c_str(), IN_OPEN);
+    ASSERT_GE(wd, 0) << file;
+    watches_[wd] = file.filename().string();
+  }
+  // Opens of each watched file since the last call.
+  std::map<std::string, int> Take() {
+    std::map<std::string, int> opens;
+    for (const auto& [wd, name] : watches_)
+      opens[name] = 0;
+    alignas(inotify_event) char buffer[4096];
+    for (;;) {
+      const ssize_t n = read(fd_, buffer, sizeof buffer);
+      if (n <= 0) break;
+      for (ssize_t i = 0; i < n;) {
+        const auto* event = reinterpret_cast<const inotify_event*>(buffer + i);
+        if ((event->mask & IN_OPEN) != 0) ++opens[watches_[event->wd]];
+        i += static_cast<ssize_t>(sizeof(inotify_event) + event->len);
+      }
+    }
+    return opens;
+  }
+
+ private:
+  int fd_;
+  std::map<int, std::string> watches_;
+};
+
+TEST(BuildTest, AFollowerScenarioReadsEachModelOnceAndBuildsOneWorld) {
+  const std::filesystem::path dir = TempDir("build_once");
+  std::filesystem::copy_file(ModelDirectory() / "encoder.rlnn", dir / "enc.rlnn");
+  std::filesystem::copy_file(ModelDirectory() / "leader_sac.policy", dir / "leader.policy");
+  Write(dir / "f.yaml",
+        "env: follower\nencoder: {kind: lstm, model: enc.rlnn}\n"
+        "leader_policy: {kind: model, model: leader.policy}\n");
+  OpenCounter counter;
+  counter.Watch(dir / "enc.rlnn");
+  counter.Watch(dir / "leader.policy");
+  counter.Watch(dir / "f.yaml");
+
+  const Scenario s = LoadScenario(dir / "f.yaml");
+  // Loading reads the scenario and finds the models, but reads neither.
+  EXPECT_EQ(counter.Take(),
+            (std::map<std::string, int>{{"enc.rlnn", 0}, {"f.yaml", 1}, {"leader.policy", 0}}));
+  const long worlds = World::constructed_count();
+  BuiltScenario built = Build(s);
+  // Before Build, MakeEnv read the encoder twice and the policy four times and built three
+  // worlds (a leader env and a follower env to validate, then the follower env returned).
+  EXPECT_EQ(counter.Take(),
+            (std::map<std::string, int>{{"enc.rlnn", 1}, {"f.yaml", 0}, {"leader.policy", 1}}));
+  EXPECT_EQ(World::constructed_count() - worlds, 1);
+  ASSERT_NE(built.env, nullptr);
+  EXPECT_EQ(built.formation_env, nullptr);
+  EXPECT_EQ(built.encoder->latent_dim(), 16);
+  EXPECT_EQ(built.env->observation_space().size(), 10 + 16);
+
+  // A copy of the env is one more world and reads no file: the leader network is copied.
+  const std::unique_ptr<Env> clone = built.env->Clone();
+  EXPECT_EQ(World::constructed_count() - worlds, 2);
+  EXPECT_EQ(counter.Take()["leader.policy"], 0);
+  // ... and drives its leader exactly as the original does.
+  const auto leader = [](const Env& env) {
+    return dynamic_cast<const FollowerEnv&>(env).world().robot_state(0);
+  };
+  built.env->Reset(3);
+  clone->Reset(3);
+  const RobotState start = leader(*built.env);
+  for (int i = 0; i < 30; ++i) {
+    built.env->Step(Eigen::Vector2d(0.3, -0.1));
+    clone->Step(Eigen::Vector2d(0.3, -0.1));
+  }
+  const RobotState a = leader(*built.env);
+  const RobotState b = leader(*clone);
+  EXPECT_GT(std::hypot(a.x - start.x, a.y - start.y), 0.1);  // the trained leader drove
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.theta, b.theta);
+}
+
+TEST(BuildTest, AFormationScenarioBuildsOneWorldAndReadsEachModelOnce) {
+  OpenCounter counter;
+  counter.Watch(ModelDirectory() / "encoder.rlnn");
+  counter.Watch(ModelDirectory() / "leader_sac.policy");
+  const Scenario s = BuiltinScenario("triangle_thesis");
+  counter.Take();
+  const long worlds = World::constructed_count();
+  BuiltScenario built = Build(s);
+  EXPECT_EQ(counter.Take(),
+            (std::map<std::string, int>{{"encoder.rlnn", 1}, {"leader_sac.policy", 1}}));
+  EXPECT_EQ(World::constructed_count() - worlds, 1);
+  ASSERT_NE(built.formation_env, nullptr);
+  EXPECT_EQ(built.formation_env->num_agents(), 2);
+  ASSERT_TRUE(built.leader_policy);
+  EXPECT_NE(built.leader_policy(), nullptr);  // a copy of the loaded network
+  EXPECT_EQ(counter.Take()["leader_sac.policy"], 0);
+}
+
+TEST(BuildTest, ErrorsOnlyBuildingShowsAreReportedAtTheKey) {
+  const std::filesystem::path dir = TempDir("build_errors");
+  Write(dir / "base.yaml",
+        "env: follower\n"
+        "leader_policy:\n"
+        "  kind: model\n"
+        "  model: navigation_sac.policy\n");
+  Write(dir / "derived.yaml", "base: base.yaml\nevaluation: {episodes: 2}\n");
+  const Scenario s = LoadScenario(dir / "derived.yaml");  // loads: the file exists
+  try {
+    Build(s);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("base.yaml:4:10: leader_policy.model: expected a policy "
+                                         "for the 21-value leader observation"),
+              std::string::npos)
+        << e.what();
+  }
+  // A scenario made in code has no file: the message names the key alone.
+  Scenario code;
+  code.name = "code";
+  code.config = FollowerConfig{};
+  code.leader_policy.kind = LeaderPolicySpec::Kind::kModel;
+  code.leader_policy.model = ModelDirectory() / "navigation_sac.policy";
+  try {
+    Build(code);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    FAIL() << "not from a file: " << e.what();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).find("leader_policy.model: expected a policy for the 21-value"),
+              0u)
+        << e.what();
+  }
+}
+
+// --- the key tables of docs/scenarios.md are the schemas' ---
+
+// One row per key of a config struct, in schema order: the nested reward maps flattened
+// ("reward.success"), the leader and follower parts of follower/formation as one `map` row (they
+// have their own tables), retired keys left out; ranges as Range::Doc writes them, then the rules
+// on the key.
+class DocArchive {
+ public:
+  explicit DocArchive(std::string prefix = {}) : prefix_(std::move(prefix)) {}
+  void Visit(std::string_view key, double*, const Range& r) { Add(key, r.Doc()); }
+  void Visit(std::string_view key, int*, const IntRange& r) { Add(key, r.Doc()); }
+  void Visit(std::string_view key, bool*) { Add(key, "–"); }
+  void Visit(std::string_view key, Eigen::Vector2d*, const Range& r) { Add(key, r.Doc()); }
+  void Visit(std::string_view key, std::vector<Eigen::Vector2d>*, const Range& r) {
+    Add(key, r.Doc());
+  }
+  void Visit(std::string_view key, WorldConfig*) {
+    Add(key, "docs/world_yaml.md; at most " + std::to_string(kMaxWorldObstacles) + " obstacles");
+  }
+  void VisitBody(std::string_view key, RobotBody*, std::string*) { Add(key, "docs/world_yaml.md"); }
+  template <class E, std::size_t N>
+  void VisitChoice(std::string_view key, E*, const std::array<Choice<E>, N>&) {
+    Add(key, "–");
+  }
+  template <class T>
+  void VisitPart(std::string_view key, T* part) {
+    if constexpr (std::is_same_v<T, FollowerLeader> || std::is_same_v<T, FollowerPart>) {
+      Add(key, "its table");
+    } else {
+      DocArchive nested(prefix_ + std::string(key) + ".");
+      part->Serialize(&nested);
+      rows_.insert(rows_.end(), nested.rows_.begin(), nested.rows_.end());
+    }
+  }
+  void Rule(std::string_view key, bool, std::string_view expected, double) {
+    for (auto& [k, range] : rows_) {
+      if (k == prefix_ + std::string(key) || k + ".robots" == prefix_ + std::string(key)) {
+        range += "; " + std::string(expected);
+      }
+    }
+  }
+  void Retired(std::string_view, double, std::string_view) {}
+
+  std::vector<std::pair<std::string, std::string>> rows_;
+
+ private:
+  void Add(std::string_view key, std::string range) {
+    rows_.emplace_back(prefix_ + std::string(key), std::move(range));
+  }
+  std::string prefix_;
+};
+
+template <class T>
+std::vector<std::pair<std::string, std::string>> SchemaRows() {
+  T config;
+  DocArchive archive;
+  config.Serialize(&archive);
+  return archive.rows_;
+}
+
+// The (key, range) rows of the first table after the `###` heading that contains `heading`.
+std::vector<std::pair<std::string, std::string>> DocRows(const std::string& doc,
+                                                         const std::string& heading) {
+  std::istringstream in(doc);
+  std::string line;
+  while (std::getline(in, line) &&
+         !(line.rfind("### ", 0) == 0 && line.find(heading) != std::string::npos)) {
+  }
+  if (!in) return {{"(no heading)", heading}};
+  std::vector<std::string> columns;
+  std::vector<std::pair<std::string, std::string>> rows;
+  const auto cells = [](const std::string& row) {
+    std::vector<std::string> out;
+    std::string cell;
+    for (std::size_t i = 1; i < row.size(); ++i) {
+      if (row[i] == '|' && row[i - 1] != '\\') {
+        const std::size_t b = cell.find_first_not_of(' ');
+        const std::size_t e = cell.find_last_not_of(' ');
+        out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+        cell.clear();
+      } else {
+        cell += row[i];
+      }
+    }
+    return out;
+  };
+  while (std::getline(in, line)) {
+    if (line.rfind("|", 0) != 0) {
+      if (!columns.empty()) break;
+      continue;
+    }
+    if (columns.empty()) {
+      columns = cells(line);
+      continue;
+    }
+    if (line.rfind("|---", 0) == 0) continue;
+    const std::vector<std::string> row = cells(line);
+    std::string key = row.at(0);
+    key.erase(std::remove(key.begin(), key.end(), '`'), key.end());
+    const auto range = std::find(columns.begin(), columns.end(), "range");
+    rows.emplace_back(key, range == columns.end()
+                               ? "(no range column)"
+                               : row.at(static_cast<std::size_t>(range - columns.begin())));
+  }
+  return rows;
+}
+
+std::string Table(const std::vector<std::pair<std::string, std::string>>& rows) {
+  std::string text;
+  for (const auto& [key, range] : rows)
+    text += "| `" + key + "` | " + range + " |\n";
+  return text;
+}
+
+TEST(ScenarioDocsTest, TheConfigTablesListExactlyTheSchemaKeysAndRanges) {
+  const std::string doc =
+      ReadTextFile(std::filesystem::path(RLNAV_SOURCE_DIR) / "docs/scenarios.md");
+  const std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>>
+      tables = {{"(`NavigationConfig`", SchemaRows<NavigationConfig>()},
+                {"(`LeaderConfig`", SchemaRows<LeaderConfig>()},
+                {"(`FollowerConfig`", SchemaRows<FollowerConfig>()},
+                {"(`FollowerLeader`", SchemaRows<FollowerLeader>()},
+                {"(`FollowerPart`", SchemaRows<FollowerPart>()},
+                {"(`FormationConfig`", SchemaRows<FormationConfig>()}};
+  for (const auto& [heading, schema] : tables) {
+    SCOPED_TRACE(heading);
+    EXPECT_EQ(Table(DocRows(doc, heading)), Table(schema));
   }
 }
 

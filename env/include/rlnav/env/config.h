@@ -32,19 +32,25 @@ struct WorkspaceConfig {
   Eigen::Vector2d half_extent{10.0, 10.0};  ///< m, terminal bounds at |x| >= hx, |y| >= hy
 };
 
-/// One unicycle robot (SPEC §2, Table 4.2).
-struct RobotConfig {
+/// A robot's body and motors (SPEC §2, Table 4.2): what a robot is, apart from its name and where
+/// it starts. A follower env's config holds its followers as bodies, since the env names and
+/// places them.
+struct RobotBody {
+  double mass = 1.0;         ///< kg
+  double inertia = 0.005;    ///< kg m^2, I_zz
+  double radius = 0.10;      ///< m, collision disc
+  double force_max = 1.0;    ///< N, force at a_F = 1
+  double torque_max = 0.02;  ///< N m, torque at a_T = 1
+  double v_max = 0.0;        ///< m/s, |v| limit after every substep; 0 disables
+  double omega_max = 0.0;    ///< rad/s, |omega| limit after every substep; 0 disables
+  double v0 = 0.0;           ///< m/s, initial signed speed along the heading
+  double omega0 = 0.0;       ///< rad/s, initial yaw rate
+};
+
+/// One unicycle robot of a world: a named body at its start pose.
+struct RobotConfig : RobotBody {
   std::string name = "robot";  ///< unique within a world
-  Pose2 pose;                  ///< start pose; v = omega = 0 at start unless set below
-  double mass = 1.0;           ///< kg
-  double inertia = 0.005;      ///< kg m^2, I_zz
-  double radius = 0.10;        ///< m, collision disc
-  double force_max = 1.0;      ///< N, force at a_F = 1
-  double torque_max = 0.02;    ///< N m, torque at a_T = 1
-  double v_max = 0.0;          ///< m/s, |v| limit after every substep; 0 disables
-  double omega_max = 0.0;      ///< rad/s, |omega| limit after every substep; 0 disables
-  double v0 = 0.0;             ///< m/s, initial signed speed along the heading
-  double omega0 = 0.0;         ///< rad/s, initial yaw rate
+  Pose2 pose;                  ///< start pose; v = omega = 0 at start unless v0, omega0 are set
 };
 
 /// Obstacle outline (SPEC §3).

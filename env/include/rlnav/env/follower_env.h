@@ -4,7 +4,10 @@
 
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <optional>
+#include <string>
+#include <string_view>
 
 #include "rlnav/env/gym.h"
 #include "rlnav/env/leader_env.h"
@@ -37,21 +40,126 @@ struct FollowerReward {
   double orientation = -2.0;     ///< r_o = orientation (1 - cos(theta_rel)) (Eq. 4.27)
   double velocity = -0.1;        ///< r_v = velocity v_F^2 (Eq. 4.28)
   double angular = -0.1;         ///< r_w = angular w_F^2 (Eq. 4.29)
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("joint_success", &joint_success, Range::Finite());
+    a->Visit("leader_tolerance", &leader_tolerance, Range::Positive());
+    a->Visit("slot_tolerance", &slot_tolerance, Range::Positive());
+    a->Visit("boundary", &boundary, Range::Finite());
+    a->Visit("relative_bound", &relative_bound, Range::Positive());
+    a->Visit("collision", &collision, Range::Finite());
+    a->Visit("collision_distance", &collision_distance, Range::NonNegative());
+    a->Visit("velocity_match_v", &velocity_match_v, Range::Finite());
+    a->Visit("velocity_match_omega", &velocity_match_omega, Range::Finite());
+    a->Visit("progress", &progress, Range::Finite());
+    a->Visit("distance", &distance, Range::Finite());
+    a->Visit("lateral", &lateral, Range::Finite());
+    a->Visit("in_zone", &in_zone, Range::Finite());
+    a->Visit("aligned", &aligned, Range::Finite());
+    a->Visit("aligned_y", &aligned_y, Range::NonNegative());
+    a->Visit("proximity", &proximity, Range::Finite());
+    a->Visit("proximity_sigma", &proximity_sigma, Range::Positive());
+    a->Visit("proximity_range", &proximity_range, Range::NonNegative());
+    a->Visit("orientation", &orientation, Range::Finite());
+    a->Visit("velocity", &velocity, Range::Finite());
+    a->Visit("angular", &angular, Range::Finite());
+  }
 };
 
-/// Configuration of `follower`.
-struct FollowerConfig {
-  /// The leader's world, start distribution, jitter and failure thresholds (its reward is not
-  /// used). The follower robot is added to this world as a second robot.
-  LeaderConfig leader;
-  /// The follower's body (pose drawn at reset), speed-limited as every robot here (SPEC §2).
-  RobotConfig follower = SpeedLimitedRobot("follower");
-  Eigen::Vector2d slot{-1.0, 0.0};  ///< m, goal in the leader frame (Eq. 3.13: d_ref)
-  int max_steps = 600;              ///< Table 4.8
-  double spawn_radius = 2.0;        ///< m, follower start uniform within this of its slot
+/// When the leader of `follower` and `formation` has failed (the episode is truncated with reason
+/// `leader_failed`): at the clearance at which the `leader` env ends on collision. Its key sits
+/// under `reward`, as in a leader config.
+struct LeaderFailure {
+  double collision_distance = 0.10;  ///< m, the leader failed when its d_min <= this
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    // The rest of a leader's reward is not paid here; files written before Dec 2026 list it.
+    constexpr std::string_view kWhy = "the follower and formation envs pay no leader reward";
+    const LeaderReward d;
+    a->Retired("park", d.park, kWhy);
+    a->Retired("near_goal", d.near_goal, kWhy);
+    a->Retired("goal_tolerance", d.goal_tolerance, kWhy);
+    a->Retired("park_v", d.park_v, kWhy);
+    a->Retired("park_omega", d.park_omega, kWhy);
+    a->Retired("collision", d.collision, kWhy);
+    a->Visit("collision_distance", &collision_distance, Range::NonNegative());
+    a->Retired("progress", d.progress, kWhy);
+    a->Retired("distance", d.distance, kWhy);
+    a->Retired("velocity", d.velocity, kWhy);
+    a->Retired("angular", d.angular, kWhy);
+    a->Retired("effort", d.effort, kWhy);
+    a->Retired("proximity", d.proximity, kWhy);
+    a->Retired("proximity_sigma", d.proximity_sigma, kWhy);
+    a->Retired("proximity_range", d.proximity_range, kWhy);
+    a->Retired("step", d.step, kWhy);
+  }
+};
+
+/// The leader as `follower` and `formation` drive it: its scene (the world the followers are
+/// added to) and when it has failed. It has no reward and no step limit of its own.
+struct FollowerLeader : LeaderScene {
+  LeaderFailure reward;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeWorld(a);
+    a->Retired("max_steps", LeaderConfig{}.max_steps, "the follower's own max_steps applies");
+    SerializeStarts(a);
+    a->VisitPart("reward", &reward);
+  }
+};
+
+/// What `follower` and `formation` share: the leader, the followers' body, how a follower is
+/// spawned near its slot, and the follower reward.
+struct FollowerPart {
+  FollowerLeader leader;
+  /// The body of every follower (placed at reset), speed-limited as every robot here (SPEC §2).
+  RobotBody follower = SpeedLimitedRobot("follower");
+  double spawn_radius = 2.0;  ///< m, follower start uniform within this of its slot
   double spawn_heading_spread = 0.785398163397448;  ///< rad, heading = leader's +- this (pi/4)
   double spawn_min_clearance = 0.5;  ///< m, from obstacles and the other robot's edge
   FollowerReward reward;
+
+  /// `formation`'s `follower` map.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeRobots(a, nullptr);
+    SerializeSpawn(a);
+  }
+  /// The leader and the follower body; `name`: the follower's name, if the config has one.
+  template <class Archive>
+  void SerializeRobots(Archive* a, std::string* name) {
+    a->VisitPart("leader", &leader);
+    a->VisitBody("follower", &follower, name);
+  }
+  /// The spawn keys and the reward.
+  template <class Archive>
+  void SerializeSpawn(Archive* a) {
+    a->Visit("spawn_radius", &spawn_radius,
+             Range::Closed(0.0, leader.world.workspace.half_extent.minCoeff(),
+                           "the smaller workspace.half_extent", "the smaller `half_extent`"));
+    a->Visit("spawn_heading_spread", &spawn_heading_spread,
+             Range::Closed(0.0, std::numbers::pi, "pi", "π"));
+    a->Visit("spawn_min_clearance", &spawn_min_clearance, Range::NonNegative());
+    a->VisitPart("reward", &reward);
+  }
+};
+
+/// Configuration of `follower`: one follower holding `slot` behind the leader.
+struct FollowerConfig : FollowerPart {
+  std::string follower_name = "follower";  ///< the follower robot's name (`follower.name`)
+  Eigen::Vector2d slot{-1.0, 0.0};         ///< m, goal in the leader frame (Eq. 3.13: d_ref)
+  int max_steps = 600;                     ///< Table 4.8
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeRobots(a, &follower_name);
+    a->Visit("slot", &slot, Range::Finite());
+    a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));
+    SerializeSpawn(a);
+  }
 };
 
 /// Local tracking error of a follower (Eq. 3.13-3.16).

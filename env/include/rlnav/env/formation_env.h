@@ -2,7 +2,9 @@
 // frame (Section 5.4's triangle), with a parallel multi-agent API.
 #pragma once
 
+#include <array>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -18,11 +20,16 @@ enum class FormationSpawn {
   kThesis,
 };
 
+/// The spelling of FormationSpawn in files.
+inline constexpr std::array<Choice<FormationSpawn>, 2> kFormationSpawnNames{{
+    {FormationSpawn::kNearSlots, "near_slots"},
+    {FormationSpawn::kThesis, "thesis"},
+}};
+
 /// Configuration of `formation`.
 struct FormationConfig {
-  /// Leader world, follower body, rewards, spawn radius and thresholds, as for `follower`
-  /// (its `slot` is ignored: `slots` below holds one per follower).
-  FollowerConfig follower;
+  /// Leader, follower body, rewards, spawn radius and thresholds, shared with `follower`.
+  FollowerPart follower;
   /// m, one slot per follower in the leader frame; default: the triangle of Section 5.4.
   std::vector<Eigen::Vector2d> slots{{-1.0, 0.75}, {-1.0, -0.75}};
   FormationSpawn spawn = FormationSpawn::kNearSlots;
@@ -37,7 +44,21 @@ struct FormationConfig {
   /// `follower`) or only counts as its failure while it keeps acting (false, Section 5.4's
   /// deployment, where both followers go on tracking after a collision). Paid once either way.
   bool stop_on_failure = false;
-  int max_steps = 600;
+  int max_steps = 600;  ///< truncation of every follower's episode
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->VisitPart("follower", &follower);
+    a->Visit("slots", &slots, Range::Finite());
+    a->Rule("slots", !slots.empty(), "at least one slot", static_cast<double>(slots.size()));
+    a->VisitChoice("spawn", &spawn, kFormationSpawnNames);
+    a->Visit("thesis_spawn_behind", &thesis_spawn_behind, Range::NonNegative());
+    a->Visit("thesis_spawn_spacing", &thesis_spawn_spacing, Range::NonNegative());
+    a->Visit("thesis_spawn_heading_spread", &thesis_spawn_heading_spread,
+             Range::Closed(0.0, std::numbers::pi, "pi", "π"));
+    a->Visit("stop_on_failure", &stop_on_failure);
+    a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));
+  }
 };
 
 /// Per-agent results of one Reset.

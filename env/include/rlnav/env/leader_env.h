@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rlnav/env/gym.h"
+#include "rlnav/env/schema.h"
 #include "rlnav/env/world.h"
 
 namespace rlnav {
@@ -38,22 +39,80 @@ struct LeaderReward {
   double proximity_sigma = 0.5;      ///< m
   double proximity_range = 1.5;      ///< m, r_prox = 0 beyond
   double step = -0.5;                ///< r_step every step (Eq. 4.17)
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("park", &park, Range::Finite());
+    a->Visit("near_goal", &near_goal, Range::Finite());
+    a->Visit("goal_tolerance", &goal_tolerance, Range::Positive());
+    a->Visit("park_v", &park_v, Range::Positive());
+    a->Visit("park_omega", &park_omega, Range::Positive());
+    a->Visit("collision", &collision, Range::Finite());
+    a->Visit("collision_distance", &collision_distance, Range::NonNegative());
+    a->Visit("progress", &progress, Range::Finite());
+    a->Visit("distance", &distance, Range::Finite());
+    a->Visit("velocity", &velocity, Range::Finite());
+    a->Visit("angular", &angular, Range::Finite());
+    a->Visit("effort", &effort, Range::Finite());
+    a->Visit("proximity", &proximity, Range::Finite());
+    a->Visit("proximity_sigma", &proximity_sigma, Range::Positive());
+    a->Visit("proximity_range", &proximity_range, Range::NonNegative());
+    a->Visit("step", &step, Range::Finite());
+  }
 };
 
-/// Configuration of `leader`.
-struct LeaderConfig {
+/// Where a leader drives: its world (one robot, the leader), its start distribution and the
+/// per-episode obstacle jitter. The `leader` env's config, and the leader's part of `follower` and
+/// `formation`.
+struct LeaderScene {
   /// One robot, Table 4.7 obstacles, workspace +-10 m. The robot's pose is drawn at every reset.
   WorldConfig world = DefaultWorld();
-  int max_steps = 300;                   ///< truncation (Table 4.6)
   double start_radius = 9.0;             ///< m, bound - 1 m (Section 4.2.2)
   double start_min_goal_distance = 1.0;  ///< m
   double start_min_clearance = 0.5;      ///< m, starts with d_min below this are redrawn
   /// m, every obstacle's start centre is shifted by U(-jitter, jitter) on each axis per episode
   /// (SPEC §3; 0 keeps the layout fixed).
   double obstacle_jitter = 1.0;
-  LeaderReward reward;
 
   static WorldConfig DefaultWorld();
+
+  /// The world's keys (a file lists them first).
+  template <class Archive>
+  void SerializeWorld(Archive* a) {
+    a->Visit("world", &world);
+    a->Rule("world.robots", world.robots.size() == 1, "exactly 1 robot (the leader)",
+            static_cast<double>(world.robots.size()));
+  }
+  /// The start and jitter keys.
+  template <class Archive>
+  void SerializeStarts(Archive* a) {
+    const double bound = world.workspace.half_extent.minCoeff();
+    a->Visit(
+        "start_radius", &start_radius,
+        Range::Open(0.0, bound, "the smaller workspace.half_extent: starts are drawn in this disc",
+                    "the smaller `half_extent`"));
+    a->Visit("start_min_goal_distance", &start_min_goal_distance, Range::NonNegative());
+    a->Rule("start_radius", start_radius > start_min_goal_distance, "> start_min_goal_distance",
+            start_radius);
+    a->Visit("start_min_clearance", &start_min_clearance, Range::NonNegative());
+    a->Visit("obstacle_jitter", &obstacle_jitter,
+             Range::Closed(0.0, bound, "the smaller workspace.half_extent",
+                           "the smaller `half_extent`"));
+  }
+};
+
+/// Configuration of `leader`: the scene, the step limit and the reward.
+struct LeaderConfig : LeaderScene {
+  int max_steps = 300;  ///< truncation (Table 4.6)
+  LeaderReward reward;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeWorld(a);
+    a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));
+    SerializeStarts(a);
+    a->VisitPart("reward", &reward);
+  }
 };
 
 /// Observation Eq. 3.6: [X, Y, v, w, cos(theta), sin(theta), z], z = encoder(edge matrix).

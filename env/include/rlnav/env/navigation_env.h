@@ -6,6 +6,7 @@
 #include <random>
 
 #include "rlnav/env/gym.h"
+#include "rlnav/env/schema.h"
 #include "rlnav/env/world.h"
 
 namespace rlnav {
@@ -19,6 +20,17 @@ struct NavigationReward {
   double distance = -0.1;       ///< r_d = distance d_t (Eq. 4.4)
   double velocity = -1.0;       ///< r_v = velocity v^2 exp(-0.5 d^2) (Eq. 4.5)
   double angular = -0.1;        ///< r_w = angular w^2 (Eq. 4.6)
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("success", &success, Range::Finite());
+    a->Visit("goal_tolerance", &goal_tolerance, Range::Positive());
+    a->Visit("boundary", &boundary, Range::Finite());
+    a->Visit("progress", &progress, Range::Finite());
+    a->Visit("distance", &distance, Range::Finite());
+    a->Visit("velocity", &velocity, Range::Finite());
+    a->Visit("angular", &angular, Range::Finite());
+  }
 };
 
 /// Configuration of `navigation`.
@@ -32,6 +44,22 @@ struct NavigationConfig {
   NavigationReward reward;
 
   static WorldConfig DefaultWorld();
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("world", &world);
+    a->Rule("world.robots", world.robots.size() == 1, "exactly 1 robot",
+            static_cast<double>(world.robots.size()));
+    a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));
+    a->Visit("start_radius", &start_radius,
+             Range::Open(0.0, world.workspace.half_extent.minCoeff(),
+                         "the smaller workspace.half_extent: starts are drawn in this disc",
+                         "the smaller `half_extent`"));
+    a->Visit("start_min_goal_distance", &start_min_goal_distance, Range::NonNegative());
+    a->Rule("start_radius", start_radius > start_min_goal_distance, "> start_min_goal_distance",
+            start_radius);
+    a->VisitPart("reward", &reward);
+  }
 };
 
 /// Observation Eq. 3.5: [X, Y, v, w, cos(theta), sin(theta)]; action [a_F, a_T] in [-1, 1]^2.

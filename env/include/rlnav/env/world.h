@@ -75,6 +75,10 @@ class World {
   /// Smallest centre distance between robot `i` and any other robot (m); +infinity if alone.
   double NearestRobotDistance(int i) const;
 
+  /// Worlds constructed in this process so far (each builds a Bullet dynamics world). A
+  /// diagnostic: the tests use it to check that building a scenario builds one world.
+  static long constructed_count();
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -6,11 +6,15 @@
 // unknown keys, wrong types, missing required keys and out-of-range values are InputErrors
 // "file:line:column: key.path: expected ..., got ...".
 //
-// The named builders turn a scenario into envs, so that the tests, benchmarks, examples and the
-// `rlnav` command line share one description of each experiment:
+// The env config's keys, ranges and order are its struct's schema (its Serialize,
+// rlnav/env/schema.h): the loader, the emitter and docs/scenarios.md's key tables follow it.
+//
+// Build turns a scenario into its env, encoder and leader policy, once (each model file read
+// once, one physics world), so that the tests, benchmarks, examples and the `rlnav` command line
+// share one description of each experiment:
 //
 //   const Scenario s = LoadScenarioByName("leader_deploy");  // scenarios/leader_deploy.yaml
-//   std::unique_ptr<Env> env = MakeEnv(s);
+//   BuiltScenario built = Build(s);                          // built.env: the LeaderEnv
 #pragma once
 
 #include <cstdint>
@@ -19,6 +23,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,6 +36,7 @@
 #include "rlnav/env/gym.h"
 #include "rlnav/env/leader_env.h"
 #include "rlnav/env/navigation_env.h"
+#include "rlnav/env/schema.h"
 
 namespace rlnav {
 
@@ -40,11 +46,14 @@ enum class EnvKind { kNavigation, kLeader, kFollower, kFormation };
 /// "navigation", "leader", "follower", "formation".
 std::string_view ToString(EnvKind kind);
 
-/// The most obstacles a scenario world may hold. The edge sensor measures every obstacle with FCL
-/// at every step and sorts them, so a step costs O(n log n) in the obstacle count; 100 keeps a
-/// step of the densest world below a millisecond while leaving room for ten times the thesis's
-/// densest layout.
-inline constexpr int kMaxScenarioObstacles = 100;
+/// The most obstacles a scenario world may hold: the envs' own limit (rlnav/env/schema.h).
+inline constexpr int kMaxScenarioObstacles = kMaxWorldObstacles;
+
+/// The config of the env a scenario builds; the alternative is the env kind (EnvKind's order).
+using EnvConfig = std::variant<NavigationConfig, LeaderConfig, FollowerConfig, FormationConfig>;
+
+/// The default config of `kind` (the struct defaults: the thesis values).
+EnvConfig DefaultEnvConfig(EnvKind kind);
 
 /// The ObservationEncoder the leader, follower and formation envs map the edge matrix with.
 struct EncoderSpec {
@@ -94,9 +103,6 @@ struct TrainingSpec {
 
 /// The most episodes `evaluation.episodes` (and `rlnav run|eval --episodes`) may ask for.
 inline constexpr int kMaxEvaluationEpisodes = 10000;
-/// The longest episode a scenario's `max_steps` may set: 10,000 s at the 10 Hz control rate (the
-/// recorder reserves this many steps up front; the thesis's longest is 600).
-inline constexpr int kMaxEpisodeSteps = 100000;
 /// The largest `training.replay_capacity` (the thesis's is 10^6; the buffer grows to it).
 inline constexpr long kMaxReplayCapacity = 100'000'000;
 /// The widest hidden layer `agent.<algo>.hidden` may ask for (the thesis's is 128 or 256).
@@ -115,15 +121,14 @@ struct EvaluationSpec {
   std::uint64_t SeedOf(int episode) const;
 };
 
-/// One experiment. Only the config of `kind` is used (and emitted); the others keep defaults.
+/// Where the keys of a loaded scenario are in its files (opaque; see Scenario::source).
+struct ScenarioSource;
+
+/// One experiment.
 struct Scenario {
-  std::string name;         ///< defaults to the file's stem
-  std::string description;  ///< free text, may be empty
-  EnvKind kind = EnvKind::kNavigation;
-  NavigationConfig navigation;
-  LeaderConfig leader;
-  FollowerConfig follower;
-  FormationConfig formation;
+  std::string name;                ///< defaults to the file's stem
+  std::string description;         ///< free text, may be empty
+  EnvConfig config;                ///< the env's config; its alternative is the env kind
   EncoderSpec encoder;             ///< leader, follower, formation
   LeaderPolicySpec leader_policy;  ///< follower, formation
   AgentSpec agent;
@@ -131,16 +136,21 @@ struct Scenario {
   EvaluationSpec evaluation;
   /// The file it was loaded from (empty if built in code or parsed from text); informative only.
   std::filesystem::path file;
+  /// Set by the loader: the documents of its `base:` chain, so that Build reports an error at the
+  /// line of the key that holds the value. Null for a scenario made in code.
+  std::shared_ptr<const ScenarioSource> source;
 
-  /// The world of the active config (for follower and formation: the leader's world, to which
-  /// the envs add the follower robots).
+  EnvKind kind() const { return static_cast<EnvKind>(config.index()); }
+  /// The world of the config (for follower and formation: the leader's world, to which the envs
+  /// add the follower robots).
   const WorldConfig& world() const;
 };
 
 /// Throws std::invalid_argument "<key path>: <detail>" (the path as in the file, e.g.
-/// "config.world.obstacles[2].radius: expected a finite value > 0, got -1") if `scenario` cannot
-/// build its env. The env's own checks are used: the config is validated by rlnav::Validate and by
-/// constructing the env.
+/// "config.world.obstacles[2].radius: expected a finite value > 0, got -1") if a value is out of
+/// its range: the env config against its schema (the ranges the env constructor checks), the
+/// agent, training and evaluation settings. Reads no file and builds nothing; what only building
+/// shows (a model file that does not load or fit, an encoder of the wrong size) Build reports.
 void Validate(const Scenario& scenario);
 
 /// Throws std::invalid_argument "expected a finite pose inside the workspace (|x| < 2.5, |y| <
@@ -229,20 +239,25 @@ Scenario BuiltinScenario(std::string_view name);
 /// as a built-in name: what `rlnav check SCENARIO` accepts.
 Scenario LoadScenarioByName(std::string_view path_or_name);
 
-// --- builders ---
+// --- building ---
 
-/// The scenario's encoder (for navigation, which observes no obstacles, still the one the section
-/// describes). Throws std::invalid_argument as Validate.
-std::shared_ptr<const ObservationEncoder> MakeEncoder(const Scenario& scenario);
+/// What a scenario builds: the env with the encoder it observes through and the factory of its
+/// leader policy (the same objects the env holds).
+struct BuiltScenario {
+  /// leader, follower, formation: the encoder the env observes obstacles through; null for
+  /// navigation
+  std::shared_ptr<const ObservationEncoder> encoder;
+  /// follower, formation: makes the leader policy (each env copy gets its own instance; a model
+  /// file is read once and copied); empty otherwise
+  PolicyFactory leader_policy;
+  std::unique_ptr<Env> env;  ///< navigation, leader, follower; null for formation
+  std::unique_ptr<FormationEnv> formation_env;  ///< formation; null otherwise
+};
 
-/// A factory of the scenario's leader policy.
-PolicyFactory MakeLeaderPolicy(const Scenario& scenario);
-
-/// The env of a single-agent scenario (navigation, leader, follower). Throws std::invalid_argument
-/// for a formation scenario (use MakeFormationEnv) and as Validate.
-std::unique_ptr<Env> MakeEnv(const Scenario& scenario);
-
-/// The env of a formation scenario. Throws std::invalid_argument for any other kind.
-std::unique_ptr<FormationEnv> MakeFormationEnv(const Scenario& scenario);
+/// Validates `scenario` by building it, once: Validate, then the encoder (its model file read
+/// once), the leader policy (its file read once), and the env (one World). Throws
+/// std::invalid_argument "<key path>: <detail>", an InputError at the key's file and line when the
+/// scenario was loaded from a file.
+BuiltScenario Build(const Scenario& scenario);
 
 }  // namespace rlnav

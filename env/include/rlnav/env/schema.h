@@ -1,0 +1,183 @@
+// The field lists of the env config structs (their schema), after Drake's
+// `template <class Archive> void Serialize(Archive* a)`: each config struct names its fields, in
+// the order a file lists them, with their valid ranges, next to its definition. Every user of a
+// config walks that one list with its own archive: the env constructors check the ranges
+// (ValidateConfig below), the scenario loader reads YAML and reports at the key's line, the emitter
+// writes every key, and a test holds docs/scenarios.md's key tables to it.
+//
+// An archive has these members (T: a struct with Serialize, E: an enum):
+//
+//   Visit(key, double*, const Range&)            a number in a range
+//   Visit(key, int*, const IntRange&)            an integer in a range
+//   Visit(key, bool*)
+//   Visit(key, Eigen::Vector2d*, const Range&)   [x, y], each in the range
+//   Visit(key, std::vector<Eigen::Vector2d>*, const Range&)
+//   Visit(key, WorldConfig*)                     a world (its own binding, docs/world_yaml.md)
+//   VisitBody(key, RobotBody*, std::string* name)  a robot body; name null: the env names it
+//   VisitChoice(key, E*, const std::array<Choice<E>, N>&)
+//   VisitPart(key, T*)                           a nested map
+//   Rule(key, bool holds, std::string_view expected, double got)   a rule across fields
+//   Retired(key, double value, std::string_view why)
+//
+// A retired key had no effect and older files (EmitScenario before Dec 2026) still hold it with
+// `value`: it is accepted with exactly that value and refused with any other (it would be silently
+// ignored), and it is never written.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rlnav/env/config.h"
+
+namespace rlnav {
+
+/// The longest episode an env's `max_steps` may set: 10,000 s at the 10 Hz control rate (a
+/// recorder reserves this many steps up front; the thesis's longest is 600).
+inline constexpr int kMaxEpisodeSteps = 100000;
+
+/// The most obstacles an env's world may hold. The edge sensor measures every obstacle with FCL at
+/// every step and sorts them, so a step costs O(n log n) in the obstacle count; 100 keeps a step of
+/// the densest world below a millisecond while leaving room for ten times the thesis's densest
+/// layout.
+inline constexpr int kMaxWorldObstacles = 100;
+
+/// The valid values of a floating-point field. NaN is never valid; +-inf only if a bound allows it.
+struct Range {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  double low = -std::numeric_limits<double>::infinity();
+  double high = std::numeric_limits<double>::infinity();
+  bool low_open = true;   ///< low < value (else low <= value)
+  bool high_open = true;  ///< value < high (else value <= high)
+  bool finite = true;     ///< +-inf refused even where the bounds would allow it
+  /// Appended in parentheses to the message, e.g. "the smaller workspace.half_extent".
+  std::string why;
+  /// The upper bound as docs/scenarios.md names it when it depends on other fields ("the smaller
+  /// half extent"); empty: the number.
+  std::string high_name;
+
+  static Range Finite() { return Closed(-kInf, kInf); }
+  /// finite > 0
+  static Range Positive() { return Closed(0.0, kInf).OpenAtLow(); }
+  /// finite >= 0
+  static Range NonNegative() { return Closed(0.0, kInf); }
+  /// low <= value <= high
+  static Range Closed(double low, double high, std::string why = {}, std::string high_name = {}) {
+    return {low, high, false, false, true, std::move(why), std::move(high_name)};
+  }
+  /// low < value <= high
+  static Range LeftOpen(double low, double high) { return {low, high, true, false, true, {}, {}}; }
+  /// low < value < high
+  static Range Open(double low, double high, std::string why = {}, std::string high_name = {}) {
+    return {low, high, true, true, true, std::move(why), std::move(high_name)};
+  }
+
+  Range OpenAtLow() const {
+    Range r = *this;
+    r.low_open = true;
+    return r;
+  }
+
+  bool Contains(double v) const {
+    if (std::isnan(v) || (finite && !std::isfinite(v))) return false;
+    return (low_open ? v > low : v >= low) && (high_open ? v < high : v <= high);
+  }
+  /// What the message says is expected: "a finite value > 0", "0 <= value <= 10 (why)".
+  std::string Expected() const;
+  /// The range as docs/scenarios.md writes it: "finite > 0", "0 < value ≤ 1".
+  std::string Doc() const;
+};
+
+/// The valid values of an integer field: low <= value <= high.
+struct IntRange {
+  long low = std::numeric_limits<long>::min();
+  long high = std::numeric_limits<long>::max();
+
+  static IntRange AtLeast(long low) { return {low, std::numeric_limits<long>::max()}; }
+  static IntRange Between(long low, long high) { return {low, high}; }
+  bool Contains(long v) const { return v >= low && v <= high; }
+  /// ">= 1" or "<= 100000", whichever bound `v` breaks.
+  std::string Expected(long v) const;
+  /// "≥ 1", "1 … 100000".
+  std::string Doc() const;
+};
+
+/// One enumerator of a VisitChoice field and its spelling in files.
+template <class E>
+struct Choice {
+  E value;
+  std::string_view name;
+};
+
+namespace internal {
+
+/// %.10g, as every range message prints numbers.
+std::string FormatRangeNumber(double value);
+
+/// The checking archive: throws std::invalid_argument "<prefix><key>: expected ..., got ..." at
+/// the first field out of range. Reads nothing and writes nothing.
+class CheckArchive {
+ public:
+  explicit CheckArchive(std::string prefix = {}) : prefix_(std::move(prefix)) {}
+
+  void Visit(std::string_view key, double* v, const Range& r) const {
+    if (!r.Contains(*v)) Fail(key, r.Expected(), FormatRangeNumber(*v));
+  }
+  void Visit(std::string_view key, int* v, const IntRange& r) const {
+    if (!r.Contains(*v)) Fail(key, r.Expected(*v), std::to_string(*v));
+  }
+  void Visit(std::string_view, bool*) const {}
+  void Visit(std::string_view key, Eigen::Vector2d* v, const Range& r) const {
+    for (int i = 0; i < 2; ++i) {
+      const std::string index = std::string(key) + "[" + std::to_string(i) + "]";
+      Visit(index, &(*v)[i], r);
+    }
+  }
+  void Visit(std::string_view key, std::vector<Eigen::Vector2d>* list, const Range& r) const {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      Visit(std::string(key) + "[" + std::to_string(i) + "]", &(*list)[i], r);
+    }
+  }
+  /// At most kMaxWorldObstacles obstacles, then rlnav::Validate(WorldConfig).
+  void Visit(std::string_view key, WorldConfig* world) const;
+  /// The body as the only robot of a world (rlnav::Validate); a given name must be non-empty.
+  void VisitBody(std::string_view key, RobotBody* body, std::string* name) const;
+  template <class E, std::size_t N>
+  void VisitChoice(std::string_view, E*, const std::array<Choice<E>, N>&) const {}
+  template <class T>
+  void VisitPart(std::string_view key, T* part) const {
+    CheckArchive nested(prefix_ + std::string(key) + ".");
+    part->Serialize(&nested);
+  }
+  void Rule(std::string_view key, bool holds, std::string_view expected, double got) const {
+    if (!holds) Fail(key, std::string(expected), FormatRangeNumber(got));
+  }
+  void Retired(std::string_view, double, std::string_view) const {}
+
+ private:
+  [[noreturn]] void Fail(std::string_view key, const std::string& expected,
+                         const std::string& got) const;
+  std::string prefix_;
+};
+
+}  // namespace internal
+
+/// Checks every field of `config` against its schema. Throws std::invalid_argument
+/// "<prefix><field path>: expected ..., got ..." (e.g. "reward.goal_tolerance: expected a finite
+/// value > 0, got -0.1") at the first field out of range or rule broken.
+template <class Config>
+void ValidateConfig(const Config& config, std::string prefix = {}) {
+  internal::CheckArchive archive(std::move(prefix));
+  // The checking archive only reads; Serialize takes pointers because the other archives write.
+  const_cast<Config&>(config).Serialize(&archive);
+}
+
+}  // namespace rlnav

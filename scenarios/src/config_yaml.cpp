@@ -1,0 +1,87 @@
+#include "config_yaml.h"
+
+#include <string>
+
+namespace rlnav::internal {
+
+void YamlReadArchive::Visit(std::string_view key, std::vector<Eigen::Vector2d>* list,
+                            const Range&) {
+  std::optional<YamlNode> node = node_.Find(key);
+  if (!node) return;
+  list->clear();
+  node->ForEachListItem(
+      [list](const YamlNode& item, std::size_t) { list->push_back(item.As<Eigen::Vector2d>()); });
+}
+
+void YamlReadArchive::Visit(std::string_view key, WorldConfig* world) {
+  if (std::optional<YamlNode> node = node_.Find(key)) ReadWorldInto(*node, world);
+}
+
+void YamlReadArchive::VisitBody(std::string_view key, RobotBody* body, std::string* name) {
+  std::optional<YamlNode> node = node_.Find(key);
+  if (!node) return;
+  // The robot keys onto a robot made of the body; its name and pose are then taken apart.
+  constexpr std::string_view kFormerName = "follower";  // what older files wrote
+  RobotConfig robot;
+  static_cast<RobotBody&>(robot) = *body;
+  robot.name = name != nullptr ? *name : std::string(kFormerName);
+  ReadRobotInto(*node, /*require_name_and_pose=*/false, &robot);
+  *body = robot;
+  if (name != nullptr) {
+    *name = robot.name;
+  } else if (robot.name != kFormerName) {
+    node->Require("name").Fail(
+        "key has no effect in this env (the env names its followers follower_1, follower_2, "
+        "...); expected it left out or 'follower' as older files write it, got '" +
+        robot.name + "'");
+  }
+  if (robot.pose.x != 0.0 || robot.pose.y != 0.0 || robot.pose.theta != 0.0) {
+    node->Require("pose").Fail(
+        "key has no effect in this env (the env places the follower at every reset); expected it "
+        "left out or [0, 0, 0] as older files write it");
+  }
+}
+
+void YamlReadArchive::Retired(std::string_view key, double value, std::string_view why) {
+  std::optional<YamlNode> node = node_.Find(key);
+  if (!node) return;
+  const double got = node->As<double>();
+  if (got == value) return;
+  node->Fail("key has no effect in this env (" + std::string(why) + "); expected it left out or " +
+             FormatNumber(value) + " as older files write it, got " + FormatNumber(got));
+}
+
+void YamlEmitArchive::Visit(std::string_view key, std::vector<Eigen::Vector2d>* list,
+                            const Range&) {
+  Key(key);
+  out_ << YAML::Flow << YAML::BeginSeq;
+  for (const Eigen::Vector2d& v : *list)
+    EmitVector(v);
+  out_ << YAML::EndSeq;
+}
+
+void YamlEmitArchive::VisitBody(std::string_view key, RobotBody* body, std::string* name) {
+  Key(key);
+  out_ << YAML::BeginMap;
+  // Quoted, so that a name such as "1", "true" or "~" reads back as that string.
+  if (name != nullptr) out_ << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << *name;
+  const std::pair<const char*, double> fields[] = {{"mass", body->mass},
+                                                   {"inertia", body->inertia},
+                                                   {"radius", body->radius},
+                                                   {"force_max", body->force_max},
+                                                   {"torque_max", body->torque_max},
+                                                   {"v_max", body->v_max},
+                                                   {"omega_max", body->omega_max},
+                                                   {"v0", body->v0},
+                                                   {"omega0", body->omega0}};
+  for (const auto& [field, value] : fields)
+    out_ << YAML::Key << field << YAML::Value << FormatNumber(value);
+  out_ << YAML::EndMap;
+}
+
+void YamlEmitArchive::EmitVector(const Eigen::Vector2d& v) {
+  out_ << YAML::Flow << YAML::BeginSeq << FormatNumber(v.x()) << FormatNumber(v.y())
+       << YAML::EndSeq;
+}
+
+}  // namespace rlnav::internal
