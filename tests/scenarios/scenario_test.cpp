@@ -1045,31 +1045,34 @@ std::vector<Perturbation> Perturbations() {
         &LeaderReward::park_v, &LeaderReward::park_omega, &LeaderReward::collision,
         &LeaderReward::collision_distance, &LeaderReward::progress, &LeaderReward::distance,
         &LeaderReward::velocity, &LeaderReward::angular, &LeaderReward::effort,
-        &LeaderReward::proximity, &LeaderReward::proximity_sigma, &LeaderReward::proximity_range,
-        &LeaderReward::step}) {
+        // The shared ProximityReward part, as members of LeaderReward.
+        static_cast<double LeaderReward::*>(&LeaderReward::proximity),
+        static_cast<double LeaderReward::*>(&LeaderReward::proximity_sigma),
+        static_cast<double LeaderReward::*>(&LeaderReward::proximity_range), &LeaderReward::step}) {
     p.push_back({"leader.reward", K::kLeader, [m](Scenario& s) { Lead(s).reward.*m += 0.125; }});
   }
-  for (double FollowerReward::*m : {&FollowerReward::joint_success,
-                                    &FollowerReward::leader_tolerance,
-                                    &FollowerReward::slot_tolerance,
-                                    &FollowerReward::boundary,
-                                    &FollowerReward::relative_bound,
-                                    &FollowerReward::collision,
-                                    &FollowerReward::collision_distance,
-                                    &FollowerReward::velocity_match_v,
-                                    &FollowerReward::velocity_match_omega,
-                                    &FollowerReward::progress,
-                                    &FollowerReward::distance,
-                                    &FollowerReward::lateral,
-                                    &FollowerReward::in_zone,
-                                    &FollowerReward::aligned,
-                                    &FollowerReward::aligned_y,
-                                    &FollowerReward::proximity,
-                                    &FollowerReward::proximity_sigma,
-                                    &FollowerReward::proximity_range,
-                                    &FollowerReward::orientation,
-                                    &FollowerReward::velocity,
-                                    &FollowerReward::angular}) {
+  for (double FollowerReward::*m :
+       {&FollowerReward::joint_success,
+        &FollowerReward::leader_tolerance,
+        &FollowerReward::slot_tolerance,
+        &FollowerReward::boundary,
+        &FollowerReward::relative_bound,
+        &FollowerReward::collision,
+        &FollowerReward::collision_distance,
+        &FollowerReward::velocity_match_v,
+        &FollowerReward::velocity_match_omega,
+        &FollowerReward::progress,
+        &FollowerReward::distance,
+        &FollowerReward::lateral,
+        &FollowerReward::in_zone,
+        &FollowerReward::aligned,
+        &FollowerReward::aligned_y,
+        static_cast<double FollowerReward::*>(&FollowerReward::proximity),
+        static_cast<double FollowerReward::*>(&FollowerReward::proximity_sigma),
+        static_cast<double FollowerReward::*>(&FollowerReward::proximity_range),
+        &FollowerReward::orientation,
+        &FollowerReward::velocity,
+        &FollowerReward::angular}) {
     p.push_back({"follower.reward", K::kFollower, [m](Scenario& s) { Fol(s).reward.*m += 0.125; }});
   }
   return p;

@@ -18,7 +18,7 @@ namespace rlnav {
 using PolicyFactory = std::function<std::unique_ptr<Policy>()>;
 
 /// Reward weights and thresholds of Eq. 4.20-4.29 (thesis values as defaults).
-struct FollowerReward {
+struct FollowerReward : ProximityReward {
   double joint_success = 5000.0;     ///< r_g when leader d <= leader_tolerance, follower d <= tol
   double leader_tolerance = 0.1;     ///< m
   double slot_tolerance = 0.05;      ///< m
@@ -31,15 +31,12 @@ struct FollowerReward {
   double progress = 10.0;  ///< r_p (Eq. 4.23)
   double distance = -1.0;  ///< r_d = distance d_t + lateral y_rel^2 (Eq. 4.24)
   double lateral = -5.0;
-  double in_zone = 2.0;          ///< r_t when d_t <= slot_tolerance (Eq. 4.25)
-  double aligned = 1.0;          ///< r_s when d_t <= slot_tolerance and |y_rel| <= aligned_y
-  double aligned_y = 0.02;       ///< m
-  double proximity = -100.0;     ///< r_prox (Eq. 4.26)
-  double proximity_sigma = 0.5;  ///< m
-  double proximity_range = 1.5;  ///< m
-  double orientation = -2.0;     ///< r_o = orientation (1 - cos(theta_rel)) (Eq. 4.27)
-  double velocity = -0.1;        ///< r_v = velocity v_F^2 (Eq. 4.28)
-  double angular = -0.1;         ///< r_w = angular w_F^2 (Eq. 4.29)
+  double in_zone = 2.0;       ///< r_t when d_t <= slot_tolerance (Eq. 4.25)
+  double aligned = 1.0;       ///< r_s when d_t <= slot_tolerance and |y_rel| <= aligned_y
+  double aligned_y = 0.02;    ///< m
+  double orientation = -2.0;  ///< r_o = orientation (1 - cos(theta_rel)) (Eq. 4.27)
+  double velocity = -0.1;     ///< r_v = velocity v_F^2 (Eq. 4.28)
+  double angular = -0.1;      ///< r_w = angular w_F^2 (Eq. 4.29)
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -58,9 +55,7 @@ struct FollowerReward {
     a->Visit("in_zone", &in_zone, Range::Finite());
     a->Visit("aligned", &aligned, Range::Finite());
     a->Visit("aligned_y", &aligned_y, Range::NonNegative());
-    a->Visit("proximity", &proximity, Range::Finite());
-    a->Visit("proximity_sigma", &proximity_sigma, Range::Positive());
-    a->Visit("proximity_range", &proximity_range, Range::NonNegative());
+    SerializeProximity(a);  // r_prox (Eq. 4.26)
     a->Visit("orientation", &orientation, Range::Finite());
     a->Visit("velocity", &velocity, Range::Finite());
     a->Visit("angular", &angular, Range::Finite());

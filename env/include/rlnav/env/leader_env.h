@@ -21,8 +21,23 @@ std::vector<ObstacleConfig> Table47Obstacles();
 /// 4.0 rad/s, clamped after every substep.
 RobotConfig SpeedLimitedRobot(const std::string& name);
 
+/// The Gaussian obstacle repulsion r_prox = proximity exp(-d_min^2 / 2 sigma^2) for d_min <=
+/// proximity_range (Eq. 4.16, 4.26): the reward part `leader` and `follower` share.
+struct ProximityReward {
+  double proximity = -100.0;     ///< gain (negative: a penalty)
+  double proximity_sigma = 0.5;  ///< m
+  double proximity_range = 1.5;  ///< m, r_prox = 0 beyond
+
+  template <class Archive>
+  void SerializeProximity(Archive* a) {
+    a->Visit("proximity", &proximity, Range::Finite());
+    a->Visit("proximity_sigma", &proximity_sigma, Range::Positive());
+    a->Visit("proximity_range", &proximity_range, Range::NonNegative());
+  }
+};
+
 /// Reward weights and thresholds of Eq. 4.9-4.17 (thesis values as defaults).
-struct LeaderReward {
+struct LeaderReward : ProximityReward {
   double park = 2000.0;              ///< r_s when parked: d <= tol, |v| < park_v, |w| < park_omega
   double near_goal = 2.0;            ///< r_s when d <= tol without the velocity condition
   double goal_tolerance = 0.1;       ///< m
@@ -35,9 +50,6 @@ struct LeaderReward {
   double velocity = -1.0;            ///< r_v = velocity v^2 exp(-0.5 d^2) (Eq. 4.13)
   double angular = -0.1;             ///< r_w = angular w^2 (Eq. 4.14)
   double effort = -0.1;              ///< r_e = effort (a_F,t-1^2 + a_T,t-1^2) (Eq. 4.15)
-  double proximity = -100.0;         ///< r_prox = proximity exp(-d_min^2 / 2 sigma^2) (Eq. 4.16)
-  double proximity_sigma = 0.5;      ///< m
-  double proximity_range = 1.5;      ///< m, r_prox = 0 beyond
   double step = -0.5;                ///< r_step every step (Eq. 4.17)
 
   template <class Archive>
@@ -54,9 +66,7 @@ struct LeaderReward {
     a->Visit("velocity", &velocity, Range::Finite());
     a->Visit("angular", &angular, Range::Finite());
     a->Visit("effort", &effort, Range::Finite());
-    a->Visit("proximity", &proximity, Range::Finite());
-    a->Visit("proximity_sigma", &proximity_sigma, Range::Positive());
-    a->Visit("proximity_range", &proximity_range, Range::NonNegative());
+    SerializeProximity(a);  // r_prox (Eq. 4.16)
     a->Visit("step", &step, Range::Finite());
   }
 };
