@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -252,6 +253,12 @@ struct BuiltScenario {
   PolicyFactory leader_policy;
   std::unique_ptr<Env> env;  ///< navigation, leader, follower; null for formation
   std::unique_ptr<FormationEnv> formation_env;  ///< formation; null otherwise
+
+  /// The env, whichever kind it is (moved out).
+  std::unique_ptr<EnvBase> TakeEnv() {
+    if (env) return std::move(env);
+    return std::move(formation_env);
+  }
 };
 
 /// Validates `scenario` by building it, once: Validate, then the encoder (its model file read
