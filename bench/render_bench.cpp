@@ -79,10 +79,12 @@ void BM_TrainingCurve_10000ep(benchmark::State& state) {
   TrainingLog log;
   log.threshold = 1600;
   for (int e = 1; e <= 10000; ++e) {
-    log.episodes.push_back({double(e), 1600 * (1 - std::exp(-e / 2000.0)) + 50 * std::sin(e),
-                            1600 * (1 - std::exp(-e / 2000.0)),
-                            e % 50 == 0 ? 1600 * (1 - std::exp(-e / 2000.0)) : std::nan(""),
-                            1500.0});
+    const double trend = 1600 * (1 - std::exp(-e / 2000.0));
+    log.episodes.push_back({.episode = e,
+                            .reward = trend + 50 * std::sin(e),
+                            .running_average = trend,
+                            .eval_score = e % 50 == 0 ? trend : std::nan(""),
+                            .q0 = 1500.0});
   }
   for (auto _ : state) {
     Figure f = DrawTrainingCurve(log);

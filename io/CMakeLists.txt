@@ -1,9 +1,14 @@
 # rlnav::io — file plumbing shared by every module: located input errors, a strict CSV reader and
 # writer, and atomic file output. No third-party dependency.
 add_library(rlnav_io
+  src/archive.cpp
+  src/binary.cpp
   src/csv.cpp
   src/file_io.cpp
-  src/input_error.cpp)
+  src/input_error.cpp
+  src/json.cpp
+  src/text.cpp
+  src/training_log.cpp)
 add_library(rlnav::io ALIAS rlnav_io)
 set_target_properties(rlnav_io PROPERTIES EXPORT_NAME io OUTPUT_NAME rlnav_io)
 target_include_directories(rlnav_io PUBLIC

@@ -17,7 +17,7 @@ target_include_directories(rlnav_nn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_definitions(rlnav_nn PUBLIC ${RLNAV_EIGEN_ABI_DEFINITIONS})
-target_link_libraries(rlnav_nn PUBLIC Eigen3::Eigen PRIVATE rlnav::io $<BUILD_INTERFACE:rlnav_build_flags>)
+target_link_libraries(rlnav_nn PUBLIC Eigen3::Eigen rlnav::io PRIVATE $<BUILD_INTERFACE:rlnav_build_flags>)
 
 install(TARGETS rlnav_nn EXPORT rlnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -5,12 +5,21 @@ include(GoogleTest)
 function(rlnav_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main rlnav_build_flags)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} rlnav_test_support GTest::gtest GTest::gtest_main
+                                        rlnav_build_flags)
   target_compile_definitions(${name} PRIVATE
     RLNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
+
+# tests/support: what several test files need (scratch directories, running the binary, the
+# allocation counter). Headers for every test; the counter, which replaces the process allocator,
+# only for the binaries that link rlnav_test_allocation_counter.
+add_library(rlnav_test_support INTERFACE)
+target_include_directories(rlnav_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+add_library(rlnav_test_allocation_counter OBJECT support/allocation_counter.cpp)
+target_link_libraries(rlnav_test_allocation_counter PRIVATE rlnav_test_support rlnav_build_flags)
 
 rlnav_module(io)
 rlnav_module(env)

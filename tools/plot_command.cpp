@@ -14,6 +14,7 @@
 #include "rlnav/eval/episode_record.h"
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 #include "rlnav/render/from_records.h"
 #include "rlnav/render/plots.h"
 #include "rlnav/render/video.h"
@@ -53,13 +54,6 @@ struct MetricsCommandOptions {
   std::string markdown;
   std::string label;
 };
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  out += s;
-  out += '\'';
-  return out;
-}
 
 std::string Number(double v) {
   char buffer[32];

@@ -12,6 +12,7 @@
 #include "rlnav/env/world.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 #include "rlnav/scenarios/world_yaml.h"
 
 namespace rlnav::tools {
@@ -29,13 +30,6 @@ struct ActionTable {
   long num_steps = 0;
   std::vector<std::array<double, 2>> actions;
 };
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  out += s;
-  out += '\'';
-  return out;
-}
 
 // Reads ACTIONS.csv: header step,robot,a_force,a_torque (any order), one row per robot per step,
 // steps 0..N-1 consecutive, the rows of one step in any robot order.

@@ -11,18 +11,12 @@
 
 #include "commands.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav::tools {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Quote(const fs::path& p) {
-  std::string out = "'";
-  out += p.string();
-  out += '\'';
-  return out;
-}
 
 bool Matches(const std::string& name, std::string_view pattern) {
   if (!pattern.empty() && pattern.back() == '*') {
@@ -50,7 +44,7 @@ RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
   std::error_code ec;
   const fs::file_status status = fs::status(dir_, ec);
   if (fs::exists(status) && !fs::is_directory(status)) {
-    throw UsageError(option + ": " + Quote(dir_) + " exists and is not a directory");
+    throw UsageError(option + ": " + Quote(dir_.string()) + " exists and is not a directory");
   }
   // The directories that do not exist yet, outermost first, so that a failure can remove them.
   for (fs::path p = dir_; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
@@ -58,23 +52,26 @@ RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
     if (p == p.parent_path()) break;
   }
   fs::create_directories(dir_, ec);
-  if (ec) throw UsageError(option + ": cannot create " + Quote(dir_) + ": " + ec.message());
+  if (ec)
+    throw UsageError(option + ": cannot create " + Quote(dir_.string()) + ": " + ec.message());
 
   // An flock on the directory itself: no lock file to leave behind, released when the process
   // ends however it ends.
   lock_fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (lock_fd_ < 0) {
-    throw UsageError(option + ": cannot open " + Quote(dir_) + ": " + std::strerror(errno));
+    throw UsageError(option + ": cannot open " + Quote(dir_.string()) + ": " +
+                     std::strerror(errno));
   }
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;
     ::close(lock_fd_);
     lock_fd_ = -1;
     if (error == EWOULDBLOCK) {
-      throw UsageError(option + ": " + Quote(dir_) +
+      throw UsageError(option + ": " + Quote(dir_.string()) +
                        " is in use: another rlnav command is writing into it");
     }
-    throw UsageError(option + ": cannot lock " + Quote(dir_) + ": " + std::strerror(error));
+    throw UsageError(option + ": cannot lock " + Quote(dir_.string()) + ": " +
+                     std::strerror(error));
   }
 
   // Temporaries of writers that were killed (SIGKILL, power loss), here and one level down
@@ -91,7 +88,7 @@ RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
 
   if (HoldsFiles(dir_)) {
     if (existing == Existing::kRefuse) {
-      const std::string holder = Quote(dir_);
+      const std::string holder = Quote(dir_.string());
       ::close(lock_fd_);
       lock_fd_ = -1;
       throw UsageError(option + ": " + holder +

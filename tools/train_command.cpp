@@ -6,18 +6,24 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <string>
 #include <system_error>
+#include <type_traits>
+#include <variant>
 
 #include "commands.h"
 #include "interrupt.h"
-#include "rlnav/agents/archive.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/agents/trainer.h"
 #include "rlnav/env/leader_env.h"
+#include "rlnav/io/archive.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/json.h"
+#include "rlnav/io/text.h"
 #include "rlnav/scenarios/scenario.h"
 #include "run_directory.h"
 
@@ -27,34 +33,59 @@ namespace {
 struct TrainOptions {
   std::string scenario;
   std::string algo;
-  std::string out;
-  std::string resume;
-  std::string model;
-  std::uint64_t seed = 1;
-  int max_episodes = -1;
-  double max_minutes = 0.0;
-  int update_every = 1;
-  int updates_per_round = 1;
-  int threads = 1;
-  int curriculum_episodes = 0;
-  double curriculum_start_radius = 2.0;
-  int n_step = 1;
-  int batch = 512;
-  int checkpoint_every = 50;
-  double stop_score = 0.0;
-  double actor_lr = 0.0;
-  double critic_lr = 0.0;
   bool force = false;
   bool no_replay = false;
   bool quiet = false;
-  // Which flags were given: those override the scenario's values.
-  bool seed_given = false, max_episodes_given = false, max_minutes_given = false;
-  bool update_every_given = false, updates_per_round_given = false, batch_given = false;
-  bool checkpoint_every_given = false, stop_score_given = false, threads_given = false;
-  bool curriculum_episodes_given = false, curriculum_start_radius_given = false;
-  bool n_step_given = false;
-  bool actor_lr_given = false, critic_lr_given = false;
-  bool out_given = false, model_given = false, resume_given = false;
+  // Set only when the flag is given: each overrides the scenario's key named in its help.
+  std::optional<std::string> out, resume, model;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> max_episodes, update_every, updates_per_round, threads, curriculum_episodes,
+      n_step, batch, checkpoint_every;
+  std::optional<double> max_minutes, curriculum_start_radius, stop_score, actor_lr, critic_lr;
+};
+
+// The flags whose value, when given, replaces the scenario's: the member it goes to and the help
+// (which names the scenario key the flag overrides).
+struct OptionalFlag {
+  const char* flag;
+  std::variant<std::optional<std::string> TrainOptions::*,
+               std::optional<std::uint64_t> TrainOptions::*, std::optional<int> TrainOptions::*,
+               std::optional<double> TrainOptions::*>
+      member;
+  const char* help;
+};
+constexpr OptionalFlag kOptionalFlags[] = {
+    {"--out", &TrainOptions::out,
+     "output directory, new or empty unless --resume or --force (default runs/<scenario>_<algo>)"},
+    {"--resume", &TrainOptions::resume, "continue from this checkpoint (in --out)"},
+    {"--seed", &TrainOptions::seed, "seed of the run (training.seed)"},
+    {"--model", &TrainOptions::model,
+     "policy file to write (default OUT/<scenario>_<algo>.policy)"},
+    {"--max-episodes", &TrainOptions::max_episodes, "episode limit (training.max_episodes)"},
+    {"--max-minutes", &TrainOptions::max_minutes,
+     "wall-clock limit in minutes, 0: none (training.max_wall_seconds / 60)"},
+    {"--update-every", &TrainOptions::update_every,
+     "env steps between update rounds (training.update_every)"},
+    {"--updates-per-round", &TrainOptions::updates_per_round,
+     "updates per round (training.updates_per_round)"},
+    {"--batch", &TrainOptions::batch, "minibatch size (training.batch_size)"},
+    {"--threads", &TrainOptions::threads,
+     "1 or 2: SAC's twin critics updated in parallel, same results (training.update_threads)"},
+    {"--n-step", &TrainOptions::n_step,
+     "n-step returns: transitions span n env steps, 1: one-step TD (training.n_step)"},
+    {"--curriculum-episodes", &TrainOptions::curriculum_episodes,
+     "leader: episodes over which the start radius grows to the env's, 0: off "
+     "(training.curriculum_episodes)"},
+    {"--curriculum-start-radius", &TrainOptions::curriculum_start_radius,
+     "m, the curriculum's first start radius (training.curriculum_start_radius)"},
+    {"--actor-lr", &TrainOptions::actor_lr,
+     "actor learning rate of every algorithm, > 0 (agent.<algo>.actor_learning_rate)"},
+    {"--critic-lr", &TrainOptions::critic_lr,
+     "critic learning rate of every algorithm, > 0 (agent.<algo>.critic_learning_rate)"},
+    {"--stop-score", &TrainOptions::stop_score,
+     "evaluation mean that stops training (training.stop_score; default Table 4.4)"},
+    {"--checkpoint-every", &TrainOptions::checkpoint_every,
+     "episodes, 0: only at end (training.checkpoint_every)"},
 };
 
 // The scenario key each override flag sets, so that a value the scenario's checks refuse is
@@ -80,25 +111,15 @@ constexpr FlagKey kFlagKeys[] = {
     {"--critic-lr", ".critic_learning_rate"},
 };
 
-std::string JsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
-}
+constexpr EnumNames<agents::TrainOutcome, 4> kOutcomeNames{{{
+    {agents::TrainOutcome::kThresholdReached, "threshold_reached"},
+    {agents::TrainOutcome::kEpisodeLimit, "episode_limit"},
+    {agents::TrainOutcome::kWallTimeLimit, "wall_time_limit"},
+    {agents::TrainOutcome::kInterrupted, "interrupted"},
+}}};
 
 std::string_view OutcomeName(agents::TrainOutcome outcome) {
-  switch (outcome) {
-    case agents::TrainOutcome::kThresholdReached:
-      return "threshold_reached";
-    case agents::TrainOutcome::kEpisodeLimit:
-      return "episode_limit";
-    case agents::TrainOutcome::kWallTimeLimit:
-      return "wall_time_limit";
-    case agents::TrainOutcome::kInterrupted:
-      return "interrupted";
-  }
-  return "unknown";
+  return kOutcomeNames.Name(outcome);
 }
 
 std::string LoadAverage() {
@@ -122,16 +143,16 @@ void RunTrain(const TrainOptions& o) {
     message += '\'';
     throw UsageError(message);
   }
-  if (o.out_given && o.out.empty()) {
+  if (o.out && o.out->empty()) {
     throw UsageError("--out: expected a directory, got an empty path");
   }
-  if (o.model_given && o.model.empty()) {
+  if (o.model && o.model->empty()) {
     throw UsageError("--model: expected a file name, got an empty path");
   }
-  if (o.resume_given && o.resume.empty()) {
+  if (o.resume && o.resume->empty()) {
     throw UsageError("--resume: expected a checkpoint file, got an empty path");
   }
-  if (o.force && !o.resume.empty()) {
+  if (o.force && o.resume) {
     throw UsageError(
         "--force and --resume exclude each other (--resume continues the run in "
         "--out, --force replaces it)");
@@ -140,27 +161,24 @@ void RunTrain(const TrainOptions& o) {
   // it is silent), and the result is checked as a scenario file is: one set of ranges.
   Scenario trained = scenario;
   agents::TrainerConfig& t = trained.training.trainer;
-  if (o.stop_score_given) trained.training.stop_score = o.stop_score;
-  if (o.seed_given) t.seed = o.seed;
-  if (o.max_episodes_given) t.max_episodes = o.max_episodes;
-  if (o.max_minutes_given) t.max_wall_seconds = 60.0 * o.max_minutes;
-  if (o.update_every_given) t.update_every = o.update_every;
-  if (o.updates_per_round_given) t.updates_per_round = o.updates_per_round;
-  if (o.batch_given) t.batch_size = o.batch;
-  if (o.threads_given) t.update_threads = o.threads;
-  if (o.curriculum_episodes_given) t.curriculum_episodes = o.curriculum_episodes;
-  if (o.n_step_given) t.n_step = o.n_step;
-  if (o.curriculum_start_radius_given) t.curriculum_start_radius = o.curriculum_start_radius;
-  if (o.checkpoint_every_given) t.checkpoint_every = o.checkpoint_every;
+  if (o.stop_score) trained.training.stop_score = *o.stop_score;
+  if (o.seed) t.seed = *o.seed;
+  if (o.max_episodes) t.max_episodes = *o.max_episodes;
+  if (o.max_minutes) t.max_wall_seconds = 60.0 * *o.max_minutes;
+  if (o.update_every) t.update_every = *o.update_every;
+  if (o.updates_per_round) t.updates_per_round = *o.updates_per_round;
+  if (o.batch) t.batch_size = *o.batch;
+  if (o.threads) t.update_threads = *o.threads;
+  if (o.curriculum_episodes) t.curriculum_episodes = *o.curriculum_episodes;
+  if (o.n_step) t.n_step = *o.n_step;
+  if (o.curriculum_start_radius) t.curriculum_start_radius = *o.curriculum_start_radius;
+  if (o.checkpoint_every) t.checkpoint_every = *o.checkpoint_every;
   if (o.no_replay) t.checkpoint_replay = false;
   agents::AgentConfigs& configs = trained.agent.configs;
-  if (o.actor_lr_given) {
-    configs.sac.actor_learning_rate = configs.td3.actor_learning_rate =
-        configs.ddpg.actor_learning_rate = o.actor_lr;
-  }
-  if (o.critic_lr_given) {
-    configs.sac.critic_learning_rate = configs.td3.critic_learning_rate =
-        configs.ddpg.critic_learning_rate = o.critic_lr;
+  for (agents::ActorCriticConfig* common : std::initializer_list<agents::ActorCriticConfig*>{
+           &configs.sac, &configs.td3, &configs.ddpg}) {
+    if (o.actor_lr) common->actor_learning_rate = *o.actor_lr;
+    if (o.critic_lr) common->critic_learning_rate = *o.critic_lr;
   }
   try {
     Validate(trained);
@@ -177,15 +195,15 @@ void RunTrain(const TrainOptions& o) {
   std::unique_ptr<Env> env = MakeEnv(trained);
   const std::string stem = scenario.name + "_" + algo;
   const std::filesystem::path out =
-      o.out.empty() ? std::filesystem::path("runs") / stem : std::filesystem::path(o.out);
+      o.out ? std::filesystem::path(*o.out) : std::filesystem::path("runs") / stem;
   // The network initialisation has its own stream so that it does not shift the trainer's.
   std::mt19937_64 init_rng(agents::SplitMix64(config.seed ^ 0x5EEDu));
   std::unique_ptr<agents::Agent> agent = agents::MakeAgent(
       algo, env->observation_space().size(), env->action_space().size(), configs, init_rng);
 
   const std::filesystem::path model =
-      o.model.empty() ? out / (stem + ".policy") : std::filesystem::path(o.model);
-  if (!o.model.empty()) {
+      o.model ? std::filesystem::path(*o.model) : out / (stem + ".policy");
+  if (o.model) {
     const std::filesystem::path dir = model.parent_path();
     std::error_code ec;
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
@@ -195,9 +213,9 @@ void RunTrain(const TrainOptions& o) {
   }
   // A resumed run continues in its directory; a new one needs a new or empty one (--force: the
   // earlier run's files are replaced).
-  const RunDirectory::Existing existing = !o.resume.empty() ? RunDirectory::Existing::kReuse
-                                          : o.force         ? RunDirectory::Existing::kReplace
-                                                            : RunDirectory::Existing::kRefuse;
+  const RunDirectory::Existing existing = o.resume  ? RunDirectory::Existing::kReuse
+                                          : o.force ? RunDirectory::Existing::kReplace
+                                                    : RunDirectory::Existing::kRefuse;
   RunDirectory directory(
       out, "--out", existing,
       {"train_log.csv", "checkpoint.rlckpt", "best.policy", "summary.json", "*.policy"});
@@ -231,13 +249,13 @@ void RunTrain(const TrainOptions& o) {
       leader->SetStartRadius(from + f * (to - from));
     });
   }
-  if (!o.resume.empty()) {
+  if (o.resume) {
     try {
-      trainer.Resume(o.resume);
+      trainer.Resume(*o.resume);
     } catch (const agents::CheckpointError& e) {
       throw UsageError(std::string("--resume: ") + e.what());
     }
-    std::cerr << "train: resumed " << o.resume << " at episode " << trainer.episodes() << ", step "
+    std::cerr << "train: resumed " << *o.resume << " at episode " << trainer.episodes() << ", step "
               << trainer.total_steps() << "\n";
   }
   directory.Keep();
@@ -246,42 +264,30 @@ void RunTrain(const TrainOptions& o) {
 
   agent->SavePolicy(model);
   const double wall = trainer.log().empty() ? 0.0 : trainer.log().back().wall_time;
-  std::string json = "{\n";
-  auto field = [&](std::string_view key, const std::string& value, bool last = false) {
-    json += "  \"";
-    json += key;
-    json += "\": ";
-    json += value;
-    json += last ? "\n" : ",\n";
-  };
-  auto quoted = [](std::string_view s) {
-    std::string q = "\"";
-    q += s;
-    q += '"';
-    return q;
-  };
-  field("scenario", quoted(scenario.name));
-  field("algorithm", quoted(algo));
-  field("seed", std::to_string(config.seed));
-  field("outcome", quoted(OutcomeName(result.outcome)));
-  field("episodes", std::to_string(result.episodes));
-  field("steps", std::to_string(result.steps));
-  field("stop_score", JsonNumber(config.stop_score));
-  field("last_eval_score", JsonNumber(result.last_eval_score));
-  field("threshold_episode", std::to_string(result.threshold_episode));
-  field("threshold_wall_time_s", JsonNumber(result.threshold_wall_time));
-  field("wall_time_s", JsonNumber(wall));
-  field("batch_size", std::to_string(config.batch_size));
-  field("update_every", std::to_string(config.update_every));
-  field("updates_per_round", std::to_string(config.updates_per_round));
-  field("update_threads", std::to_string(config.update_threads));
-  field("curriculum_episodes", std::to_string(config.curriculum_episodes));
-  field("n_step", std::to_string(config.n_step));
-  field("curriculum_start_radius", JsonNumber(config.curriculum_start_radius));
-  field("load_average_at_end", quoted(LoadAverage()));
-  field("model", quoted(model.string()), true);
-  json += "}\n";
-  WriteFileAtomically(out / "summary.json", json);
+  // %.10g: the summary is for reading, not for reading back bit-exactly.
+  constexpr int kDigits = 10;
+  JsonObjectWriter json;
+  json.String("scenario", scenario.name)
+      .String("algorithm", algo)
+      .Integer("seed", config.seed)
+      .String("outcome", OutcomeName(result.outcome))
+      .Integer("episodes", result.episodes)
+      .Integer("steps", result.steps)
+      .Number("stop_score", config.stop_score, kDigits)
+      .Number("last_eval_score", result.last_eval_score, kDigits)
+      .Integer("threshold_episode", result.threshold_episode)
+      .Number("threshold_wall_time_s", result.threshold_wall_time, kDigits)
+      .Number("wall_time_s", wall, kDigits)
+      .Integer("batch_size", config.batch_size)
+      .Integer("update_every", config.update_every)
+      .Integer("updates_per_round", config.updates_per_round)
+      .Integer("update_threads", config.update_threads)
+      .Integer("curriculum_episodes", config.curriculum_episodes)
+      .Integer("n_step", config.n_step)
+      .Number("curriculum_start_radius", config.curriculum_start_radius, kDigits)
+      .String("load_average_at_end", LoadAverage())
+      .String("model", model.string());
+  WriteFileAtomically(out / "summary.json", json.Text());
   std::cerr << "train: " << OutcomeName(result.outcome) << " after " << result.episodes
             << " episodes (" << result.steps << " steps, " << wall << " s); policy " << model
             << ", checkpoint " << output.checkpoint.string() << "\n";
@@ -303,81 +309,24 @@ void RegisterTrain(CLI::App& app) {
       ->required();
   cmd->add_option("--algo", options->algo,
                   "sac, td3 or ddpg (default: the scenario's agent.algorithm)");
-  CLI::Option* out = cmd->add_option(
-      "--out", options->out,
-      "output directory, new or empty unless --resume or --force (default runs/<scenario>_<algo>)");
-  CLI::Option* resume =
-      cmd->add_option("--resume", options->resume, "continue from this checkpoint (in --out)");
-  cmd->add_flag("--force", options->force,
+  TrainOptions& o = *options;
+  cmd->add_flag("--force", o.force,
                 "replace the outputs of an earlier training in --out (otherwise a directory that "
                 "holds files is refused)");
-  // Each flag below overrides the scenario's `training:` (or `agent:`) key named after it.
-  CLI::Option* seed = cmd->add_option("--seed", options->seed, "seed of the run (training.seed)");
-  CLI::Option* model = cmd->add_option(
-      "--model", options->model, "policy file to write (default OUT/<scenario>_<algo>.policy)");
-  CLI::Option* max_episodes = cmd->add_option("--max-episodes", options->max_episodes,
-                                              "episode limit (training.max_episodes)");
-  CLI::Option* max_minutes =
-      cmd->add_option("--max-minutes", options->max_minutes,
-                      "wall-clock limit in minutes, 0: none (training.max_wall_seconds / 60)");
-  CLI::Option* update_every =
-      cmd->add_option("--update-every", options->update_every,
-                      "env steps between update rounds (training.update_every)");
-  CLI::Option* updates_per_round =
-      cmd->add_option("--updates-per-round", options->updates_per_round,
-                      "updates per round (training.updates_per_round)");
-  CLI::Option* batch =
-      cmd->add_option("--batch", options->batch, "minibatch size (training.batch_size)");
-  CLI::Option* threads = cmd->add_option(
-      "--threads", options->threads,
-      "1 or 2: SAC's twin critics updated in parallel, same results (training.update_threads)");
-  CLI::Option* n_step = cmd->add_option(
-      "--n-step", options->n_step,
-      "n-step returns: transitions span n env steps, 1: one-step TD (training.n_step)");
-  CLI::Option* curriculum_episodes =
-      cmd->add_option("--curriculum-episodes", options->curriculum_episodes,
-                      "leader: episodes over which the start radius grows to the env's, 0: off "
-                      "(training.curriculum_episodes)");
-  CLI::Option* curriculum_start_radius =
-      cmd->add_option("--curriculum-start-radius", options->curriculum_start_radius,
-                      "m, the curriculum's first start radius (training.curriculum_start_radius)");
-  CLI::Option* actor_lr = cmd->add_option(
-      "--actor-lr", options->actor_lr,
-      "actor learning rate of every algorithm, > 0 (agent.<algo>.actor_learning_rate)");
-  CLI::Option* critic_lr = cmd->add_option(
-      "--critic-lr", options->critic_lr,
-      "critic learning rate of every algorithm, > 0 (agent.<algo>.critic_learning_rate)");
-  CLI::Option* stop_score = cmd->add_option(
-      "--stop-score", options->stop_score,
-      "evaluation mean that stops training (training.stop_score; default Table 4.4)");
-  CLI::Option* checkpoint_every =
-      cmd->add_option("--checkpoint-every", options->checkpoint_every,
-                      "episodes, 0: only at end (training.checkpoint_every)");
-  cmd->add_flag("--no-replay-checkpoint", options->no_replay,
+  for (const OptionalFlag& f : kOptionalFlags) {
+    std::visit(
+        [&](auto member) {
+          auto* value = &(o.*member);
+          using T = typename std::remove_reference_t<decltype(*value)>::value_type;
+          cmd->add_option_function<T>(
+              f.flag, [value](const T& v) { *value = v; }, f.help);
+        },
+        f.member);
+  }
+  cmd->add_flag("--no-replay-checkpoint", o.no_replay,
                 "leave the replay buffer out of checkpoints (smaller; resume is then inexact)");
-  cmd->add_flag("--quiet", options->quiet, "no progress output");
-  cmd->callback([options, seed, max_episodes, max_minutes, update_every, updates_per_round, batch,
-                 stop_score, checkpoint_every, threads, curriculum_episodes,
-                 curriculum_start_radius, n_step, actor_lr, critic_lr, out, model, resume] {
-    options->actor_lr_given = actor_lr->count() > 0;
-    options->critic_lr_given = critic_lr->count() > 0;
-    options->out_given = out->count() > 0;
-    options->model_given = model->count() > 0;
-    options->resume_given = resume->count() > 0;
-    options->seed_given = seed->count() > 0;
-    options->max_episodes_given = max_episodes->count() > 0;
-    options->max_minutes_given = max_minutes->count() > 0;
-    options->update_every_given = update_every->count() > 0;
-    options->updates_per_round_given = updates_per_round->count() > 0;
-    options->batch_given = batch->count() > 0;
-    options->threads_given = threads->count() > 0;
-    options->curriculum_episodes_given = curriculum_episodes->count() > 0;
-    options->n_step_given = n_step->count() > 0;
-    options->curriculum_start_radius_given = curriculum_start_radius->count() > 0;
-    options->stop_score_given = stop_score->count() > 0;
-    options->checkpoint_every_given = checkpoint_every->count() > 0;
-    RunTrain(*options);
-  });
+  cmd->add_flag("--quiet", o.quiet, "no progress output");
+  cmd->callback([options] { RunTrain(*options); });
 }
 
 }  // namespace rlnav::tools

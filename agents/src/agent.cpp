@@ -97,7 +97,7 @@ void Agent::SavePolicy(const std::filesystem::path& path) const {
   }
   hidden.pop_back();
   out.PutDoubles("hidden", hidden);
-  out.PutParameters("actor", actor_.parameters());
+  nn::PutParameters(out, "actor", actor_.parameters());
   out.Save(path);
 }
 
@@ -121,7 +121,7 @@ std::unique_ptr<ActorPolicy> LoadPolicy(const std::filesystem::path& path) {
   nn::Sequential<float> actor = internal::MakeNetwork(
       obs, hidden, kind == ActorKind::kTanhGaussian ? 2 * act : act,
       kind == ActorKind::kTanhGaussian ? nn::Activation::kNone : nn::Activation::kTanh, rng);
-  in.GetParameters("actor", actor.parameters());
+  nn::GetParameters(in, "actor", actor.parameters());
   return std::make_unique<ActorPolicy>(std::move(actor), kind, act);
 }
 

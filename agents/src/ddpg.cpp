@@ -7,12 +7,10 @@
 
 namespace rlnav::agents {
 
-using internal::Key;
-
 DeterministicAgent::DeterministicAgent(int observation_dim, int action_dim, const Options& options,
                                        std::mt19937_64& rng)
     : Agent(observation_dim, action_dim, ActorKind::kDeterministic,
-            internal::MakeNetwork(observation_dim, options.hidden, action_dim,
+            internal::MakeNetwork(observation_dim, options.common.hidden, action_dim,
                                   nn::Activation::kTanh, rng)),
       options_(options),
       twin_(options.twin),
@@ -24,15 +22,15 @@ DeterministicAgent::DeterministicAgent(int observation_dim, int action_dim, cons
   }
   const int n = twin_ ? 2 : 1;
   for (int i = 0; i < n; ++i) {
-    critics_.push_back(internal::MakeNetwork(observation_dim + action_dim, options.hidden, 1,
+    critics_.push_back(internal::MakeNetwork(observation_dim + action_dim, options.common.hidden, 1,
                                              nn::Activation::kNone, rng));
   }
   target_critics_ = critics_;
   actor_adam_ = std::make_unique<nn::Adam<float>>(
-      actor_.parameters(), nn::AdamConfig{.learning_rate = options.actor_lr});
+      actor_.parameters(), nn::AdamConfig{.learning_rate = options.common.actor_learning_rate});
   for (auto& critic : critics_) {
     critic_adams_.push_back(std::make_unique<nn::Adam<float>>(
-        critic.parameters(), nn::AdamConfig{.learning_rate = options.critic_lr}));
+        critic.parameters(), nn::AdamConfig{.learning_rate = options.common.critic_learning_rate}));
   }
   critic_ws_.resize(static_cast<std::size_t>(n));
   target_ws_.resize(static_cast<std::size_t>(n));
@@ -72,10 +70,10 @@ void DeterministicAgent::ComputeTargets(const Batch& batch, const nn::Matrix<flo
     // Clipped double Q-learning: the smaller of the two target critics.
     *y = y->cwiseMin(target_critics_[1].Forward(next_input_, target_ws_[1]));
   }
-  const float gamma = static_cast<float>(options_.gamma);
+  const float gamma = static_cast<float>(options_.common.gamma);
   if (internal::IsMultiStep(batch)) {  // n-step returns: the bootstrap is discounted by gamma^m
-    *y = (batch.rewards.array() + internal::Discounts(batch, gamma).array() *
-                                      (1.0f - batch.terminals.array()) * y->array())
+    *y = (batch.rewards.array() +
+          internal::Discounts(batch, gamma).array() * (1.0f - batch.terminals.array()) * y->array())
              .matrix();
     return;
   }
@@ -94,7 +92,7 @@ UpdateStats DeterministicAgent::Update(const Batch& batch, std::mt19937_64& rng)
   double critic_loss = 0.0;
   for (std::size_t i = 0; i < critics_.size(); ++i) {
     critic_loss += internal::FitCritic(critics_[i], critic_ws_[i], *critic_adams_[i], input_, y_,
-                                       options_.clip, grad_);
+                                       options_.common.gradient_threshold, grad_);
   }
   stats.critic_loss = critic_loss / static_cast<double>(critics_.size());
   ++updates_;
@@ -111,10 +109,10 @@ UpdateStats DeterministicAgent::Update(const Batch& batch, std::mt19937_64& rng)
   const nn::Matrix<float>& dinput = critics_[0].Backward(dq_, critic_ws_[0]);
   grad_ = dinput.bottomRows(action_dim_);
   actor_.Backward(grad_, actor_ws_);
-  nn::ClipGradNorm<float>(actor_.parameters(), options_.clip);
+  nn::ClipGradNorm<float>(actor_.parameters(), options_.common.gradient_threshold);
   actor_adam_->Step();
 
-  const float tau = static_cast<float>(options_.tau);
+  const float tau = static_cast<float>(options_.common.tau);
   target_actor_.SoftUpdateFrom(actor_, tau);
   for (std::size_t i = 0; i < critics_.size(); ++i)
     target_critics_[i].SoftUpdateFrom(critics_[i], tau);
@@ -131,14 +129,15 @@ double DeterministicAgent::QValue(const Eigen::Ref<const Eigen::VectorXd>& obser
 
 void DeterministicAgent::Save(ArchiveWriter& out) const {
   out.PutString("agent/algorithm", algorithm());
-  out.PutParameters("agent/actor", actor_.parameters());
-  out.PutParameters("agent/target_actor", target_actor_.parameters());
-  out.PutAdam("agent/actor_adam", *actor_adam_);
+  nn::PutParameters(out, "agent/actor", actor_.parameters());
+  nn::PutParameters(out, "agent/target_actor", target_actor_.parameters());
+  nn::PutAdam(out, "agent/actor_adam", *actor_adam_);
   for (std::size_t i = 0; i < critics_.size(); ++i) {
     const std::string n = std::to_string(i);
-    out.PutParameters(internal::Cat({"agent/critic", n}), critics_[i].parameters());
-    out.PutParameters(internal::Cat({"agent/target_critic", n}), target_critics_[i].parameters());
-    out.PutAdam(internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
+    nn::PutParameters(out, internal::Cat({"agent/critic", n}), critics_[i].parameters());
+    nn::PutParameters(out, internal::Cat({"agent/target_critic", n}),
+                      target_critics_[i].parameters());
+    nn::PutAdam(out, internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
   }
   out.PutInt("agent/updates", updates_);
   out.PutDoubles("agent/ou", {ou_.value().data(), static_cast<std::size_t>(ou_.value().size())});
@@ -149,14 +148,15 @@ void DeterministicAgent::Load(const ArchiveReader& in) {
     throw CheckpointError(in.name() + ": checkpoint holds a '" + in.GetString("agent/algorithm") +
                           "' agent, not '" + std::string(algorithm()) + "'");
   }
-  in.GetParameters("agent/actor", actor_.parameters());
-  in.GetParameters("agent/target_actor", target_actor_.parameters());
-  in.GetAdam("agent/actor_adam", *actor_adam_);
+  nn::GetParameters(in, "agent/actor", actor_.parameters());
+  nn::GetParameters(in, "agent/target_actor", target_actor_.parameters());
+  nn::GetAdam(in, "agent/actor_adam", *actor_adam_);
   for (std::size_t i = 0; i < critics_.size(); ++i) {
     const std::string n = std::to_string(i);
-    in.GetParameters(internal::Cat({"agent/critic", n}), critics_[i].parameters());
-    in.GetParameters(internal::Cat({"agent/target_critic", n}), target_critics_[i].parameters());
-    in.GetAdam(internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
+    nn::GetParameters(in, internal::Cat({"agent/critic", n}), critics_[i].parameters());
+    nn::GetParameters(in, internal::Cat({"agent/target_critic", n}),
+                      target_critics_[i].parameters());
+    nn::GetAdam(in, internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
   }
   updates_ = static_cast<long>(in.GetInt("agent/updates"));
   Eigen::VectorXd ou(action_dim_);
@@ -182,33 +182,16 @@ Td3Agent::Td3Agent(int observation_dim, int action_dim, const Td3Config& config,
 namespace {
 
 DeterministicAgent::Options DdpgOptions(const DdpgConfig& c) {
-  DeterministicAgent::Options o;
-  o.twin = false;
-  o.hidden = c.hidden;
-  o.actor_lr = c.actor_learning_rate;
-  o.critic_lr = c.critic_learning_rate;
-  o.clip = c.gradient_threshold;
-  o.tau = c.tau;
-  o.gamma = c.gamma;
-  o.gaussian_std = c.exploration_std;
-  o.policy_delay = 1;
-  return o;
+  return {.twin = false, .common = c, .gaussian_std = c.exploration_std};
 }
 
 DeterministicAgent::Options Td3Options(const Td3Config& c) {
-  DeterministicAgent::Options o;
-  o.twin = true;
-  o.hidden = c.hidden;
-  o.actor_lr = c.actor_learning_rate;
-  o.critic_lr = c.critic_learning_rate;
-  o.clip = c.gradient_threshold;
-  o.tau = c.tau;
-  o.gamma = c.gamma;
-  o.ou = c.exploration;
-  o.target_noise = c.target_noise;
-  o.target_noise_clip = c.target_noise_clip;
-  o.policy_delay = c.policy_delay;
-  return o;
+  return {.twin = true,
+          .common = c,
+          .ou = c.exploration,
+          .target_noise = c.target_noise,
+          .target_noise_clip = c.target_noise_clip,
+          .policy_delay = c.policy_delay};
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "rlnav/nn/optimizer.h"
 #include "rlnav/nn/parameters.h"
 #include "rlnav/nn/sequential.h"
+#include "rlnav/nn/serialization.h"
 
 namespace rlnav::agents::internal {
 
@@ -29,13 +30,6 @@ inline std::string Cat(std::initializer_list<std::string_view> parts) {
   for (std::string_view part : parts)
     out += part;
   return out;
-}
-
-inline std::string Key(std::string_view prefix, std::string_view name) {
-  std::string key(prefix);
-  key += '/';
-  key += name;
-  return key;
 }
 
 /// One regression step of `critic` towards `y` on `input`: zero grads, MSE, backward, global

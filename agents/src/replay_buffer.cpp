@@ -4,16 +4,6 @@
 #include <string>
 
 namespace rlnav::agents {
-namespace {
-
-std::string Key(std::string_view prefix, std::string_view name) {
-  std::string key(prefix);
-  key += '/';
-  key += name;
-  return key;
-}
-
-}  // namespace
 
 ReplayBuffer::ReplayBuffer(int observation_dim, int action_dim, std::int64_t capacity)
     : observation_dim_(observation_dim), action_dim_(action_dim), capacity_(capacity) {
@@ -96,13 +86,13 @@ void ReplayBuffer::Get(std::int64_t i, Batch* out) const {
 }
 
 void ReplayBuffer::Save(std::string_view prefix, ArchiveWriter& out) const {
-  out.PutInt(Key(prefix, "observation_dim"), observation_dim_);
-  out.PutInt(Key(prefix, "action_dim"), action_dim_);
-  out.PutInt(Key(prefix, "size"), size_);
-  out.PutInt(Key(prefix, "next"), next_);
+  out.PutInt(ArchiveKey(prefix, "observation_dim"), observation_dim_);
+  out.PutInt(ArchiveKey(prefix, "action_dim"), action_dim_);
+  out.PutInt(ArchiveKey(prefix, "size"), size_);
+  out.PutInt(ArchiveKey(prefix, "next"), next_);
   // Only the filled slots; columns are contiguous in column-major storage.
   auto put = [&](std::string_view name, const nn::Matrix<float>& m) {
-    out.PutFloats(Key(prefix, name), {m.data(), static_cast<std::size_t>(m.rows() * size_)});
+    out.PutFloats(ArchiveKey(prefix, name), {m.data(), static_cast<std::size_t>(m.rows() * size_)});
   };
   put("observations", observations_);
   put("actions", actions_);
@@ -113,18 +103,18 @@ void ReplayBuffer::Save(std::string_view prefix, ArchiveWriter& out) const {
 }
 
 void ReplayBuffer::Load(std::string_view prefix, const ArchiveReader& in) {
-  if (in.GetInt(Key(prefix, "observation_dim")) != observation_dim_ ||
-      in.GetInt(Key(prefix, "action_dim")) != action_dim_) {
-    throw CheckpointError(in.name() + ": replay buffer dimensions differ from the agent's");
+  if (in.GetInt(ArchiveKey(prefix, "observation_dim")) != observation_dim_ ||
+      in.GetInt(ArchiveKey(prefix, "action_dim")) != action_dim_) {
+    throw ArchiveError(in.name() + ": replay buffer dimensions differ from the agent's");
   }
-  const std::int64_t size = in.GetInt(Key(prefix, "size"));
-  const std::int64_t next = in.GetInt(Key(prefix, "next"));
+  const std::int64_t size = in.GetInt(ArchiveKey(prefix, "size"));
+  const std::int64_t next = in.GetInt(ArchiveKey(prefix, "next"));
   if (size < 0 || size > capacity_ || next < 0 || next >= capacity_) {
-    throw CheckpointError(in.name() + ": replay buffer of " + std::to_string(size) +
-                          " transitions does not fit the capacity " + std::to_string(capacity_));
+    throw ArchiveError(in.name() + ": replay buffer of " + std::to_string(size) +
+                       " transitions does not fit the capacity " + std::to_string(capacity_));
   }
   auto get = [&](std::string_view name, nn::Matrix<float>& m) {
-    in.GetFloats(Key(prefix, name), {m.data(), static_cast<std::size_t>(m.rows() * size)});
+    in.GetFloats(ArchiveKey(prefix, name), {m.data(), static_cast<std::size_t>(m.rows() * size)});
   };
   get("observations", observations_);
   get("actions", actions_);
@@ -132,7 +122,7 @@ void ReplayBuffer::Load(std::string_view prefix, const ArchiveReader& in) {
   get("next_observations", next_observations_);
   get("terminals", terminals_);
   // Checkpoints written before n-step returns existed hold one-step transitions only.
-  if (in.Has(Key(prefix, "steps"))) {
+  if (in.Has(ArchiveKey(prefix, "steps"))) {
     get("steps", steps_);
   } else {
     steps_.leftCols(size).setOnes();

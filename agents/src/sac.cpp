@@ -211,16 +211,17 @@ double SacAgent::QValue(const Eigen::Ref<const Eigen::VectorXd>& observation,
 
 void SacAgent::Save(ArchiveWriter& out) const {
   out.PutString("agent/algorithm", algorithm());
-  out.PutParameters("agent/actor", actor_.parameters());
-  out.PutAdam("agent/actor_adam", *actor_adam_);
+  nn::PutParameters(out, "agent/actor", actor_.parameters());
+  nn::PutAdam(out, "agent/actor_adam", *actor_adam_);
   for (std::size_t i = 0; i < 2; ++i) {
     const std::string n = std::to_string(i);
-    out.PutParameters(internal::Cat({"agent/critic", n}), critics_[i].parameters());
-    out.PutParameters(internal::Cat({"agent/target_critic", n}), target_critics_[i].parameters());
-    out.PutAdam(internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
+    nn::PutParameters(out, internal::Cat({"agent/critic", n}), critics_[i].parameters());
+    nn::PutParameters(out, internal::Cat({"agent/target_critic", n}),
+                      target_critics_[i].parameters());
+    nn::PutAdam(out, internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
   }
-  out.PutMatrix("agent/log_alpha", log_alpha_[0].value);
-  out.PutAdam("agent/alpha_adam", *alpha_adam_);
+  nn::PutMatrix(out, "agent/log_alpha", log_alpha_[0].value);
+  nn::PutAdam(out, "agent/alpha_adam", *alpha_adam_);
   out.PutInt("agent/updates", updates_);
 }
 
@@ -229,16 +230,17 @@ void SacAgent::Load(const ArchiveReader& in) {
     throw CheckpointError(in.name() + ": checkpoint holds a '" + in.GetString("agent/algorithm") +
                           "' agent, not 'sac'");
   }
-  in.GetParameters("agent/actor", actor_.parameters());
-  in.GetAdam("agent/actor_adam", *actor_adam_);
+  nn::GetParameters(in, "agent/actor", actor_.parameters());
+  nn::GetAdam(in, "agent/actor_adam", *actor_adam_);
   for (std::size_t i = 0; i < 2; ++i) {
     const std::string n = std::to_string(i);
-    in.GetParameters(internal::Cat({"agent/critic", n}), critics_[i].parameters());
-    in.GetParameters(internal::Cat({"agent/target_critic", n}), target_critics_[i].parameters());
-    in.GetAdam(internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
+    nn::GetParameters(in, internal::Cat({"agent/critic", n}), critics_[i].parameters());
+    nn::GetParameters(in, internal::Cat({"agent/target_critic", n}),
+                      target_critics_[i].parameters());
+    nn::GetAdam(in, internal::Cat({"agent/critic_adam", n}), *critic_adams_[i]);
   }
-  in.GetMatrix("agent/log_alpha", log_alpha_[0].value);
-  in.GetAdam("agent/alpha_adam", *alpha_adam_);
+  nn::GetMatrix(in, "agent/log_alpha", log_alpha_[0].value);
+  nn::GetAdam(in, "agent/alpha_adam", *alpha_adam_);
   updates_ = static_cast<long>(in.GetInt("agent/updates"));
 }
 

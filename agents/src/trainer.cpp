@@ -3,20 +3,22 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
-
-#include "rlnav/io/csv.h"
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 namespace rlnav::agents {
 namespace {
 
 constexpr std::string_view kCheckpointKind = "rlnav-checkpoint";
-constexpr int kLogFields = 10;
 
 double Now() {
   using Clock = std::chrono::steady_clock;
@@ -71,8 +73,11 @@ Trainer::Trainer(Env& env, Agent& agent, const TrainerConfig& config, TrainerOut
       config_(config),
       output_(std::move(output)),
       eval_env_(env.Clone()),
-      replay_(agent.observation_dim(), agent.action_dim(), config.replay_capacity),
-      rng_(config.seed) {
+      replay_(agent.observation_dim(), agent.action_dim(), config.replay_capacity) {
+  state_.env = env.name();
+  state_.observation_dim = agent.observation_dim();
+  state_.seed = config.seed;
+  state_.rng.seed(config.seed);
   if (env.observation_space().size() != agent.observation_dim() ||
       env.action_space().size() != agent.action_dim()) {
     throw std::invalid_argument("Trainer: env '" + std::string(env.name()) + "' has observation " +
@@ -111,13 +116,13 @@ void Trainer::BeginEpisode() {
   env_.ResetInto(SplitMix64(config_.seed + static_cast<std::uint64_t>(episodes())), &reset_);
   observation_ = reset_.observation;
   agent_.ResetExploration();
-  in_episode_ = true;
-  episode_actions_.clear();
+  state_.in_episode = true;
+  state_.episode_actions.clear();
   pending_head_ = pending_size_ = 0;
-  episode_reward_ = 0.0;
-  episode_q0_ = 0.0;
-  critic_loss_sum_ = actor_loss_sum_ = 0.0;
-  critic_loss_count_ = actor_loss_count_ = 0;
+  state_.episode_reward = 0.0;
+  state_.episode_q0 = 0.0;
+  state_.critic_loss_sum = state_.actor_loss_sum = 0.0;
+  state_.critic_loss_count = state_.actor_loss_count = 0;
 }
 
 double Trainer::Evaluate() {
@@ -141,29 +146,7 @@ double Trainer::Evaluate() {
 }
 
 void Trainer::WriteLog() const {
-  if (output_.log_csv.empty()) return;
-  CsvWriter csv({"episode", "steps", "reward", "running_average", "eval_score", "q0", "critic_loss",
-                 "actor_loss", "alpha", "wall_time"});
-  auto add = [&](double v) {
-    if (std::isnan(v)) {
-      csv.Add(std::string_view());
-    } else {
-      csv.Add(v);
-    }
-  };
-  for (const EpisodeLog& row : log_) {
-    csv.Add(row.episode).Add(row.steps);
-    add(row.reward);
-    add(row.running_average);
-    add(row.eval_score);
-    add(row.q0);
-    add(row.critic_loss);
-    add(row.actor_loss);
-    add(row.alpha);
-    add(row.wall_time);
-    csv.EndRow();
-  }
-  csv.Save(output_.log_csv);
+  if (!output_.log_csv.empty()) SaveTrainingLogCsv(state_.log, output_.log_csv);
 }
 
 void Trainer::Record(const Eigen::VectorXd& observation, const StepResult& step) {
@@ -210,15 +193,15 @@ void Trainer::Progress(bool force) {
   const bool tty = ::isatty(2) != 0;
   if (!force && now - last_progress_ < (tty ? 0.5 : config_.progress_seconds)) return;
   last_progress_ = now;
-  const double wall = wall_offset_ + (now - session_start_);
+  const double wall = state_.wall_time + (now - session_start_);
   const long done = episodes();
   const double fraction = static_cast<double>(done) / config_.max_episodes;
   const double eta = done > 0 ? wall / fraction - wall : -1.0;
-  const EpisodeLog* last = log_.empty() ? nullptr : &log_.back();
+  const EpisodeLog* last = state_.log.empty() ? nullptr : &state_.log.back();
   char text[256];
   std::snprintf(text, sizeof text, "ep %ld/%d steps %lld avg %.1f eval %.1f elapsed %s ETA %s",
-                done, config_.max_episodes, static_cast<long long>(total_steps_),
-                last ? last->running_average : 0.0, result_.last_eval_score,
+                done, config_.max_episodes, static_cast<long long>(state_.total_steps),
+                last ? last->running_average : 0.0, state_.last_eval_score,
                 FormatDuration(wall).c_str(), FormatDuration(eta).c_str());
   if (tty) {
     constexpr int kWidth = 24;
@@ -233,10 +216,10 @@ void Trainer::Progress(bool force) {
 
 TrainResult Trainer::Run(const std::atomic<bool>* stop) {
   session_start_ = Now();
-  auto wall = [&] { return wall_offset_ + (Now() - session_start_); };
+  auto wall = [&] { return state_.wall_time + (Now() - session_start_); };
   bool finished = false;
   while (!finished) {
-    if (!in_episode_) {
+    if (!state_.in_episode) {
       if (episodes() >= config_.max_episodes) {
         result_.outcome = TrainOutcome::kEpisodeLimit;
         break;
@@ -251,119 +234,168 @@ TrainResult Trainer::Run(const std::atomic<bool>* stop) {
       result_.outcome = TrainOutcome::kInterrupted;
       break;
     }
-    if (total_steps_ < config_.warmup_actions) {
+    if (state_.total_steps < config_.warmup_actions) {
       std::uniform_real_distribution<double> uniform(-1.0, 1.0);
       for (Eigen::Index i = 0; i < action_.size(); ++i)
-        action_[i] = uniform(rng_);
+        action_[i] = uniform(state_.rng);
     } else {
-      agent_.Explore(observation_, rng_, action_);
+      agent_.Explore(observation_, state_.rng, action_);
     }
-    if (episode_actions_.empty()) episode_q0_ = agent_.QValue(observation_, action_);
+    if (state_.episode_actions.empty()) state_.episode_q0 = agent_.QValue(observation_, action_);
     env_.StepInto(action_, &step_);
     Record(observation_, step_);
-    episode_actions_.insert(episode_actions_.end(), action_.data(),
-                            action_.data() + action_.size());
-    episode_reward_ += step_.reward;
-    ++total_steps_;
-    if (replay_.size() >= config_.batch_size && total_steps_ % config_.update_every == 0) {
+    state_.episode_actions.insert(state_.episode_actions.end(), action_.data(),
+                                  action_.data() + action_.size());
+    state_.episode_reward += step_.reward;
+    ++state_.total_steps;
+    if (replay_.size() >= config_.batch_size && state_.total_steps % config_.update_every == 0) {
       for (int k = 0; k < config_.updates_per_round; ++k) {
-        replay_.Sample(config_.batch_size, rng_, &batch_);
-        const UpdateStats stats = agent_.Update(batch_, rng_);
-        critic_loss_sum_ += stats.critic_loss;
-        ++critic_loss_count_;
+        replay_.Sample(config_.batch_size, state_.rng, &batch_);
+        const UpdateStats stats = agent_.Update(batch_, state_.rng);
+        state_.critic_loss_sum += stats.critic_loss;
+        ++state_.critic_loss_count;
         if (!std::isnan(stats.actor_loss)) {
-          actor_loss_sum_ += stats.actor_loss;
-          ++actor_loss_count_;
+          state_.actor_loss_sum += stats.actor_loss;
+          ++state_.actor_loss_count;
         }
-        if (!std::isnan(stats.alpha)) last_alpha_ = stats.alpha;
+        if (!std::isnan(stats.alpha)) state_.last_alpha = stats.alpha;
       }
     }
     observation_ = step_.observation;
     if (!step_.terminated && !step_.truncated) continue;
 
     // End of episode: log, evaluate, checkpoint.
-    in_episode_ = false;
+    state_.in_episode = false;
     EpisodeLog row;
     row.episode = episodes() + 1;
-    row.steps = static_cast<long>(episode_actions_.size()) / agent_.action_dim();
-    row.reward = episode_reward_;
+    row.steps = static_cast<long>(state_.episode_actions.size()) / agent_.action_dim();
+    row.reward = state_.episode_reward;
     double sum = row.reward;
     int n = 1;
-    for (auto it = log_.rbegin(); it != log_.rend() && n < config_.average_window; ++it, ++n)
+    for (auto it = state_.log.rbegin(); it != state_.log.rend() && n < config_.average_window;
+         ++it, ++n)
       sum += it->reward;
     row.running_average = sum / n;
-    row.q0 = episode_q0_;
-    if (critic_loss_count_ > 0) row.critic_loss = critic_loss_sum_ / critic_loss_count_;
-    if (actor_loss_count_ > 0) row.actor_loss = actor_loss_sum_ / actor_loss_count_;
-    row.alpha = last_alpha_;
-    episode_actions_.clear();
+    row.q0 = state_.episode_q0;
+    if (state_.critic_loss_count > 0)
+      row.critic_loss = state_.critic_loss_sum / state_.critic_loss_count;
+    if (state_.actor_loss_count > 0)
+      row.actor_loss = state_.actor_loss_sum / state_.actor_loss_count;
+    row.alpha = state_.last_alpha;
+    state_.episode_actions.clear();
     if (config_.eval_every > 0 && row.episode % config_.eval_every == 0) {
       row.eval_score = Evaluate();
-      result_.last_eval_score = row.eval_score;
-      if (row.eval_score > best_eval_) {
-        best_eval_ = row.eval_score;
+      state_.last_eval_score = row.eval_score;
+      if (row.eval_score > state_.best_eval) {
+        state_.best_eval = row.eval_score;
         if (!output_.best_policy.empty()) agent_.SavePolicy(output_.best_policy);
       }
       if (row.eval_score >= config_.stop_score) {
         result_.outcome = TrainOutcome::kThresholdReached;
-        result_.threshold_episode = row.episode;
-        result_.threshold_wall_time = wall();
+        state_.threshold_episode = row.episode;
+        state_.threshold_wall_time = wall();
         finished = true;
       }
     }
     row.wall_time = wall();
-    log_.push_back(row);
+    state_.log.push_back(row);
     const bool checkpoint_due =
         config_.checkpoint_every > 0 && row.episode % config_.checkpoint_every == 0;
     if (checkpoint_due && !output_.checkpoint.empty()) {
-      wall_offset_ = wall();
+      state_.wall_time = wall();
       session_start_ = Now();
       SaveCheckpoint(output_.checkpoint);
     }
     if (checkpoint_due || row.episode % 10 == 0) WriteLog();
     Progress(finished);
   }
-  wall_offset_ = wall();
+  state_.wall_time = wall();
   session_start_ = Now();
   if (!output_.checkpoint.empty()) SaveCheckpoint(output_.checkpoint);
   WriteLog();
   Progress(true);
   if (output_.progress && ::isatty(2)) std::cerr << "\n";
   result_.episodes = episodes();
-  result_.steps = total_steps_;
+  result_.steps = state_.total_steps;
+  result_.last_eval_score = state_.last_eval_score;
+  result_.threshold_episode = state_.threshold_episode;
+  result_.threshold_wall_time = state_.threshold_wall_time;
   return result_;
+}
+
+// The per-episode accumulators and the run's results, as the one "trainer/episode" entry of
+// doubles, in this order.
+using EpisodeField = std::variant<double TrainerState::*, long TrainerState::*>;
+constexpr std::array<EpisodeField, 12> kEpisodeFields{
+    &TrainerState::episode_reward,    &TrainerState::episode_q0,
+    &TrainerState::critic_loss_sum,   &TrainerState::actor_loss_sum,
+    &TrainerState::critic_loss_count, &TrainerState::actor_loss_count,
+    &TrainerState::last_alpha,        &TrainerState::best_eval,
+    &TrainerState::wall_time,         &TrainerState::last_eval_score,
+    &TrainerState::threshold_episode, &TrainerState::threshold_wall_time};
+
+void TrainerState::Save(ArchiveWriter& out) const {
+  out.PutString("trainer/env", env);
+  out.PutInt("trainer/observation_dim", observation_dim);
+  std::ostringstream state;
+  state << rng;
+  out.PutString("trainer/rng", state.str());
+  out.PutInt("trainer/total_steps", total_steps);
+  out.PutDoubles("trainer/log", FlattenTrainingLog(log));
+  out.PutInt("trainer/in_episode", in_episode ? 1 : 0);
+  if (seed) out.PutString("trainer/seed", std::to_string(*seed));
+  out.PutDoubles("trainer/episode_actions", episode_actions);
+  std::vector<double> fields;
+  for (const EpisodeField& f : kEpisodeFields)
+    std::visit([&](auto member) { fields.push_back(static_cast<double>(this->*member)); }, f);
+  out.PutDoubles("trainer/episode", fields);
+}
+
+TrainerState TrainerState::Load(const ArchiveReader& in) {
+  TrainerState s;
+  s.env = in.GetString("trainer/env");
+  s.observation_dim = in.GetInt("trainer/observation_dim");
+  std::istringstream state(in.GetString("trainer/rng"));
+  state >> s.rng;
+  if (!state) in.Fail("trainer/rng", "unreadable RNG state");
+  s.total_steps = in.GetInt("trainer/total_steps");
+  std::vector<double> rows(in.DoubleCount("trainer/log"));
+  in.GetDoubles("trainer/log", rows);
+  try {
+    s.log = UnflattenTrainingLog(rows);
+  } catch (const std::invalid_argument& e) {
+    in.Fail("trainer/log", e.what());
+  }
+  s.in_episode = in.GetInt("trainer/in_episode") != 0;
+  if (in.Has("trainer/seed")) {
+    const std::string& text = in.GetString("trainer/seed");
+    std::uint64_t seed = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), seed);
+    if (ec != std::errc() || end != text.data() + text.size()) {
+      in.Fail("trainer/seed", "expected a seed, got '" + text + "'");
+    }
+    s.seed = seed;
+  }
+  s.episode_actions.assign(in.DoubleCount("trainer/episode_actions"), 0.0);
+  in.GetDoubles("trainer/episode_actions", s.episode_actions);
+  std::vector<double> fields(kEpisodeFields.size());
+  in.GetDoubles("trainer/episode", fields);
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    std::visit(
+        [&](auto member) {
+          s.*member = static_cast<std::remove_reference_t<decltype(s.*member)>>(fields[k]);
+        },
+        kEpisodeFields[k]);
+  }
+  return s;
 }
 
 void Trainer::SaveCheckpoint(const std::filesystem::path& path) const {
   ArchiveWriter out;
   out.PutString("kind", kCheckpointKind);
-  out.PutString("trainer/env", env_.name());
-  out.PutInt("trainer/observation_dim", agent_.observation_dim());
-  std::ostringstream rng;
-  rng << rng_;
-  out.PutString("trainer/rng", rng.str());
-  out.PutInt("trainer/total_steps", total_steps_);
-  std::vector<double> rows;
-  rows.reserve(log_.size() * kLogFields);
-  for (const EpisodeLog& r : log_) {
-    for (double v :
-         {static_cast<double>(r.episode), static_cast<double>(r.steps), r.reward, r.running_average,
-          r.eval_score, r.q0, r.critic_loss, r.actor_loss, r.alpha, r.wall_time}) {
-      rows.push_back(v);
-    }
-  }
-  out.PutDoubles("trainer/log", rows);
-  out.PutInt("trainer/in_episode", in_episode_ ? 1 : 0);
-  // The seed decides the reset of the episode in progress, which Resume replays.
-  out.PutString("trainer/seed", std::to_string(config_.seed));
-  out.PutDoubles("trainer/episode_actions", episode_actions_);
-  out.PutDoubles(
-      "trainer/episode",
-      std::vector<double>{
-          episode_reward_, episode_q0_, critic_loss_sum_, actor_loss_sum_,
-          static_cast<double>(critic_loss_count_), static_cast<double>(actor_loss_count_),
-          last_alpha_, best_eval_, wall_offset_ + (Now() - session_start_), result_.last_eval_score,
-          static_cast<double>(result_.threshold_episode), result_.threshold_wall_time});
+  TrainerState state = state_;
+  state.wall_time = state_.wall_time + (Now() - session_start_);
+  state.Save(out);
   out.PutInt("trainer/has_replay", config_.checkpoint_replay ? 1 : 0);
   if (config_.checkpoint_replay) replay_.Save("replay", out);
   agent_.Save(out);
@@ -383,63 +415,29 @@ void Trainer::Resume(const std::filesystem::path& path) {
   }
   agent_.Load(in);
   if (in.GetInt("trainer/has_replay") != 0) replay_.Load("replay", in);
-  std::istringstream rng(in.GetString("trainer/rng"));
-  rng >> rng_;
-  if (!rng) throw CheckpointError(path.string() + ": unreadable RNG state");
-  total_steps_ = in.GetInt("trainer/total_steps");
-  std::vector<double> rows(in.DoubleCount("trainer/log"));
-  in.GetDoubles("trainer/log", rows);
-  log_.clear();
-  for (std::size_t k = 0; k + kLogFields <= rows.size(); k += kLogFields) {
-    EpisodeLog r;
-    r.episode = static_cast<long>(rows[k]);
-    r.steps = static_cast<long>(rows[k + 1]);
-    r.reward = rows[k + 2];
-    r.running_average = rows[k + 3];
-    r.eval_score = rows[k + 4];
-    r.q0 = rows[k + 5];
-    r.critic_loss = rows[k + 6];
-    r.actor_loss = rows[k + 7];
-    r.alpha = rows[k + 8];
-    r.wall_time = rows[k + 9];
-    log_.push_back(r);
+  TrainerState state = TrainerState::Load(in);
+  if (state.in_episode && state.seed && *state.seed != config_.seed) {
+    // Another seed resets another episode, which the recorded actions would drive somewhere
+    // else (or end early).
+    throw CheckpointError(path.string() + ": the checkpoint was written in the middle of an " +
+                          "episode of a run with seed " + std::to_string(*state.seed) +
+                          ", this run has seed " + std::to_string(config_.seed) +
+                          "; resume with the same seed (--seed " + std::to_string(*state.seed) +
+                          ")");
   }
-  std::vector<double> e(12);
-  in.GetDoubles("trainer/episode", e);
-  episode_reward_ = e[0];
-  episode_q0_ = e[1];
-  critic_loss_sum_ = e[2];
-  actor_loss_sum_ = e[3];
-  critic_loss_count_ = static_cast<long>(e[4]);
-  actor_loss_count_ = static_cast<long>(e[5]);
-  last_alpha_ = e[6];
-  best_eval_ = e[7];
-  wall_offset_ = e[8];
-  result_.last_eval_score = e[9];
-  result_.threshold_episode = static_cast<long>(e[10]);
-  result_.threshold_wall_time = e[11];
-  in_episode_ = in.GetInt("trainer/in_episode") != 0;
-  episode_actions_.assign(in.DoubleCount("trainer/episode_actions"), 0.0);
-  in.GetDoubles("trainer/episode_actions", episode_actions_);
-  if (in_episode_) {
-    // Rebuild the env's mid-episode state: same reset seed, same actions. Another seed resets
-    // another episode, which the recorded actions would drive somewhere else (or end early).
-    if (in.Has("trainer/seed") && in.GetString("trainer/seed") != std::to_string(config_.seed)) {
-      throw CheckpointError(path.string() + ": the checkpoint was written in the middle of an " +
-                            "episode of a run with seed " + in.GetString("trainer/seed") +
-                            ", this run has seed " + std::to_string(config_.seed) +
-                            "; resume with the same seed (--seed " + in.GetString("trainer/seed") +
-                            ")");
-    }
+  state.seed = config_.seed;
+  state_ = std::move(state);
+  if (state_.in_episode) {
+    // Rebuild the env's mid-episode state: same reset seed, same actions.
     if (episode_hook_) episode_hook_(episodes());
     env_.ResetInto(SplitMix64(config_.seed + static_cast<std::uint64_t>(episodes())), &reset_);
     observation_ = reset_.observation;
     const int a = agent_.action_dim();
     pending_head_ = pending_size_ = 0;
-    const std::size_t steps = episode_actions_.size() / static_cast<std::size_t>(a);
+    const std::size_t steps = state_.episode_actions.size() / static_cast<std::size_t>(a);
     for (std::size_t k = 0; k < steps; ++k) {
       const Eigen::Map<const Eigen::VectorXd> action(
-          episode_actions_.data() + k * static_cast<std::size_t>(a), a);
+          state_.episode_actions.data() + k * static_cast<std::size_t>(a), a);
       env_.StepInto(action, &step_);
       if (config_.n_step > 1) {
         // Rebuild the n-step window; what it had emitted is already in the saved replay.

@@ -9,19 +9,14 @@
 #include <utility>
 
 #include "rlnav/io/csv.h"
+#include "rlnav/io/text.h"
 #include "rlnav/nn/init.h"
 
 namespace rlnav {
 namespace {
 
 [[noreturn]] void Fail(const std::string& field, const std::string& expected, double actual) {
-  std::string message = "CollisionDatasetConfig.";
-  message += field;
-  message += ": expected ";
-  message += expected;
-  message += ", got ";
-  message += FormatCsvDouble(actual);
-  throw std::invalid_argument(message);
+  FailExpected("CollisionDatasetConfig", field, expected, actual);
 }
 
 double Uniform(std::mt19937_64& rng, double lo, double hi) {

@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "rlnav/io/csv.h"
+#include "rlnav/io/text.h"
 #include "rlnav/nn/loss.h"
 #include "rlnav/nn/optimizer.h"
 #include "rlnav/nn/parameters.h"
@@ -18,13 +18,7 @@ namespace rlnav {
 namespace {
 
 [[noreturn]] void Fail(const std::string& field, const std::string& expected, double actual) {
-  std::string message = "EncoderTrainConfig.";
-  message += field;
-  message += ": expected ";
-  message += expected;
-  message += ", got ";
-  message += FormatCsvDouble(actual);
-  throw std::invalid_argument(message);
+  FailExpected("EncoderTrainConfig", field, expected, actual);
 }
 
 double LearningRate(const EncoderTrainConfig& c, int epoch) {

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
 
 #include "env_internal.h"
 #include "rlnav/env/obstacle_motion.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 
@@ -25,37 +27,26 @@ bool Box::Contains(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   return true;
 }
 
+namespace {
+
+constexpr EnumNames<TerminationReason, 7> kTerminationReasonNames{{{
+    {TerminationReason::kNone, "none"},
+    {TerminationReason::kSuccess, "success"},
+    {TerminationReason::kCollision, "collision"},
+    {TerminationReason::kBoundary, "boundary"},
+    {TerminationReason::kTimeLimit, "time_limit"},
+    {TerminationReason::kLeaderFailed, "leader_failed"},
+    {TerminationReason::kNumerical, "numerical"},
+}}};
+
+}  // namespace
+
 std::string_view ToString(TerminationReason reason) {
-  switch (reason) {
-    case TerminationReason::kNone:
-      return "none";
-    case TerminationReason::kSuccess:
-      return "success";
-    case TerminationReason::kCollision:
-      return "collision";
-    case TerminationReason::kBoundary:
-      return "boundary";
-    case TerminationReason::kTimeLimit:
-      return "time_limit";
-    case TerminationReason::kLeaderFailed:
-      return "leader_failed";
-    case TerminationReason::kNumerical:
-      return "numerical";
-  }
-  return "none";
+  return kTerminationReasonNames.Name(reason);
 }
 
 TerminationReason ParseTerminationReason(std::string_view name) {
-  for (TerminationReason r :
-       {TerminationReason::kNone, TerminationReason::kSuccess, TerminationReason::kCollision,
-        TerminationReason::kBoundary, TerminationReason::kTimeLimit,
-        TerminationReason::kLeaderFailed, TerminationReason::kNumerical}) {
-    if (ToString(r) == name) return r;
-  }
-  throw std::invalid_argument(
-      "termination reason: expected one of none, success, collision, "
-      "boundary, time_limit, leader_failed, numerical; got '" +
-      std::string(name) + "'");
+  return kTerminationReasonNames.Parse(name, "termination reason");
 }
 
 double Info::term(std::string_view name) const {

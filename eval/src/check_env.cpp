@@ -13,6 +13,8 @@
 #include <sstream>
 #include <utility>
 
+#include "rlnav/io/text.h"
+
 namespace rlnav {
 namespace {
 
@@ -597,15 +599,12 @@ class Checker {
 }  // namespace
 
 std::string_view ToString(CheckStatus status) {
-  switch (status) {
-    case CheckStatus::kPassed:
-      return "passed";
-    case CheckStatus::kFailed:
-      return "failed";
-    case CheckStatus::kSkipped:
-      return "skipped";
-  }
-  return "failed";
+  static constexpr EnumNames<CheckStatus, 3> kNames{{{
+      {CheckStatus::kPassed, "passed"},
+      {CheckStatus::kFailed, "failed"},
+      {CheckStatus::kSkipped, "skipped"},
+  }}};
+  return kNames.Name(status);
 }
 
 bool CheckEnvReport::passed() const {

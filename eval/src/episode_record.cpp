@@ -5,11 +5,13 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "rlnav/io/csv.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 namespace {
@@ -27,15 +29,19 @@ constexpr std::array<std::string_view, 12> kObstacleColumns{
 constexpr std::array<std::string_view, 8> kEpisodeColumns{
     "env", "seed", "dt", "steps", "reason", "success", "half_extent_x", "half_extent_y"};
 
-std::string Quote(std::string_view s) {
-  std::string out = "'";
-  out += s;
-  out += '\'';
-  return out;
-}
+constexpr EnumNames<ObstacleShape, 2> kShapeNames{{{
+    {ObstacleShape::kCircle, "circle"},
+    {ObstacleShape::kBox, "box"},
+}}};
+
+constexpr EnumNames<RobotRole, 3> kRoleNames{{{
+    {RobotRole::kRobot, "robot"},
+    {RobotRole::kLeader, "leader"},
+    {RobotRole::kFollower, "follower"},
+}}};
 
 std::string_view ShapeName(ObstacleShape shape) {
-  return shape == ObstacleShape::kBox ? "box" : "circle";
+  return kShapeNames.Name(shape);
 }
 
 // Eq. 3.13-3.16 for a slot offset (dx, dy): the slot in the world is p_L + R(theta_L) slot; the
@@ -311,10 +317,11 @@ void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
                          std::to_string(obstacle) + " (obstacles 0, 1, ... in every step)");
     }
     const std::string& shape_name = csv.Field(c[3]);
-    if (shape_name != "circle" && shape_name != "box") {
-      csv.Fail(c[3], "expected circle or box, got " + Quote(shape_name));
+    const std::optional<ObstacleShape> found = kShapeNames.Find(shape_name);
+    if (!found) {
+      csv.Fail(c[3], "expected " + kShapeNames.Join(", ", " or ") + ", got " + Quote(shape_name));
     }
-    const ObstacleShape shape = shape_name == "box" ? ObstacleShape::kBox : ObstacleShape::kCircle;
+    const ObstacleShape shape = *found;
     if (first_step) {
       ObstacleTrack track;
       track.shape = shape;
@@ -344,25 +351,11 @@ void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
 }  // namespace
 
 std::string_view ToString(RobotRole role) {
-  switch (role) {
-    case RobotRole::kRobot:
-      return "robot";
-    case RobotRole::kLeader:
-      return "leader";
-    case RobotRole::kFollower:
-      return "follower";
-  }
-  return "robot";
+  return kRoleNames.Name(role);
 }
 
 RobotRole ParseRobotRole(std::string_view name) {
-  for (RobotRole role : {RobotRole::kRobot, RobotRole::kLeader, RobotRole::kFollower}) {
-    if (ToString(role) == name) return role;
-  }
-  std::string message = "unknown robot role ";
-  message += Quote(name);
-  message += " (expected robot, leader or follower)";
-  throw std::invalid_argument(message);
+  return kRoleNames.Parse(name, "robot role");
 }
 
 int EpisodeRecord::FindRobot(std::string_view name) const {

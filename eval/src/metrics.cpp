@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -12,6 +11,8 @@
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
+#include "rlnav/io/json.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 namespace {
@@ -48,13 +49,6 @@ constexpr std::array<double AggregateMetrics::*, 13> kFields{
     &AggregateMetrics::tracking_error_final_mean,
     &AggregateMetrics::tracking_error_mean,
     &AggregateMetrics::tracking_error_post_mean};
-
-std::string Quote(std::string_view s) {
-  std::string out = "'";
-  out += s;
-  out += '\'';
-  return out;
-}
 
 // Running mean of the values passed to Add; NaN with none.
 struct Mean {
@@ -97,93 +91,6 @@ std::size_t SubjectIndex(const EpisodeMetrics& e, std::size_t episode, std::stri
   }
   return found;
 }
-
-// Minimal JSON reader for one flat object of numbers and nulls, with line:column locations.
-class JsonCursor {
- public:
-  JsonCursor(std::string_view text, const std::string& file) : text_(text), file_(file) {}
-
-  void SkipSpace() {
-    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t' ||
-                                   text_[pos_] == '\n' || text_[pos_] == '\r')) {
-      Advance();
-    }
-  }
-  bool AtEnd() const { return pos_ >= text_.size(); }
-  char Peek() const { return AtEnd() ? '\0' : text_[pos_]; }
-  void Expect(char c, std::string_view what) {
-    SkipSpace();
-    if (Peek() != c) Fail({}, "expected " + std::string(what) + ", got " + Found());
-    Advance();
-  }
-  std::string String() {
-    SkipSpace();
-    if (Peek() != '"') Fail({}, "expected a quoted key, got " + Found());
-    Advance();
-    std::string out;
-    while (!AtEnd() && Peek() != '"') {
-      if (Peek() == '\\' || Peek() == '\n') Fail({}, "escapes and line breaks are not supported");
-      out += Peek();
-      Advance();
-    }
-    if (AtEnd()) Fail({}, "unterminated string");
-    Advance();
-    return out;
-  }
-  // A number or null (NaN).
-  double Number(const std::string& key) {
-    SkipSpace();
-    if (text_.substr(pos_, 4) == "null") {
-      for (int i = 0; i < 4; ++i)
-        Advance();
-      return kNaN;
-    }
-    std::size_t end = pos_;
-    while (end < text_.size() &&
-           std::string_view("+-.0123456789eE").find(text_[end]) != std::string_view::npos) {
-      ++end;
-    }
-    double v = 0.0;
-    const char* first = text_.data() + pos_;
-    const char* last = text_.data() + end;
-    const auto [ptr, ec] = std::from_chars(first, last, v);
-    if (end == pos_ || ec != std::errc() || ptr != last || !std::isfinite(v)) {
-      Fail(key, "expected a number or null, got " + Found());
-    }
-    while (pos_ < end)
-      Advance();
-    return v;
-  }
-  /// Where the cursor is (after SkipSpace: the next token).
-  SourceLocation Here() const { return {file_, line_, column_}; }
-  [[noreturn]] void Fail(const std::string& key, const std::string& detail) const {
-    throw InputError(Here(), key, detail);
-  }
-
- private:
-  void Advance() {
-    if (text_[pos_] == '\n') {
-      ++line_;
-      column_ = 1;
-    } else {
-      ++column_;
-    }
-    ++pos_;
-  }
-  std::string Found() const {
-    if (AtEnd()) return "the end of the file";
-    std::size_t end = pos_;
-    while (end < text_.size() && end - pos_ < 12 && text_[end] != '\n' && text_[end] != ',')
-      ++end;
-    return Quote(text_.substr(pos_, end - pos_));
-  }
-
-  std::string_view text_;
-  std::string file_;
-  std::size_t pos_ = 0;
-  int line_ = 1;
-  int column_ = 1;
-};
 
 std::string Fixed(double v, int decimals) {
   if (std::isnan(v)) return "-";
@@ -343,18 +250,11 @@ double MetricValue(const AggregateMetrics& metrics, std::string_view name) {
 }
 
 std::string FormatMetricsJson(const AggregateMetrics& metrics) {
-  std::string out = "{\n";
-  out += "  \"episodes\": ";
-  out += std::to_string(metrics.episodes);
-  for (std::size_t i = 1; i < kNames.size(); ++i) {
-    const double v = metrics.*kFields[i - 1];
-    out += ",\n  \"";
-    out += kNames[i];
-    out += "\": ";
-    out += std::isfinite(v) ? FormatCsvDouble(v) : std::string("null");
-  }
-  out += "\n}\n";
-  return out;
+  JsonObjectWriter json;
+  json.Integer(kNames[0], metrics.episodes);
+  for (std::size_t i = 1; i < kNames.size(); ++i)
+    json.Number(kNames[i], metrics.*kFields[i - 1]);
+  return json.Text();
 }
 
 void WriteMetricsJson(const AggregateMetrics& metrics, const std::filesystem::path& path) {
@@ -362,43 +262,29 @@ void WriteMetricsJson(const AggregateMetrics& metrics, const std::filesystem::pa
 }
 
 AggregateMetrics ParseMetricsJson(std::string_view text, const std::string& file) {
-  JsonCursor json(text, file);
+  JsonObjectReader json(text, file);
   AggregateMetrics m;
   std::array<bool, kNames.size()> seen{};
-  json.Expect('{', "'{'");
-  json.SkipSpace();
-  bool first = true;
-  while (json.Peek() != '}') {
-    if (!first) json.Expect(',', "',' or '}'");
-    first = false;
-    json.SkipSpace();
-    const SourceLocation key_at = json.Here();
-    const std::string key = json.String();
+  while (json.NextKey()) {
+    const std::string& key = json.key();
     const auto it = std::find(kNames.begin(), kNames.end(), key);
-    if (it == kNames.end()) throw InputError(key_at, key, "unknown key");
+    if (it == kNames.end()) throw InputError(json.key_location(), key, "unknown key");
     const auto index = static_cast<std::size_t>(it - kNames.begin());
-    if (seen[index]) throw InputError(key_at, key, "duplicate key");
+    if (seen[index]) throw InputError(json.key_location(), key, "duplicate key");
     seen[index] = true;
-    json.Expect(':', "':'");
-    json.SkipSpace();
-    const SourceLocation value_at = json.Here();
-    const double v = json.Number(key);
+    const double v = json.NumberOrNull();
     if (index == 0) {
       if (!(v >= 0.0) || v != std::floor(v) || v > 2e9) {
-        throw InputError(value_at, key, "expected a whole number >= 0, got " + FormatCsvDouble(v));
+        throw InputError(json.value_location(), key,
+                         "expected a whole number >= 0, got " + FormatCsvDouble(v));
       }
       m.episodes = static_cast<int>(v);
     } else {
       m.*kFields[index - 1] = v;
     }
-    json.SkipSpace();
   }
-  const SourceLocation close_at = json.Here();
-  json.Expect('}', "'}'");
-  json.SkipSpace();
-  if (!json.AtEnd()) json.Fail({}, "expected the end of the file after '}'");
   for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (!seen[i]) throw InputError(close_at, std::string(kNames[i]), "missing key");
+    if (!seen[i]) throw InputError(json.close_location(), std::string(kNames[i]), "missing key");
   }
   return m;
 }

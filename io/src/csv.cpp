@@ -8,20 +8,13 @@
 #include <utility>
 
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 namespace {
 
 // The UTF-8 byte order mark that spreadsheet exports write at the start of a file.
 constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
-
-std::string Quote(std::string_view text) {
-  // Appended rather than "'" + std::string(text): GCC 12 warns falsely (-Wrestrict) on the latter.
-  std::string out = "'";
-  out += text;
-  out += '\'';
-  return out;
-}
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))

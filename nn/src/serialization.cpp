@@ -1,11 +1,5 @@
 #include "rlnav/nn/serialization.h"
 
-#include <array>
-#include <bit>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -13,15 +7,20 @@
 #include <vector>
 
 #include "check.h"
+#include "rlnav/io/binary.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/input_error.h"
 
 namespace rlnav::nn {
 namespace {
 
-// Layout (docs/nn.md): 32-byte header, one record per parameter, CRC-32 trailer. Little-endian.
-constexpr std::array<unsigned char, 8> kMagic = {'R', 'L', 'N', 'A', 'V', 'N', 'N', '\0'};
+// Both files (docs/nn.md): a 32-byte header (magic, u32 version, u32 scalar bytes, u64 file size,
+// u32 parameter count, u32 reserved), the body, a CRC-32 trailer. Little-endian.
+constexpr std::string_view kParameterMagic{"RLNAVNN\0", 8};
+constexpr std::string_view kOptimizerMagic{"RLNAVOPT", 8};
 constexpr std::size_t kHeaderBytes = 32;
 constexpr std::size_t kTrailerBytes = 4;
+constexpr std::size_t kSizeOffset = 16;
 
 template <typename T>
 constexpr const char* ScalarName() {
@@ -34,24 +33,6 @@ std::string ScalarNameFromCode(std::uint32_t code) {
   return "unknown scalar code " + std::to_string(code);
 }
 
-template <typename U>
-void PutLe(std::vector<unsigned char>& out, U value) {
-  for (std::size_t k = 0; k < sizeof(U); ++k) {
-    out.push_back(static_cast<unsigned char>(value >> (8 * k)));
-  }
-}
-
-template <typename U>
-U GetLe(const unsigned char* p) {
-  U value = 0;
-  for (std::size_t k = 0; k < sizeof(U); ++k)
-    value |= static_cast<U>(p[k]) << (8 * k);
-  return value;
-}
-
-template <typename T>
-using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-
 std::string Hex(std::uint32_t v) {
   std::ostringstream out;
   out << "0x" << std::hex << v;
@@ -62,178 +43,211 @@ std::string Hex(std::uint32_t v) {
   throw SerializationError(std::string(op) + "('" + path.string() + "'): " + what);
 }
 
-std::string Errno() {
-  return std::strerror(errno);
-}
-
-// io's atomic writer (temporary beside the target, every write checked, fsync, rename); its
-// I/O errors become SerializationErrors, a refused target (a FIFO, a device) stays an InputError.
-void WriteAtomically(const std::filesystem::path& path, const std::vector<unsigned char>& bytes) {
-  try {
-    WriteFileAtomically(
-        path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-  } catch (const std::system_error& e) {
-    Fail("SaveParameters", path, e.what());
+template <typename T>
+void PutScalar(BinaryWriter& out, T value) {
+  if constexpr (sizeof(T) == 4) {
+    out.F32(value);
+  } else {
+    out.F64(value);
   }
 }
 
-}  // namespace
-
-namespace internal {
-
-std::uint32_t Crc32(std::span<const unsigned char> bytes, std::uint32_t crc) {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t n = 0; n < 256; ++n) {
-      std::uint32_t c = n;
-      for (int k = 0; k < 8; ++k)
-        c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[n] = c;
-    }
-    return t;
-  }();
-  crc = ~crc;
-  for (unsigned char b : bytes)
-    crc = table[(crc ^ b) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
+template <typename T>
+T GetScalar(BinaryReader& in) {
+  if constexpr (sizeof(T) == 4) {
+    return in.F32();
+  } else {
+    return in.F64();
+  }
 }
 
-}  // namespace internal
+// What the two file kinds differ in, for the header and its messages.
+struct FileKind {
+  const char* op;           // "LoadParameters", named in every message
+  std::string_view magic;   // 8 bytes
+  const char* description;  // "an rlnav parameter file"
+  const char* owner;        // "network" or "optimiser" in mismatch messages
+  std::uint32_t version;
+  std::size_t fixed_body;  // bytes after the header that every file has
+  std::size_t matrices;    // matrices per parameter record: the value, or Adam's two moments
+};
+
+constexpr FileKind kParameterFile{"LoadParameters",
+                                  kParameterMagic,
+                                  "an rlnav parameter file",
+                                  "network",
+                                  kParameterFileVersion,
+                                  0,
+                                  1};
+constexpr FileKind kOptimizerFile{"LoadAdamState",
+                                  kOptimizerMagic,
+                                  "an rlnav optimiser state file",
+                                  "optimiser",
+                                  kOptimizerFileVersion,
+                                  8,  // the step count
+                                  2};
 
 template <typename T>
-void SaveParameters(std::span<const Parameter<T>* const> params,
-                    const std::filesystem::path& path) {
-  std::vector<unsigned char> out;
-  out.insert(out.end(), kMagic.begin(), kMagic.end());
-  PutLe<std::uint32_t>(out, kParameterFileVersion);
-  PutLe<std::uint32_t>(out, sizeof(T));
-  PutLe<std::uint64_t>(out, 0);  // file size, patched below
-  PutLe<std::uint32_t>(out, static_cast<std::uint32_t>(params.size()));
-  PutLe<std::uint32_t>(out, 0);  // reserved
+BinaryWriter BeginFile(const FileKind& kind, std::size_t count) {
+  BinaryWriter out;
+  out.Bytes(kind.magic);
+  out.U32(kind.version);
+  out.U32(sizeof(T));
+  out.U64(0);  // file size, patched by EndFile
+  out.U32(static_cast<std::uint32_t>(count));
+  out.U32(0);  // reserved
   RLNAV_NN_ASSERT(out.size() == kHeaderBytes);
-  for (const Parameter<T>* p : params) {
-    PutLe<std::uint32_t>(out, static_cast<std::uint32_t>(p->name.size()));
-    out.insert(out.end(), p->name.begin(), p->name.end());
-    PutLe<std::uint64_t>(out, static_cast<std::uint64_t>(p->value.rows()));
-    PutLe<std::uint64_t>(out, static_cast<std::uint64_t>(p->value.cols()));
-    const T* data = p->value.data();
-    for (Index k = 0; k < p->value.size(); ++k)
-      PutLe(out, std::bit_cast<Bits<T>>(data[k]));
-  }
-  const std::uint64_t size = out.size() + kTrailerBytes;
-  for (std::size_t k = 0; k < 8; ++k)
-    out[16 + k] = static_cast<unsigned char>(size >> (8 * k));
-  PutLe<std::uint32_t>(out, internal::Crc32(out));
-  WriteAtomically(path, out);
+  return out;
 }
 
+void EndFile(BinaryWriter& out, const char* op, const std::filesystem::path& path) {
+  out.PatchU64(kSizeOffset, out.size() + kTrailerBytes);
+  out.AppendCrc32();
+  // A refused target (a FIFO, a device) stays an InputError; I/O errors become
+  // SerializationErrors.
+  try {
+    WriteFileAtomically(path, out.bytes());
+  } catch (const std::system_error& e) {
+    Fail(op, path, e.what());
+  }
+}
+
+void PutNameAndShape(BinaryWriter& out, const std::string& name, Index rows, Index cols) {
+  out.U32(static_cast<std::uint32_t>(name.size()));
+  out.Bytes(name);
+  out.U64(static_cast<std::uint64_t>(rows));
+  out.U64(static_cast<std::uint64_t>(cols));
+}
+
+// Reads `path` and checks its header and trailer against `kind`, T and `count`; returns the
+// file's bytes and where its trailer starts.
 template <typename T>
-void LoadParameters(std::span<Parameter<T>* const> params, const std::filesystem::path& path) {
-  constexpr const char* kOp = "LoadParameters";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(kOp, path, "cannot open file: " + Errno());
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
-  if (in.bad()) Fail(kOp, path, "read error");
+std::pair<std::string, std::size_t> OpenFile(const FileKind& kind,
+                                             const std::filesystem::path& path, std::size_t count) {
+  std::string bytes;
+  try {
+    bytes = ReadTextFile(path);
+  } catch (const InputError& e) {
+    Fail(kind.op, path, e.detail());
+  }
   const std::size_t size = bytes.size();
-  if (size < kHeaderBytes + kTrailerBytes) {
-    Fail(kOp, path,
+  const std::size_t minimum = kHeaderBytes + kind.fixed_body + kTrailerBytes;
+  if (size < minimum) {
+    Fail(kind.op, path,
          "truncated: file has " + std::to_string(size) + " bytes, less than the " +
-             std::to_string(kHeaderBytes + kTrailerBytes) + "-byte header and checksum");
+             std::to_string(minimum) + "-byte header and checksum");
   }
-  if (!std::equal(kMagic.begin(), kMagic.end(), bytes.begin())) {
-    Fail(kOp, path, "bad magic: not an rlnav parameter file");
+  if (std::string_view(bytes).substr(0, kind.magic.size()) != kind.magic) {
+    Fail(kind.op, path, std::string("bad magic: not ") + kind.description);
   }
-  const unsigned char* p = bytes.data();
-  const auto version = GetLe<std::uint32_t>(p + 8);
-  if (version != kParameterFileVersion) {
-    Fail(kOp, path,
+  const char* p = bytes.data();
+  const std::uint32_t version = LoadU32(p + 8);
+  if (version != kind.version) {
+    Fail(kind.op, path,
          "unsupported format version " + std::to_string(version) + " (this build reads version " +
-             std::to_string(kParameterFileVersion) + ")");
+             std::to_string(kind.version) + ")");
   }
-  const auto declared = GetLe<std::uint64_t>(p + 16);
+  const std::uint64_t declared = LoadU64(p + kSizeOffset);
   if (declared != size) {
-    Fail(kOp, path,
+    Fail(kind.op, path,
          (size < declared ? "truncated: header declares " : "size mismatch: header declares ") +
              std::to_string(declared) + " bytes, file has " + std::to_string(size));
   }
-  const auto stored_crc = GetLe<std::uint32_t>(p + size - kTrailerBytes);
-  const std::uint32_t crc = internal::Crc32({p, size - kTrailerBytes});
-  if (crc != stored_crc) {
-    Fail(kOp, path,
-         "checksum mismatch: stored " + Hex(stored_crc) + ", computed " + Hex(crc) +
+  std::uint32_t stored = 0;
+  std::uint32_t computed = 0;
+  if (!Crc32TrailerMatches(bytes, &stored, &computed)) {
+    Fail(kind.op, path,
+         "checksum mismatch: stored " + Hex(stored) + ", computed " + Hex(computed) +
              " (file is corrupted)");
   }
-  const auto scalar = GetLe<std::uint32_t>(p + 12);
+  const std::uint32_t scalar = LoadU32(p + 12);
   if (scalar != sizeof(T)) {
-    Fail(kOp, path,
-         "scalar type mismatch: file holds " + ScalarNameFromCode(scalar) + ", network uses " +
-             ScalarName<T>());
+    Fail(kind.op, path,
+         "scalar type mismatch: file holds " + ScalarNameFromCode(scalar) + ", " + kind.owner +
+             " uses " + ScalarName<T>());
   }
-  const auto count = GetLe<std::uint32_t>(p + 24);
-  if (count != params.size()) {
-    Fail(kOp, path,
-         "parameter count mismatch: file has " + std::to_string(count) + ", network has " +
-             std::to_string(params.size()));
+  const std::uint32_t file_count = LoadU32(p + 24);
+  if (file_count != count) {
+    Fail(kind.op, path,
+         "parameter count mismatch: file has " + std::to_string(file_count) + ", " + kind.owner +
+             " has " + std::to_string(count));
   }
+  return {std::move(bytes), size - kTrailerBytes};
+}
 
-  // Decode everything before touching the network, so a failed load leaves it unchanged.
-  const std::size_t end = size - kTrailerBytes;
-  std::size_t pos = kHeaderBytes;
-  auto need = [&](std::size_t n, std::size_t k, const char* what) {
-    if (n > end - pos) {
-      Fail(kOp, path,
+// Reads one parameter record's name and shape and checks them against `target`.
+template <typename T>
+void ReadNameAndShape(BinaryReader& in, const FileKind& kind, const std::filesystem::path& path,
+                      std::size_t k, const Parameter<T>& target) {
+  auto need = [&](std::size_t n, const char* what) {
+    if (n > in.remaining()) {
+      Fail(kind.op, path,
            "corrupt: " + std::string(what) + " of parameter " + std::to_string(k) +
                " extends past the end of the data");
     }
   };
+  need(4, "name length");
+  const std::uint32_t name_size = in.U32();
+  need(name_size, "name");
+  const std::string name(in.Bytes(name_size));
+  if (name != target.name) {
+    Fail(kind.op, path,
+         "parameter " + std::to_string(k) + " name mismatch: file has '" + name + "', " +
+             kind.owner + " has '" + target.name + "'");
+  }
+  need(16, "shape");
+  const std::uint64_t rows = in.U64();
+  const std::uint64_t cols = in.U64();
+  if (rows != static_cast<std::uint64_t>(target.value.rows()) ||
+      cols != static_cast<std::uint64_t>(target.value.cols())) {
+    Fail(kind.op, path,
+         "shape mismatch for parameter " + std::to_string(k) + " '" + name + "': file has (" +
+             std::to_string(rows) + " x " + std::to_string(cols) + "), " + kind.owner + " has " +
+             internal::ShapeString(target.value.rows(), target.value.cols()));
+  }
+  need(kind.matrices * static_cast<std::size_t>(target.value.size()) * sizeof(T), "values");
+}
+
+template <typename T>
+void ReadMatrix(BinaryReader& in, const Parameter<T>& target, Matrix<T>* out) {
+  out->resize(target.value.rows(), target.value.cols());
+  for (Index e = 0; e < out->size(); ++e)
+    out->data()[e] = GetScalar<T>(in);
+}
+
+}  // namespace
+
+template <typename T>
+void SaveParameters(std::span<const Parameter<T>* const> params,
+                    const std::filesystem::path& path) {
+  BinaryWriter out = BeginFile<T>(kParameterFile, params.size());
+  for (const Parameter<T>* p : params) {
+    PutNameAndShape(out, p->name, p->value.rows(), p->value.cols());
+    for (Index k = 0; k < p->value.size(); ++k)
+      PutScalar(out, p->value.data()[k]);
+  }
+  EndFile(out, "SaveParameters", path);
+}
+
+template <typename T>
+void LoadParameters(std::span<Parameter<T>* const> params, const std::filesystem::path& path) {
+  const auto [bytes, end] = OpenFile<T>(kParameterFile, path, params.size());
+  BinaryReader in(std::string_view(bytes).substr(0, end));
+  in.Skip(kHeaderBytes);
+  // Decode everything before touching the network, so a failed load leaves it unchanged.
   std::vector<Matrix<T>> values(params.size());
   for (std::size_t k = 0; k < params.size(); ++k) {
-    const Parameter<T>& target = *params[k];
-    need(4, k, "name length");
-    const auto name_size = GetLe<std::uint32_t>(p + pos);
-    pos += 4;
-    need(name_size, k, "name");
-    const std::string name(reinterpret_cast<const char*>(p + pos), name_size);
-    pos += name_size;
-    if (name != target.name) {
-      Fail(kOp, path,
-           "parameter " + std::to_string(k) + " name mismatch: file has '" + name +
-               "', network has '" + target.name + "'");
-    }
-    need(16, k, "shape");
-    const auto rows = GetLe<std::uint64_t>(p + pos);
-    const auto cols = GetLe<std::uint64_t>(p + pos + 8);
-    pos += 16;
-    if (rows != static_cast<std::uint64_t>(target.value.rows()) ||
-        cols != static_cast<std::uint64_t>(target.value.cols())) {
-      Fail(kOp, path,
-           "shape mismatch for parameter " + std::to_string(k) + " '" + name + "': file has (" +
-               std::to_string(rows) + " x " + std::to_string(cols) + "), network has " +
-               internal::ShapeString(target.value.rows(), target.value.cols()));
-    }
-    const std::size_t n = static_cast<std::size_t>(target.value.size());
-    need(n * sizeof(T), k, "values");
-    values[k].resize(target.value.rows(), target.value.cols());
-    T* data = values[k].data();
-    for (std::size_t e = 0; e < n; ++e) {
-      data[e] = std::bit_cast<T>(GetLe<Bits<T>>(p + pos));
-      pos += sizeof(T);
-    }
+    ReadNameAndShape(in, kParameterFile, path, k, *params[k]);
+    ReadMatrix(in, *params[k], &values[k]);
   }
-  if (pos != end) {
-    Fail(kOp, path,
-         "corrupt: " + std::to_string(end - pos) + " unexpected bytes after the last parameter");
+  if (in.remaining() != 0) {
+    Fail(kParameterFile.op, path,
+         "corrupt: " + std::to_string(in.remaining()) +
+             " unexpected bytes after the last parameter");
   }
   for (std::size_t k = 0; k < params.size(); ++k)
     params[k]->value = std::move(values[k]);
 }
-
-namespace {
-// Optimiser state layout (docs/nn.md): the 32-byte header of a parameter file with its own magic,
-// the step count (u64), then per parameter: name, rows, cols, m values, v values; CRC-32 trailer.
-constexpr std::array<unsigned char, 8> kOptimizerMagic = {'R', 'L', 'N', 'A', 'V', 'O', 'P', 'T'};
-}  // namespace
 
 template <typename T>
 void SaveAdamState(const Adam<T>& adam, std::span<const Parameter<T>* const> params,
@@ -243,127 +257,43 @@ void SaveAdamState(const Adam<T>& adam, std::span<const Parameter<T>* const> par
          "optimiser has " + std::to_string(adam.first_moments().size()) +
              " moment matrices, parameter list has " + std::to_string(params.size()));
   }
-  std::vector<unsigned char> out;
-  out.insert(out.end(), kOptimizerMagic.begin(), kOptimizerMagic.end());
-  PutLe<std::uint32_t>(out, kOptimizerFileVersion);
-  PutLe<std::uint32_t>(out, sizeof(T));
-  PutLe<std::uint64_t>(out, 0);  // file size, patched below
-  PutLe<std::uint32_t>(out, static_cast<std::uint32_t>(params.size()));
-  PutLe<std::uint32_t>(out, 0);  // reserved
-  PutLe<std::uint64_t>(out, static_cast<std::uint64_t>(adam.step_count()));
+  BinaryWriter out = BeginFile<T>(kOptimizerFile, params.size());
+  out.U64(static_cast<std::uint64_t>(adam.step_count()));
   for (std::size_t k = 0; k < params.size(); ++k) {
     const Parameter<T>* p = params[k];
-    PutLe<std::uint32_t>(out, static_cast<std::uint32_t>(p->name.size()));
-    out.insert(out.end(), p->name.begin(), p->name.end());
-    PutLe<std::uint64_t>(out, static_cast<std::uint64_t>(p->value.rows()));
-    PutLe<std::uint64_t>(out, static_cast<std::uint64_t>(p->value.cols()));
+    PutNameAndShape(out, p->name, p->value.rows(), p->value.cols());
     for (const Matrix<T>* moment : {&adam.first_moments()[k], &adam.second_moments()[k]}) {
       RLNAV_NN_ASSERT(moment->rows() == p->value.rows() && moment->cols() == p->value.cols());
       for (Index e = 0; e < moment->size(); ++e)
-        PutLe(out, std::bit_cast<Bits<T>>(moment->data()[e]));
+        PutScalar(out, moment->data()[e]);
     }
   }
-  const std::uint64_t size = out.size() + kTrailerBytes;
-  for (std::size_t k = 0; k < 8; ++k)
-    out[16 + k] = static_cast<unsigned char>(size >> (8 * k));
-  PutLe<std::uint32_t>(out, internal::Crc32(out));
-  WriteAtomically(path, out);
+  EndFile(out, "SaveAdamState", path);
 }
 
 template <typename T>
 void LoadAdamState(Adam<T>& adam, std::span<const Parameter<T>* const> params,
                    const std::filesystem::path& path) {
-  constexpr const char* kOp = "LoadAdamState";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(kOp, path, "cannot open file: " + Errno());
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
-  if (in.bad()) Fail(kOp, path, "read error");
-  const std::size_t size = bytes.size();
-  if (size < kHeaderBytes + 8 + kTrailerBytes) {
-    Fail(kOp, path, "truncated: file has " + std::to_string(size) + " bytes");
-  }
-  if (!std::equal(kOptimizerMagic.begin(), kOptimizerMagic.end(), bytes.begin())) {
-    Fail(kOp, path, "bad magic: not an rlnav optimiser state file");
-  }
-  const unsigned char* p = bytes.data();
-  const auto version = GetLe<std::uint32_t>(p + 8);
-  if (version != kOptimizerFileVersion) {
-    Fail(kOp, path, "unsupported format version " + std::to_string(version));
-  }
-  const auto declared = GetLe<std::uint64_t>(p + 16);
-  if (declared != size) {
-    Fail(kOp, path,
-         "size mismatch: header declares " + std::to_string(declared) + " bytes, file has " +
-             std::to_string(size));
-  }
-  const auto stored_crc = GetLe<std::uint32_t>(p + size - kTrailerBytes);
-  const std::uint32_t crc = internal::Crc32({p, size - kTrailerBytes});
-  if (crc != stored_crc) {
-    Fail(kOp, path,
-         "checksum mismatch: stored " + Hex(stored_crc) + ", computed " + Hex(crc) +
-             " (file is corrupted)");
-  }
-  const auto scalar = GetLe<std::uint32_t>(p + 12);
-  if (scalar != sizeof(T)) {
-    Fail(kOp, path,
-         "scalar type mismatch: file holds " + ScalarNameFromCode(scalar) + ", optimiser uses " +
-             ScalarName<T>());
-  }
-  const auto count = GetLe<std::uint32_t>(p + 24);
-  if (count != params.size()) {
-    Fail(kOp, path,
-         "parameter count mismatch: file has " + std::to_string(count) + ", optimiser has " +
-             std::to_string(params.size()));
-  }
-  const std::size_t end = size - kTrailerBytes;
-  std::size_t pos = kHeaderBytes;
-  const auto step = GetLe<std::uint64_t>(p + pos);
-  pos += 8;
-  auto need = [&](std::size_t n, std::size_t k) {
-    if (n > end - pos) {
-      Fail(kOp, path,
-           "corrupt: record of parameter " + std::to_string(k) + " extends past the end");
-    }
-  };
+  const auto [bytes, end] = OpenFile<T>(kOptimizerFile, path, params.size());
+  BinaryReader in(std::string_view(bytes).substr(0, end));
+  in.Skip(kHeaderBytes);
+  const std::uint64_t step = in.U64();
   std::vector<Matrix<T>> first(params.size());
   std::vector<Matrix<T>> second(params.size());
   for (std::size_t k = 0; k < params.size(); ++k) {
-    const Parameter<T>& target = *params[k];
-    need(4, k);
-    const auto name_size = GetLe<std::uint32_t>(p + pos);
-    pos += 4;
-    need(name_size, k);
-    const std::string name(reinterpret_cast<const char*>(p + pos), name_size);
-    pos += name_size;
-    if (name != target.name) {
-      Fail(kOp, path,
-           "parameter " + std::to_string(k) + " name mismatch: file has '" + name +
-               "', optimiser has '" + target.name + "'");
-    }
-    need(16, k);
-    const auto rows = GetLe<std::uint64_t>(p + pos);
-    const auto cols = GetLe<std::uint64_t>(p + pos + 8);
-    pos += 16;
-    if (rows != static_cast<std::uint64_t>(target.value.rows()) ||
-        cols != static_cast<std::uint64_t>(target.value.cols())) {
-      Fail(kOp, path, "shape mismatch for parameter '" + name + "'");
-    }
-    const std::size_t n = static_cast<std::size_t>(target.value.size());
-    need(2 * n * sizeof(T), k);
-    for (Matrix<T>* moment : {&first[k], &second[k]}) {
-      moment->resize(target.value.rows(), target.value.cols());
-      for (std::size_t e = 0; e < n; ++e) {
-        moment->data()[e] = std::bit_cast<T>(GetLe<Bits<T>>(p + pos));
-        pos += sizeof(T);
-      }
-    }
+    ReadNameAndShape(in, kOptimizerFile, path, k, *params[k]);
+    ReadMatrix(in, *params[k], &first[k]);
+    ReadMatrix(in, *params[k], &second[k]);
   }
-  if (pos != end) Fail(kOp, path, "corrupt: unexpected bytes after the last parameter");
+  if (in.remaining() != 0) {
+    Fail(kOptimizerFile.op, path,
+         "corrupt: " + std::to_string(in.remaining()) +
+             " unexpected bytes after the last parameter");
+  }
   try {
     adam.RestoreState(static_cast<std::int64_t>(step), first, second);
   } catch (const std::invalid_argument& e) {
-    Fail(kOp, path, e.what());
+    Fail(kOptimizerFile.op, path, e.what());
   }
 }
 
@@ -384,5 +314,83 @@ template void LoadParameters<float>(std::span<Parameter<float>* const>,
                                     const std::filesystem::path&);
 template void LoadParameters<double>(std::span<Parameter<double>* const>,
                                      const std::filesystem::path&);
+
+// --- archive entries ---
+
+namespace {
+
+std::string MomentKey(std::string_view prefix, char which, std::size_t k) {
+  std::string name(1, which);
+  name += std::to_string(k);
+  return ArchiveKey(prefix, name);
+}
+
+}  // namespace
+
+void PutMatrix(ArchiveWriter& out, std::string_view key, const Matrix<float>& m) {
+  BinaryWriter bytes;
+  bytes.Reserve(16 + 4 * static_cast<std::size_t>(m.size()));
+  bytes.U64(static_cast<std::uint64_t>(m.rows()));
+  bytes.U64(static_cast<std::uint64_t>(m.cols()));
+  for (Index e = 0; e < m.size(); ++e)
+    bytes.F32(m.data()[e]);
+  out.PutBytes(key, bytes.bytes());
+}
+
+void GetMatrix(const ArchiveReader& in, std::string_view key, Matrix<float>& m) {
+  const std::string& bytes = in.GetBytes(key);
+  if (bytes.size() < 16) in.Fail(key, "truncated matrix");
+  BinaryReader r(bytes);
+  const auto rows = static_cast<Index>(r.U64());
+  const auto cols = static_cast<Index>(r.U64());
+  if (m.size() != 0 && (m.rows() != rows || m.cols() != cols)) {
+    in.Fail(key, "shape mismatch: file has " + std::to_string(rows) + "x" + std::to_string(cols) +
+                     ", expected " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+  }
+  if (r.remaining() != static_cast<std::size_t>(rows * cols) * 4) in.Fail(key, "size mismatch");
+  m.resize(rows, cols);
+  for (Index e = 0; e < m.size(); ++e)
+    m.data()[e] = r.F32();
+}
+
+void PutParameters(ArchiveWriter& out, std::string_view prefix,
+                   std::span<const Parameter<float>* const> params) {
+  for (const Parameter<float>* p : params)
+    PutMatrix(out, ArchiveKey(prefix, p->name), p->value);
+}
+
+void GetParameters(const ArchiveReader& in, std::string_view prefix,
+                   std::span<Parameter<float>* const> params) {
+  // Decode into copies first, so a failure leaves the network unchanged.
+  std::vector<Matrix<float>> values;
+  values.reserve(params.size());
+  for (const Parameter<float>* p : params) {
+    values.push_back(p->value);
+    GetMatrix(in, ArchiveKey(prefix, p->name), values.back());
+  }
+  for (std::size_t k = 0; k < params.size(); ++k)
+    params[k]->value = std::move(values[k]);
+}
+
+void PutAdam(ArchiveWriter& out, std::string_view prefix, const Adam<float>& adam) {
+  out.PutInt(ArchiveKey(prefix, "step"), adam.step_count());
+  for (std::size_t k = 0; k < adam.first_moments().size(); ++k) {
+    PutMatrix(out, MomentKey(prefix, 'm', k), adam.first_moments()[k]);
+    PutMatrix(out, MomentKey(prefix, 'v', k), adam.second_moments()[k]);
+  }
+}
+
+void GetAdam(const ArchiveReader& in, std::string_view prefix, Adam<float>& adam) {
+  const std::size_t n = adam.first_moments().size();
+  std::vector<Matrix<float>> first(n);
+  std::vector<Matrix<float>> second(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    first[k] = adam.first_moments()[k];
+    second[k] = adam.second_moments()[k];
+    GetMatrix(in, MomentKey(prefix, 'm', k), first[k]);
+    GetMatrix(in, MomentKey(prefix, 'v', k), second[k]);
+  }
+  adam.RestoreState(in.GetInt(ArchiveKey(prefix, "step")), first, second);
+}
 
 }  // namespace rlnav::nn

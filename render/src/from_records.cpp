@@ -5,15 +5,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "rlnav/io/text.h"
+
 namespace rlnav::render {
 namespace {
-
-std::string Quote(std::string_view s) {
-  std::string out = "'";
-  out += s;
-  out += '\'';
-  return out;
-}
 
 void CheckInput(std::span<const EpisodeRecord> records, std::span<const std::string> labels) {
   if (records.empty()) throw std::invalid_argument("no episode records");
@@ -151,37 +146,27 @@ Scene SceneFromRecords(std::span<const EpisodeRecord> records,
   return scene;
 }
 
+namespace {
+
+constexpr EnumNames<Quantity, 8> kQuantityNames{{{
+    {Quantity::kX, "x"},
+    {Quantity::kY, "y"},
+    {Quantity::kTheta, "theta"},
+    {Quantity::kV, "v"},
+    {Quantity::kOmega, "omega"},
+    {Quantity::kXRel, "x_rel"},
+    {Quantity::kYRel, "y_rel"},
+    {Quantity::kThetaRel, "theta_rel"},
+}}};
+
+}  // namespace
+
 std::string_view QuantityName(Quantity q) {
-  switch (q) {
-    case Quantity::kX:
-      return "x";
-    case Quantity::kY:
-      return "y";
-    case Quantity::kTheta:
-      return "theta";
-    case Quantity::kV:
-      return "v";
-    case Quantity::kOmega:
-      return "omega";
-    case Quantity::kXRel:
-      return "x_rel";
-    case Quantity::kYRel:
-      return "y_rel";
-    case Quantity::kThetaRel:
-      return "theta_rel";
-  }
-  return "x";
+  return kQuantityNames.Name(q);
 }
 
 Quantity ParseQuantity(std::string_view name) {
-  for (Quantity q : {Quantity::kX, Quantity::kY, Quantity::kTheta, Quantity::kV, Quantity::kOmega,
-                     Quantity::kXRel, Quantity::kYRel, Quantity::kThetaRel}) {
-    if (QuantityName(q) == name) return q;
-  }
-  std::string message = "unknown quantity ";
-  message += Quote(name);
-  message += " (expected x, y, theta, v, omega, x_rel, y_rel or theta_rel)";
-  throw std::invalid_argument(message);
+  return kQuantityNames.Parse(name, "quantity");
 }
 
 TimeSeriesPlot TimeSeriesFromRecords(std::span<const EpisodeRecord> records,

@@ -26,9 +26,8 @@ Figure DrawTrainingCurve(const TrainingLog& log, const Style& style) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   bool has_avg = false, has_eval = false, has_q0 = false;
   for (std::size_t i = 0; i < log.episodes.size(); ++i) {
-    const TrainingEpisode& e = log.episodes[i];
+    const TrainingLogRow& e = log.episodes[i];
     const std::string w = "TrainingLog.episodes[" + std::to_string(i) + "]";
-    internal::RequireFinite(e.episode, w + ".episode");
     internal::RequireFinite(e.reward, w + ".reward");
     if (i > 0 && !(e.episode > log.episodes[i - 1].episode)) {
       throw std::invalid_argument(w + ".episode must increase, got " + std::to_string(e.episode) +
@@ -105,7 +104,7 @@ Figure DrawTrainingCurve(const TrainingLog& log, const Style& style) {
     internal::ClippedView view = internal::ClipTo(canvas, map);
     auto series = [&](auto field) {
       std::vector<std::vector<Eigen::Vector2d>> parts(1);  // NaN breaks the line
-      for (const TrainingEpisode& e : log.episodes) {
+      for (const TrainingLogRow& e : log.episodes) {
         const double v = field(e);
         if (!std::isfinite(v)) {
           if (!parts.back().empty()) parts.emplace_back();
@@ -115,7 +114,7 @@ Figure DrawTrainingCurve(const TrainingLog& log, const Style& style) {
       }
       return parts;
     };
-    for (auto& part : series([](const TrainingEpisode& e) { return e.reward; })) {
+    for (auto& part : series([](const TrainingLogRow& e) { return e.reward; })) {
       view.canvas.Polyline(part, style.reward_raw, std::max(1.0, 0.6 * m.line));
     }
     if (has_threshold) {
@@ -124,16 +123,16 @@ Figure DrawTrainingCurve(const TrainingLog& log, const Style& style) {
           style.threshold, std::max(1.0, 0.75 * m.line), internal::Dashes(m));
     }
     if (has_q0) {
-      for (auto& part : series([](const TrainingEpisode& e) { return e.q0; })) {
+      for (auto& part : series([](const TrainingLogRow& e) { return e.q0; })) {
         view.canvas.Polyline(part, style.q0, m.line);
       }
     }
     if (has_avg) {
-      for (auto& part : series([](const TrainingEpisode& e) { return e.running_average; })) {
+      for (auto& part : series([](const TrainingLogRow& e) { return e.running_average; })) {
         view.canvas.Polyline(part, style.running_average, 1.25 * m.line);
       }
     }
-    for (const TrainingEpisode& e : log.episodes) {
+    for (const TrainingLogRow& e : log.episodes) {
       if (!std::isfinite(e.eval_score)) continue;
       const Eigen::Vector2d p = view.map.ToPixel({e.episode, e.eval_score});
       view.canvas.FilledCircle(p, m.marker, style.eval_score);

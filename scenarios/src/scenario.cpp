@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 #include "rlnav/scenarios/yaml_node.h"
 #include "scenario_fields.h"
 #include "world_yaml_internal.h"
@@ -53,13 +54,6 @@ std::string_view NameOf(Enum value, const std::array<Enum, N>& values,
     if (values[i] == value) return names[i];
   }
   return "?";
-}
-
-std::string Quote(std::string_view text) {
-  std::string out = "'";
-  out += text;
-  out += '\'';
-  return out;
 }
 
 // --- reading ---

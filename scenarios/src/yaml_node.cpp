@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 namespace internal {
@@ -67,14 +68,6 @@ SourceLocation ValueLocation(const std::string& file, const YAML::Node& key,
                              const YAML::Node& value) {
   if (value.IsScalar() && !value.Mark().is_null()) return ToLocation(file, value.Mark());
   return ToLocation(file, key.Mark());
-}
-
-std::string Quote(const std::string& text) {
-  // Appended rather than "'" + text + "'": GCC 12 warns falsely (-Wrestrict) on the latter.
-  std::string out = "'";
-  out += text;
-  out += '\'';
-  return out;
 }
 
 // Records the location of every node and enforces the structural rules yaml-cpp does not: unique,

@@ -2,13 +2,18 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "configs.h"
 #include "rlnav/nn/dense.h"
 
 namespace rlnav::agents {
 namespace {
+
+using testing::WithHidden;
 
 nn::Dense<float>& DenseAt(nn::Sequential<float>& net, int i) {
   return dynamic_cast<nn::Dense<float>&>(net.layer(i));
@@ -41,7 +46,7 @@ Batch TinyBatch() {
 
 TEST(DdpgTest, BellmanTargetsMatchHandComputedValues) {
   std::mt19937_64 rng(1);
-  DdpgAgent agent(1, 1, {.hidden = {}}, rng);
+  DdpgAgent agent(1, 1, WithHidden<DdpgConfig>({}), rng);
   // Target actor mu'(s) = tanh(0.5 s + 0.1); target critic Q'(s, a) = 0.3 s - 0.7 a + 0.2.
   SetLinear(agent.target_actor(), {0.5f}, 0.1f);
   SetLinear(agent.target_critic(0), {0.3f, -0.7f}, 0.2f);
@@ -55,7 +60,7 @@ TEST(DdpgTest, BellmanTargetsMatchHandComputedValues) {
 
 TEST(Td3Test, BellmanTargetsUseClippedNoiseAndTheSmallerCritic) {
   std::mt19937_64 rng(2);
-  Td3Agent agent(1, 1, {.hidden = {}}, rng);
+  Td3Agent agent(1, 1, WithHidden<Td3Config>({}), rng);
   SetLinear(agent.target_actor(), {0.5f}, 0.1f);
   SetLinear(agent.target_critic(0), {0.3f, -0.7f}, 0.2f);
   SetLinear(agent.target_critic(1), {0.1f, 0.4f}, -0.1f);
@@ -76,7 +81,7 @@ TEST(Td3Test, BellmanTargetsUseClippedNoiseAndTheSmallerCritic) {
 
 TEST(Td3Test, ActorAndTargetsUpdateEveryPolicyDelayCriticUpdates) {
   std::mt19937_64 rng(3);
-  Td3Agent agent(1, 1, {.hidden = {4}}, rng);
+  Td3Agent agent(1, 1, WithHidden<Td3Config>({4}), rng);
   const nn::Matrix<float> actor0 = DenseAt(agent.actor(), 0).weight();
   const nn::Matrix<float> target0 = DenseAt(agent.target_critic(0), 0).weight();
   const Batch batch = TinyBatch();
@@ -93,7 +98,9 @@ TEST(Td3Test, ActorAndTargetsUpdateEveryPolicyDelayCriticUpdates) {
 // Polyak averaging: after an update theta' = tau theta + (1 - tau) theta'_old, for every target.
 TEST(DdpgTest, SoftTargetUpdateAveragesWithTau) {
   std::mt19937_64 rng(4);
-  DdpgAgent agent(1, 1, {.hidden = {3}, .tau = 0.25}, rng);
+  DdpgConfig config = WithHidden<DdpgConfig>({3});
+  config.tau = 0.25;
+  DdpgAgent agent(1, 1, config, rng);
   // Move the targets away from the online networks first so the average is visible.
   for (nn::Parameter<float>* p : agent.target_actor().parameters())
     p->value.array() += 0.5f;
@@ -118,7 +125,9 @@ TEST(DdpgTest, SoftTargetUpdateAveragesWithTau) {
 
 TEST(DdpgTest, ExplorationAddsGaussianNoiseOfTheConfiguredStd) {
   std::mt19937_64 rng(5);
-  DdpgAgent agent(1, 1, {.hidden = {}, .exploration_std = 0.1}, rng);
+  DdpgConfig config = WithHidden<DdpgConfig>({});
+  config.exploration_std = 0.1;
+  DdpgAgent agent(1, 1, config, rng);
   SetLinear(agent.actor(), {0.0f}, 0.0f);  // mu(s) = 0
   Eigen::VectorXd obs = Eigen::VectorXd::Zero(1), action(1);
   double sum2 = 0.0;

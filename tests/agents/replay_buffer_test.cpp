@@ -88,7 +88,7 @@ TEST(ReplayBufferTest, SaveLoadRoundTripIsExact) {
   b.Get(0, &tb);
   EXPECT_EQ(ta.observations, tb.observations);
   ReplayBuffer wrong(3, 2, 4);
-  EXPECT_THROW(wrong.Load("replay", in), CheckpointError);
+  EXPECT_THROW(wrong.Load("replay", in), ArchiveError);
 }
 
 }  // namespace

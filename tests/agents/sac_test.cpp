@@ -8,10 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include "configs.h"
 #include "rlnav/nn/dense.h"
 
 namespace rlnav::agents {
 namespace {
+
+using testing::WithHidden;
 
 nn::Dense<float>& DenseAt(nn::Sequential<float>& net, int i) {
   return dynamic_cast<nn::Dense<float>&>(net.layer(i));
@@ -50,7 +53,9 @@ TEST(SacTest, TanhGaussianLogProbIntegratesToTheGaussianMass) {
 
 TEST(SacTest, SoftBellmanTargetsMatchHandComputedValues) {
   std::mt19937_64 rng(1);
-  SacAgent agent(1, 1, {.hidden = {}, .initial_alpha = 0.5}, rng);
+  SacConfig config = WithHidden<SacConfig>({});
+  config.initial_alpha = 0.5;
+  SacAgent agent(1, 1, config, rng);
   // Actor: mean = 0.4 s - 0.1, log_std = -0.5 s + 0.2 (one Dense 1 -> 2).
   nn::Dense<float>& actor = DenseAt(agent.actor(), 0);
   actor.weight() << 0.4f, -0.5f;
@@ -100,7 +105,9 @@ TEST(SacTest, SoftBellmanTargetsMatchHandComputedValues) {
 TEST(SacTest, EntropyWeightMovesTowardsTheTargetEntropy) {
   for (const float log_std : {0.0f, -3.0f}) {
     std::mt19937_64 rng(2);
-    SacAgent agent(1, 1, {.hidden = {8}, .target_entropy = -1.0}, rng);
+    SacConfig config = WithHidden<SacConfig>({8});
+    config.target_entropy = -1.0;
+    SacAgent agent(1, 1, config, rng);
     nn::Dense<float>& last = DenseAt(agent.actor(), 2);
     last.weight().setZero();  // mean 0, log std = bias, whatever the input
     last.bias() << 0.0f, log_std;
@@ -122,7 +129,7 @@ TEST(SacTest, EntropyWeightMovesTowardsTheTargetEntropy) {
 
 TEST(SacTest, DeterministicActionIsTanhOfTheMean) {
   std::mt19937_64 rng(3);
-  SacAgent agent(1, 1, {.hidden = {}}, rng);
+  SacAgent agent(1, 1, WithHidden<SacConfig>({}), rng);
   nn::Dense<float>& actor = DenseAt(agent.actor(), 0);
   actor.weight() << 2.0f, 0.0f;
   actor.bias() << 0.1f, -1.0f;
@@ -144,7 +151,7 @@ TEST(SacTest, TwoThreadUpdatesAreBitIdenticalToOneThread) {
   // update did nothing).
   auto run = [](int threads, std::vector<float>* params, std::vector<double>* losses) {
     std::mt19937_64 rng(11);
-    SacAgent agent(5, 2, {.hidden = {32, 32}}, rng);
+    SacAgent agent(5, 2, WithHidden<SacConfig>({32, 32}), rng);
     agent.SetUpdateThreads(threads);
     std::normal_distribution<float> normal(0.0f, 1.0f);
     Batch batch;
@@ -179,7 +186,7 @@ TEST(SacTest, TwoThreadUpdatesAreBitIdenticalToOneThread) {
   std::vector<float> fresh;
   {
     std::mt19937_64 rng(11);
-    SacAgent agent(5, 2, {.hidden = {32, 32}}, rng);
+    SacAgent agent(5, 2, WithHidden<SacConfig>({32, 32}), rng);
     for (nn::Sequential<float>* net : {&agent.actor(), &agent.critic(0), &agent.critic(1),
                                        &agent.target_critic(0), &agent.target_critic(1)}) {
       for (const nn::Parameter<float>* p : net->parameters())

@@ -1,11 +1,10 @@
 #include "rlnav/agents/trainer.h"
 
-#include <unistd.h>
-
 #include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -14,7 +13,9 @@
 #include "rlnav/agents/ddpg.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/agents/sac.h"
+#include "rlnav/io/archive.h"
 #include "rlnav/io/csv.h"
+#include "scratch_dir.h"
 
 namespace rlnav::agents {
 namespace {
@@ -23,17 +24,8 @@ namespace fs = std::filesystem;
 using testing::AverageReturn;
 using testing::PointEnv;
 
-class TrainerTest : public ::testing::Test {
+class TrainerTest : public test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("rlnav_trainer_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 AgentConfigs TinyConfigs() {
@@ -80,6 +72,60 @@ void ExpectSameParameters(const nn::Sequential<float>& a, const nn::Sequential<f
   ASSERT_EQ(a.parameters().size(), b.parameters().size());
   for (std::size_t k = 0; k < a.parameters().size(); ++k)
     EXPECT_EQ(a.parameters()[k]->value, b.parameters()[k]->value) << k;
+}
+
+// The trainer's state is one struct whose checkpoint entries are fixed: the 12 doubles of
+// "trainer/episode" in their documented order (docs/agents.md), the log as 10 doubles per row.
+TEST_F(TrainerTest, TrainerStateWritesItsDocumentedEntriesAndReadsThemBack) {
+  TrainerState s{
+      .env = "point",
+      .observation_dim = 1,
+      .seed = 42,
+      .rng = std::mt19937_64(5),
+      .total_steps = 77,
+      .log = {{.episode = 1, .steps = 20, .reward = -3.5, .running_average = -3.5, .q0 = 0.25}},
+      .in_episode = true,
+      .episode_actions = {0.5, -0.25},
+      .episode_reward = 1.5,
+      .episode_q0 = 2.5,
+      .critic_loss_sum = 3.5,
+      .actor_loss_sum = 4.5,
+      .critic_loss_count = 6,
+      .actor_loss_count = 7,
+      .last_alpha = 0.125,
+      .best_eval = 9.5,
+      .wall_time = 10.5,
+      .last_eval_score = 11.5,
+      .threshold_episode = 12,
+      .threshold_wall_time = 13.5};
+  s.rng.discard(3);
+  ArchiveWriter out;
+  s.Save(out);
+  const ArchiveReader in = ArchiveReader::Parse(out.Bytes(), "mem");
+  std::vector<double> episode(12);
+  in.GetDoubles("trainer/episode", episode);
+  EXPECT_EQ(episode,
+            (std::vector<double>{1.5, 2.5, 3.5, 4.5, 6, 7, 0.125, 9.5, 10.5, 11.5, 12, 13.5}));
+  EXPECT_EQ(in.GetString("trainer/seed"), "42");
+  EXPECT_EQ(in.DoubleCount("trainer/log"), 10u);
+  EXPECT_EQ(in.GetInt("trainer/in_episode"), 1);
+
+  const TrainerState back = TrainerState::Load(in);
+  EXPECT_EQ(back.env, "point");
+  EXPECT_EQ(back.seed, std::optional<std::uint64_t>(42));
+  EXPECT_EQ(back.rng, s.rng);
+  EXPECT_EQ(back.total_steps, 77);
+  ASSERT_EQ(back.log.size(), 1u);
+  EXPECT_EQ(back.log[0].steps, 20);
+  EXPECT_EQ(back.log[0].q0, 0.25);
+  EXPECT_TRUE(back.in_episode);
+  EXPECT_EQ(back.episode_actions, s.episode_actions);
+  EXPECT_EQ(back.actor_loss_count, 7);
+  EXPECT_EQ(back.threshold_episode, 12);
+  EXPECT_EQ(back.threshold_wall_time, 13.5);
+  ArchiveWriter again;
+  back.Save(again);
+  EXPECT_EQ(again.Bytes(), out.Bytes());
 }
 
 // An interrupted (mid-episode, via the stop flag) and resumed run equals an uninterrupted one.

@@ -5,9 +5,5 @@ foreach(source ${RLNAV_ENCODER_TESTS})
   get_filename_component(stem ${source} NAME_WE)
   rlnav_add_test(encoder_${stem} SOURCES ${source} LIBS rlnav::encoder LABELS encoder)
 endforeach()
-# The command-line test runs the `rlnav` binary end to end.
-if(TARGET encoder_encoder_command_test)
-  target_compile_definitions(encoder_encoder_command_test PRIVATE
-    RLNAV_BINARY="$<TARGET_FILE:rlnav>")
-  add_dependencies(encoder_encoder_command_test rlnav)
-endif()
+# The allocation test counts with the replaced allocator of tests/support.
+target_link_libraries(encoder_frozen_encoder_alloc_test PRIVATE rlnav_test_allocation_counter)

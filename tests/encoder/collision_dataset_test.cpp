@@ -13,7 +13,9 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "rlnav/io/input_error.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
@@ -224,31 +226,11 @@ TEST(UniformIndexTest, InRangeAndRoughlyUniform) {
   EXPECT_EQ(internal::UniformIndex(rng, 1), 0u);
 }
 
-class DatasetCsvTest : public ::testing::Test {
+class DatasetCsvTest : public test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    std::string name = "rlnav_dataset_csv_";  // appended: GCC 12 -Wrestrict false positive
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::path(::testing::TempDir()) / name;
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path Write(const std::string& text) {
-    const fs::path p = dir_ / "data.csv";
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-
   // The message of the InputError that loading `text` throws ("" if it loads).
-  std::string LoadError(const std::string& text) {
-    try {
-      LoadCollisionDatasetCsv(Write(text));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
+  std::string LoadError(const std::string& text) const {
+    return test::ErrorOf<InputError>([&] { LoadCollisionDatasetCsv(Write("data.csv", text)); });
   }
 
   static std::string Header() {
@@ -267,8 +249,6 @@ class DatasetCsvTest : public ::testing::Test {
     row += label;
     return row + "\n";
   }
-
-  fs::path dir_;
 };
 
 TEST_F(DatasetCsvTest, ColumnsAreNamedAsDocumented) {
@@ -302,7 +282,7 @@ TEST_F(DatasetCsvTest, AcceptsColumnsInAnyOrderAndForeignFiles) {
   std::string row = "1,\"0.5\"";
   for (int k = 1; k < 30; ++k)
     row += ",2";
-  const fs::path p = Write(header + "\r\n" + row + "\r\n");
+  const fs::path p = Write("data.csv", header + "\r\n" + row + "\r\n");
   const CollisionDataset data = LoadCollisionDatasetCsv(p);
   ASSERT_EQ(data.size(), 1);
   EXPECT_EQ(data.labels[0], 1);

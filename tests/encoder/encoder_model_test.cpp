@@ -9,29 +9,19 @@
 #include <gtest/gtest.h>
 
 #include "rlnav/nn/serialization.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
 
 namespace fs = std::filesystem;
 
-class EncoderModelTest : public ::testing::Test {
+class EncoderModelTest : public test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    std::string name = "rlnav_encoder_model_";  // appended: GCC 12 -Wrestrict false positive
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::path(::testing::TempDir()) / name;
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   static std::string Bytes(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
-
-  fs::path dir_;
 };
 
 InputNormalization Normalization() {

@@ -6,3 +6,9 @@ foreach(source ${RLNAV_ENV_TESTS})
 endforeach()
 # The golden trajectory drives the robot with fidelity's mixed force/torque profile.
 target_link_libraries(env_world_test PRIVATE rlnav::eval)
+# Stepping does not allocate: counted with the replaced allocator of tests/support.
+foreach(test world vector_env)
+  if(TARGET env_${test}_test)
+    target_link_libraries(env_${test}_test PRIVATE rlnav_test_allocation_counter)
+  endif()
+endforeach()

@@ -1,11 +1,8 @@
 #include "rlnav/env/vector_env.h"
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -14,73 +11,11 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/leader_env.h"
 #include "rlnav/env/navigation_env.h"
 #include "rlnav/env/nearest_rows_encoder.h"
-
-// Counts heap allocations (on every thread) while `g_counting` is set, to prove that stepping
-// does not allocate. The replaced operator new counts what C++ code allocates; Eigen's dynamic
-// matrices call malloc directly, so on glibc (without a sanitizer, which owns malloc) malloc,
-// calloc and realloc are interposed as well and forwarded to glibc's own implementation.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void Count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-// GCC pairs the replaced operator new with its own delete when inlining and warns falsely.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  Count();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  Count();
-  const auto align = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(align, (n + align - 1) / align * align)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-#define RLNAV_COUNT_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t n) {
-  Count();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  Count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) {
-  Count();
-  return __libc_realloc(p, n);
-}
-void free(void* p) {
-  __libc_free(p);
-}
-}
-#endif
 
 namespace rlnav {
 namespace {
@@ -443,16 +378,15 @@ TEST(VectorEnv, AnEnvThatThrowsIsReportedTruncatedAndTheLowestIndexErrorIsRethro
 }
 
 TEST(VectorEnv, StepsWithoutAllocatingAfterTheFirstEpisode) {
-#ifdef RLNAV_COUNT_MALLOC
-  // The counter sees Eigen's allocations too.
-  g_allocations = 0;
-  g_counting = true;
-  Eigen::VectorXd probe(7);
-  g_counting = false;
-  probe.setZero();
-  EXPECT_EQ(probe.sum(), 0.0);
-  ASSERT_EQ(g_allocations.load(), 1);
-#endif
+  if (test::CountsMalloc()) {
+    // The counter sees Eigen's allocations too.
+    const test::AllocationCounter probe_counter;
+    Eigen::VectorXd probe(7);
+    const long probe_allocations = probe_counter.count();
+    probe.setZero();
+    EXPECT_EQ(probe.sum(), 0.0);
+    ASSERT_EQ(probe_allocations, 1);
+  }
   // Plain steps of navigation envs, on two threads.
   {
     VectorEnv v(NavigationEnv(), {.num_envs = 4, .num_threads = 2});
@@ -460,13 +394,12 @@ TEST(VectorEnv, StepsWithoutAllocatingAfterTheFirstEpisode) {
     Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2, 4);
     a.row(1).setConstant(0.1);  // turn on the spot: no env reaches the boundary
     v.Step(a);
-    g_allocations = 0;
-    g_counting = true;
+    const test::AllocationCounter counter;
     for (int k = 0; k < 150; ++k)
       v.Step(a);
-    g_counting = false;
+    const long allocations = counter.count();
     EXPECT_FALSE(v.terminated().any() || v.truncated().any());
-    EXPECT_EQ(g_allocations.load(), 0);
+    EXPECT_EQ(allocations, 0);
   }
   // Autoresets: the VectorEnv machinery adds nothing to what the env's own Reset allocates
   // (CounterEnv's: nothing).
@@ -476,16 +409,15 @@ TEST(VectorEnv, StepsWithoutAllocatingAfterTheFirstEpisode) {
     const Eigen::MatrixXd a = Eigen::MatrixXd::Constant(2, 5, 0.1);
     for (int k = 0; k < 8; ++k)
       v.Step(a);
-    g_allocations = 0;
-    g_counting = true;
+    const test::AllocationCounter counter;
     long resets = 0;
     for (int k = 0; k < 200; ++k) {
       v.Step(a);
       resets += v.autoreset().count();
     }
-    g_counting = false;
+    const long allocations = counter.count();
     EXPECT_EQ(resets, 5 * 50);
-    EXPECT_EQ(g_allocations.load(), 0);
+    EXPECT_EQ(allocations, 0);
   }
 }
 

@@ -1,40 +1,19 @@
 #include "rlnav/env/world.h"
 
-#include <atomic>
 #include <cmath>
 #include <complex>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
-#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
 #include "rlnav/env/leader_env.h"
 #include "rlnav/eval/fidelity.h"
-
-// Counts heap allocations while `g_counting` is set, to prove that stepping does not allocate.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC pairs the replaced operator new with its own delete when inlining and warns falsely.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace rlnav {
 namespace {
@@ -254,19 +233,21 @@ TEST(World, ObstaclesFollowTheirClosedForms) {
 TEST(World, StepAndSenseDoNotAllocateAfterTheFirstEpisode) {
   World world(TwoRobotsAmongObstacles());
   EdgeReading reading;
+  long allocations = -1;
   for (int episode = 0; episode < 2; ++episode) {
     world.Reset();
-    g_allocations = 0;
-    g_counting = episode == 1;
+    const test::AllocationCounter counter;
     for (int k = 0; k < 300; ++k) {
       Drive(world, k);
       world.Step();
       world.Sense(0, &reading);
       world.Sense(1, &reading);
     }
-    g_counting = false;
+    // Of the second episode. C++ allocations only, as this test always counted: the physics and
+    // collision libraries' own malloc calls (4500 in these 300 steps) are not held to zero here.
+    allocations = counter.new_count();
   }
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocations, 0);
 }
 
 TEST(World, ReportsNumericalFailureAndStopsIntegrating) {

@@ -3,13 +3,10 @@
 #include "rlnav/eval/episode_record.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <random>
 #include <string>
@@ -17,30 +14,12 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/navigation_env.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
-
-// Counts heap allocations while `g_counting` is set.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC pairs the replaced operator new with its own delete when inlining and warns falsely.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
@@ -127,16 +106,13 @@ void ExpectSameRecord(const EpisodeRecord& a, const EpisodeRecord& b) {
   }
 }
 
-class EpisodeRecordTest : public ::testing::Test {
+// dir_ names the case's record directory, which does not exist at the start.
+class EpisodeRecordTest : public test::ScratchDirTest {
  protected:
   void SetUp() override {
-    std::string name = "rlnav_record_";  // appended: GCC 12 -Wrestrict false positive
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::path(::testing::TempDir()) / name;
-    fs::remove_all(dir_);
+    ScratchDirTest::SetUp();
+    fs::remove(dir_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 // Runs one navigation episode from `start` under GoToGoal, recording it; returns the step results.
@@ -234,20 +210,22 @@ TEST_F(EpisodeRecordTest, AppendDoesNotAllocateOnceReserved) {
     env.ResetInto(3, &reset);
     StepResult step;
     Eigen::VectorXd obs = reset.observation;
-    g_allocations = 0;
-    g_counting = episode == 1;
-    recorder.Begin(env.world(), reset.info, env.name(), 3);
+    long allocations = 0;  // in the recorder's calls
+    {
+      const test::AllocationCounter counter;
+      recorder.Begin(env.world(), reset.info, env.name(), 3);
+      allocations += counter.count();
+    }
     for (int k = 0; k < env.config().max_steps; ++k) {
-      g_counting = false;
       const Eigen::Vector2d a = GoToGoal(obs);
       env.StepInto(a, &step);
       obs = step.observation;
-      g_counting = episode == 1;
+      const test::AllocationCounter counter;
       recorder.Append(env.world(), step.info, a);
+      allocations += counter.count();
       if (step.terminated || step.truncated) break;
     }
-    g_counting = false;
-    if (episode == 1) during_second = g_allocations.load();
+    if (episode == 1) during_second = allocations;
     EXPECT_GT(recorder.record().num_steps(), 20);
   }
   EXPECT_EQ(during_second, 0);

@@ -1,3 +1,4 @@
-rlnav_add_test(io_input_error_test SOURCES input_error_test.cpp LIBS rlnav::io)
-rlnav_add_test(io_csv_test SOURCES csv_test.cpp LIBS rlnav::io)
-rlnav_add_test(io_file_io_test SOURCES file_io_test.cpp LIBS rlnav::io)
+# One executable per io source file (tests/io/<file>_test.cpp mirrors io/src/<file>.cpp).
+foreach(file archive binary csv file_io input_error text training_log)
+  rlnav_add_test(io_${file}_test SOURCES ${file}_test.cpp LIBS rlnav::io LABELS io)
+endforeach()

@@ -15,31 +15,21 @@
 #include <gtest/gtest.h>
 
 #include "rlnav/io/input_error.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
 
 namespace fs = std::filesystem;
 
-class FileIoTest : public ::testing::Test {
+class FileIoTest : public test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("rlnav_file_io_test_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   int EntriesInDir() const {
     int n = 0;
     for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir_))
       ++n;
     return n;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(FileIoTest, WritesThenReadsBackTheSameBytes) {

@@ -4,3 +4,4 @@ foreach(file activation dense init loss lstm optimizer parameters sequential ser
 endforeach()
 # Replaces the process allocator to count allocations, so it gets its own binary.
 rlnav_add_test(nn_sequential_alloc_test SOURCES sequential_alloc_test.cpp LIBS rlnav::nn LABELS nn)
+target_link_libraries(nn_sequential_alloc_test PRIVATE rlnav_test_allocation_counter)

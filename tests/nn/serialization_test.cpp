@@ -1,8 +1,6 @@
 #include "rlnav/nn/serialization.h"
 
 #include <sys/stat.h>
-#include <unistd.h>
-
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -16,9 +14,12 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+#include "rlnav/io/binary.h"
 #include "rlnav/nn/dense.h"
 #include "rlnav/nn/lstm.h"
 #include "rlnav/nn/optimizer.h"
+#include "scratch_dir.h"
 
 namespace rlnav::nn {
 namespace {
@@ -47,17 +48,12 @@ Sequential<T> MakeNet(std::uint64_t seed, Index hidden = 8) {
   return net;
 }
 
-class SerializationTest : public ::testing::Test {
+class SerializationTest : public test::ScratchDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("rlnav_nn_serialization_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirTest::SetUp();
     path_ = dir_ / "net.rlnn";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Expects Load to throw SerializationError whose message contains the path and `what`.
   template <typename T>
@@ -72,18 +68,8 @@ class SerializationTest : public ::testing::Test {
     }
   }
 
-  fs::path dir_;
   fs::path path_;
 };
-
-TEST_F(SerializationTest, Crc32MatchesTheStandardCheckValue) {
-  const std::string check = "123456789";
-  const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(check.data()),
-                                             check.size());
-  EXPECT_EQ(internal::Crc32(bytes), 0xCBF43926u);
-  // Incremental use gives the same result.
-  EXPECT_EQ(internal::Crc32(bytes.subspan(4), internal::Crc32(bytes.first(4))), 0xCBF43926u);
-}
 
 TEST_F(SerializationTest, RoundTripIsBitExactForFloatAndDouble) {
   const Sequential<float> saved = MakeNet<float>(1);
@@ -130,7 +116,8 @@ TEST_F(SerializationTest, FileLayoutMatchesTheDocumentedFormat) {
   EXPECT_EQ(b[66], 0x00);
   EXPECT_EQ(b[69], 0x3F);
   EXPECT_EQ(b[68], 0x80);
-  const std::uint32_t crc = internal::Crc32({b.data(), b.size() - 4});
+  const std::uint32_t crc =
+      Crc32(std::string_view(reinterpret_cast<const char*>(b.data()), b.size() - 4));
   EXPECT_EQ(b[b.size() - 4], crc & 0xFFu);
   EXPECT_EQ(b[b.size() - 1], crc >> 24);
 }
@@ -177,7 +164,7 @@ TEST_F(SerializationTest, SaveWritesThroughALinkAndRefusesNonRegularFiles) {
 
 TEST_F(SerializationTest, MissingFileIsAnError) {
   Sequential<float> net = MakeNet<float>(10);
-  ExpectLoadError(net, "cannot open file");
+  ExpectLoadError(net, "cannot read file: No such file or directory");
 }
 
 TEST_F(SerializationTest, TruncatedFileIsAnErrorAndLeavesTheNetworkUnchanged) {
@@ -310,6 +297,83 @@ TEST_F(SerializationTest, AdamStateCorruptionOrMismatchIsRejected) {
   Adam<float> other_adam(other.parameters());
   EXPECT_THROW(LoadAdamState(other_adam, std::as_const(other).parameters(), opt),
                SerializationError);
+}
+
+// The shipped encoder models, read and written again, give their own bytes: the format is what
+// it was when they were trained.
+TEST_F(SerializationTest, ShippedParameterFilesRoundTripToTheSameBytes) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(RLNAV_SOURCE_DIR) / "models")) {
+    if (entry.path().extension() != ".rlnn") continue;
+    ++files;
+    const Bytes original = ReadAll(entry.path());
+    // A network of the file's own records: the names and shapes are read from the file itself
+    // (u32 name length, name, u64 rows, u64 cols, float32 values after the 32-byte header).
+    std::vector<Parameter<float>> records;
+    std::size_t pos = 32;
+    while (pos + 4 < original.size()) {
+      const std::uint32_t n = LoadU32(reinterpret_cast<const char*>(original.data() + pos));
+      const std::string name(original.begin() + static_cast<long>(pos) + 4,
+                             original.begin() + static_cast<long>(pos + 4 + n));
+      const auto* shape = reinterpret_cast<const char*>(original.data() + pos + 4 + n);
+      const auto rows = static_cast<Index>(LoadU64(shape));
+      const auto cols = static_cast<Index>(LoadU64(shape + 8));
+      records.push_back(Parameter<float>{name, Matrix<float>::Zero(rows, cols), {}});
+      pos += 4 + n + 16 + 4 * static_cast<std::size_t>(rows * cols);
+    }
+    ASSERT_EQ(pos + 4, original.size()) << entry.path();
+    std::vector<Parameter<float>*> params;
+    for (Parameter<float>& r : records)
+      params.push_back(&r);
+    LoadParameters<float>(params, entry.path());
+    EXPECT_NE(records.back().value.cwiseAbs().maxCoeff(), 0.0f);  // the values were read
+    std::vector<const Parameter<float>*> const_params(params.begin(), params.end());
+    SaveParameters<float>(const_params, path_);
+    EXPECT_EQ(ReadAll(path_), original) << entry.path();
+  }
+  EXPECT_GE(files, 2);
+}
+
+TEST_F(SerializationTest, ArchiveEntriesRoundTripMatricesParametersAndAdam) {
+  Sequential<float> net = MakeNet<float>(20);
+  Adam<float> adam(net.parameters());
+  for (Parameter<float>* p : net.parameters())
+    p->grad.setConstant(0.25f);
+  adam.Step();
+  adam.Step();
+  ArchiveWriter out;
+  Matrix<float> m(2, 3);
+  m << 1, 2, 3, 4, 5, 6.5f;
+  PutMatrix(out, "m", m);
+  PutParameters(out, "net", std::as_const(net).parameters());
+  PutAdam(out, "adam", adam);
+  const ArchiveReader in = ArchiveReader::Parse(out.Bytes(), "mem");
+  EXPECT_TRUE(in.Has("net/" + net.parameters()[0]->name));
+  EXPECT_EQ(in.GetInt("adam/step"), 2);
+  Matrix<float> back;
+  GetMatrix(in, "m", back);
+  EXPECT_EQ(back, m);
+  Matrix<float> wrong(3, 2);
+  EXPECT_EQ(test::ErrorOf<ArchiveError>([&] { GetMatrix(in, "m", wrong); }),
+            "mem: entry 'm': shape mismatch: file has 2x3, expected 3x2");
+
+  Sequential<float> other = MakeNet<float>(21);
+  ASSERT_NE(other.parameters()[0]->value, net.parameters()[0]->value);
+  GetParameters(in, "net", other.parameters());
+  for (std::size_t k = 0; k < net.parameters().size(); ++k)
+    EXPECT_EQ(other.parameters()[k]->value, net.parameters()[k]->value);
+  Adam<float> restored(other.parameters());
+  GetAdam(in, "adam", restored);
+  EXPECT_EQ(restored.step_count(), 2);
+  for (std::size_t k = 0; k < net.parameters().size(); ++k) {
+    EXPECT_EQ(restored.first_moments()[k], adam.first_moments()[k]);
+    EXPECT_EQ(restored.second_moments()[k], adam.second_moments()[k]);
+  }
+  // Another architecture is rejected and leaves the network as it was.
+  Sequential<float> small = MakeNet<float>(22, 4);
+  const Matrix<float> before = small.parameters()[0]->value;
+  EXPECT_THROW(GetParameters(in, "net", small.parameters()), ArchiveError);
+  EXPECT_EQ(small.parameters()[0]->value, before);
 }
 
 }  // namespace

@@ -16,7 +16,11 @@ TrainingLog Log() {
   log.threshold = 400;
   for (int e = 1; e <= 200; ++e) {
     const double eval = e % 50 == 0 ? 2.0 * e : std::nan("");
-    log.episodes.push_back({double(e), double(e), double(e) - 10, eval, 100.0});
+    log.episodes.push_back({.episode = e,
+                            .reward = double(e),
+                            .running_average = double(e) - 10,
+                            .eval_score = eval,
+                            .q0 = 100.0});
   }
   return log;
 }
@@ -61,7 +65,11 @@ TEST(TrainingCurve, BadInputIsRejected) {
 TEST(TrainingCurve, NoThresholdNoEvaluationStillDraws) {
   TrainingLog log;
   log.threshold = std::nan("");
-  log.episodes = {{1, 5, std::nan(""), std::nan(""), std::nan("")}};
+  log.episodes = {{.episode = 1,
+                   .reward = 5,
+                   .running_average = std::nan(""),
+                   .eval_score = std::nan(""),
+                   .q0 = std::nan("")}};
   const Figure f = DrawTrainingCurve(log);
   EXPECT_EQ(f.legend.size(), 1u);
 }

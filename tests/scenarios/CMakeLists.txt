@@ -2,8 +2,3 @@ rlnav_add_test(scenarios_yaml_node_test SOURCES yaml_node_test.cpp LIBS rlnav::s
 rlnav_add_test(scenarios_world_yaml_test SOURCES world_yaml_test.cpp LIBS rlnav::scenarios)
 # Every scenario file builds its env and passes CheckEnv (rlnav::eval).
 rlnav_add_test(scenarios_scenario_test SOURCES scenario_test.cpp LIBS rlnav::scenarios rlnav::eval)
-# `rlnav check` / `rlnav bench` end to end (exit codes, messages).
-rlnav_add_test(scenarios_scenario_command_test SOURCES scenario_command_test.cpp LIBS rlnav::io)
-target_compile_definitions(scenarios_scenario_command_test PRIVATE
-  RLNAV_BINARY="$<TARGET_FILE:rlnav>")
-add_dependencies(scenarios_scenario_command_test rlnav)

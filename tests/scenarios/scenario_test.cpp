@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <functional>
 #include <random>
 #include <string>
@@ -896,20 +897,21 @@ std::vector<Perturbation> Perturbations() {
                }});
   p.push_back({"agent.td3.policy_delay", K::kLeader,
                [](Scenario& s) { s.agent.configs.td3.policy_delay = 3; }});
-  for (double agents::SacConfig::*m :
-       {&agents::SacConfig::actor_learning_rate, &agents::SacConfig::critic_learning_rate,
-        &agents::SacConfig::gradient_threshold, &agents::SacConfig::tau, &agents::SacConfig::gamma,
-        &agents::SacConfig::initial_alpha, &agents::SacConfig::alpha_learning_rate,
-        &agents::SacConfig::target_entropy, &agents::SacConfig::log_std_min,
-        &agents::SacConfig::log_std_max}) {
+  for (double agents::SacConfig::*m : std::initializer_list<double agents::SacConfig::*>{
+           &agents::SacConfig::actor_learning_rate, &agents::SacConfig::critic_learning_rate,
+           &agents::SacConfig::gradient_threshold, &agents::SacConfig::tau,
+           &agents::SacConfig::gamma, &agents::SacConfig::initial_alpha,
+           &agents::SacConfig::alpha_learning_rate, &agents::SacConfig::target_entropy,
+           &agents::SacConfig::log_std_min, &agents::SacConfig::log_std_max}) {
     p.push_back({"agent.sac", K::kLeader, [m, changed](Scenario& s) {
                    s.agent.configs.sac.*m = changed(s.agent.configs.sac.*m);
                  }});
   }
-  for (double agents::Td3Config::*m :
-       {&agents::Td3Config::actor_learning_rate, &agents::Td3Config::critic_learning_rate,
-        &agents::Td3Config::gradient_threshold, &agents::Td3Config::tau, &agents::Td3Config::gamma,
-        &agents::Td3Config::target_noise, &agents::Td3Config::target_noise_clip}) {
+  for (double agents::Td3Config::*m : std::initializer_list<double agents::Td3Config::*>{
+           &agents::Td3Config::actor_learning_rate, &agents::Td3Config::critic_learning_rate,
+           &agents::Td3Config::gradient_threshold, &agents::Td3Config::tau,
+           &agents::Td3Config::gamma, &agents::Td3Config::target_noise,
+           &agents::Td3Config::target_noise_clip}) {
     p.push_back({"agent.td3", K::kLeader, [m, changed](Scenario& s) {
                    s.agent.configs.td3.*m = changed(s.agent.configs.td3.*m);
                  }});
@@ -921,10 +923,10 @@ std::vector<Perturbation> Perturbations() {
                    s.agent.configs.td3.exploration.*m = changed(s.agent.configs.td3.exploration.*m);
                  }});
   }
-  for (double agents::DdpgConfig::*m :
-       {&agents::DdpgConfig::actor_learning_rate, &agents::DdpgConfig::critic_learning_rate,
-        &agents::DdpgConfig::gradient_threshold, &agents::DdpgConfig::tau,
-        &agents::DdpgConfig::gamma, &agents::DdpgConfig::exploration_std}) {
+  for (double agents::DdpgConfig::*m : std::initializer_list<double agents::DdpgConfig::*>{
+           &agents::DdpgConfig::actor_learning_rate, &agents::DdpgConfig::critic_learning_rate,
+           &agents::DdpgConfig::gradient_threshold, &agents::DdpgConfig::tau,
+           &agents::DdpgConfig::gamma, &agents::DdpgConfig::exploration_std}) {
     p.push_back({"agent.ddpg", K::kLeader, [m, changed](Scenario& s) {
                    s.agent.configs.ddpg.*m = changed(s.agent.configs.ddpg.*m);
                  }});

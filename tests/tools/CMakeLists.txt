@@ -18,3 +18,19 @@ endforeach()
 rlnav_add_test(tools_reliability_test SOURCES reliability_test.cpp LIBS rlnav::eval)
 target_compile_definitions(tools_reliability_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
 add_dependencies(tools_reliability_test rlnav)
+# The tool's own pieces, their sources compiled into the test (tests/tools/<file>_test.cpp mirrors
+# tools/<file>.cpp).
+foreach(file run_directory progress interrupt)
+  rlnav_add_test(tools_${file}_test SOURCES ${file}_test.cpp ${PROJECT_SOURCE_DIR}/tools/${file}.cpp
+                 LIBS rlnav::io CLI11::CLI11)
+  target_include_directories(tools_${file}_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+endforeach()
+# The other commands end to end: tests/tools/<command>_command_test.cpp mirrors
+# tools/<command>_command.cpp.
+foreach(command check bench encoder train fidelity)
+  rlnav_add_test(tools_${command}_command_test SOURCES ${command}_command_test.cpp
+                 LIBS rlnav::encoder rlnav::eval rlnav::io)
+  target_compile_definitions(tools_${command}_command_test PRIVATE
+    RLNAV_BINARY="$<TARGET_FILE:rlnav>")
+  add_dependencies(tools_${command}_command_test rlnav)
+endforeach()

@@ -1,7 +1,6 @@
 // `rlnav plot ...`, `rlnav video` and `rlnav metrics` end to end: a navigation episode driven by a
 // proportional controller is recorded and written, then every command runs on it; the PNGs are
 // decoded and measured, the AVI's frames counted, and bad input must exit with code 2.
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
 
+#include "command.h"
 #include "rlnav/env/navigation_env.h"
 #include "rlnav/eval/episode_record.h"
 #include "rlnav/eval/metrics.h"
@@ -21,17 +21,12 @@
 #include "rlnav/render/from_records.h"
 #include "rlnav/render/image.h"
 #include "rlnav/render/video.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
 
 // Proportional go-to-goal controller on the navigation observation [X, Y, v, w, cos, sin].
 Eigen::Vector2d GoToGoal(const Eigen::VectorXd& obs, double gain) {
@@ -64,42 +59,13 @@ EpisodeRecord RecordEpisode(const Pose2& start, double gain, const fs::path& dir
   return recorder.record();
 }
 
-class PlotCommandTest : public ::testing::Test {
+class PlotCommandTest : public test::CommandTest {
  protected:
-  void SetUp() override {
-    std::string name = "rlnav_plot_";  // appended: GCC 12 -Wrestrict false positive on "x" + s
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::path(::testing::TempDir()) / name;
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (std::getenv("RLNAV_KEEP_TEST_OUTPUT") == nullptr) fs::remove_all(dir_);
-  }
-
-  RunResult Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    std::string cmd = "cd '";
-    cmd += dir_.string();
-    cmd += "' && '";
-    cmd += RLNAV_BINARY;
-    cmd += "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    RunResult run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = ReadTextFile(out);
-    run.err = ReadTextFile(err);
-    return run;
-  }
-
   void ExpectUsageError(const std::string& args, const std::string& message) {
-    const RunResult run = Run(args);
-    EXPECT_EQ(run.exit_code, 2) << args << "\n" << run.err;
+    const test::CommandResult run = Run(args);
+    EXPECT_EQ(run.code, 2) << args << "\n" << run.err;
     EXPECT_NE(run.err.find(message), std::string::npos) << args << "\n" << run.err;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(PlotCommandTest, EveryCommandOnARecordedNavigationEpisode) {
@@ -119,8 +85,8 @@ TEST_F(PlotCommandTest, EveryCommandOnARecordedNavigationEpisode) {
     args += "/ep0 --out ";
     args += algo;
     args += "/metrics.json";
-    const RunResult run = Run(args);
-    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const test::CommandResult run = Run(args);
+    ASSERT_EQ(run.code, 0) << run.err;
     EXPECT_NE(run.out.find(std::string("| ") + algo + " | 1 | 100.00 |"), std::string::npos)
         << run.out;
   }
@@ -131,23 +97,24 @@ TEST_F(PlotCommandTest, EveryCommandOnARecordedNavigationEpisode) {
   EXPECT_EQ(m.reward_mean, ComputeEpisodeMetrics(firm).robots[0].total_reward);
 
   // plot trajectory: 1200 x 900 by default, other sizes on request.
-  RunResult run = Run("plot trajectory firm/ep0 gentle/ep0 --labels firm,gentle --out traj.png");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  test::CommandResult run =
+      Run("plot trajectory firm/ep0 gentle/ep0 --labels firm,gentle --out traj.png");
+  ASSERT_EQ(run.code, 0) << run.err;
   render::Image image = render::ReadImage(dir_ / "traj.png");
   EXPECT_EQ(image.width, 1200);
   EXPECT_EQ(image.height, 900);
   run = Run("plot trajectory firm/ep0 --out small.png --width 640 --height 480 --title Firm");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   image = render::ReadImage(dir_ / "small.png");
   EXPECT_EQ(image.width, 640);
   EXPECT_EQ(image.height, 480);
 
   // plot timeseries, default and chosen panels.
   run = Run("plot timeseries firm/ep0 gentle/ep0 --out series.png");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(render::ReadImage(dir_ / "series.png").width, 1200);
   run = Run("plot timeseries firm/ep0 --panels v,omega --out vw.png --height 600");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(render::ReadImage(dir_ / "vw.png").height, 600);
 
   // plot training: two logs stacked into one image.
@@ -155,7 +122,7 @@ TEST_F(PlotCommandTest, EveryCommandOnARecordedNavigationEpisode) {
                                      "1,-50,-50,,10,300\n2,20,-15,30,12,250\n3,120,30,,15,90\n"
                                      "4,300,97.5,310,40,60\n";
   run = Run("plot training log.csv log.csv --labels a,b --threshold 250 --out training.png");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   image = render::ReadImage(dir_ / "training.png");
   EXPECT_EQ(image.width, 1200);
   EXPECT_EQ(image.height, 1800);
@@ -164,12 +131,12 @@ TEST_F(PlotCommandTest, EveryCommandOnARecordedNavigationEpisode) {
   run =
       Run("plot bars firm/metrics.json gentle/metrics.json --metric settling_time_mean --metric "
           "reward_mean --out bars.png");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(render::ReadImage(dir_ / "bars.png").width, 1200);
 
   // video: the frame count of VideoFrameCount, read back from the file.
   run = Run("video firm/ep0 --out episode.avi");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   const std::vector<EpisodeRecord> one{firm};
   const int frames = render::VideoFrameCount(render::SceneFromRecords(one), {});
   EXPECT_EQ(frames, firm.num_steps());  // 10 fps at real time: one frame per 0.1 s step
@@ -214,7 +181,7 @@ TEST_F(PlotCommandTest, BadInputExitsWithCodeTwo) {
 
   // metrics.json: unknown metric, null metric, malformed file.
   RecordEpisode({-1.5, 0.5, 0.0}, 1.5, dir_ / "ep");
-  ASSERT_EQ(Run("metrics ep --out m.json").exit_code, 0);
+  ASSERT_EQ(Run("metrics ep --out m.json").code, 0);
   ExpectUsageError("plot bars m.json --metric speed --out b.png",
                    "--metric: unknown metric 'speed'");
   ExpectUsageError("plot bars m.json --metric tracking_error_mean --out b.png",

@@ -15,31 +15,27 @@
 
 #include <gtest/gtest.h>
 
-#include "command_test_util.h"
+#include "command.h"
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
 
 namespace fs = std::filesystem;
-using testing_util::CommandResult;
+using test::CommandResult;
 
-class ReliabilityTest : public ::testing::Test {
+class ReliabilityTest : public test::CommandTest {
  protected:
   void SetUp() override {
-    dir_ = testing_util::CaseDirectory("rlnav_reliability_");
+    ScratchDirTest::SetUp();
     // Navigation with a 2-episode training that writes its checkpoint, log and policy quickly.
-    std::string text = "base: ";
-    text += RLNAV_SOURCE_DIR;
-    text +=
-        "/scenarios/navigation.yaml\nname: tiny\nagent: {algorithm: td3}\n"
-        "training: {max_episodes: 2, batch_size: 64, eval_every: 0, checkpoint_every: 1}\n";
-    WriteFileAtomically(dir_ / "tiny.yaml", text);
+    Write("tiny.yaml",
+          test::BaseScenario("navigation.yaml") +
+              "name: tiny\nagent: {algorithm: td3}\n"
+              "training: {max_episodes: 2, batch_size: 64, eval_every: 0, checkpoint_every: 1}\n");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CommandResult Run(const std::string& args) { return testing_util::RunRlnav(dir_, args); }
 
   // Runs `script` with bash in the test directory ($RLNAV is the binary) and returns its exit code.
   int Bash(const std::string& script) {
@@ -73,8 +69,6 @@ class ReliabilityTest : public ::testing::Test {
     ::waitpid(child, nullptr, 0);
     return std::to_string(child);
   }
-
-  fs::path dir_;
 };
 
 // --- item 4: run directories are never overwritten silently, and are locked while written ---
@@ -355,10 +349,7 @@ TEST_F(ReliabilityTest, StartsFilesAreHeldToTheWorkspaceAndTheObstacles) {
 
 // Issue 14 item 8: `start_radius: .inf` loaded and failed at run time without a file or line.
 TEST_F(ReliabilityTest, AnInfiniteStartRadiusNamesFileLineAndKey) {
-  std::string text = "base: ";
-  text += RLNAV_SOURCE_DIR;
-  text += "/scenarios/navigation.yaml\nconfig:\n  start_radius: .inf\n";
-  WriteFileAtomically(dir_ / "inf.yaml", text);
+  Write("inf.yaml", test::BaseScenario("navigation.yaml") + "config:\n  start_radius: .inf\n");
   for (const char* command : {"check inf.yaml", "run inf.yaml --out r"}) {
     const CommandResult r = Run(command);
     EXPECT_EQ(r.code, 2) << command;

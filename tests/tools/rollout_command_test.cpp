@@ -1,7 +1,6 @@
 // `rlnav rollout` end to end: the binary is run on small files and its TRAJ.csv and exit codes are
 // checked against closed forms and the documented messages.
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -12,8 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include "command.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
@@ -30,55 +31,21 @@ obstacles:
   - {center: [3, 0], radius: 0.5}
 )";
 
-struct RunResult {
-  int exit_code = -1;
-  std::string err;
-};
-
-class RolloutCommandTest : public ::testing::Test {
+class RolloutCommandTest : public test::CommandTest {
  protected:
   void SetUp() override {
-    // One directory per test case: ctest runs the cases as parallel processes, and parametrised
-    // cases of different suites share names such as "Cases/0".
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "rlnav_rollout_";  // appended: GCC 12 -Wrestrict false positive on "x" + s
-    name += info->test_suite_name();
-    name += "_";
-    name += info->name();
-    for (char& c : name) {
-      if (c == '/') c = '_';
-    }
-    dir_ = fs::path(::testing::TempDir()) / name;
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirTest::SetUp();
     Write("world.yaml", kWorld);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
   }
 
   // Runs `rlnav rollout` with `args` (paths relative to the test directory are made absolute).
-  RunResult Rollout(const std::string& args) {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + RLNAV_BINARY + "' rollout " + args +
-                            " > /dev/null 2> '" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    RunResult run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.err = ReadTextFile(err);
-    return run;
-  }
+  test::CommandResult Rollout(const std::string& args) { return Run("rollout " + args); }
 
-  RunResult RolloutActions(const std::string& actions_csv, const std::string& extra = "") {
+  test::CommandResult RolloutActions(const std::string& actions_csv,
+                                     const std::string& extra = "") {
     Write("actions.csv", actions_csv);
     return Rollout("--world world.yaml --actions actions.csv --out traj.csv " + extra);
   }
-
-  fs::path dir_;
 };
 
 // x after n substeps of semi-implicit Euler from rest at acceleration acc: v_k = k acc h,
@@ -89,12 +56,12 @@ double SemiImplicitEulerX(double acc, double h, int n) {
 
 TEST_F(RolloutCommandTest, ConstantForceTrajectoryMatchesTheClosedForm) {
   // The rows of one step may come in any robot order; actions are clipped to [-1, 1].
-  const RunResult run = RolloutActions(
+  const test::CommandResult run = RolloutActions(
       "step,robot,a_force,a_torque\n"
       "0,a,1,0\n0,b,0,0\n"
       "1,b,0,0\n1,a,1,0\n"
       "2,a,3.5,0\n2,b,0,0\n");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   CsvReader traj = CsvReader::Load(dir_ / "traj.csv");
   EXPECT_EQ(traj.header(),
             (std::vector<std::string>{"t", "robot", "x", "y", "theta", "v", "omega", "d_min"}));
@@ -135,9 +102,9 @@ TEST_F(RolloutCommandTest, ConstantForceTrajectoryMatchesTheClosedForm) {
 }
 
 TEST_F(RolloutCommandTest, SensorColumnsHoldTheEncoderInput) {
-  const RunResult run =
+  const test::CommandResult run =
       RolloutActions("step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n", "--sensor");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   CsvReader traj = CsvReader::Load(dir_ / "traj.csv");
   ASSERT_EQ(traj.header().size(), 8u + 30u);
   EXPECT_EQ(traj.header()[8], "o0_dx");
@@ -160,34 +127,36 @@ TEST_F(RolloutCommandTest, SensorColumnsHoldTheEncoderInput) {
 
 TEST_F(RolloutCommandTest, NoObstaclesGiveInfiniteDmin) {
   Write("world.yaml", "robots:\n  - {name: a, pose: [0, 0, 0]}\n");
-  const RunResult run =
+  const test::CommandResult run =
       RolloutActions("step,robot,a_force,a_torque\n");  // N = 0: the t = 0 row only
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(ReadTextFile(dir_ / "traj.csv"),
             "t,robot,x,y,theta,v,omega,d_min\n0,a,0,0,0,0,0,inf\n");
 }
 
 TEST_F(RolloutCommandTest, OutputIsReplacedWholeAndNoTemporaryIsLeft) {
   Write("traj.csv", std::string(10000, 'x'));
-  const RunResult run = RolloutActions("step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const test::CommandResult run = RolloutActions("step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n");
+  ASSERT_EQ(run.code, 0) << run.err;
   const std::string traj = ReadTextFile(dir_ / "traj.csv");
   EXPECT_EQ(traj.rfind("t,robot,x,", 0), 0u);
   EXPECT_EQ(traj.find("xx"), std::string::npos);
   EXPECT_LT(traj.size(), 1000u);
   for (const auto& entry : fs::directory_iterator(dir_)) {
-    EXPECT_EQ(entry.path().extension(), entry.path().filename() == "world.yaml"   ? ".yaml"
-                                        : entry.path().filename() == "stderr.txt" ? ".txt"
-                                                                                  : ".csv")
+    const fs::path name = entry.path().filename();
+    const bool output = name == "stdout.txt" || name == "stderr.txt";
+    EXPECT_EQ(entry.path().extension(), name == "world.yaml" ? ".yaml"
+                                        : output             ? ".txt"
+                                                             : ".csv")
         << entry.path();
   }
 }
 
 // Issue 14 item 8: a spreadsheet's byte order mark before the header is accepted.
 TEST_F(RolloutCommandTest, AUtf8ByteOrderMarkIsAccepted) {
-  const RunResult run =
+  const test::CommandResult run =
       RolloutActions("\xEF\xBB\xBFstep,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(ReadTextFile(dir_ / "traj.csv").rfind("t,robot,x,", 0), 0u);
 }
 
@@ -197,26 +166,26 @@ TEST_F(RolloutCommandTest, OutputThroughALinkWritesItsTargetAndOtherFilesAreRefu
   Write("actions.csv", "step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n");
   Write("real.csv", "old\n");
   fs::create_symlink("real.csv", dir_ / "link.csv");
-  RunResult run = Rollout("--world world.yaml --actions actions.csv --out link.csv");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  test::CommandResult run = Rollout("--world world.yaml --actions actions.csv --out link.csv");
+  ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "link.csv")));
   EXPECT_EQ(ReadTextFile(dir_ / "real.csv").rfind("t,robot,x,", 0), 0u);
 
   ASSERT_EQ(::mkfifo((dir_ / "pipe").c_str(), 0600), 0);
   run = Rollout("--world world.yaml --actions actions.csv --out pipe");
-  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("pipe: is a FIFO, not a regular file; refusing to replace it"),
             std::string::npos)
       << run.err;
   EXPECT_TRUE(fs::is_fifo(fs::symlink_status(dir_ / "pipe")));
 
   run = Rollout("--world world.yaml --actions actions.csv --out /dev/null");
-  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("/dev/null: is a character device, not a regular file"), std::string::npos)
       << run.err;
   EXPECT_TRUE(fs::is_character_file(fs::symlink_status("/dev/null")));
   run = Rollout("--world world.yaml --actions actions.csv --out ''");
-  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("expected an output file name, got an empty path"), std::string::npos)
       << run.err;
 }
@@ -234,8 +203,8 @@ class RolloutBadInputTest : public RolloutCommandTest,
 TEST_P(RolloutBadInputTest, ExitsTwoNamingFileLineAndField) {
   const BadInput& c = GetParam();
   if (c.world != nullptr) Write("world.yaml", c.world);
-  const RunResult run = RolloutActions(c.actions);
-  EXPECT_EQ(run.exit_code, 2) << run.err;
+  const test::CommandResult run = RolloutActions(c.actions);
+  EXPECT_EQ(run.code, 2) << run.err;
   EXPECT_NE(run.err.find(c.message), std::string::npos)
       << "stderr: " << run.err << "expected: " << c.message;
   EXPECT_FALSE(fs::exists(dir_ / "traj.csv")) << "output written despite the error";
@@ -302,28 +271,28 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST_F(RolloutCommandTest, UnreadableFilesExitTwo) {
   Write("actions.csv", kHeader);
-  RunResult run = Rollout("--world missing.yaml --actions actions.csv --out traj.csv");
-  EXPECT_EQ(run.exit_code, 2);
+  test::CommandResult run = Rollout("--world missing.yaml --actions actions.csv --out traj.csv");
+  EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("missing.yaml: cannot read file: No such file or directory"),
             std::string::npos)
       << run.err;
   run = Rollout("--world world.yaml --actions missing.csv --out traj.csv");
-  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("missing.csv: cannot read file: No such file or directory"),
             std::string::npos)
       << run.err;
   run = Rollout("--world world.yaml --actions . --out traj.csv");
-  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find(".: cannot read file: is a directory"), std::string::npos) << run.err;
 }
 
 TEST_F(RolloutCommandTest, UsageErrorsExitTwo) {
   Write("actions.csv", kHeader);
-  RunResult run = Rollout("--world world.yaml --actions actions.csv");
-  EXPECT_EQ(run.exit_code, 2);
+  test::CommandResult run = Rollout("--world world.yaml --actions actions.csv");
+  EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("--out is required"), std::string::npos) << run.err;
   run = Rollout("--world world.yaml --actions actions.csv --out no_such_dir/traj.csv");
-  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("--out: directory 'no_such_dir' does not exist"), std::string::npos)
       << run.err;
 }

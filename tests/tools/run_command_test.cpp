@@ -8,24 +8,25 @@
 
 #include <gtest/gtest.h>
 
-#include "command_test_util.h"
+#include "command.h"
 #include "rlnav/eval/episode_record.h"
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/render/image.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
 
 namespace fs = std::filesystem;
-using testing_util::CommandResult;
+using test::CommandResult;
 
 const fs::path kScenarios = fs::path(RLNAV_SOURCE_DIR) / "scenarios";
 
-class RunCommandTest : public ::testing::Test {
+class RunCommandTest : public test::CommandTest {
  protected:
   void SetUp() override {
-    dir_ = testing_util::CaseDirectory("rlnav_run_");
+    ScratchDirTest::SetUp();
     // follower_deploy cut to 80 steps and 3 episodes: a few tenths of a second.
     std::string text = "base: ";
     text += (kScenarios / "follower_deploy.yaml").string();
@@ -34,11 +35,6 @@ class RunCommandTest : public ::testing::Test {
         "config: {max_steps: 80}\nevaluation: {episodes: 3, seed: 7}\n";
     WriteFileAtomically(dir_ / "short.yaml", text);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CommandResult Run(const std::string& args) { return testing_util::RunRlnav(dir_, args); }
-
-  fs::path dir_;
 };
 
 TEST_F(RunCommandTest, WritesRecordsImagesAndMetricsThatAgree) {

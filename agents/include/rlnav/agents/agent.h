@@ -12,12 +12,28 @@
 
 #include <Eigen/Core>
 
-#include "rlnav/agents/archive.h"
 #include "rlnav/agents/replay_buffer.h"
 #include "rlnav/env/gym.h"
+#include "rlnav/io/archive.h"
 #include "rlnav/nn/sequential.h"
 
 namespace rlnav::agents {
+
+/// A policy or checkpoint file could not be read as what it claims to be (missing, truncated,
+/// checksum mismatch, wrong kind, missing entry, shape mismatch): the error of io's named-entry
+/// archive, which both files are. The message names the file.
+using CheckpointError = ArchiveError;
+
+/// The hyper-parameters every actor-critic agent has (Table 4.3 defaults); DdpgConfig, Td3Config
+/// and SacConfig add their own.
+struct ActorCriticConfig {
+  std::vector<int> hidden = {128, 128, 128};  ///< units per hidden ReLU layer, actor and critics
+  double actor_learning_rate = 1e-4;          ///< Adam step size of the actor
+  double critic_learning_rate = 1e-3;         ///< Adam step size of the critic(s)
+  double gradient_threshold = 5.0;            ///< global L2 gradient-norm clip per network
+  double tau = 5e-3;    ///< target smoothing factor (Polyak), per target update
+  double gamma = 0.99;  ///< discount per control step (MATLAB's default)
+};
 
 /// What one Update did. Fields that the update did not compute are NaN.
 struct UpdateStats {

@@ -12,25 +12,14 @@
 
 namespace rlnav::agents {
 
-/// DDPG hyper-parameters (Table 4.3 defaults).
-struct DdpgConfig {
-  std::vector<int> hidden = {128, 128, 128};  ///< units per hidden ReLU layer, actor and critic
-  double actor_learning_rate = 1e-4;          ///< Adam step size of the actor
-  double critic_learning_rate = 1e-3;         ///< Adam step size of the critic
-  double gradient_threshold = 5.0;            ///< global L2 gradient-norm clip per network
-  double tau = 5e-3;                          ///< target smoothing factor (Polyak), per update
-  double gamma = 0.99;                        ///< discount per control step (MATLAB's default)
-  double exploration_std = 0.1;               ///< Gaussian action noise sigma, action units
+/// DDPG hyper-parameters (Table 4.3 defaults): the common ones and its Gaussian action noise.
+struct DdpgConfig : ActorCriticConfig {
+  double exploration_std = 0.1;  ///< Gaussian action noise sigma, action units
 };
 
-/// TD3 hyper-parameters (Table 4.3 defaults).
-struct Td3Config {
-  std::vector<int> hidden = {128, 128, 128};  ///< units per hidden ReLU layer, actor and critics
-  double actor_learning_rate = 1e-4;          ///< Adam step size of the actor
-  double critic_learning_rate = 1e-3;         ///< Adam step size of both critics
-  double gradient_threshold = 5.0;            ///< global L2 gradient-norm clip per network
-  double tau = 5e-3;                      ///< target smoothing factor (Polyak), per actor update
-  double gamma = 0.99;                    ///< discount per control step (MATLAB's default)
+/// TD3 hyper-parameters (Table 4.3 defaults): the common ones (its targets move once per actor
+/// update), OU exploration noise, target policy smoothing and the delayed actor.
+struct Td3Config : ActorCriticConfig {
   OrnsteinUhlenbeckConfig exploration{};  ///< OU noise sigma 0.1, theta 0.15, dt 0.1 s
   double target_noise = 0.2;              ///< target policy smoothing noise sigma, action units
   double target_noise_clip = 0.5;         ///< |target noise| clip, action units
@@ -41,7 +30,7 @@ struct Td3Config {
 class DeterministicAgent : public Agent {
  public:
   std::string_view algorithm() const override { return twin_ ? "td3" : "ddpg"; }
-  double discount() const override { return options_.gamma; }
+  double discount() const override { return options_.common.gamma; }
   void Explore(const Eigen::Ref<const Eigen::VectorXd>& observation, std::mt19937_64& rng,
                Eigen::Ref<Eigen::VectorXd> action) override;
   void ResetExploration() override;
@@ -66,14 +55,13 @@ class DeterministicAgent : public Agent {
   long updates() const { return updates_; }
 
  public:
-  /// What distinguishes DDPG from TD3 (filled from DdpgConfig or Td3Config).
+  /// DdpgConfig or Td3Config, and which of the two.
   struct Options {
-    bool twin = false;
-    std::vector<int> hidden;
-    double actor_lr = 1e-4, critic_lr = 1e-3, clip = 5.0, tau = 5e-3, gamma = 0.99;
-    double gaussian_std = 0.1;   // DDPG
-    OrnsteinUhlenbeckConfig ou;  // TD3
-    double target_noise = 0.0, target_noise_clip = 0.0;
+    bool twin = false;  ///< TD3
+    ActorCriticConfig common{};
+    double gaussian_std = 0.0;                           ///< DDPG's noise
+    OrnsteinUhlenbeckConfig ou{};                        ///< TD3's noise
+    double target_noise = 0.0, target_noise_clip = 0.0;  ///< TD3
     int policy_delay = 1;
   };
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "rlnav/agents/archive.h"
+#include "rlnav/io/archive.h"
 #include "rlnav/nn/types.h"
 
 namespace rlnav::agents {
@@ -38,8 +38,7 @@ class ReplayBuffer {
   /// env steps it spans (n-step returns).
   void Add(const Eigen::Ref<const Eigen::VectorXd>& observation,
            const Eigen::Ref<const Eigen::VectorXd>& action, double reward,
-           const Eigen::Ref<const Eigen::VectorXd>& next_observation, bool terminal,
-           int steps = 1);
+           const Eigen::Ref<const Eigen::VectorXd>& next_observation, bool terminal, int steps = 1);
 
   /// Fills `out` with `batch_size` transitions drawn uniformly with replacement. Throws
   /// std::logic_error if the buffer is empty.

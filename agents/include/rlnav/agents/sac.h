@@ -16,19 +16,13 @@ namespace internal {
 class PairRunner;
 }  // namespace internal
 
-/// SAC hyper-parameters (Table 4.3 defaults).
-struct SacConfig {
-  std::vector<int> hidden = {128, 128, 128};  ///< units per hidden ReLU layer, actor and critics
-  double actor_learning_rate = 1e-4;          ///< Adam step size of the actor
-  double critic_learning_rate = 1e-3;         ///< Adam step size of both critics
-  double gradient_threshold = 5.0;            ///< global L2 gradient-norm clip per network
-  double tau = 5e-3;                          ///< target smoothing factor (Polyak), per update
-  double gamma = 0.99;                        ///< discount per control step (MATLAB's default)
-  double initial_alpha = 1.0;                 ///< entropy weight at the start
-  double alpha_learning_rate = 1e-4;          ///< Adam step size of log(alpha)
-  double target_entropy = -2.0;               ///< nats; -act_dim (Table 4.3)
-  double log_std_min = -20.0;                 ///< clamp of the actor's log std (rad-free units)
-  double log_std_max = 2.0;                   ///< clamp of the actor's log std
+/// SAC hyper-parameters (Table 4.3 defaults): the common ones and the entropy weight's.
+struct SacConfig : ActorCriticConfig {
+  double initial_alpha = 1.0;         ///< entropy weight at the start
+  double alpha_learning_rate = 1e-4;  ///< Adam step size of log(alpha)
+  double target_entropy = -2.0;       ///< nats; -act_dim (Table 4.3)
+  double log_std_min = -20.0;         ///< clamp of the actor's log std (rad-free units)
+  double log_std_max = 2.0;           ///< clamp of the actor's log std
 };
 
 /// log p(a) of a = tanh(u), u ~ N(mean, e^{2 log_std}), evaluated at the pre-squash value u:

@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,6 +17,8 @@
 #include "rlnav/agents/agent.h"
 #include "rlnav/agents/replay_buffer.h"
 #include "rlnav/env/gym.h"
+#include "rlnav/io/archive.h"
+#include "rlnav/io/training_log.h"
 
 namespace rlnav::agents {
 
@@ -53,19 +57,8 @@ struct TrainerConfig {
 /// "sac": 505, 100).
 TrainerConfig DefaultTrainerConfig(std::string_view algorithm);
 
-/// One row of the training log (train_log.csv).
-struct EpisodeLog {
-  long episode = 0;              ///< 1-based
-  long steps = 0;                ///< control steps of the episode
-  double reward = 0.0;           ///< total reward
-  double running_average = 0.0;  ///< mean reward of the last average_window episodes
-  double eval_score = std::numeric_limits<double>::quiet_NaN();  ///< NaN: no evaluation
-  double q0 = 0.0;  ///< Q_1(s_0, a_0) at the episode's first step
-  double critic_loss = std::numeric_limits<double>::quiet_NaN();  ///< mean over the updates
-  double actor_loss = std::numeric_limits<double>::quiet_NaN();   ///< mean over actor updates
-  double alpha = std::numeric_limits<double>::quiet_NaN();        ///< SAC alpha at the end
-  double wall_time = 0.0;  ///< s of training so far, including earlier sessions of a resumed run
-};
+/// One row of the training log (train_log.csv): io's definition, which the plots read too.
+using EpisodeLog = TrainingLogRow;
 
 /// How Run ended.
 enum class TrainOutcome { kThresholdReached, kEpisodeLimit, kWallTimeLimit, kInterrupted };
@@ -77,6 +70,42 @@ struct TrainResult {
   double last_eval_score = std::numeric_limits<double>::quiet_NaN();
   long threshold_episode = 0;        ///< episode whose evaluation reached the threshold (0: none)
   double threshold_wall_time = 0.0;  ///< s of training when it did
+};
+
+/// Everything of a training run that is not the env, the agent or the replay buffer and that a
+/// resumed run needs to continue step for step: the trainer's state, one struct, written into a
+/// checkpoint and read back by one pair of functions.
+struct TrainerState {
+  std::string env;                   ///< Env::name() of the run
+  std::int64_t observation_dim = 0;  ///< of the agent
+  /// TrainerConfig::seed, which decides the episodes' resets; unset in a checkpoint written
+  /// before the seed was stored.
+  std::optional<std::uint64_t> seed;
+  std::mt19937_64 rng;                  ///< exploration, warm-up actions and replay sampling
+  std::int64_t total_steps = 0;         ///< env steps in total
+  std::vector<EpisodeLog> log;          ///< completed episodes
+  bool in_episode = false;              ///< a checkpoint in the middle of an episode
+  std::vector<double> episode_actions;  ///< flattened actions of the episode in progress
+  // The episode in progress.
+  double episode_reward = 0.0;
+  double episode_q0 = 0.0;
+  double critic_loss_sum = 0.0;
+  double actor_loss_sum = 0.0;
+  long critic_loss_count = 0;
+  long actor_loss_count = 0;
+  double last_alpha = std::numeric_limits<double>::quiet_NaN();
+  // The run so far.
+  double best_eval = -std::numeric_limits<double>::infinity();
+  double wall_time = 0.0;  ///< s of training before the current session
+  double last_eval_score = std::numeric_limits<double>::quiet_NaN();
+  long threshold_episode = 0;
+  double threshold_wall_time = 0.0;
+
+  /// Writes the state under "trainer/..." (docs/agents.md, "Checkpoint format").
+  void Save(ArchiveWriter& out) const;
+  /// Reads what Save wrote. Throws CheckpointError naming the file for a missing or malformed
+  /// entry.
+  static TrainerState Load(const ArchiveReader& in);
 };
 
 /// Where the trainer writes; empty paths are skipped.
@@ -117,11 +146,12 @@ class Trainer {
   /// eval_seed + i; returns the mean total reward.
   double Evaluate();
 
-  const std::vector<EpisodeLog>& log() const { return log_; }
+  const std::vector<EpisodeLog>& log() const { return state_.log; }
   const ReplayBuffer& replay() const { return replay_; }
-  std::int64_t total_steps() const { return total_steps_; }
+  std::int64_t total_steps() const { return state_.total_steps; }
   /// Episodes completed.
-  long episodes() const { return static_cast<long>(log_.size()); }
+  long episodes() const { return static_cast<long>(state_.log.size()); }
+  const TrainerState& state() const { return state_; }
 
  private:
   void BeginEpisode();
@@ -148,20 +178,8 @@ class Trainer {
   std::vector<Pending> pending_;  // ring of the last n_step (s, a, r) of the episode
   std::size_t pending_head_ = 0, pending_size_ = 0;
   ReplayBuffer replay_;
-  std::mt19937_64 rng_;
-  std::vector<EpisodeLog> log_;
-  std::int64_t total_steps_ = 0;
+  TrainerState state_;
   TrainResult result_;
-  // Current episode.
-  bool in_episode_ = false;
-  std::vector<double> episode_actions_;  // flattened actions of the current episode
-  double episode_reward_ = 0.0;
-  double episode_q0_ = 0.0;
-  double critic_loss_sum_ = 0.0, actor_loss_sum_ = 0.0;
-  long critic_loss_count_ = 0, actor_loss_count_ = 0;
-  double last_alpha_ = std::numeric_limits<double>::quiet_NaN();
-  double best_eval_ = -std::numeric_limits<double>::infinity();
-  double wall_offset_ = 0.0;  // s of earlier sessions
   ResetResult reset_;
   StepResult step_;
   Eigen::VectorXd observation_, action_;

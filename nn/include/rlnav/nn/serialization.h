@@ -1,3 +1,7 @@
+// The .rlnn parameter file and the optimiser state file (docs/nn.md), and the entries of networks
+// and optimisers in io's named-entry archive (policy and checkpoint files). Both file formats are
+// built from io's binary plumbing (rlnav/io/binary.h: little-endian fields, CRC-32 trailer) and
+// written with io's atomic writer.
 #pragma once
 
 #include <cstdint>
@@ -5,7 +9,9 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
+#include "rlnav/io/archive.h"
 #include "rlnav/nn/optimizer.h"
 #include "rlnav/nn/sequential.h"
 
@@ -82,10 +88,24 @@ extern template void LoadAdamState<float>(Adam<float>&, std::span<const Paramete
 extern template void LoadAdamState<double>(Adam<double>&, std::span<const Parameter<double>* const>,
                                            const std::filesystem::path&);
 
-namespace internal {
-/// CRC-32 (IEEE 802.3: reflected polynomial 0xEDB88320, init and final xor 0xFFFFFFFF) of bytes,
-/// continuing from `crc` (0 to start). Crc32("123456789") == 0xCBF43926.
-std::uint32_t Crc32(std::span<const unsigned char> bytes, std::uint32_t crc = 0);
-}  // namespace internal
+// --- entries of io's named-entry archive (rlnav/io/archive.h) ---
+
+/// Entry `key`: u64 rows, u64 cols, then the values column-major as float32 bit patterns.
+void PutMatrix(ArchiveWriter& out, std::string_view key, const Matrix<float>& m);
+/// Reads a PutMatrix entry; if `m` is non-empty its shape must match, otherwise it is resized.
+/// Throws ArchiveError naming the file and the key.
+void GetMatrix(const ArchiveReader& in, std::string_view key, Matrix<float>& m);
+/// Every parameter value under "<prefix>/<name>" (PutMatrix).
+void PutParameters(ArchiveWriter& out, std::string_view prefix,
+                   std::span<const Parameter<float>* const> params);
+/// Reads every parameter PutParameters wrote (names and shapes must match); on failure throws
+/// ArchiveError and leaves `params` unchanged.
+void GetParameters(const ArchiveReader& in, std::string_view prefix,
+                   std::span<Parameter<float>* const> params);
+/// Step count and moments of `adam` under "<prefix>/step" (int), "<prefix>/m<k>" and
+/// "<prefix>/v<k>" (PutMatrix).
+void PutAdam(ArchiveWriter& out, std::string_view prefix, const Adam<float>& adam);
+/// Restores what PutAdam wrote (shapes must match); throws ArchiveError.
+void GetAdam(const ArchiveReader& in, std::string_view prefix, Adam<float>& adam);
 
 }  // namespace rlnav::nn

@@ -1,5 +1,8 @@
-// Checkpoint archives: a flat list of named binary entries in one file, written atomically and
-// protected by a CRC-32, so a partial or corrupted checkpoint is rejected instead of resumed.
+// The named-entry archive: a flat, sorted list of named binary entries in one file, written
+// atomically and protected by a CRC-32, so that a partial or corrupted file is rejected instead of
+// used. Policy files (.policy) and training checkpoints (.rlckpt) are archives; the entries of
+// networks and optimisers are nn's (rlnav/nn/serialization.h). docs/agents.md, "Checkpoint
+// format", lists the entries.
 #pragma once
 
 #include <cstdint>
@@ -10,52 +13,53 @@
 #include <string>
 #include <string_view>
 
-#include "rlnav/nn/optimizer.h"
-#include "rlnav/nn/types.h"
+namespace rlnav {
 
-namespace rlnav::agents {
-
-/// A checkpoint or policy file could not be read as what it claims to be (missing, truncated,
-/// checksum mismatch, wrong kind, missing entry, shape mismatch). The message names the file.
-class CheckpointError : public std::runtime_error {
+/// An archive could not be read as what it claims to be (missing, truncated, checksum mismatch,
+/// wrong kind, missing entry, wrong size or shape). The message names the file and the entry.
+class ArchiveError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-/// Current version of the archive format (docs/agents.md, "Checkpoint format").
+/// "<prefix>/<name>": how the entries of one part of an archive are named ("agent/actor/0.w").
+std::string ArchiveKey(std::string_view prefix, std::string_view name);
+
+/// Current version of the archive format.
 inline constexpr std::uint32_t kArchiveVersion = 1;
 
 /// Collects named entries; Save writes them. Layout: magic "RLNAVCKP", u32 version, u32 entry
-/// count, per entry (u32 key length, key, u64 value length, value), u32 CRC-32 of everything
-/// before it. All integers little-endian; floats as their IEEE bit patterns.
+/// count, per entry in key order (u32 key length, key, u64 value length, value), u32 CRC-32 of
+/// everything before it. All integers little-endian; floats as their IEEE bit patterns.
 class ArchiveWriter {
  public:
+  /// Adds (or replaces) the entry `key`.
   void PutBytes(std::string_view key, std::string_view bytes);
   void PutString(std::string_view key, std::string_view text) { PutBytes(key, text); }
+  /// 8 bytes, two's complement.
   void PutInt(std::string_view key, std::int64_t value);
   void PutDouble(std::string_view key, double value);
+  /// 8 bytes per value.
   void PutDoubles(std::string_view key, std::span<const double> values);
+  /// 4 bytes per value.
   void PutFloats(std::string_view key, std::span<const float> values);
-  /// Shape and values of `m`.
-  void PutMatrix(std::string_view key, const nn::Matrix<float>& m);
-  /// Every parameter value under "<prefix>/<name>".
-  void PutParameters(std::string_view prefix, std::span<const nn::Parameter<float>* const> params);
-  /// Step count and moments of `adam` under "<prefix>/step", "<prefix>/m<k>", "<prefix>/v<k>".
-  void PutAdam(std::string_view prefix, const nn::Adam<float>& adam);
   /// The serialized archive.
   std::string Bytes() const;
-  /// Writes Bytes() to `path` atomically (temporary file, fsync, rename).
+  /// Writes Bytes() to `path` with WriteFileAtomically.
   void Save(const std::filesystem::path& path) const;
 
  private:
+  template <typename T>
+  void PutValues(std::string_view key, std::span<const T> values);
+
   std::map<std::string, std::string, std::less<>> entries_;
 };
 
-/// Reads an archive; every getter throws CheckpointError naming the file and the key if the
-/// entry is missing or has the wrong size or shape.
+/// Reads an archive; every getter throws ArchiveError naming the file and the key if the entry
+/// is missing or has the wrong size.
 class ArchiveReader {
  public:
-  /// Reads and verifies `path` (magic, version, size, CRC-32).
+  /// Reads and verifies `path` (magic, version, entry table, CRC-32).
   static ArchiveReader Load(const std::filesystem::path& path);
   /// Parses `bytes`; `name` is used in messages.
   static ArchiveReader Parse(std::string_view bytes, std::string name);
@@ -65,21 +69,24 @@ class ArchiveReader {
   const std::string& GetString(std::string_view key) const { return GetBytes(key); }
   std::int64_t GetInt(std::string_view key) const;
   double GetDouble(std::string_view key) const;
+  /// Exactly out.size() doubles.
   void GetDoubles(std::string_view key, std::span<double> out) const;
   /// Number of doubles stored under `key`.
   std::size_t DoubleCount(std::string_view key) const;
+  /// Exactly out.size() floats.
   void GetFloats(std::string_view key, std::span<float> out) const;
-  /// Reads a matrix; if `m` is non-empty its shape must match, otherwise it is resized.
-  void GetMatrix(std::string_view key, nn::Matrix<float>& m) const;
-  /// Reads every parameter (names and shapes must match what PutParameters wrote).
-  void GetParameters(std::string_view prefix, std::span<nn::Parameter<float>* const> params) const;
-  void GetAdam(std::string_view prefix, nn::Adam<float>& adam) const;
+  /// The file name given to Load or Parse.
   const std::string& name() const { return name_; }
 
- private:
+  /// Throws ArchiveError "<name>: entry '<key>': <what>" (for readers of typed entries).
   [[noreturn]] void Fail(std::string_view key, const std::string& what) const;
+
+ private:
+  template <typename T>
+  void GetValues(std::string_view key, std::span<T> out, const char* what) const;
+
   std::string name_;
   std::map<std::string, std::string, std::less<>> entries_;
 };
 
-}  // namespace rlnav::agents
+}  // namespace rlnav

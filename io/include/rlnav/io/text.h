@@ -1,0 +1,78 @@
+// The pieces every module's error messages are made of: a value as it was found ('text'), the
+// "<field>: expected <what>, got <value>" of a rejected value, and the name tables of enums that
+// appear in files and messages.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace rlnav {
+
+/// `text` in single quotes, as messages show a value that was found: 'text'.
+std::string Quote(std::string_view text);
+
+/// "<field>: expected <expected>, got <actual>".
+std::string ExpectedGot(std::string_view field, std::string_view expected, std::string_view actual);
+
+/// Throws std::invalid_argument(ExpectedGot(field, expected, FormatCsvDouble(actual))): a number
+/// shown so that it reads back as the same double.
+[[noreturn]] void FailExpected(std::string_view field, std::string_view expected, double actual);
+/// FailExpected("<owner>.<field>", expected, actual): a field of a config struct
+/// ("CollisionDatasetConfig.num_samples: expected >= 1, got 0").
+[[noreturn]] void FailExpected(std::string_view owner, std::string_view field,
+                               std::string_view expected, double actual);
+
+/// The names of an enum's values, in the order they are listed in messages:
+///
+///   constexpr EnumNames<Color, 2> kColorNames{{{{Color::kRed, "red"}, {Color::kBlue, "blue"}}}};
+///   kColorNames.Name(Color::kRed) == "red";  kColorNames.Find("blue") == Color::kBlue;
+///   kColorNames.Join(", ", " or ") == "red or blue"
+template <class E, std::size_t N>
+struct EnumNames {
+  std::array<std::pair<E, std::string_view>, N> entries;
+
+  /// The name of `value`; empty for a value not in the table.
+  constexpr std::string_view Name(E value) const {
+    for (const auto& [e, name] : entries) {
+      if (e == value) return name;
+    }
+    return {};
+  }
+  /// The value named `name`, or nullopt.
+  constexpr std::optional<E> Find(std::string_view name) const {
+    for (const auto& [e, n] : entries) {
+      if (n == name) return e;
+    }
+    return std::nullopt;
+  }
+  /// The value named `name`; throws std::invalid_argument "unknown <what> 'name' (expected a, b
+  /// or c)" for another name.
+  E Parse(std::string_view name, std::string_view what) const {
+    if (const std::optional<E> value = Find(name)) return *value;
+    std::string message = "unknown ";
+    message += what;
+    message += ' ';
+    message += Quote(name);
+    message += " (expected ";
+    message += Join(", ", " or ");
+    message += ')';
+    throw std::invalid_argument(message);
+  }
+  /// Every name, `separator` between them and `last` before the last one ("a, b or c").
+  std::string Join(std::string_view separator, std::string_view last) const {
+    std::string out;
+    for (std::size_t k = 0; k < N; ++k) {
+      if (k > 0) out += k + 1 == N ? last : separator;
+      out += entries[k].second;
+    }
+    return out;
+  }
+  std::string Join(std::string_view separator) const { return Join(separator, separator); }
+};
+
+}  // namespace rlnav

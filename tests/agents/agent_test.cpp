@@ -1,0 +1,106 @@
+#include "rlnav/agents/agent.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "error_of.h"
+#include "rlnav/agents/factory.h"
+#include "rlnav/io/archive.h"
+#include "scratch_dir.h"
+
+namespace rlnav::agents {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+class AgentTest : public test::ScratchDirTest {
+ protected:
+};
+
+// Every shipped policy, loaded and written again by an agent of its algorithm and architecture,
+// gives its own bytes: the policy format is what it was when they were trained.
+TEST_F(AgentTest, ShippedPoliciesRoundTripToTheSameBytes) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(RLNAV_SOURCE_DIR) / "models")) {
+    if (entry.path().extension() != ".policy") continue;
+    ++files;
+    const ArchiveReader archive = ArchiveReader::Load(entry.path());
+    const std::string algorithm = archive.GetString("algorithm");
+    std::vector<double> hidden_d(archive.DoubleCount("hidden"));
+    archive.GetDoubles("hidden", hidden_d);
+    const std::vector<int> hidden(hidden_d.begin(), hidden_d.end());
+    AgentConfigs configs;
+    configs.ddpg.hidden = configs.td3.hidden = configs.sac.hidden = hidden;
+    std::mt19937_64 rng(1);
+    const auto agent = MakeAgent(algorithm, static_cast<int>(archive.GetInt("observation_dim")),
+                                 static_cast<int>(archive.GetInt("action_dim")), configs, rng);
+    const auto policy = LoadPolicy(entry.path());
+    const auto source = policy->network().parameters();
+    const auto target = agent->actor().parameters();
+    ASSERT_EQ(source.size(), target.size()) << entry.path();
+    for (std::size_t k = 0; k < source.size(); ++k)
+      target[k]->value = source[k]->value;
+    agent->SavePolicy(dir_ / "again.policy");
+    EXPECT_EQ(ReadAll(dir_ / "again.policy"), ReadAll(entry.path())) << entry.path();
+  }
+  EXPECT_GE(files, 3);
+}
+
+TEST_F(AgentTest, LoadedPolicyActsLikeTheAgentThatSavedIt) {
+  for (const char* algorithm : {"ddpg", "td3", "sac"}) {
+    AgentConfigs configs;
+    configs.ddpg.hidden = configs.td3.hidden = configs.sac.hidden = {6, 5};
+    std::mt19937_64 rng(7);
+    const auto agent = MakeAgent(algorithm, 3, 2, configs, rng);
+    agent->SavePolicy(dir_ / "p.policy");
+    const auto policy = LoadPolicy(dir_ / "p.policy");
+    std::normal_distribution<double> normal;
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd observation(3);
+      for (Eigen::Index i = 0; i < 3; ++i)
+        observation[i] = 2.0 * normal(rng);
+      Eigen::VectorXd a(2);
+      Eigen::VectorXd b(2);
+      agent->Act(PolicyInput{observation, nullptr}, a);
+      policy->Act(PolicyInput{observation, nullptr}, b);
+      EXPECT_EQ(a, b) << algorithm;
+      EXPECT_LE(a.cwiseAbs().maxCoeff(), 1.0);
+    }
+    Eigen::VectorXd wrong(4);
+    Eigen::VectorXd action(2);
+    EXPECT_THROW(policy->Act(PolicyInput{wrong, nullptr}, action), std::invalid_argument);
+  }
+}
+
+TEST_F(AgentTest, LoadPolicyRejectsOtherFilesNamingThem) {
+  ArchiveWriter checkpoint;
+  checkpoint.PutString("kind", "rlnav-checkpoint");
+  checkpoint.Save(dir_ / "c.rlckpt");
+  EXPECT_NE(test::ErrorOf<CheckpointError>([&] {
+              LoadPolicy(dir_ / "c.rlckpt");
+            }).find("c.rlckpt: not an rlnav policy file"),
+            std::string::npos);
+  ArchiveWriter unknown;
+  unknown.PutString("kind", "rlnav-policy");
+  unknown.PutString("algorithm", "ppo");
+  unknown.Save(dir_ / "u.policy");
+  EXPECT_NE(test::ErrorOf<CheckpointError>([&] {
+              LoadPolicy(dir_ / "u.policy");
+            }).find("unknown algorithm 'ppo'"),
+            std::string::npos);
+  EXPECT_THROW(LoadPolicy(dir_ / "missing.policy"), CheckpointError);
+}
+
+}  // namespace
+}  // namespace rlnav::agents

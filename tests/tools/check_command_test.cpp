@@ -1,0 +1,79 @@
+// `rlnav check SCENARIO` end to end: exit codes and messages of the real binary.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "command.h"
+
+namespace rlnav {
+namespace {
+
+using test::CommandResult;
+
+using CheckCommandTest = test::CommandTest;
+
+TEST_F(CheckCommandTest, BuiltinNameAndPathPassWithExitZero) {
+  const CommandResult by_name = Run("check leader_deploy");
+  EXPECT_EQ(by_name.code, 0) << by_name.err;
+  EXPECT_NE(by_name.out.find("scenario: leader_deploy"), std::string::npos) << by_name.out;
+  EXPECT_NE(by_name.out.find("4 obstacles"), std::string::npos) << by_name.out;
+  EXPECT_NE(by_name.out.find("[passed] reset_determinism"), std::string::npos) << by_name.out;
+  EXPECT_NE(by_name.out.find("CheckEnv: passed"), std::string::npos) << by_name.out;
+
+  const CommandResult by_path = Run(
+      "check " + (std::filesystem::path(RLNAV_SOURCE_DIR) / "scenarios/navigation.yaml").string());
+  EXPECT_EQ(by_path.code, 0) << by_path.err;
+  EXPECT_NE(by_path.out.find("observation: 6, action: 2"), std::string::npos) << by_path.out;
+
+  const CommandResult formation = Run("check triangle_thesis");
+  EXPECT_EQ(formation.code, 0) << formation.err;
+  EXPECT_NE(formation.out.find("formation: 2 followers"), std::string::npos) << formation.out;
+}
+
+struct BadFile {
+  const char* name;
+  std::string text;
+  std::string message;  // expected in stderr
+};
+
+TEST_F(CheckCommandTest, MalformedFilesExitTwoWithTheirMessage) {
+  const BadFile cases[] = {
+      {"unknown_key.yaml", "env: leader\nconfig: {max_step: 3}\n",
+       "unknown_key.yaml:2:10: config.max_step: unknown key"},
+      {"wrong_type.yaml", "env: leader\nconfig: {max_steps: [3]}\n",
+       "wrong_type.yaml:2:10: config.max_steps: expected an integer, got a list of 1 item"},
+      {"negative_radius.yaml",
+       "env: leader\nconfig:\n  world:\n    obstacles: [{center: [1, 1], radius: -1}]\n",
+       "negative_radius.yaml:4:42: config.world.obstacles[0].radius: expected a finite value > 0"},
+      {"no_robot.yaml", "env: navigation\nconfig: {world: {robots: []}}\n",
+       "no_robot.yaml:2:18: config.world.robots: expected at least one robot, got 0"},
+      {"bad_base.yaml", "base: missing.yaml\n",
+       "bad_base.yaml:1:7: base: cannot read base scenario: cannot read file"},
+      {"cycle.yaml", "base: cycle.yaml\nenv: leader\n", "cycle.yaml:1:7: base: base cycle"},
+  };
+  for (const BadFile& c : cases) {
+    SCOPED_TRACE(c.name);
+    const CommandResult run = Run("check " + Write(c.name, c.text).string());
+    EXPECT_EQ(run.code, 2);
+    EXPECT_NE(run.err.find(c.message), std::string::npos) << run.err;
+  }
+  const CommandResult missing = Run("check " + (dir_ / "does_not_exist.yaml").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("does_not_exist.yaml: cannot read file"), std::string::npos)
+      << missing.err;
+  const CommandResult unknown = Run("check no_such_builtin");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("unknown scenario 'no_such_builtin' (built-in: "), std::string::npos)
+      << unknown.err;
+}
+
+TEST_F(CheckCommandTest, HelpAndMissingArgument) {
+  const CommandResult help = Run("check --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("CheckEnv"), std::string::npos) << help.out;
+  EXPECT_EQ(Run("check").code, 2);
+}
+
+}  // namespace
+}  // namespace rlnav

@@ -1,0 +1,48 @@
+#include "progress.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace rlnav::tools {
+namespace {
+
+TEST(ProgressBar, FormatDurationIsForHumans) {
+  EXPECT_EQ(ProgressBar::FormatDuration(3.24), "3.2 s");
+  EXPECT_EQ(ProgressBar::FormatDuration(245.0), "4 min 05 s");
+  EXPECT_EQ(ProgressBar::FormatDuration(3720.0), "1 h 02 min");
+}
+
+// Without a terminal (ctest captures stderr) the bar prints plain lines: the final one with the
+// total.
+TEST(ProgressBar, WithoutATerminalPrintsPlainLinesEndingInTheTotal) {
+  if (::isatty(2) != 0) GTEST_SKIP() << "stderr is a terminal";
+  ::testing::internal::CaptureStderr();
+  {
+    ProgressBar bar("run test", 4, "episodes", 1000.0);
+    bar.Update(1);
+    bar.Update(2);
+    bar.Finish();
+  }
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("run test"), std::string::npos) << err;
+  EXPECT_NE(err.find("4/4 episodes"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\r'), std::string::npos) << err;  // no in-place redraw
+  EXPECT_EQ(err.back(), '\n');
+  EXPECT_EQ(err.find("1/4"), std::string::npos) << err;  // within the line interval: no line
+  ::testing::internal::CaptureStderr();
+  {
+    ProgressBar bar("every", 2, "steps", 0.0);
+    bar.Update(1);
+    bar.Finish();
+  }
+  const std::string every = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(every.rfind("every: 1/2 steps", 0), 0u) << every;
+  EXPECT_NE(every.find("\nevery: 2/2 steps"), std::string::npos) << every;
+}
+
+}  // namespace
+}  // namespace rlnav::tools
