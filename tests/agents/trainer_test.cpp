@@ -4,8 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -128,74 +131,71 @@ TEST_F(TrainerTest, TrainerStateWritesItsDocumentedEntriesAndReadsThemBack) {
   EXPECT_EQ(again.Bytes(), out.Bytes());
 }
 
+// A trainer of `algo` (TinyConfigs) on its own PointEnv, networks initialised from `init_seed`.
+struct PointRun {
+  PointRun(const char* algo, const TrainerConfig& config, std::uint64_t init_seed,
+           TrainerOutput output = {})
+      : init(init_seed),
+        agent(MakeAgent(algo, 1, 1, TinyConfigs(), init)),
+        trainer(env, *agent, config, std::move(output)) {}
+  PointEnv env;
+  std::mt19937_64 init;
+  std::unique_ptr<Agent> agent;
+  Trainer trainer;
+};
+
+// Trains `algo` (networks from seed 11) until the stop flag is set after env step `stop_at`, with
+// the checkpoint going to `checkpoint`; `hook`, if given, is the episode hook. Returns the steps.
+std::int64_t RunUntilStopped(const char* algo, const TrainerConfig& config, long stop_at,
+                             const fs::path& checkpoint,
+                             std::function<void(PointRun&, long)> hook = {}) {
+  TrainerOutput output;
+  output.checkpoint = checkpoint;
+  PointRun run(algo, config, 11, output);
+  std::atomic<bool> stop{false};
+  run.env.StopAfter(stop_at, &stop);
+  if (hook) run.trainer.SetEpisodeHook([&run, &hook](long episode) { hook(run, episode); });
+  const TrainResult result = run.trainer.Run(&stop);
+  EXPECT_EQ(result.outcome, TrainOutcome::kInterrupted);
+  return result.steps;
+}
+
 // An interrupted (mid-episode, via the stop flag) and resumed run equals an uninterrupted one.
 TEST_F(TrainerTest, ResumedRunEqualsUninterruptedRunStepForStep) {
   for (const char* algo : {"sac", "td3", "ddpg"}) {
     SCOPED_TRACE(algo);
-    const AgentConfigs configs = TinyConfigs();
-    PointEnv env_a;
-    std::mt19937_64 init_a(11);
-    auto agent_a = MakeAgent(algo, 1, 1, configs, init_a);
-    Trainer a(env_a, *agent_a, TinyTrainer());
-    const TrainResult ra = a.Run();
+    PointRun a(algo, TinyTrainer(), 11);
+    const TrainResult ra = a.trainer.Run();
     EXPECT_EQ(ra.outcome, TrainOutcome::kEpisodeLimit);
     EXPECT_EQ(ra.steps, 12 * 20);
 
     // Interrupted at step 133: in episode 7, after the warm-up and with updates running.
     const fs::path checkpoint = dir_ / (std::string(algo) + ".rlckpt");
-    {
-      PointEnv env_b;
-      std::atomic<bool> stop{false};
-      env_b.StopAfter(133, &stop);
-      std::mt19937_64 init_b(11);
-      auto agent_b = MakeAgent(algo, 1, 1, configs, init_b);
-      TrainerOutput output;
-      output.checkpoint = checkpoint;
-      Trainer b(env_b, *agent_b, TinyTrainer(), output);
-      const TrainResult rb = b.Run(&stop);
-      EXPECT_EQ(rb.outcome, TrainOutcome::kInterrupted);
-      EXPECT_EQ(rb.steps, 133);
-    }
-    PointEnv env_c;
-    std::mt19937_64 init_c(999);  // different init: everything must come from the checkpoint
-    auto agent_c = MakeAgent(algo, 1, 1, configs, init_c);
-    Trainer c(env_c, *agent_c, TinyTrainer());
-    c.Resume(checkpoint);
-    EXPECT_EQ(c.total_steps(), 133);
-    const TrainResult rc = c.Run();
+    EXPECT_EQ(RunUntilStopped(algo, TinyTrainer(), 133, checkpoint), 133);
+    PointRun c(algo, TinyTrainer(), 999);  // different init: everything from the checkpoint
+    c.trainer.Resume(checkpoint);
+    EXPECT_EQ(c.trainer.total_steps(), 133);
+    const TrainResult rc = c.trainer.Run();
     EXPECT_EQ(rc.steps, ra.steps);
-    ExpectSameLog(a.log(), c.log());
-    ExpectSameParameters(agent_a->actor(), agent_c->actor());
+    ExpectSameLog(a.trainer.log(), c.trainer.log());
+    ExpectSameParameters(a.agent->actor(), c.agent->actor());
   }
 }
 
 // The episode hook sees every episode's 0-based index before its reset, and a resumed run calls
 // it again for the episode it replays, so a schedule of the episode alone resumes exactly.
 TEST_F(TrainerTest, EpisodeHookRunsBeforeEveryResetAndAgainForAResumedEpisode) {
-  const AgentConfigs configs = TinyConfigs();
   std::vector<long> seen;
   const fs::path checkpoint = dir_ / "hook.rlckpt";
-  {
-    PointEnv env;
-    std::atomic<bool> stop{false};
-    env.StopAfter(133, &stop);  // inside episode 7 (index 6): 20 steps per episode
-    std::mt19937_64 init(11);
-    auto agent = MakeAgent("sac", 1, 1, configs, init);
-    TrainerOutput output;
-    output.checkpoint = checkpoint;
-    Trainer t(env, *agent, TinyTrainer(), output);
-    t.SetEpisodeHook([&seen, &env](long episode) {
-      seen.push_back(episode);
-      EXPECT_EQ(env.resets(), episode);  // called before the reset of that episode
-    });
-    t.Run(&stop);
-  }
+  // Stopped inside episode 7 (index 6): 20 steps per episode.
+  RunUntilStopped("sac", TinyTrainer(), 133, checkpoint, [&seen](PointRun& run, long episode) {
+    seen.push_back(episode);
+    EXPECT_EQ(run.env.resets(), episode);  // called before the reset of that episode
+  });
   EXPECT_EQ(seen, (std::vector<long>{0, 1, 2, 3, 4, 5, 6}));
   seen.clear();
-  PointEnv env;
-  std::mt19937_64 init(11);
-  auto agent = MakeAgent("sac", 1, 1, configs, init);
-  Trainer t(env, *agent, TinyTrainer());
+  PointRun resumed("sac", TinyTrainer(), 11);
+  Trainer& t = resumed.trainer;
   t.SetEpisodeHook([&seen](long episode) { seen.push_back(episode); });
   t.Resume(checkpoint);
   t.Run();
@@ -206,18 +206,15 @@ TEST_F(TrainerTest, EpisodeHookRunsBeforeEveryResetAndAgainForAResumedEpisode) {
 // reward is the discounted sum of those rewards and s' the observation after them; a resumed
 // n-step run equals an uninterrupted one.
 TEST_F(TrainerTest, NStepTransitionsSpanTheWindowAndResumeExactly) {
-  const AgentConfigs configs = TinyConfigs();
   TrainerConfig tc = TinyTrainer();
   tc.n_step = 3;
   tc.max_episodes = 2;
-  PointEnv env;
-  std::mt19937_64 init(11);
-  auto agent = MakeAgent("sac", 1, 1, configs, init);
-  Trainer t(env, *agent, tc);
+  PointRun run("sac", tc, 11);
+  Trainer& t = run.trainer;
   t.Run();
   ASSERT_EQ(t.replay().size(), 40);  // one transition per env step, 2 episodes of 20
   // Episode 1's transitions: the window length, then each sum against the env's own rewards.
-  const double g = agent->discount();
+  const double g = run.agent->discount();
   Batch b;
   std::vector<double> r(20), x(21);
   for (int i = 0; i < 20; ++i) {
@@ -246,36 +243,20 @@ TEST_F(TrainerTest, NStepTransitionsSpanTheWindowAndResumeExactly) {
 
   // Interrupted mid-window (step 33 = episode 2, step 13) and resumed: the same log and actor.
   tc.max_episodes = 4;
-  PointEnv env_a;
-  std::mt19937_64 init_a(11);
-  auto agent_a = MakeAgent("sac", 1, 1, configs, init_a);
-  Trainer a(env_a, *agent_a, tc);
-  a.Run();
+  PointRun a("sac", tc, 11);
+  a.trainer.Run();
   const fs::path checkpoint = dir_ / "nstep.rlckpt";
-  {
-    PointEnv env_b;
-    std::atomic<bool> stop{false};
-    env_b.StopAfter(33, &stop);
-    std::mt19937_64 init_b(11);
-    auto agent_b = MakeAgent("sac", 1, 1, configs, init_b);
-    TrainerOutput output;
-    output.checkpoint = checkpoint;
-    Trainer b2(env_b, *agent_b, tc, output);
-    b2.Run(&stop);
-  }
-  PointEnv env_c;
-  std::mt19937_64 init_c(5);
-  auto agent_c = MakeAgent("sac", 1, 1, configs, init_c);
-  Trainer c(env_c, *agent_c, tc);
-  c.Resume(checkpoint);
-  c.Run();
-  ExpectSameLog(a.log(), c.log());
-  ExpectSameParameters(agent_a->actor(), agent_c->actor());
-  ASSERT_EQ(a.replay().size(), c.replay().size());
-  for (std::int64_t i = 0; i < a.replay().size(); ++i) {
+  RunUntilStopped("sac", tc, 33, checkpoint);
+  PointRun c("sac", tc, 5);
+  c.trainer.Resume(checkpoint);
+  c.trainer.Run();
+  ExpectSameLog(a.trainer.log(), c.trainer.log());
+  ExpectSameParameters(a.agent->actor(), c.agent->actor());
+  ASSERT_EQ(a.trainer.replay().size(), c.trainer.replay().size());
+  for (std::int64_t i = 0; i < a.trainer.replay().size(); ++i) {
     Batch ba, bc;
-    a.replay().Get(i, &ba);
-    c.replay().Get(i, &bc);
+    a.trainer.replay().Get(i, &ba);
+    c.trainer.replay().Get(i, &bc);
     EXPECT_EQ(ba.rewards, bc.rewards) << i;
     EXPECT_EQ(ba.steps, bc.steps) << i;
   }
@@ -284,25 +265,12 @@ TEST_F(TrainerTest, NStepTransitionsSpanTheWindowAndResumeExactly) {
 // Issue 14 item 8: resuming a mid-episode checkpoint under another seed replayed its actions in
 // another episode and failed inside the env ("Step called on a finished episode").
 TEST_F(TrainerTest, MidEpisodeCheckpointUnderAnotherSeedIsAClearError) {
-  const AgentConfigs configs = TinyConfigs();
   const fs::path checkpoint = dir_ / "mid.rlckpt";
-  {
-    PointEnv env;
-    std::atomic<bool> stop{false};
-    env.StopAfter(133, &stop);  // in episode 7
-    std::mt19937_64 init(11);
-    auto agent = MakeAgent("sac", 1, 1, configs, init);
-    TrainerOutput output;
-    output.checkpoint = checkpoint;
-    Trainer t(env, *agent, TinyTrainer(), output);
-    ASSERT_EQ(t.Run(&stop).outcome, TrainOutcome::kInterrupted);
-  }
-  PointEnv env;
-  std::mt19937_64 init(11);
-  auto agent = MakeAgent("sac", 1, 1, configs, init);
+  RunUntilStopped("sac", TinyTrainer(), 133, checkpoint);  // in episode 7
   TrainerConfig other_seed = TinyTrainer();
   other_seed.seed = 8;
-  Trainer t(env, *agent, other_seed);
+  PointRun other("sac", other_seed, 11);
+  Trainer& t = other.trainer;
   try {
     t.Resume(checkpoint);
     FAIL() << "no error";
@@ -313,12 +281,9 @@ TEST_F(TrainerTest, MidEpisodeCheckpointUnderAnotherSeedIsAClearError) {
                   "this run has seed 8; resume with the same seed (--seed 7)");
   }
   // The same seed resumes.
-  PointEnv env_same;
-  std::mt19937_64 init_same(11);
-  auto agent_same = MakeAgent("sac", 1, 1, configs, init_same);
-  Trainer same(env_same, *agent_same, TinyTrainer());
-  same.Resume(checkpoint);
-  EXPECT_EQ(same.total_steps(), 133);
+  PointRun same("sac", TinyTrainer(), 11);
+  same.trainer.Resume(checkpoint);
+  EXPECT_EQ(same.trainer.total_steps(), 133);
 }
 
 TEST_F(TrainerTest, CorruptedOrMismatchedCheckpointIsRejected) {

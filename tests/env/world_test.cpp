@@ -18,6 +18,13 @@
 namespace rlnav {
 namespace {
 
+// A world of the one robot `r` and nothing else.
+WorldConfig OneRobot(const RobotConfig& r) {
+  WorldConfig c;
+  c.robots.push_back(r);
+  return c;
+}
+
 // Table 4.7: the leader's training obstacles.
 std::vector<ObstacleConfig> Table47() {
   auto circle = [](double x, double y, double r, double vx, double vy) {
@@ -124,12 +131,10 @@ TEST(World, FollowsTheDiscreteSchemeToRoundingOver30Seconds) {
 TEST(World, NoSlipTurnsTheVelocityWithTheBodyWithoutLosingSpeed) {
   // A free robot at v = 1.5 m/s, w = 3 rad/s: the old projection lost a factor cos(w h) per
   // substep (1 - cos(0.03)^1000 = 36 % of the speed in 10 s); the SPEC §2 step keeps it.
-  WorldConfig c;
   RobotConfig r;
   r.v0 = 1.5;
   r.omega0 = 3.0;
-  c.robots.push_back(r);
-  World world(c);
+  World world(OneRobot(r));
   double max_radius = 0.0;
   double min_radius = 1e9;
   const double cx = 0.0, cy = 1.5 / 3.0;  // the circle's centre, left of the start heading
@@ -251,12 +256,10 @@ TEST(World, StepAndSenseDoNotAllocateAfterTheFirstEpisode) {
 }
 
 TEST(World, ReportsNumericalFailureAndStopsIntegrating) {
-  WorldConfig c;
   RobotConfig r;
   r.mass = 1e-3;
   r.force_max = 1e306;
-  c.robots.push_back(r);
-  World world(c);
+  World world(OneRobot(r));
   world.SetAction(0, 1.0, 0.0);
   for (int k = 0; k < 5 && !world.numerical_failure(); ++k)
     world.Step();
@@ -285,12 +288,10 @@ TEST(World, RejectsBadActionsAndIndicesAndClipsRange) {
 }
 
 TEST(World, SpeedLimitsClampAfterEverySubstep) {
-  WorldConfig c;
   RobotConfig r;
   r.v_max = 0.3;
   r.omega_max = 0.5;
-  c.robots.push_back(r);
-  World world(c);
+  World world(OneRobot(r));
   world.SetAction(0, 1.0, 1.0);
   for (int k = 0; k < 20; ++k)
     world.Step();

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "rlnav/io/file_io.h"
 #include "scratch_dir.h"
 
@@ -55,6 +57,12 @@ class CommandTest : public ScratchDirTest {
  protected:
   /// RunRlnav(dir_, args).
   CommandResult Run(const std::string& args) const { return RunRlnav(dir_, args); }
+  /// Run(args), expecting the exit code `code` (a failure shows the command and its stderr).
+  CommandResult RunExpecting(int code, const std::string& args) const {
+    CommandResult r = Run(args);
+    EXPECT_EQ(r.code, code) << args << "\n" << r.err;
+    return r;
+  }
 };
 
 }  // namespace rlnav::test

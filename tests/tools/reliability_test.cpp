@@ -113,8 +113,7 @@ TEST_F(ReliabilityTest, AnEmptyOrFileOutIsAnInputError) {
   const std::vector<std::string> before = Entries(dir_);
   for (const char* command : {"eval navigation --policy go-to-goal --episodes 1 --out ''",
                               "train tiny.yaml --quiet --out ''"}) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("--out: expected a directory, got an empty path"), std::string::npos)
         << r.err;
   }
@@ -127,8 +126,7 @@ TEST_F(ReliabilityTest, AnEmptyOrFileOutIsAnInputError) {
   WriteFileAtomically(dir_ / "f", "x");
   for (const char* command : {"eval navigation --policy go-to-goal --episodes 1 --out f",
                               "train tiny.yaml --quiet --out f", "run navigation --out f"}) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("--out: 'f' exists and is not a directory"), std::string::npos) << r.err;
   }
   EXPECT_EQ(ReadTextFile(dir_ / "f"), "x");
@@ -136,8 +134,7 @@ TEST_F(ReliabilityTest, AnEmptyOrFileOutIsAnInputError) {
 
 TEST_F(ReliabilityTest, ACorruptedCheckpointToResumeExitsTwo) {
   WriteFileAtomically(dir_ / "bad.rlckpt", "RLNAVCKP garbage");
-  const CommandResult r = Run("train tiny.yaml --quiet --out t --resume bad.rlckpt");
-  EXPECT_EQ(r.code, 2);
+  const CommandResult r = RunExpecting(2, "train tiny.yaml --quiet --out t --resume bad.rlckpt");
   EXPECT_NE(r.err.find("rlnav: error: --resume: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bad.rlckpt"), std::string::npos) << r.err;
 }
@@ -150,8 +147,7 @@ TEST_F(ReliabilityTest, ADirectoryAnotherCommandWritesIsRefused) {
   for (const char* command :
        {"eval navigation --policy go-to-goal --episodes 1 --out busy",
         "run navigation --episodes 1 --out busy --force", "train tiny.yaml --quiet --out busy"}) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("--out: 'busy' is in use: another rlnav command is writing into it"),
               std::string::npos)
         << r.err;
@@ -178,8 +174,7 @@ TEST_F(ReliabilityTest, EveryFileWriterRefusesAFifo) {
       "train tiny.yaml --quiet --model t.policy --out t",
   };
   for (const char* command : commands) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command << "\n" << r.err;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("is a FIFO, not a regular file; refusing to replace it"),
               std::string::npos)
         << command << "\n"
@@ -223,8 +218,7 @@ TEST_F(ReliabilityTest, InputErrorsLeaveNoOutputDirectory) {
       "run navigation --policy nothing.policy --out out/a",
   };
   for (const char* command : commands) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command << "\n" << r.err;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_FALSE(fs::exists(dir_ / "out")) << command;
   }
 }
@@ -312,8 +306,7 @@ TEST_F(ReliabilityTest, NonsenseFlagValuesExitTwoNamingTheFlag) {
        "/dev/null: is a character device, not a regular file; refusing to replace it"},
   };
   for (const Case& c : cases) {
-    const CommandResult r = Run(c.command);
-    EXPECT_EQ(r.code, 2) << c.command;
+    const CommandResult r = RunExpecting(2, c.command);
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.command << "\n" << r.err;
   }
   EXPECT_FALSE(fs::exists(dir_ / "e"));
@@ -351,8 +344,7 @@ TEST_F(ReliabilityTest, StartsFilesAreHeldToTheWorkspaceAndTheObstacles) {
 TEST_F(ReliabilityTest, AnInfiniteStartRadiusNamesFileLineAndKey) {
   Write("inf.yaml", test::BaseScenario("navigation.yaml") + "config:\n  start_radius: .inf\n");
   for (const char* command : {"check inf.yaml", "run inf.yaml --out r"}) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("inf.yaml:3:17: config.start_radius: expected 0 < value < 2.5"),
               std::string::npos)
         << r.err;
