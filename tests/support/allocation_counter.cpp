@@ -63,19 +63,8 @@ bool rlnav::test::CountsMalloc() {
   return true;
 }
 
-namespace {
-void* Allocate(std::size_t size) {
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* AllocateAligned(std::size_t size, std::size_t alignment) {
-  return std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
-}
-void Release(void* p) {
-  std::free(p);
-}
-}  // namespace
-
 #elif defined(__GLIBC__) && !defined(__SANITIZE_THREAD__)
+#define RLNAV_TEST_GLIBC 1
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -133,6 +122,14 @@ bool rlnav::test::CountsMalloc() {
 
 #else
 
+bool rlnav::test::CountsMalloc() {
+  return false;
+}
+
+#endif
+
+#ifndef RLNAV_TEST_GLIBC
+// operator new on the C allocator (the sanitizer's, or the platform's).
 namespace {
 void* Allocate(std::size_t size) {
   return std::malloc(size == 0 ? 1 : size);
@@ -144,11 +141,6 @@ void Release(void* p) {
   std::free(p);
 }
 }  // namespace
-
-bool rlnav::test::CountsMalloc() {
-  return false;
-}
-
 #endif
 
 // GCC pairs the replaced operator new with its own delete when inlining and warns falsely.
