@@ -34,12 +34,6 @@ constexpr EnumNames<ObstacleShape, 2> kShapeNames{{{
     {ObstacleShape::kBox, "box"},
 }}};
 
-constexpr EnumNames<RobotRole, 3> kRoleNames{{{
-    {RobotRole::kRobot, "robot"},
-    {RobotRole::kLeader, "leader"},
-    {RobotRole::kFollower, "follower"},
-}}};
-
 std::string_view ShapeName(ObstacleShape shape) {
   return kShapeNames.Name(shape);
 }
@@ -350,14 +344,6 @@ void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
 
 }  // namespace
 
-std::string_view ToString(RobotRole role) {
-  return kRoleNames.Name(role);
-}
-
-RobotRole ParseRobotRole(std::string_view name) {
-  return kRoleNames.Parse(name, "robot role");
-}
-
 int EpisodeRecord::FindRobot(std::string_view name) const {
   for (std::size_t i = 0; i < robots.size(); ++i) {
     if (robots[i].name == name) return static_cast<int>(i);
@@ -385,7 +371,38 @@ void EpisodeRecorder::ReserveTracks() {
     t.samples.reserve(rows);
 }
 
-void EpisodeRecorder::Begin(const World& world, std::span<const RobotBinding> robots,
+namespace {
+
+const World& WorldOf(const EnvBase& env) {
+  const World* world = env.world();
+  if (world == nullptr) {
+    throw std::invalid_argument("EpisodeRecorder: env '" + std::string(env.name()) +
+                                "' has no world to record");
+  }
+  return *world;
+}
+
+}  // namespace
+
+void EpisodeRecorder::Begin(const EnvBase& env, std::span<const ResetResult> resets,
+                            std::optional<std::uint64_t> seed) {
+  const World& world = WorldOf(env);
+  infos_.resize(resets.size());
+  for (std::size_t i = 0; i < resets.size(); ++i)
+    infos_[i] = resets[i].info;
+  Begin(world, env.spec().robots, infos_, env.name(), seed);
+}
+
+void EpisodeRecorder::Append(const EnvBase& env, std::span<const StepResult> steps,
+                             const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  const World& world = WorldOf(env);
+  infos_.resize(steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    infos_[i] = steps[i].info;
+  Append(world, infos_, actions);
+}
+
+void EpisodeRecorder::Begin(const World& world, std::span<const RobotSpec> robots,
                             std::span<const Info> reset_infos, std::string_view env,
                             std::optional<std::uint64_t> seed) {
   bindings_.assign(robots.begin(), robots.end());
@@ -396,7 +413,7 @@ void EpisodeRecorder::Begin(const World& world, const Info& reset_info, std::str
                             std::optional<std::uint64_t> seed, RobotRole role) {
   bindings_.resize(static_cast<std::size_t>(world.num_robots()));
   for (std::size_t i = 0; i < bindings_.size(); ++i) {
-    bindings_[i] = RobotBinding{};
+    bindings_[i] = RobotSpec{};
     bindings_[i].role = i == 0 ? role : RobotRole::kRobot;
     bindings_[i].agent = i == 0 ? 0 : -1;
   }
@@ -415,7 +432,7 @@ void EpisodeRecorder::Start(const World& world, std::span<const Info> infos, std
   // Every info is bound to exactly one robot (quadratic, but without allocating).
   for (int a = 0; a < num_agents; ++a) {
     int count = 0;
-    for (const RobotBinding& b : bindings_)
+    for (const RobotSpec& b : bindings_)
       count += b.agent == a ? 1 : 0;
     if (count != 1) {
       throw std::invalid_argument("EpisodeRecorder::Begin: info " + std::to_string(a) +
@@ -424,7 +441,7 @@ void EpisodeRecorder::Start(const World& world, std::span<const Info> infos, std
     }
   }
   for (int i = 0; i < n; ++i) {
-    const RobotBinding& b = bindings_[static_cast<std::size_t>(i)];
+    const RobotSpec& b = bindings_[static_cast<std::size_t>(i)];
     if (b.agent < -1 || b.agent >= num_agents) {
       std::string field = "EpisodeRecorder::Begin: robots[";
       field += std::to_string(i);
@@ -451,7 +468,7 @@ void EpisodeRecorder::Start(const World& world, std::span<const Info> infos, std
   record_.times.clear();
   record_.robots.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    const RobotBinding& b = bindings_[static_cast<std::size_t>(i)];
+    const RobotSpec& b = bindings_[static_cast<std::size_t>(i)];
     RobotTrack& t = record_.robots[static_cast<std::size_t>(i)];
     t.name = config.robots[static_cast<std::size_t>(i)].name;
     t.role = b.role;
@@ -518,7 +535,7 @@ void EpisodeRecorder::AppendRow(const World& world, std::span<const Info> infos,
   record_.times.push_back(world.time());
   const std::size_t n = record_.robots.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const RobotBinding& b = bindings_[i];
+    const RobotSpec& b = bindings_[i];
     RobotTrack& track = record_.robots[i];
     const RobotState s = world.robot_state(static_cast<int>(i));
     RobotSample row;

@@ -74,6 +74,33 @@ TEST(SlotError, Eq316AtSeveralHeadings) {
   EXPECT_NEAR(e.y_rel, 0.0, 1e-15);
 }
 
+TEST(FollowerEnv, SpecNamesTheScriptedLeaderAndTheFollowerWithItsSlot) {
+  FollowerConfig c;
+  c.slot = {-1.5, 0.25};
+  FollowerEnv env(c, Encoder(), Constant(0.0, 0.0));
+  const EnvSpec& spec = env.spec();
+  EXPECT_EQ(spec.name, "follower");
+  EXPECT_EQ(spec.max_steps, c.max_steps);  // the follower's limit, not the leader's
+  ASSERT_EQ(spec.robots.size(), 2u);
+  EXPECT_EQ(spec.robots[0].role, RobotRole::kLeader);
+  EXPECT_EQ(spec.robots[0].agent, -1);
+  EXPECT_EQ(spec.robots[1].role, RobotRole::kFollower);
+  EXPECT_EQ(spec.robots[1].agent, 0);
+  EXPECT_EQ(spec.robots[1].leader, 0);
+  EXPECT_EQ(spec.robots[1].slot, c.slot);
+  EXPECT_EQ(spec.robots[1].name, env.world()->config().robots[1].name);
+  EXPECT_EQ(spec.num_agents(), 1);
+  EXPECT_EQ(spec.AgentRobot(0), 1);
+  EXPECT_EQ(spec.reward_terms.size(), 11u);
+  EXPECT_EQ(spec.observation_space.size(), 10 + 15);
+  env.Reset(2);
+  // The follower's own reading: its d_min is what its Info reports.
+  const StepResult step = env.Step(Eigen::Vector2d::Zero());
+  ASSERT_NE(env.edges(0), nullptr);
+  EXPECT_EQ(env.edges(0)->d_min, step.info.d_min);
+  EXPECT_THROW(env.edges(1), std::out_of_range);
+}
+
 TEST(FollowerEnv, ObservationLayoutIsEq418) {
   FollowerEnv env(Open(), Encoder(), Constant(0.3, 0.1));
   EXPECT_EQ(env.observation_space().size(), 10 + 15);
@@ -84,8 +111,8 @@ TEST(FollowerEnv, ObservationLayoutIsEq418) {
   EXPECT_DOUBLE_EQ(r.observation[0], e0.x_rel);
   EXPECT_DOUBLE_EQ(r.observation[1], e0.y_rel);
   const StepResult s = env.Step(Eigen::Vector2d(0.5, -0.2));
-  const RobotState L = env.world().robot_state(0);
-  const RobotState F = env.world().robot_state(1);
+  const RobotState L = env.world()->robot_state(0);
+  const RobotState F = env.world()->robot_state(1);
   const SlotError e = ComputeSlotError(L, F, Eigen::Vector2d(-1.0, 0.0));
   const Eigen::VectorXd& o = s.observation;
   ASSERT_EQ(o.size(), 25);
@@ -215,7 +242,7 @@ TEST(FollowerEnv, SpawnsNearTheSlotClearOfObstaclesAndReproducesBySeed) {
     EXPECT_LE(e.distance(), 2.0 + 1e-12);
     EXPECT_LE(std::abs(e.theta_rel), std::numbers::pi / 4.0 + 1e-12);
     EdgeReading r;
-    env.world().Sense(1, &r);
+    env.world()->Sense(1, &r);
     EXPECT_GE(r.d_min, 0.5);
   }
   auto rollout = [](std::uint64_t seed) {
