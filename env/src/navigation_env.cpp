@@ -26,7 +26,8 @@ struct NavigationEnv::Impl : internal::EnvCore {
   World world;
   double d_prev = 0.0;
 
-  explicit Impl(const NavigationConfig& c) : config(c), world(Checked(c)) {
+  explicit Impl(const NavigationConfig& c)
+      : config(c), world((internal::CheckConfig(c, "navigation"), c.world)) {
     spec.name = "navigation";
     spec.observation_space = internal::ObservationBox(6, {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
     spec.action_space = Box::Uniform(2, -1.0, 1.0);
@@ -34,23 +35,6 @@ struct NavigationEnv::Impl : internal::EnvCore {
     spec.reward_terms.assign(kTerms.begin(), kTerms.end());
     spec.max_steps = c.max_steps;
     spec.control_period = c.world.physics.control_dt;
-  }
-
-  static const WorldConfig& Checked(const NavigationConfig& c) {
-    if (c.world.robots.size() != 1) {
-      throw std::invalid_argument("navigation: world.robots: expected exactly 1 robot, got " +
-                                  std::to_string(c.world.robots.size()));
-    }
-    if (c.max_steps < 1) {
-      throw std::invalid_argument("navigation: max_steps: expected >= 1, got " +
-                                  std::to_string(c.max_steps));
-    }
-    if (!(c.start_radius > c.start_min_goal_distance)) {
-      throw std::invalid_argument(
-          "navigation: start_radius: expected > start_min_goal_distance, got " +
-          std::to_string(c.start_radius));
-    }
-    return c.world;
   }
 
   void Observe(Eigen::VectorXd* obs) const {
