@@ -16,6 +16,7 @@
 
 #include "config_yaml.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 #include "rlnav/scenarios/yaml_node.h"
 #include "scenario_fields.h"
 #include "scenario_source.h"
@@ -52,13 +53,6 @@ std::string_view NameOf(Enum value, const std::array<Enum, N>& values,
     if (values[i] == value) return names[i];
   }
   return "?";
-}
-
-std::string Quote(std::string_view text) {
-  std::string out = "'";
-  out += text;
-  out += '\'';
-  return out;
 }
 
 // --- reading ---

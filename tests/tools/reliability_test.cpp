@@ -15,31 +15,27 @@
 
 #include <gtest/gtest.h>
 
-#include "command_test_util.h"
+#include "command.h"
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
 
 namespace fs = std::filesystem;
-using testing_util::CommandResult;
+using test::CommandResult;
 
-class ReliabilityTest : public ::testing::Test {
+class ReliabilityTest : public test::CommandTest {
  protected:
   void SetUp() override {
-    dir_ = testing_util::CaseDirectory("rlnav_reliability_");
+    ScratchDirTest::SetUp();
     // Navigation with a 2-episode training that writes its checkpoint, log and policy quickly.
-    std::string text = "base: ";
-    text += RLNAV_SOURCE_DIR;
-    text +=
-        "/scenarios/navigation.yaml\nname: tiny\nagent: {algorithm: td3}\n"
-        "training: {max_episodes: 2, batch_size: 64, eval_every: 0, checkpoint_every: 1}\n";
-    WriteFileAtomically(dir_ / "tiny.yaml", text);
+    Write("tiny.yaml",
+          test::BaseScenario("navigation.yaml") +
+              "name: tiny\nagent: {algorithm: td3}\n"
+              "training: {max_episodes: 2, batch_size: 64, eval_every: 0, checkpoint_every: 1}\n");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CommandResult Run(const std::string& args) { return testing_util::RunRlnav(dir_, args); }
 
   // Runs `script` with bash in the test directory ($RLNAV is the binary) and returns its exit code.
   int Bash(const std::string& script) {
@@ -73,8 +69,6 @@ class ReliabilityTest : public ::testing::Test {
     ::waitpid(child, nullptr, 0);
     return std::to_string(child);
   }
-
-  fs::path dir_;
 };
 
 // --- item 4: run directories are never overwritten silently, and are locked while written ---
@@ -119,8 +113,7 @@ TEST_F(ReliabilityTest, AnEmptyOrFileOutIsAnInputError) {
   const std::vector<std::string> before = Entries(dir_);
   for (const char* command : {"eval navigation --policy go-to-goal --episodes 1 --out ''",
                               "train tiny.yaml --quiet --out ''"}) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("--out: expected a directory, got an empty path"), std::string::npos)
         << r.err;
   }
@@ -133,8 +126,7 @@ TEST_F(ReliabilityTest, AnEmptyOrFileOutIsAnInputError) {
   WriteFileAtomically(dir_ / "f", "x");
   for (const char* command : {"eval navigation --policy go-to-goal --episodes 1 --out f",
                               "train tiny.yaml --quiet --out f", "run navigation --out f"}) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("--out: 'f' exists and is not a directory"), std::string::npos) << r.err;
   }
   EXPECT_EQ(ReadTextFile(dir_ / "f"), "x");
@@ -142,8 +134,7 @@ TEST_F(ReliabilityTest, AnEmptyOrFileOutIsAnInputError) {
 
 TEST_F(ReliabilityTest, ACorruptedCheckpointToResumeExitsTwo) {
   WriteFileAtomically(dir_ / "bad.rlckpt", "RLNAVCKP garbage");
-  const CommandResult r = Run("train tiny.yaml --quiet --out t --resume bad.rlckpt");
-  EXPECT_EQ(r.code, 2);
+  const CommandResult r = RunExpecting(2, "train tiny.yaml --quiet --out t --resume bad.rlckpt");
   EXPECT_NE(r.err.find("rlnav: error: --resume: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bad.rlckpt"), std::string::npos) << r.err;
 }
@@ -156,8 +147,7 @@ TEST_F(ReliabilityTest, ADirectoryAnotherCommandWritesIsRefused) {
   for (const char* command :
        {"eval navigation --policy go-to-goal --episodes 1 --out busy",
         "run navigation --episodes 1 --out busy --force", "train tiny.yaml --quiet --out busy"}) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("--out: 'busy' is in use: another rlnav command is writing into it"),
               std::string::npos)
         << r.err;
@@ -184,8 +174,7 @@ TEST_F(ReliabilityTest, EveryFileWriterRefusesAFifo) {
       "train tiny.yaml --quiet --model t.policy --out t",
   };
   for (const char* command : commands) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command << "\n" << r.err;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("is a FIFO, not a regular file; refusing to replace it"),
               std::string::npos)
         << command << "\n"
@@ -229,8 +218,7 @@ TEST_F(ReliabilityTest, InputErrorsLeaveNoOutputDirectory) {
       "run navigation --policy nothing.policy --out out/a",
   };
   for (const char* command : commands) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command << "\n" << r.err;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_FALSE(fs::exists(dir_ / "out")) << command;
   }
 }
@@ -318,8 +306,7 @@ TEST_F(ReliabilityTest, NonsenseFlagValuesExitTwoNamingTheFlag) {
        "/dev/null: is a character device, not a regular file; refusing to replace it"},
   };
   for (const Case& c : cases) {
-    const CommandResult r = Run(c.command);
-    EXPECT_EQ(r.code, 2) << c.command;
+    const CommandResult r = RunExpecting(2, c.command);
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.command << "\n" << r.err;
   }
   EXPECT_FALSE(fs::exists(dir_ / "e"));
@@ -355,13 +342,9 @@ TEST_F(ReliabilityTest, StartsFilesAreHeldToTheWorkspaceAndTheObstacles) {
 
 // Issue 14 item 8: `start_radius: .inf` loaded and failed at run time without a file or line.
 TEST_F(ReliabilityTest, AnInfiniteStartRadiusNamesFileLineAndKey) {
-  std::string text = "base: ";
-  text += RLNAV_SOURCE_DIR;
-  text += "/scenarios/navigation.yaml\nconfig:\n  start_radius: .inf\n";
-  WriteFileAtomically(dir_ / "inf.yaml", text);
+  Write("inf.yaml", test::BaseScenario("navigation.yaml") + "config:\n  start_radius: .inf\n");
   for (const char* command : {"check inf.yaml", "run inf.yaml --out r"}) {
-    const CommandResult r = Run(command);
-    EXPECT_EQ(r.code, 2) << command;
+    const CommandResult r = RunExpecting(2, command);
     EXPECT_NE(r.err.find("inf.yaml:3:17: config.start_radius: expected 0 < value < 2.5"),
               std::string::npos)
         << r.err;
