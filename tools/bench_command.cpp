@@ -5,6 +5,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.h"
@@ -52,18 +53,13 @@ void RunBench(const BenchOptions& o) {
   }
   const Scenario s = LoadScenarioByName(o.scenario);
   std::mt19937_64 rng(o.seed);
-  std::unique_ptr<EnvBase> env;
-  if (s.kind == EnvKind::kFormation) {
-    env = MakeFormationEnv(s);
-  } else {
-    env = MakeEnv(s);
-  }
+  std::unique_ptr<EnvBase> env = Build(s).TakeEnv();
   RunEpisodes(*env, 100, rng);  // a short warm-up so that first-episode allocations are not timed
   const auto start = std::chrono::steady_clock::now();
   const long episodes = RunEpisodes(*env, o.steps, rng);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "scenario: " << s.name << " (" << ToString(s.kind) << ", "
+  std::cout << "scenario: " << s.name << " (" << ToString(s.kind()) << ", "
             << s.world().obstacles.size() << " obstacles)\n";
   std::cout << "steps: " << o.steps << " in " << episodes << " episodes, " << seconds << " s\n";
   std::cout << "steps/s: " << static_cast<long>(static_cast<double>(o.steps) / seconds) << "\n";

@@ -69,13 +69,8 @@ void RunRun(const RunOptions& o) {
                      std::to_string(o.episodes));
   }
   const Scenario scenario = LoadScenarioByName(o.scenario);
-  const bool formation = scenario.kind == EnvKind::kFormation;
-  std::unique_ptr<EnvBase> env;
-  if (formation) {
-    env = MakeFormationEnv(scenario);
-  } else {
-    env = MakeEnv(scenario);
-  }
+  const bool formation = scenario.kind() == EnvKind::kFormation;
+  std::unique_ptr<EnvBase> env = Build(scenario).TakeEnv();
   // One policy per agent, each its own instance (a formation's followers each get one).
   std::vector<NamedPolicy> policies;
   const int observation_dim = env->observation_space().size();
@@ -96,7 +91,7 @@ void RunRun(const RunOptions& o) {
 
   const EpisodePlan plan = EvaluationPlan(scenario, o.episodes_given ? o.episodes : 0);
   const long episodes = static_cast<long>(plan.seeds.size());
-  std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind) << "), policy "
+  std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind()) << "), policy "
             << policy.label << ", " << episodes << " episodes -> " << out.string() << "\n";
   // Records are written as they complete; only the first kMaxImageEpisodes are kept for the
   // images, so that memory does not grow with the episode count.

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
 
 #include "env_internal.h"
 #include "rlnav/env/obstacle_motion.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 
@@ -25,37 +27,32 @@ bool Box::Contains(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   return true;
 }
 
+namespace {
+
+constexpr EnumNames<TerminationReason, 7> kTerminationReasonNames{{{
+    {TerminationReason::kNone, "none"},
+    {TerminationReason::kSuccess, "success"},
+    {TerminationReason::kCollision, "collision"},
+    {TerminationReason::kBoundary, "boundary"},
+    {TerminationReason::kTimeLimit, "time_limit"},
+    {TerminationReason::kLeaderFailed, "leader_failed"},
+    {TerminationReason::kNumerical, "numerical"},
+}}};
+
+constexpr EnumNames<RobotRole, 3> kRobotRoleNames{{{
+    {RobotRole::kRobot, "robot"},
+    {RobotRole::kLeader, "leader"},
+    {RobotRole::kFollower, "follower"},
+}}};
+
+}  // namespace
+
 std::string_view ToString(TerminationReason reason) {
-  switch (reason) {
-    case TerminationReason::kNone:
-      return "none";
-    case TerminationReason::kSuccess:
-      return "success";
-    case TerminationReason::kCollision:
-      return "collision";
-    case TerminationReason::kBoundary:
-      return "boundary";
-    case TerminationReason::kTimeLimit:
-      return "time_limit";
-    case TerminationReason::kLeaderFailed:
-      return "leader_failed";
-    case TerminationReason::kNumerical:
-      return "numerical";
-  }
-  return "none";
+  return kTerminationReasonNames.Name(reason);
 }
 
 TerminationReason ParseTerminationReason(std::string_view name) {
-  for (TerminationReason r :
-       {TerminationReason::kNone, TerminationReason::kSuccess, TerminationReason::kCollision,
-        TerminationReason::kBoundary, TerminationReason::kTimeLimit,
-        TerminationReason::kLeaderFailed, TerminationReason::kNumerical}) {
-    if (ToString(r) == name) return r;
-  }
-  throw std::invalid_argument(
-      "termination reason: expected one of none, success, collision, "
-      "boundary, time_limit, leader_failed, numerical; got '" +
-      std::string(name) + "'");
+  return kTerminationReasonNames.Parse(name, "termination reason");
 }
 
 double Info::term(std::string_view name) const {
@@ -69,25 +66,11 @@ double Info::term(std::string_view name) const {
 }
 
 std::string_view ToString(RobotRole role) {
-  switch (role) {
-    case RobotRole::kRobot:
-      return "robot";
-    case RobotRole::kLeader:
-      return "leader";
-    case RobotRole::kFollower:
-      return "follower";
-  }
-  return "robot";
+  return kRobotRoleNames.Name(role);
 }
 
 RobotRole ParseRobotRole(std::string_view name) {
-  for (RobotRole role : {RobotRole::kRobot, RobotRole::kLeader, RobotRole::kFollower}) {
-    if (ToString(role) == name) return role;
-  }
-  std::string message = "unknown robot role '";
-  message += name;
-  message += "' (expected robot, leader or follower)";
-  throw std::invalid_argument(message);
+  return kRobotRoleNames.Parse(name, "robot role");
 }
 
 int EnvSpec::num_agents() const {

@@ -61,7 +61,6 @@ TEST(FormationEnv, SpecHasOneAgentPerSlotAndTheFormationsStepLimit) {
   FormationConfig c;
   c.slots = {{-1.0, 1.0}, {-1.0, -1.0}, {-2.0, 0.0}};
   c.max_steps = 321;
-  c.follower.max_steps = 600;  // not the formation's limit
   FormationEnv env(c, Encoder(), Zero());
   const EnvSpec& spec = env.spec();
   EXPECT_EQ(spec.name, "formation");

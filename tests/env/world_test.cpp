@@ -1,43 +1,29 @@
 #include "rlnav/env/world.h"
 
-#include <atomic>
 #include <cmath>
 #include <complex>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
-#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
 #include "rlnav/env/leader_env.h"
 #include "rlnav/eval/fidelity.h"
 
-// Counts heap allocations while `g_counting` is set, to prove that stepping does not allocate.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC pairs the replaced operator new with its own delete when inlining and warns falsely.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-
 namespace rlnav {
 namespace {
+
+// A world of the one robot `r` and nothing else.
+WorldConfig OneRobot(const RobotConfig& r) {
+  WorldConfig c;
+  c.robots.push_back(r);
+  return c;
+}
 
 // Table 4.7: the leader's training obstacles.
 std::vector<ObstacleConfig> Table47() {
@@ -145,12 +131,10 @@ TEST(World, FollowsTheDiscreteSchemeToRoundingOver30Seconds) {
 TEST(World, NoSlipTurnsTheVelocityWithTheBodyWithoutLosingSpeed) {
   // A free robot at v = 1.5 m/s, w = 3 rad/s: the old projection lost a factor cos(w h) per
   // substep (1 - cos(0.03)^1000 = 36 % of the speed in 10 s); the SPEC §2 step keeps it.
-  WorldConfig c;
   RobotConfig r;
   r.v0 = 1.5;
   r.omega0 = 3.0;
-  c.robots.push_back(r);
-  World world(c);
+  World world(OneRobot(r));
   double max_radius = 0.0;
   double min_radius = 1e9;
   const double cx = 0.0, cy = 1.5 / 3.0;  // the circle's centre, left of the start heading
@@ -254,28 +238,28 @@ TEST(World, ObstaclesFollowTheirClosedForms) {
 TEST(World, StepAndSenseDoNotAllocateAfterTheFirstEpisode) {
   World world(TwoRobotsAmongObstacles());
   EdgeReading reading;
+  long allocations = -1;
   for (int episode = 0; episode < 2; ++episode) {
     world.Reset();
-    g_allocations = 0;
-    g_counting = episode == 1;
+    const test::AllocationCounter counter;
     for (int k = 0; k < 300; ++k) {
       Drive(world, k);
       world.Step();
       world.Sense(0, &reading);
       world.Sense(1, &reading);
     }
-    g_counting = false;
+    // Of the second episode. C++ allocations only, as this test always counted: the physics and
+    // collision libraries' own malloc calls (4500 in these 300 steps) are not held to zero here.
+    allocations = counter.new_count();
   }
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocations, 0);
 }
 
 TEST(World, ReportsNumericalFailureAndStopsIntegrating) {
-  WorldConfig c;
   RobotConfig r;
   r.mass = 1e-3;
   r.force_max = 1e306;
-  c.robots.push_back(r);
-  World world(c);
+  World world(OneRobot(r));
   world.SetAction(0, 1.0, 0.0);
   for (int k = 0; k < 5 && !world.numerical_failure(); ++k)
     world.Step();
@@ -304,12 +288,10 @@ TEST(World, RejectsBadActionsAndIndicesAndClipsRange) {
 }
 
 TEST(World, SpeedLimitsClampAfterEverySubstep) {
-  WorldConfig c;
   RobotConfig r;
   r.v_max = 0.3;
   r.omega_max = 0.5;
-  c.robots.push_back(r);
-  World world(c);
+  World world(OneRobot(r));
   world.SetAction(0, 1.0, 1.0);
   for (int k = 0; k < 20; ++k)
     world.Step();
