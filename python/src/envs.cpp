@@ -11,13 +11,9 @@
 namespace rlnav::python {
 
 PyEnv::PyEnv(const Scenario& scenario) : scenario_(scenario) {
-  if (scenario_.kind == EnvKind::kFormation) {
-    env_ = MakeFormationEnv(scenario_);
-  } else {
-    std::unique_ptr<Env> env = MakeEnv(scenario_);
-    single_ = env.get();
-    env_ = std::move(env);
-  }
+  BuiltScenario built = Build(scenario_);
+  single_ = built.env.get();
+  env_ = built.TakeEnv();
 }
 
 const Env& PyEnv::single() const {
