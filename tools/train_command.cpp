@@ -37,7 +37,7 @@ struct TrainOptions {
   bool no_replay = false;
   bool quiet = false;
   // Set only when the flag is given: each overrides the scenario's key named in its help.
-  std::optional<std::string> out, resume, model;
+  std::optional<std::string> out, resume, model, warm_start;
   std::optional<std::uint64_t> seed;
   std::optional<int> max_episodes, update_every, updates_per_round, threads, curriculum_episodes,
       n_step, batch, checkpoint_every;
@@ -58,6 +58,8 @@ constexpr OptionalFlag kOptionalFlags[] = {
     {"--out", &TrainOptions::out,
      "output directory, new or empty unless --resume or --force (default runs/<scenario>_<algo>)"},
     {"--resume", &TrainOptions::resume, "continue from this checkpoint (in --out)"},
+    {"--warm-start", &TrainOptions::warm_start,
+     "start the agent from this checkpoint's (any env with the same sizes; a fresh run)"},
     {"--seed", &TrainOptions::seed, "seed of the run (training.seed)"},
     {"--model", &TrainOptions::model,
      "policy file to write (default OUT/<scenario>_<algo>.policy)"},
@@ -152,6 +154,14 @@ void RunTrain(const TrainOptions& o) {
   if (o.resume && o.resume->empty()) {
     throw UsageError("--resume: expected a checkpoint file, got an empty path");
   }
+  if (o.warm_start && o.warm_start->empty()) {
+    throw UsageError("--warm-start: expected a checkpoint file, got an empty path");
+  }
+  if (o.warm_start && o.resume) {
+    throw UsageError(
+        "--warm-start and --resume exclude each other (--resume continues a run, --warm-start "
+        "starts a new one from another run's agent)");
+  }
   if (o.force && o.resume) {
     throw UsageError(
         "--force and --resume exclude each other (--resume continues the run in "
@@ -192,11 +202,8 @@ void RunTrain(const TrainOptions& o) {
     throw;
   }
   const agents::TrainerConfig config = TrainerConfigFor(trained, algo);
-  std::unique_ptr<Env> env = Build(trained).env;
-  if (!env) {
-    throw UsageError("scenario '" + scenario.name +
-                     "' is a formation (multi-agent) scenario: train trains a single-agent env");
-  }
+  // A formation trains one follower per episode among partners (training.partner_policy).
+  std::unique_ptr<Env> env = BuildTrainingEnv(trained);
   const std::string stem = scenario.name + "_" + algo;
   const std::filesystem::path out =
       o.out ? std::filesystem::path(*o.out) : std::filesystem::path("runs") / stem;
@@ -253,6 +260,14 @@ void RunTrain(const TrainOptions& o) {
       leader->SetStartRadius(from + f * (to - from));
     });
   }
+  if (o.warm_start) {
+    try {
+      trainer.WarmStart(*o.warm_start);
+    } catch (const agents::CheckpointError& e) {
+      throw UsageError(std::string("--warm-start: ") + e.what());
+    }
+    std::cerr << "train: the agent starts from " << *o.warm_start << "\n";
+  }
   if (o.resume) {
     try {
       trainer.Resume(*o.resume);
@@ -289,6 +304,7 @@ void RunTrain(const TrainOptions& o) {
       .Integer("curriculum_episodes", config.curriculum_episodes)
       .Integer("n_step", config.n_step)
       .Number("curriculum_start_radius", config.curriculum_start_radius, kDigits)
+      .String("warm_start", o.warm_start.value_or(""))
       .String("load_average_at_end", LoadAverage())
       .String("model", model.string());
   WriteFileAtomically(out / "summary.json", json.Text());

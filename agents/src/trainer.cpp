@@ -402,6 +402,20 @@ void Trainer::SaveCheckpoint(const std::filesystem::path& path) const {
   out.Save(path);
 }
 
+void Trainer::WarmStart(const std::filesystem::path& path) {
+  const ArchiveReader in = ArchiveReader::Load(path);
+  if (!in.Has("kind") || in.GetString("kind") != kCheckpointKind) {
+    throw CheckpointError(path.string() + ": not an rlnav training checkpoint");
+  }
+  if (in.GetInt("trainer/observation_dim") != agent_.observation_dim()) {
+    throw CheckpointError(path.string() + ": the checkpoint's agent observes " +
+                          std::to_string(in.GetInt("trainer/observation_dim")) +
+                          " values, this run's env gives " +
+                          std::to_string(agent_.observation_dim()));
+  }
+  agent_.Load(in);
+}
+
 void Trainer::Resume(const std::filesystem::path& path) {
   const ArchiveReader in = ArchiveReader::Load(path);
   if (!in.Has("kind") || in.GetString("kind") != kCheckpointKind) {

@@ -15,6 +15,7 @@
 #include "rlnav/agents/controllers.h"
 #include "rlnav/encoder/frozen_encoder.h"
 #include "rlnav/env/nearest_rows_encoder.h"
+#include "rlnav/env/one_learner_env.h"
 #include "rlnav/io/input_error.h"
 #include "rlnav/scenarios/scenario.h"
 #include "scenario_fields.h"
@@ -99,9 +100,11 @@ std::shared_ptr<const ObservationEncoder> BuildEncoder(const Scenario& s) {
   return encoder;
 }
 
-// Loads a policy file; `field` names it in messages. `observation_dim`: the size it must take.
+// Loads a policy file; `field` names it in messages. `observation_dim`: the size it must take,
+// that of the `robot` ("leader", "follower") observation.
 std::unique_ptr<agents::ActorPolicy> LoadPolicyFor(const std::filesystem::path& path,
-                                                   int observation_dim, const std::string& field) {
+                                                   int observation_dim, const std::string& field,
+                                                   const std::string& robot = "leader") {
   std::unique_ptr<agents::ActorPolicy> policy;
   try {
     policy = agents::LoadPolicy(path);
@@ -110,8 +113,8 @@ std::unique_ptr<agents::ActorPolicy> LoadPolicyFor(const std::filesystem::path& 
   }
   const long inputs = static_cast<long>(policy->network().input_size());
   if (inputs != observation_dim) {
-    Fail(field, "expected a policy for the " + std::to_string(observation_dim) +
-                    "-value leader observation (Eq. 3.6 with this encoder), got one for " +
+    Fail(field, "expected a policy for the " + std::to_string(observation_dim) + "-value " + robot +
+                    " observation (Eq. 3.6 with this encoder), got one for " +
                     std::to_string(inputs));
   }
   return policy;
@@ -366,18 +369,54 @@ BuiltScenario BuildValidated(const Scenario& s) {
   return built;
 }
 
-}  // namespace
+// The formation's single-agent training view: one follower learns per episode, the others act
+// with the partner policy.
+std::unique_ptr<Env> BuildTrainingView(const Scenario& s, BuiltScenario built) {
+  const std::filesystem::path& file = s.training.partner_policy;
+  if (file.empty()) {
+    Fail("training.partner_policy",
+         "expected the policy file that drives the followers not being trained (formation "
+         "training trains one follower per episode among the others), got none");
+  }
+  const std::shared_ptr<const agents::ActorPolicy> prototype = LoadPolicyFor(
+      file, built.formation_env->observation_space().size(), "training.partner_policy", "follower");
+  PolicyFactory partner = [prototype]() -> std::unique_ptr<Policy> {
+    return std::make_unique<agents::ActorPolicy>(*prototype);
+  };
+  EnvBaseFactory make = [config = built.formation_env->config(), encoder = built.encoder,
+                         leader = built.leader_policy]() -> std::unique_ptr<EnvBase> {
+    return std::make_unique<FormationEnv>(config, encoder, leader);
+  };
+  return std::make_unique<OneLearnerEnv>(std::move(built.formation_env), std::move(make),
+                                         std::move(partner));
+}
 
-BuiltScenario Build(const Scenario& s) {
+// Reports what `build` throws at the key's file and line when `s` was loaded from a file.
+template <class Result, class Function>
+Result InLayers(const Scenario& s, Function build) {
   try {
     Validate(s);
-    return BuildValidated(s);
+    return build();
   } catch (const InputError&) {
     throw;
   } catch (const std::invalid_argument& e) {
     if (s.source == nullptr || s.source->layers.empty()) throw;
     internal::RethrowInLayers(e, s.source->layers);
   }
+}
+
+}  // namespace
+
+BuiltScenario Build(const Scenario& s) {
+  return InLayers<BuiltScenario>(s, [&] { return BuildValidated(s); });
+}
+
+std::unique_ptr<Env> BuildTrainingEnv(const Scenario& s) {
+  return InLayers<std::unique_ptr<Env>>(s, [&]() -> std::unique_ptr<Env> {
+    BuiltScenario built = BuildValidated(s);
+    if (built.env) return std::move(built.env);
+    return BuildTrainingView(s, std::move(built));
+  });
 }
 
 // --- built-in scenarios ---

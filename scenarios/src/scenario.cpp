@@ -165,9 +165,18 @@ void ReadAgent(const YamlNode& node, AgentSpec* out) {
   }
 }
 
-void ReadTraining(const YamlNode& node, TrainingSpec* out) {
-  node.CheckKeys(KeysOf(internal::kTrainerFields,
-                        {"replay_capacity", "seed", "eval_seed", "stop_score", "average_window"}));
+void ReadTraining(const YamlNode& node, EnvKind kind, const std::filesystem::path& dir,
+                  TrainingSpec* out) {
+  node.CheckKeys(KeysOf(
+      internal::kTrainerFields,
+      {"replay_capacity", "seed", "eval_seed", "stop_score", "average_window", "partner_policy"}));
+  if (auto partner = node.Find("partner_policy")) {
+    if (kind != EnvKind::kFormation) {
+      node.FailKey("partner_policy", "key does not apply to env '" + std::string(ToString(kind)) +
+                                         "' (partners are the untrained followers of formation)");
+    }
+    out->partner_policy = ReadModel(*partner, dir);
+  }
   ReadFields(node, internal::kTrainerFields, &out->trainer);
   if (auto capacity = node.Find("replay_capacity"))
     out->trainer.replay_capacity = capacity->As<long>();
@@ -296,6 +305,9 @@ void EmitTraining(YAML::Emitter& out, const TrainingSpec& t) {
   out << YAML::Key << "eval_seed" << YAML::Value << t.trainer.eval_seed;
   if (t.stop_score) out << YAML::Key << "stop_score" << YAML::Value << FormatNumber(*t.stop_score);
   if (t.average_window) out << YAML::Key << "average_window" << YAML::Value << *t.average_window;
+  if (!t.partner_policy.empty()) {
+    out << YAML::Key << "partner_policy" << YAML::Value << ModelText(t.partner_policy);
+  }
   out << YAML::EndMap;
 }
 
@@ -478,7 +490,9 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
       ReadLeaderPolicy(*policy, Directory(layer.document.file()), &s.leader_policy);
     }
     if (auto agent = root.Find("agent")) ReadAgent(*agent, &s.agent);
-    if (auto training = root.Find("training")) ReadTraining(*training, &s.training);
+    if (auto training = root.Find("training")) {
+      ReadTraining(*training, k, Directory(layer.document.file()), &s.training);
+    }
     if (auto evaluation = root.Find("evaluation")) {
       ReadEvaluation(*evaluation, k, &s.evaluation);
     }

@@ -328,6 +328,42 @@ TEST_F(TrainerTest, CorruptedOrMismatchedCheckpointIsRejected) {
   EXPECT_THROW(wrong.Resume(path), CheckpointError);
 }
 
+// A warm start takes the agent of another run's checkpoint (its networks, optimisers and alpha)
+// and nothing of that run's trainer: episodes, replay and log start from zero.
+TEST_F(TrainerTest, WarmStartTakesTheCheckpointsAgentAndStartsAFreshRun) {
+  const AgentConfigs configs = TinyConfigs();
+  PointRun a("sac", TinyTrainer(), 11);
+  a.trainer.Run();
+  const fs::path path = dir_ / "warm.rlckpt";
+  a.trainer.SaveCheckpoint(path);
+  PointRun b("sac", TinyTrainer(), 999);  // another init
+  const auto before = b.agent->actor().parameters()[0]->value;
+  ASSERT_NE(before, a.agent->actor().parameters()[0]->value);
+  b.trainer.WarmStart(path);
+  ExpectSameParameters(a.agent->actor(), b.agent->actor());
+  EXPECT_EQ(b.trainer.total_steps(), 0);
+  EXPECT_EQ(b.trainer.episodes(), 0);
+  EXPECT_EQ(b.trainer.replay().size(), 0);
+  EXPECT_TRUE(b.trainer.log().empty());
+  // The critics came along too: the same Q for the same input.
+  const Eigen::VectorXd o = Eigen::VectorXd::Constant(1, 0.3),
+                        u = Eigen::VectorXd::Constant(1, -0.2);
+  EXPECT_EQ(a.agent->QValue(o, u), b.agent->QValue(o, u));
+  const TrainResult r = b.trainer.Run();
+  EXPECT_EQ(r.episodes, 12);
+  EXPECT_EQ(r.steps, 12 * 20);
+
+  // Another algorithm's agent, a truncated file and a missing one are refused.
+  PointEnv env;
+  std::mt19937_64 init(1);
+  auto td3 = MakeAgent("td3", 1, 1, configs, init);
+  Trainer other(env, *td3, TinyTrainer());
+  EXPECT_THROW(other.WarmStart(path), CheckpointError);
+  fs::resize_file(path, fs::file_size(path) - 7);
+  EXPECT_THROW(b.trainer.WarmStart(path), CheckpointError);
+  EXPECT_THROW(b.trainer.WarmStart(dir_ / "missing.rlckpt"), CheckpointError);
+}
+
 TEST_F(TrainerTest, WritesTheTrainingLogWithTheDocumentedColumns) {
   const AgentConfigs configs = TinyConfigs();
   PointEnv env;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <initializer_list>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <random>
 #include <sstream>
@@ -21,6 +21,7 @@
 
 #include "rlnav/agents/agent.h"
 #include "rlnav/encoder/frozen_encoder.h"
+#include "rlnav/env/one_learner_env.h"
 #include "rlnav/eval/check_env.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/world_yaml.h"
@@ -694,6 +695,13 @@ INSTANTIATE_TEST_SUITE_P(
                     "env: follower\nleader_policy: {kind: model, model: navigation_sac.policy}\n",
                     "s.yaml:2:37: leader_policy.model: expected a policy for the 21-value leader "
                     "observation (Eq. 3.6 with this encoder), got one for 6"},
+        BadScenario{"PartnerPolicyOutsideAFormation",
+                    "env: leader\ntraining: {partner_policy: follower_sac.policy}\n",
+                    "s.yaml:2:12: training.partner_policy: key does not apply to env 'leader' "
+                    "(partners are the untrained followers of formation)"},
+        BadScenario{"PartnerPolicyMissingFile",
+                    "env: formation\ntraining: {partner_policy: no_such.policy}\n",
+                    "s.yaml:2:28: training.partner_policy: "},
         BadScenario{"AgentAlgorithm", "env: leader\nagent: {algorithm: ppo}\n",
                     "s.yaml:2:20: agent.algorithm: expected one of: sac, td3, ddpg, got 'ppo'"},
         BadScenario{"AgentUnknownKey", "env: leader\nagent: {sac: {learning_rate: 1}}\n",
@@ -1034,6 +1042,9 @@ std::vector<Perturbation> Perturbations() {
       {"training.stop_score", K::kLeader, [](Scenario& s) { s.training.stop_score = 1650.5; }});
   p.push_back(
       {"training.average_window", K::kLeader, [](Scenario& s) { s.training.average_window = 20; }});
+  p.push_back({"training.partner_policy", K::kFormation, [](Scenario& s) {
+                 s.training.partner_policy = ModelDirectory() / "follower_sac.policy";
+               }});
   // Every reward weight, through pointers to the reward structs' doubles.
   for (double NavigationReward::*m :
        {&NavigationReward::success, &NavigationReward::goal_tolerance, &NavigationReward::boundary,
@@ -1097,8 +1108,8 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
   // 35 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
-  // keys by hand and 27 through pointers, 19 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 19 + 7 + 16 + 21);
+  // keys by hand and 27 through pointers, 20 training keys, 7 + 16 + 21 reward weights.
+  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 20 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {
@@ -1184,9 +1195,7 @@ TEST(BuildTest, AFollowerScenarioReadsEachModelOnceAndBuildsOneWorld) {
   EXPECT_EQ(World::constructed_count() - worlds, 2);
   EXPECT_EQ(counter.Take()["leader.policy"], 0);
   // ... and drives its leader exactly as the original does.
-  const auto leader = [](const Env& env) {
-    return env.world()->robot_state(0);
-  };
+  const auto leader = [](const Env& env) { return env.world()->robot_state(0); };
   built.env->Reset(3);
   clone->Reset(3);
   const RobotState start = leader(*built.env);
@@ -1218,6 +1227,65 @@ TEST(BuildTest, AFormationScenarioBuildsOneWorldAndReadsEachModelOnce) {
   ASSERT_TRUE(built.leader_policy);
   EXPECT_NE(built.leader_policy(), nullptr);  // a copy of the loaded network
   EXPECT_EQ(counter.Take()["leader_sac.policy"], 0);
+}
+
+// `rlnav train` on a formation trains one follower among partners: a one-agent OneLearnerEnv
+// over the formation, its partner policy read once; the other kinds train their own env.
+TEST(BuildTest, TheTrainingEnvOfAFormationIsOneLearnerAmongPartners) {
+  OpenCounter counter;
+  counter.Watch(ModelDirectory() / "encoder.rlnn");
+  counter.Watch(ModelDirectory() / "leader_sac.policy");
+  counter.Watch(ModelDirectory() / "follower_sac.policy");
+  Scenario s = BuiltinScenario("triangle_thesis");
+  s.training.partner_policy = ModelDirectory() / "follower_sac.policy";
+  counter.Take();
+  const long worlds = World::constructed_count();
+  const std::unique_ptr<Env> env = BuildTrainingEnv(s);
+  EXPECT_EQ(counter.Take(),
+            (std::map<std::string, int>{
+                {"encoder.rlnn", 1}, {"leader_sac.policy", 1}, {"follower_sac.policy", 1}}));
+  EXPECT_EQ(World::constructed_count() - worlds, 1);
+  auto* view = dynamic_cast<OneLearnerEnv*>(env.get());
+  ASSERT_NE(view, nullptr);
+  EXPECT_EQ(env->name(), "formation");
+  EXPECT_EQ(env->num_agents(), 1);
+  EXPECT_EQ(view->inner().num_agents(), 2);
+  EXPECT_EQ(env->observation_space().size(), 26);
+  env->Reset(3);
+  EXPECT_EQ(view->learner(), 1);
+  // The partner (the shipped follower) drives follower 1: it moves while the learner idles.
+  const RobotState before = env->world()->robot_state(1);
+  for (int k = 0; k < 5; ++k)
+    env->Step(Eigen::Vector2d(0.0, 0.0));
+  const RobotState after = env->world()->robot_state(1);
+  EXPECT_NE(std::hypot(after.x - before.x, after.y - before.y), 0.0);
+  EXPECT_EQ(env->world()->robot_state(2).v, 0.0);  // the idle learner, zero force
+
+  // The other kinds: the env Build makes.
+  EXPECT_EQ(BuildTrainingEnv(BuiltinScenario("leader_train"))->name(), "leader");
+  // A formation without a partner, or with one for another observation, is refused at the key
+  // (set in code here, so the message points at the scenario file, not at a line of the key).
+  Scenario none = BuiltinScenario("triangle_thesis");
+  try {
+    BuildTrainingEnv(none);
+    FAIL() << "a formation without a partner policy was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("training.partner_policy: expected the policy file that "
+                                         "drives the followers not being trained"),
+              std::string::npos)
+        << e.what();
+  }
+  none.training.partner_policy = ModelDirectory() / "leader_sac.policy";
+  try {
+    BuildTrainingEnv(none);
+    FAIL() << "a leader policy was accepted as a partner";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("training.partner_policy: expected a policy for the "
+                                         "26-value follower observation (Eq. 3.6 with this "
+                                         "encoder), got one for 22"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(BuildTest, ErrorsOnlyBuildingShowsAreReportedAtTheKey) {

@@ -48,6 +48,52 @@ TEST_F(TrainCommandTest, TheScenarioFileSetsTheDefaultsAndFlagsOverride) {
   EXPECT_NE(summary.find("\"stop_score\": 505,"), std::string::npos) << summary;  // Table 4.4 SAC
 }
 
+// A formation trains one follower among partners (training.partner_policy), and --warm-start
+// starts a new run from another run's agent: with no update in the new run (batch larger than
+// its steps), its policy is the warm agent's byte for byte.
+TEST_F(TrainCommandTest, AFormationTrainsAmongPartnersAndAWarmStartTakesTheAgent) {
+  const fs::path& dir = dir_;
+  const std::string agent = "agent: {algorithm: sac, sac: {hidden: [16, 16]}}\n";
+  const std::string formation = test::BaseScenario("triangle_thesis.yaml") +
+                                "config: {max_steps: 30, stop_on_failure: true}\n" + agent;
+  Write("a.yaml", formation +
+                      "training: {max_episodes: 2, batch_size: 16, warmup_actions: 10, "
+                      "eval_every: 0, seed: 3, partner_policy: follower_sac.policy}\n");
+  test::CommandResult run = Run("train a.yaml --out a --quiet");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(ReadTextFile(dir / "a" / "summary.json").find("\"scenario\": \"a\""),
+            std::string::npos);
+  Write("b.yaml", formation +
+                      "training: {max_episodes: 1, batch_size: 64, warmup_actions: 0, "
+                      "eval_every: 0, seed: 4, partner_policy: follower_sac.policy}\n");
+  run = Run("train b.yaml --out b --quiet --warm-start a/checkpoint.rlckpt");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.err.find("train: the agent starts from a/checkpoint.rlckpt"), std::string::npos)
+      << run.err;
+  EXPECT_NE(
+      ReadTextFile(dir / "b" / "summary.json").find("\"warm_start\": \"a/checkpoint.rlckpt\""),
+      std::string::npos);
+  EXPECT_EQ(ReadTextFile(dir / "b" / "b_sac.policy"), ReadTextFile(dir / "a" / "a_sac.policy"));
+  run = Run("train b.yaml --out c --quiet");  // cold: another agent
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(ReadTextFile(dir / "c" / "b_sac.policy"), ReadTextFile(dir / "a" / "a_sac.policy"));
+
+  // What cannot work is an input error, before anything is written.
+  run = Run("train b.yaml --out d --warm-start a/checkpoint.rlckpt --resume a/checkpoint.rlckpt");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("--warm-start and --resume exclude each other"), std::string::npos)
+      << run.err;
+  run = Run("train b.yaml --out d --warm-start missing.rlckpt");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("--warm-start: "), std::string::npos) << run.err;
+  Write("none.yaml", formation + "training: {max_episodes: 1}\n");
+  run = Run("train none.yaml --out d");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("training.partner_policy: expected the policy file"), std::string::npos)
+      << run.err;
+  EXPECT_FALSE(fs::exists(dir / "d"));
+}
+
 // The training log is the one row definition of io (rlnav/io/training_log.h): it reads back with
 // the episodes the summary counts, and the checkpoint is a training checkpoint archive.
 TEST_F(TrainCommandTest, TheLogAndCheckpointAreTheSharedFormats) {

@@ -136,6 +136,12 @@ class Trainer {
   /// Restores the state SaveCheckpoint wrote. Throws CheckpointError if the file is corrupt or
   /// belongs to another algorithm, architecture or env.
   void Resume(const std::filesystem::path& path);
+  /// Starts this run from the agent of the checkpoint at `path` (its networks, optimiser state
+  /// and entropy weight), written by a run of the same algorithm and sizes on any env: a
+  /// fine-tune in another env (e.g. the formation from a follower run). The trainer's own state
+  /// (episode count, replay buffer, RNG, log) starts fresh. Call before Run; throws
+  /// CheckpointError if the file is corrupt or its agent does not fit.
+  void WarmStart(const std::filesystem::path& path);
 
   /// Called with the 0-based index of every training episode just before its reset (also when a
   /// resumed checkpoint replays its unfinished episode), so that a schedule such as the start

@@ -100,6 +100,11 @@ struct TrainingSpec {
   agents::TrainerConfig trainer;      ///< stop_score and average_window ignored (below)
   std::optional<double> stop_score;   ///< evaluation mean that stops training
   std::optional<int> average_window;  ///< episodes in the running average of the log
+  /// formation only: the policy file that drives the followers `rlnav train` does not train
+  /// (each episode one follower learns and the others act with this frozen policy,
+  /// rlnav::OneLearnerEnv), as resolved by ResolveModelPath; empty: not set (formation training
+  /// then refuses to start).
+  std::filesystem::path partner_policy;
 };
 
 /// The most episodes `evaluation.episodes` (and `rlnav run|eval --episodes`) may ask for.
@@ -266,5 +271,11 @@ struct BuiltScenario {
 /// std::invalid_argument "<key path>: <detail>", an InputError at the key's file and line when the
 /// scenario was loaded from a file.
 BuiltScenario Build(const Scenario& scenario);
+
+/// The single-agent env `rlnav train` trains on: Build(scenario)'s env for navigation, leader
+/// and follower; for formation a rlnav::OneLearnerEnv over the scenario's FormationEnv whose
+/// partners act with training.partner_policy (its file read once). Throws as Build, and
+/// std::invalid_argument at training.partner_policy for a formation without one.
+std::unique_ptr<Env> BuildTrainingEnv(const Scenario& scenario);
 
 }  // namespace rlnav
