@@ -197,14 +197,10 @@ void RunEval(const EvalOptions& o) {
     long after_count = 0;
     bool reached = false;
     StepResult last;
-    const auto observe = [&](int, const Eigen::VectorXd& observation, const Eigen::VectorXd& action,
+    const auto observe = [&](int, const Eigen::VectorXd&, const Eigen::VectorXd& action,
                              const StepResult& step) {
       summary.reward += step.reward;
       ++summary.steps;
-      if (!follower) {
-        summary.path_length +=
-            std::hypot(step.observation[0] - observation[0], step.observation[1] - observation[1]);
-      }
       summary.min_clearance = std::min(summary.min_clearance, step.info.d_min);
       distance_sum += step.info.d_goal;
       if (step.info.d_goal <= 0.1) reached = true;
@@ -240,8 +236,12 @@ void RunEval(const EvalOptions& o) {
     std::snprintf(name, sizeof name, "ep%03d", i);
     WriteRecordAtomically(episode_record, out / "records" / name);
     directory.Keep();
-    summaries.push_back(summary);
     metrics.push_back(ComputeEpisodeMetrics(episode_record));
+    // The agent's robot's path in the world (as metrics.json): a follower's observation holds its
+    // slot error, not its position.
+    summary.path_length =
+        metrics.back().robots[static_cast<std::size_t>(env->spec().AgentRobot(0))].path_length;
+    summaries.push_back(summary);
     if (static_cast<int>(records.size()) < kMaxImageEpisodes) {
       records.push_back(std::move(episode_record));
     }

@@ -243,8 +243,8 @@ struct World::Impl {
     const double norm = std::sqrt(basis[0][0] * basis[0][0] + basis[1][0] * basis[1][0]);
     const double ux = basis[0][0] / norm;
     const double uy = basis[1][0] / norm;
-    const double pnorm =
-        std::sqrt(r.prev_heading.x() * r.prev_heading.x() + r.prev_heading.y() * r.prev_heading.y());
+    const double pnorm = std::sqrt(r.prev_heading.x() * r.prev_heading.x() +
+                                   r.prev_heading.y() * r.prev_heading.y());
     const double px = r.prev_heading.x() / pnorm;
     const double py = r.prev_heading.y() / pnorm;
     const btVector3 lin = r.body->getLinearVelocity();

@@ -1,4 +1,5 @@
 // `rlnav eval` end to end: its images (issue 6) and the records behind them.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -59,6 +60,27 @@ TEST(EvalCommandTest, WritesTrajectoryAndTimeSeriesImagesByDefault) {
   const test::CommandResult bars =
       test::RunRlnav(dir, "plot bars e/metrics.json --metric reward_mean --out bars.png");
   EXPECT_EQ(bars.code, 0) << bars.err;
+  fs::remove_all(dir);
+}
+
+// episodes.csv's path_length is the agent robot's path in the world, as metrics.json's: for a
+// follower too, whose observation holds its slot error rather than its position (it was 0).
+TEST(EvalCommandTest, APathLengthIsTheAgentsPathInTheWorldForAFollowerToo) {
+  const fs::path dir = test::CaseDirectory("rlnav_eval_");
+  const test::CommandResult run =
+      test::RunRlnav(dir, "eval follower_deploy --policy follow --episodes 1 --out e --no-images");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const EpisodeMetrics m =
+      ComputeEpisodeMetrics(ReadEpisodeRecord(dir / "e" / "records" / "ep000"));
+  const auto follower = std::find_if(m.robots.begin(), m.robots.end(), [](const RobotMetrics& r) {
+    return r.role == RobotRole::kFollower;
+  });
+  ASSERT_NE(follower, m.robots.end());
+  EXPECT_GT(follower->path_length, 0.5);
+  CsvReader episodes = CsvReader::Load(dir / "e" / "episodes.csv");
+  const int column = episodes.RequireColumn("path_length");
+  ASSERT_TRUE(episodes.Next());
+  EXPECT_NEAR(episodes.FiniteDouble(column), follower->path_length, 1e-9);
   fs::remove_all(dir);
 }
 
