@@ -34,3 +34,11 @@ foreach(command check bench encoder train fidelity)
     RLNAV_BINARY="$<TARGET_FILE:rlnav>")
   add_dependencies(tools_${command}_command_test rlnav)
 endforeach()
+# What `run` and `eval` share (tools/episodes.cpp), its source compiled into the test.
+rlnav_add_test(tools_episodes_test SOURCES episodes_test.cpp ${PROJECT_SOURCE_DIR}/tools/episodes.cpp
+               LIBS rlnav::scenarios rlnav::render rlnav::eval CLI11::CLI11)
+target_include_directories(tools_episodes_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+# The program itself (tools/main.cpp): commands, version, exit codes.
+rlnav_add_test(tools_main_test SOURCES main_test.cpp LIBS rlnav::io)
+target_compile_definitions(tools_main_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
+add_dependencies(tools_main_test rlnav)
