@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include "rlnav/env/one_learner_env.h"
 #include "rlnav/env/world.h"
 #include "rlnav/io/file_io.h"
@@ -23,14 +25,6 @@
 
 namespace rlnav {
 namespace {
-
-std::filesystem::path TempDir(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("rlnav_builders_test_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 void Write(const std::filesystem::path& path, const std::string& text) {
   WriteFileAtomically(path, text);
@@ -73,7 +67,7 @@ class OpenCounter {
 };
 
 TEST(BuildTest, AFollowerScenarioReadsEachModelOnceAndBuildsOneWorld) {
-  const std::filesystem::path dir = TempDir("build_once");
+  const std::filesystem::path dir = test::CaseDirectory("rlnav_builders_");
   std::filesystem::copy_file(ModelDirectory() / "encoder.rlnn", dir / "enc.rlnn");
   std::filesystem::copy_file(ModelDirectory() / "leader_sac.policy", dir / "leader.policy");
   Write(dir / "f.yaml",
@@ -199,7 +193,7 @@ TEST(BuildTest, TheTrainingEnvOfAFormationIsOneLearnerAmongPartners) {
 }
 
 TEST(BuildTest, ErrorsOnlyBuildingShowsAreReportedAtTheKey) {
-  const std::filesystem::path dir = TempDir("build_errors");
+  const std::filesystem::path dir = test::CaseDirectory("rlnav_builders_");
   Write(dir / "base.yaml",
         "env: follower\n"
         "leader_policy:\n"
@@ -274,7 +268,7 @@ TEST(CheckStartPoseTest, RefusesPosesOutsideTheWorkspaceOrOnAnObstacleNamingWhic
 }
 
 TEST(ResolveModelPathTest, TheScenariosDirectoryFirstThenTheShippedModels) {
-  const std::filesystem::path dir = TempDir("resolve");
+  const std::filesystem::path dir = test::CaseDirectory("rlnav_builders_");
   Write(dir / "encoder.rlnn", "a local file of the shipped model's name");
   std::filesystem::create_directories(dir / "sub");
   Write(dir / "sub" / "own.policy", "x");
@@ -306,7 +300,7 @@ TEST(ResolveModelPathTest, TheScenariosDirectoryFirstThenTheShippedModels) {
 }
 
 TEST(ResolveModelPathTest, RlnavModelDirOverridesTheShippedDirectory) {
-  const std::filesystem::path dir = TempDir("model_dir");
+  const std::filesystem::path dir = test::CaseDirectory("rlnav_builders_");
   Write(dir / "leader_sac.policy", "x");
   const std::filesystem::path shipped = ModelDirectory();
   setenv("RLNAV_MODEL_DIR", dir.c_str(), 1);

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include "commands.h"
 #include "rlnav/agents/agent.h"
 #include "rlnav/io/file_io.h"
@@ -19,13 +21,6 @@ namespace rlnav::tools {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rlnav_episodes_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 int ObservationSize(const char* scenario) {
   return Build(BuiltinScenario(scenario)).TakeEnv()->observation_space().size();
@@ -73,7 +68,7 @@ TEST(MakeNamedPolicyTest, ControllersByNameAndPolicyFilesOfTheRightSize) {
                       "follow, random nor a policy file ("),
             0u)
       << UsageMessage("nope", 26);
-  const fs::path dir = TempDir("not_a_policy");
+  const fs::path dir = test::CaseDirectory("rlnav_episodes_");
   WriteFileAtomically(dir / "text.policy", "not a policy\n");
   EXPECT_NE(UsageMessage((dir / "text.policy").string(), 26).find("' is not a policy file: "),
             std::string::npos);
@@ -90,7 +85,7 @@ TEST(BestAvailablePolicyTest, TheFirstShippedModelThatFitsElseTheEnvsController)
 
   // A model directory of our own: a formation takes formation_<algo> first, then the follower's,
   // skipping files for another observation; with nothing that fits, the env's controller.
-  const fs::path dir = TempDir("models");
+  const fs::path dir = test::CaseDirectory("rlnav_episodes_");
   const ModelDir scope(dir);
   EXPECT_EQ(BestAvailablePolicy("formation", follower).label, "follow");
   EXPECT_EQ(BestAvailablePolicy("follower", follower).label, "follow");
@@ -137,7 +132,7 @@ TEST(WriteEpisodeImagesTest, ATrajectoryPlotAndOnePanelPerSeries) {
   std::vector<EpisodeRecord> records;
   for (std::uint64_t seed : {1u, 2u})
     records.push_back(RunEpisode(*env, *policy.policy, seed, {}, recorder));
-  const fs::path dir = TempDir("images");
+  const fs::path dir = test::CaseDirectory("rlnav_episodes_");
   WriteEpisodeImages(records, "two episodes", dir / "t.png", dir / "s.png");
   const render::Image trajectory = render::ReadImage(dir / "t.png");
   EXPECT_EQ(trajectory.width, 1200);

@@ -139,7 +139,8 @@ class Trainer {
   /// Starts this run from the agent of the checkpoint at `path` (its networks, optimiser state
   /// and entropy weight), written by a run of the same algorithm and sizes on any env: a
   /// fine-tune in another env (e.g. the formation from a follower run). The trainer's own state
-  /// (episode count, replay buffer, RNG, log) starts fresh. Call before Run; throws
+  /// (episode count, replay buffer, RNG, log) starts fresh, and the hyper-parameters (learning
+  /// rates, target entropy) are this run's agent's. Call before Run; throws
   /// CheckpointError if the file is corrupt or its agent does not fit.
   void WarmStart(const std::filesystem::path& path);
 
