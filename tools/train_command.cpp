@@ -303,6 +303,7 @@ void RunTrain(const TrainOptions& o) {
       .Integer("update_threads", config.update_threads)
       .Integer("curriculum_episodes", config.curriculum_episodes)
       .Integer("n_step", config.n_step)
+      .Integer("update_after", config.update_after)
       .Number("curriculum_start_radius", config.curriculum_start_radius, kDigits)
       .String("warm_start", o.warm_start.value_or(""))
       .String("load_average_at_end", LoadAverage())

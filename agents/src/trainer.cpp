@@ -248,7 +248,8 @@ TrainResult Trainer::Run(const std::atomic<bool>* stop) {
                                   action_.data() + action_.size());
     state_.episode_reward += step_.reward;
     ++state_.total_steps;
-    if (replay_.size() >= config_.batch_size && state_.total_steps % config_.update_every == 0) {
+    if (replay_.size() >= config_.batch_size && state_.total_steps >= config_.update_after &&
+        state_.total_steps % config_.update_every == 0) {
       for (int k = 0; k < config_.updates_per_round; ++k) {
         replay_.Sample(config_.batch_size, state_.rng, &batch_);
         const UpdateStats stats = agent_.Update(batch_, state_.rng);

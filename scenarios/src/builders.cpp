@@ -249,6 +249,7 @@ void CheckTraining(const TrainingSpec& t) {
   CheckAtLeast("training.batch_size", c.batch_size, 1);
   CheckAtLeast("training.replay_capacity", static_cast<long>(c.replay_capacity), c.batch_size);
   CheckAtLeast("training.warmup_actions", c.warmup_actions, 0);
+  CheckAtLeast("training.update_after", c.update_after, 0);
   CheckAtLeast("training.update_every", c.update_every, 1);
   CheckAtLeast("training.updates_per_round", c.updates_per_round, 1);
   CheckAtLeast("training.eval_every", c.eval_every, 0);

@@ -69,10 +69,11 @@ inline constexpr std::array<Field<agents::SacConfig>, 10> kSacFields{{
 /// TrainerConfig's int, double and bool keys (Table 4.4). The 64-bit `replay_capacity`, `seed`
 /// and `eval_seed`, and the algorithm-dependent `stop_score` and `average_window`, are read by
 /// hand.
-inline constexpr std::array<Field<agents::TrainerConfig>, 14> kTrainerFields{{
+inline constexpr std::array<Field<agents::TrainerConfig>, 15> kTrainerFields{{
     {"max_episodes", &agents::TrainerConfig::max_episodes},
     {"batch_size", &agents::TrainerConfig::batch_size},
     {"warmup_actions", &agents::TrainerConfig::warmup_actions},
+    {"update_after", &agents::TrainerConfig::update_after},
     {"update_every", &agents::TrainerConfig::update_every},
     {"updates_per_round", &agents::TrainerConfig::updates_per_round},
     {"update_threads", &agents::TrainerConfig::update_threads},

@@ -1,5 +1,6 @@
 #include "rlnav/agents/trainer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -362,6 +363,27 @@ TEST_F(TrainerTest, WarmStartTakesTheCheckpointsAgentAndStartsAFreshRun) {
   fs::resize_file(path, fs::file_size(path) - 7);
   EXPECT_THROW(b.trainer.WarmStart(path), CheckpointError);
   EXPECT_THROW(b.trainer.WarmStart(dir_ / "missing.rlckpt"), CheckpointError);
+}
+
+// update_after holds the updates back until that many env steps, after which they run as
+// before: the log's losses are NaN for exactly the episodes without an update.
+TEST_F(TrainerTest, UpdateAfterDelaysTheFirstUpdate) {
+  for (int after : {0, 100}) {
+    SCOPED_TRACE(after);
+    TrainerConfig tc = TinyTrainer();  // 20-step episodes, batch 32
+    tc.update_after = after;
+    tc.max_episodes = 8;
+    PointRun run("sac", tc, 11);
+    run.trainer.Run();
+    const std::vector<EpisodeLog>& log = run.trainer.log();
+    ASSERT_EQ(log.size(), 8u);
+    // The first update is at the step where both the batch (32) and update_after are reached.
+    const long first = std::max<long>(32, after);
+    for (const EpisodeLog& row : log) {
+      const bool updated = row.episode * 20 >= first;
+      EXPECT_EQ(std::isnan(row.critic_loss), !updated) << "episode " << row.episode;
+    }
+  }
 }
 
 TEST_F(TrainerTest, WritesTheTrainingLogWithTheDocumentedColumns) {

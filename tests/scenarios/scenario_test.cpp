@@ -1038,6 +1038,8 @@ std::vector<Perturbation> Perturbations() {
       {"training.stop_score", K::kLeader, [](Scenario& s) { s.training.stop_score = 1650.5; }});
   p.push_back(
       {"training.average_window", K::kLeader, [](Scenario& s) { s.training.average_window = 20; }});
+  p.push_back({"training.update_after", K::kLeader,
+               [](Scenario& s) { s.training.trainer.update_after = 4000; }});
   p.push_back({"training.partner_policy", K::kFormation, [](Scenario& s) {
                  s.training.partner_policy = ModelDirectory() / "follower_sac.policy";
                }});
@@ -1104,8 +1106,8 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
   // 35 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
-  // keys by hand and 27 through pointers, 20 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 20 + 7 + 16 + 21);
+  // keys by hand and 27 through pointers, 21 training keys, 7 + 16 + 21 reward weights.
+  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

@@ -28,8 +28,12 @@ struct TrainerConfig {
   int batch_size = 512;                      ///< transitions per update (Table 4.3)
   std::int64_t replay_capacity = 1'000'000;  ///< transitions (Table 4.3)
   int warmup_actions = 512;                  ///< first env steps with uniform random actions
-  int update_every = 1;                      ///< env steps between update rounds
-  int updates_per_round = 1;                 ///< gradient updates per round (UTD ratio numerator)
+  /// Env steps before the first update (a training aid; 0: updates start once the buffer holds
+  /// one batch, SPEC §7). A warm-started fine-tune (Trainer::WarmStart) can fill its empty buffer
+  /// with the warm policy's own experience before the critics and the actor move.
+  int update_after = 0;
+  int update_every = 1;       ///< env steps between update rounds
+  int updates_per_round = 1;  ///< gradient updates per round (UTD ratio numerator)
   /// Threads of each update (1 or 2: SAC's twin critics in parallel); bit-identical results.
   int update_threads = 1;
   /// Start-distance curriculum (a training aid; evaluation always uses the env's own starts):
