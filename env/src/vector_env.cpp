@@ -199,6 +199,11 @@ void VectorEnv::Init(const EnvFactory& factory, const VectorEnvConfig& config) {
   truncated_ = FlagVector::Constant(num_envs_, false);
   autoreset_ = FlagVector::Constant(num_envs_, false);
   infos_.resize(static_cast<std::size_t>(num_envs_));
+  autoreset_mode_ = config.autoreset;
+  if (autoreset_mode_ == AutoresetMode::kSameStep) {
+    final_observations_ = Eigen::MatrixXd::Zero(obs_dim, num_envs_);
+    final_infos_.resize(static_cast<std::size_t>(num_envs_));
+  }
   pool_ = std::make_unique<Pool>(this, num_threads_, config.spin_rounds);
 }
 
@@ -333,6 +338,21 @@ void VectorEnv::RunOne(int i) {
       s.truncated = s.step.truncated;
       infos_[static_cast<std::size_t>(i)] = s.step.info;
       s.needs_reset = s.step.terminated || s.step.truncated;
+      if (s.needs_reset && autoreset_mode_ == AutoresetMode::kSameStep) {
+        // Same-step autoreset: keep the ending, reset now (the RNG continues).
+        final_observations_.col(column) = s.step.observation;
+        final_infos_[static_cast<std::size_t>(i)] = s.step.info;
+        s.env->ResetInto(std::nullopt, &s.reset);
+        if (s.reset.observation.size() != observations_.rows()) {
+          throw std::logic_error("vector env: env " + std::to_string(i) +
+                                 ": reset observation size: expected " +
+                                 std::to_string(observations_.rows()) + ", got " +
+                                 std::to_string(s.reset.observation.size()));
+        }
+        observations_.col(column) = s.reset.observation;
+        infos_[static_cast<std::size_t>(i)] = s.reset.info;
+        s.needs_reset = false;
+      }
     }
     s.autoreset = reset && job_ == Job::kStep;
   } catch (...) {

@@ -16,9 +16,12 @@ from rlnav.env import RlnavEnv
 class RlnavVectorEnv(VectorEnv):
     """``num_envs`` copies of a scenario's env, stepped by ``num_threads`` C++ threads with the
     GIL released. Every ``reset``/``step`` returns fresh numpy arrays (nothing the C++ side
-    reuses is handed out). Autoreset is Gymnasium's ``NEXT_STEP``: the step after an env ended
-    resets it (its action is ignored) and reports the reset observation with reward 0 and both
-    flags False. ``reset(seed=s)`` seeds env i with ``s + i``; ``seed=[...]`` one seed per env
+    reuses is handed out). Autoreset is Gymnasium's ``NEXT_STEP`` by default: the step after an
+    env ended resets it (its action is ignored) and reports the reset observation with reward 0
+    and both flags False. With ``autoreset_mode=SAME_STEP`` the step that ends an env resets it
+    at once: it reports the ending's reward and flags with the reset observation, and the
+    ending's observation and info in ``infos["final_obs"]`` / ``infos["final_info"]`` (masks
+    ``_final_obs`` / ``_final_info``), as ``SyncVectorEnv``. ``reset(seed=s)`` seeds env i with ``s + i``; ``seed=[...]`` one seed per env
     (``None`` entries continue that env's RNG). Infos are Gymnasium's vector form: every key an
     (N) array and ``"_<key>"`` its mask (every env reports every key at every step, so the masks
     are all True; they are one shared read-only array).
@@ -32,16 +35,20 @@ class RlnavVectorEnv(VectorEnv):
         spin_rounds: int = 1000,
         autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
     ) -> None:
-        if AutoresetMode(autoreset_mode) != AutoresetMode.NEXT_STEP:
+        mode = AutoresetMode(autoreset_mode)
+        if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
             raise ValueError(
-                f"autoreset_mode: rlnav's vector env implements NEXT_STEP only, got "
-                f"{AutoresetMode(autoreset_mode)} (use gymnasium.vector.SyncVectorEnv over "
-                f"rlnav.EnvFactory for the other modes)"
+                f"autoreset_mode: rlnav's vector env implements NEXT_STEP and SAME_STEP, got "
+                f"{mode} (use gymnasium.vector.SyncVectorEnv over rlnav.EnvFactory for "
+                f"DISABLED)"
             )
         if num_threads is None:
             num_threads = min(os.cpu_count() or 1, num_envs)
         prototype = RlnavEnv(scenario)
-        self._core = _rlnav.VectorEnv(prototype.core, num_envs, num_threads, spin_rounds)
+        self._core = _rlnav.VectorEnv(
+            prototype.core, num_envs, num_threads, spin_rounds, mode == AutoresetMode.SAME_STEP
+        )
+        self._same_step = mode == AutoresetMode.SAME_STEP
         self.scenario = os.fspath(scenario)
         self.num_envs = num_envs
         self.single_observation_space = prototype.observation_space
@@ -49,7 +56,7 @@ class RlnavVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.metadata = {
-            "autoreset_mode": AutoresetMode.NEXT_STEP,
+            "autoreset_mode": mode,
             "render_modes": [],
             "render_fps": prototype.metadata["render_fps"],
         }
@@ -87,7 +94,21 @@ class RlnavVectorEnv(VectorEnv):
     def step(
         self, actions: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
-        return self._core.step(actions)
+        observations, rewards, terminations, truncations, infos = self._core.step(actions)
+        if self._same_step:
+            # The envs that ended were reset in this step: their ending as Gymnasium's
+            # SyncVectorEnv reports it ("final_obs", "final_info" and their masks).
+            for i in np.flatnonzero(terminations | truncations):
+                i = int(i)
+                infos = self._add_info(
+                    infos,
+                    {
+                        "final_obs": self._core.final_observation(i),
+                        "final_info": self._core.final_info(i),
+                    },
+                    i,
+                )
+        return observations, rewards, terminations, truncations, infos
 
     @property
     def autoreset(self) -> np.ndarray:

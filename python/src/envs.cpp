@@ -161,8 +161,30 @@ class PyVectorEnv {
   }
 
   py::array_t<bool> autoreset() const { return CopyFlags(vector_.autoreset()); }
+  bool same_step() const { return vector_.autoreset_mode() == AutoresetMode::kSameStep; }
+  // Same-step mode: env i's observation and info at the end of its episode in the last step.
+  py::array_t<double> FinalObservation(int i) const {
+    CheckIndex(i);
+    const Eigen::MatrixXd& f = vector_.final_observations();
+    py::array_t<double> a(f.rows());
+    std::copy(f.col(i).data(), f.col(i).data() + f.rows(), a.mutable_data());
+    return a;
+  }
+  py::dict FinalInfo(int i) {
+    CheckIndex(i);
+    return Keys().Dict(vector_.final_infos()[static_cast<std::size_t>(i)]);
+  }
 
  private:
+  void CheckIndex(int i) const {
+    if (!same_step()) {
+      throw std::logic_error("final observations are kept in autoreset mode SAME_STEP only");
+    }
+    if (i < 0 || i >= num_envs()) {
+      throw std::out_of_range("env index: expected 0 to " + std::to_string(num_envs() - 1) +
+                              ", got " + std::to_string(i));
+    }
+  }
   const InfoKeys& Keys() {
     const Info& info = vector_.infos()[0];
     if (!keys_ || !keys_->Matches(info.term_names))
@@ -254,14 +276,20 @@ void BindEnvs(py::module_& m) {
            "A copy of the episode recorded so far (an EpisodeRecord).");
 
   py::class_<PyVectorEnv>(m, "VectorEnv", "rlnav::VectorEnv: N copies of an env on C++ threads.")
-      .def(py::init([](const PyEnv& prototype, int num_envs, int num_threads, int spin_rounds) {
+      .def(py::init([](const PyEnv& prototype, int num_envs, int num_threads, int spin_rounds,
+                       bool same_step) {
              return std::make_unique<PyVectorEnv>(
-                 prototype,
-                 VectorEnvConfig{
-                     .num_envs = num_envs, .num_threads = num_threads, .spin_rounds = spin_rounds});
+                 prototype, VectorEnvConfig{.num_envs = num_envs,
+                                            .num_threads = num_threads,
+                                            .spin_rounds = spin_rounds,
+                                            .autoreset = same_step ? AutoresetMode::kSameStep
+                                                                   : AutoresetMode::kNextStep});
            }),
            py::arg("prototype"), py::arg("num_envs"), py::arg("num_threads") = 1,
-           py::arg("spin_rounds") = 1000)
+           py::arg("spin_rounds") = 1000, py::arg("same_step") = false)
+      .def_property_readonly("same_step", &PyVectorEnv::same_step)
+      .def("final_observation", &PyVectorEnv::FinalObservation, py::arg("index"))
+      .def("final_info", &PyVectorEnv::FinalInfo, py::arg("index"))
       .def_property_readonly("num_envs", &PyVectorEnv::num_envs)
       .def_property_readonly("num_threads", &PyVectorEnv::num_threads)
       .def("reset", &PyVectorEnv::Reset, py::arg("seed") = py::none())

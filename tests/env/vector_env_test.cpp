@@ -224,6 +224,48 @@ TEST(VectorEnv, MatchesSingleEnvsWithNextStepAutoreset) {
   }
 }
 
+// Same-step autoreset: the ending step reports the reward and flags with the reset observation
+// and info in the batch, and the ending's observation and info in final_*; no step is skipped.
+TEST(VectorEnv, MatchesSingleEnvsWithSameStepAutoreset) {
+  const NavigationConfig config = ShortEpisodes(40);
+  constexpr int kN = 3;
+  VectorEnv v(NavigationEnv(config),
+              {.num_envs = kN, .num_threads = 2, .autoreset = AutoresetMode::kSameStep});
+  EXPECT_EQ(v.autoreset_mode(), AutoresetMode::kSameStep);
+  std::vector<std::unique_ptr<NavigationEnv>> singles;
+  for (int i = 0; i < kN; ++i)
+    singles.push_back(std::make_unique<NavigationEnv>(config));
+  v.Reset(50);
+  for (int i = 0; i < kN; ++i)
+    singles[i]->Reset(50 + i);
+  std::mt19937_64 rng(3);
+  int endings = 0;
+  for (int k = 0; k < 130; ++k) {
+    const Eigen::MatrixXd a = RandomActions(rng, kN);
+    v.Step(a);
+    for (int i = 0; i < kN; ++i) {
+      const StepResult s = singles[i]->Step(a.col(i));
+      EXPECT_EQ(v.rewards()[i], s.reward) << "env " << i << " step " << k;
+      EXPECT_EQ(v.terminated()[i], s.terminated);
+      EXPECT_EQ(v.truncated()[i], s.truncated);
+      EXPECT_FALSE(v.autoreset()[i]);
+      if (s.terminated || s.truncated) {
+        ++endings;
+        ASSERT_EQ(v.final_observations().col(i), s.observation) << "env " << i << " step " << k;
+        EXPECT_EQ(v.final_infos()[i].reason, s.info.reason);
+        EXPECT_EQ(v.final_infos()[i].terms, s.info.terms);
+        const ResetResult r = singles[i]->Reset();  // unseeded: the env's RNG continues
+        ASSERT_EQ(v.observations().col(i), r.observation) << "env " << i << " step " << k;
+        EXPECT_EQ(v.infos()[i].step, 0);
+      } else {
+        ASSERT_EQ(v.observations().col(i), s.observation) << "env " << i << " step " << k;
+        EXPECT_EQ(v.infos()[i].terms, s.info.terms);
+      }
+    }
+  }
+  EXPECT_GE(endings, 3 * (130 / 40));  // every env ended at least at each time limit
+}
+
 TEST(VectorEnv, EnvDrivenOutOfBoundsReportsItsEndThenResetsAtTheNextStep) {
   VectorEnv v(NavigationEnv(), {.num_envs = 3, .num_threads = 2});
   auto& nav = dynamic_cast<NavigationEnv&>(v.env(1));

@@ -16,15 +16,32 @@ def actions_for(step, num_envs):
 def assert_infos_equal(native, sync):
     assert set(native) == set(sync)
     for key, value in sync.items():
+        if isinstance(value, dict):  # SAME_STEP's final_info
+            assert_infos_equal(native[key], value)
+            continue
         assert native[key].dtype == value.dtype, key
+        if key == "final_obs":  # an object array: an observation or None per env
+            for a, b in zip(native[key], value):
+                assert (a is None) == (b is None), key
+                if a is not None:
+                    assert a.dtype == b.dtype and np.array_equal(a, b), key
+            continue
         assert np.array_equal(native[key], value), key
 
 
-@pytest.mark.parametrize("scenario", ["navigation", "leader_train"])
-def test_trajectories_equal_sync_vector_env_over_the_single_env(scenario):
+@pytest.mark.parametrize(
+    "scenario,mode",
+    [
+        ("navigation", AutoresetMode.NEXT_STEP),
+        ("leader_train", AutoresetMode.NEXT_STEP),
+        ("navigation", AutoresetMode.SAME_STEP),
+        ("leader_train", AutoresetMode.SAME_STEP),
+    ],
+)
+def test_trajectories_equal_sync_vector_env_over_the_single_env(scenario, mode):
     n = 3
-    native = rlnav.RlnavVectorEnv(scenario, num_envs=n, num_threads=2)
-    sync = SyncVectorEnv([rlnav.EnvFactory(scenario)] * n)
+    native = rlnav.RlnavVectorEnv(scenario, num_envs=n, num_threads=2, autoreset_mode=mode)
+    sync = SyncVectorEnv([rlnav.EnvFactory(scenario)] * n, autoreset_mode=mode)
     assert sync.metadata["autoreset_mode"] == native.metadata["autoreset_mode"]
     o1, i1 = native.reset(seed=40)
     o2, i2 = sync.reset(seed=40)
@@ -118,5 +135,7 @@ def test_bad_actions_and_modes_raise_value_errors():
         env.step(np.zeros((2, 3)))
     with pytest.raises(ValueError, match="env 1: expected finite values"):
         env.step(np.array([[0.0, 0.0], [np.inf, 0.0]]))
-    with pytest.raises(ValueError, match="NEXT_STEP only"):
-        rlnav.RlnavVectorEnv("navigation", num_envs=2, autoreset_mode=AutoresetMode.SAME_STEP)
+    with pytest.raises(ValueError, match="implements NEXT_STEP and SAME_STEP, got"):
+        rlnav.RlnavVectorEnv("navigation", num_envs=2, autoreset_mode=AutoresetMode.DISABLED)
+    with pytest.raises(RuntimeError, match="SAME_STEP only"):
+        env._core.final_observation(0)

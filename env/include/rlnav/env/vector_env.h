@@ -20,6 +20,12 @@ namespace rlnav {
 /// a memory location (unlike std::vector<bool>).
 using FlagVector = Eigen::Array<bool, Eigen::Dynamic, 1>;
 
+/// When a VectorEnv resets an env whose episode ended (Gymnasium's autoreset modes).
+enum class AutoresetMode {
+  kNextStep,  ///< at the next Step, instead of stepping it (Gymnasium >= 1.0's default)
+  kSameStep,  ///< in the Step that ended it: the batch holds the reset, final_* the ending
+};
+
 /// Configuration of a VectorEnv.
 struct VectorEnvConfig {
   int num_envs = 8;     ///< N, the number of env copies (>= 1)
@@ -29,6 +35,7 @@ struct VectorEnvConfig {
   /// variable; a round is one CPU pause, about 20 ns on the development machine (AMD EPYC).
   /// 0 = block at once (kindest to a loaded machine).
   int spin_rounds = 1000;
+  AutoresetMode autoreset = AutoresetMode::kNextStep;  ///< see VectorEnv
 };
 
 /// Makes the env of index i (0-based) for a VectorEnv.
@@ -49,6 +56,11 @@ using EnvFactory = std::function<std::unique_ptr<Env>(int index)>;
 /// reward 0, terminated = truncated = false and autoreset()[i] = true. So a transition
 /// (obs_t, action_t, obs_{t+1}) of env i is genuine exactly when autoreset()[i] is false after
 /// step t + 1.
+///
+/// Autoreset kSameStep (Gymnasium's "same-step"): the step at which env i ends reports its reward
+/// and flags, resets it at once without a seed, and the batch holds the reset observation and
+/// info; the ending's observation and info are final_observations().col(i) and final_infos()[i]
+/// (valid where terminated()[i] or truncated()[i]). autoreset() is then always false.
 ///
 /// Allocation: the batch is allocated in the constructor; after the first Step, Reset and Step
 /// allocate nothing of their own. An env's reset (Reset, or an autoreset inside Step) allocates
@@ -113,6 +125,12 @@ class VectorEnv {
   const FlagVector& autoreset() const { return autoreset_; }
   /// (N): env i's info of the last step (its reset info if it was reset).
   std::span<const Info> infos() const { return infos_; }
+  /// kSameStep: (observation size x N), column i the observation at which env i's episode ended
+  /// at the last Step (valid where terminated()[i] or truncated()[i]; stale otherwise).
+  const Eigen::MatrixXd& final_observations() const { return final_observations_; }
+  /// kSameStep: (N) the info at which env i's episode ended at the last Step (valid as above).
+  std::span<const Info> final_infos() const { return final_infos_; }
+  AutoresetMode autoreset_mode() const { return autoreset_mode_; }
 
  private:
   struct Slot;
@@ -133,6 +151,9 @@ class VectorEnv {
   FlagVector truncated_;
   FlagVector autoreset_;
   std::vector<Info> infos_;
+  Eigen::MatrixXd final_observations_;  // kSameStep
+  std::vector<Info> final_infos_;       // kSameStep
+  AutoresetMode autoreset_mode_ = AutoresetMode::kNextStep;
   bool ready_ = false;  // Reset has been called
 
   // The job being run: read by the workers between the pool's start and finish barriers.
