@@ -58,8 +58,14 @@ struct EpisodePlan {
 };
 EpisodePlan EvaluationPlan(const Scenario& scenario, int episodes);
 
-/// Draws the trajectory plot and the stacked time series of `records` (all episodes overlaid,
-/// labelled "episode 1", ...) to `trajectory` and `timeseries` (PNG, written atomically).
+/// The most legend entries (one per robot of each episode) the images of WriteEpisodeImages
+/// hold: two legend columns beside a plot at the default 1200 x 900 px.
+inline constexpr std::size_t kMaxLegendEntries = 40;
+
+/// Draws the trajectory plot and the stacked time series of `records` (the episodes overlaid,
+/// labelled "episode 1", ...) to `trajectory` and `timeseries` (PNG, written atomically). Only
+/// the first kMaxLegendEntries / robots-per-episode episodes are drawn (all of them up to 40
+/// one-robot or 13 three-robot episodes); the title then says "(first K of N episodes)".
 void WriteEpisodeImages(std::span<const EpisodeRecord> records, const std::string& title,
                         const std::filesystem::path& trajectory,
                         const std::filesystem::path& timeseries);

@@ -142,6 +142,17 @@ TEST(WriteEpisodeImagesTest, ATrajectoryPlotAndOnePanelPerSeries) {
   EXPECT_EQ(series.height, 5 * 160 + 120);  // x, y, theta, v, omega: taller than the default 900
   EXPECT_THROW(WriteEpisodeImages(records, "x", dir / "missing" / "t.png", dir / "s2.png"),
                std::exception);
+
+  // 90 episodes do not fit a legend beside the plot (rlnav run --episodes 40 of a formation
+  // failed with "too small for the legend"): the first kMaxLegendEntries are drawn.
+  std::vector<EpisodeRecord> many(90, records[0]);
+  ASSERT_NO_THROW(WriteEpisodeImages(many, "many", dir / "t90.png", dir / "s90.png"));
+  EXPECT_EQ(render::ReadImage(dir / "t90.png").width, 1200);
+  EXPECT_EQ(render::ReadImage(dir / "t90.png").rgb, [&] {
+    WriteEpisodeImages(std::span(many).first(kMaxLegendEntries), "many (first 40 of 90 episodes)",
+                       dir / "t40.png", dir / "s40.png");
+    return render::ReadImage(dir / "t40.png").rgb;
+  }());
 }
 
 }  // namespace
