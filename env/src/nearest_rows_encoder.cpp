@@ -1,5 +1,6 @@
 #include "rlnav/env/nearest_rows_encoder.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -11,7 +12,10 @@ NearestRowsEncoder::NearestRowsEncoder(int input_rows, int rows, double scale)
     throw std::invalid_argument("NearestRowsEncoder: rows: expected 1 <= rows <= input_rows (" +
                                 std::to_string(input_rows) + "), got " + std::to_string(rows));
   }
-  if (!(scale > 0.0)) throw std::invalid_argument("NearestRowsEncoder: scale: expected > 0");
+  if (!(scale > 0.0) || !std::isfinite(scale)) {
+    throw std::invalid_argument("NearestRowsEncoder: scale: expected a finite value > 0, got " +
+                                std::to_string(scale));
+  }
 }
 
 void NearestRowsEncoder::Encode(const EdgeMatrix& edges, Eigen::Ref<Eigen::VectorXd> z) const {

@@ -271,6 +271,20 @@ void CheckTraining(const TrainingSpec& t) {
   if (t.average_window) CheckAtLeast("training.average_window", *t.average_window, 1);
 }
 
+// The nearest-rows encoder's keys against the world's sensor, without building it.
+void CheckEncoder(const Scenario& s) {
+  if (s.kind() == EnvKind::kNavigation || s.encoder.kind != EncoderSpec::Kind::kNearestRows) return;
+  const int input_rows = s.world().sensor.max_rows;
+  if (s.encoder.rows < 1 || s.encoder.rows > input_rows) {
+    Fail("encoder.rows",
+         "expected 1 <= rows <= input_rows (world.sensor.max_rows = " + std::to_string(input_rows) +
+             "), got " + std::to_string(s.encoder.rows));
+  }
+  if (!(s.encoder.scale > 0.0) || !std::isfinite(s.encoder.scale)) {
+    Fail("encoder.scale", "expected a finite value > 0, got " + Number(s.encoder.scale));
+  }
+}
+
 void CheckEvaluation(const Scenario& s) {
   const EvaluationSpec& e = s.evaluation;
   if (e.episodes < 1)
@@ -331,6 +345,7 @@ void CheckStartPose(const WorldConfig& world, double robot_radius, const Pose2& 
 void Validate(const Scenario& s) {
   if (s.name.empty()) Fail("name", "expected a non-empty name");
   CheckEvaluation(s);
+  CheckEncoder(s);
   CheckAgent(s.agent);
   CheckTraining(s.training);
   CheckLeaderPolicy(s.leader_policy);

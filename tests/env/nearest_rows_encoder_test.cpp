@@ -1,5 +1,6 @@
 #include "rlnav/env/nearest_rows_encoder.h"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -55,6 +56,14 @@ TEST(NearestRowsEncoder, RejectsBadSizesNamingThem) {
     EXPECT_STREQ(e.what(), "NearestRowsEncoder: rows: expected 1 <= rows <= input_rows (3), got 4");
   }
   EXPECT_THROW(NearestRowsEncoder(3, 1, 0.0), std::invalid_argument);
+  EXPECT_THROW(NearestRowsEncoder(3, 1, std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
+  try {
+    NearestRowsEncoder(3, 1, -2.0);
+    FAIL() << "a negative scale was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "NearestRowsEncoder: scale: expected a finite value > 0, got -2.000000");
+  }
   const NearestRowsEncoder encoder(3, 1);
   Eigen::VectorXd z(3);
   EXPECT_THROW(encoder.Encode(Rows(4), z), std::invalid_argument);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -226,6 +227,40 @@ TEST(BuildTest, ErrorsOnlyBuildingShowsAreReportedAtTheKey) {
               0u)
         << e.what();
   }
+}
+
+// Validate checks what it can without building: the nearest-rows encoder against the sensor.
+TEST(ValidateTest, TheNearestRowsEncoderIsCheckedAgainstTheSensorWithoutBuilding) {
+  Scenario s;
+  s.name = "v";
+  s.config = LeaderConfig{};
+  const int max_rows = s.world().sensor.max_rows;
+  s.encoder.rows = max_rows;
+  EXPECT_NO_THROW(Validate(s));
+  const auto message = [&] {
+    try {
+      Validate(s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(valid)");
+  };
+  s.encoder.rows = max_rows + 1;
+  EXPECT_EQ(message(), "encoder.rows: expected 1 <= rows <= input_rows (world.sensor.max_rows = " +
+                           std::to_string(max_rows) + "), got " + std::to_string(max_rows + 1));
+  s.encoder.rows = 0;
+  EXPECT_NE(message().find("encoder.rows: expected 1 <= rows"), std::string::npos);
+  s.encoder.rows = 3;
+  s.encoder.scale = 0.0;
+  EXPECT_EQ(message(), "encoder.scale: expected a finite value > 0, got 0");
+  s.encoder.scale = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(message(), "encoder.scale: expected a finite value > 0, got inf");
+  // An LSTM encoder's rows are its model's, checked when it is loaded (Build); navigation has none.
+  s.encoder.kind = EncoderSpec::Kind::kLstm;
+  EXPECT_NO_THROW(Validate(s));
+  s.encoder.kind = EncoderSpec::Kind::kNearestRows;
+  s.config = NavigationConfig{};
+  EXPECT_NO_THROW(Validate(s));
 }
 
 // --- start poses and model paths ---
