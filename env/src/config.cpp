@@ -3,16 +3,15 @@
 #include <cmath>
 #include <numbers>
 #include <set>
-#include <sstream>
 #include <stdexcept>
+
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 namespace {
 
 [[noreturn]] void Fail(const std::string& field, const std::string& expected, double actual) {
-  std::ostringstream os;
-  os << field << ": expected " << expected << ", got " << actual;
-  throw std::invalid_argument(os.str());
+  FailExpected(field, expected, actual);  // the shortest text that reads back as `actual`
 }
 
 // Upper bounds (docs/world_yaml.md): a control step longer than 1 s cannot be steered (a robot at
@@ -24,7 +23,7 @@ constexpr int kMaxSubsteps = 1000;
 constexpr int kMaxSensorRows = 100;
 
 [[noreturn]] void FailInteger(const std::string& field, const std::string& expected, long actual) {
-  throw std::invalid_argument(field + ": expected " + expected + ", got " + std::to_string(actual));
+  throw std::invalid_argument(ExpectedGot(field, expected, std::to_string(actual)));
 }
 
 void RequirePositive(const std::string& field, double value) {

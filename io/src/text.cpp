@@ -1,8 +1,8 @@
 #include "rlnav/io/text.h"
 
+#include <charconv>
+#include <cmath>
 #include <stdexcept>
-
-#include "rlnav/io/csv.h"
 
 namespace rlnav {
 
@@ -12,6 +12,14 @@ std::string Quote(std::string_view text) {
   out += text;
   out += '\'';
   return out;
+}
+
+std::string FormatShortestDouble(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
 }
 
 std::string ExpectedGot(std::string_view field, std::string_view expected,
@@ -25,7 +33,7 @@ std::string ExpectedGot(std::string_view field, std::string_view expected,
 }
 
 void FailExpected(std::string_view field, std::string_view expected, double actual) {
-  throw std::invalid_argument(ExpectedGot(field, expected, FormatCsvDouble(actual)));
+  throw std::invalid_argument(ExpectedGot(field, expected, FormatShortestDouble(actual)));
 }
 
 void FailExpected(std::string_view owner, std::string_view field, std::string_view expected,

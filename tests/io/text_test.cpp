@@ -1,5 +1,8 @@
 #include "rlnav/io/text.h"
 
+#include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -29,8 +32,21 @@ TEST(Text, ExpectedGotAndFailExpectedSpellTheRejectedValue) {
     FailExpected("Config.rate", "in (0, 1]", 0.1);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    // The number reads back as the same double.
-    EXPECT_STREQ(e.what(), "Config.rate: expected in (0, 1], got 0.10000000000000001");
+    // The shortest text that reads back as the same double.
+    EXPECT_STREQ(e.what(), "Config.rate: expected in (0, 1], got 0.1");
+  }
+}
+
+TEST(Text, FormatShortestDoubleReadsBackAsTheSameDouble) {
+  EXPECT_EQ(FormatShortestDouble(0.1), "0.1");
+  EXPECT_EQ(FormatShortestDouble(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(FormatShortestDouble(-2.5), "-2.5");
+  EXPECT_EQ(FormatShortestDouble(1e6), "1e+06");
+  EXPECT_EQ(FormatShortestDouble(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(FormatShortestDouble(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(FormatShortestDouble(std::nan("")), "nan");
+  for (double v : {1.0 / 3.0, 6.02214076e23, 5e-324, -0.0, 123456789.125}) {
+    EXPECT_EQ(std::strtod(FormatShortestDouble(v).c_str(), nullptr), v) << FormatShortestDouble(v);
   }
 }
 

@@ -16,11 +16,15 @@ namespace rlnav {
 /// `text` in single quotes, as messages show a value that was found: 'text'.
 std::string Quote(std::string_view text);
 
+/// The shortest text that reads back as the same double (std::to_chars): "0.1", "1e+06",
+/// "0.30000000000000004"; infinities and NaN as inf, -inf and nan.
+std::string FormatShortestDouble(double value);
+
 /// "<field>: expected <expected>, got <actual>".
 std::string ExpectedGot(std::string_view field, std::string_view expected, std::string_view actual);
 
-/// Throws std::invalid_argument(ExpectedGot(field, expected, FormatCsvDouble(actual))): a number
-/// shown so that it reads back as the same double.
+/// Throws std::invalid_argument(ExpectedGot(field, expected, FormatShortestDouble(actual))): a
+/// number shown so that it reads back as the same double.
 [[noreturn]] void FailExpected(std::string_view field, std::string_view expected, double actual);
 /// FailExpected("<owner>.<field>", expected, actual): a field of a config struct
 /// ("CollisionDatasetConfig.num_samples: expected >= 1, got 0").
