@@ -241,6 +241,18 @@ void BindEnvs(py::module_& m) {
                              [](const PyEnv& e) { return e.spec().control_period; })
       .def_property_readonly("evaluation_seeds",
                              [](const PyEnv& e) { return EvaluationSeeds(e.scenario()); })
+      .def(
+          "evaluation_seed",
+          [](const PyEnv& e, int episode) {
+            if (episode < 0) {
+              throw std::invalid_argument("episode: expected >= 0, got " +
+                                          std::to_string(episode));
+            }
+            return e.scenario().evaluation.SeedOf(episode);
+          },
+          py::arg("episode"),
+          "The reset seed of evaluation episode `episode` (0-based), as `rlnav eval` uses it: "
+          "evaluation.seeds[episode] if listed, else evaluation.seed + episode.")
       .def_property_readonly("evaluation_starts",
                              [](const PyEnv& e) { return EvaluationStarts(e.scenario()); })
       .def("reset", &PyEnv::Reset, py::arg("seed") = py::none())

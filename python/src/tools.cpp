@@ -345,6 +345,19 @@ void BindTools(py::module_& m) {
       "The metrics.json of `records` (Tables 5.1-5.5) as a dict; robot '' takes the only agent.");
 
   m.def(
+      "metrics_json",
+      [](const std::vector<EpisodeRecord>& records, const std::string& robot) {
+        py::gil_scoped_release release;
+        std::vector<EpisodeMetrics> episodes;
+        for (const EpisodeRecord& r : records)
+          episodes.push_back(ComputeEpisodeMetrics(r));
+        return FormatMetricsJson(Aggregate(episodes, robot));
+      },
+      py::arg("records"), py::arg("robot") = "",
+      "The text of the metrics.json of `records`, byte for byte what `rlnav eval` and `rlnav "
+      "metrics` write for them (in this order).");
+
+  m.def(
       "trajectory_plot",
       [](const std::vector<EpisodeRecord>& records, const std::vector<std::string>& labels,
          int width, int height) {

@@ -27,9 +27,11 @@ def test_every_dependency_is_pinned_and_the_venv_uses_the_same_pins():
     runtime = pins(project["project"]["dependencies"])
     build = pins(project["build-system"]["requires"])
     test = pins(project["project"]["optional-dependencies"]["test"])
+    distributed = pins(project["project"]["optional-dependencies"]["distributed"])
     venv = pins((ROOT / "python" / "requirements-dev.txt").read_text().splitlines())
     assert set(runtime) == {"numpy", "gymnasium", "pettingzoo"}
-    assert {**runtime, **build, **test} == venv
+    assert set(distributed) == {"ray"}
+    assert {**runtime, **build, **test, **distributed} == venv
 
 
 def test_the_installed_versions_are_the_pinned_ones():

@@ -1,0 +1,24 @@
+"""rlnav on a Ray cluster (docs/distributed.md): large evaluations and training sweeps.
+
+    import rlnav.distributed as rd
+    rd.connect("head-node:6379")                                    # or None: a local Ray
+    result = rd.evaluate("navigation", "navigation_sac.policy", episodes=2000)
+    results = rd.sweep(rd.grid(["navigation"], ["sac", "td3"], seeds=range(5)), storage="/nfs/sweep")
+    print(rd.table_markdown(rd.table(results)))                      # Table 5.1, mean +- std
+
+Needs Ray (``pip install .[distributed]``); ``import rlnav`` alone does not import it.
+"""
+
+from rlnav.distributed._cluster import (
+    ClusterError,
+    DistributedError,
+    TrialError,
+    WorkerError,
+    connect,
+)
+from rlnav.distributed.evaluate import Evaluation, evaluate
+
+__all__ = [
+    "ClusterError", "DistributedError", "Evaluation", "TrialError", "WorkerError", "connect",
+    "evaluate",
+]
