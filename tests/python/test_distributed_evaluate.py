@@ -1,0 +1,230 @@
+"""rlnav.distributed.evaluate on a local 2-node Ray cluster: the metrics.json and records of the
+episodes gathered from the actors are byte for byte those of a local `rlnav eval` with the same
+seeds, whichever node ran which episode; bad input is a clear error on the driver."""
+
+import filecmp
+import os
+import pathlib
+import socket
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+NAVIGATION = ROOT / "scenarios" / "navigation.yaml"
+
+
+def local_eval(rlnav_cli, out, scenario, policy, *args):
+    subprocess.run(
+        [str(rlnav_cli), "eval", str(scenario), "--policy", policy, "--out", str(out),
+         "--no-images", *args],
+        check=True, capture_output=True, timeout=600,
+    )
+    return out
+
+
+def assert_same_records(a: pathlib.Path, b: pathlib.Path, count: int) -> None:
+    names = sorted(os.listdir(a))
+    assert names == sorted(os.listdir(b))
+    assert len(names) == count
+    for name in names:
+        match, mismatch, errors = filecmp.cmpfiles(
+            a / name, b / name, ["episode.csv", "robots.csv", "obstacles.csv"], shallow=False
+        )
+        assert (mismatch, errors) == ([], []), name
+
+
+def test_200_episodes_on_two_nodes_equal_a_local_rlnav_eval(ray_cluster, rlnav_cli, tmp_path):
+    import rlnav.distributed as rd
+
+    local = local_eval(rlnav_cli, tmp_path / "local", "navigation", "navigation_sac.policy",
+                       "--episodes", "200")
+    result = rd.evaluate("navigation", "navigation_sac.policy", episodes=200,
+                         out=tmp_path / "ray")
+    assert len(result.episodes_per_node) == 2, result.episodes_per_node  # both nodes worked
+    assert sum(result.episodes_per_node.values()) == 200
+    assert (tmp_path / "ray" / "metrics.json").read_bytes() == (local / "metrics.json").read_bytes()
+    assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
+    assert_same_records(tmp_path / "ray" / "records", local / "records", 200)
+    assert result.metrics["episodes"] == 200
+    # The shipped SAC agent is good but not perfect from random starts: a metric that can differ.
+    assert 0.5 < result.metrics["success_rate"] <= 1.0
+
+
+def test_the_same_episodes_from_one_actor_or_many_and_any_task_size(ray_cluster):
+    import rlnav.distributed as rd
+
+    one = rd.evaluate("navigation", "navigation_sac.policy", episodes=12, workers=1,
+                      episodes_per_task=12)
+    many = rd.evaluate("navigation", "navigation_sac.policy", episodes=12, workers=2,
+                       episodes_per_task=1)
+    assert len(one.episodes_per_node) == 1
+    assert len(many.episodes_per_node) == 2
+    assert one.metrics_json == many.metrics_json
+    assert [r.seed for r in one.records] == [r.seed for r in many.records] == list(
+        range(5100, 5112))
+
+
+def test_the_scenario_protocol_with_its_fixed_starts(ray_cluster, rlnav_cli, tmp_path):
+    import rlnav.distributed as rd
+
+    local = local_eval(rlnav_cli, tmp_path / "local", "navigation", "navigation_sac.policy")
+    result = rd.evaluate("navigation", "navigation_sac.policy", out=tmp_path / "ray")
+    assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
+    assert_same_records(tmp_path / "ray" / "records", local / "records", 10)
+    assert [start for _, start in result.episodes][0] is not None
+
+
+def test_explicit_seeds_equal_rlnav_eval_of_a_scenario_with_those_seeds(
+        ray_cluster, rlnav_cli, tmp_path):
+    import rlnav.distributed as rd
+
+    seeds = [11, 3, 99, 3, 123456789]
+    scenario = tmp_path / "nav_seeds.yaml"
+    scenario.write_text(
+        f"base: {NAVIGATION}\nevaluation:\n  episodes: {len(seeds)}\n  seeds: {seeds}\n"
+        "  starts: []\n"
+    )
+    local = local_eval(rlnav_cli, tmp_path / "local", scenario, "navigation_sac.policy",
+                       "--episodes", str(len(seeds)))
+    result = rd.evaluate("navigation", "navigation_sac.policy", seeds=seeds)
+    assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
+    assert [r.seed for r in result.records] == seeds
+    # An int is the first seed: seeds 5100.. are the scenario's own.
+    first = rd.evaluate("navigation", "navigation_sac.policy", episodes=3, seeds=5100)
+    scenario_seeds = rd.evaluate("navigation", "navigation_sac.policy", episodes=3)
+    assert first.metrics_json == scenario_seeds.metrics_json
+    other = rd.evaluate("navigation", "navigation_sac.policy", episodes=3, seeds=7)
+    assert other.metrics_json != first.metrics_json
+
+
+def test_leader_with_obstacles_and_the_lstm_encoder(ray_cluster, rlnav_cli, tmp_path):
+    import rlnav.distributed as rd
+
+    local = local_eval(rlnav_cli, tmp_path / "local", "leader_deploy", "leader_sac.policy",
+                       "--episodes", "6")
+    result = rd.evaluate("leader_deploy", "leader_sac.policy", episodes=6, out=tmp_path / "ray",
+                         episodes_per_task=1)
+    assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
+    assert_same_records(tmp_path / "ray" / "records", local / "records", 6)
+    assert result.records[0].num_obstacles > 0
+
+
+def test_a_scenario_that_fails_to_load_on_a_worker(ray_cluster, tmp_path):
+    import rlnav.distributed as rd
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(f"base: {NAVIGATION}\nconfig:\n  max_stepz: 10\n")
+    with pytest.raises(rd.WorkerError, match=r"failed to load on a worker: ValueError: .*bad\.yaml"
+                                             r":3:3: config\.max_stepz: unknown key"):
+        rd.evaluate(bad, "navigation_sac.policy", episodes=2)
+    with pytest.raises(rd.WorkerError, match="No such file"):
+        rd.evaluate(tmp_path / "missing.yaml", "navigation_sac.policy", episodes=2)
+    # A policy for another observation: the worker says which.
+    with pytest.raises(rd.WorkerError, match="takes 22 observations, scenario 'navigation' "
+                                             "gives 6"):
+        rd.evaluate("navigation", "leader_sac.policy", episodes=2)
+
+
+def test_bad_arguments_are_refused_on_the_driver(ray_cluster, tmp_path):
+    import rlnav.distributed as rd
+
+    with pytest.raises(FileNotFoundError, match="no_such.policy"):
+        rd.evaluate("navigation", "no_such.policy", episodes=2)
+    with pytest.raises(ValueError, match="episodes: 3 given with 2 seeds"):
+        rd.evaluate("navigation", "navigation_sac.policy", episodes=3, seeds=[1, 2])
+    with pytest.raises(ValueError, match="expected 1 to 10000"):
+        rd.evaluate("navigation", "navigation_sac.policy", episodes=0)
+    with pytest.raises(TypeError, match="pickled"):
+        rd.evaluate("navigation", object(), episodes=2)
+    rd.evaluate("navigation", "navigation_sac.policy", episodes=1, out=tmp_path)
+    with pytest.raises(FileExistsError, match="force=True"):
+        rd.evaluate("navigation", "navigation_sac.policy", episodes=1, out=tmp_path)
+
+
+def test_more_actors_than_free_cpus_times_out_with_a_clear_error(ray_cluster):
+    import ray
+
+    import rlnav.distributed as rd
+
+    with pytest.raises(rd.ClusterError, match=r"1 of 3 evaluation actors .* did not start "
+                                              r"within 3 s; the cluster has 2 CPUs"):
+        rd.evaluate("navigation", "navigation_sac.policy", episodes=6, workers=3,
+                    startup_timeout=3)
+    # The actors were killed: the whole cluster is free again (Ray frees them asynchronously).
+    deadline = time.monotonic() + 20
+    while ray.available_resources().get("CPU", 0) != 2 and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert ray.available_resources().get("CPU", 0) == 2
+
+
+def run_driver(code: str, timeout: float = 60) -> subprocess.CompletedProcess:
+    """A fresh driver process (connect() keeps the first connection of a process)."""
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_an_unreachable_cluster_address_is_a_clear_error_at_once():
+    port = free_port()
+    done = run_driver(f"""
+        import time, rlnav.distributed as rd
+        t = time.monotonic()
+        try:
+            rd.evaluate("navigation", "navigation_sac.policy", episodes=2,
+                        address="127.0.0.1:{port}")
+        except rd.ClusterError as e:
+            print("ClusterError", e, round(time.monotonic() - t, 1))
+    """)
+    assert done.returncode == 0, done.stderr
+    assert f"no Ray cluster at '127.0.0.1:{port}': Connection refused" in done.stdout
+    assert float(done.stdout.split()[-1]) < 10
+
+
+def test_an_address_that_is_not_a_ray_cluster_times_out():
+    """A port that accepts connections and never answers: the driver gives up after its
+    timeout instead of waiting for Ray's handshake forever."""
+    listener = socket.socket()
+    listener.bind(("127.0.0.1", 0))
+    listener.listen(8)
+    port = listener.getsockname()[1]
+    listener.settimeout(0.2)
+    accepted = []
+    stop = threading.Event()
+
+    def accept() -> None:
+        while not stop.is_set():
+            try:
+                accepted.append(listener.accept()[0])
+            except TimeoutError:
+                pass
+
+    thread = threading.Thread(target=accept, daemon=True)
+    thread.start()
+    try:
+        done = run_driver(f"""
+            import rlnav.distributed as rd
+            try:
+                rd.connect("127.0.0.1:{port}", timeout=5)
+            except rd.ClusterError as e:
+                print("ClusterError", e)
+        """)
+    finally:
+        stop.set()
+        thread.join(5)
+        listener.close()
+        for connection in accepted:
+            connection.close()
+    assert accepted, "the driver never connected"
+    assert done.returncode == 0, done.stderr
+    assert "ClusterError" in done.stdout, done.stdout + done.stderr
+    assert "did not answer within 5 s" in done.stdout or "could not connect" in done.stdout
