@@ -17,8 +17,18 @@ from rlnav.distributed._cluster import (
     connect,
 )
 from rlnav.distributed.evaluate import Evaluation, evaluate
+from rlnav.distributed.sweep import (
+    TABLE_COLUMNS,
+    Trial,
+    TrialResult,
+    grid,
+    sweep,
+    table,
+    table_markdown,
+)
 
 __all__ = [
-    "ClusterError", "DistributedError", "Evaluation", "TrialError", "WorkerError", "connect",
-    "evaluate",
+    "ClusterError", "DistributedError", "Evaluation", "TABLE_COLUMNS", "Trial", "TrialError",
+    "TrialResult", "WorkerError", "connect", "evaluate", "grid", "sweep", "table",
+    "table_markdown",
 ]
