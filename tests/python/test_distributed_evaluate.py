@@ -228,3 +228,25 @@ def test_an_address_that_is_not_a_ray_cluster_times_out():
     assert done.returncode == 0, done.stderr
     assert "ClusterError" in done.stdout, done.stdout + done.stderr
     assert "did not answer within 5 s" in done.stdout or "could not connect" in done.stdout
+
+
+def test_the_command_line_on_an_existing_cluster_by_its_address(ray_cluster, rlnav_cli, tmp_path):
+    """What docs/distributed.md tells a user on a real cluster: another driver process joins the
+    running cluster by its address."""
+    local = local_eval(rlnav_cli, tmp_path / "local", "navigation", "navigation_sac.policy",
+                       "--episodes", "8")
+    done = subprocess.run(
+        [sys.executable, "-m", "rlnav.distributed", "evaluate", "navigation", "--policy",
+         "navigation_sac.policy", "--episodes", "8", "--address", ray_cluster.address, "--out",
+         str(tmp_path / "ray")], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.encode() == (local / "metrics.json").read_bytes()
+    assert (tmp_path / "ray" / "metrics.json").read_bytes() == (local / "metrics.json").read_bytes()
+    assert "8 episodes in" in done.stderr and "on 2 nodes" in done.stderr
+    bad = subprocess.run(
+        [sys.executable, "-m", "rlnav.distributed", "evaluate", "navigation", "--policy",
+         "no_such.policy", "--episodes", "2", "--address", ray_cluster.address],
+        capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2
+    assert "rlnav.distributed: error: policy: no such file or shipped model: 'no_such.policy'" \
+        in bad.stderr

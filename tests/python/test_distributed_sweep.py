@@ -6,6 +6,7 @@ import math
 import pathlib
 import statistics
 import subprocess
+import sys
 import threading
 
 import pytest
@@ -88,7 +89,21 @@ def test_a_killed_node_s_trial_resumes_elsewhere_and_ends_as_if_never_interrupte
         members = [r for r in results if r.trial.algo == row["algo"]]
         rewards = [r.metrics["reward_mean"] for r in members]
         assert row["reward_mean"] == (statistics.fmean(rewards), statistics.stdev(rewards), 2)
-    assert "| sweep_navigation | sac | max-episodes=150 | 2 |" in rd.table_markdown(rows)
+    markdown = rd.table_markdown(rows)
+    assert "| sweep_navigation | sac | max-episodes=150 | 2 |" in markdown
+
+    # The storage directory alone gives the same results and table, without Ray.
+    loaded = rd.load_results(tmp_path / "sweep")
+    assert sorted(r.trial.name for r in loaded) == sorted(t.name for t in trials)
+    by_name = {r.trial.name: r for r in results}
+    for r in loaded:
+        assert (r.trial, r.metrics, r.summary, r.attempts) == (
+            by_name[r.trial.name].trial, by_name[r.trial.name].metrics,
+            by_name[r.trial.name].summary, by_name[r.trial.name].attempts)
+    shell = subprocess.run([sys.executable, "-m", "rlnav.distributed", "table",
+                            str(tmp_path / "sweep")], capture_output=True, text=True, timeout=60)
+    assert shell.returncode == 0, shell.stderr
+    assert shell.stdout == markdown
 
 
 def test_a_trial_that_fails_is_a_clear_error_on_the_driver(ray_cluster, tmp_path):

@@ -22,6 +22,7 @@ from rlnav.distributed.sweep import (
     Trial,
     TrialResult,
     grid,
+    load_results,
     sweep,
     table,
     table_markdown,
@@ -29,6 +30,6 @@ from rlnav.distributed.sweep import (
 
 __all__ = [
     "ClusterError", "DistributedError", "Evaluation", "TABLE_COLUMNS", "Trial", "TrialError",
-    "TrialResult", "WorkerError", "connect", "evaluate", "grid", "sweep", "table",
+    "TrialResult", "WorkerError", "connect", "evaluate", "grid", "load_results", "sweep", "table",
     "table_markdown",
 ]

@@ -64,8 +64,11 @@ class _EvaluationWorker:
             ]
         return [(core.evaluation_seed(i), None) for i in range(episodes)]
 
-    def run(self, jobs: list[tuple[int, int, list | None]]) -> list[tuple[int, str, list[bytes]]]:
-        """Runs episodes (index, seed, start) and returns (index, node, record file bytes)."""
+    def run(self, jobs: list[tuple[int, int, list | None]]
+            ) -> tuple[list[tuple[int, str, list[bytes]]], float]:
+        """Runs episodes (index, seed, start) and returns (index, node, record file bytes) of
+        each and the CPU seconds this process spent on them."""
+        cpu = time.process_time()
         results = []
         for index, seed, start in jobs:
             options = {"start": start} if start is not None else None
@@ -82,7 +85,7 @@ class _EvaluationWorker:
                     files.append(f.read())
             shutil.rmtree(directory)
             results.append((index, self._node, files))
-        return results
+        return results, time.process_time() - cpu
 
 
 @dataclasses.dataclass
@@ -101,6 +104,11 @@ class Evaluation:
     episodes_per_node: dict[str, int]
     #: Wall seconds from the first actor's creation to the last record written.
     seconds: float
+    #: CPU seconds the actors spent running episodes (summed over actors).
+    worker_cpu_seconds: float
+    #: Wall seconds the driver spent after the last episode: writing and reading the records,
+    #: computing the metrics.
+    gather_seconds: float
 
 
 def _policy_file(policy: Any) -> tuple[str, bytes]:
@@ -260,6 +268,7 @@ def evaluate(
         per_node: dict[str, int] = {}
         in_flight: dict[Any, tuple[Any, list]] = {}
         next_chunk = 0
+        worker_cpu = 0.0
 
         def submit(actor: Any) -> None:
             nonlocal next_chunk
@@ -282,7 +291,8 @@ def evaluate(
             ref = done[0]
             actor, chunk = in_flight.pop(ref)
             try:
-                results = ray.get(ref)
+                results, cpu_seconds = ray.get(ref)
+                worker_cpu += cpu_seconds
             except Exception as e:
                 raise _worker_error(
                     e, f"episodes {chunk[0][0]}-{chunk[-1][0]} (seed {chunk[0][1]}, ...) of "
@@ -295,6 +305,7 @@ def evaluate(
         for a in actors:
             ray.kill(a)
 
+    gather_started = time.monotonic()
     scratch = None
     if out is None:
         scratch = tempfile.mkdtemp(prefix="rlnav-eval-")
@@ -324,4 +335,6 @@ def evaluate(
         episodes=[(seed, start) for seed, start in plan],
         episodes_per_node=per_node,
         seconds=time.monotonic() - started,
+        worker_cpu_seconds=worker_cpu,
+        gather_seconds=time.monotonic() - gather_started,
     )

@@ -71,6 +71,14 @@ class Trial:
         parts.append(f"seed={self.seed}")
         return "_".join(p.replace("/", "-") for p in parts)
 
+    def to_json(self) -> dict[str, Any]:
+        return {"scenario": self.scenario, "algo": self.algo, "seed": self.seed,
+                "params": dict(self.params)}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> "Trial":
+        return cls(data["scenario"], data["algo"], int(data["seed"]), data.get("params", {}))
+
     def train_args(self) -> list[str]:
         args = ["train", self.scenario, "--algo", self.algo, "--seed", str(self.seed)]
         for key, value in self.params:
@@ -278,6 +286,9 @@ def sweep(
         raise ValueError("trials: two trials have the same name (the same configuration and seed)")
     storage = pathlib.Path(storage).resolve()
     storage.mkdir(parents=True, exist_ok=True)
+    for t in trials:
+        (storage / t.name).mkdir(exist_ok=True)
+        (storage / t.name / "trial.json").write_text(json.dumps(t.to_json(), indent=1) + "\n")
     reports = ray.remote(_Reports).options(
         num_cpus=0,
         scheduling_strategy=NodeAffinitySchedulingStrategy(
@@ -291,7 +302,6 @@ def sweep(
                     trial_timeout): i
         for i, t in enumerate(trials)
     }
-    outputs: dict[int, dict[str, Any]] = {}
     started = time.monotonic()
     any_started = False
 
@@ -309,7 +319,7 @@ def sweep(
             for ref in done:
                 i = refs.pop(ref)
                 try:
-                    outputs[i] = ray.get(ref)
+                    ray.get(ref)
                 except ray.exceptions.RayTaskError as e:
                     cause = e.cause if getattr(e, "cause", None) is not None else e
                     if isinstance(cause, TrialError):
@@ -331,23 +341,37 @@ def sweep(
             ray.cancel(ref, force=True)
         ray.kill(reports)
 
+    return [_result(t, storage / t.name) for t in trials]
+
+
+def _result(trial: Trial, root: pathlib.Path) -> TrialResult:
+    """A finished trial's result, from the files in its directory."""
+    summary = json.loads((root / "train" / "summary.json").read_text())
+    metrics_path = root / "eval" / "metrics.json"
+    rows = _log_rows(root / "train" / "train_log.csv")
+    attempts = [json.loads(line) for line in
+                (root / "attempts.jsonl").read_text().splitlines() if line]
+    return TrialResult(
+        trial=trial,
+        directory=root,
+        policy=pathlib.Path(summary["model"]),
+        summary=summary,
+        metrics=json.loads(metrics_path.read_text()) if metrics_path.is_file() else None,
+        eval_scores=[(int(r["episode"]), float(r["eval_score"])) for r in rows
+                     if r["eval_score"]],
+        attempts=attempts,
+    )
+
+
+def load_results(storage: str | os.PathLike) -> list[TrialResult]:
+    """The results of the finished trials of a sweep's ``storage`` directory (each
+    ``<trial>/trial.json`` with a ``train/summary.json``), in name order; on any machine that
+    sees the directory, without Ray. Trials still running or never finished are left out."""
     results = []
-    for i, t in enumerate(trials):
-        root = storage / t.name
-        out = outputs[i]
-        rows = _log_rows(root / "train" / "train_log.csv")
-        attempts = [json.loads(line) for line in
-                    (root / "attempts.jsonl").read_text().splitlines() if line]
-        results.append(TrialResult(
-            trial=t,
-            directory=root,
-            policy=pathlib.Path(out["policy"]),
-            summary=out["summary"],
-            metrics=out["metrics"],
-            eval_scores=[(int(r["episode"]), float(r["eval_score"])) for r in rows
-                         if r["eval_score"]],
-            attempts=attempts,
-        ))
+    for trial_json in sorted(pathlib.Path(storage).glob("*/trial.json")):
+        root = trial_json.parent
+        if (root / "train" / "summary.json").is_file():
+            results.append(_result(Trial.from_json(json.loads(trial_json.read_text())), root))
     return results
 
 
