@@ -14,6 +14,8 @@ cmake --build --preset release -j "$jobs"
 ctest --preset release -j "$jobs"
 
 echo "== python tests"
+# Including rlnav.distributed's (tests/python/test_distributed_*.py), which start one local Ray
+# cluster on 127.0.0.1 for the session (a head and two one-CPU worker nodes; docs/distributed.md).
 PYTHONPATH="$PWD/build/release/python" RLNAV_CLI="$PWD/build/release/tools/rlnav" \
   "$python" -m pytest -q -p no:cacheprovider tests/python
 

@@ -10,8 +10,9 @@ Each round starts a fresh cluster (a head without CPUs and N worker nodes of one
 nodes so that the shared machine's load affects both alike. The time is evaluate()'s wall time
 (actors started, episodes run, records gathered and written, metrics computed), without the
 cluster's start; worker_cpu_s is the CPU time the actors spent on the episodes (what a round
-costs whatever the load), gather_s the driver's share after the last episode. The workers run at the driver's priority (RAY_worker_niceness=0), as the local
-run does. Every round's metrics.json is checked against the local run's, byte for byte.
+costs whatever the load), gather_s the driver's share after the last episode. The workers run at
+the driver's priority (RAY_worker_niceness=0), as the local run does. Every round's metrics.json
+is checked against the local run's, byte for byte.
 """
 
 import csv

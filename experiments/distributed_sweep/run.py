@@ -8,7 +8,8 @@ Usage (from the repository root, after the release build):
     nice -n 10 .venv/bin/python experiments/distributed_sweep/run.py STORAGE
 
 Writes STORAGE/<trial>/ (the trainer's directories, checkpoints included) and, next to this
-script, table.md, events.csv (every report the driver received, with its arrival time) and
+script, table.md, events.csv (the reports the driver received with an evaluation score, and the
+trials' starts and ends, with their arrival times in s) and
 trials.json (per trial: the nodes it ran on, its summary and its metrics).
 """
 
@@ -60,7 +61,10 @@ def main() -> None:
         keys = ["t", "trial", "event", "node", "resumed_from", "episode", "reward", "eval_score"]
         writer = csv.DictWriter(f, fieldnames=keys)
         writer.writeheader()
-        writer.writerows(events)
+        # The episodes with an evaluation, and the starts and ends (every episode's report is
+        # printed as it arrives, above, but would make a large file).
+        writer.writerows(e for e in events
+                         if e["event"] != "episode" or e["eval_score"] is not None)
     (HERE / "trials.json").write_text(json.dumps(
         [{"trial": r.trial.name, "attempts": r.attempts, "summary": r.summary,
           "metrics": r.metrics} for r in results], indent=1) + "\n")

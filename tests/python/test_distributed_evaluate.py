@@ -55,6 +55,29 @@ def test_200_episodes_on_two_nodes_equal_a_local_rlnav_eval(ray_cluster, rlnav_c
     assert 0.5 < result.metrics["success_rate"] <= 1.0
 
 
+def test_a_node_that_dies_mid_evaluation_changes_nothing(ray_cluster, rlnav_cli, tmp_path):
+    """Its actor is restarted on a fresh node and reruns its episodes: the same bytes."""
+    import rlnav.distributed as rd
+
+    killed = []
+
+    def on_progress(done, total):
+        if not killed and done >= 60:
+            node = ray_cluster.workers[0]
+            killed.append((node.node_id, done))
+            ray_cluster.remove_worker(node)
+            ray_cluster.add_worker()
+
+    local = local_eval(rlnav_cli, tmp_path / "local", "navigation", "navigation_sac.policy",
+                       "--episodes", "300")
+    result = rd.evaluate("navigation", "navigation_sac.policy", episodes=300,
+                         episodes_per_task=10, on_progress=on_progress)
+    assert killed and killed[0][1] < 300
+    assert len(result.episodes_per_node) == 3, result.episodes_per_node  # 2 first, then the new
+    assert killed[0][0] in result.episodes_per_node
+    assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
+
+
 def test_the_same_episodes_from_one_actor_or_many_and_any_task_size(ray_cluster):
     import rlnav.distributed as rd
 

@@ -8,6 +8,7 @@ import statistics
 import subprocess
 import sys
 import threading
+import time
 
 import pytest
 
@@ -24,6 +25,26 @@ def local_train(rlnav_cli, trial, out):
     return out
 
 
+def first_attempt_trainers(trial_directory, wait=10.0):
+    """The pids of `rlnav train` processes writing into the trial's directory without --resume
+    (its first attempt), once they are gone or after `wait` seconds."""
+    out = str(trial_directory / "train")
+    deadline = time.monotonic() + wait
+    while True:
+        alive = []
+        for proc in pathlib.Path("/proc").iterdir():
+            try:
+                argv = (proc / "cmdline").read_bytes().split(b"\0")
+            except (OSError, ValueError):
+                continue
+            args = [a.decode(errors="replace") for a in argv]
+            if "train" in args and out in args and "--resume" not in args:
+                alive.append(int(proc.name))
+        if not alive or time.monotonic() > deadline:
+            return alive
+        time.sleep(0.2)
+
+
 def log_without_wall_time(path):
     return [line.rsplit(",", 1)[0] for line in path.read_text().splitlines()]
 
@@ -35,6 +56,7 @@ def test_a_killed_node_s_trial_resumes_elsewhere_and_ends_as_if_never_interrupte
     trials = rd.grid([SCENARIO], ["sac", "td3"], seeds=[1, 2], max_episodes=[EPISODES])
     assert len(trials) == 4
     killed = {}
+    first_attempts = []  # trainers of the killed trial's first attempt still alive after the kill
     events = []
     lock = threading.Lock()
 
@@ -47,6 +69,7 @@ def test_a_killed_node_s_trial_resumes_elsewhere_and_ends_as_if_never_interrupte
             node = next(n for n in ray_cluster.workers if n.node_id == event["node"])
             killed.update(trial=event["trial"], node=event["node"], episode=event["episode"])
             ray_cluster.remove_worker(node)
+            first_attempts.extend(first_attempt_trainers(tmp_path / "sweep" / event["trial"]))
             ray_cluster.add_worker()
 
     results = rd.sweep(trials, tmp_path / "sweep", on_report=on_report, poll_seconds=0.5)
@@ -62,6 +85,8 @@ def test_a_killed_node_s_trial_resumes_elsewhere_and_ends_as_if_never_interrupte
     evaluated = [e for e in events if e["event"] == "episode" and e["eval_score"] is not None]
     assert len(evaluated) >= 4 * (EPISODES // 5) - 4
 
+    # The trainer died with its node's worker (PR_SET_PDEATHSIG), as with a dead machine.
+    assert first_attempts == [], first_attempts
     resumed = next(r for r in results if r.trial.name == killed["trial"])
     assert len(resumed.attempts) == 2, resumed.attempts
     first, second = resumed.attempts

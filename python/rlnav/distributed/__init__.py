@@ -3,7 +3,8 @@
     import rlnav.distributed as rd
     rd.connect("head-node:6379")                                    # or None: a local Ray
     result = rd.evaluate("navigation", "navigation_sac.policy", episodes=2000)
-    results = rd.sweep(rd.grid(["navigation"], ["sac", "td3"], seeds=range(5)), storage="/nfs/sweep")
+    trials = rd.grid(["navigation"], ["sac", "td3"], seeds=range(5))
+    results = rd.sweep(trials, storage="/nfs/sweep")                 # a directory every node sees
     print(rd.table_markdown(rd.table(results)))                      # Table 5.1, mean +- std
 
 Needs Ray (``pip install .[distributed]``); ``import rlnav`` alone does not import it.

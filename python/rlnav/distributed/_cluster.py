@@ -1,4 +1,4 @@
-"""Connecting to a Ray cluster, the errors of rlnav.distributed, and what the other modules share."""
+"""Connecting to a Ray cluster, the errors of rlnav.distributed, and what its modules share."""
 
 from __future__ import annotations
 

@@ -17,7 +17,7 @@ import pathlib
 import shutil
 import tempfile
 import time
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from rlnav.distributed._cluster import ClusterError, WorkerError, cluster_cpus, connect
 
@@ -26,9 +26,18 @@ RECORD_FILES = ("episode.csv", "robots.csv", "obstacles.csv")
 
 
 class _EvaluationWorker:
-    """One Ray actor: an env of the scenario and the policy, built inside the actor."""
+    """One Ray actor: an env of the scenario and the policy, built inside the actor. They are
+    built in the constructor, so that an actor Ray restarts on another node (its node died) has
+    them again; a failure is kept and raised by every call, with the worker's own message."""
 
-    def setup(self, scenario: str, policy_name: str, policy_bytes: bytes) -> dict[str, Any]:
+    def __init__(self, scenario: str, policy_name: str, policy_bytes: bytes) -> None:
+        self._error: Exception | None = None
+        try:
+            self._load(scenario, policy_name, policy_bytes)
+        except Exception as e:  # raised again by setup() and run(), on the driver's request
+            self._error = e
+
+    def _load(self, scenario: str, policy_name: str, policy_bytes: bytes) -> None:
         import ray
 
         import rlnav
@@ -46,6 +55,11 @@ class _EvaluationWorker:
                 f"policy {policy_name!r} takes {self._policy.observation_dim} observations, "
                 f"scenario {scenario!r} gives {obs_dim}"
             )
+
+    def setup(self) -> dict[str, Any]:
+        """Where the actor runs; raises what building its env or policy raised."""
+        if self._error is not None:
+            raise self._error
         return {"node": self._node, "pid": os.getpid()}
 
     def plan(self, episodes: int | None, seeds: list[int] | None) -> list[tuple[int, list | None]]:
@@ -68,6 +82,8 @@ class _EvaluationWorker:
             ) -> tuple[list[tuple[int, str, list[bytes]]], float]:
         """Runs episodes (index, seed, start) and returns (index, node, record file bytes) of
         each and the CPU seconds this process spent on them."""
+        if self._error is not None:
+            raise self._error
         cpu = time.process_time()
         results = []
         for index, seed, start in jobs:
@@ -162,6 +178,7 @@ def evaluate(
     episodes_per_task: int | None = None,
     startup_timeout: float = 120.0,
     task_timeout: float = 600.0,
+    on_progress: Callable[[int, int], None] | None = None,
 ) -> Evaluation:
     """Runs ``rlnav eval``'s episodes of ``policy`` on ``scenario`` on Ray actors and gathers
     their records and metrics.
@@ -185,7 +202,7 @@ def evaluate(
       finishing for ``task_timeout`` s, is a :class:`ClusterError`; a scenario or policy that does
       not load on a worker, or an episode that raises, a :class:`WorkerError` naming the node. An
       actor whose node dies is restarted elsewhere and its episodes rerun (same seeds, same
-      records).
+      records). ``on_progress(done, total)`` is called on the driver as episodes arrive.
     """
     import ray
 
@@ -231,9 +248,10 @@ def evaluate(
     actor_class = ray.remote(_EvaluationWorker).options(
         num_cpus=1, max_restarts=3, max_task_retries=3, scheduling_strategy="SPREAD"
     )
-    actors = [actor_class.remote() for _ in range(workers)]
+    policy_ref = ray.put(policy_bytes)
+    actors = [actor_class.remote(scenario, policy_name, policy_ref) for _ in range(workers)]
     try:
-        setups = [a.setup.remote(scenario, policy_name, policy_bytes) for a in actors]
+        setups = [a.setup.remote() for a in actors]
         ready, pending = ray.wait(setups, num_returns=len(setups), timeout=startup_timeout)
         if pending:
             # A worker that failed is the clearer message; else the cluster is too small.
@@ -301,6 +319,8 @@ def evaluate(
                 files[index] = record_files
                 per_node[node] = per_node.get(node, 0) + 1
             submit(actor)
+            if on_progress is not None:
+                on_progress(len(files), count)
     finally:
         for a in actors:
             ray.kill(a)
