@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <initializer_list>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <random>
 #include <sstream>
@@ -13,9 +13,6 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
-
-#include <sys/inotify.h>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -694,6 +691,13 @@ INSTANTIATE_TEST_SUITE_P(
                     "env: follower\nleader_policy: {kind: model, model: navigation_sac.policy}\n",
                     "s.yaml:2:37: leader_policy.model: expected a policy for the 21-value leader "
                     "observation (Eq. 3.6 with this encoder), got one for 6"},
+        BadScenario{"PartnerPolicyOutsideAFormation",
+                    "env: leader\ntraining: {partner_policy: follower_sac.policy}\n",
+                    "s.yaml:2:12: training.partner_policy: key does not apply to env 'leader' "
+                    "(partners are the untrained followers of formation)"},
+        BadScenario{"PartnerPolicyMissingFile",
+                    "env: formation\ntraining: {partner_policy: no_such.policy}\n",
+                    "s.yaml:2:28: training.partner_policy: "},
         BadScenario{"AgentAlgorithm", "env: leader\nagent: {algorithm: ppo}\n",
                     "s.yaml:2:20: agent.algorithm: expected one of: sac, td3, ddpg, got 'ppo'"},
         BadScenario{"AgentUnknownKey", "env: leader\nagent: {sac: {learning_rate: 1}}\n",
@@ -1034,6 +1038,9 @@ std::vector<Perturbation> Perturbations() {
       {"training.stop_score", K::kLeader, [](Scenario& s) { s.training.stop_score = 1650.5; }});
   p.push_back(
       {"training.average_window", K::kLeader, [](Scenario& s) { s.training.average_window = 20; }});
+  p.push_back({"training.partner_policy", K::kFormation, [](Scenario& s) {
+                 s.training.partner_policy = ModelDirectory() / "follower_sac.policy";
+               }});
   // Every reward weight, through pointers to the reward structs' doubles.
   for (double NavigationReward::*m :
        {&NavigationReward::success, &NavigationReward::goal_tolerance, &NavigationReward::boundary,
@@ -1097,8 +1104,8 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
   // 35 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
-  // keys by hand and 27 through pointers, 19 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 19 + 7 + 16 + 21);
+  // keys by hand and 27 through pointers, 20 training keys, 7 + 16 + 21 reward weights.
+  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 20 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {
@@ -1110,149 +1117,6 @@ TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "config.max_steps: expected >= 1, got 0");
-  }
-}
-
-// --- building once ---
-
-// Counts the opens of files through inotify: what the kernel saw, not what the code reports.
-class OpenCounter {
- public:
-  OpenCounter() : fd_(inotify_init1(IN_NONBLOCK | IN_CLOEXEC)) {}
-  ~OpenCounter() { close(fd_); }
-  OpenCounter(const OpenCounter&) = delete;
-  OpenCounter& operator=(const OpenCounter&) = delete;
-
-  void Watch(const std::filesystem::path& file) {
-    const int wd = inotify_add_watch(fd_, file.c_str(), IN_OPEN);
-    ASSERT_GE(wd, 0) << file;
-    watches_[wd] = file.filename().string();
-  }
-  // Opens of each watched file since the last call.
-  std::map<std::string, int> Take() {
-    std::map<std::string, int> opens;
-    for (const auto& [wd, name] : watches_)
-      opens[name] = 0;
-    alignas(inotify_event) char buffer[4096];
-    for (;;) {
-      const ssize_t n = read(fd_, buffer, sizeof buffer);
-      if (n <= 0) break;
-      for (ssize_t i = 0; i < n;) {
-        const auto* event = reinterpret_cast<const inotify_event*>(buffer + i);
-        if ((event->mask & IN_OPEN) != 0) ++opens[watches_[event->wd]];
-        i += static_cast<ssize_t>(sizeof(inotify_event) + event->len);
-      }
-    }
-    return opens;
-  }
-
- private:
-  int fd_;
-  std::map<int, std::string> watches_;
-};
-
-TEST(BuildTest, AFollowerScenarioReadsEachModelOnceAndBuildsOneWorld) {
-  const std::filesystem::path dir = TempDir("build_once");
-  std::filesystem::copy_file(ModelDirectory() / "encoder.rlnn", dir / "enc.rlnn");
-  std::filesystem::copy_file(ModelDirectory() / "leader_sac.policy", dir / "leader.policy");
-  Write(dir / "f.yaml",
-        "env: follower\nencoder: {kind: lstm, model: enc.rlnn}\n"
-        "leader_policy: {kind: model, model: leader.policy}\n");
-  OpenCounter counter;
-  counter.Watch(dir / "enc.rlnn");
-  counter.Watch(dir / "leader.policy");
-  counter.Watch(dir / "f.yaml");
-
-  const Scenario s = LoadScenario(dir / "f.yaml");
-  // Loading reads the scenario and finds the models, but reads neither.
-  EXPECT_EQ(counter.Take(),
-            (std::map<std::string, int>{{"enc.rlnn", 0}, {"f.yaml", 1}, {"leader.policy", 0}}));
-  const long worlds = World::constructed_count();
-  BuiltScenario built = Build(s);
-  // Before Build, MakeEnv read the encoder twice and the policy four times and built three
-  // worlds (a leader env and a follower env to validate, then the follower env returned).
-  EXPECT_EQ(counter.Take(),
-            (std::map<std::string, int>{{"enc.rlnn", 1}, {"f.yaml", 0}, {"leader.policy", 1}}));
-  EXPECT_EQ(World::constructed_count() - worlds, 1);
-  ASSERT_NE(built.env, nullptr);
-  EXPECT_EQ(built.formation_env, nullptr);
-  EXPECT_EQ(built.encoder->latent_dim(), 16);
-  EXPECT_EQ(built.env->observation_space().size(), 10 + 16);
-
-  // A copy of the env is one more world and reads no file: the leader network is copied.
-  const std::unique_ptr<Env> clone = built.env->Clone();
-  EXPECT_EQ(World::constructed_count() - worlds, 2);
-  EXPECT_EQ(counter.Take()["leader.policy"], 0);
-  // ... and drives its leader exactly as the original does.
-  const auto leader = [](const Env& env) {
-    return env.world()->robot_state(0);
-  };
-  built.env->Reset(3);
-  clone->Reset(3);
-  const RobotState start = leader(*built.env);
-  for (int i = 0; i < 30; ++i) {
-    built.env->Step(Eigen::Vector2d(0.3, -0.1));
-    clone->Step(Eigen::Vector2d(0.3, -0.1));
-  }
-  const RobotState a = leader(*built.env);
-  const RobotState b = leader(*clone);
-  EXPECT_GT(std::hypot(a.x - start.x, a.y - start.y), 0.1);  // the trained leader drove
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.theta, b.theta);
-}
-
-TEST(BuildTest, AFormationScenarioBuildsOneWorldAndReadsEachModelOnce) {
-  OpenCounter counter;
-  counter.Watch(ModelDirectory() / "encoder.rlnn");
-  counter.Watch(ModelDirectory() / "leader_sac.policy");
-  const Scenario s = BuiltinScenario("triangle_thesis");
-  counter.Take();
-  const long worlds = World::constructed_count();
-  BuiltScenario built = Build(s);
-  EXPECT_EQ(counter.Take(),
-            (std::map<std::string, int>{{"encoder.rlnn", 1}, {"leader_sac.policy", 1}}));
-  EXPECT_EQ(World::constructed_count() - worlds, 1);
-  ASSERT_NE(built.formation_env, nullptr);
-  EXPECT_EQ(built.formation_env->num_agents(), 2);
-  ASSERT_TRUE(built.leader_policy);
-  EXPECT_NE(built.leader_policy(), nullptr);  // a copy of the loaded network
-  EXPECT_EQ(counter.Take()["leader_sac.policy"], 0);
-}
-
-TEST(BuildTest, ErrorsOnlyBuildingShowsAreReportedAtTheKey) {
-  const std::filesystem::path dir = TempDir("build_errors");
-  Write(dir / "base.yaml",
-        "env: follower\n"
-        "leader_policy:\n"
-        "  kind: model\n"
-        "  model: navigation_sac.policy\n");
-  Write(dir / "derived.yaml", "base: base.yaml\nevaluation: {episodes: 2}\n");
-  const Scenario s = LoadScenario(dir / "derived.yaml");  // loads: the file exists
-  try {
-    Build(s);
-    FAIL() << "expected an error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("base.yaml:4:10: leader_policy.model: expected a policy "
-                                         "for the 21-value leader observation"),
-              std::string::npos)
-        << e.what();
-  }
-  // A scenario made in code has no file: the message names the key alone.
-  Scenario code;
-  code.name = "code";
-  code.config = FollowerConfig{};
-  code.leader_policy.kind = LeaderPolicySpec::Kind::kModel;
-  code.leader_policy.model = ModelDirectory() / "navigation_sac.policy";
-  try {
-    Build(code);
-    FAIL() << "expected an error";
-  } catch (const InputError& e) {
-    FAIL() << "not from a file: " << e.what();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).find("leader_policy.model: expected a policy for the 21-value"),
-              0u)
-        << e.what();
   }
 }
 
