@@ -202,7 +202,7 @@ def evaluate(
       finishing for ``task_timeout`` s, is a :class:`ClusterError`; a scenario or policy that does
       not load on a worker, or an episode that raises, a :class:`WorkerError` naming the node. An
       actor whose node dies is restarted elsewhere and its episodes rerun (same seeds, same
-      records). ``on_progress(done, total)`` is called on the driver as episodes arrive.
+      records); an actor that cannot be restarted leaves its episodes to the others. ``on_progress(done, total)`` is called on the driver as episodes arrive.
     """
     import ray
 
@@ -246,7 +246,7 @@ def evaluate(
 
     started = time.monotonic()
     actor_class = ray.remote(_EvaluationWorker).options(
-        num_cpus=1, max_restarts=3, max_task_retries=3, scheduling_strategy="SPREAD"
+        num_cpus=1, max_restarts=3, max_task_retries=-1, scheduling_strategy="SPREAD"
     )
     policy_ref = ray.put(policy_bytes)
     actors = [actor_class.remote(scenario, policy_name, policy_ref) for _ in range(workers)]
@@ -285,14 +285,13 @@ def evaluate(
         files: dict[int, list[bytes]] = {}
         per_node: dict[str, int] = {}
         in_flight: dict[Any, tuple[Any, list]] = {}
-        next_chunk = 0
+        queue = list(reversed(chunks))  # popped from the end: in episode order
+        live = set(range(len(actors)))
         worker_cpu = 0.0
 
         def submit(actor: Any) -> None:
-            nonlocal next_chunk
-            if next_chunk < len(chunks):
-                chunk = chunks[next_chunk]
-                next_chunk += 1
+            if queue:
+                chunk = queue.pop()
                 in_flight[actor.run.remote(chunk)] = (actor, chunk)
 
         for actor in actors:  # two requests per actor hide the round trip
@@ -311,6 +310,17 @@ def evaluate(
             try:
                 results, cpu_seconds = ray.get(ref)
                 worker_cpu += cpu_seconds
+            except ray.exceptions.RayActorError as e:
+                # The actor is gone for good (Ray retries a request while it restarts the actor
+                # elsewhere, up to max_restarts): its episodes go to the other actors.
+                queue.append(chunk)
+                live.discard(next(i for i, a in enumerate(actors) if a is actor))
+                if not live:
+                    raise ClusterError(f"every evaluation actor died ({e})") from e
+                for other in [a for i, a in enumerate(actors) if i in live]:
+                    if not any(a is other for a, _ in in_flight.values()):
+                        submit(other)
+                continue
             except Exception as e:
                 raise _worker_error(
                     e, f"episodes {chunk[0][0]}-{chunk[-1][0]} (seed {chunk[0][1]}, ...) of "
