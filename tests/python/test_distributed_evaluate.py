@@ -8,6 +8,7 @@ import pathlib
 import socket
 import subprocess
 import sys
+import tempfile
 import textwrap
 import threading
 import time
@@ -81,6 +82,8 @@ def test_a_node_that_dies_mid_evaluation_changes_nothing(ray_cluster, rlnav_cli,
 def test_the_same_episodes_from_one_actor_or_many_and_any_task_size(ray_cluster):
     import rlnav.distributed as rd
 
+    scratch = pathlib.Path(tempfile.gettempdir())
+    before = set(scratch.glob("rlnav-eval*"))
     one = rd.evaluate("navigation", "navigation_sac.policy", episodes=12, workers=1,
                       episodes_per_task=12)
     many = rd.evaluate("navigation", "navigation_sac.policy", episodes=12, workers=2,
@@ -90,6 +93,8 @@ def test_the_same_episodes_from_one_actor_or_many_and_any_task_size(ray_cluster)
     assert one.metrics_json == many.metrics_json
     assert [r.seed for r in one.records] == [r.seed for r in many.records] == list(
         range(5100, 5112))
+    # Neither the actors (killed without destructors) nor the driver left files behind.
+    assert set(scratch.glob("rlnav-eval*")) == before
 
 
 def test_the_scenario_protocol_with_its_fixed_starts(ray_cluster, rlnav_cli, tmp_path):

@@ -43,11 +43,12 @@ class _EvaluationWorker:
         import rlnav
 
         self._node = ray.get_runtime_context().get_node_id()
-        self._scratch = tempfile.mkdtemp(prefix="rlnav-eval-worker-")
-        policy_path = os.path.join(self._scratch, os.path.basename(policy_name))
-        with open(policy_path, "wb") as f:
-            f.write(policy_bytes)
-        self._policy = rlnav.load_policy(policy_path)
+        # Nothing is left on the worker's disk: Ray kills actors without running destructors.
+        with tempfile.TemporaryDirectory(prefix="rlnav-eval-worker-") as scratch:
+            policy_path = os.path.join(scratch, os.path.basename(policy_name))
+            with open(policy_path, "wb") as f:
+                f.write(policy_bytes)
+            self._policy = rlnav.load_policy(policy_path)
         self._env = rlnav.RlnavEnv(scenario, record=True)
         obs_dim = self._env.observation_space.shape[0]
         if self._policy.observation_dim != obs_dim:
@@ -86,22 +87,26 @@ class _EvaluationWorker:
             raise self._error
         cpu = time.process_time()
         results = []
-        for index, seed, start in jobs:
-            options = {"start": start} if start is not None else None
-            obs, _ = self._env.reset(seed=seed, options=options)
-            while True:
-                obs, _, terminated, truncated, _ = self._env.step(self._policy.act(obs))
-                if terminated or truncated:
-                    break
-            directory = os.path.join(self._scratch, "record")
-            self._env.episode_record().write(directory)
-            files = []
-            for name in RECORD_FILES:
-                with open(os.path.join(directory, name), "rb") as f:
-                    files.append(f.read())
-            shutil.rmtree(directory)
-            results.append((index, self._node, files))
+        with tempfile.TemporaryDirectory(prefix="rlnav-eval-worker-") as scratch:
+            for index, seed, start in jobs:
+                results.append(self._episode(index, seed, start, os.path.join(scratch, "record")))
         return results, time.process_time() - cpu
+
+    def _episode(self, index: int, seed: int, start: list | None,
+                 directory: str) -> tuple[int, str, list[bytes]]:
+        options = {"start": start} if start is not None else None
+        obs, _ = self._env.reset(seed=seed, options=options)
+        while True:
+            obs, _, terminated, truncated, _ = self._env.step(self._policy.act(obs))
+            if terminated or truncated:
+                break
+        self._env.episode_record().write(directory)
+        files = []
+        for name in RECORD_FILES:
+            with open(os.path.join(directory, name), "rb") as f:
+                files.append(f.read())
+        shutil.rmtree(directory)
+        return index, self._node, files
 
 
 @dataclasses.dataclass
