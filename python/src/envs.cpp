@@ -245,8 +245,7 @@ void BindEnvs(py::module_& m) {
           "evaluation_seed",
           [](const PyEnv& e, int episode) {
             if (episode < 0) {
-              throw std::invalid_argument("episode: expected >= 0, got " +
-                                          std::to_string(episode));
+              throw std::invalid_argument("episode: expected >= 0, got " + std::to_string(episode));
             }
             return e.scenario().evaluation.SeedOf(episode);
           },
