@@ -148,6 +148,20 @@ def test_a_trial_that_fails_is_a_clear_error_on_the_driver(ray_cluster, tmp_path
         rd.Trial(SCENARIO, "sac", 1, {"resume": "x"})
 
 
+def test_a_trial_the_cluster_cannot_place_is_a_clear_error_after_the_startup_timeout(
+        ray_cluster, tmp_path):
+    import rlnav.distributed as rd
+
+    start = time.monotonic()
+    with pytest.raises(rd.ClusterError, match=r"no trial started within 3 s: the cluster has 2 "
+                                              r"CPUs, 2 free \(a trial needs 3\)"):
+        rd.sweep([rd.Trial(SCENARIO, "sac", 1, {"max-episodes": 2})], tmp_path,
+                 cpus_per_trial=3, startup_timeout=3)
+    assert time.monotonic() - start < 30
+    with pytest.raises(ValueError, match="cpus_per_trial"):
+        rd.sweep([], tmp_path, cpus_per_trial=0)
+
+
 def test_table_means_and_sample_stds_over_seeds(tmp_path):
     import rlnav.distributed as rd
 

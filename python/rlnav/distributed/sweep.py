@@ -29,6 +29,7 @@ import json
 import math
 import os
 import pathlib
+import shutil
 import signal
 import statistics
 import subprocess
@@ -165,6 +166,7 @@ def _run_trial(
     reports: Any,
     poll_seconds: float,
     trial_timeout: float | None,
+    threads: int,
 ) -> dict[str, Any]:
     """The Ray task of one trial (one attempt; Ray runs it again on another node if this one's
     node dies)."""
@@ -175,8 +177,10 @@ def _run_trial(
     root = pathlib.Path(directory)
     train = root / "train"
     train.mkdir(parents=True, exist_ok=True)
+    shutil.rmtree(root / "eval", ignore_errors=True)  # an earlier run's, made again at the end
     checkpoint = train / "checkpoint.rlckpt"
-    args = [program, *trial.train_args(), "--out", str(train), "--threads", "1", "--quiet"]
+    args = [program, *trial.train_args(), "--out", str(train), "--threads", str(threads),
+            "--quiet"]
     resumed_from = 0
     if checkpoint.is_file():
         args += ["--resume", str(checkpoint)]
@@ -251,10 +255,12 @@ def sweep(
     address: str | None = None,
     cli: str | None = None,
     evaluate_policy: bool = True,
+    cpus_per_trial: int = 1,
     max_retries: int = 3,
     on_report: Callable[[dict[str, Any]], None] | None = None,
     poll_seconds: float = 1.0,
     startup_timeout: float = 300.0,
+    stall_timeout: float = 3600.0,
     trial_timeout: float | None = None,
 ) -> list[TrialResult]:
     """Runs ``trials`` on the cluster, one CPU each, and returns their results in order.
@@ -263,6 +269,9 @@ def sweep(
       it at this path. A trial already finished there is run again (``--force``) unless its
       checkpoint is there, which it continues from: a sweep stopped on the driver is continued by
       calling ``sweep`` again with the same arguments.
+    - ``cpus_per_trial``: the Ray CPUs a trial takes; with 2 or more the trainer runs
+      ``--threads 2`` (SAC's twin critics in parallel, bit-identical results; docs/agents.md),
+      else ``--threads 1``.
     - ``cli``: the ``rlnav`` program on the workers (default: their ``$RLNAV_CLI``, else ``rlnav``
       on their PATH). ``evaluate_policy``: run ``rlnav eval`` on each final policy (Table 5.1
       protocol), for :func:`table`.
@@ -273,8 +282,10 @@ def sweep(
       ``max_retries`` times) on a node with a free CPU, from the trial's last checkpoint.
     - A trial that fails (``rlnav train`` exits with an error: a bad flag, a scenario that does
       not load, ...) cancels the others and raises :class:`TrialError` with the trainer's message;
-      no trial starting within ``startup_timeout`` s (no free CPU) raises :class:`ClusterError`;
-      an attempt running longer than ``trial_timeout`` s is killed and fails its trial.
+      no trial starting within ``startup_timeout`` s (no free CPU), or no report from any trial
+      for ``stall_timeout`` s (trials waiting for a node that does not come back), raises
+      :class:`ClusterError` and cancels the trials; an attempt running longer than
+      ``trial_timeout`` s is killed and fails its trial.
     """
     import ray
     from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
@@ -294,21 +305,26 @@ def sweep(
         scheduling_strategy=NodeAffinitySchedulingStrategy(
             ray.get_runtime_context().get_node_id(), soft=False),
     ).remote()
+    if cpus_per_trial < 1:
+        raise ValueError(f"cpus_per_trial: expected >= 1, got {cpus_per_trial}")
     task = ray.remote(_run_trial).options(
-        num_cpus=1, max_retries=max_retries, retry_exceptions=False
+        num_cpus=cpus_per_trial, max_retries=max_retries, retry_exceptions=False
     )
+    threads = min(2, cpus_per_trial)
     refs = {
         task.remote(t, str(storage / t.name), cli, evaluate_policy, reports, poll_seconds,
-                    trial_timeout): i
+                    trial_timeout, threads): i
         for i, t in enumerate(trials)
     }
     started = time.monotonic()
     any_started = False
+    last_event = started
 
     def deliver() -> None:
-        nonlocal any_started
+        nonlocal any_started, last_event
         for event in ray.get(reports.drain.remote(), timeout=60):
             any_started = True
+            last_event = time.monotonic()
             if on_report is not None:
                 on_report(event)
 
@@ -333,7 +349,14 @@ def sweep(
                 raise ClusterError(
                     f"no trial started within {startup_timeout:g} s: the cluster has "
                     f"{ray.cluster_resources().get('CPU', 0):g} CPUs, "
-                    f"{ray.available_resources().get('CPU', 0):g} free (a trial needs 1)"
+                    f"{ray.available_resources().get('CPU', 0):g} free (a trial needs "
+                    f"{cpus_per_trial})"
+                )
+            if any_started and time.monotonic() - last_event > stall_timeout:
+                raise ClusterError(
+                    f"no report from any of the {len(refs)} unfinished trials for "
+                    f"{stall_timeout:g} s (the cluster has "
+                    f"{ray.available_resources().get('CPU', 0):g} free CPUs)"
                 )
         deliver()
     finally:
