@@ -34,15 +34,19 @@ class LocalCluster:
                 "object_store_memory": 150 * 2**20,
             },
         )
-        self.workers = [self.add_worker() for _ in range(workers)]
+        self.workers = []
+        for _ in range(workers):
+            self.add_worker()
 
     @property
     def address(self) -> str:
         return self.cluster.address
 
     def add_worker(self):
+        """A worker node of one CPU, in `workers`."""
         node = self.cluster.add_node(num_cpus=1, object_store_memory=100 * 2**20)
         self.cluster.wait_for_nodes()
+        self.workers.append(node)
         return node
 
     def remove_worker(self, node) -> None:
