@@ -150,7 +150,8 @@ def test_a_scenario_that_fails_to_load_on_a_worker(ray_cluster, tmp_path):
     with pytest.raises(rd.WorkerError, match=r"failed to load on a worker: ValueError: .*bad\.yaml"
                                              r":3:3: config\.max_stepz: unknown key"):
         rd.evaluate(bad, "navigation_sac.policy", episodes=2)
-    with pytest.raises(rd.WorkerError, match="No such file"):
+    with pytest.raises(rd.WorkerError, match=r"No such file or directory \[worker \d+ on "
+                                             r"127\.0\.0\.1, node [0-9a-f]{8}\]$"):
         rd.evaluate(tmp_path / "missing.yaml", "navigation_sac.policy", episodes=2)
     # A policy for another observation: the worker says which.
     with pytest.raises(rd.WorkerError, match="takes 22 observations, scenario 'navigation' "

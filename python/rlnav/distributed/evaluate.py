@@ -57,6 +57,13 @@ class _EvaluationWorker:
                 f"scenario {scenario!r} gives {obs_dim}"
             )
 
+    def where(self) -> str:
+        """Which process on which machine this actor is, for error messages."""
+        import ray
+
+        node = ray.get_runtime_context().get_node_id()
+        return f"worker {os.getpid()} on {ray.util.get_node_ip_address()}, node {node[:8]}"
+
     def setup(self) -> dict[str, Any]:
         """Where the actor runs; raises what building its env or policy raised."""
         if self._error is not None:
@@ -154,14 +161,20 @@ def _policy_file(policy: Any) -> tuple[str, bytes]:
     return path.name, path.read_bytes()
 
 
-def _worker_error(e: BaseException, what: str) -> WorkerError:
+def _worker_error(e: BaseException, what: str, actor: Any = None) -> WorkerError:
+    """The driver's error for an exception raised in an actor, with where the actor runs."""
     import ray
 
-    cause = e
+    cause, where = e, ""
     if isinstance(e, ray.exceptions.RayTaskError):
         cause = e.cause if getattr(e, "cause", None) is not None else e
+        if actor is not None:
+            try:
+                where = f" [{ray.get(actor.where.remote(), timeout=10)}]"
+            except Exception:  # the actor is gone: the message is still the worker's
+                pass
     message = f"{type(cause).__name__}: {cause}".strip()
-    return WorkerError(f"{what}: {message}")
+    return WorkerError(f"{what}: {message}{where}")
 
 
 def _write_atomically(path: pathlib.Path, text: str) -> None:
@@ -207,14 +220,14 @@ def evaluate(
       finishing for ``task_timeout`` s, is a :class:`ClusterError`; a scenario or policy that does
       not load on a worker, or an episode that raises, a :class:`WorkerError` naming the node. An
       actor whose node dies is restarted elsewhere and its episodes rerun (same seeds, same
-      records); an actor that cannot be restarted leaves its episodes to the others. ``on_progress(done, total)`` is called on the driver as episodes arrive.
+      records); an actor that cannot be restarted leaves its episodes to the others.
+      ``on_progress(done, total)`` is called on the driver as episodes arrive.
     """
     import ray
 
     import rlnav
     from rlnav import _rlnav
 
-    connect(address)
     if isinstance(seeds, bool) or (seeds is not None and not isinstance(seeds, int)
                                    and not isinstance(seeds, Sequence)):
         raise TypeError(f"seeds: expected an int or a sequence of ints, got {type(seeds).__name__}")
@@ -241,6 +254,7 @@ def evaluate(
             )
     policy_name, policy_bytes = _policy_file(policy)
     scenario = os.fspath(scenario)
+    connect(address)
     cpus = cluster_cpus()
     if workers is None:
         workers = max(1, cpus)
@@ -265,7 +279,8 @@ def evaluate(
                     ray.get(ref)
                 except Exception as e:
                     raise _worker_error(e, f"scenario {scenario!r} / policy {policy_name!r} "
-                                           f"failed to load on a worker") from e
+                                           f"failed to load on a worker",
+                                        actors[setups.index(ref)]) from e
             raise ClusterError(
                 f"{len(pending)} of {workers} evaluation actors (1 CPU each) did not start "
                 f"within {startup_timeout:g} s; the cluster has {cpus} CPUs "
@@ -276,7 +291,7 @@ def evaluate(
                 ray.get(ref)
             except Exception as e:
                 raise _worker_error(e, f"scenario {scenario!r} / policy {policy_name!r} failed "
-                                       f"to load on a worker") from e
+                                       f"to load on a worker", actors[setups.index(ref)]) from e
         try:
             plan = ray.get(actors[0].plan.remote(episodes, seeds), timeout=task_timeout)
         except Exception as e:
@@ -329,7 +344,7 @@ def evaluate(
             except Exception as e:
                 raise _worker_error(
                     e, f"episodes {chunk[0][0]}-{chunk[-1][0]} (seed {chunk[0][1]}, ...) of "
-                       f"scenario {scenario!r} failed on a worker") from e
+                       f"scenario {scenario!r} failed on a worker", actor) from e
             for index, node, record_files in results:
                 files[index] = record_files
                 per_node[node] = per_node.get(node, 0) + 1

@@ -225,11 +225,12 @@ def _run_trial(
                 process.kill()
                 process.wait()
                 raise TrialError(f"trial {trial.name}: rlnav train ran longer than "
-                                 f"{trial_timeout:g} s on this attempt; killed")
+                                 f"{trial_timeout:g} s on this attempt; killed [node {node[:8]}]")
     if code != 0:
         tail = stderr_path.read_text(errors="replace").strip().splitlines()[-5:]
         raise TrialError(
-            f"trial {trial.name}: `{' '.join(args[1:])}` exited with {code}: " + " | ".join(tail)
+            f"trial {trial.name}: `{' '.join(args[1:])}` exited with {code}: "
+            + " | ".join(tail) + f" [node {node[:8]}]"
         )
     summary = json.loads((train / "summary.json").read_text())
     result: dict[str, Any] = {"summary": summary, "policy": summary["model"], "metrics": None}
@@ -242,7 +243,7 @@ def _run_trial(
         )
         if done.returncode != 0:
             raise TrialError(f"trial {trial.name}: rlnav eval of {summary['model']} exited with "
-                             f"{done.returncode}: {done.stderr.strip()}")
+                             f"{done.returncode}: {done.stderr.strip()} [node {node[:8]}]")
         result["metrics"] = json.loads((root / "eval" / "metrics.json").read_text())
     reports.put.remote({"trial": trial.name, "event": "done", "node": node})
     return result
