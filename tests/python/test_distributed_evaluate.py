@@ -5,6 +5,7 @@ seeds, whichever node ran which episode; bad input is a clear error on the drive
 import filecmp
 import os
 import pathlib
+import shutil
 import socket
 import subprocess
 import sys
@@ -61,6 +62,8 @@ def test_a_node_that_dies_mid_evaluation_changes_nothing(ray_cluster, rlnav_cli,
     import rlnav.distributed as rd
 
     killed = []
+    scratch = pathlib.Path(tempfile.gettempdir())
+    before = set(scratch.glob("rlnav-eval-worker-*"))
 
     def on_progress(done, total):
         if not killed and done >= 60:
@@ -77,6 +80,9 @@ def test_a_node_that_dies_mid_evaluation_changes_nothing(ray_cluster, rlnav_cli,
     assert len(result.episodes_per_node) == 3, result.episodes_per_node  # 2 first, then the new
     assert killed[0][0] in result.episodes_per_node
     assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
+    # The killed actor's scratch directory stays behind, as on a dead machine's disk: remove it.
+    for left in set(scratch.glob("rlnav-eval-worker-*")) - before:
+        shutil.rmtree(left, ignore_errors=True)
 
 
 def test_the_same_episodes_from_one_actor_or_many_and_any_task_size(ray_cluster):
