@@ -4,7 +4,11 @@
 # frozen partner policy, behind the shipped SAC-LSTM leader, from the thesis spawn. A follower's
 # collision or boundary exit ends its episode here (stop_on_failure: true, as in follower_train);
 # the deployment scenario triangle_thesis keeps stop_on_failure: false. Env and rewards are
-# otherwise triangle_thesis's.
+# otherwise triangle_thesis's, with the leader held for the first 20 control steps (2 s;
+# leader_policy.hold_steps, a spawn-aware schedule): without it about 4 in 10 thesis spawns put a
+# follower past the +-5 m relative bound within 0.6 s of the start whatever it does (the leader's
+# first turn swings a slot 5.5 m away by more than the 0.5 m margin; formation_train_nohold.yaml,
+# docs/results.md).
 #
 # Started from the wide-start precise follower (rlnav train --warm-start with the checkpoint of
 # experiments/table_5_5/runs/follower_wide_precise_from3478, episode 4,290), whose policy is
@@ -14,6 +18,7 @@ name: formation_train
 description: triangle_thesis follower trained in the formation, one learner per episode among partners
 config:
   stop_on_failure: true
+leader_policy: {kind: model, model: leader_sac.policy, hold_steps: 20}
 agent:
   algorithm: sac
   sac:
