@@ -16,14 +16,6 @@ namespace {
 // The UTF-8 byte order mark that spreadsheet exports write at the start of a file.
 constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t'))
-    s.remove_suffix(1);
-  return s;
-}
-
 std::string_view StripPlus(std::string_view s) {
   // from_chars takes '-' but not '+'; "+-1" must stay invalid.
   if (s.size() > 1 && s.front() == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);

@@ -9,19 +9,12 @@
 
 #include "axes.h"
 #include "canvas.h"
+#include "rlnav/io/text.h"
 #include "rlnav/render/plots.h"
 #include "world.h"
 
 namespace rlnav::render {
 namespace {
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t'))
-    s.remove_suffix(1);
-  return s;
-}
 
 // Value label with three significant figures, e.g. 6.32, 14.99 -> "15.0", 217.4 -> "217".
 std::string ValueLabel(double v) {

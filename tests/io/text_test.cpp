@@ -25,6 +25,13 @@ TEST(Text, QuoteShowsTheValueInSingleQuotes) {
   EXPECT_EQ(Quote("it's"), "'it's'");  // as found: no escaping
 }
 
+TEST(Text, TrimDropsSpacesAndTabsAtTheEndsOnly) {
+  EXPECT_EQ(Trim(" \t a b\t "), "a b");
+  EXPECT_EQ(Trim("x"), "x");
+  EXPECT_EQ(Trim(" \t "), "");
+  EXPECT_EQ(Trim("\na\n"), "\na\n");  // only spaces and tabs
+}
+
 TEST(Text, ExpectedGotAndFailExpectedSpellTheRejectedValue) {
   EXPECT_EQ(ExpectedGot("robots[1].mass", "a finite value > 0", "-1"),
             "robots[1].mass: expected a finite value > 0, got -1");

@@ -16,6 +16,9 @@ namespace rlnav {
 /// `text` in single quotes, as messages show a value that was found: 'text'.
 std::string Quote(std::string_view text);
 
+/// `text` without the spaces and tabs at its ends (what a CSV field or a list item is read as).
+std::string_view Trim(std::string_view text);
+
 /// The shortest text that reads back as the same double (std::to_chars): "0.1", "1e+06",
 /// "0.30000000000000004"; infinities and NaN as inf, -inf and nan.
 std::string FormatShortestDouble(double value);
