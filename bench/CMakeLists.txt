@@ -1,3 +1,13 @@
+# The soak (docs/reliability.md) is a plain program, built in every preset: it is meant to be run
+# in the sanitizer builds, where Google Benchmark is not built.
+if(TARGET rlnav::scenarios)
+  add_executable(rlnav_soak soak.cpp)
+  target_link_libraries(rlnav_soak PRIVATE rlnav::scenarios rlnav::env rlnav_build_flags)
+endif()
+if(NOT RLNAV_BUILD_BENCH)
+  return()
+endif()
+
 # rlnav_add_bench(NAME SOURCES a.cpp LIBS rlnav::env); a module's bench is built when its target is.
 function(rlnav_add_bench name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})

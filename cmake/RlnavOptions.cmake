@@ -16,6 +16,15 @@ if(RLNAV_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(rlnav_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(RLNAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RLNAV_FUZZ needs clang (libFuzzer), got ${CMAKE_CXX_COMPILER_ID}: "
+                        "use the fuzz preset (cmake --preset fuzz)")
+  endif()
+  # Coverage instrumentation for libFuzzer in every rlnav library; the fuzz targets link the
+  # fuzzer's main (fuzz/CMakeLists.txt).
+  target_compile_options(rlnav_build_flags INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 # Eigen's alignment is part of the ABI of every public type holding an Eigen object: with AVX
 # (-march=x86-64-v3) Eigen aligns to 32 bytes and sizes its allocator accordingly, a consumer built

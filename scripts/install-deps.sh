@@ -7,6 +7,10 @@ packages=(
   libbullet-dev libfcl-dev libeigen3-dev libyaml-cpp-dev libcli11-dev
   libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the fault-injection test (tests/tools/fault_injection.py)
+  python3
+  # the fuzz preset: libFuzzer comes with clang's runtime libraries (Debian 12: clang 14)
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's second command: installs what is missing, then builds and runs the whole test suite
-# in the release preset and again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# in the release preset and again under AddressSanitizer + UndefinedBehaviorSanitizer, and runs
+# every libFuzzer target of fuzz/ briefly over its seeds (the fuzz preset, built with clang).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -17,3 +18,8 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 cmake --preset asan >/dev/null
 cmake --build --preset asan -j "$jobs"
 ctest --preset asan -j "$jobs"
+
+echo "== fuzz targets: each for 10 s over its seeds (clang, libFuzzer, asan + ubsan)"
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$jobs"
+ctest --preset fuzz -j "$jobs"

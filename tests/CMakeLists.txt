@@ -21,6 +21,7 @@ rlnav_module(encoder)
 rlnav_module(agents)
 rlnav_module(render)
 add_subdirectory(tools)
+add_subdirectory(fuzz)
 
 # The installed package works for a downstream CMake project (not under sanitizers: the consumer
 # is built without them).

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.h"
+#include "progress.h"
 #include "rlnav/scenarios/scenario.h"
 
 namespace rlnav::tools {
@@ -18,9 +19,12 @@ struct BenchOptions {
   std::uint64_t seed = 1;
 };
 
+// Progress is reported every this many steps (a clock read per step would be timed too).
+constexpr long kProgressEvery = 1024;
+
 // Steps `env` `steps` times with uniform random actions in [-1, 1]^2, resetting when an episode
-// ends; returns the episodes started.
-long RunSingle(Env& env, long steps, std::mt19937_64& rng) {
+// ends; returns the episodes started. Reports to `progress` if it is given.
+long RunSingle(Env& env, long steps, std::mt19937_64& rng, ProgressBar* progress = nullptr) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   ResetResult reset;
   StepResult step;
@@ -34,11 +38,13 @@ long RunSingle(Env& env, long steps, std::mt19937_64& rng) {
       env.ResetInto(std::nullopt, &reset);
       ++episodes;
     }
+    if (progress != nullptr && (i + 1) % kProgressEvery == 0) progress->Update(i + 1);
   }
   return episodes;
 }
 
-long RunFormation(FormationEnv& env, long steps, std::mt19937_64& rng) {
+long RunFormation(FormationEnv& env, long steps, std::mt19937_64& rng,
+                  ProgressBar* progress = nullptr) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   MultiResetResult reset;
   MultiStepResult step;
@@ -53,6 +59,7 @@ long RunFormation(FormationEnv& env, long steps, std::mt19937_64& rng) {
       env.ResetInto(std::nullopt, &reset);
       ++episodes;
     }
+    if (progress != nullptr && (i + 1) % kProgressEvery == 0) progress->Update(i + 1);
   }
   return episodes;
 }
@@ -76,11 +83,13 @@ void RunBench(const BenchOptions& o) {
   // A short warm-up so that first-episode allocations are not timed.
   if (env) RunSingle(*env, 100, rng);
   if (formation) RunFormation(*formation, 100, rng);
+  ProgressBar progress("bench " + s.name, o.steps, "steps");
   const auto start = std::chrono::steady_clock::now();
-  const long episodes =
-      env ? RunSingle(*env, o.steps, rng) : RunFormation(*formation, o.steps, rng);
+  const long episodes = env ? RunSingle(*env, o.steps, rng, &progress)
+                            : RunFormation(*formation, o.steps, rng, &progress);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.Finish();
   std::cout << "scenario: " << s.name << " (" << ToString(s.kind) << ", "
             << s.world().obstacles.size() << " obstacles)\n";
   std::cout << "steps: " << o.steps << " in " << episodes << " episodes, " << seconds << " s\n";

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "rlnav/encoder/collision_dataset.h"
 #include "rlnav/encoder/training.h"
 #include "rlnav/io/csv.h"
@@ -239,12 +240,23 @@ void RunTrain(const TrainOptions& options) {
     history.push_back(s);
     if (!options.log.empty()) WriteLog(options.log, history);
   };
+  // Ctrl-C ends the training after the epoch in progress (so at least one epoch is trained); the
+  // model of the completed epochs is written (the log already holds them), then exit 130.
+  const InterruptGuard interrupt;
+  callbacks.stop = &InterruptGuard::flag();
   const Clock::time_point train_start = Clock::now();
   const TrainingResult result = TrainEncoder(data, config, options.seed, callbacks);
   const double train_seconds = SecondsSince(train_start);
+  const auto epochs_done = static_cast<int>(result.history.size());
   result.classifier.Save(options.out);
   std::cout << "trained in " << Fixed(train_seconds, 2) << " s; model written to " << options.out
             << " (" << std::filesystem::file_size(options.out) << " bytes)\n";
+  if (interrupt.requested() && epochs_done < config.epochs) {
+    throw Interrupted(interrupt.signal(),
+                      "encoder train: " + interrupt.signal_name() + " after " +
+                          std::to_string(epochs_done) + " of " + std::to_string(config.epochs) +
+                          " epochs; the model of those epochs is written to " + options.out);
+  }
   if (!result.split.validation.empty()) {
     std::cout << "validation part (" << result.split.validation.size() << " samples):\n";
     PrintMetrics(EvaluateClassifier(result.classifier, data, result.split.validation));

@@ -15,6 +15,7 @@
 
 #include "commands.h"
 #include "episodes.h"
+#include "input_files.h"
 #include "interrupt.h"
 #include "progress.h"
 #include "rlnav/eval/episode_record.h"
@@ -39,83 +40,6 @@ struct EvalOptions {
 };
 
 using Start = EpisodeStart;
-
-// The UTF-8 byte order mark that spreadsheet exports write at the start of a file.
-constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
-
-// Each start is held to what evaluation.starts is (CheckStartPose): inside the workspace and clear
-// of the obstacles; `world` holds the robots (leader, then follower for two poses).
-std::vector<Start> ReadStarts(const std::filesystem::path& path, bool two_poses,
-                              const WorldConfig& world, double follower_radius) {
-  std::string text = ReadTextFile(path);
-  if (text.starts_with(kUtf8Bom)) text.erase(0, kUtf8Bom.size());
-  std::vector<Start> starts;
-  std::size_t pos = 0;
-  int line = 0;
-  while (pos <= text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string row = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line;
-    if (const std::size_t hash = row.find('#'); hash != std::string::npos) row.resize(hash);
-    if (row.find_first_not_of(" \t\r") == std::string::npos) {
-      if (end == text.size()) break;
-      continue;
-    }
-    std::vector<double> values;
-    std::size_t p = 0;
-    while (p <= row.size()) {
-      std::size_t comma = row.find(',', p);
-      if (comma == std::string::npos) comma = row.size();
-      const std::string field = row.substr(p, comma - p);
-      char* tail = nullptr;
-      const double v = std::strtod(field.c_str(), &tail);
-      if (tail == field.c_str() || !std::isfinite(v) ||
-          std::string(tail).find_first_not_of(" \t\r") != std::string::npos) {
-        std::string message = path.string();
-        message += ":" + std::to_string(line) + ": expected a number, got '";
-        message += field;
-        message += "'";
-        throw UsageError(message);
-      }
-      values.push_back(v);
-      p = comma + 1;
-    }
-    const std::size_t expected = two_poses ? 6 : 3;
-    if (values.size() != expected) {
-      std::string message = path.string();
-      message += ":" + std::to_string(line) + ": expected " + std::to_string(expected) +
-                 " values (" + (two_poses ? "xL,yL,thetaL,xF,yF,thetaF" : "x,y,theta") + "), got " +
-                 std::to_string(values.size());
-      throw UsageError(message);
-    }
-    Start s;
-    s.first = {values[0], values[1], values[2]};
-    if (two_poses) s.second = {values[3], values[4], values[5]};
-    const auto check = [&](const Pose2& pose, double radius, const char* which) {
-      try {
-        CheckStartPose(world, radius, pose);
-      } catch (const std::invalid_argument& e) {
-        std::string message = path.string();
-        message += ":" + std::to_string(line) + ": ";
-        message += which;
-        message += e.what();
-        throw UsageError(message);
-      }
-    };
-    check(s.first, world.robots.front().radius, two_poses ? "leader start: " : "");
-    if (two_poses) check(s.second, follower_radius, "follower start: ");
-    starts.push_back(s);
-    if (end == text.size()) break;
-  }
-  if (starts.empty()) {
-    std::string message = path.string();
-    message += ": no starts";
-    throw UsageError(message);
-  }
-  return starts;
-}
 
 struct EpisodeSummary {
   double reward = 0.0;

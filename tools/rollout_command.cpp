@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "input_files.h"
 #include "rlnav/env/world.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
@@ -23,105 +24,6 @@ struct RolloutOptions {
   std::string out;
   bool sensor = false;
 };
-
-/// Normalised actions [a_force, a_torque], indexed [step * num_robots + robot].
-struct ActionTable {
-  long num_steps = 0;
-  std::vector<std::array<double, 2>> actions;
-};
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  out += s;
-  out += '\'';
-  return out;
-}
-
-// Reads ACTIONS.csv: header step,robot,a_force,a_torque (any order), one row per robot per step,
-// steps 0..N-1 consecutive, the rows of one step in any robot order.
-ActionTable ReadActions(const std::filesystem::path& path, const WorldConfig& world) {
-  CsvReader csv = CsvReader::Load(path);
-  csv.CheckColumns({"step", "robot", "a_force", "a_torque"});
-  const int c_step = csv.RequireColumn("step");
-  const int c_robot = csv.RequireColumn("robot");
-  const int c_force = csv.RequireColumn("a_force");
-  const int c_torque = csv.RequireColumn("a_torque");
-
-  const std::size_t num_robots = world.robots.size();
-  std::string robot_list;
-  for (const RobotConfig& r : world.robots) {
-    if (!robot_list.empty()) robot_list += ", ";
-    robot_list += r.name;
-  }
-  ActionTable table;
-  std::vector<int> line_of(num_robots, 0);  // line of each robot's row in the current step, 0: none
-  std::size_t rows_in_step = 0;
-  long step = -1;  // the step being read; -1 before the first row
-
-  // The robots without a row in the current step, for messages.
-  auto missing = [&] {
-    std::string names;
-    for (std::size_t i = 0; i < num_robots; ++i) {
-      if (line_of[i] != 0) continue;
-      if (!names.empty()) names += ", ";
-      names += Quote(world.robots[i].name);
-    }
-    return names;
-  };
-
-  while (csv.Next()) {
-    const long s = csv.Integer(c_step);
-    // A negative step is refused before anything else: -1 equals the "no step yet" marker, and
-    // skipping the step change with it indexed the table at -num_robots.
-    if (s < 0) csv.Fail(c_step, "expected a step >= 0, got " + std::to_string(s));
-    if (s != step) {
-      if (step < 0 && s != 0) {
-        csv.Fail(c_step, "expected the first step to be 0, got " + std::to_string(s));
-      }
-      if (s < step) {
-        csv.Fail(c_step, "expected steps in increasing order, got step " + std::to_string(s) +
-                             " after step " + std::to_string(step));
-      }
-      if (step >= 0 && rows_in_step < num_robots) {
-        csv.Fail(c_step, "step " + std::to_string(step) + " has no row for robot " + missing() +
-                             " (expected one row per robot per step)");
-      }
-      if (step >= 0 && s != step + 1) {
-        csv.Fail(c_step, "expected step " + std::to_string(step + 1) + " after step " +
-                             std::to_string(step) + ", got " + std::to_string(s) +
-                             " (steps are consecutive from 0)");
-      }
-      step = s;
-      rows_in_step = 0;
-      std::fill(line_of.begin(), line_of.end(), 0);
-      table.actions.resize(table.actions.size() + num_robots);
-      table.num_steps = step + 1;
-    }
-    const std::string& name = csv.Field(c_robot);
-    std::size_t r = 0;
-    while (r < num_robots && world.robots[r].name != name)
-      ++r;
-    if (r == num_robots) {
-      csv.Fail(c_robot,
-               "unknown robot " + Quote(name) + " (the world's robots: " + robot_list + ")");
-    }
-    if (line_of[r] != 0) {
-      csv.Fail(c_robot, "duplicate row for robot " + Quote(name) + " in step " +
-                            std::to_string(step) + " (first on line " + std::to_string(line_of[r]) +
-                            ")");
-    }
-    line_of[r] = csv.line();
-    ++rows_in_step;
-    const double a_force = csv.FiniteDouble(c_force);
-    const double a_torque = csv.FiniteDouble(c_torque);
-    table.actions[static_cast<std::size_t>(step) * num_robots + r] = {a_force, a_torque};
-  }
-  if (step >= 0 && rows_in_step < num_robots) {
-    csv.FailRow("step " + std::to_string(step) + " has no row for robot " + missing() +
-                " (expected one row per robot per step; the file ends here)");
-  }
-  return table;
-}
 
 std::vector<std::string> TrajectoryColumns(int sensor_rows) {
   std::vector<std::string> columns = {"t", "robot", "x", "y", "theta", "v", "omega", "d_min"};

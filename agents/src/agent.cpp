@@ -1,7 +1,12 @@
 #include "rlnav/agents/agent.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "internal.h"
@@ -112,11 +117,51 @@ std::unique_ptr<ActorPolicy> LoadPolicy(const std::filesystem::path& path) {
   if (algorithm != "sac" && algorithm != "td3" && algorithm != "ddpg") {
     throw CheckpointError(path.string() + ": unknown algorithm '" + algorithm + "'");
   }
-  const int obs = static_cast<int>(in.GetInt("observation_dim"));
-  const int act = static_cast<int>(in.GetInt("action_dim"));
+  // The sizes are checked before the network is allocated: each within bounds, and together
+  // asking for no more parameters than the file can hold (4 bytes each), so a corrupted size is a
+  // CheckpointError naming the key instead of an exception from the layers or a huge allocation.
+  const auto fail = [&](const std::string& key, const std::string& what) {
+    throw CheckpointError(path.string() + ": " + key + ": " + what);
+  };
+  constexpr std::int64_t kMaxSize = 1 << 20;
+  const auto size = [&](const std::string& key, double value) {
+    if (!(value >= 1.0 && value <= static_cast<double>(kMaxSize) && value == std::floor(value))) {
+      std::ostringstream got;
+      got << value;
+      fail(key, "expected an integer from 1 to " + std::to_string(kMaxSize) + ", got " + got.str());
+    }
+    return static_cast<int>(value);
+  };
+  const auto integer = [&](const std::string& key) {
+    const std::int64_t v = in.GetInt(key);
+    if (v < 1 || v > kMaxSize) {
+      fail(key, "expected an integer from 1 to " + std::to_string(kMaxSize) + ", got " +
+                    std::to_string(v));
+    }
+    return static_cast<int>(v);
+  };
+  const int obs = integer("observation_dim");
+  const int act = integer("action_dim");
   std::vector<double> hidden_d(in.DoubleCount("hidden"));
   in.GetDoubles("hidden", hidden_d);
-  std::vector<int> hidden(hidden_d.begin(), hidden_d.end());
+  std::vector<int> hidden;
+  for (std::size_t i = 0; i < hidden_d.size(); ++i)
+    hidden.push_back(size("hidden[" + std::to_string(i) + "]", hidden_d[i]));
+  double parameters = 0.0;
+  int fan_in = obs;
+  for (const int h : hidden) {
+    parameters += (static_cast<double>(fan_in) + 1.0) * h;
+    fan_in = h;
+  }
+  parameters +=
+      (static_cast<double>(fan_in) + 1.0) * (kind == ActorKind::kTanhGaussian ? 2 : 1) * act;
+  if (const auto bytes = static_cast<double>(std::filesystem::file_size(path));
+      4.0 * parameters > bytes) {
+    std::ostringstream what;
+    what << "expected sizes whose " << parameters << " parameters fit in the file's " << bytes
+         << " bytes";
+    fail("observation_dim, hidden, action_dim", what.str());
+  }
   std::mt19937_64 rng(0);  // values are overwritten by the file
   nn::Sequential<float> actor = internal::MakeNetwork(
       obs, hidden, kind == ActorKind::kTanhGaussian ? 2 * act : act,

@@ -225,6 +225,7 @@ TrainingResult TrainEncoder(const CollisionDataset& data, const EncoderTrainConf
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
     history.push_back(stats);
     if (callbacks.on_epoch) callbacks.on_epoch(stats);
+    if (callbacks.stop != nullptr && callbacks.stop->load()) break;
   }
   return TrainingResult{std::move(classifier), std::move(history), std::move(split)};
 }

@@ -20,6 +20,9 @@ namespace {
 // step at 10 Hz, a hundred times finer than the thesis's, and keeps a step near 1 ms instead of
 // hanging; a scenario holds at most 100 obstacles, so further encoder rows could only be padding.
 constexpr double kMaxControlDt = 1.0;
+// A workspace of +-1000 km is the fidelity harness's open field (eval/src/fidelity.cpp); a larger
+// one is a typo, not a world (the thesis's is +-10 m).
+constexpr double kMaxHalfExtent = 1e6;
 constexpr int kMaxSubsteps = 1000;
 constexpr int kMaxSensorRows = 100;
 
@@ -56,8 +59,12 @@ void Validate(const WorldConfig& config) {
     FailInteger("physics.substeps", "an integer in [1, " + std::to_string(kMaxSubsteps) + "]",
                 config.physics.substeps);
   }
-  RequirePositive("workspace.half_extent[0]", config.workspace.half_extent.x());
-  RequirePositive("workspace.half_extent[1]", config.workspace.half_extent.y());
+  for (int i = 0; i < 2; ++i) {
+    const double h = config.workspace.half_extent[i];
+    if (!(h > 0.0 && h <= kMaxHalfExtent)) {
+      Fail("workspace.half_extent[" + std::to_string(i) + "]", "0 < value <= 1e6 (m)", h);
+    }
+  }
   if (config.sensor.max_rows < 1 || config.sensor.max_rows > kMaxSensorRows) {
     FailInteger("sensor.max_rows", "an integer in [1, " + std::to_string(kMaxSensorRows) + "]",
                 config.sensor.max_rows);

@@ -4,9 +4,12 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <utility>
 
 #include "rlnav/io/csv.h"
@@ -90,7 +93,10 @@ void CheckStep(const CsvReader& csv, int c_step, int c_t, long expected, double*
   }
 }
 
-EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path) {
+// `robots_bytes`: the size of robots.csv, which holds a row of kRobotColumns.size() fields (at
+// least that many bytes with the commas and the newline) per robot per step; the steps claimed are
+// held to it before anything is allocated for them.
+EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path, std::uintmax_t robots_bytes) {
   CsvReader csv = CsvReader::Load(path);
   csv.CheckColumns(std::span<const std::string_view>(kEpisodeColumns));
   std::array<int, kEpisodeColumns.size()> c{};
@@ -112,6 +118,12 @@ EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path) {
   if (!(r.dt > 0.0)) csv.Fail(c[2], "expected > 0, got " + csv.Field(c[2]));
   const long steps = csv.Integer(c[3]);
   if (steps < 1) csv.Fail(c[3], "expected >= 1, got " + csv.Field(c[3]));
+  if (const std::uintmax_t most = robots_bytes / kRobotColumns.size();
+      static_cast<std::uintmax_t>(steps) > most) {
+    csv.Fail(c[3], "expected at most " + std::to_string(most) + " steps (robots.csv holds " +
+                       std::to_string(robots_bytes) + " bytes, at least " +
+                       std::to_string(kRobotColumns.size()) + " a step), got " + csv.Field(c[3]));
+  }
   r.times.resize(static_cast<std::size_t>(steps));
   r.reason = Reason(csv, c[4]);
   r.success = Flag(csv, c[5]);
@@ -713,7 +725,10 @@ void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path
 }
 
 EpisodeRecord ReadEpisodeRecord(const std::filesystem::path& dir) {
-  EpisodeRecord r = ReadEpisodeCsv(dir / kEpisodeCsv);
+  std::error_code ec;
+  const std::uintmax_t robots_bytes = std::filesystem::file_size(dir / kRobotsCsv, ec);
+  if (ec) CsvReader::Load(dir / kRobotsCsv);  // throws the reader's error for a missing file
+  EpisodeRecord r = ReadEpisodeCsv(dir / kEpisodeCsv, ec ? 0 : robots_bytes);
   ReadRobotsCsv(dir / kRobotsCsv, &r);
   ReadObstaclesCsv(dir / kObstaclesCsv, &r);
   return r;

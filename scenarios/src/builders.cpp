@@ -274,6 +274,7 @@ void CheckAgent(const AgentSpec& a) {
 void CheckTraining(const TrainingSpec& t) {
   const agents::TrainerConfig& c = t.trainer;
   CheckAtLeast("training.max_episodes", c.max_episodes, 1);
+  CheckAtMost("training.max_episodes", c.max_episodes, kMaxTrainingEpisodes);
   CheckAtLeast("training.batch_size", c.batch_size, 1);
   CheckAtLeast("training.replay_capacity", static_cast<long>(c.replay_capacity), c.batch_size);
   CheckAtLeast("training.warmup_actions", c.warmup_actions, 0);
@@ -281,6 +282,7 @@ void CheckTraining(const TrainingSpec& t) {
   CheckAtLeast("training.updates_per_round", c.updates_per_round, 1);
   CheckAtLeast("training.eval_every", c.eval_every, 0);
   CheckAtLeast("training.eval_episodes", c.eval_episodes, 1);
+  CheckAtMost("training.eval_episodes", c.eval_episodes, kMaxEvaluationEpisodes);
   CheckAtLeast("training.checkpoint_every", c.checkpoint_every, 0);
   CheckNonNegative("training.max_wall_seconds", c.max_wall_seconds);
   CheckAtMost("training.replay_capacity", static_cast<long>(c.replay_capacity), kMaxReplayCapacity);

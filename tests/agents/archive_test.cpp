@@ -2,10 +2,18 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
+
+#include "rlnav/agents/agent.h"
+#include "rlnav/agents/factory.h"
 
 namespace rlnav::agents {
 namespace {
@@ -67,6 +75,59 @@ TEST(ArchiveTest, SaveIsAtomicAndLoadNamesTheFile) {
     EXPECT_NE(std::string(e.what()).find("missing.rlckpt"), std::string::npos);
   }
   std::filesystem::remove_all(dir);
+}
+
+// A policy file is an archive too (Agent::SavePolicy): one whose sizes were corrupted behind a
+// valid checksum (what fuzz/policy_fuzz found: a layer's own std::invalid_argument escaped) is a
+// CheckpointError naming the file and the key, before anything is allocated.
+TEST(ArchiveTest, APolicyWithCorruptedSizesIsACheckpointErrorNamingTheKey) {
+  AgentConfigs configs;
+  configs.td3.hidden = {8};
+  std::mt19937_64 rng(1);
+  const auto agent = MakeAgent("td3", 6, 2, configs, rng);
+  const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) /
+                                     ("rlnav_sizes_" + std::to_string(::getpid()) + ".policy");
+  const auto write = [&](std::int64_t observation_dim, std::vector<double> hidden) {
+    ArchiveWriter out;
+    out.PutString("kind", "rlnav-policy");
+    out.PutString("algorithm", "td3");
+    out.PutInt("observation_dim", observation_dim);
+    out.PutInt("action_dim", 2);
+    out.PutDoubles("hidden", hidden);
+    out.PutParameters("actor", std::as_const(*agent).actor().parameters());
+    out.Save(path);
+  };
+  write(6, {8});
+  EXPECT_EQ(LoadPolicy(path)->network().input_size(), 6);  // the file as SavePolicy writes it
+  const auto message = [&] {
+    try {
+      LoadPolicy(path);
+    } catch (const CheckpointError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no CheckpointError");
+  };
+  write(6, {1e300});
+  EXPECT_EQ(message(),
+            path.string() + ": hidden[0]: expected an integer from 1 to 1048576, got 1e+300");
+  write(6, {std::numeric_limits<double>::quiet_NaN()});
+  EXPECT_EQ(message(),
+            path.string() + ": hidden[0]: expected an integer from 1 to 1048576, got nan");
+  write(6, {8.5});
+  EXPECT_EQ(message(),
+            path.string() + ": hidden[0]: expected an integer from 1 to 1048576, got 8.5");
+  write(-3, {8});
+  EXPECT_EQ(message(),
+            path.string() + ": observation_dim: expected an integer from 1 to 1048576, got -3");
+  // Within the bounds but more parameters than the file holds: refused before allocating.
+  write(1000000, {1000000});
+  EXPECT_NE(message().find(": observation_dim, hidden, action_dim: expected sizes whose "),
+            std::string::npos)
+      << message();
+  // Sizes that fit the file but not the stored parameters: the archive's shape check.
+  write(7, {8});
+  EXPECT_NE(message().find(path.string()), std::string::npos) << message();
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // training is bit-reproducible, and the metrics follow their definitions.
 #include "rlnav/encoder/training.h"
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -112,6 +113,32 @@ TEST(TrainEncoderTest, CallbacksSeeEveryBatchAndEpoch) {
   EXPECT_EQ(total, 12);
   EXPECT_EQ(last_done, 12);
   EXPECT_EQ(epochs_seen, 3);
+}
+
+TEST(TrainEncoderTest, StopEndsTrainingAfterTheEpochInProgress) {
+  const CollisionDataset data = Dataset(500, 36);
+  EncoderTrainConfig c = ShortRun();
+  c.schedule = LearningRateSchedule::kConstant;
+  c.epochs = 5;
+  std::atomic<bool> stop{false};
+  TrainingCallbacks cb;
+  cb.on_epoch = [&](const EpochStats& s) {
+    if (s.epoch == 2) stop = true;  // Ctrl-C during epoch 2
+  };
+  cb.stop = &stop;
+  const TrainingResult stopped = TrainEncoder(data, c, 4, cb);
+  ASSERT_EQ(stopped.history.size(), 2u);
+  EXPECT_EQ(stopped.history.back().epoch, 2);
+  // The model is that of two whole epochs: what a 2-epoch run of the same seed gives.
+  c.epochs = 2;
+  const TrainingResult two = TrainEncoder(data, c, 4);
+  const fs::path dir = fs::path(::testing::TempDir());
+  stopped.classifier.Save(dir / "rlnav_training_stopped.rlnn");
+  two.classifier.Save(dir / "rlnav_training_two.rlnn");
+  EXPECT_EQ(Bytes(dir / "rlnav_training_stopped.rlnn"), Bytes(dir / "rlnav_training_two.rlnn"));
+  EXPECT_EQ(stopped.history.back().train_loss, two.history.back().train_loss);
+  fs::remove(dir / "rlnav_training_stopped.rlnn");
+  fs::remove(dir / "rlnav_training_two.rlnn");
 }
 
 TEST(TrainEncoderTest, CosineScheduleDecaysToTheFloor) {

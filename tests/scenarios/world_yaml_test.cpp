@@ -185,7 +185,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadWorld{"ZeroSubsteps", "physics:\n  control_dt: 0.1\n  substeps: 0\n" + kR,
                  "w.yaml:3:13: physics.substeps: expected an integer in [1, 1000], got 0"},
         BadWorld{"NegativeHalfExtent", "workspace: {half_extent: [5, -1]}\n" + kR,
-                 "w.yaml:1:30: workspace.half_extent[1]: expected a finite value > 0, got -1"},
+                 "w.yaml:1:30: workspace.half_extent[1]: expected 0 < value <= 1e6 (m), got -1"},
+        BadWorld{"HugeHalfExtent", "workspace: {half_extent: [1e7, 5]}\n" + kR,
+                 "w.yaml:1:27: workspace.half_extent[0]: expected 0 < value <= 1e6 (m), got "
+                 "1e+07"},
         BadWorld{"ZeroRange", "sensor: {range: 0}\n" + kR,
                  "w.yaml:1:17: sensor.range: expected a value > 0, got 0"},
         BadWorld{"NanRange", "sensor: {range: .nan}\n" + kR,

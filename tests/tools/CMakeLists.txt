@@ -18,3 +18,12 @@ endforeach()
 rlnav_add_test(tools_reliability_test SOURCES reliability_test.cpp LIBS rlnav::eval)
 target_compile_definitions(tools_reliability_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
 add_dependencies(tools_reliability_test rlnav)
+# Issue 14: SIGKILL at random moments of train, encoder train, run and eval (3 tries each here; the
+# documented run has 50) and a full disk for every writer (docs/reliability.md).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME tools_fault_injection
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py
+                   --rlnav $<TARGET_FILE:rlnav> --tries 3)
+  set_tests_properties(tools_fault_injection PROPERTIES LABELS slow TIMEOUT 1500)
+endif()

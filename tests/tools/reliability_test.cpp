@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -286,6 +287,31 @@ TEST_F(ReliabilityTest, TrainExits130AfterSigintWithItsCheckpoint) {
       Run("train tiny.yaml --quiet --out t --resume t/checkpoint.rlckpt --max-episodes 1").code, 0);
 }
 
+TEST_F(ReliabilityTest, EncoderTrainExits130AfterSigintWithTheModelOfTheCompletedEpochs) {
+  ASSERT_EQ(Run("encoder dataset --samples 3000 --seed 5 --out d.csv").code, 0);
+  const int code = Bash(
+      "\"$RLNAV\" encoder train --data d.csv --epochs 100000 --out m.rlnn --log log.csv "
+      "> out.txt 2> err.txt &\npid=$!\n"
+      "for i in $(seq 1 600); do [ -f log.csv ] && break; sleep 0.05; done\n"
+      "kill -INT $pid\nwait $pid\n");
+  EXPECT_EQ(code, 130) << ReadTextFile(dir_ / "err.txt");
+  const std::string err = ReadTextFile(dir_ / "err.txt");
+  const std::string said = "encoder train: SIGINT after ";
+  const std::size_t at = err.find(said);
+  ASSERT_NE(at, std::string::npos) << err;
+  const int epochs = std::stoi(err.substr(at + said.size()));
+  EXPECT_GE(epochs, 1);
+  EXPECT_LT(epochs, 100000);
+  EXPECT_NE(err.find(" of 100000 epochs; the model of those epochs is written to m.rlnn"),
+            std::string::npos)
+      << err;
+  // The log holds exactly the epochs completed, and the model is whole: it loads and scores.
+  const std::string log = ReadTextFile(dir_ / "log.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), epochs + 1) << log;
+  EXPECT_EQ(Run("encoder eval --model m.rlnn --data d.csv").code, 0);
+  EXPECT_EQ(Temporaries(dir_), 0);
+}
+
 // --- item 5: nonsense values, each refused naming the flag, exit 2 ---
 
 TEST_F(ReliabilityTest, NonsenseFlagValuesExitTwoNamingTheFlag) {
@@ -390,13 +416,10 @@ TEST_F(ReliabilityTest, AnUnknownCommandSuggestsTheNearest) {
   EXPECT_EQ(Run("check navigation").code, 0);  // known commands and their arguments are untouched
 }
 
-TEST_F(ReliabilityTest, RunningOutOfMemoryIsAClearFailure) {
-#ifdef __SANITIZE_ADDRESS__
-  GTEST_SKIP() << "under AddressSanitizer a failed operator new aborts the process instead of "
-                  "throwing std::bad_alloc, so there is no exception to report";
-#endif
+TEST_F(ReliabilityTest, ARecordClaimingMoreStepsThanItsFilesHoldIsAnInputError) {
   ASSERT_EQ(Run("eval navigation --policy go-to-goal --episodes 1 --no-images --out e").code, 0);
-  // An episode.csv that claims 10^15 steps: the reader reserves them before reading any.
+  // An episode.csv that claims 10^15 steps: the reader used to reserve them before reading any
+  // (out of memory); now they are held to what robots.csv can hold first.
   const fs::path record = dir_ / "e" / "records" / "ep000";
   std::string episode = ReadTextFile(record / "episode.csv");
   const std::size_t row = episode.find('\n') + 1;
@@ -412,12 +435,33 @@ TEST_F(ReliabilityTest, RunningOutOfMemoryIsAClearFailure) {
   for (const std::string& f : fields)
     joined += (joined.empty() ? "" : ",") + f;
   WriteFileAtomically(record / "episode.csv", episode.substr(0, row) + joined + "\n");
+  const std::string robots_bytes = std::to_string(fs::file_size(record / "robots.csv"));
   const CommandResult r = Run("metrics e/records/ep000 --out m.json");
-  EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("rlnav: failure: out of memory (a memory allocation failed)"),
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("episode.csv:2: steps: expected at most "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" steps (robots.csv holds " + robots_bytes +
+                       " bytes, at least 20 a step), got 1000000000000000"),
             std::string::npos)
       << r.err;
-  EXPECT_EQ(r.err.find("std::bad_alloc\n"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+}
+
+TEST_F(ReliabilityTest, RunningOutOfMemoryIsAClearFailure) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer needs terabytes of address space for its shadow memory, so "
+                  "the address-space limit that makes an allocation fail here cannot be set";
+#endif
+  // 10^8 samples of 30 doubles (24 GB) in an address space limited to 2 GB: std::bad_alloc.
+  const int code = Bash(
+      "ulimit -v 2000000\n\"$RLNAV\" encoder dataset --samples 100000000 --out d.csv "
+      "2> err.txt\n");
+  const std::string err = ReadTextFile(dir_ / "err.txt");
+  EXPECT_EQ(code, 1) << err;
+  EXPECT_NE(err.find("rlnav: failure: out of memory (a memory allocation failed)"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("std::bad_alloc\n"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "d.csv"));
 }
 
 // --- item 3: a failed write is an error with its reason and leaves nothing under the final name

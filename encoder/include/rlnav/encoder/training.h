@@ -2,6 +2,7 @@
 // binary-classification figures used to judge it.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -74,6 +75,9 @@ struct EpochStats {
 struct TrainingCallbacks {
   std::function<void(long done, long total)> on_batch;
   std::function<void(const EpochStats&)> on_epoch;
+  /// Polled after every epoch: once it is true, training ends there (Ctrl-C in `rlnav encoder
+  /// train`), and the result holds the epochs completed; null: never.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// A trained classifier, its history and the split it used.

@@ -94,6 +94,9 @@ struct TrainingSpec {
 
 /// The most episodes `evaluation.episodes` (and `rlnav run|eval --episodes`) may ask for.
 inline constexpr int kMaxEvaluationEpisodes = 10000;
+/// The most episodes `training.max_episodes` (and `rlnav train --max-episodes`) may ask for: a
+/// hundred times the thesis's E_max of 10^4 (the log keeps a row per episode in memory).
+inline constexpr int kMaxTrainingEpisodes = 1'000'000;
 /// The longest episode a scenario's `max_steps` may set: 10,000 s at the 10 Hz control rate (the
 /// recorder reserves this many steps up front; the thesis's longest is 600).
 inline constexpr int kMaxEpisodeSteps = 100000;

@@ -1,0 +1,49 @@
+# libFuzzer targets, one per input format (fuzz/README.md). Built by the fuzz preset with clang,
+# AddressSanitizer and UndefinedBehaviorSanitizer; every rlnav library is instrumented there
+# (RLNAV_FUZZ in cmake/RlnavOptions.cmake). `cmake --build --preset fuzz` builds them all (target
+# `fuzz`); `ctest --preset fuzz` runs each for RLNAV_FUZZ_SECONDS over its seed corpus.
+set(RLNAV_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz target runs in ctest")
+add_custom_target(fuzz)
+
+# rlnav_add_fuzzer(NAME LIBS lib... [MAX_LEN bytes]): fuzz/NAME.cpp, seeds in fuzz/corpus/NAME.
+function(rlnav_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "MAX_LEN" "LIBS" ${ARGN})
+  if(NOT ARG_MAX_LEN)
+    set(ARG_MAX_LEN 65536)
+  endif()
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} rlnav_build_flags)
+  target_compile_definitions(${name} PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzz ${name})
+  # New inputs go to the build tree's corpus; the committed seeds are only read.
+  # Inputs that once failed (fuzz/regressions/NAME) are read too.
+  set(found ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
+  file(MAKE_DIRECTORY ${found})
+  set(dirs ${found} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    list(APPEND dirs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  endif()
+  add_test(NAME fuzz_${name}
+           COMMAND ${name} -max_total_time=${RLNAV_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2048
+                   -max_len=${ARG_MAX_LEN} -print_final_stats=1 ${dirs})
+  set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endfunction()
+
+rlnav_add_fuzzer(scenario_yaml_fuzz LIBS rlnav::scenarios)
+rlnav_add_fuzzer(world_yaml_fuzz LIBS rlnav::scenarios)
+rlnav_add_fuzzer(actions_csv_fuzz LIBS rlnav_tool_inputs rlnav::scenarios)
+rlnav_add_fuzzer(starts_fuzz LIBS rlnav_tool_inputs rlnav::scenarios)
+rlnav_add_fuzzer(episode_record_fuzz LIBS rlnav::eval rlnav::io)
+rlnav_add_fuzzer(training_log_fuzz LIBS rlnav::render)
+rlnav_add_fuzzer(policy_fuzz LIBS rlnav::agents)
+rlnav_add_fuzzer(rlnn_fuzz LIBS rlnav::encoder rlnav::nn)
+rlnav_add_fuzzer(checkpoint_fuzz LIBS rlnav::agents rlnav::env rlnav::io)
+# A byte is an action component: 400 bytes are up to 200 steps of a single-agent env.
+rlnav_add_fuzzer(step_fuzz LIBS rlnav::scenarios rlnav::env MAX_LEN 400)
+
+# Writes the generated seeds of checkpoint_fuzz and policy_fuzz (fuzz/make_corpus.py runs it).
+add_executable(make_seeds make_seeds.cpp)
+target_link_libraries(make_seeds PRIVATE rlnav::agents rlnav::env rlnav_build_flags)
+add_dependencies(fuzz make_seeds)

@@ -1,0 +1,27 @@
+# The fuzz targets of fuzz/ replayed over their seed corpora and the inputs that once failed
+# (fuzz/regressions/NAME), with the compiler and sanitizers of this preset: the regression tests of
+# what fuzzing found (fuzz/README.md). The libFuzzer builds themselves are the fuzz preset's.
+set(fuzz_dir ${PROJECT_SOURCE_DIR}/fuzz)
+function(rlnav_add_fuzz_replay name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(fuzz_replay_${name} ${fuzz_dir}/${name}.cpp replay_main.cpp)
+  target_include_directories(fuzz_replay_${name} PRIVATE ${fuzz_dir})
+  target_link_libraries(fuzz_replay_${name} PRIVATE ${ARG_LIBS} rlnav_build_flags)
+  target_compile_definitions(fuzz_replay_${name} PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set(dirs ${fuzz_dir}/corpus/${name})
+  if(EXISTS ${fuzz_dir}/regressions/${name})
+    list(APPEND dirs ${fuzz_dir}/regressions/${name})
+  endif()
+  add_test(NAME fuzz_replay_${name} COMMAND fuzz_replay_${name} ${dirs})
+endfunction()
+
+rlnav_add_fuzz_replay(scenario_yaml_fuzz LIBS rlnav::scenarios)
+rlnav_add_fuzz_replay(world_yaml_fuzz LIBS rlnav::scenarios)
+rlnav_add_fuzz_replay(actions_csv_fuzz LIBS rlnav_tool_inputs rlnav::scenarios)
+rlnav_add_fuzz_replay(starts_fuzz LIBS rlnav_tool_inputs rlnav::scenarios)
+rlnav_add_fuzz_replay(episode_record_fuzz LIBS rlnav::eval rlnav::io)
+rlnav_add_fuzz_replay(training_log_fuzz LIBS rlnav::render)
+rlnav_add_fuzz_replay(policy_fuzz LIBS rlnav::agents)
+rlnav_add_fuzz_replay(rlnn_fuzz LIBS rlnav::encoder rlnav::nn)
+rlnav_add_fuzz_replay(checkpoint_fuzz LIBS rlnav::agents rlnav::env rlnav::io)
+rlnav_add_fuzz_replay(step_fuzz LIBS rlnav::scenarios rlnav::env)
