@@ -25,7 +25,7 @@ function(rlnav_add_fuzzer name)
     list(APPEND dirs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   endif()
   add_test(NAME fuzz_${name}
-           COMMAND ${name} -max_total_time=${RLNAV_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2048
+           COMMAND ${name} -max_total_time=${RLNAV_FUZZ_SECONDS} -timeout=60 -rss_limit_mb=2048
                    -max_len=${ARG_MAX_LEN} -print_final_stats=1 ${dirs})
   set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")

@@ -19,6 +19,7 @@
 #include "rlnav/io/file_io.h"
 #include "rlnav/nn/serialization.h"
 #include "rlnav/scenarios/scenario.h"
+#include "run_directory.h"
 
 namespace rlnav::tools {
 namespace {
@@ -52,7 +53,7 @@ void CheckOutputDirectory(const std::string& option, const std::string& path) {
     throw UsageError(message);
   }
   // A FIFO, a device or /dev/stdout is refused before the work, not after it.
-  ResolveOutputPath(path);
+  PrepareOutputFile(path);
 }
 
 struct DatasetOptions {

@@ -17,6 +17,7 @@
 #include "rlnav/render/from_records.h"
 #include "rlnav/render/plots.h"
 #include "rlnav/render/video.h"
+#include "run_directory.h"
 
 namespace rlnav::tools {
 namespace {
@@ -84,7 +85,7 @@ void CheckOutput(const std::string& out, const std::string& extension) {
     throw UsageError("--out: directory " + Quote(dir.string()) + " does not exist");
   }
   // A FIFO, a device or /dev/stdout is refused before the work, not after it.
-  ResolveOutputPath(path);
+  PrepareOutputFile(path);
 }
 
 std::vector<std::string> Labels(const FigureOptions& o, bool parent_of_file) {

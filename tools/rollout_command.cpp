@@ -14,6 +14,7 @@
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/world_yaml.h"
+#include "run_directory.h"
 
 namespace rlnav::tools {
 namespace {
@@ -43,7 +44,7 @@ void RunRollout(const RolloutOptions& options) {
     throw UsageError("--out: directory '" + out_dir.string() + "' does not exist");
   }
   // A FIFO, a device or /dev/stdout is refused before the rollout, not after it.
-  ResolveOutputPath(out_path);
+  PrepareOutputFile(out_path);
   const WorldConfig config = LoadWorldYaml(options.world);
   const ActionTable table = ReadActions(options.actions, config);
 

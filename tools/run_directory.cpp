@@ -42,6 +42,13 @@ bool HoldsFiles(const fs::path& dir) {
 
 }  // namespace
 
+std::filesystem::path PrepareOutputFile(const std::filesystem::path& path) {
+  const std::filesystem::path target = ResolveOutputPath(path);
+  const std::filesystem::path dir = target.parent_path();
+  RemoveStaleTemporaries(dir.empty() ? std::filesystem::path(".") : dir);
+  return target;
+}
+
 RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
                            std::initializer_list<std::string_view> outputs,
                            std::initializer_list<std::string_view> subdirs)

@@ -12,6 +12,13 @@
 
 namespace rlnav::tools {
 
+/// What every command that writes an output file does first: resolves `path` as
+/// ResolveOutputPath does (a symbolic link's target; a FIFO, a device or /dev/stdout is refused
+/// before the work, not after it) and removes the temporaries that killed writers left in the
+/// target's directory (RemoveStaleTemporaries; files of live processes and anything else are left
+/// alone). Returns the resolved path.
+std::filesystem::path PrepareOutputFile(const std::filesystem::path& path);
+
 class RunDirectory {
  public:
   /// What a directory that already holds files is to the command.

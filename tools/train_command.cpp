@@ -191,7 +191,7 @@ void RunTrain(const TrainOptions& o) {
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
       throw UsageError("--model: directory '" + dir.string() + "' does not exist");
     }
-    ResolveOutputPath(model);  // a FIFO or a device is refused before training, not after
+    PrepareOutputFile(model);  // a FIFO or a device is refused before training, not after
   }
   // A resumed run continues in its directory; a new one needs a new or empty one (--force: the
   // earlier run's files are replaced).

@@ -218,6 +218,16 @@ TEST_F(ReliabilityTest, TheTemporariesOfAKilledWriterAreRemovedOnTheNextStart) {
   WriteFileAtomically(dir_ / "t" / (".checkpoint.rlckpt." + dead + ".7.tmp"), "partial");
   ASSERT_EQ(Run("train tiny.yaml --out t --quiet --resume t/checkpoint.rlckpt").code, 0);
   EXPECT_EQ(Temporaries(dir_ / "t"), 0);
+
+  // Beside an output file (what fault_injection.py found after killing `encoder train`): the
+  // next writer into that directory removes a dead writer's temporaries, not a live one's.
+  fs::create_directories(dir_ / "models");
+  const std::string live = std::to_string(::getpid());
+  WriteFileAtomically(dir_ / "models" / (".log.csv." + dead + ".5.tmp"), "epoch\n1");
+  WriteFileAtomically(dir_ / "models" / (".other.rlnn." + live + ".2.tmp"), "in progress");
+  ASSERT_EQ(Run("encoder dataset --samples 200 --out models/d.csv").code, 0);
+  EXPECT_EQ(Entries(dir_ / "models"),
+            (std::vector<std::string>{".other.rlnn." + live + ".2.tmp", "d.csv"}));
 }
 
 TEST_F(ReliabilityTest, InputErrorsLeaveNoOutputDirectory) {
