@@ -43,7 +43,6 @@
 
 #include <Eigen/Core>
 
-#include "rlnav/env/formation_env.h"
 #include "rlnav/env/gym.h"
 #include "rlnav/scenarios/scenario.h"
 
@@ -169,60 +168,24 @@ void Observe(Counts& c, const std::string& kind, const Eigen::VectorXd& obs, dou
 // Probability of a reset in the middle of an episode, per step: about one every 60 steps.
 constexpr double kForcedReset = 1.0 / 60.0;
 
-Counts SoakSingle(rlnav::Env& env, const std::string& kind, long steps, std::uint64_t seed) {
+// Soaks any env through its EnvBase interface, one action column per agent. An agent that is done
+// keeps its column ignored until the episode ends (every agent done), so only the columns of
+// agents still acting decide whether a step must be refused.
+Counts Soak(rlnav::EnvBase& env, const std::string& kind, long steps, std::uint64_t seed) {
   Counts c;
   ActionSource source(seed);
-  rlnav::ResetResult reset;
-  rlnav::StepResult step;
-  env.ResetInto(source.Seed(), &reset);
-  Eigen::VectorXd action(env.action_space().size());
-  const long warmup = steps / 20;
-  const auto t0 = std::chrono::steady_clock::now();
-  while (c.steps < steps) {
-    if (c.steps == warmup && c.rss_start == 0.0) {
-      c.rss_start = ResidentMiB();
-      c.heap_start = LiveHeapMiB();
-    }
-    bool extreme = false;
-    const bool finite = source.Fill(action, &extreme);
-    try {
-      env.StepInto(action, &step);
-    } catch (const std::invalid_argument& e) {
-      if (finite) Fail(c, kind, std::string("a finite action was refused: ") + e.what());
-      ++c.refused;
-      continue;
-    }
-    if (!finite) Fail(c, kind, "a non-finite action was accepted");
-    ++c.steps;
-    Progress(c, kind, t0);
-    if (extreme) ++c.extreme;
-    Observe(c, kind, step.observation, step.reward, step.info);
-    const bool done = step.terminated || step.truncated;
-    if (done) {
-      ++c.episodes;
-      if (step.info.reason == rlnav::TerminationReason::kNumerical) ++c.numerical;
-    }
-    const bool forced = !done && source.Chance(kForcedReset);
-    if (forced) ++c.forced_resets;
-    if (done || forced) {
-      env.ResetInto(source.Seed(), &reset);
-      if (!reset.observation.allFinite()) Fail(c, kind, "non-finite reset observation");
-    }
-  }
-  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  c.rss_end = ResidentMiB();
-  c.heap_end = LiveHeapMiB();
-  return c;
-}
-
-Counts SoakFormation(rlnav::FormationEnv& env, long steps, std::uint64_t seed) {
-  const std::string kind = "formation";
-  Counts c;
-  ActionSource source(seed);
-  rlnav::MultiResetResult reset;
-  rlnav::MultiStepResult step;
-  env.ResetInto(source.Seed(), &reset);
+  std::vector<rlnav::ResetResult> reset;
+  std::vector<rlnav::StepResult> step;
   const int agents = env.num_agents();
+  std::vector<bool> done(static_cast<std::size_t>(agents), false);
+  const auto start = [&] {
+    env.ResetAgentsInto(source.Seed(), &reset);
+    for (const rlnav::ResetResult& r : reset) {
+      if (!r.observation.allFinite()) Fail(c, kind, "non-finite reset observation");
+    }
+    std::fill(done.begin(), done.end(), false);
+  };
+  start();
   Eigen::MatrixXd actions(env.action_space().size(), agents);
   const long warmup = steps / 20;
   const auto t0 = std::chrono::steady_clock::now();
@@ -234,12 +197,11 @@ Counts SoakFormation(rlnav::FormationEnv& env, long steps, std::uint64_t seed) {
     bool finite = true, extreme = false;
     for (int a = 0; a < agents; ++a) {
       bool e = false;
-      // Only the actions of followers still acting are read.
-      finite = (source.Fill(actions.col(a), &e) || env.done(a)) && finite;
+      finite = (source.Fill(actions.col(a), &e) || done[static_cast<std::size_t>(a)]) && finite;
       extreme = extreme || e;
     }
     try {
-      env.StepInto(actions, &step);
+      env.StepAgentsInto(actions, &step);
     } catch (const std::invalid_argument& e) {
       if (finite) Fail(c, kind, std::string("a finite action was refused: ") + e.what());
       ++c.refused;
@@ -249,22 +211,22 @@ Counts SoakFormation(rlnav::FormationEnv& env, long steps, std::uint64_t seed) {
     ++c.steps;
     Progress(c, kind, t0);
     if (extreme) ++c.extreme;
-    for (int a = 0; a < agents; ++a) {
-      const auto i = static_cast<std::size_t>(a);
-      Observe(c, kind, step.observations[i], step.rewards[i], step.infos[i]);
-      if (step.truncated[i] && step.infos[i].reason == rlnav::TerminationReason::kNumerical) {
+    if (step.size() != done.size()) Fail(c, kind, "expected a step result per agent");
+    bool all_done = true;
+    for (std::size_t a = 0; a < step.size() && a < done.size(); ++a) {
+      Observe(c, kind, step[a].observation, step[a].reward, step[a].info);
+      // An agent's numerical truncation is counted on the step that ends its episode.
+      if (!done[a] && step[a].truncated &&
+          step[a].info.reason == rlnav::TerminationReason::kNumerical) {
         ++c.numerical;
       }
+      done[a] = step[a].terminated || step[a].truncated;
+      all_done = all_done && done[a];
     }
-    if (step.all_done) ++c.episodes;
-    const bool forced = !step.all_done && source.Chance(kForcedReset);
+    if (all_done) ++c.episodes;
+    const bool forced = !all_done && source.Chance(kForcedReset);
     if (forced) ++c.forced_resets;
-    if (step.all_done || forced) {
-      env.ResetInto(source.Seed(), &reset);
-      for (const auto& o : reset.observations) {
-        if (!o.allFinite()) Fail(c, kind, "non-finite reset observation");
-      }
-    }
+    if (all_done || forced) start();
   }
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.rss_end = ResidentMiB();
@@ -325,13 +287,9 @@ int main(int argc, char** argv) {
     if (scenario.empty()) return Usage(argv[0]);
     Counts c;
     try {
-      if (kind == "formation") {
-        const auto env = rlnav::MakeFormationEnv(rlnav::BuiltinScenario(scenario));
-        c = SoakFormation(*env, steps, seed);
-      } else {
-        const auto env = rlnav::MakeEnv(rlnav::BuiltinScenario(scenario));
-        c = SoakSingle(*env, kind, steps, seed);
-      }
+      const std::unique_ptr<rlnav::EnvBase> env =
+          rlnav::Build(rlnav::BuiltinScenario(scenario)).TakeEnv();
+      c = Soak(*env, kind, steps, seed);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "soak %s: exception: %s\n", kind.c_str(), e.what());
       c.failures += 1;

@@ -13,7 +13,7 @@
 
 #include "checkpoint_setup.h"
 #include "fuzz_support.h"
-#include "rlnav/agents/archive.h"
+#include "rlnav/agents/agent.h"
 
 namespace {
 

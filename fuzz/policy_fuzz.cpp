@@ -1,4 +1,4 @@
-// `.policy` files (agents/archive.h layout, read by `rlnav eval --policy`): LoadPolicy either
+// `.policy` files (io/archive.h layout, read by `rlnav eval --policy`): LoadPolicy either
 // returns a policy whose Act gives an action of the declared size, or throws CheckpointError
 // naming the file; nothing else. Each input is read twice: as it is, which exercises the header and
 // checksum checks, and with its CRC-32 trailer recomputed, which lets the mutations reach the
@@ -12,7 +12,6 @@
 
 #include "fuzz_support.h"
 #include "rlnav/agents/agent.h"
-#include "rlnav/agents/archive.h"
 
 namespace {
 

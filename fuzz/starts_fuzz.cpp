@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <variant>
+#include <vector>
 
 #include "commands.h"
 #include "fuzz_support.h"
@@ -16,8 +18,9 @@
 namespace {
 
 void Read(const std::filesystem::path& path, bool two_poses, const rlnav::Scenario& scenario) {
-  const double follower_radius = scenario.follower.follower.radius;
-  std::vector<rlnav::EpisodeStart> starts;
+  const double follower_radius =
+      two_poses ? std::get<rlnav::FollowerConfig>(scenario.config).follower.radius : 0.0;
+  std::vector<rlnav::tools::StartPoses> starts;
   try {
     starts = rlnav::tools::ReadStarts(path, two_poses, scenario.world(), follower_radius);
   } catch (const rlnav::tools::UsageError& e) {
@@ -26,9 +29,10 @@ void Read(const std::filesystem::path& path, bool two_poses, const rlnav::Scenar
   }
   if (starts.empty()) rlnav::fuzz::ContractViolation("no starts and no error");
   for (const auto& s : starts) {
+    if (s.size() != (two_poses ? 2u : 1u)) rlnav::fuzz::ContractViolation("a start of wrong size");
     // Accepted starts are held to the same check again; it must not throw.
-    rlnav::CheckStartPose(scenario.world(), scenario.world().robots.front().radius, s.first);
-    if (two_poses) rlnav::CheckStartPose(scenario.world(), follower_radius, s.second);
+    rlnav::CheckStartPose(scenario.world(), scenario.world().robots.front().radius, s[0]);
+    if (two_poses) rlnav::CheckStartPose(scenario.world(), follower_radius, s[1]);
   }
 }
 

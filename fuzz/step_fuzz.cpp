@@ -1,9 +1,10 @@
-// Env::Step / FormationEnv::Step with arbitrary actions. Byte 0 picks the env (navigation,
-// leader_deploy, follower_deploy, triangle_thesis), byte 1 the reset seed; then each byte is one
-// action component: below 224 a value in [-2.2, 2.2] (beyond the action space, which is clipped),
-// otherwise one of the extremes below. A non-finite action must be refused with
+// EnvBase::StepAgentsInto of every env kind with arbitrary actions. Byte 0 picks the env
+// (navigation, leader_deploy, follower_deploy, triangle_thesis), byte 1 the reset seed; then each
+// byte is one action component: below 224 a value in [-2.2, 2.2] (beyond the action space, which is
+// clipped), otherwise one of the extremes below. A non-finite action must be refused with
 // std::invalid_argument; every accepted step must give a finite observation, reward and reward
 // terms; a finished episode is reset (with the next byte as seed) and stepping goes on.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -11,11 +12,11 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "fuzz_support.h"
-#include "rlnav/env/formation_env.h"
 #include "rlnav/env/gym.h"
 #include "rlnav/scenarios/scenario.h"
 
@@ -79,97 +80,62 @@ struct Input {
   std::uint8_t Next() { return at < size ? data[at++] : 0; }
 };
 
-void DriveSingle(rlnav::Env& env, Input& in) {
-  rlnav::ResetResult reset;
-  rlnav::StepResult step;
-  env.ResetInto(in.Next(), &reset);
-  CheckFinite(reset.observation, "reset observation");
-  const int dim = env.action_space().size();
-  Eigen::VectorXd action(dim);
-  while (!in.empty()) {
-    bool finite = true;
-    for (int i = 0; i < dim; ++i) {
-      action[i] = Component(in.Next());
-      finite = finite && std::isfinite(action[i]);
-    }
-    try {
-      env.StepInto(action, &step);
-    } catch (const std::invalid_argument& e) {
-      if (finite)
-        rlnav::fuzz::ContractViolation(std::string("a finite action refused: ") + e.what());
-      continue;
-    }
-    if (!finite) rlnav::fuzz::ContractViolation("a non-finite action was accepted");
-    CheckFinite(step.observation, "observation");
-    if (!std::isfinite(step.reward)) rlnav::fuzz::ContractViolation("non-finite reward");
-    CheckInfo(step.info);
-    if (step.terminated || step.truncated) {
-      env.ResetInto(in.Next(), &reset);
-      CheckFinite(reset.observation, "reset observation");
-    }
-  }
-}
-
-void DriveFormation(rlnav::FormationEnv& env, Input& in) {
-  rlnav::MultiResetResult reset;
-  rlnav::MultiStepResult step;
-  env.ResetInto(in.Next(), &reset);
+// Every env through its EnvBase interface, one action column per agent: only the columns of
+// agents still acting are read, so only their finiteness decides whether the step is refused.
+void Drive(rlnav::EnvBase& env, Input& in) {
+  std::vector<rlnav::ResetResult> reset;
+  std::vector<rlnav::StepResult> step;
   const int agents = env.num_agents();
   const int dim = env.action_space().size();
+  std::vector<bool> done(static_cast<std::size_t>(agents), false);
+  const auto start = [&] {
+    env.ResetAgentsInto(in.Next(), &reset);
+    for (const rlnav::ResetResult& r : reset)
+      CheckFinite(r.observation, "reset observation");
+    std::fill(done.begin(), done.end(), false);
+  };
+  start();
   Eigen::MatrixXd actions(dim, agents);
   while (!in.empty()) {
     bool finite = true;
     for (int a = 0; a < agents; ++a) {
       for (int i = 0; i < dim; ++i) {
         actions(i, a) = Component(in.Next());
-        // Only the actions of agents still acting are read.
-        finite = finite && (env.done(a) || std::isfinite(actions(i, a)));
+        finite = finite && (done[static_cast<std::size_t>(a)] || std::isfinite(actions(i, a)));
       }
     }
     try {
-      env.StepInto(actions, &step);
+      env.StepAgentsInto(actions, &step);
     } catch (const std::invalid_argument& e) {
       if (finite)
         rlnav::fuzz::ContractViolation(std::string("a finite action refused: ") + e.what());
       continue;
     }
     if (!finite) rlnav::fuzz::ContractViolation("a non-finite action was accepted");
-    for (int a = 0; a < agents; ++a) {
-      CheckFinite(step.observations[static_cast<std::size_t>(a)], "observation");
-      if (!std::isfinite(step.rewards[static_cast<std::size_t>(a)])) {
-        rlnav::fuzz::ContractViolation("non-finite reward");
-      }
-      CheckInfo(step.infos[static_cast<std::size_t>(a)]);
+    if (step.size() != static_cast<std::size_t>(agents)) {
+      rlnav::fuzz::ContractViolation("a step result per agent expected");
     }
-    if (step.all_done) env.ResetInto(in.Next(), &reset);
+    bool all_done = true;
+    for (std::size_t a = 0; a < step.size(); ++a) {
+      CheckFinite(step[a].observation, "observation");
+      if (!std::isfinite(step[a].reward)) rlnav::fuzz::ContractViolation("non-finite reward");
+      CheckInfo(step[a].info);
+      done[a] = step[a].terminated || step[a].truncated;
+      all_done = all_done && done[a];
+    }
+    if (all_done) start();
   }
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::unique_ptr<rlnav::Env> navigation =
-      rlnav::MakeEnv(rlnav::BuiltinScenario("navigation"));
-  static const std::unique_ptr<rlnav::Env> leader =
-      rlnav::MakeEnv(rlnav::BuiltinScenario("leader_deploy"));
-  static const std::unique_ptr<rlnav::Env> follower =
-      rlnav::MakeEnv(rlnav::BuiltinScenario("follower_deploy"));
-  static const std::unique_ptr<rlnav::FormationEnv> formation =
-      rlnav::MakeFormationEnv(rlnav::BuiltinScenario("triangle_thesis"));
+  const auto make = [](const char* name) {
+    return rlnav::Build(rlnav::BuiltinScenario(name)).TakeEnv();
+  };
+  static const std::unique_ptr<rlnav::EnvBase> envs[4] = {
+      make("navigation"), make("leader_deploy"), make("follower_deploy"), make("triangle_thesis")};
   Input in{data, size, 0};
-  switch (in.Next() % 4) {
-    case 0:
-      DriveSingle(*navigation, in);
-      break;
-    case 1:
-      DriveSingle(*leader, in);
-      break;
-    case 2:
-      DriveSingle(*follower, in);
-      break;
-    default:
-      DriveFormation(*formation, in);
-      break;
-  }
+  Drive(*envs[in.Next() % 4], in);
   return 0;
 }

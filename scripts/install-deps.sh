@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages rlnav builds with, only those that are missing (idempotent).
+# Installs the Debian packages rlnav builds with, only those that are missing (idempotent). The
+# Python packages (PyPI) go into a venv: scripts/python-env.sh.
 set -euo pipefail
 
 packages=(
@@ -7,8 +8,8 @@ packages=(
   libbullet-dev libfcl-dev libeigen3-dev libyaml-cpp-dev libcli11-dev
   libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  # the fault-injection test (tests/tools/fault_injection.py)
-  python3
+  # python3: the Python package and the fault-injection test (tests/tools/fault_injection.py)
+  python3 python3-dev python3-venv
   # the fuzz preset: libFuzzer comes with clang's runtime libraries (Debian 12: clang 14)
   clang libclang-rt-14-dev
 )

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -39,8 +40,6 @@ struct EvalOptions {
   bool no_images = false;
 };
 
-using Start = EpisodeStart;
-
 struct EpisodeSummary {
   double reward = 0.0;
   bool success = false;
@@ -70,20 +69,27 @@ void RunEval(const EvalOptions& o) {
   }
   if (o.out.empty()) throw UsageError("--out: expected a directory, got an empty path");
   const Scenario scenario = LoadScenarioByName(o.scenario);
-  std::unique_ptr<Env> env = MakeEnv(scenario);
+  std::unique_ptr<Env> env = Build(scenario).env;
+  if (!env) {
+    throw UsageError("scenario '" + scenario.name +
+                     "' is a formation (multi-agent) scenario: eval runs single-agent envs; use "
+                     "rlnav run");
+  }
   const int obs_dim = env->observation_space().size();
   std::unique_ptr<Policy> policy = MakeNamedPolicy(o.policy, obs_dim).policy;
-  const bool follower = scenario.kind == EnvKind::kFollower;
-  std::vector<Start> starts;
+  const bool follower = scenario.kind() == EnvKind::kFollower;
+  std::vector<StartPoses> starts;
   if (!o.seeds.empty()) {
-    starts = ReadStarts(o.seeds, follower, scenario.world(), scenario.follower.follower.radius);
+    const double follower_radius =
+        follower ? std::get<FollowerConfig>(scenario.config).follower.radius : 0.0;
+    starts = ReadStarts(o.seeds, follower, scenario.world(), follower_radius);
     if (starts.size() > static_cast<std::size_t>(kMaxEpisodes)) {
       throw UsageError("--seeds: expected at most " + std::to_string(kMaxEpisodes) +
                        " starts, got " + std::to_string(starts.size()));
     }
   } else if (!o.episodes_given) {
     for (const Pose2& p : scenario.evaluation.starts)
-      starts.push_back({p, {}});
+      starts.push_back({p});
   }
   const int episodes = !starts.empty()    ? static_cast<int>(starts.size())
                        : o.episodes_given ? o.episodes
@@ -113,7 +119,7 @@ void RunEval(const EvalOptions& o) {
     long after_count = 0;
     bool reached = false;
     StepResult last;
-    const auto observe = [&](const Eigen::VectorXd& observation, const Eigen::VectorXd& action,
+    const auto observe = [&](int, const Eigen::VectorXd& observation, const Eigen::VectorXd& action,
                              const StepResult& step) {
       summary.reward += step.reward;
       ++summary.steps;
@@ -135,7 +141,8 @@ void RunEval(const EvalOptions& o) {
       record.EndRow();
       last = step;
     };
-    const Start* start = starts.empty() ? nullptr : &starts[static_cast<std::size_t>(i)];
+    const std::span<const Pose2> start =
+        starts.empty() ? std::span<const Pose2>() : starts[static_cast<std::size_t>(i)];
     EpisodeRecord episode_record =
         RunEpisode(*env, *policy, scenario.evaluation.SeedOf(i), start, recorder, observe);
     const StepResult& step = last;

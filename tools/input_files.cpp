@@ -10,17 +10,11 @@
 #include "commands.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 #include "rlnav/scenarios/scenario.h"
 
 namespace rlnav::tools {
 namespace {
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  out += s;
-  out += '\'';
-  return out;
-}
 
 // The UTF-8 byte order mark that spreadsheet exports write at the start of a file.
 constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
@@ -111,11 +105,11 @@ ActionTable ReadActions(const std::filesystem::path& path, const WorldConfig& wo
   return table;
 }
 
-std::vector<EpisodeStart> ReadStarts(const std::filesystem::path& path, bool two_poses,
-                                     const WorldConfig& world, double follower_radius) {
+std::vector<StartPoses> ReadStarts(const std::filesystem::path& path, bool two_poses,
+                                   const WorldConfig& world, double follower_radius) {
   std::string text = ReadTextFile(path);
   if (text.starts_with(kUtf8Bom)) text.erase(0, kUtf8Bom.size());
-  std::vector<EpisodeStart> starts;
+  std::vector<StartPoses> starts;
   std::size_t pos = 0;
   int line = 0;
   while (pos <= text.size()) {
@@ -156,9 +150,8 @@ std::vector<EpisodeStart> ReadStarts(const std::filesystem::path& path, bool two
                  std::to_string(values.size());
       throw UsageError(message);
     }
-    EpisodeStart s;
-    s.first = {values[0], values[1], values[2]};
-    if (two_poses) s.second = {values[3], values[4], values[5]};
+    StartPoses s{Pose2{values[0], values[1], values[2]}};
+    if (two_poses) s.push_back(Pose2{values[3], values[4], values[5]});
     const auto check = [&](const Pose2& pose, double radius, const char* which) {
       try {
         CheckStartPose(world, radius, pose);
@@ -170,8 +163,8 @@ std::vector<EpisodeStart> ReadStarts(const std::filesystem::path& path, bool two
         throw UsageError(message);
       }
     };
-    check(s.first, world.robots.front().radius, two_poses ? "leader start: " : "");
-    if (two_poses) check(s.second, follower_radius, "follower start: ");
+    check(s[0], world.robots.front().radius, two_poses ? "leader start: " : "");
+    if (two_poses) check(s[1], follower_radius, "follower start: ");
     starts.push_back(s);
     if (end == text.size()) break;
   }

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "rlnav/env/config.h"
-#include "rlnav/eval/episode_runner.h"
 
 namespace rlnav::tools {
 
@@ -23,12 +22,16 @@ struct ActionTable {
 /// InputError naming the file, line and column of a malformed row.
 ActionTable ReadActions(const std::filesystem::path& path, const WorldConfig& world);
 
+/// One start of an episode: one pose per world robot (the robot's, or the leader's then the
+/// follower's), as RunEpisode takes it.
+using StartPoses = std::vector<Pose2>;
+
 /// Reads an `eval --seeds` file: one start per line, "x,y,theta" or with `two_poses`
 /// "xL,yL,thetaL,xF,yF,thetaF"; `#` starts a comment, blank lines are skipped, a UTF-8 BOM is
 /// accepted. Each start is held to what evaluation.starts is (CheckStartPose): inside the
 /// workspace and clear of the obstacles; `world` holds the robots (leader, then follower for two
 /// poses). Throws UsageError "path:line: ..." for a malformed line and for a file without starts.
-std::vector<EpisodeStart> ReadStarts(const std::filesystem::path& path, bool two_poses,
-                                     const WorldConfig& world, double follower_radius);
+std::vector<StartPoses> ReadStarts(const std::filesystem::path& path, bool two_poses,
+                                   const WorldConfig& world, double follower_radius);
 
 }  // namespace rlnav::tools

@@ -13,6 +13,7 @@
 #include "rlnav/env/world.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 #include "rlnav/scenarios/world_yaml.h"
 #include "run_directory.h"
 

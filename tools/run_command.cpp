@@ -15,7 +15,6 @@
 #include "episodes.h"
 #include "interrupt.h"
 #include "progress.h"
-#include "rlnav/env/formation_env.h"
 #include "rlnav/eval/episode_record.h"
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
@@ -70,23 +69,14 @@ void RunRun(const RunOptions& o) {
                      std::to_string(o.episodes));
   }
   const Scenario scenario = LoadScenarioByName(o.scenario);
-  const bool formation = scenario.kind == EnvKind::kFormation;
-  std::unique_ptr<Env> env;
-  std::unique_ptr<FormationEnv> formation_env;
-  // One policy for a single-agent env; one per follower (each its own instance) for formation.
+  const bool formation = scenario.kind() == EnvKind::kFormation;
+  std::unique_ptr<EnvBase> env = Build(scenario).TakeEnv();
+  // One policy per agent, each its own instance (a formation's followers each get one).
   std::vector<NamedPolicy> policies;
-  if (formation) {
-    formation_env = MakeFormationEnv(scenario);
-    const int observation_dim = static_cast<int>(formation_env->observation_space().size());
-    for (int i = 0; i < formation_env->num_agents(); ++i) {
-      policies.push_back(o.policy.empty() ? BestAvailablePolicy("formation", observation_dim)
-                                          : MakeNamedPolicy(o.policy, observation_dim));
-    }
-  } else {
-    env = MakeEnv(scenario);
-    policies.push_back(o.policy.empty()
-                           ? BestAvailablePolicy(*env)
-                           : MakeNamedPolicy(o.policy, env->observation_space().size()));
+  const int observation_dim = env->observation_space().size();
+  for (int i = 0; i < env->num_agents(); ++i) {
+    policies.push_back(o.policy.empty() ? BestAvailablePolicy(*env)
+                                        : MakeNamedPolicy(o.policy, observation_dim));
   }
   const NamedPolicy& policy = policies.front();
   const fs::path out =
@@ -101,7 +91,7 @@ void RunRun(const RunOptions& o) {
 
   const EpisodePlan plan = EvaluationPlan(scenario, o.episodes_given ? o.episodes : 0);
   const long episodes = static_cast<long>(plan.seeds.size());
-  std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind) << "), policy "
+  std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind()) << "), policy "
             << policy.label << ", " << episodes << " episodes -> " << out.string() << "\n";
   // Records are written as they complete; only the first kMaxImageEpisodes are kept for the
   // images, so that memory does not grow with the episode count.
@@ -112,16 +102,11 @@ void RunRun(const RunOptions& o) {
   ProgressBar progress("run " + scenario.name, episodes, "episodes");
   for (long i = 0; i < episodes && !interrupt.requested(); ++i) {
     const auto index = static_cast<std::size_t>(i);
-    const EpisodeStart* start = plan.starts[index] ? &*plan.starts[index] : nullptr;
-    EpisodeRecord record;
-    if (formation) {
-      std::vector<Policy*> followers;
-      for (NamedPolicy& p : policies)
-        followers.push_back(p.policy.get());
-      record = RunFormationEpisode(*formation_env, followers, plan.seeds[index], recorder);
-    } else {
-      record = RunEpisode(*env, *policy.policy, plan.seeds[index], start, recorder);
-    }
+    std::vector<Policy*> agents;
+    for (NamedPolicy& p : policies)
+      agents.push_back(p.policy.get());
+    EpisodeRecord record =
+        RunEpisode(*env, agents, plan.seeds[index], plan.starts[index], recorder);
     metrics.push_back(ComputeEpisodeMetrics(record));
     char name[32];
     std::snprintf(name, sizeof name, "ep%03ld", i);

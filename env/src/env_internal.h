@@ -23,6 +23,49 @@ constexpr std::uint64_t kDefaultSeed = 0x5eed5eedULL;
 /// Attempts to draw a valid start before giving up with std::runtime_error.
 constexpr int kMaxStartAttempts = 10000;
 
+/// The state and the step bookkeeping every rlnav env shares; each env's Impl derives from it.
+struct EnvCore {
+  EnvSpec spec;
+  std::mt19937_64 rng{kDefaultSeed};
+  std::optional<std::vector<Pose2>> next_start;  // one pose per robot, from SetNextStart
+  bool over = true;                              // the episode ended (or never started)
+
+  /// Reseeds the RNG if a seed is given (a reset without one continues the RNG).
+  void Seed(std::optional<std::uint64_t> seed) {
+    if (seed) rng.seed(*seed);
+  }
+  /// Stores `poses` for the next reset; throws std::invalid_argument unless one per robot.
+  void SetNextStart(std::span<const Pose2> poses);
+  /// Throws std::logic_error if the episode is over ("<env>: Step called on a finished
+  /// episode; call Reset").
+  void CheckRunning() const;
+  /// Starts a step's Info: the env's term names, zeroed terms, the world's step count and time.
+  void BeginInfo(std::span<const std::string> term_names, long step, double time, Info* info) const;
+};
+
+/// Ends a step as a numerical truncation (STYLE tier 3: never throw from the hot loop): reward 0,
+/// truncated, reason kNumerical; the observation keeps its last finite value.
+void EndNumerical(StepResult* out);
+
+/// What ends an agent's episode at a step. The reason is the first that holds, in this order
+/// (SPEC §5): collision, boundary and success terminate; a failed leader and the step limit
+/// truncate.
+struct Ending {
+  bool collision = false;
+  bool boundary = false;
+  bool success = false;
+  bool leader_failed = false;
+  bool time_up = false;
+
+  bool terminates() const { return collision || boundary || success; }
+  bool truncates() const { return !terminates() && (leader_failed || time_up); }
+  /// The first condition that holds, kNone if none does.
+  TerminationReason reason() const;
+};
+
+/// Writes terminated, truncated and info.reason from `ending`.
+void Finish(const Ending& ending, StepResult* out);
+
 /// Throws std::invalid_argument unless `action` has `dim` finite values; returns it clipped to
 /// [-1, 1].
 Eigen::Vector2d CheckedAction(const Eigen::Ref<const Eigen::VectorXd>& action, const char* env);
@@ -60,15 +103,23 @@ Box ObservationBox(int n, std::initializer_list<std::tuple<int, double, double>>
 
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/leader_env.h"
+#include "rlnav/env/schema.h"
 
 namespace rlnav::internal {
 
-/// Throws std::invalid_argument naming the field if `c` cannot drive a leader.
-void CheckLeaderConfig(const LeaderConfig& c, const char* env);
+/// ValidateConfig(c), its message prefixed with the env's name ("leader: max_steps: ...").
+template <class Config>
+void CheckConfig(const Config& c, const char* env) {
+  try {
+    ValidateConfig(c);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(env) + ": " + e.what());
+  }
+}
 
 /// A leader start per Section 4.2.2: uniform in the start disc, away from the goal and from the
 /// obstacles of `sensor` (placed at t = 0), heading uniform.
-Pose2 DrawLeaderStart(const LeaderConfig& c, const EdgeSensor& sensor, std::mt19937_64& rng);
+Pose2 DrawLeaderStart(const LeaderScene& c, const EdgeSensor& sensor, std::mt19937_64& rng);
 
 /// Writes the leader observation of Eq. 3.6 for `s` and `edges` into `obs` (6 + latent values).
 void LeaderObservation(const RobotState& s, const EdgeReading& edges,
@@ -112,7 +163,7 @@ Box FollowerObservationBox(int latent);
 /// clear of obstacles (`sensor`) and of the robots listed in `others` (centre, radius) by
 /// spawn_min_clearance, inside the workspace less that clearance. Returns nullopt after
 /// `attempts` failures.
-std::optional<Pose2> DrawFollowerStart(const FollowerConfig& c, const Eigen::Vector2d& slot_world,
+std::optional<Pose2> DrawFollowerStart(const FollowerPart& c, const Eigen::Vector2d& slot_world,
                                        double leader_theta, double follower_radius,
                                        const EdgeSensor& sensor,
                                        std::span<const Eigen::Vector3d> others, int attempts,

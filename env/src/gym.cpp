@@ -4,12 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
 
 #include "env_internal.h"
 #include "rlnav/env/obstacle_motion.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 
@@ -25,37 +27,32 @@ bool Box::Contains(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   return true;
 }
 
+namespace {
+
+constexpr EnumNames<TerminationReason, 7> kTerminationReasonNames{{{
+    {TerminationReason::kNone, "none"},
+    {TerminationReason::kSuccess, "success"},
+    {TerminationReason::kCollision, "collision"},
+    {TerminationReason::kBoundary, "boundary"},
+    {TerminationReason::kTimeLimit, "time_limit"},
+    {TerminationReason::kLeaderFailed, "leader_failed"},
+    {TerminationReason::kNumerical, "numerical"},
+}}};
+
+constexpr EnumNames<RobotRole, 3> kRobotRoleNames{{{
+    {RobotRole::kRobot, "robot"},
+    {RobotRole::kLeader, "leader"},
+    {RobotRole::kFollower, "follower"},
+}}};
+
+}  // namespace
+
 std::string_view ToString(TerminationReason reason) {
-  switch (reason) {
-    case TerminationReason::kNone:
-      return "none";
-    case TerminationReason::kSuccess:
-      return "success";
-    case TerminationReason::kCollision:
-      return "collision";
-    case TerminationReason::kBoundary:
-      return "boundary";
-    case TerminationReason::kTimeLimit:
-      return "time_limit";
-    case TerminationReason::kLeaderFailed:
-      return "leader_failed";
-    case TerminationReason::kNumerical:
-      return "numerical";
-  }
-  return "none";
+  return kTerminationReasonNames.Name(reason);
 }
 
 TerminationReason ParseTerminationReason(std::string_view name) {
-  for (TerminationReason r :
-       {TerminationReason::kNone, TerminationReason::kSuccess, TerminationReason::kCollision,
-        TerminationReason::kBoundary, TerminationReason::kTimeLimit,
-        TerminationReason::kLeaderFailed, TerminationReason::kNumerical}) {
-    if (ToString(r) == name) return r;
-  }
-  throw std::invalid_argument(
-      "termination reason: expected one of none, success, collision, "
-      "boundary, time_limit, leader_failed, numerical; got '" +
-      std::string(name) + "'");
+  return kTerminationReasonNames.Parse(name, "termination reason");
 }
 
 double Info::term(std::string_view name) const {
@@ -66,6 +63,49 @@ double Info::term(std::string_view name) const {
   for (const std::string& n : term_names)
     known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("no reward term '" + std::string(name) + "' (terms: " + known + ")");
+}
+
+std::string_view ToString(RobotRole role) {
+  return kRobotRoleNames.Name(role);
+}
+
+RobotRole ParseRobotRole(std::string_view name) {
+  return kRobotRoleNames.Parse(name, "robot role");
+}
+
+int EnvSpec::num_agents() const {
+  int n = 0;
+  for (const RobotSpec& r : robots)
+    n += r.agent >= 0 ? 1 : 0;
+  return n;
+}
+
+int EnvSpec::AgentRobot(int agent) const {
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    if (robots[i].agent == agent && agent >= 0) return static_cast<int>(i);
+  }
+  throw std::out_of_range(name + ": agent: expected 0.." + std::to_string(num_agents() - 1) +
+                          ", got " + std::to_string(agent));
+}
+
+const EdgeReading* EnvBase::edges(int) const {
+  return nullptr;
+}
+
+void EnvBase::SetNextStart(std::span<const Pose2>) {
+  throw std::logic_error(std::string(name()) + ": SetNextStart: this env takes no start poses");
+}
+
+std::vector<ResetResult> EnvBase::ResetAgents(std::optional<std::uint64_t> seed) {
+  std::vector<ResetResult> r;
+  ResetAgentsInto(seed, &r);
+  return r;
+}
+
+std::vector<StepResult> EnvBase::StepAgents(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  std::vector<StepResult> r;
+  StepAgentsInto(actions, &r);
+  return r;
 }
 
 ResetResult Env::Reset(std::optional<std::uint64_t> seed) {
@@ -80,7 +120,68 @@ StepResult Env::Step(const Eigen::Ref<const Eigen::VectorXd>& action) {
   return r;
 }
 
+void Env::ResetAgentsInto(std::optional<std::uint64_t> seed, std::vector<ResetResult>* out) {
+  out->resize(1);
+  ResetInto(seed, &out->front());
+}
+
+void Env::StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                         std::vector<StepResult>* out) {
+  if (actions.cols() != 1) {
+    throw std::invalid_argument(std::string(name()) + ": actions: expected (" +
+                                std::to_string(actions.rows()) + " x 1) for the one agent, got (" +
+                                std::to_string(actions.rows()) + " x " +
+                                std::to_string(actions.cols()) + ")");
+  }
+  out->resize(1);
+  StepInto(actions.col(0), &out->front());
+}
+
 namespace internal {
+
+void EnvCore::SetNextStart(std::span<const Pose2> poses) {
+  if (poses.size() != spec.robots.size()) {
+    throw std::invalid_argument(spec.name + ": SetNextStart: expected " +
+                                std::to_string(spec.robots.size()) +
+                                " poses (one per robot), got " + std::to_string(poses.size()));
+  }
+  next_start.emplace(poses.begin(), poses.end());
+}
+
+void EnvCore::CheckRunning() const {
+  if (over) {
+    throw std::logic_error(spec.name + ": Step called on a finished episode; call Reset");
+  }
+}
+
+void EnvCore::BeginInfo(std::span<const std::string> term_names, long step, double time,
+                        Info* info) const {
+  InitInfo(term_names, info);
+  info->step = step;
+  info->time = time;
+}
+
+void EndNumerical(StepResult* out) {
+  out->reward = 0.0;
+  out->terminated = false;
+  out->truncated = true;
+  out->info.reason = TerminationReason::kNumerical;
+}
+
+TerminationReason Ending::reason() const {
+  return collision       ? TerminationReason::kCollision
+         : boundary      ? TerminationReason::kBoundary
+         : success       ? TerminationReason::kSuccess
+         : leader_failed ? TerminationReason::kLeaderFailed
+         : time_up       ? TerminationReason::kTimeLimit
+                         : TerminationReason::kNone;
+}
+
+void Finish(const Ending& ending, StepResult* out) {
+  out->terminated = ending.terminates();
+  out->truncated = ending.truncates();
+  out->info.reason = ending.reason();
+}
 
 Eigen::Vector2d CheckedAction(const Eigen::Ref<const Eigen::VectorXd>& action, const char* env) {
   if (action.size() != 2) {

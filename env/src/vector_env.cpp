@@ -174,6 +174,10 @@ void VectorEnv::Init(const EnvFactory& factory, const VectorEnvConfig& config) {
     slots_[i].env = factory(i);
     const std::string where = "vector env: env " + std::to_string(i);
     if (!slots_[i].env) throw std::invalid_argument(where + ": the factory returned null");
+    if (const int agents = slots_[i].env->num_agents(); agents != 1) {
+      throw std::invalid_argument(where + ": spec: expected 1 agent, got " +
+                                  std::to_string(agents));
+    }
     if (i == 0) continue;
     const Env& first = *slots_[0].env;
     const Env& e = *slots_[i].env;
@@ -198,6 +202,9 @@ void VectorEnv::Init(const EnvFactory& factory, const VectorEnvConfig& config) {
   pool_ = std::make_unique<Pool>(this, num_threads_, config.spin_rounds);
 }
 
+const EnvSpec& VectorEnv::spec() const {
+  return slots_[0].env->spec();
+}
 const Box& VectorEnv::single_observation_space() const {
   return slots_[0].env->observation_space();
 }
@@ -222,8 +229,21 @@ const Env& VectorEnv::env(int i) const {
 
 void VectorEnv::Reset(std::optional<std::uint64_t> seed) {
   seed_ = seed;
+  seeds_ = {};
   ready_ = true;  // even if an env fails: it is marked for reset at the next Step
   Run(Job::kReset);
+}
+
+void VectorEnv::Reset(std::span<const std::optional<std::uint64_t>> seeds) {
+  if (static_cast<int>(seeds.size()) != num_envs_) {
+    throw std::invalid_argument("vector env: seeds: expected " + std::to_string(num_envs_) +
+                                " seeds (one per env), got " + std::to_string(seeds.size()));
+  }
+  seed_.reset();
+  seeds_ = seeds;
+  ready_ = true;
+  Run(Job::kReset);
+  seeds_ = {};
 }
 
 void VectorEnv::Step(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
@@ -283,6 +303,7 @@ void VectorEnv::RunOne(int i) {
     if (reset) {
       std::optional<std::uint64_t> seed;
       if (job_ == Job::kReset && seed_) seed = *seed_ + static_cast<std::uint64_t>(i);
+      if (job_ == Job::kReset && !seeds_.empty()) seed = seeds_[static_cast<std::size_t>(i)];
       s.needs_reset = true;  // until the reset has succeeded
       s.env->ResetInto(seed, &s.reset);
     } else {

@@ -1,12 +1,10 @@
 #include "rlnav/env/vector_env.h"
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <new>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -14,73 +12,11 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/leader_env.h"
 #include "rlnav/env/navigation_env.h"
 #include "rlnav/env/nearest_rows_encoder.h"
-
-// Counts heap allocations (on every thread) while `g_counting` is set, to prove that stepping
-// does not allocate. The replaced operator new counts what C++ code allocates; Eigen's dynamic
-// matrices call malloc directly, so on glibc (without a sanitizer, which owns malloc) malloc,
-// calloc and realloc are interposed as well and forwarded to glibc's own implementation.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void Count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-// GCC pairs the replaced operator new with its own delete when inlining and warns falsely.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  Count();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  Count();
-  const auto align = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(align, (n + align - 1) / align * align)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-#define RLNAV_COUNT_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t n) {
-  Count();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  Count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) {
-  Count();
-  return __libc_realloc(p, n);
-}
-void free(void* p) {
-  __libc_free(p);
-}
-}
-#endif
 
 namespace rlnav {
 namespace {
@@ -93,9 +29,7 @@ class CounterEnv final : public Env {
   explicit CounterEnv(int length = 3, long throw_at = -1, std::string message = "")
       : length_(length), throw_at_(throw_at), message_(std::move(message)) {}
 
-  const Box& observation_space() const override { return obs_space_; }
-  const Box& action_space() const override { return action_space_; }
-  std::string_view name() const override { return "counter"; }
+  const EnvSpec& spec() const override { return spec_; }
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
     if (seed) rng_.seed(*seed);
     x_ = std::uniform_real_distribution<double>(-1.0, 1.0)(rng_);
@@ -132,8 +66,6 @@ class CounterEnv final : public Env {
   }
 
   inline static const std::vector<std::string> names_{"r_x"};
-  Box obs_space_ = Box::Uniform(2, -1e9, 1e9);
-  Box action_space_ = Box::Uniform(2, -1.0, 1.0);
   int length_;
   long throw_at_;
   std::string message_;
@@ -142,6 +74,12 @@ class CounterEnv final : public Env {
   long k_ = 0;
   long life_steps_ = 0;
   bool done_ = true;
+  EnvSpec spec_{.name = "counter",
+                .observation_space = Box::Uniform(2, -1e9, 1e9),
+                .action_space = Box::Uniform(2, -1.0, 1.0),
+                .robots = {{.name = "robot"}},
+                .reward_terms = names_,
+                .max_steps = length_};
 };
 
 // The whole batch after one call, for bit-for-bit comparison.
@@ -377,6 +315,36 @@ TEST(VectorEnv, ResetSeedsEnvIWithSeedPlusIAndUnseededResetContinues) {
   EXPECT_TRUE((v.rewards().array() == 0.0).all());
 }
 
+TEST(VectorEnv, ResetWithOneSeedPerEnvSeedsEachAndAnEmptyEntryContinuesItsRng) {
+  VectorEnv v(NavigationEnv(), {.num_envs = 3, .num_threads = 2});
+  std::vector<std::unique_ptr<NavigationEnv>> singles;
+  for (int i = 0; i < 3; ++i)
+    singles.push_back(std::make_unique<NavigationEnv>());
+  v.Reset(50);
+  for (int i = 0; i < 3; ++i)
+    singles[i]->Reset(50 + i);
+  const std::vector<std::optional<std::uint64_t>> seeds = {9, std::nullopt, 3};
+  v.Reset(seeds);
+  EXPECT_EQ(v.observations().col(0), singles[0]->Reset(9).observation);
+  EXPECT_EQ(v.observations().col(1), singles[1]->Reset().observation);  // continues seed 51's RNG
+  EXPECT_EQ(v.observations().col(2), singles[2]->Reset(3).observation);
+  EXPECT_NE(v.observations().col(0), v.observations().col(2));
+  // A later seed-less or single-seed Reset no longer sees the list.
+  v.Reset(50);
+  EXPECT_EQ(v.observations().col(1), singles[1]->Reset(51).observation);
+  const std::vector<std::optional<std::uint64_t>> two = {1, 2};
+  EXPECT_THROW(
+      {
+        try {
+          v.Reset(two);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_STREQ(e.what(), "vector env: seeds: expected 3 seeds (one per env), got 2");
+          throw;
+        }
+      },
+      std::invalid_argument);
+}
+
 TEST(VectorEnv, RejectsBadActionsBeforeAnyEnvMoves) {
   VectorEnv v(NavigationEnv(), {.num_envs = 4, .num_threads = 2});
   EXPECT_THROW(v.Step(Eigen::MatrixXd::Zero(2, 4)), std::logic_error);  // before Reset
@@ -443,16 +411,15 @@ TEST(VectorEnv, AnEnvThatThrowsIsReportedTruncatedAndTheLowestIndexErrorIsRethro
 }
 
 TEST(VectorEnv, StepsWithoutAllocatingAfterTheFirstEpisode) {
-#ifdef RLNAV_COUNT_MALLOC
-  // The counter sees Eigen's allocations too.
-  g_allocations = 0;
-  g_counting = true;
-  Eigen::VectorXd probe(7);
-  g_counting = false;
-  probe.setZero();
-  EXPECT_EQ(probe.sum(), 0.0);
-  ASSERT_EQ(g_allocations.load(), 1);
-#endif
+  if (test::CountsMalloc()) {
+    // The counter sees Eigen's allocations too.
+    const test::AllocationCounter probe_counter;
+    Eigen::VectorXd probe(7);
+    const long probe_allocations = probe_counter.count();
+    probe.setZero();
+    EXPECT_EQ(probe.sum(), 0.0);
+    ASSERT_EQ(probe_allocations, 1);
+  }
   // Plain steps of navigation envs, on two threads.
   {
     VectorEnv v(NavigationEnv(), {.num_envs = 4, .num_threads = 2});
@@ -460,13 +427,12 @@ TEST(VectorEnv, StepsWithoutAllocatingAfterTheFirstEpisode) {
     Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2, 4);
     a.row(1).setConstant(0.1);  // turn on the spot: no env reaches the boundary
     v.Step(a);
-    g_allocations = 0;
-    g_counting = true;
+    const test::AllocationCounter counter;
     for (int k = 0; k < 150; ++k)
       v.Step(a);
-    g_counting = false;
+    const long allocations = counter.count();
     EXPECT_FALSE(v.terminated().any() || v.truncated().any());
-    EXPECT_EQ(g_allocations.load(), 0);
+    EXPECT_EQ(allocations, 0);
   }
   // Autoresets: the VectorEnv machinery adds nothing to what the env's own Reset allocates
   // (CounterEnv's: nothing).
@@ -476,16 +442,15 @@ TEST(VectorEnv, StepsWithoutAllocatingAfterTheFirstEpisode) {
     const Eigen::MatrixXd a = Eigen::MatrixXd::Constant(2, 5, 0.1);
     for (int k = 0; k < 8; ++k)
       v.Step(a);
-    g_allocations = 0;
-    g_counting = true;
+    const test::AllocationCounter counter;
     long resets = 0;
     for (int k = 0; k < 200; ++k) {
       v.Step(a);
       resets += v.autoreset().count();
     }
-    g_counting = false;
+    const long allocations = counter.count();
     EXPECT_EQ(resets, 5 * 50);
-    EXPECT_EQ(g_allocations.load(), 0);
+    EXPECT_EQ(allocations, 0);
   }
 }
 

@@ -22,6 +22,7 @@ namespace {
 
 const std::vector<std::string> kAllChecks{"observation_space",
                                           "action_space",
+                                          "spec",
                                           "reset_determinism",
                                           "observation_in_space",
                                           "reward_finite",
@@ -41,6 +42,8 @@ const std::vector<std::string> kAllChecks{"observation_space",
 struct Defects {
   bool obs_high_too_long = false;      // observation_space: high has an extra element
   bool wide_action_space = false;      // action_space: declares [-2, 2]^2
+  bool spec_misnames_term = false;     // spec: reward_terms differ from the Info's term names
+  bool spec_two_agents = false;        // spec: a second robot claims to be an agent
   bool ignores_seed = false;           // reset_determinism: Reset(seed) does not reseed
   bool obs_time_out_of_range = false;  // observation_in_space: time fraction scaled by 2
   bool infinite_term = false;          // reward_finite: a term is +inf at step 7
@@ -67,18 +70,23 @@ class PointEnv final : public Env {
   explicit PointEnv(Defects d = {}, double gain = 0.2, int length = 50)
       : d_(d), gain_(gain), length_(length) {
     // Element by element: GCC 12 warns falsely on fixed-size temporaries copied into these.
-    obs_space_ = Box::Uniform(d.obs_high_too_long ? 4 : 3, -3.0, 3.0);
-    obs_space_.low.conservativeResize(3);
-    obs_space_.low[2] = 0.0;
-    obs_space_.high[2] = 1.0;
-    action_space_ =
+    spec_.name = "point";
+    Box& obs = spec_.observation_space;
+    obs = Box::Uniform(d.obs_high_too_long ? 4 : 3, -3.0, 3.0);
+    obs.low.conservativeResize(3);
+    obs.low[2] = 0.0;
+    obs.high[2] = 1.0;
+    spec_.action_space =
         Box::Uniform(2, d.wide_action_space ? -2.0 : -1.0, d.wide_action_space ? 2.0 : 1.0);
     names_ = {"r_pos", d.duplicate_term ? "r_pos" : d.empty_term ? "" : "r_time"};
+    spec_.robots = {RobotSpec{.name = "point"}};
+    if (d.spec_two_agents) spec_.robots.push_back(RobotSpec{.name = "other", .agent = 1});
+    spec_.reward_terms = names_;
+    if (d.spec_misnames_term) spec_.reward_terms[1] = "r_t";
+    spec_.max_steps = length;
   }
 
-  const Box& observation_space() const override { return obs_space_; }
-  const Box& action_space() const override { return action_space_; }
-  std::string_view name() const override { return "point"; }
+  const EnvSpec& spec() const override { return spec_; }
 
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
     if (seed && !d_.ignores_seed) rng_.seed(*seed);
@@ -148,8 +156,7 @@ class PointEnv final : public Env {
   Defects d_;
   double gain_;
   int length_;
-  Box obs_space_;
-  Box action_space_;
+  EnvSpec spec_;
   std::vector<std::string> names_;
   std::mt19937_64 rng_{11};
   Eigen::Vector2d p_ = Eigen::Vector2d::Zero();
@@ -265,6 +272,8 @@ INSTANTIATE_TEST_SUITE_P(
                    "observation_space",
                    {"observation_in_space"}},
         BrokenCase{"wide_action_space", {.wide_action_space = true}, "action_space", {}},
+        BrokenCase{"spec_misnames_term", {.spec_misnames_term = true}, "spec", {}},
+        BrokenCase{"spec_two_agents", {.spec_two_agents = true}, "spec", {}},
         BrokenCase{
             "ignores_seed", {.ignores_seed = true}, "reset_determinism", NeedResetDeterminism()},
         BrokenCase{
@@ -292,6 +301,9 @@ INSTANTIATE_TEST_SUITE_P(
     [](const testing::TestParamInfo<BrokenCase>& info) { return std::string(info.param.label); });
 
 TEST(CheckEnv, MessagesLocateTheViolation) {
+  PointEnv misnamed({.spec_misnames_term = true});
+  const std::string t = CheckEnv(misnamed).check("spec").message;
+  EXPECT_NE(t.find("term 1 is 'r_t' in the spec, 'r_time' in the Info"), std::string::npos) << t;
   PointEnv outside({.obs_time_out_of_range = true});
   const std::string m = CheckEnv(outside).check("observation_in_space").message;
   // The time fraction 2 k / 50 first exceeds 1 at step 26 of the first episode.
@@ -308,9 +320,8 @@ TEST(CheckEnv, MessagesLocateTheViolation) {
 // checker itself does not throw.
 class ThrowsOnStepEnv final : public Env {
  public:
-  const Box& observation_space() const override { return inner_.observation_space(); }
-  const Box& action_space() const override { return inner_.action_space(); }
-  std::string_view name() const override { return "throws"; }
+  ThrowsOnStepEnv() { spec_.name = "throws"; }
+  const EnvSpec& spec() const override { return spec_; }
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
     inner_.ResetInto(seed, out);
   }
@@ -321,6 +332,7 @@ class ThrowsOnStepEnv final : public Env {
 
  private:
   NavigationEnv inner_;
+  EnvSpec spec_ = inner_.spec();
 };
 
 TEST(CheckEnv, UnexpectedExceptionsFailChecksWithTheirMessage) {

@@ -18,6 +18,22 @@ endforeach()
 rlnav_add_test(tools_reliability_test SOURCES reliability_test.cpp LIBS rlnav::eval)
 target_compile_definitions(tools_reliability_test PRIVATE RLNAV_BINARY="$<TARGET_FILE:rlnav>")
 add_dependencies(tools_reliability_test rlnav)
+# The tool's own pieces, their sources compiled into the test (tests/tools/<file>_test.cpp mirrors
+# tools/<file>.cpp).
+foreach(file run_directory progress interrupt)
+  rlnav_add_test(tools_${file}_test SOURCES ${file}_test.cpp ${PROJECT_SOURCE_DIR}/tools/${file}.cpp
+                 LIBS rlnav::io CLI11::CLI11)
+  target_include_directories(tools_${file}_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+endforeach()
+# The other commands end to end: tests/tools/<command>_command_test.cpp mirrors
+# tools/<command>_command.cpp.
+foreach(command check bench encoder train fidelity)
+  rlnav_add_test(tools_${command}_command_test SOURCES ${command}_command_test.cpp
+                 LIBS rlnav::encoder rlnav::eval rlnav::io)
+  target_compile_definitions(tools_${command}_command_test PRIVATE
+    RLNAV_BINARY="$<TARGET_FILE:rlnav>")
+  add_dependencies(tools_${command}_command_test rlnav)
+endforeach()
 # Issue 14: SIGKILL at random moments of train, encoder train, run and eval (3 tries each here; the
 # documented run has 50) and a full disk for every writer (docs/reliability.md).
 find_package(Python3 COMPONENTS Interpreter)

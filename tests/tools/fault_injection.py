@@ -92,7 +92,7 @@ def check_crc_trailer(path, magic):
 
 
 def archive_entries(path):
-    """The named entries of an rlnav archive (agents/archive.h layout), CRC checked."""
+    """The named entries of an rlnav archive (io/archive.h layout), CRC checked."""
     check_crc_trailer(path, b"RLNAVCKP")
     with open(path, "rb") as f:
         data = f.read()

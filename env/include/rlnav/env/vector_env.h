@@ -58,8 +58,9 @@ class VectorEnv {
  public:
   /// N copies made with `prototype.Clone()` (the prototype itself is not used afterwards).
   VectorEnv(const Env& prototype, const VectorEnvConfig& config);
-  /// N envs made by `factory(i)`, i = 0..N-1. All must have the same observation and action
-  /// sizes; throws std::invalid_argument naming the first env that differs or is null.
+  /// N envs made by `factory(i)`, i = 0..N-1. Each must have one agent and all the same
+  /// observation and action sizes; throws std::invalid_argument naming the first env that differs
+  /// or is null.
   VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config);
   /// Stops and joins the worker threads.
   ~VectorEnv();
@@ -69,6 +70,8 @@ class VectorEnv {
   int num_envs() const { return num_envs_; }
   /// Threads stepping the envs, the caller included (config.num_threads clamped to [1, N]).
   int num_threads() const { return num_threads_; }
+  /// Env 0's spec: what every env of the batch is (the same spaces, one agent each).
+  const EnvSpec& spec() const;
   /// The space of one env's observation (env 0's).
   const Box& single_observation_space() const;
   /// The space of one env's action (env 0's): [-1, 1]^2 for rlnav's envs.
@@ -82,6 +85,9 @@ class VectorEnv {
   /// continues its own RNG. The batch then holds the reset observations and infos, rewards 0,
   /// all flags false.
   void Reset(std::optional<std::uint64_t> seed = std::nullopt);
+  /// Resets every env, env i with `seeds[i]` (an empty entry continues that env's RNG), as
+  /// Gymnasium's `reset(seed=[...])`. Throws std::invalid_argument unless seeds has N entries.
+  void Reset(std::span<const std::optional<std::uint64_t>> seeds);
 
   /// Steps every env with its column of `actions` ((action size x N), column i for env i; a
   /// column-major matrix binds without a copy). Envs that ended at the previous step are reset
@@ -132,6 +138,7 @@ class VectorEnv {
   // The job being run: read by the workers between the pool's start and finish barriers.
   Job job_ = Job::kStep;
   std::optional<std::uint64_t> seed_;
+  std::span<const std::optional<std::uint64_t>> seeds_;  // per-env seeds, if not empty
   const Eigen::Ref<const Eigen::MatrixXd>* actions_ = nullptr;
 
   std::unique_ptr<Pool> pool_;  // last: joined first on destruction

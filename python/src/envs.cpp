@@ -1,0 +1,272 @@
+#include "envs.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <pybind11/stl.h>
+
+#include "rlnav/env/vector_env.h"
+
+namespace rlnav::python {
+
+PyEnv::PyEnv(const Scenario& scenario) : scenario_(scenario) {
+  BuiltScenario built = Build(scenario_);
+  single_ = built.env.get();
+  env_ = built.TakeEnv();
+}
+
+const Env& PyEnv::single() const {
+  if (single_ == nullptr) {
+    throw std::invalid_argument(
+        "env '" + std::string(env_->name()) + "' has " + std::to_string(env_->num_agents()) +
+        " agents: expected a single-agent env (use rlnav.RlnavParallelEnv)");
+  }
+  return *single_;
+}
+
+void PyEnv::ResetInto(std::optional<std::uint64_t> seed) {
+  py::gil_scoped_release release;
+  env_->ResetAgentsInto(seed, &resets_);
+  recorded_ = false;
+  if (recording_) {
+    recorder_.Reserve(env_->spec().max_steps);
+    recorder_.Begin(*env_, resets_, seed);
+    recorded_ = true;
+  }
+}
+
+void PyEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  py::gil_scoped_release release;
+  env_->StepAgentsInto(actions, &steps_);
+  if (recorded_) recorder_.Append(*env_, steps_, actions);
+}
+
+const InfoKeys& PyEnv::Keys(const Info& info) {
+  if (!keys_ || !keys_->Matches(info.term_names))
+    keys_ = std::make_unique<InfoKeys>(info.term_names);
+  return *keys_;
+}
+
+py::tuple PyEnv::Reset(std::optional<std::uint64_t> seed) {
+  single();
+  ResetInto(seed);
+  const ResetResult& r = resets_[0];
+  return py::make_tuple(CopyVector(r.observation), Keys(r.info).Dict(r.info));
+}
+
+py::tuple PyEnv::Step(const DoubleArray& action) {
+  const Env& env = single();
+  const Eigen::Map<const Eigen::VectorXd> a = ActionView(action, env.action_space().size());
+  StepInto(Eigen::Map<const Eigen::MatrixXd>(a.data(), a.size(), 1));
+  const StepResult& s = steps_[0];
+  return py::make_tuple(CopyVector(s.observation), py::float_(s.reward), py::bool_(s.terminated),
+                        py::bool_(s.truncated), Keys(s.info).Dict(s.info));
+}
+
+py::tuple PyEnv::ResetAgents(std::optional<std::uint64_t> seed) {
+  ResetInto(seed);
+  py::list observations, infos;
+  for (const ResetResult& r : resets_) {
+    observations.append(CopyVector(r.observation));
+    infos.append(Keys(r.info).Dict(r.info));
+  }
+  return py::make_tuple(observations, infos);
+}
+
+py::tuple PyEnv::StepAgents(const DoubleArray& actions) {
+  const int agents = env_->num_agents();
+  const int dim = env_->action_space().size();
+  if (actions.ndim() != 2 || actions.shape(0) != agents || actions.shape(1) != dim) {
+    throw std::invalid_argument("actions: expected shape (" + std::to_string(agents) + ", " +
+                                std::to_string(dim) + "), got " + ShapeString(actions));
+  }
+  // A C-contiguous (agents x dim) array is the column-major (dim x agents) matrix the env takes.
+  StepInto(Eigen::Map<const Eigen::MatrixXd>(actions.data(), dim, agents));
+  py::list observations, rewards, terminated, truncated, infos;
+  for (const StepResult& s : steps_) {
+    observations.append(CopyVector(s.observation));
+    rewards.append(py::float_(s.reward));
+    terminated.append(py::bool_(s.terminated));
+    truncated.append(py::bool_(s.truncated));
+    infos.append(Keys(s.info).Dict(s.info));
+  }
+  return py::make_tuple(observations, rewards, terminated, truncated, infos);
+}
+
+void PyEnv::SetNextStart(const std::vector<std::vector<double>>& poses) {
+  std::vector<Pose2> p;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (poses[i].size() != 3) {
+      throw std::invalid_argument("poses[" + std::to_string(i) + "]: expected [x, y, theta], got " +
+                                  std::to_string(poses[i].size()) + " values");
+    }
+    p.push_back({poses[i][0], poses[i][1], poses[i][2]});
+  }
+  env_->SetNextStart(p);
+}
+
+const EpisodeRecord& PyEnv::record() const {
+  if (!recorded_) {
+    throw std::logic_error(
+        "no episode recorded: turn recording on (render_mode='rgb_array' or record=True) and "
+        "reset");
+  }
+  return recorder_.record();
+}
+
+namespace {
+
+/// Gymnasium's vector env over rlnav::VectorEnv: the batch is copied out into fresh arrays.
+class PyVectorEnv {
+ public:
+  PyVectorEnv(const PyEnv& prototype, const VectorEnvConfig& config)
+      : vector_(prototype.single(), config) {}
+
+  int num_envs() const { return vector_.num_envs(); }
+  int num_threads() const { return vector_.num_threads(); }
+
+  py::tuple Reset(const py::object& seed) {
+    if (seed.is_none()) {
+      py::gil_scoped_release release;
+      vector_.Reset();
+    } else if (py::isinstance<py::int_>(seed)) {
+      const auto s = seed.cast<std::uint64_t>();
+      py::gil_scoped_release release;
+      vector_.Reset(s);
+    } else {
+      seeds_ = seed.cast<std::vector<std::optional<std::uint64_t>>>();
+      py::gil_scoped_release release;
+      vector_.Reset(seeds_);
+    }
+    return py::make_tuple(CopyColumnsAsRows(vector_.observations()),
+                          Keys().VectorDict(vector_.infos()));
+  }
+
+  py::tuple Step(const DoubleArray& actions) {
+    const int dim = vector_.single_action_space().size();
+    if (actions.ndim() != 2 || actions.shape(0) != vector_.num_envs() || actions.shape(1) != dim) {
+      throw std::invalid_argument("actions: expected shape (" + std::to_string(num_envs()) + ", " +
+                                  std::to_string(dim) + "), got " + ShapeString(actions));
+    }
+    // A C-contiguous (N x dim) array is the column-major (dim x N) matrix the batch takes.
+    const Eigen::Map<const Eigen::MatrixXd> batch(actions.data(), dim, vector_.num_envs());
+    {
+      py::gil_scoped_release release;
+      vector_.Step(batch);
+    }
+    return py::make_tuple(CopyColumnsAsRows(vector_.observations()), CopyVector(vector_.rewards()),
+                          CopyFlags(vector_.terminated()), CopyFlags(vector_.truncated()),
+                          Keys().VectorDict(vector_.infos()));
+  }
+
+  py::array_t<bool> autoreset() const { return CopyFlags(vector_.autoreset()); }
+
+ private:
+  const InfoKeys& Keys() {
+    const Info& info = vector_.infos()[0];
+    if (!keys_ || !keys_->Matches(info.term_names))
+      keys_ = std::make_unique<InfoKeys>(info.term_names);
+    return *keys_;
+  }
+
+  VectorEnv vector_;
+  std::vector<std::optional<std::uint64_t>> seeds_;
+  std::unique_ptr<InfoKeys> keys_;
+};
+
+py::list RobotsOf(const EnvSpec& spec) {
+  py::list robots;
+  for (const RobotSpec& r : spec.robots) {
+    py::dict d;
+    d["name"] = r.name;
+    d["role"] = std::string(ToString(r.role));
+    d["agent"] = r.agent;
+    robots.append(d);
+  }
+  return robots;
+}
+
+std::vector<std::uint64_t> EvaluationSeeds(const Scenario& s) {
+  std::vector<std::uint64_t> seeds;
+  for (int i = 0; i < s.evaluation.episodes; ++i)
+    seeds.push_back(s.evaluation.SeedOf(i));
+  return seeds;
+}
+
+std::vector<std::vector<double>> EvaluationStarts(const Scenario& s) {
+  std::vector<std::vector<double>> starts;
+  for (const Pose2& p : s.evaluation.starts)
+    starts.push_back({p.x, p.y, p.theta});
+  return starts;
+}
+
+}  // namespace
+
+void BindEnvs(py::module_& m) {
+  py::class_<PyEnv>(m, "Env", "A scenario's env, single- or multi-agent (rlnav::EnvBase).")
+      .def(py::init([](const std::string& scenario) {
+             return std::make_unique<PyEnv>(LoadScenarioByName(scenario));
+           }),
+           py::arg("scenario"),
+           "The env of a scenario: a built-in name (rlnav.scenario_names()) or a YAML file.")
+      .def_static(
+          "from_yaml",
+          [](const std::string& text, const std::string& file) {
+            return std::make_unique<PyEnv>(ParseScenario(text, file));
+          },
+          py::arg("text"), py::arg("file") = "<string>", "The env of a scenario given as text.")
+      .def_property_readonly("name", [](const PyEnv& e) { return e.spec().name; })
+      .def_property_readonly("scenario_name", [](const PyEnv& e) { return e.scenario().name; })
+      .def_property_readonly("scenario_yaml",
+                             [](const PyEnv& e) { return EmitScenario(e.scenario()); })
+      .def_property_readonly("num_agents", [](const PyEnv& e) { return e.spec().num_agents(); })
+      .def_property_readonly(
+          "robots", [](const PyEnv& e) { return RobotsOf(e.spec()); },
+          "Every world robot: {'name', 'role', 'agent'} (agent -1: driven by "
+          "the env).")
+      .def_property_readonly("reward_terms", [](const PyEnv& e) { return e.spec().reward_terms; })
+      .def_property_readonly(
+          "observation_low",
+          [](const PyEnv& e) { return CopyVector(e.spec().observation_space.low); })
+      .def_property_readonly(
+          "observation_high",
+          [](const PyEnv& e) { return CopyVector(e.spec().observation_space.high); })
+      .def_property_readonly("action_low",
+                             [](const PyEnv& e) { return CopyVector(e.spec().action_space.low); })
+      .def_property_readonly("action_high",
+                             [](const PyEnv& e) { return CopyVector(e.spec().action_space.high); })
+      .def_property_readonly("max_steps", [](const PyEnv& e) { return e.spec().max_steps; })
+      .def_property_readonly("control_period",
+                             [](const PyEnv& e) { return e.spec().control_period; })
+      .def_property_readonly("evaluation_seeds",
+                             [](const PyEnv& e) { return EvaluationSeeds(e.scenario()); })
+      .def_property_readonly("evaluation_starts",
+                             [](const PyEnv& e) { return EvaluationStarts(e.scenario()); })
+      .def("reset", &PyEnv::Reset, py::arg("seed") = py::none())
+      .def("step", &PyEnv::Step, py::arg("action"))
+      .def("reset_agents", &PyEnv::ResetAgents, py::arg("seed") = py::none())
+      .def("step_agents", &PyEnv::StepAgents, py::arg("actions"))
+      .def("set_next_start", &PyEnv::SetNextStart, py::arg("poses"),
+           "The next reset starts the robots at `poses`, one [x, y, theta] per world robot.")
+      .def_property("recording", &PyEnv::recording, &PyEnv::set_recording)
+      .def("record", &PyEnv::record, py::return_value_policy::copy,
+           "A copy of the episode recorded so far (an EpisodeRecord).");
+
+  py::class_<PyVectorEnv>(m, "VectorEnv", "rlnav::VectorEnv: N copies of an env on C++ threads.")
+      .def(py::init([](const PyEnv& prototype, int num_envs, int num_threads, int spin_rounds) {
+             return std::make_unique<PyVectorEnv>(
+                 prototype,
+                 VectorEnvConfig{
+                     .num_envs = num_envs, .num_threads = num_threads, .spin_rounds = spin_rounds});
+           }),
+           py::arg("prototype"), py::arg("num_envs"), py::arg("num_threads") = 1,
+           py::arg("spin_rounds") = 1000)
+      .def_property_readonly("num_envs", &PyVectorEnv::num_envs)
+      .def_property_readonly("num_threads", &PyVectorEnv::num_threads)
+      .def("reset", &PyVectorEnv::Reset, py::arg("seed") = py::none())
+      .def("step", &PyVectorEnv::Step, py::arg("actions"))
+      .def_property_readonly("autoreset", &PyVectorEnv::autoreset);
+}
+
+}  // namespace rlnav::python
