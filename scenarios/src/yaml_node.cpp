@@ -3,8 +3,11 @@
 #include <charconv>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <utility>
+#include <vector>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "rlnav/io/file_io.h"
@@ -42,6 +45,69 @@ constexpr std::string_view kQuotedTag = "!";
 SourceLocation ToLocation(const std::string& file, const YAML::Mark& mark) {
   if (mark.is_null()) return {file, 0, 0};
   return {file, mark.line + 1, mark.column + 1};
+}
+
+// The start of each document of a YAML stream: the mark of its first token and of its root node
+// (what YAML::Node::Mark() of that document's root is). The events inside a document are
+// ignored; only their marks matter.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  struct Document {
+    YAML::Mark start;
+    YAML::Mark root = YAML::Mark::null_mark();
+  };
+  std::vector<Document> documents;
+
+  void OnDocumentStart(const YAML::Mark& mark) override { documents.push_back({mark}); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& mark) {
+    if (!documents.empty() && documents.back().root.is_null()) documents.back().root = mark;
+  }
+};
+
+// The documents of `text`, each as its start and root marks, read by yaml-cpp's parser one
+// document at a time. yaml-cpp 0.7's own loop (YAML::LoadAll) does not return on a stream in
+// which a token that cannot start a node follows a document (a `,`, `]`, `}` or `?` left at the
+// top level, e.g. a line starting with ", 2, 0]" below a block mapping): the parser then reports
+// an empty document without consuming the token, again and again, with memory growing
+// (fuzz/known/). Here a document that starts where the one before it started is that case, and
+// an InputError at the token.
+std::vector<DocumentMarks::Document> ReadDocumentMarks(std::string_view text,
+                                                       const std::string& file) {
+  std::istringstream stream{std::string(text)};
+  YAML::Parser parser(stream);
+  DocumentMarks marks;
+  while (parser.HandleNextDocument(marks)) {
+    const std::size_t n = marks.documents.size();
+    if (n >= 2 && marks.documents[n - 1].start.pos == marks.documents[n - 2].start.pos) {
+      const YAML::Mark& at = marks.documents[n - 1].start;
+      const std::size_t pos = static_cast<std::size_t>(at.pos);
+      const std::string token =
+          pos < text.size() ? Quote(text.substr(pos, 1)) : std::string("the end of the file");
+      throw InputError(
+          ToLocation(file, at), "",
+          "YAML syntax error: expected a node or the end of the document, got " + token);
+    }
+  }
+  return marks.documents;
 }
 
 std::string JoinKey(const std::string& path, std::string_view key) {
@@ -451,17 +517,18 @@ YamlDocument::YamlDocument(std::shared_ptr<const internal::YamlDocumentData> dat
 YamlDocument YamlDocument::Parse(std::string_view text, std::string file) {
   auto doc = std::make_shared<YamlDocumentData>();
   doc->file = std::move(file);
-  std::vector<YAML::Node> documents;
+  // The stream is checked first (ReadDocumentMarks: yaml-cpp's YAML::LoadAll can loop forever),
+  // then its one document is built by YAML::Load, which reads only the first.
   try {
-    documents = YAML::LoadAll(std::string(text));
+    const std::vector<DocumentMarks::Document> documents = ReadDocumentMarks(text, doc->file);
+    if (documents.size() > 1) {
+      throw InputError(ToLocation(doc->file, documents[1].root), "",
+                       "expected one YAML document, got " + std::to_string(documents.size()));
+    }
+    if (!documents.empty()) doc->root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     throw InputError(ToLocation(doc->file, e.mark), "", "YAML syntax error: " + e.msg);
   }
-  if (documents.size() > 1) {
-    throw InputError(ToLocation(doc->file, documents[1].Mark()), "",
-                     "expected one YAML document, got " + std::to_string(documents.size()));
-  }
-  if (!documents.empty()) doc->root = documents.front();
   SourceLocation root_location = ToLocation(doc->file, doc->root.Mark());
   if (root_location.line == 0) root_location = {doc->file, 1, 1};
   Walk(doc->root, "", root_location, 0, doc.get());

@@ -1,12 +1,21 @@
 #include "rlnav/scenarios/yaml_node.h"
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "rlnav/io/file_io.h"
 
 namespace rlnav {
 namespace {
@@ -24,6 +33,39 @@ std::string ErrorOf(Fn fn) {
     return e.what();
   }
   return "(no error)";
+}
+
+// ErrorOf(Parse(text)) computed in a child process that is given `seconds` to answer: a parse that
+// does not return (yaml-cpp 0.7's YAML::LoadAll on a stray token, fuzz/regressions/) is reported as
+// "(no answer after N s)" and the child killed, instead of hanging the test.
+std::string ParseErrorWithin(const std::string& text, int seconds) {
+  int fds[2];
+  if (::pipe(fds) != 0) return "(pipe failed)";
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(fds[0]);
+    const std::string message = ErrorOf([&] { YamlDocument::Parse(text, "t.yaml"); });
+    const ssize_t written = ::write(fds[1], message.data(), message.size());
+    ::_exit(written == static_cast<ssize_t>(message.size()) ? 0 : 1);
+  }
+  ::close(fds[1]);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  int status = 0;
+  while (::waitpid(child, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(child, SIGKILL);
+      ::waitpid(child, &status, 0);
+      ::close(fds[0]);
+      return "(no answer after " + std::to_string(seconds) + " s)";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::string message;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(fds[0], buffer, sizeof buffer)) > 0;)
+    message.append(buffer, static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  return message;
 }
 
 TEST(YamlNodeTest, NumbersFollowTheYaml12CoreSchema) {
@@ -260,6 +302,28 @@ TEST(YamlNodeTest, DocumentLevelErrors) {
             "/nonexistent/t.yaml: cannot read file: No such file or directory");
   EXPECT_TRUE(YamlDocument::Parse("", "t.yaml").root().IsNull());
   EXPECT_TRUE(YamlDocument::Parse("# only a comment\n", "t.yaml").root().IsNull());
+}
+
+// A token that cannot start a node, left at the top level after a document (a line starting with
+// ',' below an indented mapping), made yaml-cpp 0.7's YAML::LoadAll report empty documents
+// forever without consuming it, its memory growing: world_yaml_fuzz found it. It is a syntax error
+// at the token.
+TEST(YamlNodeTest, AStrayTokenAfterADocumentIsASyntaxErrorNotAHang) {
+  EXPECT_EQ(ParseErrorWithin(",\n", 20),
+            "t.yaml:1:1: YAML syntax error: expected a node or the end of the document, got ','");
+  EXPECT_EQ(ParseErrorWithin("  a: 1\n, 2, 0]\n", 20),
+            "t.yaml:2:1: YAML syntax error: expected a node or the end of the document, got ','");
+  EXPECT_EQ(ParseErrorWithin("a: 1\n---\n,\n", 20),
+            "t.yaml:3:1: YAML syntax error: expected a node or the end of the document, got ','");
+  const std::string found =
+      ReadTextFile(std::filesystem::path(RLNAV_SOURCE_DIR) /
+                   "fuzz/regressions/world_yaml_fuzz/yaml_cpp_loadall_hang.yaml");
+  EXPECT_EQ(ParseErrorWithin(found, 20),
+            "t.yaml:12:1: YAML syntax error: expected a node or the end of the document, got ','");
+  // Documents that are only separated are still counted, and an empty stream is no document.
+  EXPECT_EQ(ParseErrorWithin("a: 1\n---\nb: 2\n---\nc: 3\n", 20),
+            "t.yaml:3:1: expected one YAML document, got 3");
+  EXPECT_EQ(ParseErrorWithin("---\n---\n", 20), "t.yaml:3:1: expected one YAML document, got 2");
 }
 
 TEST(YamlNodeTest, NodesKeepTheirDocumentAlive) {
