@@ -10,14 +10,19 @@
 
 namespace rlnav::tools {
 
-ProgressBar::ProgressBar(std::string what, long total, std::string unit, double line_seconds)
+ProgressBar::ProgressBar(std::string what, long total, std::string unit, double line_seconds,
+                         bool terminal)
     : what_(std::move(what)),
       total_(std::max(total, 1L)),
       unit_(std::move(unit)),
       line_seconds_(line_seconds),
-      tty_(isatty(STDERR_FILENO) != 0),
+      tty_(terminal),
       start_(Clock::now()),
       last_(start_) {}
+
+bool ProgressBar::StderrIsATerminal() {
+  return isatty(STDERR_FILENO) != 0;
+}
 
 std::string ProgressBar::FormatDuration(double seconds) {
   char buffer[48];

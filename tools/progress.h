@@ -10,12 +10,17 @@ namespace rlnav::tools {
 class ProgressBar {
  public:
   /// `what` starts every line ("run follower_deploy"), `total` units of `unit` ("episodes") are
-  /// expected; without a terminal a line is printed at most every `line_seconds` s.
-  ProgressBar(std::string what, long total, std::string unit, double line_seconds = 10.0);
+  /// expected. With `terminal` (by default: stderr is one) the bar is redrawn in place; without,
+  /// a line is printed at most every `line_seconds` s.
+  ProgressBar(std::string what, long total, std::string unit, double line_seconds = 10.0,
+              bool terminal = StderrIsATerminal());
   /// Reports `done` of the total units completed (redraws at most 10 times a second).
   void Update(long done);
   /// Prints the final state (done = total) and ends the line.
   void Finish();
+
+  /// Whether stderr is a terminal (isatty), the default of the constructor's `terminal`.
+  static bool StderrIsATerminal();
 
   /// "3.2 s", "4 min 05 s", "1 h 02 min": a duration for humans.
   static std::string FormatDuration(double seconds);

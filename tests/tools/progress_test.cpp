@@ -1,7 +1,5 @@
 #include "progress.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <string>
 
@@ -16,13 +14,11 @@ TEST(ProgressBar, FormatDurationIsForHumans) {
   EXPECT_EQ(ProgressBar::FormatDuration(3720.0), "1 h 02 min");
 }
 
-// Without a terminal (ctest captures stderr) the bar prints plain lines: the final one with the
-// total.
+// Without a terminal (logs, CI, pipes) the bar prints plain lines: the final one with the total.
 TEST(ProgressBar, WithoutATerminalPrintsPlainLinesEndingInTheTotal) {
-  if (::isatty(2) != 0) GTEST_SKIP() << "stderr is a terminal";
   ::testing::internal::CaptureStderr();
   {
-    ProgressBar bar("run test", 4, "episodes", 1000.0);
+    ProgressBar bar("run test", 4, "episodes", 1000.0, /*terminal=*/false);
     bar.Update(1);
     bar.Update(2);
     bar.Finish();
@@ -35,13 +31,27 @@ TEST(ProgressBar, WithoutATerminalPrintsPlainLinesEndingInTheTotal) {
   EXPECT_EQ(err.find("1/4"), std::string::npos) << err;  // within the line interval: no line
   ::testing::internal::CaptureStderr();
   {
-    ProgressBar bar("every", 2, "steps", 0.0);
+    ProgressBar bar("every", 2, "steps", 0.0, /*terminal=*/false);
     bar.Update(1);
     bar.Finish();
   }
   const std::string every = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(every.rfind("every: 1/2 steps", 0), 0u) << every;
   EXPECT_NE(every.find("\nevery: 2/2 steps"), std::string::npos) << every;
+}
+
+// On a terminal the bar is redrawn in place on one line, which ends with the total.
+TEST(ProgressBar, OnATerminalRedrawsOneLineInPlace) {
+  ::testing::internal::CaptureStderr();
+  {
+    ProgressBar bar("run test", 4, "episodes", 1000.0, /*terminal=*/true);
+    bar.Update(2);
+    bar.Finish();
+  }
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err.rfind("\rrun test [", 0), 0u) << err;
+  EXPECT_NE(err.find("[##############################] 4/4 episodes"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), err.size() - 1) << err;  // one line, ended once, at the end
 }
 
 }  // namespace
