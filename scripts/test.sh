@@ -8,6 +8,11 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 python=$(scripts/python-env.sh)
 jobs=$(nproc)
+# The tests' scratch directories (gtest's TempDir(), /tmp/rlnav_<suite>_<case> by default) go into
+# a directory of this run: two checkouts testing at once on one machine shared them and failed.
+TEST_TMPDIR=$(mktemp -d "${TMPDIR:-/tmp}/rlnav-test.XXXXXX")
+export TEST_TMPDIR
+trap 'rm -rf "$TEST_TMPDIR"' EXIT
 
 echo "== release build and tests (the Python extension is built in the same tree)"
 cmake --preset release -DRLNAV_BUILD_PYTHON=ON -DPython_EXECUTABLE="$python" >/dev/null

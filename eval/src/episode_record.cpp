@@ -93,10 +93,12 @@ void CheckStep(const CsvReader& csv, int c_step, int c_t, long expected, double*
   }
 }
 
-// `robots_bytes`: the size of robots.csv, which holds a row of kRobotColumns.size() fields (at
-// least that many bytes with the commas and the newline) per robot per step; the steps claimed are
-// held to it before anything is allocated for them.
-EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path, std::uintmax_t robots_bytes) {
+// `robots`: the record's robots.csv, which holds a row of kRobotColumns.size() fields (at least
+// that many bytes with the commas and the newline) per robot per step; the steps claimed are held
+// to its size before anything is allocated for them. Its size is read after episode.csv is
+// loaded, so that a missing record names episode.csv.
+EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path,
+                             const std::filesystem::path& robots) {
   CsvReader csv = CsvReader::Load(path);
   csv.CheckColumns(std::span<const std::string_view>(kEpisodeColumns));
   std::array<int, kEpisodeColumns.size()> c{};
@@ -118,6 +120,12 @@ EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path, std::uintmax_t r
   if (!(r.dt > 0.0)) csv.Fail(c[2], "expected > 0, got " + csv.Field(c[2]));
   const long steps = csv.Integer(c[3]);
   if (steps < 1) csv.Fail(c[3], "expected >= 1, got " + csv.Field(c[3]));
+  std::error_code ec;
+  std::uintmax_t robots_bytes = std::filesystem::file_size(robots, ec);
+  if (ec) {
+    CsvReader::Load(robots);  // throws the reader's error for a missing or unreadable file
+    robots_bytes = 0;
+  }
   if (const std::uintmax_t most = robots_bytes / kRobotColumns.size();
       static_cast<std::uintmax_t>(steps) > most) {
     csv.Fail(c[3], "expected at most " + std::to_string(most) + " steps (robots.csv holds " +
@@ -735,10 +743,7 @@ void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path
 }
 
 EpisodeRecord ReadEpisodeRecord(const std::filesystem::path& dir) {
-  std::error_code ec;
-  const std::uintmax_t robots_bytes = std::filesystem::file_size(dir / kRobotsCsv, ec);
-  if (ec) CsvReader::Load(dir / kRobotsCsv);  // throws the reader's error for a missing file
-  EpisodeRecord r = ReadEpisodeCsv(dir / kEpisodeCsv, ec ? 0 : robots_bytes);
+  EpisodeRecord r = ReadEpisodeCsv(dir / kEpisodeCsv, dir / kRobotsCsv);
   ReadRobotsCsv(dir / kRobotsCsv, &r);
   ReadObstaclesCsv(dir / kObstaclesCsv, &r);
   return r;

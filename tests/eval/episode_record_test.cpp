@@ -558,6 +558,33 @@ TEST_F(MalformedRecordTest, GivesFileLineAndColumn) {
               "obstacles.csv:5: obstacle: expected obstacle 1, got 3");
 }
 
+// A record directory without its files names the first one the reader needs: episode.csv, then
+// robots.csv (whose size bounds the steps episode.csv may claim).
+TEST_F(EpisodeRecordTest, AMissingFileIsNamed) {
+  const auto error = [&] {
+    try {
+      ReadEpisodeRecord(dir_);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  fs::remove_all(dir_);
+  EXPECT_EQ(error(),
+            (dir_ / "episode.csv").string() + ": cannot read file: No such file or directory");
+  World world(Formation());
+  std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 1.0),
+                          FollowerInfo(1.0, TerminationReason::kNone, 1.0)};
+  EpisodeRecorder recorder;
+  recorder.Begin(world, FormationBindings(), infos, "formation", 5);
+  world.Step();
+  recorder.Append(world, infos, Eigen::Matrix2d::Zero());
+  WriteEpisodeRecord(recorder.record(), dir_);
+  fs::remove(dir_ / "robots.csv");
+  EXPECT_EQ(error(),
+            (dir_ / "robots.csv").string() + ": cannot read file: No such file or directory");
+}
+
 TEST(RobotRole, NamesRoundTrip) {
   for (RobotRole r : {RobotRole::kRobot, RobotRole::kLeader, RobotRole::kFollower})
     EXPECT_EQ(ParseRobotRole(ToString(r)), r);
