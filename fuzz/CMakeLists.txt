@@ -1,8 +1,9 @@
 # libFuzzer targets, one per input format (fuzz/README.md). Built by the fuzz preset with clang,
 # AddressSanitizer and UndefinedBehaviorSanitizer; every rlnav library is instrumented there
 # (RLNAV_FUZZ in cmake/RlnavOptions.cmake). `cmake --build --preset fuzz` builds them all (target
-# `fuzz`); `ctest --preset fuzz` runs each for RLNAV_FUZZ_SECONDS over its seed corpus.
-set(RLNAV_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz target runs in ctest")
+# `fuzz`); `ctest --preset fuzz` replays each one's seeds and regressions and fuzzes on from them
+# for the rest of RLNAV_FUZZ_SECONDS (scripts/test.sh).
+set(RLNAV_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz target runs in ctest, its replay included")
 add_custom_target(fuzz)
 
 # rlnav_add_fuzzer(NAME LIBS lib... [MAX_LEN bytes]): fuzz/NAME.cpp, seeds in fuzz/corpus/NAME.
@@ -16,16 +17,15 @@ function(rlnav_add_fuzzer name)
   target_compile_definitions(${name} PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzz ${name})
-  # New inputs go to the build tree's corpus; the committed seeds are only read.
-  # Inputs that once failed (fuzz/regressions/NAME) are read too.
-  set(found ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
-  file(MAKE_DIRECTORY ${found})
-  set(dirs ${found} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  # The committed seeds and the inputs that once failed (fuzz/regressions/NAME) are only read; new
+  # inputs go to a temporary directory of the run (ctest_run.sh), so every run replays the same.
+  set(dirs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     list(APPEND dirs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   endif()
   add_test(NAME fuzz_${name}
-           COMMAND ${name} -max_total_time=${RLNAV_FUZZ_SECONDS} -timeout=60 -rss_limit_mb=2048
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ctest_run.sh $<TARGET_FILE:${name}>
+                   -max_total_time=${RLNAV_FUZZ_SECONDS} -timeout=60 -rss_limit_mb=2048
                    -max_len=${ARG_MAX_LEN} -print_final_stats=1 ${dirs})
   set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")

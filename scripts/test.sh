@@ -30,7 +30,7 @@ cmake --preset asan >/dev/null
 cmake --build --preset asan -j "$jobs"
 ctest --preset asan -j "$jobs"
 
-echo "== fuzz targets: each for 10 s over its seeds (clang, libFuzzer, asan + ubsan)"
+echo "== fuzz targets: seeds and regressions replayed, then fuzzed, 5 s each (clang, libFuzzer, asan + ubsan)"
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$jobs"
 ctest --preset fuzz -j "$jobs"
