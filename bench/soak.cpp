@@ -12,6 +12,8 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <cstddef>
+
 #if defined(__SANITIZE_ADDRESS__)
 #define RLNAV_SOAK_ASAN 1
 #elif defined(__has_feature)
@@ -20,7 +22,9 @@
 #endif
 #endif
 #ifdef RLNAV_SOAK_ASAN
-#include <sanitizer/allocator_interface.h>
+// The sanitizer runtime's count of live heap bytes. Declared here: clang ships it in
+// <sanitizer/allocator_interface.h>, gcc 12 has no such header but libasan exports the function.
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
 #endif
 
 #include <algorithm>
