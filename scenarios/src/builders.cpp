@@ -250,6 +250,7 @@ void CheckTraining(const TrainingSpec& t) {
   CheckAtLeast("training.batch_size", c.batch_size, 1);
   CheckAtLeast("training.replay_capacity", static_cast<long>(c.replay_capacity), c.batch_size);
   CheckAtLeast("training.warmup_actions", c.warmup_actions, 0);
+  CheckAtLeast("training.update_after", c.update_after, 0);
   CheckAtLeast("training.update_every", c.update_every, 1);
   CheckAtLeast("training.updates_per_round", c.updates_per_round, 1);
   CheckAtLeast("training.eval_every", c.eval_every, 0);
@@ -270,6 +271,20 @@ void CheckTraining(const TrainingSpec& t) {
     Fail("training.stop_score", "expected a finite value, got " + Number(*t.stop_score));
   }
   if (t.average_window) CheckAtLeast("training.average_window", *t.average_window, 1);
+}
+
+// The nearest-rows encoder's keys against the world's sensor, without building it.
+void CheckEncoder(const Scenario& s) {
+  if (s.kind() == EnvKind::kNavigation || s.encoder.kind != EncoderSpec::Kind::kNearestRows) return;
+  const int input_rows = s.world().sensor.max_rows;
+  if (s.encoder.rows < 1 || s.encoder.rows > input_rows) {
+    Fail("encoder.rows",
+         "expected 1 <= rows <= input_rows (world.sensor.max_rows = " + std::to_string(input_rows) +
+             "), got " + std::to_string(s.encoder.rows));
+  }
+  if (!(s.encoder.scale > 0.0) || !std::isfinite(s.encoder.scale)) {
+    Fail("encoder.scale", "expected a finite value > 0, got " + Number(s.encoder.scale));
+  }
 }
 
 void CheckEvaluation(const Scenario& s) {
@@ -332,6 +347,7 @@ void CheckStartPose(const WorldConfig& world, double robot_radius, const Pose2& 
 void Validate(const Scenario& s) {
   if (s.name.empty()) Fail("name", "expected a non-empty name");
   CheckEvaluation(s);
+  CheckEncoder(s);
   CheckAgent(s.agent);
   CheckTraining(s.training);
   CheckLeaderPolicy(s.leader_policy);
