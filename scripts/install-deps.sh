@@ -8,7 +8,10 @@ packages=(
   libbullet-dev libfcl-dev libeigen3-dev libyaml-cpp-dev libcli11-dev
   libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # python3: the Python package and the fault-injection test (tests/tools/fault_injection.py)
   python3 python3-dev python3-venv
+  # the fuzz preset: libFuzzer comes with clang's runtime libraries (Debian 12: clang 14)
+  clang libclang-rt-14-dev
 )
 
 missing=()

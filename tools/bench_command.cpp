@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "progress.h"
 #include "rlnav/scenarios/scenario.h"
 
 namespace rlnav::tools {
@@ -20,9 +21,13 @@ struct BenchOptions {
   std::uint64_t seed = 1;
 };
 
+// Progress is reported every this many steps (a clock read per step would be timed too).
+constexpr long kProgressEvery = 1024;
+
 // Steps `env` `steps` times with uniform random actions in [-1, 1] for every agent, resetting
-// when the episode ends (every agent done); returns the episodes started.
-long RunEpisodes(EnvBase& env, long steps, std::mt19937_64& rng) {
+// when the episode ends (every agent done); returns the episodes started. Reports to `progress`
+// if it is given.
+long RunEpisodes(EnvBase& env, long steps, std::mt19937_64& rng, ProgressBar* progress = nullptr) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   std::vector<ResetResult> reset;
   std::vector<StepResult> step;
@@ -40,6 +45,7 @@ long RunEpisodes(EnvBase& env, long steps, std::mt19937_64& rng) {
       env.ResetAgentsInto(std::nullopt, &reset);
       ++episodes;
     }
+    if (progress != nullptr && (i + 1) % kProgressEvery == 0) progress->Update(i + 1);
   }
   return episodes;
 }
@@ -55,10 +61,12 @@ void RunBench(const BenchOptions& o) {
   std::mt19937_64 rng(o.seed);
   std::unique_ptr<EnvBase> env = Build(s).TakeEnv();
   RunEpisodes(*env, 100, rng);  // a short warm-up so that first-episode allocations are not timed
+  ProgressBar progress("bench " + s.name, o.steps, "steps");
   const auto start = std::chrono::steady_clock::now();
-  const long episodes = RunEpisodes(*env, o.steps, rng);
+  const long episodes = RunEpisodes(*env, o.steps, rng, &progress);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.Finish();
   std::cout << "scenario: " << s.name << " (" << ToString(s.kind()) << ", "
             << s.world().obstacles.size() << " obstacles)\n";
   std::cout << "steps: " << o.steps << " in " << episodes << " episodes, " << seconds << " s\n";

@@ -1,10 +1,13 @@
 #include "rlnav/agents/agent.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -12,6 +15,7 @@
 #include "error_of.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/io/archive.h"
+#include "rlnav/nn/serialization.h"
 #include "scratch_dir.h"
 
 namespace rlnav::agents {
@@ -100,6 +104,50 @@ TEST_F(AgentTest, LoadPolicyRejectsOtherFilesNamingThem) {
             }).find("unknown algorithm 'ppo'"),
             std::string::npos);
   EXPECT_THROW(LoadPolicy(dir_ / "missing.policy"), CheckpointError);
+}
+
+// A policy whose sizes were corrupted behind a valid checksum (what fuzz/policy_fuzz found: a
+// layer's own std::invalid_argument escaped LoadPolicy) is a CheckpointError naming the file and
+// the key, before anything is allocated.
+TEST_F(AgentTest, APolicyWithCorruptedSizesIsACheckpointErrorNamingTheKey) {
+  AgentConfigs configs;
+  configs.td3.hidden = {8};
+  std::mt19937_64 rng(1);
+  const auto agent = MakeAgent("td3", 6, 2, configs, rng);
+  const fs::path path = dir_ / "sizes.policy";
+  const auto write = [&](std::int64_t observation_dim, const std::vector<double>& hidden) {
+    ArchiveWriter out;
+    out.PutString("kind", "rlnav-policy");
+    out.PutString("algorithm", "td3");
+    out.PutInt("observation_dim", observation_dim);
+    out.PutInt("action_dim", 2);
+    out.PutDoubles("hidden", hidden);
+    nn::PutParameters(out, "actor", std::as_const(*agent).actor().parameters());
+    out.Save(path);
+  };
+  const auto message = [&] { return test::ErrorOf<CheckpointError>([&] { LoadPolicy(path); }); };
+  write(6, {8});
+  EXPECT_EQ(LoadPolicy(path)->network().input_size(), 6);  // the file as SavePolicy writes it
+  write(6, {1e300});
+  EXPECT_EQ(message(),
+            path.string() + ": hidden[0]: expected an integer from 1 to 1048576, got 1e+300");
+  write(6, {std::numeric_limits<double>::quiet_NaN()});
+  EXPECT_EQ(message(),
+            path.string() + ": hidden[0]: expected an integer from 1 to 1048576, got nan");
+  write(6, {8.5});
+  EXPECT_EQ(message(),
+            path.string() + ": hidden[0]: expected an integer from 1 to 1048576, got 8.5");
+  write(-3, {8});
+  EXPECT_EQ(message(),
+            path.string() + ": observation_dim: expected an integer from 1 to 1048576, got -3");
+  // Within the bounds but more parameters than the file holds: refused before allocating.
+  write(1000000, {1000000});
+  EXPECT_NE(message().find(": observation_dim, hidden, action_dim: expected sizes whose "),
+            std::string::npos)
+      << message();
+  // Sizes that fit the file but not the stored parameters: the archive's shape check.
+  write(7, {8});
+  EXPECT_NE(message().find(path.string()), std::string::npos) << message();
 }
 
 }  // namespace

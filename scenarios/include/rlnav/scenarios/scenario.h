@@ -109,6 +109,9 @@ struct TrainingSpec {
 
 /// The most episodes `evaluation.episodes` (and `rlnav run|eval --episodes`) may ask for.
 inline constexpr int kMaxEvaluationEpisodes = 10000;
+/// The most episodes `training.max_episodes` (and `rlnav train --max-episodes`) may ask for: a
+/// hundred times the thesis's E_max of 10^4 (the log keeps a row per episode in memory).
+inline constexpr int kMaxTrainingEpisodes = 1'000'000;
 /// The largest `training.replay_capacity` (the thesis's is 10^6; the buffer grows to it).
 inline constexpr long kMaxReplayCapacity = 100'000'000;
 /// The widest hidden layer `agent.<algo>.hidden` may ask for (the thesis's is 128 or 256).
