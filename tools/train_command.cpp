@@ -36,6 +36,7 @@ struct TrainOptions {
   bool force = false;
   bool no_replay = false;
   bool quiet = false;
+  bool snapshots = false;
   // Set only when the flag is given: each overrides the scenario's key named in its help.
   std::optional<std::string> out, resume, model, warm_start;
   std::optional<std::uint64_t> seed;
@@ -236,6 +237,7 @@ void RunTrain(const TrainOptions& o) {
   output.checkpoint = out / "checkpoint.rlckpt";
   output.best_policy = out / "best.policy";
   output.progress = !o.quiet;
+  if (o.snapshots) output.snapshot_dir = out;
   agents::Trainer trainer(*env, *agent, config, output);
   if (config.curriculum_episodes > 0) {
     // Start-distance curriculum (a training aid): the trainer's evaluation env, cloned above,
@@ -347,6 +349,9 @@ void RegisterTrain(CLI::App& app) {
   cmd->add_flag("--no-replay-checkpoint", o.no_replay,
                 "leave the replay buffer out of checkpoints (smaller; resume is then inexact)");
   cmd->add_flag("--quiet", o.quiet, "no progress output");
+  cmd->add_flag("--snapshots", o.snapshots,
+                "keep the policy of every checkpoint as OUT/snapshot_ep<N>.policy (to choose one "
+                "afterwards by a larger evaluation)");
   cmd->callback([options] { RunTrain(*options); });
 }
 

@@ -307,6 +307,10 @@ TrainResult Trainer::Run(const std::atomic<bool>* stop) {
       session_start_ = Now();
       SaveCheckpoint(output_.checkpoint);
     }
+    if (checkpoint_due && !output_.snapshot_dir.empty()) {
+      agent_.SavePolicy(output_.snapshot_dir /
+                        ("snapshot_ep" + std::to_string(row.episode) + ".policy"));
+    }
     if (checkpoint_due || row.episode % 10 == 0) WriteLog();
     Progress(finished);
   }

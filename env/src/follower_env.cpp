@@ -116,6 +116,7 @@ std::optional<Pose2> DrawFollowerStart(const FollowerPart& c, const Eigen::Vecto
 
 struct FollowerEnv::Impl : internal::EnvCore {
   FollowerConfig config;
+  Eigen::Vector2d slot;  // this episode's: config.slot or a draw from config.slot_choices
   std::shared_ptr<const ObservationEncoder> encoder;
   PolicyFactory factory;
   std::unique_ptr<Policy> leader_policy;
@@ -143,6 +144,7 @@ struct FollowerEnv::Impl : internal::EnvCore {
 
   Impl(const FollowerConfig& c, std::shared_ptr<const ObservationEncoder> e, PolicyFactory p)
       : config(c),
+        slot(c.slot),
         encoder(std::move(e)),
         factory(std::move(p)),
         episode_world(TwoRobots(c)),
@@ -172,7 +174,7 @@ struct FollowerEnv::Impl : internal::EnvCore {
     s.follower = world.robot_state(1);
     world.Sense(0, &leader_edges);
     world.Sense(1, &follower_edges);
-    s.error = ComputeSlotError(s.leader, s.follower, config.slot);
+    s.error = ComputeSlotError(s.leader, s.follower, slot);
     s.leader_d_goal = std::hypot(s.leader.x, s.leader.y);
     s.d_min = follower_edges.d_min;
     s.robot_contact = world.NearestRobotDistance(1) <=
@@ -211,6 +213,9 @@ const FollowerConfig& FollowerEnv::config() const {
 SlotError FollowerEnv::slot_error() const {
   return impl_->error;
 }
+const Eigen::Vector2d& FollowerEnv::episode_slot() const {
+  return impl_->slot;
+}
 
 std::unique_ptr<Env> FollowerEnv::Clone() const {
   return std::make_unique<FollowerEnv>(impl_->config, impl_->encoder, impl_->factory);
@@ -224,6 +229,11 @@ void FollowerEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out)
                             &m.episode_world.obstacles);
   internal::PlaceObstacles(m.episode_world.obstacles, &m.leader_sensor);
   internal::PlaceObstacles(m.episode_world.obstacles, &m.follower_sensor);
+  m.slot = m.config.slot;
+  if (!m.config.slot_choices.empty()) {
+    std::uniform_int_distribution<std::size_t> pick(0, m.config.slot_choices.size() - 1);
+    m.slot = m.config.slot_choices[pick(m.rng)];
+  }
   Pose2 leader, follower;
   if (m.next_start) {
     leader = (*m.next_start)[0];
@@ -240,7 +250,7 @@ void FollowerEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out)
       ls.y = leader.y;
       ls.theta = leader.theta;
       const Eigen::Vector3d others[] = {{leader.x, leader.y, lc.world.robots[0].radius}};
-      const auto f = internal::DrawFollowerStart(m.config, internal::SlotInWorld(ls, m.config.slot),
+      const auto f = internal::DrawFollowerStart(m.config, internal::SlotInWorld(ls, m.slot),
                                                  leader.theta, m.config.follower.radius,
                                                  m.follower_sensor, others, 100, m.rng);
       if (f) {

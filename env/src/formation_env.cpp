@@ -38,6 +38,7 @@ struct FormationEnv::Impl : internal::EnvCore {
   EdgeReading leader_edges;
   Eigen::VectorXd leader_obs;
   Eigen::VectorXd leader_action = Eigen::VectorXd::Zero(2);
+  bool leader_waiting = false;  // the start schedule (leader_wait_max_steps) holds the leader
   std::vector<Follower> followers;
   std::vector<int> thesis_order;        // followers by their slot's lateral offset
   std::vector<Eigen::Vector3d> placed;  // spawn scratch: (x, y, radius) of robots placed so far
@@ -92,6 +93,16 @@ struct FormationEnv::Impl : internal::EnvCore {
     std::stable_sort(thesis_order.begin(), thesis_order.end(), [&c](int a, int b) {
       return c.slots[static_cast<std::size_t>(a)].y() < c.slots[static_cast<std::size_t>(b)].y();
     });
+  }
+
+  // The start schedule lets the leader go once it has waited leader_wait_max_steps steps or
+  // every follower still acting is within leader_wait_slot_error of its slot (as last sensed).
+  bool ReleasesLeader() const {
+    if (world.steps() >= config.leader_wait_max_steps) return true;
+    for (const Follower& f : followers) {
+      if (!f.done && f.error.distance() > config.leader_wait_slot_error) return false;
+    }
+    return true;
   }
 
   double contact_distance() const {
@@ -214,6 +225,10 @@ SlotError FormationEnv::slot_error(int agent) const {
   return impl_->followers[static_cast<std::size_t>(agent)].error;
 }
 
+bool FormationEnv::leader_waiting() const {
+  return impl_->leader_waiting;
+}
+
 void FormationEnv::ResetAgentsInto(std::optional<std::uint64_t> seed,
                                    std::vector<ResetResult>* out) {
   Impl& m = *impl_;
@@ -240,6 +255,7 @@ void FormationEnv::ResetAgentsInto(std::optional<std::uint64_t> seed,
   }
   m.world.Reset(m.episode_world);
   m.leader_policy->Reset();
+  m.leader_waiting = m.config.leader_wait_max_steps > 0;
   for (Impl::Follower& f : m.followers)
     f.d_prev = 0.0;
   m.Sense();
@@ -283,7 +299,12 @@ void FormationEnv::StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actio
                                   : internal::CheckedAction(actions.col(i), "formation");
     m.world.SetAction(1 + i, a[0], a[1]);  // agents that are done stop acting
   }
-  m.leader_policy->Act(PolicyInput{m.leader_obs, &m.leader_edges}, m.leader_action);
+  if (m.leader_waiting) m.leader_waiting = !m.ReleasesLeader();
+  if (m.leader_waiting) {
+    m.leader_action.setZero();
+  } else {
+    m.leader_policy->Act(PolicyInput{m.leader_obs, &m.leader_edges}, m.leader_action);
+  }
   const bool leader_finite = m.leader_action.allFinite();
   if (leader_finite) {
     m.world.SetAction(0, m.leader_action[0], m.leader_action[1]);

@@ -424,6 +424,33 @@ TEST_F(TrainerTest, WritesTheTrainingLogWithTheDocumentedColumns) {
   EXPECT_LE(std::abs(action[0]), 1.0);
 }
 
+TEST_F(TrainerTest, SnapshotsKeepThePolicyOfEveryCheckpoint) {
+  const AgentConfigs configs = TinyConfigs();
+  PointEnv env;
+  std::mt19937_64 init(1);
+  auto agent = MakeAgent("sac", 1, 1, configs, init);
+  TrainerOutput output;
+  output.checkpoint = dir_ / "checkpoint.rlckpt";
+  output.snapshot_dir = dir_;
+  TrainerConfig tc = TinyTrainer();
+  tc.max_episodes = 9;
+  tc.checkpoint_every = 4;
+  Trainer trainer(env, *agent, tc, output);
+  trainer.Run();
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "snapshot_ep4.policy"));
+  ASSERT_TRUE(std::filesystem::exists(dir_ / "snapshot_ep8.policy"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "snapshot_ep9.policy"));  // the end is no period
+  // Episode 8's snapshot is the policy of that time: it acts as the final agent does only if
+  // nothing was learned in episode 9, which updated it; episode 4's differs from episode 8's.
+  Eigen::VectorXd obs = Eigen::VectorXd::Constant(1, 0.5), a4(1), a8(1), now(1);
+  LoadPolicy(dir_ / "snapshot_ep4.policy")->Act(PolicyInput{obs, nullptr}, a4);
+  LoadPolicy(dir_ / "snapshot_ep8.policy")->Act(PolicyInput{obs, nullptr}, a8);
+  agent->SavePolicy(dir_ / "final.policy");
+  LoadPolicy(dir_ / "final.policy")->Act(PolicyInput{obs, nullptr}, now);
+  EXPECT_NE(a4[0], a8[0]);
+  EXPECT_NE(a8[0], now[0]);
+}
+
 // Seconds-long learning check: SAC on the 1-D point must beat a random policy by far.
 TEST_F(TrainerTest, SacLearnsThePointTaskBetterThanRandom) {
   AgentConfigs configs = TinyConfigs();

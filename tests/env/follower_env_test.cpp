@@ -263,5 +263,34 @@ TEST(FollowerEnv, SpawnsNearTheSlotClearOfObstaclesAndReproducesBySeed) {
   EXPECT_NE(rollout(5), rollout(6));
 }
 
+TEST(FollowerEnv, SlotChoicesDrawEachEpisodesSlotAndItsErrorIsToThatSlot) {
+  FollowerConfig c = Open();
+  c.slot_choices = {{-1.0, 0.75}, {-1.0, -0.75}};
+  FollowerEnv env(c, Encoder(), Constant(0.0, 0.0));
+  int left = 0;
+  for (int i = 0; i < 200; ++i) {
+    env.Reset(static_cast<std::uint64_t>(i));
+    const Eigen::Vector2d slot = env.episode_slot();
+    ASSERT_TRUE(slot == c.slot_choices[0] || slot == c.slot_choices[1]) << slot.transpose();
+    left += slot.y() > 0.0;
+    // The observed error is to the drawn slot (Eq. 3.16), not to `slot`.
+    const SlotError e =
+        ComputeSlotError(env.world()->robot_state(0), env.world()->robot_state(1), slot);
+    EXPECT_EQ(env.slot_error().x_rel, e.x_rel);
+    EXPECT_EQ(env.slot_error().y_rel, e.y_rel);
+    EXPECT_LE(e.distance(), c.spawn_radius + 1e-12);  // spawned near the drawn slot
+  }
+  EXPECT_GT(left, 70);  // both drawn, about half each (binomial 200, 0.5: 70..130 is > 4 sigma)
+  EXPECT_LT(left, 130);
+  // Same seed, same slot; without choices the slot is always `slot`.
+  env.Reset(11);
+  const Eigen::Vector2d first = env.episode_slot();
+  env.Reset(11);
+  EXPECT_EQ(env.episode_slot(), first);
+  FollowerEnv fixed(Open(), Encoder(), Constant(0.0, 0.0));
+  fixed.Reset(11);
+  EXPECT_EQ(fixed.episode_slot(), Eigen::Vector2d(-1.0, 0.0));
+}
+
 }  // namespace
 }  // namespace rlnav

@@ -20,6 +20,23 @@ PolicyFactory Zero() {
   return [] { return std::make_unique<ZeroPolicy>(); };
 }
 
+// Full thrust ahead, counting the steps it is asked to act on.
+class CountingForwardPolicy final : public Policy {
+ public:
+  explicit CountingForwardPolicy(std::shared_ptr<int> calls) : calls_(std::move(calls)) {}
+  void Act(const PolicyInput&, Eigen::Ref<Eigen::VectorXd> action) override {
+    ++*calls_;
+    action << 1.0, 0.0;
+  }
+
+ private:
+  std::shared_ptr<int> calls_;
+};
+
+PolicyFactory CountingForward(std::shared_ptr<int> calls) {
+  return [calls] { return std::make_unique<CountingForwardPolicy>(calls); };
+}
+
 std::shared_ptr<const ObservationEncoder> Encoder() {
   return std::make_shared<NearestRowsEncoder>(10, 5, 10.0);
 }
@@ -275,6 +292,79 @@ TEST(FormationEnv, AFormationCompletedWithAFailedFollowerIsNoSuccess) {
   EXPECT_EQ(s[1].info.reason, TerminationReason::kSuccess);
   EXPECT_TRUE(s[0].terminated);
   EXPECT_TRUE(s[1].terminated);
+}
+
+// The leader wait schedule (leader_wait_max_steps): at rest and its policy not consulted until
+// every follower is within leader_wait_slot_error of its slot, or for at most the maximum.
+FormationConfig WaitConfig() {
+  FormationConfig c;
+  c.follower.leader.world.obstacles.clear();
+  c.follower.leader.obstacle_jitter = 0.0;
+  c.leader_wait_max_steps = 30;
+  c.leader_wait_slot_error = 0.3;
+  return c;
+}
+
+TEST(FormationEnv, TheWaitingLeaderStaysAtRestUntilTheMaximum) {
+  auto calls = std::make_shared<int>(0);
+  FormationEnv env(WaitConfig(), Encoder(), CountingForward(calls));
+  // Follower 0 in its slot, follower 1 1 m behind its slot: it never closes in (zero actions).
+  env.SetNextStart(Pose2{5.0, 0.0, 0.0}, {Pose2{4.0, 0.75, 0.0}, Pose2{3.0, -0.75, 0.0}});
+  env.ResetAgents(1);
+  EXPECT_TRUE(env.leader_waiting());
+  for (int k = 0; k < 30; ++k) {
+    env.StepAgents(Eigen::MatrixXd::Zero(2, 2));
+    EXPECT_EQ(env.world()->robot_state(0).x, 5.0) << "step " << k;
+    EXPECT_EQ(env.world()->robot_state(0).v, 0.0) << "step " << k;
+  }
+  EXPECT_EQ(*calls, 0);
+  EXPECT_TRUE(env.leader_waiting());
+  env.StepAgents(Eigen::MatrixXd::Zero(2, 2));  // step 31: released by the maximum
+  EXPECT_FALSE(env.leader_waiting());
+  EXPECT_EQ(*calls, 1);
+  EXPECT_GT(env.world()->robot_state(0).v, 0.0);
+  // The next episode waits again.
+  env.SetNextStart(Pose2{5.0, 0.0, 0.0}, {Pose2{4.0, 0.75, 0.0}, Pose2{3.0, -0.75, 0.0}});
+  env.ResetAgents();
+  EXPECT_TRUE(env.leader_waiting());
+  env.StepAgents(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_EQ(env.world()->robot_state(0).v, 0.0);
+  EXPECT_EQ(*calls, 1);
+}
+
+TEST(FormationEnv, TheWaitingLeaderGoesOnceEveryFollowerIsNearItsSlot) {
+  auto calls = std::make_shared<int>(0);
+  FormationEnv env(WaitConfig(), Encoder(), CountingForward(calls));
+  // Follower 1 starts 0.6 m behind its slot and drives towards it; follower 0 sits in its slot.
+  env.SetNextStart(Pose2{5.0, 0.0, 0.0}, {Pose2{4.0, 0.75, 0.0}, Pose2{3.4, -0.75, 0.0}});
+  env.ResetAgents(1);
+  Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(2, 2);
+  actions(0, 1) = 0.3;
+  int near_at = -1;  // the first step after which follower 1 is within 0.3 m
+  int moved_at = -1;
+  for (int k = 0; k < 30 && moved_at < 0; ++k) {
+    const std::vector<StepResult> s = env.StepAgents(actions);
+    if (env.world()->robot_state(0).v > 0.0) moved_at = k;
+    if (near_at < 0 && s[1].info.d_goal <= 0.3) near_at = k;
+  }
+  ASSERT_GE(near_at, 1);             // it took some steps to get there
+  EXPECT_LT(near_at, 29);            // before the maximum would have released the leader
+  EXPECT_EQ(moved_at, near_at + 1);  // released at the next step, on the sensed error
+  EXPECT_EQ(*calls, 1);
+  EXPECT_FALSE(env.leader_waiting());
+}
+
+TEST(FormationEnv, WithoutTheScheduleTheLeaderActsFromTheFirstStep) {
+  FormationConfig c = WaitConfig();
+  c.leader_wait_max_steps = 0;
+  auto calls = std::make_shared<int>(0);
+  FormationEnv env(c, Encoder(), CountingForward(calls));
+  env.SetNextStart(Pose2{5.0, 0.0, 0.0}, {Pose2{4.0, 0.75, 0.0}, Pose2{3.0, -0.75, 0.0}});
+  env.ResetAgents(1);
+  EXPECT_FALSE(env.leader_waiting());
+  env.StepAgents(Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_EQ(*calls, 1);
+  EXPECT_GT(env.world()->robot_state(0).v, 0.0);
 }
 
 }  // namespace

@@ -928,6 +928,9 @@ std::vector<Perturbation> Perturbations() {
        fol([](FollowerConfig& c) { c.leader.start_min_clearance = 0.25; })},
       {"follower.leader.reward", K::kFollower,
        fol([](FollowerConfig& c) { c.leader.reward.collision_distance = 0.2; })},
+      {"follower.slot_choices", K::kFollower, fol([](FollowerConfig& c) {
+         c.slot_choices = {{-1.0, 0.75}, {-1.0, -0.75}};
+       })},
       {"follower.follower_name", K::kFollower,
        fol([](FollowerConfig& c) { c.follower_name = "tracker"; })},
       {"formation.slots", K::kFormation, form([](FormationConfig& c) {
@@ -944,6 +947,10 @@ std::vector<Perturbation> Perturbations() {
       {"formation.thesis_spawn_spacing", K::kFormation,
        form([](FormationConfig& c) { c.thesis_spawn_spacing = 0.8; })},
       {"formation.max_steps", K::kFormation, form([](FormationConfig& c) { c.max_steps = 500; })},
+      {"formation.leader_wait_max_steps", K::kFormation,
+       form([](FormationConfig& c) { c.leader_wait_max_steps = 150; })},
+      {"formation.leader_wait_slot_error", K::kFormation,
+       form([](FormationConfig& c) { c.leader_wait_slot_error = 0.3; })},
       {"formation.follower", K::kFormation,
        form([](FormationConfig& c) { c.follower.spawn_radius = 1.0; })},
       {"encoder.rows", K::kLeader, [](Scenario& s) { s.encoder.rows = 2; }},
@@ -1114,9 +1121,9 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  // 35 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
+  // 38 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
   // keys by hand and 27 through pointers, 21 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
+  EXPECT_EQ(index, 38 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

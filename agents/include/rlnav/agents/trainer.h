@@ -117,7 +117,11 @@ struct TrainerOutput {
   std::filesystem::path log_csv;      ///< train_log.csv, rewritten atomically after each episode
   std::filesystem::path checkpoint;   ///< checkpoint file (every checkpoint_every and at the end)
   std::filesystem::path best_policy;  ///< policy file of the best evaluation so far
-  bool progress = false;              ///< progress bar (TTY) or periodic lines on stderr
+  /// When set, every periodic checkpoint (checkpoint_every) also keeps the agent's policy as
+  /// snapshot_ep<N>.policy in this directory, so that a policy can be chosen afterwards by an
+  /// evaluation larger than the in-training one.
+  std::filesystem::path snapshot_dir;
+  bool progress = false;  ///< progress bar (TTY) or periodic lines on stderr
 };
 
 /// Trains `agent` on `env`. The env is reset with seed SplitMix64(seed + episode) per episode,

@@ -148,12 +148,18 @@ struct FollowerConfig : FollowerPart {
   std::string follower_name = "follower";  ///< the follower robot's name (`follower.name`)
   Eigen::Vector2d slot{-1.0, 0.0};         ///< m, goal in the leader frame (Eq. 3.13: d_ref)
   int max_steps = 600;                     ///< Table 4.8
+  /// m, a training aid: when not empty, every episode's slot is drawn uniformly from these (one
+  /// draw of the env's RNG at reset) instead of being `slot`, e.g. the triangle's two slots for a
+  /// follower that will hold either. The spec's RobotSpec keeps `slot`; episode_slot() is this
+  /// episode's.
+  std::vector<Eigen::Vector2d> slot_choices;
 
   template <class Archive>
   void Serialize(Archive* a) {
     SerializeRobots(a, &follower_name);
     a->Visit("slot", &slot, Range::Finite());
     a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));
+    a->Visit("slot_choices", &slot_choices, Range::Finite());
     SerializeSpawn(a);
   }
 };
@@ -197,6 +203,8 @@ class FollowerEnv final : public Env {
   void SetNextStart(const Pose2& leader, const Pose2& follower);
   const FollowerConfig& config() const;
   SlotError slot_error() const;
+  /// This episode's slot: `slot`, or the one drawn from slot_choices at reset.
+  const Eigen::Vector2d& episode_slot() const;
 
  private:
   struct Impl;

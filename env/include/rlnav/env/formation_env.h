@@ -46,6 +46,14 @@ struct FormationConfig {
   /// deployment, where both followers go on tracking after a collision). Paid once either way.
   bool stop_on_failure = false;
   int max_steps = 600;  ///< truncation of every follower's episode
+  /// A spawn-aware start schedule: the leader waits at rest (zero action; its policy is neither
+  /// consulted nor stepped) until every acting follower is within leader_wait_slot_error of its
+  /// slot, for at most leader_wait_max_steps control steps; from the first step that releases it,
+  /// its policy drives it for the rest of the episode. leader_wait_max_steps 0 (the default)
+  /// turns it off. The followers' rewards and rules are unchanged; the waiting steps count
+  /// towards max_steps.
+  int leader_wait_max_steps = 0;
+  double leader_wait_slot_error = 0.5;  ///< m, see leader_wait_max_steps
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -59,6 +67,9 @@ struct FormationConfig {
              Range::Closed(0.0, std::numbers::pi, "pi", "π"));
     a->Visit("stop_on_failure", &stop_on_failure);
     a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));
+    a->Visit("leader_wait_max_steps", &leader_wait_max_steps,
+             IntRange::Between(0, kMaxEpisodeSteps));
+    a->Visit("leader_wait_slot_error", &leader_wait_slot_error, Range::Positive());
   }
 };
 
@@ -97,6 +108,9 @@ class FormationEnv final : public EnvBase {
   bool done(int agent) const;
   const FormationConfig& config() const;
   SlotError slot_error(int agent) const;
+  /// Whether the leader is still waiting (leader_wait_max_steps): true after a reset with the
+  /// schedule on, false from the step that released it.
+  bool leader_waiting() const;
 
  private:
   struct Impl;
