@@ -1,0 +1,5 @@
+# triangle_thesis with the leader held still for its first 30 control steps (leader_policy.hold_steps).
+base: ../../../scenarios/triangle_thesis.yaml
+name: triangle_thesis_hold30
+description: triangle_thesis, leader held for 30 steps
+leader_policy: {kind: model, model: leader_sac.policy, hold_steps: 30}
