@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <Eigen/Core>
 
 #include "rlnav/render/image.h"
@@ -35,9 +36,9 @@ inline int CountNearAround(const Image& img, Color c, const Eigen::Vector2d& p, 
   return CountNear(img, c, x - r, y - r, x + r + 1, y + r + 1, tol);
 }
 
-/// A fresh empty directory under the system temp dir for one test.
+/// A fresh empty directory under gtest's TempDir() (TEST_TMPDIR in scripts/test.sh) for one test.
 inline std::filesystem::path FreshDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("rlnav_render_" + name);
+  const auto dir = std::filesystem::path(::testing::TempDir()) / ("rlnav_render_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -29,7 +29,7 @@ const std::filesystem::path kScenarios = std::filesystem::path(RLNAV_SOURCE_DIR)
 
 std::filesystem::path TempDir(const std::string& name) {
   const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("rlnav_scenario_test_" + name);
+      std::filesystem::path(::testing::TempDir()) / ("rlnav_scenario_test_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
