@@ -7,7 +7,7 @@ R=${1:-build/release/tools/rlnav}
 I=docs/images
 L=experiments/table_5_2/eval/leader_sac/records
 F=experiments/table_5_3/eval/follower_sac/records
-T=experiments/table_5_5/eval/follower_sac_triangle_near_slots/episodes
+T=experiments/table_5_5/eval/formation_sac_triangle_near_slots/episodes
 five() { echo "$1/ep000 $1/ep001 $1/ep002 $1/ep003 $1/ep004"; }
 lab="trial-1,trial-2,trial-3,trial-4,trial-5"
 

@@ -233,9 +233,10 @@ TEST_F(RunCommandTest, FormationRunsEveryFollowerAndWritesOneMetricsFilePerFollo
     EXPECT_NEAR(m.reward_mean, reward, 1e-9 * (1.0 + std::abs(reward))) << name;
   }
   const std::string table = ReadTextFile(out / "metrics.md");
-  // Each follower runs its own instance of the shipped follower (no formation model shipped).
-  EXPECT_NE(table.find("| follower_sac.policy (follower_1) | 2 |"), std::string::npos) << table;
-  EXPECT_NE(table.find("| follower_sac.policy (follower_2) | 2 |"), std::string::npos) << table;
+  // Each follower runs its own instance of the shipped formation follower
+  // (models/formation_sac.policy, taken before the follower's follower_sac.policy).
+  EXPECT_NE(table.find("| formation_sac.policy (follower_1) | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| formation_sac.policy (follower_2) | 2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("(leader, env-driven) | 2 |"), std::string::npos) << table;
   EXPECT_EQ(render::ReadImage(out / "trajectory.png").width, 1200);
 
