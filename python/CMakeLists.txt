@@ -19,6 +19,7 @@ pybind11_add_module(rlnav_python MODULE NO_EXTRAS
   src/module.cpp
   src/convert.cpp
   src/envs.cpp
+  src/learn.cpp
   src/tools.cpp)
 set_target_properties(rlnav_python PROPERTIES OUTPUT_NAME _rlnav
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rlnav)

@@ -7,9 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "internal.h"
+#include "rlnav/io/file_io.h"
+#include "rlnav/io/input_error.h"
 
 namespace rlnav::agents {
 namespace internal {
@@ -87,7 +90,7 @@ void Agent::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
   ActorForward(actor_, act_workspace_, act_input_, kind_, action_dim_, input.observation, action);
 }
 
-void Agent::SavePolicy(const std::filesystem::path& path) const {
+std::string Agent::PolicyBytes() const {
   ArchiveWriter out;
   out.PutString("kind", kPolicyKind);
   out.PutString("algorithm", algorithm());
@@ -103,25 +106,39 @@ void Agent::SavePolicy(const std::filesystem::path& path) const {
   hidden.pop_back();
   out.PutDoubles("hidden", hidden);
   nn::PutParameters(out, "actor", actor_.parameters());
-  out.Save(path);
+  return out.Bytes();
+}
+
+void Agent::SavePolicy(const std::filesystem::path& path) const {
+  WriteFileAtomically(path, PolicyBytes());
 }
 
 std::unique_ptr<ActorPolicy> LoadPolicy(const std::filesystem::path& path) {
-  const ArchiveReader in = ArchiveReader::Load(path);
+  std::string bytes;
+  try {
+    bytes = ReadTextFile(path);
+  } catch (const InputError& e) {
+    throw CheckpointError(e.what());
+  }
+  return ParsePolicy(bytes, path.string());
+}
+
+std::unique_ptr<ActorPolicy> ParsePolicy(std::string_view bytes, const std::string& name) {
+  const ArchiveReader in = ArchiveReader::Parse(bytes, name);
   if (!in.Has("kind") || in.GetString("kind") != kPolicyKind) {
-    throw CheckpointError(path.string() + ": not an rlnav policy file (kind is not " +
+    throw CheckpointError(name + ": not an rlnav policy file (kind is not " +
                           std::string(kPolicyKind) + ")");
   }
   const std::string& algorithm = in.GetString("algorithm");
   const ActorKind kind = algorithm == "sac" ? ActorKind::kTanhGaussian : ActorKind::kDeterministic;
   if (algorithm != "sac" && algorithm != "td3" && algorithm != "ddpg") {
-    throw CheckpointError(path.string() + ": unknown algorithm '" + algorithm + "'");
+    throw CheckpointError(name + ": unknown algorithm '" + algorithm + "'");
   }
   // The sizes are checked before the network is allocated: each within bounds, and together
   // asking for no more parameters than the file can hold (4 bytes each), so a corrupted size is a
   // CheckpointError naming the key instead of an exception from the layers or a huge allocation.
   const auto fail = [&](const std::string& key, const std::string& what) {
-    throw CheckpointError(path.string() + ": " + key + ": " + what);
+    throw CheckpointError(name + ": " + key + ": " + what);
   };
   constexpr std::int64_t kMaxSize = 1 << 20;
   const auto size = [&](const std::string& key, double value) {
@@ -155,10 +172,9 @@ std::unique_ptr<ActorPolicy> LoadPolicy(const std::filesystem::path& path) {
   }
   parameters +=
       (static_cast<double>(fan_in) + 1.0) * (kind == ActorKind::kTanhGaussian ? 2 : 1) * act;
-  if (const auto bytes = static_cast<double>(std::filesystem::file_size(path));
-      4.0 * parameters > bytes) {
+  if (const auto size_bytes = static_cast<double>(bytes.size()); 4.0 * parameters > size_bytes) {
     std::ostringstream what;
-    what << "expected sizes whose " << parameters << " parameters fit in the file's " << bytes
+    what << "expected sizes whose " << parameters << " parameters fit in the file's " << size_bytes
          << " bytes";
     fail("observation_dim, hidden, action_dim", what.str());
   }

@@ -8,6 +8,22 @@
 
 namespace rlnav::agents {
 
+void SampleTanhGaussianAction(const Eigen::Ref<const Eigen::VectorXf>& out, double log_std_min,
+                              double log_std_max, std::mt19937_64& rng,
+                              Eigen::Ref<Eigen::VectorXd> action) {
+  const Eigen::Index a_dim = action.size();
+  if (out.size() != 2 * a_dim) {
+    throw std::invalid_argument("SampleTanhGaussianAction: expected " + std::to_string(2 * a_dim) +
+                                " actor outputs for " + std::to_string(a_dim) + " actions, got " +
+                                std::to_string(out.size()));
+  }
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (Eigen::Index i = 0; i < a_dim; ++i) {
+    const double ls = std::clamp(static_cast<double>(out(a_dim + i)), log_std_min, log_std_max);
+    action[i] = std::tanh(static_cast<double>(out(i)) + std::exp(ls) * normal(rng));
+  }
+}
+
 SacAgent::SacAgent(int observation_dim, int action_dim, const SacConfig& config,
                    std::mt19937_64& rng)
     : Agent(observation_dim, action_dim, ActorKind::kTanhGaussian,
@@ -86,12 +102,7 @@ void SacAgent::Explore(const Eigen::Ref<const Eigen::VectorXd>& observation, std
   act_input_.resize(observation_dim_, 1);
   act_input_.col(0) = observation.cast<float>();
   const nn::Matrix<float>& out = actor_.Forward(act_input_, act_workspace_);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  for (int i = 0; i < action_dim_; ++i) {
-    const double ls = std::clamp(static_cast<double>(out(action_dim_ + i, 0)), config_.log_std_min,
-                                 config_.log_std_max);
-    action[i] = std::tanh(static_cast<double>(out(i, 0)) + std::exp(ls) * normal(rng));
-  }
+  SampleTanhGaussianAction(out.col(0), config_.log_std_min, config_.log_std_max, rng, action);
 }
 
 void SacAgent::ComputeTargets(const Batch& batch, const nn::Matrix<float>& noise,

@@ -15,6 +15,8 @@
 #include <utility>
 #include <variant>
 
+#include "rlnav/agents/collector.h"
+
 namespace rlnav::agents {
 namespace {
 
@@ -126,23 +128,7 @@ void Trainer::BeginEpisode() {
 }
 
 double Trainer::Evaluate() {
-  double total = 0.0;
-  ResetResult reset;
-  StepResult step;
-  Eigen::VectorXd action(agent_.action_dim());
-  for (int i = 0; i < config_.eval_episodes; ++i) {
-    eval_env_->ResetInto(config_.eval_seed + static_cast<std::uint64_t>(i), &reset);
-    agent_.Reset();
-    Eigen::VectorXd observation = reset.observation;
-    while (true) {
-      agent_.Act(PolicyInput{observation, nullptr}, action);
-      eval_env_->StepInto(action, &step);
-      total += step.reward;
-      observation = step.observation;
-      if (step.terminated || step.truncated) break;
-    }
-  }
-  return total / config_.eval_episodes;
+  return EvaluatePolicy(*eval_env_, agent_, config_.eval_episodes, config_.eval_seed);
 }
 
 void Trainer::WriteLog() const {

@@ -6,10 +6,12 @@
 namespace rlnav::python {
 void BindEnvs(pybind11::module_& m);
 void BindTools(pybind11::module_& m);
+void BindLearn(pybind11::module_& m);
 }  // namespace rlnav::python
 
 PYBIND11_MODULE(_rlnav, m) {
   m.doc() = "rlnav's C++ core (see the rlnav package and docs/python.md)";
   rlnav::python::BindEnvs(m);
   rlnav::python::BindTools(m);
+  rlnav::python::BindLearn(m);
 }

@@ -6,6 +6,7 @@
     trials = rd.grid(["navigation"], ["sac", "td3"], seeds=range(5))
     results = rd.sweep(trials, storage="/nfs/sweep")                 # a directory every node sees
     print(rd.table_markdown(rd.table(results)))                      # Table 5.1, mean +- std
+    run = rd.train_apex("leader_train", collectors=2, out="runs/apex")  # Ape-X SAC training
 
 Needs Ray (``pip install .[distributed]``); ``import rlnav`` alone does not import it.
 """
@@ -17,6 +18,7 @@ from rlnav.distributed._cluster import (
     WorkerError,
     connect,
 )
+from rlnav.distributed.apex import ApexResult, collect, train_apex
 from rlnav.distributed.evaluate import Evaluation, evaluate
 from rlnav.distributed.sweep import (
     TABLE_COLUMNS,
@@ -30,7 +32,7 @@ from rlnav.distributed.sweep import (
 )
 
 __all__ = [
-    "ClusterError", "DistributedError", "Evaluation", "TABLE_COLUMNS", "Trial", "TrialError",
-    "TrialResult", "WorkerError", "connect", "evaluate", "grid", "load_results", "sweep", "table",
-    "table_markdown",
+    "ApexResult", "ClusterError", "DistributedError", "Evaluation", "TABLE_COLUMNS", "Trial",
+    "TrialError", "TrialResult", "WorkerError", "collect", "connect", "evaluate", "grid",
+    "load_results", "sweep", "table", "table_markdown", "train_apex",
 ]

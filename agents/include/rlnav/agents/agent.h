@@ -56,6 +56,8 @@ class ActorPolicy : public Policy {
   /// observation size.
   void Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) override;
   const nn::Sequential<float>& network() const { return actor_; }
+  ActorKind kind() const { return kind_; }
+  int action_dim() const { return action_dim_; }
 
  private:
   nn::Sequential<float> actor_;
@@ -67,6 +69,10 @@ class ActorPolicy : public Policy {
 
 /// Reads a policy file written by Agent::SavePolicy. Throws CheckpointError if it is not one.
 std::unique_ptr<ActorPolicy> LoadPolicy(const std::filesystem::path& path);
+
+/// Parses the bytes of a policy file (Agent::PolicyBytes, or a .policy file's content); `name`
+/// names them in messages. Throws CheckpointError as LoadPolicy.
+std::unique_ptr<ActorPolicy> ParsePolicy(std::string_view bytes, const std::string& name);
 
 /// An off-policy actor-critic agent. Act (the Policy interface) is deterministic and uses no
 /// RNG; Explore and Update take the caller's RNG, so one std::mt19937_64 drives a whole run.
@@ -105,6 +111,8 @@ class Agent : public Policy {
 
   /// Writes the actor as a policy file (kind "rlnav-policy", algorithm, sizes, parameters).
   void SavePolicy(const std::filesystem::path& path) const;
+  /// The bytes SavePolicy writes (how the actor's weights travel to other processes).
+  std::string PolicyBytes() const;
 
   nn::Sequential<float>& actor() { return actor_; }
   const nn::Sequential<float>& actor() const { return actor_; }

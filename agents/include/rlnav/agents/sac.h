@@ -37,6 +37,14 @@ T TanhGaussianLogProb(T u, T mean, T log_std) {
   return log_normal - T(2) * (T(0.69314718055994530942) - u - softplus);
 }
 
+/// SAC's exploration sample from one actor output `out` ((2 act_dim) values [mean; log_std]):
+/// action_i = tanh(mean_i + e^{clamp(log_std_i, log_std_min, log_std_max)} n_i), with n_i ~ N(0, 1)
+/// drawn from `rng` for i = 0, 1, ... in turn. SacAgent::Explore and agents::Collector draw their
+/// actions with it, so the same RNG state gives the same action.
+void SampleTanhGaussianAction(const Eigen::Ref<const Eigen::VectorXf>& out, double log_std_min,
+                              double log_std_max, std::mt19937_64& rng,
+                              Eigen::Ref<Eigen::VectorXd> action);
+
 class SacAgent final : public Agent {
  public:
   SacAgent(int observation_dim, int action_dim, const SacConfig& config, std::mt19937_64& rng);

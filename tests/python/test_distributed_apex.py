@@ -1,0 +1,222 @@
+"""rlnav.distributed.train_apex and collect on the local 2-node Ray cluster: a remote collector's
+transitions are bit for bit a local one's for the same seed and weights, and real env steps; an
+Ape-X run logs, evaluates, pushes weights and stops as documented; bad input is a clear error on
+the driver."""
+
+import csv
+import json
+import shutil
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+
+KEYS = ("observations", "actions", "rewards", "next_observations", "terminated", "truncated",
+        "episode_returns", "episode_lengths", "episode_first_observations",
+        "episode_first_actions")
+
+
+def two_weight_versions(scenario):
+    """The initial actor of a learner and the one after 5 updates on random transitions."""
+    from rlnav import _rlnav
+
+    learner = _rlnav.SacLearner(scenario, seed=3, batch_size=64)
+    first = learner.policy_bytes()
+    t = _rlnav.SacCollector(scenario, 99, 4, 10**6).collect(40)
+    learner.add(t["observations"], t["actions"], t["rewards"], t["next_observations"],
+                t["terminated"])
+    assert learner.update(5)["updates"] == 5
+    second = learner.policy_bytes()
+    assert first != second
+    return first, second
+
+
+def test_a_remote_collector_gives_a_local_one_s_transitions_bit_for_bit(ray_cluster):
+    import rlnav
+    import rlnav.distributed as rd
+    from rlnav import _rlnav
+
+    w0, w1 = two_weight_versions("leader_train")
+    steps, envs, seed = 110, 3, 12345
+    local = _rlnav.SacCollector("leader_train", seed, envs, 20)
+    expected = []
+    for w in (w0, w1, None):
+        if w is not None:
+            local.set_policy(w)
+        expected.append(local.collect(steps))
+    remote = rd.collect("leader_train", [w0, w1, None], steps, seed=seed, num_envs=envs,
+                        random_actions=20)
+    assert len(remote) == 3
+    for got, want in zip(remote, expected):
+        for key in KEYS:
+            assert got[key].dtype == want[key].dtype, key
+            assert got[key].shape == want[key].shape, key
+            assert got[key].tobytes() == want[key].tobytes(), key
+    # Leader episodes are 300 steps: 330 steps of 3 envs end 3 of them, all by a limit or a
+    # collision; with the weights changed after 110 steps, actions differ from the first ones'.
+    assert sum(len(r["episode_returns"]) for r in remote) >= 3
+    other = rd.collect("leader_train", [w0], steps, seed=seed + 1, num_envs=envs,
+                       random_actions=20)
+    assert other[0]["actions"].tobytes() != remote[0]["actions"].tobytes()
+
+    # Independently: env 1's transitions are what the scenario's env gives for those actions,
+    # reset with the collector's seed + 1 and, after an ending, reset again without a seed.
+    env = rlnav.RlnavEnv("leader_train")
+    obs, _ = env.reset(seed=seed + 1)
+    returns = []
+    total = 0.0
+    for t in remote:
+        for k in range(1, len(t["rewards"]), envs):
+            assert np.array_equal(t["observations"][k], obs)
+            obs, reward, terminated, truncated, _ = env.step(t["actions"][k])
+            assert t["rewards"][k] == reward
+            assert np.array_equal(t["next_observations"][k], obs)
+            assert (t["terminated"][k], t["truncated"][k]) == (terminated, truncated)
+            total += reward
+            if terminated or truncated:
+                returns.append(total)
+                total = 0.0
+                obs, _ = env.reset()
+    assert returns  # env 1 ended at least one episode
+    ended = [r for t in remote for r, i in zip(t["episode_returns"], episode_envs(t, envs))
+             if i == 1]
+    assert ended == returns
+
+
+def episode_envs(t, envs):
+    """The env index of every episode ending in a batch, in the batch's order."""
+    done = np.flatnonzero(t["terminated"] | t["truncated"])
+    return [int(k % envs) for k in done]
+
+
+def read_log(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_an_apex_run_on_two_collectors_logs_evaluates_and_pushes_weights(ray_cluster, tmp_path):
+    import rlnav
+    import rlnav.distributed as rd
+
+    events = []
+    result = rd.train_apex("navigation", 2, out=tmp_path / "run", seed=4, envs_per_collector=2,
+                           steps_per_request=16, push_every=10, batch_size=64,
+                           max_episodes=12, eval_every=6, on_progress=events.append)
+    assert result.outcome == "episode_limit"
+    assert result.episodes == 12 and len(events) == 12
+    assert all(n > 0 for n in result.steps_per_collector)  # both collectors worked
+    assert result.env_steps == sum(result.steps_per_collector)
+    # One update per env step at most (updates_per_step=1), and the weights pushed every 10.
+    assert 0 < result.updates <= result.env_steps
+    assert result.weight_pushes == result.updates // 10
+    assert result.mean_weight_lag >= 0
+    names = sorted(p.name for p in (tmp_path / "run").iterdir())
+    assert names == ["best.policy", "checkpoint.rlckpt", "navigation_sac.policy", "summary.json",
+                     "train_log.csv"]
+
+    rows = read_log(tmp_path / "run" / "train_log.csv")
+    assert [int(r["episode"]) for r in rows] == list(range(1, 13))
+    rewards = [float(r["reward"]) for r in rows]
+    for k, r in enumerate(rows):  # navigation's SAC window is 100: the mean so far
+        assert float(r["running_average"]) == pytest.approx(sum(rewards[:k + 1]) / (k + 1),
+                                                            rel=1e-12)
+    scored = [(int(r["episode"]), float(r["eval_score"])) for r in rows if r["eval_score"]]
+    assert [e for e, _ in scored] == [6, 12]
+    assert [(e, s) for e, _, _, _, s in result.eval_scores] == scored
+    # The run's episodes are the collectors' ended episodes: their steps are env steps received.
+    assert sum(int(r["steps"]) for r in rows) <= result.env_steps
+
+    # The last evaluation is the trainer's protocol run on the final policy, recomputed here:
+    # 10 deterministic episodes with seeds 1000000 + i.
+    policy = rlnav.load_policy(str(result.policy))
+    env = rlnav.RlnavEnv("navigation")
+    total = 0.0
+    for i in range(10):
+        obs, _ = env.reset(seed=1_000_000 + i)
+        while True:
+            obs, reward, terminated, truncated, _ = env.step(policy.act(obs))
+            total += reward
+            if terminated or truncated:
+                break
+    assert total / 10 == scored[-1][1]
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["outcome"] == "episode_limit"
+    assert summary["steps"] == result.env_steps and summary["updates"] == result.updates
+    assert summary["collectors"] == 2
+
+
+def test_an_apex_run_stops_at_the_stop_score(ray_cluster, tmp_path):
+    import rlnav.distributed as rd
+
+    result = rd.train_apex("navigation", 1, out=tmp_path, envs_per_collector=2, batch_size=64,
+                           eval_every=2, stop_score=-1e12, steps_per_request=8)
+    assert (result.outcome, result.episodes, result.threshold_episode) == (
+        "threshold_reached", 2, 2)
+    assert result.threshold_seconds <= result.seconds
+    with pytest.raises(FileExistsError, match="holds an earlier run .*force=True"):
+        rd.train_apex("navigation", 1, out=tmp_path, max_episodes=1)
+
+
+def test_a_scenario_that_fails_to_load_on_a_collector(ray_cluster, tmp_path, monkeypatch):
+    """The driver finds the encoder in its $RLNAV_MODEL_DIR, the workers (started without it)
+    do not: a WorkerError with the worker's message."""
+    import rlnav.distributed as rd
+
+    models = tmp_path / "models"
+    models.mkdir()
+    shutil.copy(ROOT / "models" / "encoder.rlnn", models / "driver_only_encoder.rlnn")
+    shutil.copy(ROOT / "models" / "encoder.rlnn", models)  # the base scenario's
+    monkeypatch.setenv("RLNAV_MODEL_DIR", str(models))
+    scenario = tmp_path / "leader.yaml"
+    scenario.write_text(f"base: {ROOT / 'scenarios' / 'leader_train.yaml'}\n"
+                        "encoder: {kind: lstm, model: driver_only_encoder.rlnn}\n")
+    with pytest.raises(rd.WorkerError, match=r"failed to load on a collector: ValueError: .*"
+                                             r"driver_only_encoder\.rlnn.*\[worker \d+ on "
+                                             r"127\.0\.0\.1, node [0-9a-f]{8}\]$"):
+        rd.train_apex(scenario, 2, out=tmp_path / "run", max_episodes=1)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(f"base: {ROOT / 'scenarios' / 'navigation.yaml'}\nconfig:\n  max_stepz: 1\n")
+    with pytest.raises(ValueError, match=r"bad\.yaml:3:3: config\.max_stepz: unknown key"):
+        rd.train_apex(bad, 1, out=tmp_path / "run", max_episodes=1)
+    with pytest.raises(ValueError, match="collectors: expected >= 1, got 0"):
+        rd.train_apex("navigation", 0, out=tmp_path / "run")
+
+
+def test_more_collectors_than_cpus_is_a_clear_error_after_the_startup_timeout(ray_cluster,
+                                                                               tmp_path):
+    import ray
+
+    import rlnav.distributed as rd
+
+    with pytest.raises(rd.ClusterError, match=r"1 of 3 collector actors \(1 CPU each\) did not "
+                                              r"start within 3 s; the cluster has 2 CPUs"):
+        rd.train_apex("navigation", 3, out=tmp_path, startup_timeout=3)
+    # The actors were killed: the whole cluster is free again (Ray frees them asynchronously).
+    deadline = time.monotonic() + 20
+    while ray.available_resources().get("CPU", 0) != 2 and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert ray.available_resources().get("CPU", 0) == 2
+
+
+def test_an_unreachable_cluster_address_is_a_clear_error_at_once(tmp_path):
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    done = subprocess.run([sys.executable, "-c", textwrap.dedent(f"""
+        import time, rlnav.distributed as rd
+        t = time.monotonic()
+        try:
+            rd.train_apex("navigation", 2, out={str(tmp_path)!r}, address="127.0.0.1:{port}")
+        except rd.ClusterError as e:
+            print("ClusterError", e, round(time.monotonic() - t, 1))
+    """)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert f"no Ray cluster at '127.0.0.1:{port}': Connection refused" in done.stdout
+    assert float(done.stdout.split()[-1]) < 10
