@@ -4,19 +4,22 @@ processes on a local Ray cluster, and the same wall-clock budget of training.
 Usage: apex_bench.py OUT_DIR [COLLECT_SECONDS] [ROUNDS] [TRAIN_SECONDS]
   (PYTHONPATH=build/release/python RLNAV_CLI=build/release/tools/rlnav .venv/bin/python ...)
 
-Writes OUT_DIR/apex_collect_bench.csv and OUT_DIR/apex_train_bench.csv.
+Writes OUT_DIR/apex_collect_bench.csv and OUT_DIR/apex_train_bench.csv (not with
+TRAIN_SECONDS 0).
 
 1. Collection (COLLECT_SECONDS per round, ROUNDS rounds alternating 1 and 2 collectors): a fresh
    cluster of a head without CPUs and K worker nodes of one CPU each; K collector actors
    (rlnav.distributed.apex._CollectorWorker, the ones train_apex runs), each with 8 envs and the
    shipped leader_sac.policy as its weights, requests of 64 steps, two in flight per actor, no
    learner. env steps/s is transitions received by the driver per wall second after every
-   actor's first batch; collector_cpu_s the actors' CPU seconds over the same requests.
+   actor's first batch; collector_cpu_s the actors' CPU seconds over the same requests,
+   driver_cpu_s the driver's (receiving them).
 2. Training (TRAIN_SECONDS each): `rlnav train` (the C++ trainer, one process) and train_apex
-   with 1 and 2 collectors (4 envs each, one update per env step as rlnav train, weights pushed
-   every 50 updates), all on leader_train with evaluations every 10 episodes instead of 50 (the
-   same 10 deterministic episodes), seed 1. The rows are every evaluation: episode, env steps,
-   updates, seconds, score.
+   with 1 and 2 collectors (4 envs each, 32 steps per request, weights pushed every 50 updates),
+   first with one update per env step (updates_per_step=1, as rlnav train), then flat out
+   (updates_per_step=None), all on leader_train with evaluations every 10 episodes instead of 50
+   (the same 10 deterministic episodes), seed 1. The rows are every evaluation (episode, env
+   steps, updates, seconds, score) and each run's totals.
 
 The workers run at the driver's priority (RAY_worker_niceness=0). The load average is written
 with each row: the machine has 2 cores shared with other work.
@@ -77,7 +80,7 @@ def collection(collectors: int, seconds: float) -> dict:
             for _ in range(2):
                 in_flight[a.collect.remote(ref, 0, 64)] = j
         warm = set()
-        steps, cpu, start = 0, 0.0, None
+        steps, cpu, start, driver_cpu = 0, 0.0, None, 0.0
         try:
             while True:
                 done, _ = ray.wait(list(in_flight), num_returns=1)
@@ -90,14 +93,17 @@ def collection(collectors: int, seconds: float) -> dict:
                     warm.add(j)
                     if len(warm) == collectors:
                         start = time.monotonic()
+                        driver_cpu = time.process_time()
                 if start is not None and time.monotonic() - start >= seconds:
                     break
                 in_flight[actors[j].collect.remote(ref, 0, 64)] = j
             wall = time.monotonic() - start
+            driver_cpu = time.process_time() - driver_cpu
         finally:
             for a in actors:
                 ray.kill(a)
-    return {"seconds": wall, "env_steps": steps, "collector_cpu_s": cpu}
+    return {"seconds": wall, "env_steps": steps, "collector_cpu_s": cpu,
+            "driver_cpu_s": driver_cpu}
 
 
 def train_cpp(scenario: pathlib.Path, seconds: float, out: pathlib.Path) -> list[dict]:
@@ -105,16 +111,19 @@ def train_cpp(scenario: pathlib.Path, seconds: float, out: pathlib.Path) -> list
     subprocess.run([cli, "train", str(scenario), "--out", str(out), "--seed", "1", "--quiet",
                     "--max-minutes", f"{seconds / 60:.4f}", "--force"], check=True,
                    capture_output=True)
-    rows, steps = [], 0
+    rows, steps, episodes, wall = [], 0, 0, 0.0
     with open(out / "train_log.csv") as f:
         for r in csv.DictReader(f):
             steps += int(r["steps"])
+            episodes, wall = int(r["episode"]), float(r["wall_time"])
             if r["eval_score"]:
                 # rlnav train: one update per env step once the buffer holds a batch (512)
                 rows.append({"episode": int(r["episode"]), "env_steps": steps,
                              "updates": max(0, steps - 511), "seconds": float(r["wall_time"]),
                              "score": float(r["eval_score"])})
-    return rows
+    total = {"episode": episodes, "env_steps": steps, "updates": max(0, steps - 511),
+             "seconds": wall}
+    return rows, total
 
 
 def main() -> None:
@@ -135,6 +144,7 @@ def main() -> None:
                          "collector_cpu_s": f"{m['collector_cpu_s']:.2f}",
                          "env_steps_per_collector_cpu_s":
                              f"{m['env_steps'] / m['collector_cpu_s']:.0f}",
+                         "driver_cpu_s": f"{m['driver_cpu_s']:.2f}",
                          "load": f"{before} / {load()}"})
             print(rows[-1], flush=True)
     with (out_dir / "apex_collect_bench.csv").open("w", newline="") as f:
@@ -142,35 +152,39 @@ def main() -> None:
         writer.writeheader()
         writer.writerows(rows)
 
+    if train_seconds <= 0:
+        return
     train_rows = []
     with tempfile.TemporaryDirectory() as scratch:
         scenario = pathlib.Path(scratch) / "leader_train_eval10.yaml"
         scenario.write_text(f"base: {rlnav.scenario_directory()}/leader_train.yaml\n"
                             "name: leader_train_eval10\ntraining: {eval_every: 10}\n")
-        runs = [("rlnav train (C++, 1 process)", 0), ("train_apex", 1), ("train_apex", 2)]
-        for what, k in runs:
+        runs = [("rlnav train (C++, 1 process)", 0, 1.0), ("train_apex", 1, 1.0),
+                ("train_apex", 2, 1.0), ("train_apex flat out", 1, None),
+                ("train_apex flat out", 2, None)]
+        for what, k, utd in runs:
             before = load()
             if k == 0:
-                evals = train_cpp(scenario, train_seconds, pathlib.Path(scratch) / "cpp")
-                total = None
+                evals, total = train_cpp(scenario, train_seconds, pathlib.Path(scratch) / "cpp")
             else:
                 with LocalCluster(k):
                     result = rd.train_apex(scenario, k, out=pathlib.Path(scratch) / f"apex{k}",
-                                           seed=1, max_seconds=train_seconds, force=True)
+                                           seed=1, max_seconds=train_seconds, force=True,
+                                           updates_per_step=utd)
                 evals = [{"episode": e, "env_steps": s, "updates": u, "seconds": t, "score": v}
                          for e, s, u, t, v in result.eval_scores]
-                total = result
+                total = {"episode": result.episodes, "env_steps": result.env_steps,
+                         "updates": result.updates, "seconds": result.seconds}
             after = load()
             for e in evals:
-                train_rows.append({"what": what, "collectors": k, **e,
+                train_rows.append({"what": what, "collectors": k, "updates_per_step": utd, **e,
                                    "seconds": f"{e['seconds']:.1f}", "score": f"{e['score']:.2f}",
                                    "load": f"{before} / {after}"})
-            if total is not None:
-                train_rows.append({"what": f"{what} total", "collectors": k,
-                                   "episode": total.episodes, "env_steps": total.env_steps,
-                                   "updates": total.updates, "seconds": f"{total.seconds:.1f}",
-                                   "score": "", "load": f"{before} / {after}"})
-            for row in train_rows[-len(evals) - (total is not None):]:
+            train_rows.append({"what": f"{what} total", "collectors": k,
+                               "updates_per_step": utd, **total,
+                               "seconds": f"{total['seconds']:.1f}", "score": "",
+                               "load": f"{before} / {after}"})
+            for row in train_rows[-len(evals) - 1:]:
                 print(row, flush=True)
     with (out_dir / "apex_train_bench.csv").open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(train_rows[0]))

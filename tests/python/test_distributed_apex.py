@@ -113,6 +113,9 @@ def test_an_apex_run_on_two_collectors_logs_evaluates_and_pushes_weights(ray_clu
     assert result.env_steps == sum(result.steps_per_collector)
     # One update per env step at most (updates_per_step=1), and the weights pushed every 10.
     assert 0 < result.updates <= result.env_steps
+    # ... and the collectors held back when two requests each ahead of the learner (after the
+    # 512 warm-up steps): requests of 16 steps of 2 envs, at most one more in flight.
+    assert result.env_steps <= 512 + result.updates + 2 * 2 * 32 + 32
     assert result.weight_pushes == result.updates // 10
     assert result.mean_weight_lag >= 0
     names = sorted(p.name for p in (tmp_path / "run").iterdir())

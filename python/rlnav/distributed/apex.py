@@ -362,11 +362,12 @@ def train_apex(
             # 1. Store what has arrived; block only when there is no update to run.
             can_update = learner.replay_size >= batch and (
                 updates_per_step is None or learner.updates < updates_per_step * env_steps)
-            if not in_flight:  # every collector held back: let one go
-                submit(idle.pop(0))
             if can_update:
-                done, _ = ray.wait(list(in_flight), num_returns=len(in_flight), timeout=0)
+                done = (ray.wait(list(in_flight), num_returns=len(in_flight), timeout=0)[0]
+                        if in_flight else [])
             else:
+                if not in_flight:  # nothing to wait for (not reached: ahead() is then False)
+                    submit(idle.pop(0))
                 done, _ = ray.wait(list(in_flight), num_returns=1, timeout=task_timeout)
                 if not done:
                     raise ClusterError(
