@@ -5,6 +5,7 @@ the driver."""
 
 import csv
 import json
+import pathlib
 import shutil
 import subprocess
 import sys
@@ -14,7 +15,7 @@ import time
 import numpy as np
 import pytest
 
-from conftest import ROOT
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 KEYS = ("observations", "actions", "rewards", "next_observations", "terminated", "truncated",
         "episode_returns", "episode_lengths", "episode_first_observations",
