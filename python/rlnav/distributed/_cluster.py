@@ -105,6 +105,14 @@ def node_of_current_worker() -> str:
     return ray.get_runtime_context().get_node_id()
 
 
+def worker_description() -> str:
+    """Which process on which machine the calling worker is, for error messages."""
+    import ray
+
+    node = ray.get_runtime_context().get_node_id()
+    return f"worker {os.getpid()} on {ray.util.get_node_ip_address()}, node {node[:8]}"
+
+
 def rlnav_cli() -> str:
     """The `rlnav` program a worker runs: $RLNAV_CLI, else `rlnav` on PATH."""
     return os.environ.get("RLNAV_CLI", "rlnav")

@@ -19,7 +19,7 @@ import shutil
 import time
 from typing import Any, Callable, Sequence
 
-from rlnav.distributed._cluster import ClusterError, WorkerError, connect
+from rlnav.distributed._cluster import ClusterError, WorkerError, connect, worker_description
 from rlnav.distributed.evaluate import _worker_error
 
 #: Files of an Ape-X run directory (the names `rlnav train` gives them).
@@ -49,10 +49,8 @@ class _CollectorWorker:
             self._error = e
 
     def where(self) -> str:
-        import ray
-
-        node = ray.get_runtime_context().get_node_id()
-        return f"worker {os.getpid()} on {ray.util.get_node_ip_address()}, node {node[:8]}"
+        """Which process on which machine this actor is, for error messages."""
+        return worker_description()
 
     def setup(self) -> dict[str, Any]:
         import ray

@@ -19,7 +19,13 @@ import tempfile
 import time
 from typing import Any, Callable, Sequence
 
-from rlnav.distributed._cluster import ClusterError, WorkerError, cluster_cpus, connect
+from rlnav.distributed._cluster import (
+    ClusterError,
+    WorkerError,
+    cluster_cpus,
+    connect,
+    worker_description,
+)
 
 #: The files of one record directory (EpisodeRecord.write), in the order they are sent.
 RECORD_FILES = ("episode.csv", "robots.csv", "obstacles.csv")
@@ -59,10 +65,7 @@ class _EvaluationWorker:
 
     def where(self) -> str:
         """Which process on which machine this actor is, for error messages."""
-        import ray
-
-        node = ray.get_runtime_context().get_node_id()
-        return f"worker {os.getpid()} on {ray.util.get_node_ip_address()}, node {node[:8]}"
+        return worker_description()
 
     def setup(self) -> dict[str, Any]:
         """Where the actor runs; raises what building its env or policy raised."""
