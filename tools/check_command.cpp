@@ -44,9 +44,17 @@ void CheckFormation(const Scenario& s, std::ostream& out) {
     }
     if (all_done) break;
   }
-  out << "formation: " << env->num_agents() << " followers, observation "
-      << env->observation_space().size() << ", action " << env->action_space().size() << ", "
-      << reset.size() << " observations at reset, " << steps << " steps with finite rewards\n";
+  const EnvSpec& spec = env->spec();
+  out << "formation: " << (env->config().leader_agent ? "the leader and " : "")
+      << env->config().slots.size() << " followers, observation ";
+  if (spec.observations_alike()) {
+    out << env->observation_space().size();
+  } else {
+    for (int i = 0; i < spec.num_agents(); ++i)
+      out << (i == 0 ? "" : "/") << spec.ObservationSpaceOf(i).size();
+  }
+  out << ", action " << env->action_space().size() << ", " << reset.size()
+      << " observations at reset, " << steps << " steps with finite rewards\n";
 }
 
 }  // namespace

@@ -70,8 +70,14 @@ NamedPolicy MakeNamedPolicy(const std::string& name, int observation_dim,
   return {LoadSized(path, observation_dim, option), name};
 }
 
-NamedPolicy BestAvailablePolicy(const EnvBase& env) {
-  return BestAvailablePolicy(env.name(), static_cast<int>(env.observation_space().size()));
+NamedPolicy BestAvailablePolicy(const EnvBase& env, int agent) {
+  const EnvSpec& spec = env.spec();
+  const int dim = spec.ObservationSpaceOf(agent).size();
+  // A formation's leader agent observes as the leader env's robot: it takes a leader's policy.
+  const bool leader_agent =
+      spec.name == "formation" &&
+      spec.robots[static_cast<std::size_t>(spec.AgentRobot(agent))].role == RobotRole::kLeader;
+  return BestAvailablePolicy(leader_agent ? std::string_view("leader") : env.name(), dim);
 }
 
 NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim) {

@@ -42,7 +42,9 @@ NamedPolicy MakeNamedPolicy(const std::string& name, int observation_dim,
 /// The best policy available for `env`: the first shipped model <env>_sac.policy,
 /// <env>_td3.policy, <env>_ddpg.policy in ModelDirectory() whose observation size fits, else
 /// the classical controller of the env (navigation: go-to-goal, leader: apf, follower: follow).
-NamedPolicy BestAvailablePolicy(const EnvBase& env);
+/// `agent` is the agent it drives (its observation size; a formation's leader agent takes the
+/// leader's policies).
+NamedPolicy BestAvailablePolicy(const EnvBase& env, int agent = 0);
 
 /// The same for an env called `env_name` ("navigation", "leader", "follower", "formation") whose
 /// agents observe `observation_dim` values. "formation" (what drives each follower of a formation)

@@ -73,9 +73,9 @@ void RunRun(const RunOptions& o) {
   std::unique_ptr<EnvBase> env = Build(scenario).TakeEnv();
   // One policy per agent, each its own instance (a formation's followers each get one).
   std::vector<NamedPolicy> policies;
-  const int observation_dim = env->observation_space().size();
   for (int i = 0; i < env->num_agents(); ++i) {
-    policies.push_back(o.policy.empty() ? BestAvailablePolicy(*env)
+    const int observation_dim = env->spec().ObservationSpaceOf(i).size();
+    policies.push_back(o.policy.empty() ? BestAvailablePolicy(*env, i)
                                         : MakeNamedPolicy(o.policy, observation_dim));
   }
   const NamedPolicy& policy = policies.front();

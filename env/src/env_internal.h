@@ -125,6 +125,34 @@ Pose2 DrawLeaderStart(const LeaderScene& c, const EdgeSensor& sensor, std::mt199
 void LeaderObservation(const RobotState& s, const EdgeReading& edges,
                        const ObservationEncoder& encoder, Eigen::VectorXd* obs);
 
+/// Observation box of a leader (Eq. 3.6) with a `latent`-dimensional z.
+Box LeaderObservationBox(int latent);
+
+/// Names of the leader's reward terms (Eq. 4.8), in the order of LeaderTerms: r_s, r_c, r_p, r_d,
+/// r_v, r_w, r_e, r_prox, r_step.
+std::span<const std::string> LeaderTermNames();
+
+/// What the leader's reward and ending depend on after a step.
+struct LeaderSituation {
+  RobotState state;                   ///< the leader after the step
+  double d_min = 0;                   ///< m, its obstacle clearance after the step
+  double d_prev = 0;                  ///< m, its goal distance before the step (Eq. 4.11)
+  Eigen::Vector2d prev_action{0, 0};  ///< the previous step's clipped action (Eq. 4.15)
+  Eigen::Vector2d bound{0, 0};        ///< m, the workspace's half extent
+};
+
+/// Outcome flags of LeaderTerms.
+struct LeaderOutcome {
+  double d_goal = 0;       ///< m, goal distance after the step
+  bool at_goal = false;    ///< d <= goal_tolerance
+  bool parked = false;     ///< at_goal with |v| < park_v and |w| < park_omega: success
+  bool collision = false;  ///< d_min <= collision_distance
+  bool boundary = false;   ///< outside the workspace
+};
+
+/// Eq. 4.9-4.17 into `terms` (9 values, LeaderTermNames order).
+LeaderOutcome LeaderTerms(const LeaderReward& r, const LeaderSituation& s, Eigen::VectorXd* terms);
+
 /// Names of the follower's reward terms (Eq. 4.19), in the order of FollowerTerms.
 std::span<const std::string> FollowerTermNames();
 

@@ -1,6 +1,7 @@
 #include "rlnav/env/formation_env.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -9,6 +10,18 @@
 #include "env_internal.h"
 
 namespace rlnav {
+namespace {
+
+// A leader agent's terms: the `leader` env's (internal::LeaderTermNames) by name, in an order that
+// the followers' (r_t, r_c, r_g, r_p, r_d, r_v, r_w, r_o, r_s, r_vm, r_prox) can share: r_s after
+// r_w. An episode record file has one column per term name and each robot's terms follow the
+// columns' order, which the leader env's order (r_s first) and the followers' cannot both do.
+const std::array<std::string, 9> kLeaderAgentTerms{"r_c", "r_p", "r_d",    "r_v",   "r_w",
+                                                   "r_s", "r_e", "r_prox", "r_step"};
+// Index in internal::LeaderTermNames() of each of kLeaderAgentTerms.
+constexpr std::array<Eigen::Index, 9> kLeaderAgentTermOf{1, 2, 3, 4, 5, 0, 6, 7, 8};
+
+}  // namespace
 
 struct FormationEnv::Impl : internal::EnvCore {
   // What the env keeps of one follower between steps.
@@ -26,11 +39,24 @@ struct FormationEnv::Impl : internal::EnvCore {
     Eigen::VectorXd last_obs;  // what a done follower keeps reporting
   };
 
+  // What the env keeps of a leader agent between steps (leader_agent only).
+  struct LeaderAgent {
+    Eigen::Vector2d prev_action{0.0, 0.0};  // r_e of the next step (Eq. 4.15)
+    double d_prev = 0.0;                    // goal distance before the step (Eq. 4.11)
+    bool done = true;
+    bool was_terminated = false;
+    TerminationReason reason = TerminationReason::kNone;
+    Eigen::VectorXd last_obs;  // what a done leader keeps reporting
+  };
+
   FormationConfig config;
   std::shared_ptr<const ObservationEncoder> encoder;
   PolicyFactory factory;
-  std::unique_ptr<Policy> leader_policy;
-  int k;  // followers
+  std::unique_ptr<Policy> leader_policy;  // null with a leader agent
+  int k;                                  // followers
+  int first;  // agent index of follower 0: 1 with a leader agent, else 0
+  LeaderAgent lead;
+  Eigen::VectorXd leader_terms = Eigen::VectorXd::Zero(9);  // in the leader env's order
   WorldConfig episode_world;
   World world;
   EdgeSensor leader_sensor;
@@ -59,6 +85,7 @@ struct FormationEnv::Impl : internal::EnvCore {
         encoder(std::move(e)),
         factory(std::move(p)),
         k(static_cast<int>(c.slots.size())),
+        first(c.leader_agent ? 1 : 0),
         episode_world(Robots(c)),
         world(episode_world),
         leader_sensor(c.follower.leader.world.sensor, c.follower.leader.world.robots[0].radius),
@@ -68,20 +95,32 @@ struct FormationEnv::Impl : internal::EnvCore {
     if (encoder->input_rows() != c.follower.leader.world.sensor.max_rows) {
       throw std::invalid_argument("formation: encoder rows differ from world.sensor.max_rows");
     }
-    if (!factory) throw std::invalid_argument("formation: leader_policy: expected a factory");
-    leader_policy = factory();
-    if (!leader_policy) throw std::invalid_argument("formation: leader_policy factory gave null");
+    if (!c.leader_agent) {
+      if (!factory) throw std::invalid_argument("formation: leader_policy: expected a factory");
+      leader_policy = factory();
+      if (!leader_policy) throw std::invalid_argument("formation: leader_policy factory gave null");
+    }
     spec.name = "formation";
     spec.observation_space = internal::FollowerObservationBox(encoder->latent_dim());
     spec.action_space = Box::Uniform(2, -1.0, 1.0);
-    spec.robots.push_back(RobotSpec{episode_world.robots[0].name, RobotRole::kLeader, -1});
+    spec.robots.push_back(
+        RobotSpec{episode_world.robots[0].name, RobotRole::kLeader, c.leader_agent ? 0 : -1});
     for (int i = 0; i < k; ++i) {
       spec.robots.push_back(RobotSpec{episode_world.robots[static_cast<std::size_t>(1 + i)].name,
-                                      RobotRole::kFollower, i, 0,
+                                      RobotRole::kFollower, first + i, 0,
                                       c.slots[static_cast<std::size_t>(i)]});
     }
     const std::span<const std::string> terms = internal::FollowerTermNames();
     spec.reward_terms.assign(terms.begin(), terms.end());
+    if (c.leader_agent) {  // the agents differ: the leader's space and terms first
+      spec.agent_observation_spaces.push_back(
+          internal::LeaderObservationBox(encoder->latent_dim()));
+      spec.agent_reward_terms.emplace_back(kLeaderAgentTerms.begin(), kLeaderAgentTerms.end());
+      for (int i = 0; i < k; ++i) {
+        spec.agent_observation_spaces.push_back(spec.observation_space);
+        spec.agent_reward_terms.push_back(spec.reward_terms);
+      }
+    }
     spec.max_steps = c.max_steps;
     spec.control_period = c.follower.leader.world.physics.control_dt;
     placed.reserve(static_cast<std::size_t>(k) + 1);
@@ -92,6 +131,77 @@ struct FormationEnv::Impl : internal::EnvCore {
     std::stable_sort(thesis_order.begin(), thesis_order.end(), [&c](int a, int b) {
       return c.slots[static_cast<std::size_t>(a)].y() < c.slots[static_cast<std::size_t>(b)].y();
     });
+  }
+
+  // Agent `agent`'s follower, or nullptr for a leader agent; throws std::out_of_range for no
+  // such agent.
+  const Follower* FollowerOf(int agent) const {
+    spec.AgentRobot(agent);  // throws for no such agent
+    return agent < first ? nullptr : &followers[static_cast<std::size_t>(agent - first)];
+  }
+
+  // The action that stops the leader within one control step (a parked leader agent is held at
+  // rest): F = -v m / dt, T = -w I / dt, normalised and clipped.
+  Eigen::Vector2d BrakingAction() const {
+    const RobotConfig& body = episode_world.robots[0];
+    const RobotState s = world.robot_state(0);
+    const double dt = config.follower.leader.world.physics.control_dt;
+    return {std::clamp(-s.v * body.mass / (body.force_max * dt), -1.0, 1.0),
+            std::clamp(-s.omega * body.inertia / (body.torque_max * dt), -1.0, 1.0)};
+  }
+
+  // The leader agent's results of a step (after the world stepped and, unless `numerical`, was
+  // sensed): as in `leader` (Eq. 4.8-4.17, the same reward code), and success also when the
+  // formation is `complete`. A done leader keeps reporting its last results with reward 0.
+  void StepLeader(const Eigen::Vector2d& action, bool numerical, bool complete, bool time_up,
+                  StepResult* out) {
+    Info& info = out->info;
+    BeginInfo(kLeaderAgentTerms, world.steps(), world.time(), &info);
+    if (lead.done) {
+      out->observation = lead.last_obs;
+      out->reward = 0.0;
+      out->terminated = lead.was_terminated;
+      out->truncated = !lead.was_terminated;
+      info.reason = lead.reason;
+      info.d_goal = lead.d_prev;
+      info.d_min = leader_edges.d_min;
+      return;
+    }
+    if (numerical) {
+      out->observation = lead.last_obs;
+      internal::EndNumerical(out);
+      info.d_min = leader_edges.d_min;
+      info.d_goal = lead.d_prev;
+    } else {
+      internal::LeaderSituation s;
+      s.state = world.robot_state(0);
+      s.d_min = leader_edges.d_min;
+      s.d_prev = lead.d_prev;
+      s.prev_action = lead.prev_action;
+      s.bound = config.follower.leader.world.workspace.half_extent;
+      const internal::LeaderOutcome o =
+          internal::LeaderTerms(config.leader_reward, s, &leader_terms);
+      out->reward = leader_terms.sum();  // summed as the leader env sums them
+      for (std::size_t j = 0; j < kLeaderAgentTerms.size(); ++j)
+        info.terms[static_cast<Eigen::Index>(j)] = leader_terms[kLeaderAgentTermOf[j]];
+      out->observation = leader_obs;
+      lead.last_obs = leader_obs;
+      lead.prev_action = action;  // r_e of the next step uses this step's action
+      lead.d_prev = o.d_goal;
+      info.d_goal = o.d_goal;
+      info.d_min = s.d_min;
+      internal::Ending ending;
+      ending.collision = o.collision;
+      ending.boundary = o.boundary;
+      ending.success = o.parked || complete;
+      ending.time_up = time_up;
+      internal::Finish(ending, out);
+    }
+    if (out->terminated || out->truncated) {
+      lead.done = true;
+      lead.was_terminated = out->terminated;
+      lead.reason = info.reason;
+    }
   }
 
   double contact_distance() const {
@@ -187,8 +297,8 @@ const World* FormationEnv::world() const {
   return &impl_->world;
 }
 const EdgeReading* FormationEnv::edges(int agent) const {
-  impl_->spec.AgentRobot(agent);  // throws for no such agent
-  return &impl_->followers[static_cast<std::size_t>(agent)].edges;
+  const Impl::Follower* f = impl_->FollowerOf(agent);
+  return f ? &f->edges : &impl_->leader_edges;
 }
 void FormationEnv::SetNextStart(std::span<const Pose2> poses) {
   impl_->SetNextStart(poses);
@@ -203,15 +313,17 @@ void FormationEnv::SetNextStart(const Pose2& leader, const std::vector<Pose2>& f
   impl_->SetNextStart(poses);
 }
 bool FormationEnv::done(int agent) const {
-  impl_->spec.AgentRobot(agent);  // throws for no such agent
-  return impl_->followers[static_cast<std::size_t>(agent)].done;
+  const Impl::Follower* f = impl_->FollowerOf(agent);
+  return f ? f->done : impl_->lead.done;
 }
 const FormationConfig& FormationEnv::config() const {
   return impl_->config;
 }
 SlotError FormationEnv::slot_error(int agent) const {
-  impl_->spec.AgentRobot(agent);  // throws for no such agent
-  return impl_->followers[static_cast<std::size_t>(agent)].error;
+  const Impl::Follower* f = impl_->FollowerOf(agent);
+  if (!f)
+    throw std::out_of_range("formation: slot_error: agent 0 is the leader, which has no slot");
+  return f->error;
 }
 
 void FormationEnv::ResetAgentsInto(std::optional<std::uint64_t> seed,
@@ -239,15 +351,16 @@ void FormationEnv::ResetAgentsInto(std::optional<std::uint64_t> seed,
     m.next_start.reset();
   }
   m.world.Reset(m.episode_world);
-  m.leader_policy->Reset();
+  if (m.leader_policy) m.leader_policy->Reset();
   for (Impl::Follower& f : m.followers)
     f.d_prev = 0.0;
   m.Sense();
   const std::size_t n = static_cast<std::size_t>(m.k);
-  out->resize(n);
+  const std::size_t first = static_cast<std::size_t>(m.first);
+  out->resize(first + n);
   for (std::size_t i = 0; i < n; ++i) {
     Impl::Follower& f = m.followers[i];
-    ResetResult& r = (*out)[i];
+    ResetResult& r = (*out)[first + i];
     const internal::FollowerSituation& s = f.situation;
     f.error = s.error;
     f.prev_error = {s.error.x_rel, s.error.y_rel};
@@ -264,6 +377,20 @@ void FormationEnv::ResetAgentsInto(std::optional<std::uint64_t> seed,
     f.reason = TerminationReason::kNone;
   }
   internal::LeaderObservation(m.world.robot_state(0), m.leader_edges, *m.encoder, &m.leader_obs);
+  if (m.config.leader_agent) {
+    const RobotState leader = m.world.robot_state(0);
+    ResetResult& r = (*out)[0];
+    r.observation = m.leader_obs;
+    internal::InitInfo(kLeaderAgentTerms, &r.info);
+    m.lead.d_prev = std::hypot(leader.x, leader.y);
+    m.lead.prev_action.setZero();
+    m.lead.last_obs = m.leader_obs;
+    m.lead.done = false;
+    m.lead.was_terminated = false;
+    m.lead.reason = TerminationReason::kNone;
+    r.info.d_goal = m.lead.d_prev;
+    r.info.d_min = m.leader_edges.d_min;
+  }
   m.over = false;
 }
 
@@ -271,19 +398,32 @@ void FormationEnv::StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actio
                                   std::vector<StepResult>* out) {
   Impl& m = *impl_;
   m.CheckRunning();
-  if (actions.rows() != 2 || actions.cols() != m.k) {
-    throw std::invalid_argument("formation: actions: expected a (2 x " + std::to_string(m.k) +
+  const int agents = m.first + m.k;
+  if (actions.rows() != 2 || actions.cols() != agents) {
+    throw std::invalid_argument("formation: actions: expected a (2 x " + std::to_string(agents) +
                                 ") matrix, got (" + std::to_string(actions.rows()) + " x " +
                                 std::to_string(actions.cols()) + ")");
   }
-  out->resize(static_cast<std::size_t>(m.k));
+  const bool leader_agent = m.config.leader_agent;
+  // A leader agent's action is checked first, so that nothing is applied for a bad one.
+  Eigen::Vector2d leader_action = Eigen::Vector2d::Zero();
+  if (leader_agent && !m.lead.done) {
+    leader_action = internal::CheckedAction(actions.col(0), "formation: leader");
+  }
+  out->resize(static_cast<std::size_t>(agents));
   for (int i = 0; i < m.k; ++i) {
     const Eigen::Vector2d a = m.followers[static_cast<std::size_t>(i)].done
                                   ? Eigen::Vector2d::Zero()
-                                  : internal::CheckedAction(actions.col(i), "formation");
+                                  : internal::CheckedAction(actions.col(m.first + i), "formation");
     m.world.SetAction(1 + i, a[0], a[1]);  // agents that are done stop acting
   }
-  m.leader_policy->Act(PolicyInput{m.leader_obs, &m.leader_edges}, m.leader_action);
+  if (leader_agent) {
+    const Eigen::Vector2d a = m.lead.done ? m.BrakingAction() : leader_action;  // done: held
+    m.leader_action[0] = a[0];
+    m.leader_action[1] = a[1];
+  } else {
+    m.leader_policy->Act(PolicyInput{m.leader_obs, &m.leader_edges}, m.leader_action);
+  }
   const bool leader_finite = m.leader_action.allFinite();
   if (leader_finite) {
     m.world.SetAction(0, m.leader_action[0], m.leader_action[1]);
@@ -312,7 +452,7 @@ void FormationEnv::StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actio
   for (int i = 0; i < m.k; ++i) {
     const std::size_t u = static_cast<std::size_t>(i);
     Impl::Follower& f = m.followers[u];
-    StepResult& step = (*out)[u];
+    StepResult& step = (*out)[static_cast<std::size_t>(m.first + i)];
     Info& info = step.info;
     m.BeginInfo(internal::FollowerTermNames(), m.world.steps(), m.world.time(), &info);
     if (f.done) {  // keeps its last observation, reward 0, its flags and reason
@@ -376,9 +516,10 @@ void FormationEnv::StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actio
   if (!numerical) {
     internal::LeaderObservation(leader, m.leader_edges, *m.encoder, &m.leader_obs);
   }
+  if (leader_agent) m.StepLeader(leader_action, numerical, complete, time_up, &(*out)[0]);
   for (const Impl::Follower& f : m.followers)
     all_done = all_done && f.done;
-  m.over = all_done;
+  m.over = all_done && (!leader_agent || m.lead.done);
 }
 
 }  // namespace rlnav

@@ -88,6 +88,18 @@ int EnvSpec::AgentRobot(int agent) const {
                           ", got " + std::to_string(agent));
 }
 
+const Box& EnvSpec::ObservationSpaceOf(int agent) const {
+  AgentRobot(agent);  // throws for no such agent
+  if (agent_observation_spaces.empty()) return observation_space;
+  return agent_observation_spaces.at(static_cast<std::size_t>(agent));
+}
+
+const std::vector<std::string>& EnvSpec::RewardTermsOf(int agent) const {
+  AgentRobot(agent);  // throws for no such agent
+  if (agent_reward_terms.empty()) return reward_terms;
+  return agent_reward_terms.at(static_cast<std::size_t>(agent));
+}
+
 const EdgeReading* EnvBase::edges(int) const {
   return nullptr;
 }

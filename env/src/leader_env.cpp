@@ -62,6 +62,36 @@ Pose2 DrawLeaderStart(const LeaderScene& c, const EdgeSensor& sensor, std::mt199
   throw std::runtime_error(msg);
 }
 
+Box LeaderObservationBox(int latent) {
+  return ObservationBox(6 + latent, {{4, -1.0, 1.0}, {5, -1.0, 1.0}});  // cos, sin of the heading
+}
+
+std::span<const std::string> LeaderTermNames() {
+  return kTerms;
+}
+
+LeaderOutcome LeaderTerms(const LeaderReward& r, const LeaderSituation& s, Eigen::VectorXd* terms) {
+  const RobotState& x = s.state;
+  LeaderOutcome o;
+  const double d = std::hypot(x.x, x.y);
+  o.d_goal = d;
+  o.at_goal = d <= r.goal_tolerance;
+  o.parked = o.at_goal && std::abs(x.v) < r.park_v && std::abs(x.omega) < r.park_omega;
+  o.boundary = std::abs(x.x) >= s.bound.x() || std::abs(x.y) >= s.bound.y();
+  o.collision = s.d_min <= r.collision_distance;
+  Eigen::VectorXd& t = *terms;
+  t[0] = o.parked ? r.park : o.at_goal ? r.near_goal : 0.0;                      // Eq. 4.9
+  t[1] = (o.boundary || o.collision) ? r.collision : 0.0;                        // Eq. 4.10
+  t[2] = r.progress * (s.d_prev - d);                                            // Eq. 4.11
+  t[3] = r.distance * d;                                                         // Eq. 4.12
+  t[4] = r.velocity * x.v * x.v * std::exp(-0.5 * d * d);                        // Eq. 4.13
+  t[5] = r.angular * x.omega * x.omega;                                          // Eq. 4.14
+  t[6] = r.effort * s.prev_action.squaredNorm();                                 // Eq. 4.15
+  t[7] = Proximity(s.d_min, r.proximity, r.proximity_sigma, r.proximity_range);  // Eq. 4.16
+  t[8] = r.step;                                                                 // Eq. 4.17
+  return o;
+}
+
 void LeaderObservation(const RobotState& s, const EdgeReading& edges,
                        const ObservationEncoder& encoder, Eigen::VectorXd* obs) {
   const int n = 6 + encoder.latent_dim();
@@ -95,8 +125,7 @@ struct LeaderEnv::Impl : internal::EnvCore {
           " rows but world.sensor.max_rows is " + std::to_string(c.world.sensor.max_rows));
     }
     spec.name = "leader";
-    spec.observation_space =
-        internal::ObservationBox(6 + encoder->latent_dim(), {{4, -1.0, 1.0}, {5, -1.0, 1.0}});
+    spec.observation_space = internal::LeaderObservationBox(encoder->latent_dim());
     spec.action_space = Box::Uniform(2, -1.0, 1.0);
     spec.robots = {RobotSpec{c.world.robots[0].name, RobotRole::kLeader, 0}};
     spec.reward_terms.assign(kTerms.begin(), kTerms.end());
@@ -186,34 +215,22 @@ void LeaderEnv::StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepRe
     return;
   }
   m.Observe(&out->observation);
-  const RobotState s = m.world.robot_state(0);
-  const LeaderReward& r = m.config.reward;
-  const Eigen::Vector2d bound = m.config.world.workspace.half_extent;
-  const double d = std::hypot(s.x, s.y);
-  const double d_min = m.edges.d_min;
-  const bool at_goal = d <= r.goal_tolerance;
-  const bool parked = at_goal && std::abs(s.v) < r.park_v && std::abs(s.omega) < r.park_omega;
-  const bool boundary = std::abs(s.x) >= bound.x() || std::abs(s.y) >= bound.y();
-  const bool collision = d_min <= r.collision_distance;
-  Eigen::VectorXd& t = info.terms;
-  t[0] = parked ? r.park : at_goal ? r.near_goal : 0.0;                                  // Eq. 4.9
-  t[1] = (boundary || collision) ? r.collision : 0.0;                                    // Eq. 4.10
-  t[2] = r.progress * (m.d_prev - d);                                                    // Eq. 4.11
-  t[3] = r.distance * d;                                                                 // Eq. 4.12
-  t[4] = r.velocity * s.v * s.v * std::exp(-0.5 * d * d);                                // Eq. 4.13
-  t[5] = r.angular * s.omega * s.omega;                                                  // Eq. 4.14
-  t[6] = r.effort * m.prev_action.squaredNorm();                                         // Eq. 4.15
-  t[7] = internal::Proximity(d_min, r.proximity, r.proximity_sigma, r.proximity_range);  // 4.16
-  t[8] = r.step;                                                                         // Eq. 4.17
-  out->reward = t.sum();
+  internal::LeaderSituation s;
+  s.state = m.world.robot_state(0);
+  s.d_min = m.edges.d_min;
+  s.d_prev = m.d_prev;
+  s.prev_action = m.prev_action;
+  s.bound = m.config.world.workspace.half_extent;
+  const internal::LeaderOutcome o = internal::LeaderTerms(m.config.reward, s, &info.terms);
+  out->reward = info.terms.sum();
   m.prev_action = a;  // r_e of the next step uses this step's action
-  m.d_prev = d;
-  info.d_goal = d;
-  info.d_min = d_min;
+  m.d_prev = o.d_goal;
+  info.d_goal = o.d_goal;
+  info.d_min = s.d_min;
   internal::Ending ending;
-  ending.collision = collision;
-  ending.boundary = boundary;
-  ending.success = parked;
+  ending.collision = o.collision;
+  ending.boundary = o.boundary;
+  ending.success = o.parked;
   ending.time_up = m.world.steps() >= m.config.max_steps;
   internal::Finish(ending, out);
   m.over = out->terminated || out->truncated;

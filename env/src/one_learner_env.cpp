@@ -32,6 +32,13 @@ struct OneLearnerEnv::Impl {
       throw std::invalid_argument("OneLearnerEnv: env '" + spec.name +
                                   "' has no agents: expected at least one");
     }
+    if (!spec.observations_alike() || !spec.agent_reward_terms.empty()) {
+      // One learner and one partner policy for all agents needs agents that observe alike.
+      throw std::invalid_argument("OneLearnerEnv: env '" + spec.name +
+                                  "': expected agents that observe and are rewarded alike, got " +
+                                  std::to_string(spec.agent_observation_spaces.size()) +
+                                  " agents with their own spaces (a formation with leader_agent)");
+    }
     for (int i = 0; i < agents; ++i) {
       partners.push_back(partner());
       if (!partners.back())

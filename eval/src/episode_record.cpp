@@ -630,7 +630,10 @@ void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path
   const std::size_t steps = record.times.size();
   if (steps == 0) throw std::invalid_argument("WriteEpisodeRecord: times: expected >= 1 step");
   if (record.robots.empty()) throw std::invalid_argument("WriteEpisodeRecord: robots: empty");
-  // The union of the term names, first-seen order; every robot's names must follow that order.
+  // The union of the term names: a robot's name not seen before goes right after the name before
+  // it in the robot's own list (the first at the front), so that the union has an order every
+  // robot's names follow whenever they agree on the order of the names they share (robots with
+  // the same names give exactly their order; a formation's leader agent and followers differ).
   std::vector<std::string> terms;
   for (std::size_t i = 0; i < record.robots.size(); ++i) {
     const RobotTrack& t = record.robots[i];
@@ -657,7 +660,7 @@ void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path
                                     " is empty or a fixed column name");
       }
       auto it = std::find(terms.begin(), terms.end(), name);
-      if (it == terms.end()) it = terms.insert(terms.end(), name);
+      if (it == terms.end()) it = terms.insert(terms.begin() + (previous + 1), name);
       const long pos = it - terms.begin();
       if (pos <= previous) {
         throw std::invalid_argument(field + ".term_names: " + Quote(name) +

@@ -1,5 +1,6 @@
 """Any rlnav env as a PettingZoo ``ParallelEnv``: the formation env's followers (a policy-driven
-leader and K learned followers), or a single-agent env as one agent."""
+leader and K learned followers), its leader and followers (``leader_agent: true``, e.g.
+``triangle_leader_agent``), or a single-agent env as one agent."""
 
 from __future__ import annotations
 
@@ -18,10 +19,14 @@ from rlnav.env import _box, _set_start
 class RlnavParallelEnv(ParallelEnv):
     """A scenario's env in PettingZoo's parallel API (default ``triangle_near_slots``).
 
-    The agents are the env's agent robots, named as in the world (``follower_1``, ``follower_2``
-    in ``formation``, whose leader the scenario's leader policy drives inside the env; ``robot``,
-    ``leader`` or ``follower`` for a single-agent env). Each observes and is rewarded as in the
-    follower env for its own slot. An agent that is done (terminated or truncated) leaves
+    The agents are the env's agent robots, named as in the world, in agent order: ``follower_1``,
+    ``follower_2`` in ``formation``, whose leader the scenario's leader policy drives inside the
+    env; ``leader``, ``follower_1``, ``follower_2`` when the scenario's ``leader_agent`` is true
+    (``triangle_leader_agent``), the leader observing (6 + 16 values, Eq. 3.6) and rewarded as in
+    the leader env; ``robot``, ``leader`` or ``follower`` for a single-agent env. Each follower
+    observes and is rewarded as in the follower env for its own slot (26 values). Each agent's
+    spaces are its own (``observation_space(agent)``). An agent that is done (terminated or
+    truncated) leaves
     ``agents``; the episode ends when every agent is done. ``infos[agent]`` holds the agent's
     reward terms, ``d_min``, ``d_goal``, ``reason``, ``time``, ``step`` and
     ``formation_success`` (the episode is over and every agent ended with success). Spaces are
@@ -39,9 +44,10 @@ class RlnavParallelEnv(ParallelEnv):
         robots = sorted((r for r in self._core.robots if r["agent"] >= 0), key=lambda r: r["agent"])
         self.possible_agents = [r["name"] for r in robots]
         self._index = {agent: i for i, agent in enumerate(self.possible_agents)}
-        low, high = self._core.observation_low, self._core.observation_high
         alow, ahigh = self._core.action_low, self._core.action_high
-        self.observation_spaces = {a: _box(low, high) for a in self.possible_agents}
+        self.observation_spaces = {
+            a: _box(low, high) for a, (low, high) in zip(self.possible_agents,
+                                                         self._core.observation_spaces)}
         self.action_spaces = {a: _box(alow, ahigh) for a in self.possible_agents}
         self.agents: list[str] = []
         self.render_mode = None

@@ -42,17 +42,18 @@ void PyEnv::StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
   if (recorded_) recorder_.Append(*env_, steps_, actions);
 }
 
-const InfoKeys& PyEnv::Keys(const Info& info) {
-  if (!keys_ || !keys_->Matches(info.term_names))
-    keys_ = std::make_unique<InfoKeys>(info.term_names);
-  return *keys_;
+const InfoKeys& PyEnv::Keys(std::size_t agent, const Info& info) {
+  if (keys_.size() <= agent) keys_.resize(agent + 1);
+  std::unique_ptr<InfoKeys>& keys = keys_[agent];
+  if (!keys || !keys->Matches(info.term_names)) keys = std::make_unique<InfoKeys>(info.term_names);
+  return *keys;
 }
 
 py::tuple PyEnv::Reset(std::optional<std::uint64_t> seed) {
   single();
   ResetInto(seed);
   const ResetResult& r = resets_[0];
-  return py::make_tuple(CopyVector(r.observation), Keys(r.info).Dict(r.info));
+  return py::make_tuple(CopyVector(r.observation), Keys(0, r.info).Dict(r.info));
 }
 
 py::tuple PyEnv::Step(const DoubleArray& action) {
@@ -61,15 +62,16 @@ py::tuple PyEnv::Step(const DoubleArray& action) {
   StepInto(Eigen::Map<const Eigen::MatrixXd>(a.data(), a.size(), 1));
   const StepResult& s = steps_[0];
   return py::make_tuple(CopyVector(s.observation), py::float_(s.reward), py::bool_(s.terminated),
-                        py::bool_(s.truncated), Keys(s.info).Dict(s.info));
+                        py::bool_(s.truncated), Keys(0, s.info).Dict(s.info));
 }
 
 py::tuple PyEnv::ResetAgents(std::optional<std::uint64_t> seed) {
   ResetInto(seed);
   py::list observations, infos;
-  for (const ResetResult& r : resets_) {
+  for (std::size_t i = 0; i < resets_.size(); ++i) {
+    const ResetResult& r = resets_[i];
     observations.append(CopyVector(r.observation));
-    infos.append(Keys(r.info).Dict(r.info));
+    infos.append(Keys(i, r.info).Dict(r.info));
   }
   return py::make_tuple(observations, infos);
 }
@@ -84,12 +86,13 @@ py::tuple PyEnv::StepAgents(const DoubleArray& actions) {
   // A C-contiguous (agents x dim) array is the column-major (dim x agents) matrix the env takes.
   StepInto(Eigen::Map<const Eigen::MatrixXd>(actions.data(), dim, agents));
   py::list observations, rewards, terminated, truncated, infos;
-  for (const StepResult& s : steps_) {
+  for (std::size_t i = 0; i < steps_.size(); ++i) {
+    const StepResult& s = steps_[i];
     observations.append(CopyVector(s.observation));
     rewards.append(py::float_(s.reward));
     terminated.append(py::bool_(s.terminated));
     truncated.append(py::bool_(s.truncated));
-    infos.append(Keys(s.info).Dict(s.info));
+    infos.append(Keys(i, s.info).Dict(s.info));
   }
   return py::make_tuple(observations, rewards, terminated, truncated, infos);
 }
@@ -197,6 +200,16 @@ class PyVectorEnv {
   std::unique_ptr<InfoKeys> keys_;
 };
 
+// [(low, high)] of every agent's observation space, in agent order.
+py::list ObservationSpaces(const EnvSpec& spec) {
+  py::list spaces;
+  for (int i = 0; i < spec.num_agents(); ++i) {
+    const Box& b = spec.ObservationSpaceOf(i);
+    spaces.append(py::make_tuple(CopyVector(b.low), CopyVector(b.high)));
+  }
+  return spaces;
+}
+
 py::list RobotsOf(const EnvSpec& spec) {
   py::list robots;
   for (const RobotSpec& r : spec.robots) {
@@ -247,13 +260,33 @@ void BindEnvs(py::module_& m) {
           "robots", [](const PyEnv& e) { return RobotsOf(e.spec()); },
           "Every world robot: {'name', 'role', 'agent'} (agent -1: driven by "
           "the env).")
-      .def_property_readonly("reward_terms", [](const PyEnv& e) { return e.spec().reward_terms; })
+      .def_property_readonly(
+          "reward_terms", [](const PyEnv& e) { return e.spec().reward_terms; },
+          "The reward term names of every agent (of the followers when the agents differ: "
+          "agent_reward_terms).")
+      .def_property_readonly(
+          "agent_reward_terms",
+          [](const PyEnv& e) {
+            std::vector<std::vector<std::string>> terms;
+            for (int i = 0; i < e.spec().num_agents(); ++i)
+              terms.push_back(e.spec().RewardTermsOf(i));
+            return terms;
+          },
+          "Each agent's reward term names, in agent order.")
       .def_property_readonly(
           "observation_low",
-          [](const PyEnv& e) { return CopyVector(e.spec().observation_space.low); })
+          [](const PyEnv& e) { return CopyVector(e.spec().observation_space.low); },
+          "Lower bounds of every agent's observation (of the followers when the agents differ: "
+          "observation_spaces).")
       .def_property_readonly(
           "observation_high",
           [](const PyEnv& e) { return CopyVector(e.spec().observation_space.high); })
+      .def_property_readonly(
+          "observations_alike", [](const PyEnv& e) { return e.spec().observations_alike(); },
+          "True if every agent observes the same space.")
+      .def_property_readonly(
+          "observation_spaces", [](const PyEnv& e) { return ObservationSpaces(e.spec()); },
+          "[(low, high)] of each agent's observation space, in agent order.")
       .def_property_readonly("action_low",
                              [](const PyEnv& e) { return CopyVector(e.spec().action_space.low); })
       .def_property_readonly("action_high",

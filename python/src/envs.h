@@ -50,14 +50,15 @@ class PyEnv {
  private:
   void ResetInto(std::optional<std::uint64_t> seed);
   void StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions);
-  const InfoKeys& Keys(const Info& info);
+  /// Agent `agent`'s info keys (agents of one env may have different reward terms).
+  const InfoKeys& Keys(std::size_t agent, const Info& info);
 
   Scenario scenario_;
   std::unique_ptr<EnvBase> env_;
   Env* single_ = nullptr;  // env_ when the scenario builds a single-agent env
   std::vector<ResetResult> resets_;
   std::vector<StepResult> steps_;
-  std::unique_ptr<InfoKeys> keys_;
+  std::vector<std::unique_ptr<InfoKeys>> keys_;  // one per agent, made at its first info
   EpisodeRecorder recorder_;
   bool recording_ = false;
   bool recorded_ = false;  // the recorder holds the current episode

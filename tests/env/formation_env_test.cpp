@@ -1,11 +1,17 @@
 #include "rlnav/env/formation_env.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "rlnav/env/leader_env.h"
 #include "rlnav/env/nearest_rows_encoder.h"
 
 namespace rlnav {
@@ -275,6 +281,371 @@ TEST(FormationEnv, AFormationCompletedWithAFailedFollowerIsNoSuccess) {
   EXPECT_EQ(s[1].info.reason, TerminationReason::kSuccess);
   EXPECT_TRUE(s[0].terminated);
   EXPECT_TRUE(s[1].terminated);
+}
+
+// --- the leader as an agent (leader_agent) ---
+
+// A go-to-goal controller on the leader observation (Eq. 3.6: [X, Y, v, w, cos, sin, z]): what
+// the scripted leader would do, fed from inside (as the env's policy) or from outside (as the
+// leader agent's action).
+void GoToGoal(const Eigen::Ref<const Eigen::VectorXd>& o, Eigen::Ref<Eigen::VectorXd> a) {
+  const double heading = std::atan2(o[5], o[4]);
+  const double bearing = std::atan2(-o[1], -o[0]);
+  const double turn = std::remainder(bearing - heading, 2.0 * std::numbers::pi);
+  const double d = std::hypot(o[0], o[1]);
+  a[0] = std::clamp(0.6 * d - 1.2 * o[2], -1.0, 1.0);
+  a[1] = std::clamp(2.0 * turn - 0.5 * o[3], -1.0, 1.0);
+}
+
+class GoToGoalPolicy final : public Policy {
+ public:
+  void Act(const PolicyInput& in, Eigen::Ref<Eigen::VectorXd> action) override {
+    GoToGoal(in.observation, action);
+  }
+};
+
+// A leader that circles (never parks): a constant action.
+class CirclePolicy final : public Policy {
+ public:
+  void Act(const PolicyInput&, Eigen::Ref<Eigen::VectorXd> action) override { action << 0.4, 0.3; }
+};
+
+// A follower controller on its observation (Eq. 4.18: [x_g, y_g, v_F, w_F, ...]): drives towards
+// the slot, so that the followers move and their terms vary.
+Eigen::Vector2d FollowerAction(const Eigen::VectorXd& o) {
+  return {std::clamp(0.8 * o[0] - 0.8 * o[2], -1.0, 1.0),
+          std::clamp(1.5 * o[1] - 0.3 * o[3], -1.0, 1.0)};
+}
+
+FormationConfig LeaderAgentConfig() {
+  FormationConfig c;
+  c.leader_agent = true;
+  return c;
+}
+
+TEST(FormationEnvLeaderAgent, TheLeaderIsAgentZeroWithItsOwnSpaceAndTerms) {
+  FormationEnv env(LeaderAgentConfig(), Encoder(), PolicyFactory{});  // no leader policy needed
+  const EnvSpec& spec = env.spec();
+  ASSERT_EQ(env.num_agents(), 3);
+  EXPECT_EQ(spec.robots[0].role, RobotRole::kLeader);
+  EXPECT_EQ(spec.robots[0].agent, 0);
+  EXPECT_EQ(spec.robots[1].agent, 1);
+  EXPECT_EQ(spec.robots[2].agent, 2);
+  EXPECT_FALSE(spec.observations_alike());
+  EXPECT_EQ(spec.ObservationSpaceOf(0).size(), 6 + 15);   // Eq. 3.6 with the 15-d test encoder
+  EXPECT_EQ(spec.ObservationSpaceOf(1).size(), 10 + 15);  // Eq. 4.18
+  EXPECT_EQ(spec.ObservationSpaceOf(2).size(), 10 + 15);
+  EXPECT_EQ(spec.observation_space.size(), 25);  // the followers'
+  EXPECT_THROW(spec.ObservationSpaceOf(3), std::out_of_range);
+  // The leader env's terms, r_s after r_w (an order the followers' terms share: one record file
+  // holds both).
+  const std::vector<std::string> leader_terms{"r_c", "r_p", "r_d",    "r_v",   "r_w",
+                                              "r_s", "r_e", "r_prox", "r_step"};
+  EXPECT_EQ(spec.RewardTermsOf(0), leader_terms);
+  EXPECT_EQ(spec.RewardTermsOf(1), spec.reward_terms);
+  EXPECT_EQ(spec.RewardTermsOf(1).size(), 11u);
+
+  const std::vector<ResetResult> r = env.ResetAgents(4);
+  ASSERT_EQ(r.size(), 3u);
+  const RobotState leader = env.world()->robot_state(0);
+  const Eigen::VectorXd& o = r[0].observation;
+  ASSERT_EQ(o.size(), 21);
+  EXPECT_EQ(o[0], leader.x);
+  EXPECT_EQ(o[1], leader.y);
+  EXPECT_EQ(o[2], 0.0);  // at rest
+  EXPECT_EQ(o[4], std::cos(leader.theta));
+  EXPECT_EQ(o[5], std::sin(leader.theta));
+  Eigen::VectorXd z(15);
+  Encoder()->Encode(env.edges(0)->rows, z);
+  EXPECT_EQ(o.tail(15), z);
+  EXPECT_TRUE(spec.ObservationSpaceOf(0).Contains(o));
+  EXPECT_EQ(r[0].info.term_names.size(), 9u);
+  EXPECT_EQ(r[0].info.d_goal, std::hypot(leader.x, leader.y));
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_TRUE(spec.ObservationSpaceOf(i).Contains(r[static_cast<std::size_t>(i)].observation));
+    EXPECT_EQ(r[static_cast<std::size_t>(i)].info.term_names.size(), 11u);
+    EXPECT_LE(env.slot_error(i).distance(), 2.0 + 1e-12);
+  }
+  EXPECT_THROW(env.slot_error(0), std::out_of_range);  // the leader has no slot
+  EXPECT_THROW(env.StepAgents(Eigen::MatrixXd::Zero(2, 2)), std::invalid_argument);
+  Eigen::MatrixXd bad = Eigen::MatrixXd::Zero(2, 3);
+  bad(1, 0) = std::numeric_limits<double>::quiet_NaN();
+  try {
+    env.StepAgents(bad);
+    ADD_FAILURE() << "a NaN leader action was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("formation: leader: action: expected finite"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(FormationEnvLeaderAgent, ConfigRefusesAnotherCollisionDistanceThanTheLeaderFailures) {
+  FormationConfig c = LeaderAgentConfig();
+  c.leader_reward.collision_distance = 0.2;
+  try {
+    FormationEnv env(c, Encoder(), PolicyFactory{});
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("leader_reward.collision_distance"), std::string::npos)
+        << e.what();
+  }
+  c.leader_agent = false;  // unused without a leader agent
+  EXPECT_NO_THROW(FormationEnv(c, Encoder(), Zero()));
+  EXPECT_THROW(FormationEnv(c, Encoder(), PolicyFactory{}), std::invalid_argument);
+}
+
+// The leader env with the formation's leader scene and the leader agent's reward.
+LeaderConfig LeaderEnvOf(const FormationConfig& c) {
+  LeaderConfig l;
+  static_cast<LeaderScene&>(l) = c.follower.leader;
+  l.reward = c.leader_reward;
+  l.max_steps = c.max_steps;
+  return l;
+}
+
+// Same leader start, same actions: the leader agent's observation, reward, every term, d_min,
+// d_goal and ending are the leader env's, bit for bit (the followers start far behind, so that
+// they do not appear in its sensor; robots_as_obstacles is off).
+TEST(FormationEnvLeaderAgent, RewardTermsAndEndingEqualTheLeaderEnvsForTheSameState) {
+  FormationConfig c = LeaderAgentConfig();
+  c.leader_reward.effort = -0.3;  // non-default weights are the leader agent's, not the defaults
+  c.leader_reward.progress = 35.0;
+  for (const Pose2 start : {Pose2{-6.0, 5.0, -0.4}, Pose2{6.5, -1.0, 2.5}, Pose2{1.5, 0.4, 3.0}}) {
+    SCOPED_TRACE(start.x);
+    FormationEnv formation(c, Encoder(), PolicyFactory{});
+    LeaderEnv leader(LeaderEnvOf(c), Encoder());
+    const std::vector<Pose2> poses{start, Pose2{-9.0, -9.0, 0.0}, Pose2{-9.0, 9.0, 0.0}};
+    formation.SetNextStart(poses);
+    leader.SetNextStart(start);
+    const std::vector<ResetResult> fr = formation.ResetAgents(11);  // same seed: same jitter
+    const ResetResult lr = leader.Reset(11);
+    ASSERT_EQ(fr[0].observation, lr.observation);
+    EXPECT_EQ(fr[0].info.d_min, lr.info.d_min);
+    Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(2, 3);
+    Eigen::VectorXd obs = lr.observation;
+    int steps = 0;
+    bool nonzero_terms[9] = {};
+    for (; steps < 300; ++steps) {
+      Eigen::VectorXd a(2);
+      GoToGoal(obs, a);
+      a[1] += 0.4 * std::sin(0.13 * steps);  // not a perfect controller: effort and turning vary
+      actions(0, 0) = a[0];
+      actions(1, 0) = a[1];
+      const std::vector<StepResult> fs = formation.StepAgents(actions);
+      const StepResult ls = leader.Step(a);
+      const StepResult& f = fs[0];
+      ASSERT_EQ(f.observation, ls.observation) << "step " << steps;
+      ASSERT_EQ(f.info.terms.size(), 9);
+      for (const std::string& name : ls.info.term_names)
+        ASSERT_EQ(f.info.term(name), ls.info.term(name)) << name << ", step " << steps;
+      ASSERT_EQ(f.reward, ls.reward);
+      ASSERT_EQ(f.info.d_min, ls.info.d_min);
+      ASSERT_EQ(f.info.d_goal, ls.info.d_goal);
+      ASSERT_EQ(f.terminated, ls.terminated);
+      ASSERT_EQ(f.truncated, ls.truncated);
+      ASSERT_EQ(f.info.reason, ls.info.reason);
+      for (int j = 0; j < 9; ++j)
+        nonzero_terms[j] = nonzero_terms[j] || ls.info.terms[j] != 0.0;
+      obs = ls.observation;
+      if (ls.terminated || ls.truncated) break;
+    }
+    EXPECT_GT(steps, 10);
+    for (int j : {2, 3, 4, 5, 6, 8})  // r_p, r_d, r_v, r_w, r_e, r_step were exercised
+      EXPECT_TRUE(nonzero_terms[j]) << j;
+  }
+}
+
+TEST(FormationEnvLeaderAgent, AParkedLeaderIsDoneHeldAtRestAndTheFollowersGoOn) {
+  FormationConfig c = LeaderAgentConfig();
+  c.follower.leader.world.obstacles.clear();
+  c.follower.leader.obstacle_jitter = 0.0;
+  c.follower.leader.world.robots[0].v0 = 0.05;  // m/s: slow enough to count as parked
+  FormationEnv env(c, Encoder(), PolicyFactory{});
+  env.SetNextStart(Pose2{0.02, 0.0, 0.0}, {Pose2{-2.0, 0.75, 0.0}, Pose2{-2.0, -0.75, 0.0}});
+  env.ResetAgents();
+  std::vector<StepResult> s = env.StepAgents(Eigen::MatrixXd::Zero(2, 3));
+  EXPECT_TRUE(s[0].terminated);
+  EXPECT_EQ(s[0].info.reason, TerminationReason::kSuccess);
+  EXPECT_EQ(s[0].info.term("r_s"), c.leader_reward.park);
+  EXPECT_TRUE(env.done(0));
+  EXPECT_FALSE(env.done(1));
+  EXPECT_FALSE(s[1].terminated || s[1].truncated);
+  const double v_parked = env.world()->robot_state(0).v;
+  EXPECT_NEAR(v_parked, 0.05, 1e-12);  // no force: still coasting
+
+  // Done: its column is ignored (even a NaN) and the env brakes it to rest in one step.
+  Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(2, 3);
+  actions(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  s = env.StepAgents(actions);
+  EXPECT_NEAR(env.world()->robot_state(0).v, 0.0, 1e-12);
+  EXPECT_EQ(s[0].reward, 0.0);
+  EXPECT_TRUE(s[0].terminated);
+  EXPECT_EQ(s[0].info.reason, TerminationReason::kSuccess);
+  const RobotState held = env.world()->robot_state(0);
+  for (int k = 0; k < 20; ++k)
+    s = env.StepAgents(actions);
+  EXPECT_NEAR(env.world()->robot_state(0).x, held.x, 1e-9);
+  EXPECT_LE(std::hypot(held.x, held.y), 0.1);
+  EXPECT_FALSE(s[1].terminated || s[1].truncated);  // the followers are not yet in their slots
+}
+
+TEST(FormationEnvLeaderAgent, TheFormationCompletingEndsTheLeaderWithSuccessToo) {
+  FormationConfig c = LeaderAgentConfig();
+  c.follower.leader.world.obstacles.clear();
+  c.follower.leader.obstacle_jitter = 0.0;
+  FormationEnv env(c, Encoder(), PolicyFactory{});
+  c.follower.leader.world.robots[0].v0 = 0.08;  // m/s: too fast to be parked
+  FormationEnv moving(c, Encoder(), PolicyFactory{});
+  // Leader 5 cm from the goal, followers in their slots.
+  for (FormationEnv* e : {&env, &moving}) {
+    e->SetNextStart(Pose2{0.05, 0.0, 0.0}, {Pose2{-0.96, 0.75, 0.0}, Pose2{-0.95, -0.75, 0.0}});
+    e->ResetAgents();
+    const std::vector<StepResult> s = e->StepAgents(Eigen::MatrixXd::Zero(2, 3));
+    ASSERT_TRUE(AllDone(s));
+    EXPECT_TRUE(FormationSucceeded(s));
+    EXPECT_TRUE(s[0].terminated);
+    // At rest it is parked as well (r_s = park); moving, only near the goal (r_s = near_goal),
+    // and the formation ends its episode with success all the same.
+    EXPECT_EQ(s[0].info.term("r_s"), e == &env ? c.leader_reward.park : c.leader_reward.near_goal);
+    EXPECT_THROW(e->StepAgents(Eigen::MatrixXd::Zero(2, 3)), std::logic_error);
+  }
+}
+
+TEST(FormationEnvLeaderAgent, ALeaderCollisionOrBoundaryTerminatesItAndTheFollowersAsLeaderFailed) {
+  FormationConfig c = LeaderAgentConfig();
+  c.follower.leader.world.obstacles.clear();
+  ObstacleConfig post;  // its edge 0.08 m from the leader's centre: a collision at once
+  post.center = {3.0, 0.38};
+  post.radius = 0.3;
+  c.follower.leader.world.obstacles.push_back(post);
+  c.follower.leader.obstacle_jitter = 0.0;
+  FormationEnv env(c, Encoder(), PolicyFactory{});
+  env.SetNextStart(Pose2{3.0, 0.0, 0.0}, {Pose2{2.0, 0.75, 0.0}, Pose2{2.0, -0.75, 0.0}});
+  env.ResetAgents();
+  std::vector<StepResult> s = env.StepAgents(Eigen::MatrixXd::Zero(2, 3));
+  EXPECT_TRUE(s[0].terminated);
+  EXPECT_EQ(s[0].info.reason, TerminationReason::kCollision);
+  EXPECT_EQ(s[0].info.term("r_c"), c.leader_reward.collision);
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_TRUE(s[static_cast<std::size_t>(i)].truncated);
+    EXPECT_EQ(s[static_cast<std::size_t>(i)].info.reason, TerminationReason::kLeaderFailed);
+  }
+  EXPECT_THROW(env.StepAgents(Eigen::MatrixXd::Zero(2, 3)), std::logic_error);
+
+  // At the boundary: full force towards +x from 9.85 m.
+  env.SetNextStart(Pose2{9.85, 0.0, 0.0}, {Pose2{8.85, 0.75, 0.0}, Pose2{8.85, -0.75, 0.0}});
+  env.ResetAgents();
+  Eigen::MatrixXd push = Eigen::MatrixXd::Zero(2, 3);
+  push(0, 0) = 1.0;
+  for (int k = 0; k < 20 && !env.done(0); ++k)
+    s = env.StepAgents(push);
+  EXPECT_TRUE(s[0].terminated);
+  EXPECT_EQ(s[0].info.reason, TerminationReason::kBoundary);
+  EXPECT_EQ(s[0].info.term("r_c"), c.leader_reward.collision);
+  EXPECT_EQ(s[1].info.reason, TerminationReason::kLeaderFailed);
+
+  // The step limit truncates the leader as everyone.
+  c.max_steps = 5;
+  c.follower.leader.world.obstacles.clear();
+  FormationEnv short_env(c, Encoder(), PolicyFactory{});
+  short_env.SetNextStart(Pose2{-4.0, 0.0, 0.0}, {Pose2{-5.0, 0.75, 0.0}, Pose2{-5.0, -0.75, 0.0}});
+  short_env.ResetAgents();
+  for (int k = 0; k < 5; ++k)
+    s = short_env.StepAgents(Eigen::MatrixXd::Zero(2, 3));
+  EXPECT_TRUE(AllDone(s));
+  EXPECT_TRUE(s[0].truncated);
+  EXPECT_EQ(s[0].info.reason, TerminationReason::kTimeLimit);
+}
+
+// Runs the inside-driven env (its leader policy `inside`) and the leader-agent env fed the same
+// policy's actions from outside, the followers acting alike in both, and checks that every robot
+// and every follower result are the same bit for bit until the leader agent's episode ends (a
+// parked leader agent is then held, the scripted one acts on). Returns the steps compared and
+// whether the leader agent parked.
+std::pair<int, bool> CompareInsideAndOutside(FormationConfig c, const PolicyFactory& inside,
+                                             std::uint64_t seed) {
+  c.leader_agent = false;
+  FormationEnv a(c, Encoder(), inside);
+  c.leader_agent = true;
+  FormationEnv b(c, Encoder(), PolicyFactory{});
+  std::unique_ptr<Policy> outside = inside();
+  const std::vector<ResetResult> ra = a.ResetAgents(seed);
+  const std::vector<ResetResult> rb = b.ResetAgents(seed);
+  std::vector<Eigen::VectorXd> obs_a, obs_b;
+  for (const ResetResult& r : ra)
+    obs_a.push_back(r.observation);
+  for (const ResetResult& r : rb)
+    obs_b.push_back(r.observation);
+  EXPECT_EQ(obs_a[0], obs_b[1]);
+  EXPECT_EQ(obs_a[1], obs_b[2]);
+  outside->Reset();
+  Eigen::MatrixXd actions_a(2, 2), actions_b(2, 3);
+  int steps = 0;
+  bool parked = false;
+  for (;; ++steps) {
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector2d f = FollowerAction(obs_a[static_cast<std::size_t>(i)]);
+      for (int j = 0; j < 2; ++j) {
+        actions_a(j, i) = f[j];
+        actions_b(j, 1 + i) = f[j];
+      }
+    }
+    Eigen::VectorXd leader_action(2);
+    outside->Act(PolicyInput{obs_b[0], b.edges(0)}, leader_action);
+    actions_b.col(0) = leader_action;
+    const std::vector<StepResult> sa = a.StepAgents(actions_a);
+    const std::vector<StepResult> sb = b.StepAgents(actions_b);
+    for (int r = 0; r < 3; ++r) {
+      const RobotState x = a.world()->robot_state(r), y = b.world()->robot_state(r);
+      EXPECT_TRUE(x.x == y.x && x.y == y.y && x.theta == y.theta && x.v == y.v &&
+                  x.omega == y.omega)
+          << "robot " << r << " step " << steps;
+    }
+    for (int i = 0; i < 2; ++i) {
+      const StepResult& x = sa[static_cast<std::size_t>(i)];
+      const StepResult& y = sb[static_cast<std::size_t>(1 + i)];
+      EXPECT_EQ(x.observation, y.observation) << "follower " << i << " step " << steps;
+      EXPECT_EQ(x.info.terms, y.info.terms);
+      EXPECT_EQ(x.reward, y.reward);
+      EXPECT_EQ(x.terminated, y.terminated);
+      EXPECT_EQ(x.truncated, y.truncated);
+      EXPECT_EQ(x.info.reason, y.info.reason);
+      EXPECT_EQ(x.info.d_min, y.info.d_min);
+      EXPECT_EQ(x.info.d_goal, y.info.d_goal);
+    }
+    if (::testing::Test::HasFailure()) break;
+    obs_a = {sa[0].observation, sa[1].observation};
+    obs_b = {sb[0].observation, sb[1].observation, sb[2].observation};
+    if (AllDone(sa)) {
+      EXPECT_TRUE(AllDone(sb));
+      ++steps;
+      break;
+    }
+    if (b.done(0)) {  // the leader agent's episode ended: the two envs part here
+      parked = sb[0].info.reason == TerminationReason::kSuccess;
+      ++steps;
+      break;
+    }
+  }
+  return {steps, parked};
+}
+
+TEST(FormationEnvLeaderAgent, FedTheScriptedLeadersActionsItReproducesTheInsideDrivenEpisode) {
+  FormationConfig c;
+  // A leader that parks: equal up to the park; the episode is long enough to get there.
+  const auto [steps, parked] = CompareInsideAndOutside(
+      c, [] { return std::make_unique<GoToGoalPolicy>(); }, 21);
+  EXPECT_TRUE(parked);
+  EXPECT_GT(steps, 30);
+  // A leader that never parks (nor meets an obstacle): the whole episode, to the step limit, is
+  // the same.
+  c.max_steps = 150;
+  c.follower.leader.world.obstacles.clear();
+  const auto [all_steps, circled_parked] = CompareInsideAndOutside(
+      c, [] { return std::make_unique<CirclePolicy>(); }, 22);
+  EXPECT_FALSE(circled_parked);
+  EXPECT_EQ(all_steps, 150);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -50,6 +51,18 @@ EnvBaseFactory Formation(const FormationConfig& c) {
   return [c, encoder]() -> std::unique_ptr<EnvBase> {
     return std::make_unique<FormationEnv>(c, encoder, Zero());
   };
+}
+
+TEST(OneLearnerEnv, RefusesAFormationWhoseLeaderIsAnAgent) {
+  FormationConfig c = Config();
+  c.leader_agent = true;  // its agents observe differently: one partner policy cannot drive all
+  try {
+    OneLearnerEnv env(Formation(c), Zero());
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("observe and are rewarded alike"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(OneLearnerEnv, SpecIsTheInnerOnesWithTheLearnerAsItsOneAgent) {

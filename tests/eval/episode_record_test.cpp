@@ -476,6 +476,46 @@ TEST_F(EpisodeRecordTest, FormationRecordRoundTripsExactly) {
   ExpectSameRecord(odd, ReadEpisodeRecord(dir_));
 }
 
+// A formation whose leader is an agent: its terms and the followers' differ but share an order
+// (r_t, r_g, r_o, r_vm are the followers' own, r_e, r_step the leader's); the file's columns
+// follow both, and the record reads back exactly.
+TEST_F(EpisodeRecordTest, RobotsWithDifferentTermsInOneOrderRoundTrip) {
+  World world(Formation());
+  std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 0.25),
+                          FollowerInfo(0.7, TerminationReason::kNone, -0.5)};
+  EpisodeRecorder recorder;
+  recorder.Begin(world, FormationBindings(), infos, "formation", 7);
+  for (int k = 0; k < 3; ++k) {
+    world.Step();
+    recorder.Append(world, infos, Eigen::Matrix2d::Zero());
+  }
+  EpisodeRecord r = recorder.record();
+  for (std::size_t i : {1u, 2u}) {  // the followers' terms, as the follower env names them
+    RobotTrack& f = r.robots[i];
+    f.term_names = {"r_t", "r_c", "r_g", "r_p",  "r_d",   "r_v",
+                    "r_w", "r_o", "r_s", "r_vm", "r_prox"};
+    f.terms.clear();
+    for (std::size_t k = 0; k < f.samples.size(); ++k)
+      for (std::size_t j = 0; j < f.term_names.size(); ++j)
+        f.terms.push_back(-static_cast<double>(k + i) - 0.25 * static_cast<double>(j));
+  }
+  RobotTrack& leader = r.robots[0];
+  leader.agent = true;
+  leader.term_names = {"r_c", "r_p", "r_d", "r_v", "r_w", "r_s", "r_e", "r_prox", "r_step"};
+  leader.terms.clear();
+  for (std::size_t k = 0; k < leader.samples.size(); ++k) {
+    leader.samples[k].reward = -0.5 * static_cast<double>(k);
+    for (std::size_t j = 0; j < leader.term_names.size(); ++j)
+      leader.terms.push_back(static_cast<double>(k) + 0.125 * static_cast<double>(j));
+  }
+  WriteEpisodeRecord(r, dir_);
+  ExpectSameRecord(r, ReadEpisodeRecord(dir_));
+  const std::string robots = ReadTextFile(dir_ / "robots.csv");
+  EXPECT_NE(robots.find(",r_t,r_c,r_g,r_p,r_d,r_v,r_w,r_o,r_s,r_vm,r_e,r_prox,r_step\n"),
+            std::string::npos)
+      << robots.substr(0, robots.find('\n'));
+}
+
 TEST_F(EpisodeRecordTest, WriteRejectsInconsistentRecords) {
   NavigationEnv env;
   EpisodeRecorder recorder;

@@ -127,3 +127,136 @@ def test_formation_starts_from_given_poses():
         assert [robot.x[0], robot.y[0], robot.theta[0]] == pytest.approx(pose, abs=1e-12)
     with pytest.raises(ValueError, match="pose"):
         env.reset(seed=1, options={"poses": poses[:2]})
+
+
+# --- the learned leader as an agent (scenario triangle_leader_agent: config.leader_agent) ---
+
+LEADER_AGENT = "triangle_leader_agent"
+
+
+def test_leader_agent_passes_pettingzoos_api_and_seed_tests():
+    parallel_api_test(rlnav.RlnavParallelEnv(LEADER_AGENT), num_cycles=200)
+    parallel_seed_test(lambda: rlnav.RlnavParallelEnv(LEADER_AGENT), num_cycles=50)
+
+
+def test_leader_agent_is_the_first_agent_with_its_own_spaces_and_terms():
+    env = rlnav.RlnavParallelEnv(LEADER_AGENT)
+    assert env.possible_agents == ["leader", "follower_1", "follower_2"]
+    assert env.observation_space("leader").shape == (22,)       # Eq. 3.6: 6 + z16
+    assert env.observation_space("follower_1").shape == (26,)   # Eq. 4.18: 10 + z16
+    assert env.observation_space("leader") is env.observation_space("leader")
+    assert env.observation_space("leader") != env.observation_space("follower_1")
+    assert env.action_space("leader").shape == (2,)
+    assert not env.core.observations_alike
+    # The leader env's terms, r_s after r_w: an order the followers' share (one record file).
+    assert env.core.agent_reward_terms[0] == ["r_c", "r_p", "r_d", "r_v", "r_w", "r_s", "r_e",
+                                              "r_prox", "r_step"]
+    assert env.core.agent_reward_terms[1] == env.core.reward_terms
+    obs, infos = env.reset(seed=3)
+    for agent in env.possible_agents:
+        assert obs[agent] in env.observation_space(agent), agent
+    x, y = obs["leader"][:2]
+    assert infos["leader"]["d_goal"] == pytest.approx(np.hypot(x, y), abs=0)
+    assert {"r_s", "r_prox", "r_step"} <= set(infos["leader"]) and "r_g" not in infos["leader"]
+    assert "r_g" in infos["follower_1"] and "r_step" not in infos["follower_1"]
+    obs, rewards, *_, infos = env.step({a: np.array([0.5, 0.1]) for a in env.agents})
+    for agent in env.possible_agents:
+        terms = [v for k, v in infos[agent].items() if k.startswith("r_")]
+        assert rewards[agent] == pytest.approx(sum(terms), rel=1e-12, abs=1e-12), agent
+    assert infos["leader"]["r_step"] == -0.5 and infos["leader"]["r_e"] == 0.0  # r_e: a_{t-1} = 0
+    _, _, _, _, infos = env.step({a: np.array([0.5, 0.1]) for a in env.agents})
+    assert infos["leader"]["r_e"] == pytest.approx(-0.1 * (0.25 + 0.01), rel=1e-15)
+    with pytest.raises(ValueError, match="missing"):
+        env.step({"follower_1": np.zeros(2), "follower_2": np.zeros(2)})
+
+
+def leader_agent_rollout(seed, steps=250):
+    env = rlnav.RlnavParallelEnv(LEADER_AGENT)
+    env.reset(seed=seed)
+    trace = []
+    for k in range(steps):
+        if not env.agents:
+            break
+        actions = {a: np.array([0.6 * np.cos(0.05 * k + i), 0.5 * np.sin(0.09 * k + i)])
+                   for i, a in enumerate(env.agents)}
+        obs, rewards, terminated, truncated, infos = env.step(actions)
+        trace.append((sorted(obs.items()), sorted(rewards.items()), sorted(terminated.items()),
+                      sorted(truncated.items()), sorted((a, i["reason"]) for a, i in infos.items())))
+    return trace
+
+
+def test_leader_agent_same_seed_gives_the_same_multi_step_episode_and_another_seed_does_not():
+    a, b, c = leader_agent_rollout(8), leader_agent_rollout(8), leader_agent_rollout(9)
+    assert len(a) == len(b) and len(a) > 20
+    for step_a, step_b in zip(a, b):
+        (oa, *rest_a), (ob, *rest_b) = step_a, step_b
+        assert rest_a == rest_b
+        for (ka, va), (kb, vb) in zip(oa, ob):
+            assert ka == kb and np.array_equal(va, vb)
+    assert not np.array_equal(a[0][0][0][1], c[0][0][0][1])  # the leader's first observation
+
+
+FIELDS = ("x", "y", "theta", "v", "omega", "a_force", "a_torque", "x_rel", "y_rel")
+
+
+def test_the_shipped_leader_fed_from_outside_reproduces_the_inside_driven_episode(rlnav_cli,
+                                                                                  tmp_path):
+    """triangle_near_slots through `rlnav run` (leader_sac.policy inside the env) against
+    triangle_leader_agent through PettingZoo with leader_sac.policy acting from outside: every
+    robot's track and every follower's terms are the same bit for bit until the leader agent's
+    episode ends (once parked it is held at rest, while the inside policy acts on)."""
+    out = tmp_path / "run"
+    subprocess.run([rlnav_cli, "run", "triangle_near_slots", "--policy", "follower_sac.policy",
+                    "--episodes", "1", "--out", out, "--no-images"],
+                   check=True, capture_output=True)
+    cpp = rlnav.read_record(out / "episodes" / "ep000")
+    leader_policy = rlnav.load_policy("leader_sac.policy")
+    follower_policy = rlnav.load_policy("follower_sac.policy")
+    env = rlnav.RlnavParallelEnv(LEADER_AGENT, record=True)
+    obs, _ = env.reset(seed=env.evaluation_seeds[0])
+    leader_end = None
+    while env.agents:
+        actions = {a: (leader_policy if a == "leader" else follower_policy).act(obs[a])
+                   for a in env.agents}
+        obs, _, terminated, truncated, infos = env.step(actions)
+        if leader_end is None and "leader" in terminated and (terminated["leader"]
+                                                              or truncated["leader"]):
+            leader_end = (infos["leader"]["step"], infos["leader"]["reason"])
+    py = env.episode_record()
+    assert leader_end is not None
+    n = leader_end[0] + 1  # samples: the reset and every step up to the leader's last
+    assert n > 50 and leader_end[1] == "success"  # the shipped leader parks
+    assert [r.role for r in py.robots] == ["leader", "follower", "follower"]
+    for robot in range(3):
+        # A record holds the actions of agents only: the env-driven leader's are not recorded.
+        for field in FIELDS if robot else ("x", "y", "theta", "v", "omega"):
+            a = getattr(cpp.robots[robot], field)[:n]
+            b = getattr(py.robots[robot], field)[:n]
+            assert len(a) == n and np.array_equal(a, b, equal_nan=True), (robot, field)
+    for robot in (1, 2):
+        assert np.array_equal(cpp.robots[robot].terms[:n], py.robots[robot].terms[:n]), robot
+
+
+def test_rlnav_run_drives_the_leader_agent_with_the_leader_policy_as_pettingzoo_does(rlnav_cli,
+                                                                                    tmp_path):
+    """`rlnav run triangle_leader_agent` (no --policy: leader_sac for the leader, the follower
+    policy for the followers) equals the same policies through PettingZoo bit for bit."""
+    out = tmp_path / "run"
+    subprocess.run([rlnav_cli, "run", LEADER_AGENT, "--episodes", "1", "--out", out,
+                    "--no-images"], check=True, capture_output=True)
+    cpp = rlnav.read_record(out / "episodes" / "ep000")
+    leader_policy = rlnav.load_policy("leader_sac.policy")
+    follower_policy = rlnav.load_policy("follower_sac.policy")
+    env = rlnav.RlnavParallelEnv(LEADER_AGENT, record=True)
+    obs, _ = env.reset(seed=env.evaluation_seeds[0])
+    while env.agents:
+        obs, *_ = env.step({a: (leader_policy if a == "leader" else follower_policy).act(obs[a])
+                            for a in env.agents})
+    py = env.episode_record()
+    assert (py.num_steps, py.reason, py.success) == (cpp.num_steps, cpp.reason, cpp.success)
+    for robot in range(3):
+        for field in FIELDS:
+            a, b = getattr(cpp.robots[robot], field), getattr(py.robots[robot], field)
+            assert np.array_equal(a, b, equal_nan=True), (robot, field)
+        assert np.array_equal(cpp.robots[robot].terms, py.robots[robot].terms), robot
+    assert py.robots[0].terms.shape[1] == 9  # the leader's own terms are recorded

@@ -944,6 +944,10 @@ std::vector<Perturbation> Perturbations() {
       {"formation.thesis_spawn_spacing", K::kFormation,
        form([](FormationConfig& c) { c.thesis_spawn_spacing = 0.8; })},
       {"formation.max_steps", K::kFormation, form([](FormationConfig& c) { c.max_steps = 500; })},
+      {"formation.leader_agent", K::kFormation,
+       form([](FormationConfig& c) { c.leader_agent = true; })},
+      {"formation.leader_reward", K::kFormation,
+       form([](FormationConfig& c) { c.leader_reward.park = 1500.0; })},
       {"formation.follower", K::kFormation,
        form([](FormationConfig& c) { c.follower.spawn_radius = 1.0; })},
       {"encoder.rows", K::kLeader, [](Scenario& s) { s.encoder.rows = 2; }},
@@ -1114,9 +1118,9 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  // 35 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
+  // 37 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
   // keys by hand and 27 through pointers, 21 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 35 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
+  EXPECT_EQ(index, 37 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

@@ -28,7 +28,15 @@ TEST_F(CheckCommandTest, BuiltinNameAndPathPassWithExitZero) {
 
   const CommandResult formation = Run("check triangle_thesis");
   EXPECT_EQ(formation.code, 0) << formation.err;
-  EXPECT_NE(formation.out.find("formation: 2 followers"), std::string::npos) << formation.out;
+  EXPECT_NE(formation.out.find("formation: 2 followers, observation 26,"), std::string::npos)
+      << formation.out;
+
+  const CommandResult leader_agent = Run("check triangle_leader_agent");
+  EXPECT_EQ(leader_agent.code, 0) << leader_agent.err;
+  EXPECT_NE(leader_agent.out.find("formation: the leader and 2 followers, observation 22/26/26, "
+                                  "action 2, 3 observations at reset"),
+            std::string::npos)
+      << leader_agent.out;
 }
 
 struct BadFile {

@@ -1,5 +1,5 @@
-// `formation`: a leader driven by a Policy and K learned followers holding slots in the leader
-// frame (Section 5.4's triangle), with a parallel multi-agent API.
+// `formation`: a leader (driven by a Policy, or an agent itself) and K learned followers holding
+// slots in the leader frame (Section 5.4's triangle), with a parallel multi-agent API.
 #pragma once
 
 #include <array>
@@ -45,7 +45,17 @@ struct FormationConfig {
   /// `follower`) or only counts as its failure while it keeps acting (false, Section 5.4's
   /// deployment, where both followers go on tracking after a collision). Paid once either way.
   bool stop_on_failure = false;
-  int max_steps = 600;  ///< truncation of every follower's episode
+  int max_steps = 600;  ///< truncation of every agent's episode
+  /// The leader is an agent (agent 0, acting from outside: a learned leader trained or deployed
+  /// with its followers) instead of being driven by the env's leader policy (false). It observes
+  /// as in `leader` (Eq. 3.6), is rewarded by `leader_reward` (Eq. 4.8-4.17) and ends as in
+  /// `leader`: parked at the goal (success), collision or boundary terminate; max_steps
+  /// truncates. The followers are agents 1..K, unchanged.
+  bool leader_agent = false;
+  /// The leader agent's reward and thresholds (Eq. 4.9-4.17); read only with leader_agent. Its
+  /// collision_distance must equal follower.leader.reward.collision_distance, the clearance at
+  /// which the followers' leader has failed.
+  LeaderReward leader_reward;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -59,12 +69,25 @@ struct FormationConfig {
              Range::Closed(0.0, std::numbers::pi, "pi", "π"));
     a->Visit("stop_on_failure", &stop_on_failure);
     a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));
+    a->Visit("leader_agent", &leader_agent);
+    a->VisitPart("leader_reward", &leader_reward);
+    a->Rule("leader_reward.collision_distance",
+            !leader_agent ||
+                leader_reward.collision_distance == follower.leader.reward.collision_distance,
+            "follower.leader.reward.collision_distance with leader_agent (the leader's collision "
+            "is its followers' leader failure)",
+            leader_reward.collision_distance);
   }
 };
 
-/// Leader + K followers with the parallel API of EnvBase: agent i is follower i (world robot
-/// 1 + i, role follower, its slot); robot 0 is the leader (role leader, agent -1), driven by the
-/// env. Followers' observations and rewards are those of `follower` for their own slot, with two
+/// Leader + K followers with the parallel API of EnvBase. Robot 0 is the leader (role leader),
+/// robot 1 + i follower i (role follower, its slot). By default the leader is driven by the env
+/// (agent -1, the leader policy) and agent i is follower i. With `leader_agent` the leader is
+/// agent 0, acting from outside, and follower i is agent 1 + i; the agents then observe
+/// differently (EnvSpec::agent_observation_spaces: 6 + latent for the leader, 10 + latent for
+/// the followers) and are rewarded differently (EnvSpec::agent_reward_terms).
+///
+/// Followers' observations and rewards are those of `follower` for their own slot, with two
 /// differences (SPEC §5): r_g is paid to a follower once, at the first step the leader is at the
 /// goal and that follower in its slot; r_c is paid once, at its first collision or boundary exit,
 /// which makes its success false: with stop_on_failure its episode ends there; otherwise it keeps
@@ -74,21 +97,33 @@ struct FormationConfig {
 /// every remaining agent terminates then, with reason `success`, or its failure's reason if it
 /// failed earlier. So the formation succeeded exactly when every agent's episode ended with
 /// reason `success`.
+///
+/// A leader agent is rewarded and ends as in `leader` (the same reward code): its episode
+/// terminates when it is parked at the goal (success; also when the formation completes), on
+/// collision (d_min <= collision_distance; robots count as obstacles only with
+/// robots_as_obstacles) or at the workspace boundary, and truncates at max_steps. Its collision or
+/// boundary exit is the followers' leader failure (they truncate with `leader_failed`), as with
+/// an env-driven leader. Once parked it stops acting and the env holds it at rest: it applies the
+/// braking action that stops it within one control step (a_F = -v m / (F_max dt), a_T = -w I /
+/// (T_max dt), clipped to [-1, 1]), so that it stays at the goal while the followers finish.
 class FormationEnv final : public EnvBase {
  public:
+  /// `leader_policy` drives the leader; with config.leader_agent it is not used and may be empty.
   FormationEnv(const FormationConfig& config, std::shared_ptr<const ObservationEncoder> encoder,
                PolicyFactory leader_policy);
   ~FormationEnv() override;
 
-  /// Name "formation", one agent per slot; observation (10 + latent) and action (2) per agent.
+  /// Name "formation", one agent per slot (and the leader first with leader_agent);
+  /// observation (10 + latent) per follower, (6 + latent) for a leader agent; action (2).
   const EnvSpec& spec() const override;
   const World* world() const override;  ///< never null; robot 0 the leader, 1 + i follower i
-  /// Follower `agent`'s last edge reading; throws std::out_of_range for no such agent.
+  /// Agent `agent`'s last edge reading (the leader's for a leader agent); throws
+  /// std::out_of_range for no such agent.
   const EdgeReading* edges(int agent) const override;
   /// 1 + K poses: the leader's, then one per follower.
   void SetNextStart(std::span<const Pose2> poses) override;
   void ResetAgentsInto(std::optional<std::uint64_t> seed, std::vector<ResetResult>* out) override;
-  /// `actions` is (2 x num_agents()), column i for follower i (ignored once it is done).
+  /// `actions` is (2 x num_agents()), column i for agent i (ignored once it is done).
   void StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actions,
                       std::vector<StepResult>* out) override;
 
@@ -96,6 +131,7 @@ class FormationEnv final : public EnvBase {
   void SetNextStart(const Pose2& leader, const std::vector<Pose2>& followers);
   bool done(int agent) const;
   const FormationConfig& config() const;
+  /// Follower agent `agent`'s slot error; throws std::out_of_range for no such follower agent.
   SlotError slot_error(int agent) const;
 
  private:

@@ -109,12 +109,22 @@ struct RobotSpec {
 /// An env described as data: everything a vectoriser, a recorder, an episode runner or a language
 /// binding needs to drive an env without knowing its type. Fixed when the env is built.
 struct EnvSpec {
-  std::string name;               ///< the env kind: "navigation", "leader", "follower", "formation"
-  Box observation_space;          ///< of one agent (all agents of an env observe alike)
+  std::string name;  ///< the env kind: "navigation", "leader", "follower", "formation"
+  /// Of every agent when all agents observe alike (`agent_observation_spaces` empty); in an env
+  /// whose agents differ, the followers' (see ObservationSpaceOf).
+  Box observation_space;
   Box action_space;               ///< of one agent: [a_F, a_T] in [-1, 1]^2 for rlnav's envs
   std::vector<RobotSpec> robots;  ///< every robot of the world, in world order
-  /// Every agent's reward term names (Info::term_names), e.g. "r_s", "r_c", "r_p".
+  /// Every agent's reward term names (Info::term_names), e.g. "r_s", "r_c", "r_p"; in an env
+  /// whose agents differ, the followers' (see RewardTermsOf).
   std::vector<std::string> reward_terms;
+  /// One space per agent, in agent order, when the agents observe differently (a formation
+  /// whose leader is an agent: Eq. 3.6 for the leader, Eq. 4.18 for the followers); empty when
+  /// every agent observes `observation_space`.
+  std::vector<Box> agent_observation_spaces{};
+  /// One list of term names per agent, in agent order, when the agents are rewarded differently;
+  /// empty when every agent's terms are `reward_terms`.
+  std::vector<std::vector<std::string>> agent_reward_terms{};
   int max_steps = 0;            ///< control steps after which an episode truncates (time_limit)
   double control_period = 0.1;  ///< s of simulated time per Step (WorldConfig physics.control_dt)
 
@@ -122,6 +132,12 @@ struct EnvSpec {
   int num_agents() const;
   /// World index of agent `agent`'s robot; throws std::out_of_range if there is no such agent.
   int AgentRobot(int agent) const;
+  /// True when every agent observes `observation_space` (agent_observation_spaces is empty).
+  bool observations_alike() const { return agent_observation_spaces.empty(); }
+  /// Agent `agent`'s observation space; throws std::out_of_range if there is no such agent.
+  const Box& ObservationSpaceOf(int agent) const;
+  /// Agent `agent`'s reward term names; throws std::out_of_range if there is no such agent.
+  const std::vector<std::string>& RewardTermsOf(int agent) const;
 };
 
 /// What every env is, single- or multi-agent: its spec, its world and sensor readings for
@@ -134,8 +150,9 @@ class EnvBase {
   /// The env as data; the same object for the env's lifetime.
   virtual const EnvSpec& spec() const = 0;
   std::string_view name() const { return spec().name; }
-  const Box& observation_space() const { return spec().observation_space; }  ///< per agent
-  const Box& action_space() const { return spec().action_space; }            ///< per agent
+  /// Of every agent when they observe alike, else the followers' (spec().ObservationSpaceOf).
+  const Box& observation_space() const { return spec().observation_space; }
+  const Box& action_space() const { return spec().action_space; }  ///< per agent
   int num_agents() const { return spec().num_agents(); }
 
   /// The physics world, read-only (rendering and records; robot i is spec().robots[i]), or

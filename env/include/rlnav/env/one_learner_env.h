@@ -32,7 +32,8 @@ class OneLearnerEnv final : public Env {
  public:
   /// `make_env` builds the inner env (once here, once per Clone); it must have at least one
   /// agent and the same observation/action size for every agent. `partner` makes the partner
-  /// policies. Throws std::invalid_argument for an empty factory or an env without agents.
+  /// policies. Throws std::invalid_argument for an empty factory, an env without agents or one
+  /// whose agents observe differently (EnvSpec::agent_observation_spaces not empty).
   OneLearnerEnv(EnvBaseFactory make_env, PolicyFactory partner);
   /// As above with the first inner env already built (`inner`, from `make_env`).
   OneLearnerEnv(std::unique_ptr<EnvBase> inner, EnvBaseFactory make_env, PolicyFactory partner);
