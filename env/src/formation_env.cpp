@@ -64,6 +64,7 @@ struct FormationEnv::Impl : internal::EnvCore {
   EdgeReading leader_edges;
   Eigen::VectorXd leader_obs;
   Eigen::VectorXd leader_action = Eigen::VectorXd::Zero(2);
+  bool leader_waiting = false;  // the start schedule (leader_wait_max_steps) holds the leader
   std::vector<Follower> followers;
   std::vector<int> thesis_order;        // followers by their slot's lateral offset
   std::vector<Eigen::Vector3d> placed;  // spawn scratch: (x, y, radius) of robots placed so far
@@ -204,6 +205,16 @@ struct FormationEnv::Impl : internal::EnvCore {
     }
   }
 
+  // The start schedule lets the leader go once it has waited leader_wait_max_steps steps or
+  // every follower still acting is within leader_wait_slot_error of its slot (as last sensed).
+  bool ReleasesLeader() const {
+    if (world.steps() >= config.leader_wait_max_steps) return true;
+    for (const Follower& f : followers) {
+      if (!f.done && f.error.distance() > config.leader_wait_slot_error) return false;
+    }
+    return true;
+  }
+
   double contact_distance() const {
     return config.follower.follower.radius +
            std::max(config.follower.follower.radius, config.follower.leader.world.robots[0].radius);
@@ -326,6 +337,10 @@ SlotError FormationEnv::slot_error(int agent) const {
   return f->error;
 }
 
+bool FormationEnv::leader_waiting() const {
+  return impl_->leader_waiting;
+}
+
 void FormationEnv::ResetAgentsInto(std::optional<std::uint64_t> seed,
                                    std::vector<ResetResult>* out) {
   Impl& m = *impl_;
@@ -352,6 +367,7 @@ void FormationEnv::ResetAgentsInto(std::optional<std::uint64_t> seed,
   }
   m.world.Reset(m.episode_world);
   if (m.leader_policy) m.leader_policy->Reset();
+  m.leader_waiting = m.config.leader_wait_max_steps > 0;
   for (Impl::Follower& f : m.followers)
     f.d_prev = 0.0;
   m.Sense();
@@ -422,7 +438,12 @@ void FormationEnv::StepAgentsInto(const Eigen::Ref<const Eigen::MatrixXd>& actio
     m.leader_action[0] = a[0];
     m.leader_action[1] = a[1];
   } else {
-    m.leader_policy->Act(PolicyInput{m.leader_obs, &m.leader_edges}, m.leader_action);
+    if (m.leader_waiting) m.leader_waiting = !m.ReleasesLeader();
+    if (m.leader_waiting) {
+      m.leader_action.setZero();
+    } else {
+      m.leader_policy->Act(PolicyInput{m.leader_obs, &m.leader_edges}, m.leader_action);
+    }
   }
   const bool leader_finite = m.leader_action.allFinite();
   if (leader_finite) {

@@ -928,6 +928,9 @@ std::vector<Perturbation> Perturbations() {
        fol([](FollowerConfig& c) { c.leader.start_min_clearance = 0.25; })},
       {"follower.leader.reward", K::kFollower,
        fol([](FollowerConfig& c) { c.leader.reward.collision_distance = 0.2; })},
+      {"follower.slot_choices", K::kFollower, fol([](FollowerConfig& c) {
+         c.slot_choices = {{-1.0, 0.75}, {-1.0, -0.75}};
+       })},
       {"follower.follower_name", K::kFollower,
        fol([](FollowerConfig& c) { c.follower_name = "tracker"; })},
       {"formation.slots", K::kFormation, form([](FormationConfig& c) {
@@ -944,6 +947,10 @@ std::vector<Perturbation> Perturbations() {
       {"formation.thesis_spawn_spacing", K::kFormation,
        form([](FormationConfig& c) { c.thesis_spawn_spacing = 0.8; })},
       {"formation.max_steps", K::kFormation, form([](FormationConfig& c) { c.max_steps = 500; })},
+      {"formation.leader_wait_max_steps", K::kFormation,
+       form([](FormationConfig& c) { c.leader_wait_max_steps = 150; })},
+      {"formation.leader_wait_slot_error", K::kFormation,
+       form([](FormationConfig& c) { c.leader_wait_slot_error = 0.3; })},
       {"formation.leader_agent", K::kFormation,
        form([](FormationConfig& c) { c.leader_agent = true; })},
       {"formation.leader_reward", K::kFormation,
@@ -1118,9 +1125,9 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  // 37 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
+  // 40 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
   // keys by hand and 27 through pointers, 21 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 37 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
+  EXPECT_EQ(index, 40 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

@@ -46,11 +46,20 @@ struct FormationConfig {
   /// deployment, where both followers go on tracking after a collision). Paid once either way.
   bool stop_on_failure = false;
   int max_steps = 600;  ///< truncation of every agent's episode
+  /// A spawn-aware start schedule: the leader waits at rest (zero action; its policy is neither
+  /// consulted nor stepped) until every acting follower is within leader_wait_slot_error of its
+  /// slot, for at most leader_wait_max_steps control steps; from the first step that releases it,
+  /// its policy drives it for the rest of the episode. leader_wait_max_steps 0 (the default)
+  /// turns it off. The followers' rewards and rules are unchanged; the waiting steps count
+  /// towards max_steps.
+  int leader_wait_max_steps = 0;
+  double leader_wait_slot_error = 0.5;  ///< m, see leader_wait_max_steps
   /// The leader is an agent (agent 0, acting from outside: a learned leader trained or deployed
   /// with its followers) instead of being driven by the env's leader policy (false). It observes
   /// as in `leader` (Eq. 3.6), is rewarded by `leader_reward` (Eq. 4.8-4.17) and ends as in
   /// `leader`: parked at the goal (success), collision or boundary terminate; max_steps
-  /// truncates. The followers are agents 1..K, unchanged.
+  /// truncates. The followers are agents 1..K, unchanged. The start schedule (leader_wait_*)
+  /// does not apply to a leader agent, whose actions are its own: a rule refuses both at once.
   bool leader_agent = false;
   /// The leader agent's reward and thresholds (Eq. 4.9-4.17); read only with leader_agent. Its
   /// collision_distance must equal follower.leader.reward.collision_distance, the clearance at
@@ -69,6 +78,9 @@ struct FormationConfig {
              Range::Closed(0.0, std::numbers::pi, "pi", "π"));
     a->Visit("stop_on_failure", &stop_on_failure);
     a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));
+    a->Visit("leader_wait_max_steps", &leader_wait_max_steps,
+             IntRange::Between(0, kMaxEpisodeSteps));
+    a->Visit("leader_wait_slot_error", &leader_wait_slot_error, Range::Positive());
     a->Visit("leader_agent", &leader_agent);
     a->VisitPart("leader_reward", &leader_reward);
     a->Rule("leader_reward.collision_distance",
@@ -77,6 +89,10 @@ struct FormationConfig {
             "follower.leader.reward.collision_distance with leader_agent (the leader's collision "
             "is its followers' leader failure)",
             leader_reward.collision_distance);
+    a->Rule("leader_wait_max_steps", !leader_agent || leader_wait_max_steps == 0,
+            "0 with leader_agent (the start schedule holds an env-driven leader; a leader agent's "
+            "actions are its own)",
+            leader_wait_max_steps);
   }
 };
 
@@ -133,6 +149,9 @@ class FormationEnv final : public EnvBase {
   const FormationConfig& config() const;
   /// Follower agent `agent`'s slot error; throws std::out_of_range for no such follower agent.
   SlotError slot_error(int agent) const;
+  /// Whether the leader is still waiting (leader_wait_max_steps): true after a reset with the
+  /// schedule on, false from the step that released it.
+  bool leader_waiting() const;
 
  private:
   struct Impl;
