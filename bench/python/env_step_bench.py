@@ -2,21 +2,25 @@
 single env >= 0.5x C++; native vector env of 16 navigation envs >= 0.9x C++ VectorEnv and >= 5x
 Gymnasium's SyncVectorEnv over the same envs), with 1 and with 2 threads.
 
-Usage: env_step_bench.py OUT_CSV [VECTOR_ENV_BENCH]. VECTOR_ENV_BENCH is the C++ benchmark
-program (default build/release/bench/vector_env_bench); its navigation/step and
-vector_env/navigation/envs:16/threads:{1,2} rows are run in the same session, interleaved with the
-Python rounds, so that the shared machine's load affects both alike. The CSV has the median
-over ROUNDS rounds of each rate (for C++, of Google Benchmark's per-round medians) and the median
-of the per-round ratios.
+Usage: env_step_bench.py OUT_CSV [--rounds N] [--seconds S] [--program VECTOR_ENV_BENCH]
+
+Each round runs the C++ rows (VECTOR_ENV_BENCH, default build/release/bench/vector_env_bench:
+navigation/step and vector_env/navigation/envs:16/threads:{1,2}/spin:1000, each for S seconds)
+and then every Python pass (each stepping for at least S seconds), so that the shared machine's
+load falls on C++ and Python alike; the ratios are taken within each round. The CSV has, per row,
+the median, min and max over the rounds of the rate and of the ratio, and a breakdown of what a
+vector step costs on top of C++ (the binding's step alone, without the Gymnasium wrapper, and the
+caller's time outside the C++ step). The first lines are comments with the start time and
+`uptime` at the start and the end.
 """
 
+import argparse
 import csv
 import json
 import os
 import pathlib
 import statistics
 import subprocess
-import sys
 import time
 
 import gymnasium
@@ -25,11 +29,13 @@ from gymnasium.vector import SyncVectorEnv
 
 import rlnav
 
-ROUNDS = 7
-SINGLE_STEPS = 20_000
-VECTOR_STEPS = 2_000
 NUM_ENVS = 16
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+CPP_ROWS = {
+    "cpp_single": "navigation/step/real_time",
+    "cpp1": "vector_env/navigation/envs:16/threads:1/spin:1000/real_time",
+    "cpp2": "vector_env/navigation/envs:16/threads:2/spin:1000/real_time",
+}
 
 
 def action_table(n):
@@ -37,90 +43,149 @@ def action_table(n):
     return [rng.uniform(-1, 1, size=n) for _ in range(64)]
 
 
-def single_rate(env) -> float:
+def single_rate(env, seconds: float) -> float:
+    """Steps of one env per second, resetting when an episode ends (as C++ navigation/step)."""
     actions = action_table(2)
     env.reset(seed=1)
+    steps, chunk = 0, 2000
     start = time.perf_counter()
-    for k in range(SINGLE_STEPS):
-        _, _, terminated, truncated, _ = env.step(actions[k % 64])
-        if terminated or truncated:
-            env.reset()
-    return SINGLE_STEPS / (time.perf_counter() - start)
+    while True:
+        for k in range(chunk):
+            _, _, terminated, truncated, _ = env.step(actions[k % 64])
+            if terminated or truncated:
+                env.reset()
+        steps += chunk
+        elapsed = time.perf_counter() - start
+        if elapsed >= seconds:
+            return steps / elapsed
 
 
-def vector_rate(env) -> float:
+def vector_rate(step, reset, seconds: float) -> float:
+    """Env steps per second of a vector env's `step` (autoreset inside, as C++ VectorEnv)."""
     actions = [a.reshape(NUM_ENVS, 2) for a in action_table(2 * NUM_ENVS)]
-    env.reset(seed=1)
+    reset(1)
+    batches, chunk = 0, 500
     start = time.perf_counter()
-    for k in range(VECTOR_STEPS):
-        env.step(actions[k % 64])
-    return VECTOR_STEPS * NUM_ENVS / (time.perf_counter() - start)
+    while True:
+        for k in range(chunk):
+            step(actions[k % 64])
+        batches += chunk
+        elapsed = time.perf_counter() - start
+        if elapsed >= seconds:
+            return batches * NUM_ENVS / elapsed
 
 
-def cpp_rates(program: pathlib.Path) -> dict:
+def cpp_rates(program: pathlib.Path, seconds: float) -> dict:
+    names = "|".join("^" + n.replace("/real_time", "") + "/real_time$" for n in CPP_ROWS.values())
     out = subprocess.run(
-        [program, "--benchmark_filter=^navigation/step/real_time$|^vector_env/navigation/envs:16/threads:[12]/spin:1000",
-         "--benchmark_format=json", "--benchmark_repetitions=3", "--benchmark_min_time=0.3"],
+        [program, f"--benchmark_filter={names}", "--benchmark_format=json",
+         f"--benchmark_min_time={seconds}"],
         check=True, capture_output=True, text=True).stdout
-    rates = {}
-    for b in json.loads(out)["benchmarks"]:
-        if b.get("aggregate_name") == "median":
-            rates[b["run_name"]] = b["items_per_second"]
-    return rates
+    rates = {b["name"]: b["items_per_second"] for b in json.loads(out)["benchmarks"]}
+    return {key: rates[name] for key, name in CPP_ROWS.items()}
+
+
+def uptime() -> str:
+    return subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
 
 
 def main() -> None:
-    out = pathlib.Path(sys.argv[1])
-    program = pathlib.Path(sys.argv[2] if len(sys.argv) > 2 else
-                           ROOT / "build" / "release" / "bench" / "vector_env_bench")
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("out", type=pathlib.Path)
+    parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--seconds", type=float, default=1.0, help="length of every pass")
+    parser.add_argument("--program", type=pathlib.Path,
+                        default=ROOT / "build" / "release" / "bench" / "vector_env_bench")
+    args = parser.parse_args()
+    started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
+    load_start = uptime()
+
     made = gymnasium.make("rlnav/Navigation-v0")           # what a user gets: with wrappers
     raw = rlnav.RlnavEnv("navigation")                     # the env alone
     native1 = rlnav.RlnavVectorEnv("navigation", num_envs=NUM_ENVS, num_threads=1)
     native2 = rlnav.RlnavVectorEnv("navigation", num_envs=NUM_ENVS, num_threads=2)
+    # Without spinning the worker sleeps between steps: every step pays a futex wake-up.
+    nospin2 = rlnav.RlnavVectorEnv("navigation", num_envs=NUM_ENVS, num_threads=2, spin_rounds=0)
     sync = SyncVectorEnv([rlnav.EnvFactory("navigation")] * NUM_ENVS)
-    runs = {k: [] for k in ("cpp_single", "cpp1", "cpp2", "made", "raw", "native1", "native2",
-                            "sync")}
-    prefix = "vector_env/navigation/envs:16/threads:"
-    for _ in range(ROUNDS):
-        rates = cpp_rates(program)
-        runs["cpp_single"].append(rates["navigation/step/real_time"])
-        runs["cpp1"].append(rates[prefix + "1/spin:1000/real_time"])
-        runs["cpp2"].append(rates[prefix + "2/spin:1000/real_time"])
-        runs["made"].append(single_rate(made))
-        runs["raw"].append(single_rate(raw))
-        runs["native1"].append(vector_rate(native1))
-        runs["native2"].append(vector_rate(native2))
-        runs["sync"].append(vector_rate(sync))
+    passes = {
+        "made": lambda s: single_rate(made, s),
+        "raw": lambda s: single_rate(raw, s),
+        "native1": lambda s: vector_rate(native1.step, lambda x: native1.reset(seed=x), s),
+        "native2": lambda s: vector_rate(native2.step, lambda x: native2.reset(seed=x), s),
+        # The binding's step alone (no Gymnasium VectorEnv wrapper): what the wrapper costs.
+        "core2": lambda s: vector_rate(native2._core.step, native2._core.reset, s),
+        "nospin2": lambda s: vector_rate(nospin2.step, lambda x: nospin2.reset(seed=x), s),
+        "sync": lambda s: vector_rate(sync.step, lambda x: sync.reset(seed=x), s),
+    }
+    runs = {k: [] for k in [*CPP_ROWS, *passes]}
+    for r in range(args.rounds):
+        for key, rate in cpp_rates(args.program, args.seconds).items():
+            runs[key].append(rate)
+        for key, run in passes.items():
+            runs[key].append(run(args.seconds))
+        print(f"round {r + 1}/{args.rounds}: " + ", ".join(
+            f"{k} {v[-1]:.0f}" for k, v in runs.items()), flush=True)
+    load_end = uptime()
 
-    def ratio(a, b):  # median over the rounds of the rate ratio within each round
-        return statistics.median(x / y for x, y in zip(runs[a], runs[b]))
+    def ratios(a, b):  # per round: the rate ratio within the round
+        return [x / y for x, y in zip(runs[a], runs[b])]
 
-    def rate(a):
-        return statistics.median(runs[a])
+    def stats(values):
+        return statistics.median(values), min(values), max(values)
 
     rows = [
-        ("navigation step, C++ (vector_env_bench navigation/step)", rate("cpp_single"), 1.0),
-        ("navigation step, Python gymnasium.make (wrappers)", rate("made"), ratio("made", "cpp_single")),
-        ("navigation step, Python RlnavEnv", rate("raw"), ratio("raw", "cpp_single")),
-        ("16 navigation envs 1 thread, C++ VectorEnv", rate("cpp1"), 1.0),
-        ("16 navigation envs 1 thread, Python RlnavVectorEnv", rate("native1"), ratio("native1", "cpp1")),
-        ("16 navigation envs 2 threads, C++ VectorEnv", rate("cpp2"), 1.0),
-        ("16 navigation envs 2 threads, Python RlnavVectorEnv", rate("native2"), ratio("native2", "cpp2")),
-        ("16 navigation envs, Python SyncVectorEnv over RlnavEnv", rate("sync"), ratio("sync", "cpp2")),
+        ("navigation step, C++ (vector_env_bench navigation/step)", "cpp_single", None),
+        ("navigation step, Python gymnasium.make (wrappers)", "made", "cpp_single"),
+        ("navigation step, Python RlnavEnv", "raw", "cpp_single"),
+        ("16 navigation envs 1 thread, C++ VectorEnv", "cpp1", None),
+        ("16 navigation envs 1 thread, Python RlnavVectorEnv", "native1", "cpp1"),
+        ("16 navigation envs 2 threads, C++ VectorEnv", "cpp2", None),
+        ("16 navigation envs 2 threads, Python RlnavVectorEnv", "native2", "cpp2"),
+        ("16 navigation envs 2 threads, binding step alone (_rlnav.VectorEnv)", "core2", "cpp2"),
+        ("16 navigation envs 2 threads, RlnavVectorEnv spin_rounds=0", "nospin2", "cpp2"),
+        ("16 navigation envs, Python SyncVectorEnv over RlnavEnv", "sync", "cpp2"),
     ]
-    native_over_sync = ratio("native2", "sync")
-    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    table = []
+    for what, key, base in rows:
+        rate = stats(runs[key])
+        ratio = stats(ratios(key, base)) if base else (1.0, 1.0, 1.0)
+        table.append((what, *rate, *ratio))
+    over_sync = stats(ratios("native2", "sync"))
+    over_sync1 = stats(ratios("native1", "sync"))
+    # What a 16-env batch costs the caller outside the C++ step (us): Python's batch time less
+    # C++'s, per round.
+    extra = {k: [1e6 * NUM_ENVS * (1 / p - 1 / c) for p, c in zip(runs[k], runs[base])]
+             for k, base in (("native1", "cpp1"), ("native2", "cpp2"), ("core2", "cpp2"))}
+
+    tmp = args.out.with_name(f".{args.out.name}.{os.getpid()}.tmp")
     with open(tmp, "w", newline="") as f:
-        f.write(f"# {time.strftime('%Y-%m-%dT%H:%M:%S%z')} load average {os.getloadavg()}\n")
+        f.write(f"# started {started}; {args.rounds} rounds, {args.seconds} s per pass\n")
+        f.write(f"# uptime at start: {load_start}\n# uptime at end:   {load_end}\n")
         w = csv.writer(f)
-        w.writerow(["what", "env_steps_per_second_median", "ratio_to_cpp_median"])
-        for what, rate, ratio in rows:
-            w.writerow([what, f"{rate:.0f}", f"{ratio:.3f}"])
-        w.writerow(["native 2 threads / SyncVectorEnv", "", f"{native_over_sync:.2f}"])
-    os.replace(tmp, out)
-    for what, rate, ratio in rows:
-        print(f"{what:60s} {rate:10.0f} steps/s  {ratio:.3f}x")
-    print(f"native 2 threads / SyncVectorEnv: {native_over_sync:.2f}x")
+        w.writerow(["what", "steps_per_second_median", "steps_per_second_min",
+                    "steps_per_second_max", "ratio_median", "ratio_min", "ratio_max"])
+        for what, r_med, r_min, r_max, q_med, q_min, q_max in table:
+            w.writerow([what, f"{r_med:.0f}", f"{r_min:.0f}", f"{r_max:.0f}",
+                        f"{q_med:.3f}", f"{q_min:.3f}", f"{q_max:.3f}"])
+        w.writerow(["RlnavVectorEnv 2 threads / SyncVectorEnv", "", "", "",
+                    *(f"{x:.2f}" for x in over_sync)])
+        w.writerow(["RlnavVectorEnv 1 thread / SyncVectorEnv", "", "", "",
+                    *(f"{x:.2f}" for x in over_sync1)])
+        for k, label in (("native1", "1 thread, RlnavVectorEnv"), ("native2", "2 threads, RlnavVectorEnv"),
+                         ("core2", "2 threads, binding step alone")):
+            med, lo, hi = stats(extra[k])
+            w.writerow([f"us per 16-env batch on top of C++: {label}", "", "", "",
+                        f"{med:.2f}", f"{lo:.2f}", f"{hi:.2f}"])
+    os.replace(tmp, args.out)
+    print(f"uptime at start: {load_start}\nuptime at end:   {load_end}")
+    for what, r_med, r_min, r_max, q_med, q_min, q_max in table:
+        print(f"{what:70s} {r_med:9.0f} [{r_min:.0f}, {r_max:.0f}] steps/s  "
+              f"{q_med:.3f}x [{q_min:.3f}, {q_max:.3f}]")
+    print(f"RlnavVectorEnv 2 threads / SyncVectorEnv: {over_sync[0]:.2f}x "
+          f"[{over_sync[1]:.2f}, {over_sync[2]:.2f}]")
+    for k in extra:
+        med, lo, hi = stats(extra[k])
+        print(f"us per batch on top of C++, {k}: {med:.2f} [{lo:.2f}, {hi:.2f}]")
 
 
 if __name__ == "__main__":
