@@ -55,9 +55,20 @@ struct alignas(64) VectorEnv::Slot {
 // A fixed set of worker threads released by a generation counter. Waiting threads spin for
 // `spin_rounds` pauses, then block on a condition variable; the counter and the pending count are
 // changed under the mutex whenever a thread may be blocked on it, so no wake-up is lost.
+//
+// Work: thread t owns the contiguous range [t N / T, (t + 1) N / T) of the envs and takes them
+// from its front; a thread whose range is empty takes envs from the back of the others' (work
+// stealing), so that a thread that starts late or runs slowly (the caller, back from Python with
+// cold caches) does not keep the others waiting. Envs are independent, so which thread steps an
+// env does not change its results.
 class VectorEnv::Pool {
  public:
-  Pool(VectorEnv* owner, int threads, int spin_rounds) : owner_(owner), spin_rounds_(spin_rounds) {
+  Pool(VectorEnv* owner, int threads, int envs, int spin_rounds)
+      : owner_(owner),
+        spin_rounds_(spin_rounds),
+        threads_(threads),
+        envs_(envs),
+        ranges_(std::make_unique<Range[]>(static_cast<std::size_t>(threads))) {
     workers_.reserve(static_cast<std::size_t>(threads - 1));
     try {
       for (int t = 1; t < threads; ++t)
@@ -73,6 +84,11 @@ class VectorEnv::Pool {
 
   // Runs owner_->RunRange(t) for every thread t (0 on the caller) and returns when all are done.
   void RunAll() {
+    for (int t = 0; t < threads_; ++t) {  // published to the workers with the generation below
+      const auto begin = static_cast<std::uint64_t>(static_cast<long>(envs_) * t / threads_);
+      const auto end = static_cast<std::uint64_t>(static_cast<long>(envs_) * (t + 1) / threads_);
+      ranges_[t].bounds.store(begin << 32 | end, std::memory_order_relaxed);
+    }
     if (workers_.empty()) {
       owner_->RunRange(0);
       return;
@@ -93,7 +109,32 @@ class VectorEnv::Pool {
     }
   }
 
+  // The next env for thread `thread`: the front of its own range, else the back of another's;
+  // -1 when every env of the job has been taken.
+  int Next(int thread) {
+    for (int k = 0; k < threads_; ++k) {
+      Range& r = ranges_[(thread + k) % threads_];
+      const bool own = k == 0;
+      std::uint64_t b = r.bounds.load(std::memory_order_relaxed);
+      for (;;) {
+        const std::uint64_t front = b >> 32, back = b & 0xffffffffu;
+        if (front >= back) break;
+        const std::uint64_t taken = own ? (front + 1) << 32 | back : front << 32 | (back - 1);
+        if (r.bounds.compare_exchange_weak(b, taken, std::memory_order_relaxed)) {
+          return static_cast<int>(own ? front : back - 1);
+        }
+      }
+    }
+    return -1;
+  }
+
  private:
+  // One thread's envs still to take, [front, back), packed as front << 32 | back; on its own cache
+  // line so that the threads' taking does not contend on one line.
+  struct alignas(64) Range {
+    std::atomic<std::uint64_t> bounds{0};
+  };
+
   void Loop(int thread) {
     std::uint64_t seen = 0;
     for (;;) {
@@ -134,6 +175,9 @@ class VectorEnv::Pool {
 
   VectorEnv* owner_;
   int spin_rounds_;
+  int threads_;
+  int envs_;
+  std::unique_ptr<Range[]> ranges_;
   std::mutex mutex_;
   std::condition_variable start_;
   std::condition_variable done_;
@@ -204,7 +248,7 @@ void VectorEnv::Init(const EnvFactory& factory, const VectorEnvConfig& config) {
     final_observations_ = Eigen::MatrixXd::Zero(obs_dim, num_envs_);
     final_infos_.resize(static_cast<std::size_t>(num_envs_));
   }
-  pool_ = std::make_unique<Pool>(this, num_threads_, config.spin_rounds);
+  pool_ = std::make_unique<Pool>(this, num_threads_, num_envs_, config.spin_rounds);
 }
 
 const EnvSpec& VectorEnv::spec() const {
@@ -292,11 +336,8 @@ void VectorEnv::Run(Job job) {
 }
 
 void VectorEnv::RunRange(int thread) {
-  // Static partition: thread t always owns envs [t N / T, (t + 1) N / T).
-  const long n = num_envs_;
-  const int begin = static_cast<int>(n * thread / num_threads_);
-  const int end = static_cast<int>(n * (thread + 1) / num_threads_);
-  for (int i = begin; i < end; ++i)
+  // Its own range first, then what is left of the others' (Pool::Next).
+  for (int i = pool_->Next(thread); i >= 0; i = pool_->Next(thread))
     RunOne(i);
 }
 

@@ -44,10 +44,12 @@ using EnvFactory = std::function<std::unique_ptr<Env>(int index)>;
 /// N copies of an Env, stepped in lock-step into one batch.
 ///
 /// Threads: `num_threads - 1` workers are created in the constructor and joined in the
-/// destructor; the calling thread steps the first share itself. Env i is always stepped by the
-/// same thread (a static partition into contiguous ranges), and envs share nothing mutable, so
-/// the batch is bit-identical whatever the thread count. Encoders shared between copies must be
-/// const-thread-safe (ObservationEncoder's contract). A VectorEnv itself is used from one thread.
+/// destructor; the calling thread steps the first share itself. Each thread steps its own
+/// contiguous range of envs and then takes what is left of the others' (work stealing, so a
+/// thread that starts late does not keep the others waiting); envs share nothing mutable, so the
+/// batch is bit-identical whatever the thread count and whichever thread steps an env. Encoders
+/// shared between copies must be const-thread-safe (ObservationEncoder's contract). A VectorEnv
+/// itself is used from one thread.
 ///
 /// Autoreset (Gymnasium >= 1.0 "next-step"): when env i ends at step t (terminated or
 /// truncated), step t reports its final observation, reward, flags and info, and the env is not
@@ -139,7 +141,7 @@ class VectorEnv {
 
   void Init(const EnvFactory& factory, const VectorEnvConfig& config);
   void Run(Job job);          // runs `job` on every env, on all threads; rethrows an env's error
-  void RunRange(int thread);  // the envs of one thread
+  void RunRange(int thread);  // the envs one thread steps (its own, then the others' left)
   void RunOne(int i);         // one env of the current job; never throws
 
   int num_envs_ = 0;
