@@ -3,7 +3,8 @@
 # as in `leader`, Eq. 4.8-4.17) instead of being driven by the env's leader policy: what trains or
 # deploys a learned leader together with its followers (PettingZoo: rlnav.RlnavParallelEnv, agents
 # leader, follower_1, follower_2). `rlnav run` drives it with the shipped leader_sac.policy and
-# follower_sac.policy; the base's leader_policy is not used.
+# the shipped formation follower (formation_sac.policy, else follower_sac.policy); the base's
+# leader_policy is not used.
 base: triangle_near_slots.yaml
 name: triangle_leader_agent
 description: Section 5.4 triangle formation, the leader an agent of its own (Eq. 3.6, 4.8-4.17)

@@ -239,14 +239,17 @@ def test_the_shipped_leader_fed_from_outside_reproduces_the_inside_driven_episod
 
 def test_rlnav_run_drives_the_leader_agent_with_the_leader_policy_as_pettingzoo_does(rlnav_cli,
                                                                                     tmp_path):
-    """`rlnav run triangle_leader_agent` (no --policy: leader_sac for the leader, the follower
-    policy for the followers) equals the same policies through PettingZoo bit for bit."""
+    """`rlnav run triangle_leader_agent` (no --policy: leader_sac for the leader; for the
+    followers the shipped formation follower, else the follower env's) equals the same policies
+    through PettingZoo bit for bit."""
     out = tmp_path / "run"
     subprocess.run([rlnav_cli, "run", LEADER_AGENT, "--episodes", "1", "--out", out,
                     "--no-images"], check=True, capture_output=True)
     cpp = rlnav.read_record(out / "episodes" / "ep000")
     leader_policy = rlnav.load_policy("leader_sac.policy")
-    follower_policy = rlnav.load_policy("follower_sac.policy")
+    shipped = [name for name in ("formation_sac.policy", "follower_sac.policy")
+               if (rlnav.model_directory() / name).is_file()]
+    follower_policy = rlnav.load_policy(shipped[0])
     env = rlnav.RlnavParallelEnv(LEADER_AGENT, record=True)
     obs, _ = env.reset(seed=env.evaluation_seeds[0])
     while env.agents:
