@@ -951,6 +951,10 @@ std::vector<Perturbation> Perturbations() {
        form([](FormationConfig& c) { c.leader_wait_max_steps = 150; })},
       {"formation.leader_wait_slot_error", K::kFormation,
        form([](FormationConfig& c) { c.leader_wait_slot_error = 0.3; })},
+      {"formation.leader_agent", K::kFormation,
+       form([](FormationConfig& c) { c.leader_agent = true; })},
+      {"formation.leader_reward", K::kFormation,
+       form([](FormationConfig& c) { c.leader_reward.park = 1500.0; })},
       {"formation.follower", K::kFormation,
        form([](FormationConfig& c) { c.follower.spawn_radius = 1.0; })},
       {"encoder.rows", K::kLeader, [](Scenario& s) { s.encoder.rows = 2; }},
@@ -1121,9 +1125,9 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  // 38 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
+  // 40 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
   // keys by hand and 27 through pointers, 21 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 38 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
+  EXPECT_EQ(index, 40 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {
