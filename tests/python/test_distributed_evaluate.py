@@ -77,7 +77,10 @@ def test_a_node_that_dies_mid_evaluation_changes_nothing(ray_cluster, rlnav_cli,
     result = rd.evaluate("navigation", "navigation_sac.policy", episodes=300,
                          episodes_per_task=10, on_progress=on_progress)
     assert killed and killed[0][1] < 300
-    assert len(result.episodes_per_node) == 3, result.episodes_per_node  # 2 first, then the new
+    # 2 nodes first, then the new one where Ray restarts the killed actor; on a loaded machine
+    # Ray may give the restart up (RayActorError) and the other actor takes its episodes instead,
+    # so 2 nodes. Either way the bytes are the local run's.
+    assert len(result.episodes_per_node) in (2, 3), result.episodes_per_node
     assert killed[0][0] in result.episodes_per_node
     assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
     # The killed actor's scratch directory stays behind, as on a dead machine's disk: remove it.
