@@ -540,20 +540,25 @@ TEST_F(EpisodeRecordTest, WriteRejectsInconsistentRecords) {
   EXPECT_FALSE(fs::exists(dir_));
 }
 
+// A valid record of a leader and two followers, one step long, written into `dir`.
+void WriteOneStepFormationRecord(const fs::path& dir) {
+  World world(Formation());
+  std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 1.0),
+                          FollowerInfo(1.0, TerminationReason::kNone, 1.0)};
+  EpisodeRecorder recorder;
+  recorder.Begin(world, FormationBindings(), infos, "formation", 5);
+  world.Step();
+  recorder.Append(world, infos, Eigen::Matrix2d::Zero());
+  WriteEpisodeRecord(recorder.record(), dir);
+}
+
 // Writes a valid two-robot record, then replaces `from` by `to` in one of its files; expects the
 // reader to fail with a message containing `expected`.
 class MalformedRecordTest : public EpisodeRecordTest {
  protected:
   void ExpectError(std::string_view file, const std::string& from, const std::string& to,
                    const std::string& expected) {
-    World world(Formation());
-    std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 1.0),
-                            FollowerInfo(1.0, TerminationReason::kNone, 1.0)};
-    EpisodeRecorder recorder;
-    recorder.Begin(world, FormationBindings(), infos, "formation", 5);
-    world.Step();
-    recorder.Append(world, infos, Eigen::Matrix2d::Zero());
-    WriteEpisodeRecord(recorder.record(), dir_);
+    WriteOneStepFormationRecord(dir_);
     const fs::path path = dir_ / file;
     std::string text = ReadTextFile(path);
     const std::size_t at = text.find(from);
@@ -612,14 +617,7 @@ TEST_F(EpisodeRecordTest, AMissingFileIsNamed) {
   fs::remove_all(dir_);
   EXPECT_EQ(error(),
             (dir_ / "episode.csv").string() + ": cannot read file: No such file or directory");
-  World world(Formation());
-  std::vector<Info> infos{FollowerInfo(1.0, TerminationReason::kNone, 1.0),
-                          FollowerInfo(1.0, TerminationReason::kNone, 1.0)};
-  EpisodeRecorder recorder;
-  recorder.Begin(world, FormationBindings(), infos, "formation", 5);
-  world.Step();
-  recorder.Append(world, infos, Eigen::Matrix2d::Zero());
-  WriteEpisodeRecord(recorder.record(), dir_);
+  WriteOneStepFormationRecord(dir_);
   fs::remove(dir_ / "robots.csv");
   EXPECT_EQ(error(),
             (dir_ / "robots.csv").string() + ": cannot read file: No such file or directory");
