@@ -82,16 +82,27 @@ class VectorEnv::Pool {
   Pool(const Pool&) = delete;
   Pool& operator=(const Pool&) = delete;
 
-  // Runs owner_->RunRange(t) for every thread t (0 on the caller) and returns when all are done.
-  void RunAll() {
+  // Runs owner_->RunRange(t) for every thread t (0 on the caller, after `alongside` if given) and
+  // returns when all are done, with alongside's exception if it threw (the envs ran anyway).
+  std::exception_ptr RunAll(const std::function<void()>& alongside) {
     for (int t = 0; t < threads_; ++t) {  // published to the workers with the generation below
       const auto begin = static_cast<std::uint64_t>(static_cast<long>(envs_) * t / threads_);
       const auto end = static_cast<std::uint64_t>(static_cast<long>(envs_) * (t + 1) / threads_);
       ranges_[t].bounds.store(begin << 32 | end, std::memory_order_relaxed);
     }
+    std::exception_ptr error;
+    auto run_alongside = [&] {
+      if (!alongside) return;
+      try {
+        alongside();
+      } catch (...) {
+        error = std::current_exception();
+      }
+    };
     if (workers_.empty()) {
+      run_alongside();
       owner_->RunRange(0);
-      return;
+      return error;
     }
     pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
     {
@@ -100,6 +111,7 @@ class VectorEnv::Pool {
       generation_.fetch_add(1, std::memory_order_release);
     }
     start_.notify_all();
+    run_alongside();
     owner_->RunRange(0);
     for (int k = 0; k < spin_rounds_ && pending_.load(std::memory_order_acquire) != 0; ++k)
       CpuPause();
@@ -107,6 +119,7 @@ class VectorEnv::Pool {
       std::unique_lock<std::mutex> lock(mutex_);
       done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
     }
+    return error;
   }
 
   // The next env for thread `thread`: the front of its own range, else the back of another's;
@@ -296,6 +309,11 @@ void VectorEnv::Reset(std::span<const std::optional<std::uint64_t>> seeds) {
 }
 
 void VectorEnv::Step(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
+  Step(actions, {});
+}
+
+void VectorEnv::Step(const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                     const std::function<void()>& alongside) {
   if (!ready_) throw std::logic_error("vector env: Step called before Reset");
   const Eigen::Index dim = single_action_space().size();
   if (actions.rows() != dim || actions.cols() != num_envs_) {
@@ -315,12 +333,12 @@ void VectorEnv::Step(const Eigen::Ref<const Eigen::MatrixXd>& actions) {
     throw std::invalid_argument(os.str());
   }
   actions_ = &actions;
-  Run(Job::kStep);
+  Run(Job::kStep, alongside);
 }
 
-void VectorEnv::Run(Job job) {
+void VectorEnv::Run(Job job, const std::function<void()>& alongside) {
   job_ = job;
-  pool_->RunAll();
+  const std::exception_ptr alongside_error = pool_->RunAll(alongside);
   actions_ = nullptr;
   std::exception_ptr first;
   for (int i = 0; i < num_envs_; ++i) {
@@ -333,6 +351,7 @@ void VectorEnv::Run(Job job) {
     slot.error = nullptr;
   }
   if (first) std::rethrow_exception(first);
+  if (alongside_error) std::rethrow_exception(alongside_error);
 }
 
 void VectorEnv::RunRange(int thread) {

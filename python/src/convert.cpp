@@ -92,7 +92,12 @@ py::dict InfoKeys::Dict(const Info& info) const {
 }
 
 py::dict InfoKeys::VectorDict(std::span<const Info> infos) const {
-  const auto n = static_cast<py::ssize_t>(infos.size());
+  const VectorInfo v = MakeVector(static_cast<py::ssize_t>(infos.size()));
+  FillVector(v, infos);
+  return v.dict;
+}
+
+InfoKeys::VectorInfo InfoKeys::MakeVector(py::ssize_t n) const {
   if (mask_.size() != n) {
     // Every env reports every key at every step: one all-True mask, read-only, serves every key
     // of every step.
@@ -100,39 +105,54 @@ py::dict InfoKeys::VectorDict(std::span<const Info> infos) const {
     std::memset(mask_.mutable_data(), 1, static_cast<std::size_t>(n));
     mask_.attr("flags").attr("writeable") = false;
   }
-  const py::array_t<bool>& mask = mask_;
-  py::dict d;
-  auto column = [&](const py::str& key, const py::str& mask_key, auto value) {
+  VectorInfo v;
+  v.columns.reserve(terms_.size() + 3);
+  auto column = [&](const py::str& key, const py::str& mask_key) {
     py::array_t<double> a(n);
-    double* p = a.mutable_data();
-    for (py::ssize_t i = 0; i < n; ++i)
-      p[i] = value(infos[static_cast<std::size_t>(i)]);
-    d[key] = a;
-    d[mask_key] = mask;
+    v.columns.push_back(a.mutable_data());
+    v.dict[key] = a;
+    v.dict[mask_key] = mask_;
   };
-  for (std::size_t j = 0; j < terms_.size(); ++j) {
-    const auto k = static_cast<Eigen::Index>(j);
-    column(terms_[j], term_masks_[j], [k](const Info& info) { return info.terms[k]; });
-  }
-  column(d_min_, d_min_mask_, [](const Info& info) { return info.d_min; });
-  column(d_goal_, d_goal_mask_, [](const Info& info) { return info.d_goal; });
+  for (std::size_t j = 0; j < terms_.size(); ++j)
+    column(terms_[j], term_masks_[j]);
+  column(d_min_, d_min_mask_);
+  column(d_goal_, d_goal_mask_);
   static const auto* object_dtype = new py::dtype("O");  // leaked: outlives the interpreter
   py::array reasons(*object_dtype, std::vector<py::ssize_t>{n});
-  auto** objects = static_cast<PyObject**>(reasons.mutable_data());
-  for (py::ssize_t i = 0; i < n; ++i) {
-    py::str s = ReasonString(infos[static_cast<std::size_t>(i)].reason);
-    Py_XDECREF(objects[i]);
-    objects[i] = s.release().ptr();
-  }
-  d[reason_] = reasons;
-  d[reason_mask_] = mask;
-  column(time_, time_mask_, [](const Info& info) { return info.time; });
+  v.reasons = static_cast<PyObject**>(reasons.mutable_data());
+  v.dict[reason_] = reasons;
+  v.dict[reason_mask_] = mask_;
+  column(time_, time_mask_);
   py::array_t<std::int64_t> steps(n);
-  for (py::ssize_t i = 0; i < n; ++i)
-    steps.mutable_data()[i] = infos[static_cast<std::size_t>(i)].step;
-  d[step_] = steps;
-  d[step_mask_] = mask;
-  return d;
+  v.steps = steps.mutable_data();
+  v.dict[step_] = steps;
+  v.dict[step_mask_] = mask_;
+  return v;
+}
+
+void InfoKeys::FillVector(const VectorInfo& v, std::span<const Info> infos) const {
+  const std::size_t n = infos.size();
+  const std::size_t terms = terms_.size();
+  for (std::size_t j = 0; j < terms; ++j) {
+    double* p = v.columns[j];
+    const auto k = static_cast<Eigen::Index>(j);
+    for (std::size_t i = 0; i < n; ++i)
+      p[i] = infos[i].terms[k];
+  }
+  double* d_min = v.columns[terms];
+  double* d_goal = v.columns[terms + 1];
+  double* time = v.columns[terms + 2];
+  for (std::size_t i = 0; i < n; ++i) {
+    d_min[i] = infos[i].d_min;
+    d_goal[i] = infos[i].d_goal;
+    time[i] = infos[i].time;
+    v.steps[i] = infos[i].step;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    py::str s = ReasonString(infos[i].reason);
+    Py_XDECREF(v.reasons[i]);
+    v.reasons[i] = s.release().ptr();
+  }
 }
 
 }  // namespace rlnav::python

@@ -3,6 +3,7 @@
 // with keys made once, and the action arrays the envs take.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -49,6 +50,18 @@ class InfoKeys {
   /// (every env reports every key at every step). The masks are one read-only array, the same
   /// object at every step.
   py::dict VectorDict(std::span<const Info> infos) const;
+
+  /// VectorDict in two parts, so that a vector env can make the dict and its arrays while its
+  /// envs step (VectorEnv::Step's `alongside`) and fill them after: MakeVector makes the dict of
+  /// `n` envs with uninitialised arrays, FillVector writes `infos` (n of them) into it.
+  struct VectorInfo {
+    py::dict dict;
+    std::vector<double*> columns;  // the float64 arrays' data: terms, d_min, d_goal, time
+    std::int64_t* steps = nullptr;
+    PyObject** reasons = nullptr;  // the object array's data ("reason")
+  };
+  VectorInfo MakeVector(py::ssize_t n) const;
+  void FillVector(const VectorInfo& v, std::span<const Info> infos) const;
   /// True if `term_names` are the names these keys were made for.
   bool Matches(std::span<const std::string> term_names) const;
 

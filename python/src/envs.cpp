@@ -1,5 +1,7 @@
 #include "envs.h"
 
+#include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -154,13 +156,37 @@ class PyVectorEnv {
     }
     // A C-contiguous (N x dim) array is the column-major (dim x N) matrix the batch takes.
     const Eigen::Map<const Eigen::MatrixXd> batch(actions.data(), dim, vector_.num_envs());
+    // The fresh output arrays are made while the worker threads step (they take the caller's
+    // envs meanwhile), and filled once the batch is done: the serial Python work between two
+    // batches is then the copies alone. The info keys are the last batch's (an env's reward
+    // terms are fixed); if they ever differed, the info dict is made again after the step.
+    std::optional<Outputs> out;
+    const InfoKeys& keys = Keys();
     {
       py::gil_scoped_release release;
-      vector_.Step(batch);
+      vector_.Step(batch, [&] {
+        py::gil_scoped_acquire gil;
+        out.emplace(Outputs::Make(keys, vector_.num_envs(), vector_.observations().rows()));
+      });
     }
-    return py::make_tuple(CopyColumnsAsRows(vector_.observations()), CopyVector(vector_.rewards()),
-                          CopyFlags(vector_.terminated()), CopyFlags(vector_.truncated()),
-                          Keys().VectorDict(vector_.infos()));
+    const Eigen::MatrixXd& obs = vector_.observations();
+    std::memcpy(out->observations.mutable_data(), obs.data(),
+                sizeof(double) * static_cast<std::size_t>(obs.size()));
+    std::memcpy(out->rewards.mutable_data(), vector_.rewards().data(),
+                sizeof(double) * static_cast<std::size_t>(num_envs()));
+    std::memcpy(out->terminated.mutable_data(), vector_.terminated().data(),
+                static_cast<std::size_t>(num_envs()));
+    std::memcpy(out->truncated.mutable_data(), vector_.truncated().data(),
+                static_cast<std::size_t>(num_envs()));
+    py::dict infos;
+    if (keys.Matches(vector_.infos()[0].term_names)) {
+      keys.FillVector(out->info, vector_.infos());
+      infos = out->info.dict;
+    } else {
+      infos = Keys().VectorDict(vector_.infos());  // new keys (`keys` is gone after this)
+    }
+    return py::make_tuple(std::move(out->observations), std::move(out->rewards),
+                          std::move(out->terminated), std::move(out->truncated), std::move(infos));
   }
 
   py::array_t<bool> autoreset() const { return CopyFlags(vector_.autoreset()); }
@@ -194,6 +220,20 @@ class PyVectorEnv {
       keys_ = std::make_unique<InfoKeys>(info.term_names);
     return *keys_;
   }
+
+  // One step's fresh result arrays, made before they are filled.
+  struct Outputs {
+    py::array_t<double> observations;  // (N x observation size)
+    py::array_t<double> rewards;
+    py::array_t<bool> terminated, truncated;
+    InfoKeys::VectorInfo info;
+    static Outputs Make(const InfoKeys& keys, int n, Eigen::Index obs_dim) {
+      const auto rows = static_cast<py::ssize_t>(n);
+      return {py::array_t<double>({rows, static_cast<py::ssize_t>(obs_dim)}),
+              py::array_t<double>(rows), py::array_t<bool>(rows), py::array_t<bool>(rows),
+              keys.MakeVector(rows)};
+    }
+  };
 
   VectorEnv vector_;
   std::vector<std::optional<std::uint64_t>> seeds_;

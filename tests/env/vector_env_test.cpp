@@ -1,5 +1,7 @@
 #include "rlnav/env/vector_env.h"
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -8,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -524,6 +527,95 @@ TEST(VectorEnv, ValidatesItsConfigurationAndFactory) {
     return i == 1 ? nullptr : std::make_unique<NavigationEnv>();
   };
   EXPECT_THROW(from(null_at_1, 2), std::invalid_argument);
+}
+
+// Wraps an env and counts its steps in a shared counter (read by a test while the batch runs).
+class TallyEnv final : public Env {
+ public:
+  TallyEnv(std::unique_ptr<Env> inner, std::atomic<int>* steps)
+      : inner_(std::move(inner)), steps_(steps) {}
+  const EnvSpec& spec() const override { return inner_->spec(); }
+  void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override {
+    inner_->ResetInto(seed, out);
+  }
+  void StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) override {
+    inner_->StepInto(action, out);
+    steps_->fetch_add(1, std::memory_order_relaxed);
+  }
+  std::unique_ptr<Env> Clone() const override {
+    return std::make_unique<TallyEnv>(inner_->Clone(), steps_);
+  }
+
+ private:
+  std::unique_ptr<Env> inner_;
+  std::atomic<int>* steps_;
+};
+
+TEST(VectorEnv, StepAlongsideRunsOnceOnTheCallerAndLeavesTheBatchAsAPlainStep) {
+  for (int threads : {1, 2, 3}) {
+    VectorEnv plain(NavigationEnv(ShortEpisodes(7)), {.num_envs = 5, .num_threads = threads});
+    VectorEnv hooked(NavigationEnv(ShortEpisodes(7)), {.num_envs = 5, .num_threads = threads});
+    plain.Reset(31);
+    hooked.Reset(31);
+    std::mt19937_64 rng(5);
+    int calls = 0;
+    const std::thread::id caller = std::this_thread::get_id();
+    for (int k = 0; k < 20; ++k) {  // through two autoresets
+      const Eigen::MatrixXd a = RandomActions(rng, 5);
+      plain.Step(a);
+      hooked.Step(a, [&] {
+        ++calls;
+        EXPECT_EQ(std::this_thread::get_id(), caller);
+      });
+      ASSERT_TRUE(BitEqual(Capture(plain), Capture(hooked))) << "threads " << threads << " k " << k;
+    }
+    EXPECT_EQ(calls, 20) << "threads " << threads;
+  }
+}
+
+TEST(VectorEnv, WorkersTakeTheCallersEnvsWhileAlongsideRuns) {
+  // With 2 threads the caller owns envs 0-3; while `alongside` waits, the worker steps all 8.
+  std::atomic<int> steps{0};
+  const EnvFactory factory = [&steps](int) {
+    return std::make_unique<TallyEnv>(std::make_unique<CounterEnv>(100), &steps);
+  };
+  VectorEnv v(factory, {.num_envs = 8, .num_threads = 2, .spin_rounds = 0});
+  v.Reset(3);
+  int seen = -1;
+  v.Step(Eigen::MatrixXd::Constant(2, 8, 0.5), [&] {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (steps.load() < 8 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::yield();
+    seen = steps.load();
+  });
+  EXPECT_EQ(seen, 8);  // every env, the caller's 4 included, was stepped before it returned
+  for (int i = 0; i < 8; ++i)
+    EXPECT_EQ(v.infos()[i].step, 1) << i;
+}
+
+TEST(VectorEnv, AnAlongsideThatThrowsStillCompletesTheStep) {
+  VectorEnv plain(CounterEnv(100), {.num_envs = 4, .num_threads = 2});
+  VectorEnv hooked(CounterEnv(100), {.num_envs = 4, .num_threads = 2});
+  plain.Reset(8);
+  hooked.Reset(8);
+  const Eigen::MatrixXd a = Eigen::MatrixXd::Constant(2, 4, 0.125);
+  plain.Step(a);
+  try {
+    hooked.Step(a, [] { throw std::runtime_error("alongside failed"); });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "alongside failed");
+  }
+  EXPECT_TRUE(BitEqual(Capture(plain), Capture(hooked)));
+  plain.Step(a);
+  hooked.Step(a, [] {});
+  EXPECT_TRUE(BitEqual(Capture(plain), Capture(hooked)));
+  // A rejected action is thrown before alongside would run.
+  int calls = 0;
+  Eigen::MatrixXd bad = a;
+  bad(0, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(hooked.Step(bad, [&] { ++calls; }), std::invalid_argument);
+  EXPECT_EQ(calls, 0);
 }
 
 TEST(VectorEnv, ConstructsAndJoinsRepeatedly) {

@@ -114,6 +114,15 @@ class VectorEnv {
   /// (reward 0, its previous observation, info.reason = kNumerical) so that it is reset at the
   /// next step, and the exception of the lowest-indexed failed env is rethrown after the step.
   void Step(const Eigen::Ref<const Eigen::MatrixXd>& actions);
+  /// Step, running `alongside` on the calling thread once the worker threads have started on
+  /// the batch and before the caller steps its own share (the workers take its envs meanwhile):
+  /// work that does not need the batch's results and would otherwise wait for them, such as
+  /// allocating the arrays the results are copied into (the Python binding's use). `alongside`
+  /// must not touch this VectorEnv or its envs. It is not run if the checks above throw. If it
+  /// throws, the step still completes (every env is stepped and the batch gathered) and its
+  /// exception is rethrown afterwards, after an env's if one failed too.
+  void Step(const Eigen::Ref<const Eigen::MatrixXd>& actions,
+            const std::function<void()>& alongside);
 
   /// (observation size x N): column i is env i's latest observation.
   const Eigen::MatrixXd& observations() const { return observations_; }
@@ -140,7 +149,9 @@ class VectorEnv {
   enum class Job { kReset, kStep };
 
   void Init(const EnvFactory& factory, const VectorEnvConfig& config);
-  void Run(Job job);          // runs `job` on every env, on all threads; rethrows an env's error
+  // Runs `job` on every env, on all threads (the caller runs `alongside` first, if given);
+  // rethrows an env's error, else alongside's.
+  void Run(Job job, const std::function<void()>& alongside = {});
   void RunRange(int thread);  // the envs one thread steps (its own, then the others' left)
   void RunOne(int i);         // one env of the current job; never throws
 
