@@ -88,8 +88,44 @@ std::filesystem::path ReadModel(const YamlNode& node, const std::filesystem::pat
   }
 }
 
+// The `model:` values of a scenario's layers, looked up once every layer has been read, so that
+// a value a later layer replaces is never looked up: a child that names its own encoder model
+// loads where its base's model file does not exist.
+class ModelPaths {
+ public:
+  // Sets `*target` to the value of `node` as written (`dir`: the directory of the file the node
+  // is in); Resolve() replaces it with the file's path. `target` must outlive Resolve().
+  void Read(const YamlNode& node, const std::filesystem::path& dir, std::filesystem::path* target) {
+    const std::string text = node.As<std::string>();
+    if (text.empty()) node.FailExpected("the path of a model file");
+    *target = text;
+    entries_.push_back(Entry{node, dir, target, text});
+  }
+  // Looks up each target's value as its last layer wrote it, reporting a missing file at that
+  // layer's key; a target that a later layer reset (a leader_policy map replaces its base's
+  // whole) or set again is looked up once, for the value it holds.
+  void Resolve() {
+    std::vector<const std::filesystem::path*> done;
+    for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
+      if (std::find(done.begin(), done.end(), it->target) != done.end()) continue;
+      done.push_back(it->target);
+      if (it->target->native() == it->text) *it->target = ReadModel(it->node, it->dir);
+    }
+  }
+
+ private:
+  struct Entry {
+    YamlNode node;
+    std::filesystem::path dir;
+    std::filesystem::path* target;
+    std::string text;
+  };
+  std::vector<Entry> entries_;
+};
+
 // `dir`: the directory of the file the node is in (model paths are relative to it).
-void ReadEncoder(const YamlNode& node, const std::filesystem::path& dir, EncoderSpec* out) {
+void ReadEncoder(const YamlNode& node, const std::filesystem::path& dir, ModelPaths* models,
+                 EncoderSpec* out) {
   node.CheckKeys({"kind", "rows", "scale", "model"});
   if (auto kind = node.Find("kind")) out->kind = kEncoderKinds[kind->AsChoice(kEncoderKindNames)];
   const bool lstm = out->kind == EncoderSpec::Kind::kLstm;
@@ -103,12 +139,12 @@ void ReadEncoder(const YamlNode& node, const std::filesystem::path& dir, Encoder
   }
   node.Get("rows", &out->rows);
   node.Get("scale", &out->scale);
-  if (auto model = node.Find("model")) out->model = ReadModel(*model, dir);
+  if (auto model = node.Find("model")) models->Read(*model, dir, &out->model);
   if (lstm && out->model.empty()) node.Require("model");
 }
 
 // A leader_policy map replaces the base's whole: each one names its kind.
-void ReadLeaderPolicy(const YamlNode& node, const std::filesystem::path& dir,
+void ReadLeaderPolicy(const YamlNode& node, const std::filesystem::path& dir, ModelPaths* models,
                       LeaderPolicySpec* out) {
   node.CheckKeys({"kind", "action", "model", "hold_steps"});
   *out = LeaderPolicySpec{};
@@ -127,7 +163,7 @@ void ReadLeaderPolicy(const YamlNode& node, const std::filesystem::path& dir,
     const auto action = node.Require("action").AsNumbers<2>("[a_F, a_T]");
     out->action = {action[0], action[1]};
   }
-  if (model) out->model = ReadModel(node.Require("model"), dir);
+  if (model) models->Read(node.Require("model"), dir, &out->model);
 }
 
 std::vector<int> ReadHidden(const YamlNode& node) {
@@ -166,7 +202,7 @@ void ReadAgent(const YamlNode& node, AgentSpec* out) {
 }
 
 void ReadTraining(const YamlNode& node, EnvKind kind, const std::filesystem::path& dir,
-                  TrainingSpec* out) {
+                  ModelPaths* models, TrainingSpec* out) {
   node.CheckKeys(KeysOf(
       internal::kTrainerFields,
       {"replay_capacity", "seed", "eval_seed", "stop_score", "average_window", "partner_policy"}));
@@ -175,7 +211,7 @@ void ReadTraining(const YamlNode& node, EnvKind kind, const std::filesystem::pat
       node.FailKey("partner_policy", "key does not apply to env '" + std::string(ToString(kind)) +
                                          "' (partners are the untrained followers of formation)");
     }
-    out->partner_policy = ReadModel(*partner, dir);
+    models->Read(*partner, dir, &out->partner_policy);
   }
   ReadFields(node, internal::kTrainerFields, &out->trainer);
   if (auto capacity = node.Find("replay_capacity"))
@@ -470,6 +506,7 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
   s.config = DefaultEnvConfig(*kind);
   const EnvKind k = *kind;
 
+  ModelPaths models;
   for (const Layer& layer : layers) {
     const YamlNode& root = layer.root;
     if (auto config = root.Find("config")) {
@@ -480,23 +517,24 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
         root.FailKey("encoder",
                      "key does not apply to env 'navigation' (it observes no obstacles)");
       }
-      ReadEncoder(*encoder, Directory(layer.document.file()), &s.encoder);
+      ReadEncoder(*encoder, Directory(layer.document.file()), &models, &s.encoder);
     }
     if (auto policy = root.Find("leader_policy")) {
       if (k != EnvKind::kFollower && k != EnvKind::kFormation) {
         root.FailKey("leader_policy", "key does not apply to env '" + std::string(ToString(k)) +
                                           "' (only follower and formation have a scripted leader)");
       }
-      ReadLeaderPolicy(*policy, Directory(layer.document.file()), &s.leader_policy);
+      ReadLeaderPolicy(*policy, Directory(layer.document.file()), &models, &s.leader_policy);
     }
     if (auto agent = root.Find("agent")) ReadAgent(*agent, &s.agent);
     if (auto training = root.Find("training")) {
-      ReadTraining(*training, k, Directory(layer.document.file()), &s.training);
+      ReadTraining(*training, k, Directory(layer.document.file()), &models, &s.training);
     }
     if (auto evaluation = root.Find("evaluation")) {
       ReadEvaluation(*evaluation, k, &s.evaluation);
     }
   }
+  models.Resolve();
   // Name and description describe the file itself and are not inherited.
   if (!top.Get("name", &s.name)) {
     s.name = std::filesystem::path(layers.back().document.file()).stem().string();

@@ -322,6 +322,40 @@ TEST(ScenarioBindingsTest, ModelPathsAreRelativeToTheFileThenTheShippedModels) {
             std::string::npos);
 }
 
+TEST(ScenarioBindingsTest, AModelPathALaterLayerReplacesIsNeverLookedUp) {
+  // The base names model files that exist nowhere; each child replaces them with its own.
+  const std::filesystem::path dir = TempDir("replaced_models");
+  std::filesystem::create_directories(dir / "base");
+  Write(dir / "base" / "leader.yaml",
+        "env: leader\nencoder: {kind: lstm, model: nowhere_encoder.rlnn}\n");
+  std::filesystem::copy_file(ModelDirectory() / "encoder_thesis.rlnn", dir / "mine.rlnn");
+  Write(dir / "child.yaml", "base: base/leader.yaml\nencoder: {model: mine.rlnn}\n");
+  EXPECT_EQ(LoadScenario(dir / "child.yaml").encoder.model, dir / "mine.rlnn");
+  // Without the replacement the base's missing file is the error, at the base's line.
+  Write(dir / "plain.yaml", "base: base/leader.yaml\nconfig: {max_steps: 50}\n");
+  try {
+    LoadScenario(dir / "plain.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("leader.yaml:2:"), std::string::npos) << what;
+    EXPECT_NE(what.find("nowhere_encoder.rlnn"), std::string::npos) << what;
+  }
+  // A leader_policy map replaces its base's whole, model and all.
+  Write(dir / "base" / "follower.yaml",
+        "env: follower\nleader_policy: {kind: model, model: nowhere_leader.policy}\n");
+  Write(dir / "scripted.yaml", "base: base/follower.yaml\nleader_policy: {kind: go-to-goal}\n");
+  const Scenario scripted = LoadScenario(dir / "scripted.yaml");
+  EXPECT_EQ(scripted.leader_policy.kind, LeaderPolicySpec::Kind::kGoToGoal);
+  EXPECT_TRUE(scripted.leader_policy.model.empty());
+  // And the same relative name in two layers is the child's file.
+  std::filesystem::copy_file(ModelDirectory() / "encoder_thesis.rlnn",
+                             dir / "nowhere_encoder.rlnn");
+  Write(dir / "same_name.yaml",
+        "base: base/leader.yaml\nencoder: {kind: lstm, model: nowhere_encoder.rlnn}\n");
+  EXPECT_EQ(LoadScenario(dir / "same_name.yaml").encoder.model, dir / "nowhere_encoder.rlnn");
+}
+
 // The leader of a follower scenario after `steps` steps with the follower at rest.
 RobotState LeaderAfter(const std::string& policy, int steps) {
   Scenario s = ParseScenario("env: follower\nleader_policy: " + policy + "\n");
