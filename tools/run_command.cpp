@@ -1,5 +1,5 @@
-// `rlnav run SCENARIO [--policy P] [--episodes N] [--out DIR] [--force]`: the scenario's evaluation
-// episodes with a policy (a trained model or a classical controller; by default the best
+// `rlnav run SCENARIO [--policy P ...] [--episodes N] [--out DIR] [--force]`: the scenario's
+// evaluation episodes with a policy (a trained model or a classical controller; by default the best
 // available), written as episode records with the trajectory and time-series images, metrics.json
 // and the markdown metrics table, which is also printed.
 #include <cstdio>
@@ -28,8 +28,10 @@ namespace fs = std::filesystem;
 
 struct RunOptions {
   std::string scenario;
-  std::string policy;  // empty: BestAvailablePolicy
-  int episodes = 0;    // if !episodes_given: the scenario's evaluation.episodes
+  // Empty: BestAvailablePolicy for every agent; one: every agent's; else one per agent, in agent
+  // order ("default" = that agent's BestAvailablePolicy).
+  std::vector<std::string> policies;
+  int episodes = 0;  // if !episodes_given: the scenario's evaluation.episodes
   bool episodes_given = false;
   std::string out;  // empty: runs/<scenario>-<YYYYmmdd-HHMMSS>
   bool force = false;
@@ -72,13 +74,41 @@ void RunRun(const RunOptions& o) {
   const bool formation = scenario.kind() == EnvKind::kFormation;
   std::unique_ptr<EnvBase> env = Build(scenario).TakeEnv();
   // One policy per agent, each its own instance (a formation's followers each get one).
-  std::vector<NamedPolicy> policies;
-  for (int i = 0; i < env->num_agents(); ++i) {
-    const int observation_dim = env->spec().ObservationSpaceOf(i).size();
-    policies.push_back(o.policy.empty() ? BestAvailablePolicy(*env, i)
-                                        : MakeNamedPolicy(o.policy, observation_dim));
+  const int agents = env->num_agents();
+  const EnvSpec& spec = env->spec();
+  std::string agent_list;  // "leader 22, follower_1 26, follower_2 26"
+  bool sizes_differ = false;
+  for (int i = 0; i < agents; ++i) {
+    if (i > 0) agent_list += ", ";
+    agent_list += spec.robots[static_cast<std::size_t>(spec.AgentRobot(i))].name + " " +
+                  std::to_string(spec.ObservationSpaceOf(i).size());
+    sizes_differ |= spec.ObservationSpaceOf(i).size() != spec.ObservationSpaceOf(0).size();
   }
-  const NamedPolicy& policy = policies.front();
+  const auto given = static_cast<int>(o.policies.size());
+  if (given > 1 && given != agents) {
+    throw UsageError("--policy: expected one policy for every agent or one per agent (" +
+                     std::to_string(agents) + ": " + agent_list + "), got " +
+                     std::to_string(given));
+  }
+  if (given == 1 && sizes_differ && o.policies[0] != "default") {
+    throw UsageError("--policy: the agents observe different sizes (" + agent_list +
+                     "): give one --policy per agent, in that order ('default' for an agent's "
+                     "own)");
+  }
+  std::vector<NamedPolicy> policies;
+  for (int i = 0; i < agents; ++i) {
+    const std::string& name =
+        given == 0 ? "default" : o.policies[static_cast<std::size_t>(given == 1 ? 0 : i)];
+    policies.push_back(name == "default"
+                           ? BestAvailablePolicy(*env, i)
+                           : MakeNamedPolicy(name, spec.ObservationSpaceOf(i).size()));
+  }
+  // The label of the run: its agents' distinct policies, in agent order.
+  std::string label;
+  for (const NamedPolicy& p : policies) {
+    if (label == p.label || label.ends_with(" + " + p.label)) continue;
+    label += label.empty() ? p.label : " + " + p.label;
+  }
   const fs::path out =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-" + LocalTimeStamp()) : fs::path(o.out);
   // What `run` writes into its directory; --force removes exactly these (and a formation run's
@@ -92,7 +122,7 @@ void RunRun(const RunOptions& o) {
   const EpisodePlan plan = EvaluationPlan(scenario, o.episodes_given ? o.episodes : 0);
   const long episodes = static_cast<long>(plan.seeds.size());
   std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind()) << "), policy "
-            << policy.label << ", " << episodes << " episodes -> " << out.string() << "\n";
+            << label << ", " << episodes << " episodes -> " << out.string() << "\n";
   // Records are written as they complete; only the first kMaxImageEpisodes are kept for the
   // images, so that memory does not grow with the episode count.
   std::vector<EpisodeRecord> records;
@@ -123,7 +153,7 @@ void RunRun(const RunOptions& o) {
   }
   const long completed = static_cast<long>(metrics.size());
 
-  const std::string title = scenario.name + ": " + policy.label;
+  const std::string title = scenario.name + ": " + label;
   if (!o.no_images) {
     WriteEpisodeImages(records, title, out / "trajectory.png", out / "timeseries.png");
   }
@@ -144,13 +174,17 @@ void RunRun(const RunOptions& o) {
   for (int pass = 0; pass < 2; ++pass) {
     for (const RobotMetrics& robot : first.robots) {
       if (robot.agent != (pass == 0)) continue;
-      std::string label = robot.agent ? policy.label : LeaderPolicyLabel(scenario.leader_policy);
-      label += " (" + robot.robot + (robot.agent ? ")" : ", env-driven)");
-      rows.push_back({label, Aggregate(metrics, robot.robot)});
+      std::string row = LeaderPolicyLabel(scenario.leader_policy);
+      for (int i = 0; i < agents; ++i) {
+        if (spec.robots[static_cast<std::size_t>(spec.AgentRobot(i))].name == robot.robot)
+          row = policies[static_cast<std::size_t>(i)].label;
+      }
+      row += " (" + robot.robot + (robot.agent ? ")" : ", env-driven)");
+      rows.push_back({row, Aggregate(metrics, robot.robot)});
     }
   }
   std::string table = "Scenario `" + scenario.name + "`, " + std::to_string(completed) +
-                      " episodes, policy " + policy.label;
+                      " episodes, policy " + label;
   if (completed < episodes) {
     table += " (interrupted by " + interrupt.signal_name() + " after " + std::to_string(completed) +
              " of " + std::to_string(episodes) + ")";
@@ -182,10 +216,12 @@ void RegisterRun(CLI::App& app) {
       "time-series images, metrics.json and the metrics table (docs/scenarios.md)");
   cmd->add_option("scenario", o->scenario, "scenario name (e.g. follower_deploy) or YAML file")
       ->required();
-  cmd->add_option("--policy", o->policy,
+  cmd->add_option("--policy", o->policies,
                   "policy file (or a shipped model's name, e.g. navigation_sac.policy), or "
                   "go-to-goal, apf, follow, random (default: a shipped <env>_sac|td3|ddpg.policy "
-                  "that fits, else the env's classical controller)");
+                  "that fits, else the env's classical controller); once for every agent, or "
+                  "repeated once per agent in agent order ('default': that agent's default)")
+      ->allow_extra_args(false);
   CLI::Option* episodes =
       cmd->add_option("--episodes", o->episodes,
                       "episodes, 1 to 10000 (default: the scenario's evaluation.episodes)");

@@ -185,6 +185,49 @@ TEST_F(RunCommandTest, BadInputExitsTwoNamingWhatAndWhere) {
   EXPECT_FALSE(fs::exists(dir_ / "p"));
 }
 
+TEST_F(RunCommandTest, PolicyIsGivenOnceForEveryAgentOrOncePerAgent) {
+  // The leader-agent triangle: the leader observes 22 values, the followers 26 each.
+  std::string text = "base: ";
+  text += (kScenarios / "triangle_leader_agent.yaml").string();
+  text += "\nname: short_agents\nconfig: {max_steps: 30}\nevaluation: {episodes: 1, seed: 11}\n";
+  WriteFileAtomically(dir_ / "agents.yaml", text);
+  const CommandResult one = Run("run agents.yaml --policy leader_sac.policy --out a");
+  EXPECT_EQ(one.code, 2);
+  EXPECT_NE(one.err.find("--policy: the agents observe different sizes (leader 22, follower_1 26, "
+                         "follower_2 26): give one --policy per agent"),
+            std::string::npos)
+      << one.err;
+  const CommandResult two = Run("run agents.yaml --policy default --policy follow --out a");
+  EXPECT_EQ(two.code, 2);
+  EXPECT_NE(two.err.find("--policy: expected one policy for every agent or one per agent (3: "
+                         "leader 22, follower_1 26, follower_2 26), got 2"),
+            std::string::npos)
+      << two.err;
+  EXPECT_FALSE(fs::exists(dir_ / "a"));
+  // One per agent: the shipped leader, then the follow controller for both followers; the table
+  // names each robot's policy. The scenario after the options is still the positional argument.
+  const CommandResult each =
+      Run("run --policy leader_sac.policy --policy follow --policy follow agents.yaml --out a");
+  ASSERT_EQ(each.code, 0) << each.err;
+  EXPECT_NE(each.out.find("policy leader_sac.policy + follow"), std::string::npos) << each.out;
+  EXPECT_NE(each.out.find("leader_sac.policy (leader)"), std::string::npos) << each.out;
+  EXPECT_NE(each.out.find("follow (follower_2)"), std::string::npos) << each.out;
+  // 'default' gives an agent its own default: the same episode as no --policy at all.
+  ASSERT_EQ(Run("run agents.yaml --policy default --policy default --policy default --out d").code,
+            0);
+  ASSERT_EQ(Run("run agents.yaml --out n").code, 0);
+  const EpisodeRecord d = ReadEpisodeRecord(dir_ / "d" / "episodes" / "ep000");
+  const EpisodeRecord n = ReadEpisodeRecord(dir_ / "n" / "episodes" / "ep000");
+  const EpisodeRecord e = ReadEpisodeRecord(dir_ / "a" / "episodes" / "ep000");
+  ASSERT_EQ(d.robots.size(), 3u);
+  ASSERT_EQ(d.num_steps(), n.num_steps());
+  EXPECT_EQ(d.robots[1].samples.back().x, n.robots[1].samples.back().x);
+  EXPECT_EQ(d.robots[0].samples.back().x, e.robots[0].samples.back().x)
+      << "the leader's policy is the default one in both";
+  EXPECT_NE(d.robots[1].samples.back().x, e.robots[1].samples.back().x)
+      << "follow drives the follower otherwise than the shipped follower";
+}
+
 TEST_F(RunCommandTest, FormationRunsEveryFollowerAndWritesOneMetricsFilePerFollower) {
   std::string text = "base: ";
   text += (kScenarios / "triangle_near_slots.yaml").string();
