@@ -4,12 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "rlnav/agents/sac.h"
 #include "rlnav/io/archive.h"
 
 namespace rlnav::agents {
-
 double EvaluatePolicy(Env& env, Policy& policy, int episodes, std::uint64_t first_seed) {
   if (episodes < 1) {
     throw std::invalid_argument("EvaluatePolicy: episodes: expected >= 1, got " +
@@ -35,6 +35,10 @@ double EvaluatePolicy(Env& env, Policy& policy, int episodes, std::uint64_t firs
 }
 
 namespace {
+
+// The kind of every training checkpoint (Trainer's and ReplayLearner's): `rlnav train
+// --warm-start` reads either.
+constexpr std::string_view kCheckpointKind = "rlnav-checkpoint";
 
 VectorEnvConfig VectorConfigOf(const CollectorConfig& config) {
   if (config.num_envs < 1) {
@@ -227,9 +231,10 @@ LearnerStats ReplayLearner::Update(int updates) {
   return stats;
 }
 
-void ReplayLearner::SaveCheckpoint(const std::filesystem::path& path) const {
+void ReplayLearner::SaveCheckpoint(const std::filesystem::path& path,
+                                   const CheckpointExtras& extras) const {
   ArchiveWriter out;
-  out.PutString("kind", "rlnav-checkpoint");
+  out.PutString("kind", kCheckpointKind);
   out.PutInt("trainer/observation_dim", agent_.observation_dim());
   out.PutInt("trainer/has_replay", 1);
   replay_.Save("replay", out);
@@ -238,7 +243,74 @@ void ReplayLearner::SaveCheckpoint(const std::filesystem::path& path) const {
   rng << rng_;
   out.PutString("apex/rng", rng.str());
   out.PutInt("apex/updates", updates_);
+  out.PutInt("apex/action_dim", agent_.action_dim());
+  out.PutInt("apex/replay_capacity", replay_.capacity());
+  std::string names;
+  for (const auto& [name, bytes] : extras) {
+    if (name.empty() || name.find('\n') != std::string::npos) {
+      throw std::invalid_argument(
+          "ReplayLearner::SaveCheckpoint: extras: a name must be non-empty "
+          "and without a newline, got '" +
+          name + "'");
+    }
+    names += name + '\n';
+    out.PutBytes(ArchiveKey("apex/extra", name), bytes);
+  }
+  out.PutString("apex/extra_names", names);
   out.Save(path);
+}
+
+ReplayLearner::CheckpointExtras ReplayLearner::LoadCheckpoint(const std::filesystem::path& path) {
+  const ArchiveReader in = ArchiveReader::Load(path);
+  const std::string file = path.string();
+  if (!in.Has("kind") || in.GetString("kind") != kCheckpointKind) {
+    throw CheckpointError(file + ": not an rlnav training checkpoint");
+  }
+  if (!in.Has("apex/rng")) {
+    throw CheckpointError(file +
+                          ": an `rlnav train` checkpoint (it has no apex/... entries), not a "
+                          "ReplayLearner's (train_apex); resume it with `rlnav train --resume`");
+  }
+  // Everything that can differ is checked before anything is restored.
+  const auto differs = [&](const char* what, std::int64_t theirs, std::int64_t ours) {
+    if (theirs != ours) {
+      throw CheckpointError(file + ": the checkpoint's " + what + " is " + std::to_string(theirs) +
+                            ", this learner's " + std::to_string(ours));
+    }
+  };
+  differs("observation size", in.GetInt("trainer/observation_dim"), agent_.observation_dim());
+  // Checkpoints written before LoadCheckpoint existed lack these two; the agent's and the
+  // buffer's own entries are checked by their Load.
+  if (in.Has("apex/action_dim")) {
+    differs("action size", in.GetInt("apex/action_dim"), agent_.action_dim());
+  }
+  if (in.Has("apex/replay_capacity")) {
+    // A wrapped ring buffer is only meaningful at its own capacity.
+    differs("replay capacity", in.GetInt("apex/replay_capacity"), replay_.capacity());
+  }
+  const std::int64_t size = in.GetInt("replay/size");
+  if (size > replay_.capacity()) {
+    throw CheckpointError(file + ": the checkpoint's replay buffer holds " + std::to_string(size) +
+                          " transitions, more than this learner's capacity " +
+                          std::to_string(replay_.capacity()));
+  }
+  std::mt19937_64 rng;
+  std::istringstream state(in.GetString("apex/rng"));
+  state >> rng;
+  if (!state) in.Fail("apex/rng", "unreadable RNG state");
+  const std::int64_t updates = in.GetInt("apex/updates");
+  if (updates < 0) in.Fail("apex/updates", "expected >= 0, got " + std::to_string(updates));
+  CheckpointExtras extras;
+  if (in.Has("apex/extra_names")) {
+    std::istringstream names(in.GetString("apex/extra_names"));
+    for (std::string name; std::getline(names, name);)
+      extras[name] = in.GetBytes(ArchiveKey("apex/extra", name));
+  }
+  agent_.Load(in);
+  replay_.Load("replay", in);
+  rng_ = rng;
+  updates_ = static_cast<long>(updates);
+  return extras;
 }
 
 }  // namespace rlnav::agents

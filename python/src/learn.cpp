@@ -128,9 +128,23 @@ class PyLearner {
     py::gil_scoped_release release;
     agent_->SavePolicy(path);
   }
-  void SaveCheckpoint(const std::filesystem::path& path) const {
+  void SaveCheckpoint(const std::filesystem::path& path, const py::dict& extras) const {
+    agents::ReplayLearner::CheckpointExtras entries;
+    for (const auto& [name, bytes] : extras)
+      entries[py::cast<std::string>(name)] = py::cast<std::string>(bytes);
     py::gil_scoped_release release;
-    learner_->SaveCheckpoint(path);
+    learner_->SaveCheckpoint(path, entries);
+  }
+  py::dict LoadCheckpoint(const std::filesystem::path& path) {
+    agents::ReplayLearner::CheckpointExtras entries;
+    {
+      py::gil_scoped_release release;
+      entries = learner_->LoadCheckpoint(path);
+    }
+    py::dict d;
+    for (const auto& [name, bytes] : entries)
+      d[py::str(name)] = py::bytes(bytes);
+    return d;
   }
 
   py::dict Settings() const {
@@ -245,7 +259,14 @@ void BindLearn(py::module_& m) {
       .def("q_values", &PyLearner::QValues, py::arg("observations"), py::arg("actions"),
            "Q_1(s, a) of (n, obs) observations and (n, act) actions.")
       .def("save_policy", &PyLearner::SavePolicy, py::arg("path"))
-      .def("save_checkpoint", &PyLearner::SaveCheckpoint, py::arg("path"))
+      .def("save_checkpoint", &PyLearner::SaveCheckpoint, py::arg("path"),
+           py::arg("extras") = py::dict(),
+           "Writes the agent, the replay buffer, the RNG and the update count, and `extras` "
+           "({name: bytes}, kept beside them), atomically.")
+      .def("load_checkpoint", &PyLearner::LoadCheckpoint, py::arg("path"),
+           "Restores what save_checkpoint wrote (the next updates are the saving learner's, bit "
+           "for bit) and returns its extras; a file of another kind or for other sizes is a "
+           "RuntimeError naming the file and what differs.")
       .def_property_readonly("settings", &PyLearner::Settings)
       .def_property_readonly("replay_size", &PyLearner::replay_size)
       .def_property_readonly("updates", &PyLearner::updates)

@@ -252,6 +252,146 @@ TEST_F(ReplayLearnerFileTest, PolicyBytesAreThePolicyFileAndTheCheckpointWarmSta
   EXPECT_EQ(fresh.updates(), 5);
 }
 
+// The message of the CheckpointError `load` throws, or "" if it throws none.
+template <typename F>
+std::string CheckpointErrorOf(F load) {
+  try {
+    load();
+  } catch (const CheckpointError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(ReplayLearnerFileTest, ALoadedCheckpointContinuesBitForBitAsTheLearnerThatSavedIt) {
+  SacAgent agent = MakeSac(1, 1, 8);
+  TrainerConfig config;
+  config.batch_size = 16;
+  config.seed = 21;
+  config.replay_capacity = 40;  // the 50 transitions below wrap the ring
+  ReplayLearner learner(agent, config);
+  Collector collector(PointEnv(), CollectorConfig{.num_envs = 2, .random_actions = 1000});
+  Transitions t, more;
+  collector.Collect(25, &t);
+  learner.Add(t);
+  learner.Update(3);
+  const std::string binary("\0\xff\n generation", 15);
+  learner.SaveCheckpoint(dir_ / "apex.rlckpt", {{"generation", "7"}, {"blob", binary}});
+
+  // A learner built with another network initialisation and another RNG seed.
+  SacAgent other_agent = MakeSac(1, 1, 99);
+  TrainerConfig other_config = config;
+  other_config.seed = 5;
+  ReplayLearner other(other_agent, other_config);
+  ASSERT_NE(other_agent.PolicyBytes(), agent.PolicyBytes());
+  const ReplayLearner::CheckpointExtras extras = other.LoadCheckpoint(dir_ / "apex.rlckpt");
+  EXPECT_EQ(extras, (ReplayLearner::CheckpointExtras{{"blob", binary}, {"generation", "7"}}));
+  EXPECT_EQ(other.updates(), 3);
+  EXPECT_EQ(other_agent.updates(), 3);
+  EXPECT_EQ(other_agent.PolicyBytes(), agent.PolicyBytes());
+  ASSERT_EQ(other.replay().size(), 40);
+
+  // Both go on with the same transitions (the ring's write position matters) and updates.
+  collector.Collect(6, &more);
+  learner.Add(more);
+  other.Add(more);
+  const LearnerStats a = learner.Update(4), b = other.Update(4);
+  EXPECT_EQ(a.critic_loss, b.critic_loss);
+  EXPECT_EQ(a.actor_loss, b.actor_loss);
+  EXPECT_EQ(a.alpha, b.alpha);
+  EXPECT_EQ(other.updates(), 7);
+  EXPECT_EQ(other_agent.PolicyBytes(), agent.PolicyBytes());
+  Batch x, y;
+  for (std::int64_t i = 0; i < 40; ++i) {
+    learner.replay().Get(i, &x);
+    other.replay().Get(i, &y);
+    ASSERT_EQ(x.observations, y.observations) << i;
+    ASSERT_EQ(x.rewards, y.rewards) << i;
+  }
+  // The newest transition is the last one added, in both.
+  EXPECT_EQ(y.observations(0, 0), static_cast<float>(more.observations(0, 11)));
+  // Had it not loaded, another learner would update otherwise (the test is not vacuous).
+  SacAgent fresh_agent = MakeSac(1, 1, 99);
+  ReplayLearner fresh(fresh_agent, other_config);
+  fresh.Add(t);
+  fresh.Add(more);
+  EXPECT_NE(fresh.Update(4).critic_loss, b.critic_loss);
+
+  EXPECT_THROW(learner.SaveCheckpoint(dir_ / "x.rlckpt", {{"a\nb", ""}}), std::invalid_argument);
+  EXPECT_THROW(learner.SaveCheckpoint(dir_ / "x.rlckpt", {{"", ""}}), std::invalid_argument);
+}
+
+TEST_F(ReplayLearnerFileTest,
+       LoadCheckpointRefusesOtherFilesAndSizesNamingTheFileAndTheDifference) {
+  SacAgent agent = MakeSac(1, 1, 8);
+  TrainerConfig config;
+  config.batch_size = 8;
+  config.replay_capacity = 100;
+  ReplayLearner learner(agent, config);
+  Collector collector(PointEnv(), CollectorConfig{.num_envs = 1, .random_actions = 100});
+  Transitions t;
+  collector.Collect(20, &t);
+  learner.Add(t);
+  learner.Update(2);
+  const std::filesystem::path saved = dir_ / "apex.rlckpt";
+  learner.SaveCheckpoint(saved);
+
+  SacAgent target_agent = MakeSac(1, 1, 9);
+  ReplayLearner target(target_agent, config);
+  const std::string before = target_agent.PolicyBytes();
+  auto load = [&](ReplayLearner& l, const std::filesystem::path& path) {
+    return [&l, path] { l.LoadCheckpoint(path); };
+  };
+
+  // `rlnav train`'s checkpoint is a checkpoint of the same kind, but not resumable here.
+  PointEnv env;
+  SacAgent trained = MakeSac(1, 1, 10);
+  Trainer trainer(env, trained, config);
+  trainer.SaveCheckpoint(dir_ / "trainer.rlckpt");
+  EXPECT_EQ(CheckpointErrorOf(load(target, dir_ / "trainer.rlckpt")),
+            (dir_ / "trainer.rlckpt").string() +
+                ": an `rlnav train` checkpoint (it has no apex/... entries), not a "
+                "ReplayLearner's (train_apex); resume it with `rlnav train --resume`");
+  agent.SavePolicy(dir_ / "a.policy");
+  EXPECT_EQ(CheckpointErrorOf(load(target, dir_ / "a.policy")),
+            (dir_ / "a.policy").string() + ": not an rlnav training checkpoint");
+  EXPECT_NE(CheckpointErrorOf(load(target, dir_ / "missing.rlckpt")).find("missing.rlckpt"),
+            std::string::npos);
+
+  // Another observation size, action size or replay capacity.
+  SacAgent wide = MakeSac(3, 1, 8);
+  ReplayLearner wide_learner(wide, config);
+  EXPECT_EQ(CheckpointErrorOf(load(wide_learner, saved)),
+            saved.string() + ": the checkpoint's observation size is 1, this learner's 3");
+  SacAgent two_actions = MakeSac(1, 2, 8);
+  ReplayLearner two_learner(two_actions, config);
+  EXPECT_EQ(CheckpointErrorOf(load(two_learner, saved)),
+            saved.string() + ": the checkpoint's action size is 1, this learner's 2");
+  TrainerConfig small = config;
+  small.replay_capacity = 50;
+  ReplayLearner small_learner(target_agent, small);
+  EXPECT_EQ(CheckpointErrorOf(load(small_learner, saved)),
+            saved.string() + ": the checkpoint's replay capacity is 100, this learner's 50");
+  // A refused file changed nothing.
+  EXPECT_EQ(target_agent.PolicyBytes(), before);
+  EXPECT_EQ(target.updates(), 0);
+  EXPECT_EQ(target.replay().size(), 0);
+  EXPECT_EQ(small_learner.replay().size(), 0);
+  // A corrupt file is refused by the archive's checksum, naming the file.
+  std::string bytes;
+  {
+    std::ifstream in(saved, std::ios::binary);
+    std::stringstream content;
+    content << in.rdbuf();
+    bytes = content.str();
+  }
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x40);
+  test::WriteFile(dir_ / "corrupt.rlckpt", bytes);
+  EXPECT_NE(CheckpointErrorOf(load(target, dir_ / "corrupt.rlckpt")).find("corrupt.rlckpt"),
+            std::string::npos);
+  EXPECT_EQ(target.updates(), 0);
+}
+
 TEST(EvaluatePolicyTest, IsTheMeanReturnOfDeterministicEpisodesFromConsecutiveSeeds) {
   SacAgent agent = MakeSac(1, 1, 6);
   PointEnv env;

@@ -8,7 +8,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -132,10 +134,29 @@ class ReplayLearner {
   /// Updates run so far.
   long updates() const { return updates_; }
 
-  /// Writes a checkpoint of the agent, the replay buffer and the learner's RNG (atomic): kind
-  /// "rlnav-checkpoint" with trainer/observation_dim, agent/... and replay/..., so that `rlnav
-  /// train --warm-start` can start from it; apex/... holds the rest. It is not a --resume file.
-  void SaveCheckpoint(const std::filesystem::path& path) const;
+  /// Named byte strings a caller keeps in the learner's checkpoint beside the learner's own
+  /// entries (under "apex/extra/<name>"; names are non-empty, without '\n'): train_apex keeps
+  /// there the generation number that pairs the checkpoint with its state file, and its best
+  /// policy.
+  using CheckpointExtras = std::map<std::string, std::string, std::less<>>;
+
+  /// Writes a checkpoint of the agent, the replay buffer, the learner's RNG and update count, and
+  /// `extras` (atomic): kind "rlnav-checkpoint" with trainer/observation_dim, agent/... and
+  /// replay/..., so that `rlnav train --warm-start` can start from it; apex/... holds the rest.
+  /// LoadCheckpoint resumes from it; it is not an `rlnav train --resume` file. Throws
+  /// std::invalid_argument for an extra's name that is empty or holds '\n'.
+  void SaveCheckpoint(const std::filesystem::path& path, const CheckpointExtras& extras = {}) const;
+
+  /// Restores what SaveCheckpoint wrote: the agent (networks, optimiser state, entropy weight,
+  /// its update count), the replay buffer, the RNG and updates(), so that the next Add and Update
+  /// calls give what they would have given the learner that wrote it, bit for bit; returns the
+  /// file's extras. The configuration (batch size, update threads) stays this learner's. Throws
+  /// CheckpointError naming the file and what differs if it is not a checkpoint, is another
+  /// trainer's (`rlnav train`'s, resumable with `rlnav train --resume` only), or its agent or
+  /// replay buffer has another observation size, action size or replay capacity; the learner is
+  /// unchanged then (a file corrupt inside its agent or buffer entries can leave it partly
+  /// restored: the CheckpointError says which entry).
+  CheckpointExtras LoadCheckpoint(const std::filesystem::path& path);
 
  private:
   Agent& agent_;
