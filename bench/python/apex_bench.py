@@ -71,9 +71,9 @@ class LocalCluster:
 def collection(collectors: int, seconds: float) -> dict:
     weights = (pathlib.Path(rlnav.model_directory()) / "leader_sac.policy").read_bytes()
     with LocalCluster(collectors):
-        actors = apex._remote_collectors(SCENARIO, [apex.collector_seed(1, j)
-                                                    for j in range(collectors)],
-                                         8, [0] * collectors, 120)
+        actors, _ = apex._remote_collectors(SCENARIO, [apex.collector_seed(1, j)
+                                                       for j in range(collectors)],
+                                            8, [0] * collectors, 120)
         ref = ray.put(weights)
         in_flight = {}
         for j, a in enumerate(actors):
