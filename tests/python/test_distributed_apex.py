@@ -274,6 +274,7 @@ def test_a_resumed_run_continues_its_log_counts_evaluations_and_best(interrupted
     assert (first.outcome, first.episodes, first.resumes) == ("episode_limit", 6, 0)
     first_log = (run / "train_log.csv").read_text().splitlines()
     first_best = (run / "best.policy").read_bytes()
+    first_state = json.loads((run / "apex_state.json").read_text())
     best_score = max(s for *_, s in first.eval_scores)
     assert [e for e, *_ in first.eval_scores] == [3, 6]
 
@@ -315,6 +316,11 @@ def test_a_resumed_run_continues_its_log_counts_evaluations_and_best(interrupted
     assert first_starts == [([rd.apex.collector_seed(4, j) for j in range(2)], [256, 256])]
     assert starts.calls == [([rd.apex.collector_seed(4, j, 1) for j in range(2)], [0, 0])]
     assert not set(starts.calls[0][0]) & set(first_starts[0][0])
+    # The state file: the new generation, and the checkpoint's before it as it was.
+    state = json.loads((run / "apex_state.json").read_text())
+    assert state["previous"] == first_state["current"]
+    assert state["current"]["generation"] == first_state["current"]["generation"] + 1
+    assert (state["current"]["episodes"], state["current"]["updates"]) == (12, second.updates)
 
     # max_seconds counts the whole run too: a limit already passed ends the call at once,
     # without collectors.

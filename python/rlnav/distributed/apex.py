@@ -5,11 +5,14 @@ every M updates (docs/distributed.md, "Distributed experience collection").
 Nothing native crosses Ray: the weights travel as the bytes of a ``.policy`` file and the
 transitions as numpy arrays. Each collector builds the scenario's training env inside its process
 (``rlnav._rlnav.SacCollector``); the learner is ``rlnav._rlnav.SacLearner`` (the scenario's SAC
-agent and replay buffer).
+agent and replay buffer). A run continues from its checkpoint with ``train_apex(resume=True)``,
+and a collector whose process or node dies is replaced (docs/distributed.md, "Resume",
+"Collector restarts").
 """
 
 from __future__ import annotations
 
+import copy
 import csv
 import dataclasses
 import json
@@ -460,7 +463,7 @@ def train_apex(
         prior_seconds = run["seconds"]
         resumes = run["resumes"] + 1
         restarts_before = run["collector_restarts"]
-        restart_log = run["restarts"]
+        restart_log = list(run["restarts"])  # run stays the checkpoint's (previous_state)
         # What followed the checkpoint is gone: the log and best.policy are the checkpoint's.
         if rows:
             _rlnav.write_training_log(rows, out / "train_log.csv")
@@ -494,7 +497,7 @@ def train_apex(
         nonlocal generation, previous_state
         generation += 1
         write_log()
-        current = {
+        current = copy.deepcopy({  # not the lists that go on changing
             "generation": generation, "scenario": settings["scenario"], "seed": seed,
             "episodes": len(rows), "last_row": [_finite(x) for x in rows[-1]] if rows else None,
             "env_steps": env_steps, "updates": learner.updates, "weight_pushes": pushes,
@@ -507,7 +510,7 @@ def train_apex(
             "losses": [losses["critic"], losses["actor"], _finite(losses["alpha"])],
             "resumes": resumes, "collector_restarts": restarts_before + restarts,
             "restarts": restart_log,
-        }
+        })
         _write_json(state_path, {"format": _STATE_FORMAT, "version": _STATE_VERSION,
                                  "current": current, "previous": previous_state})
         extras = {"generation": str(generation).encode()}
