@@ -412,6 +412,12 @@ void Trainer::Resume(const std::filesystem::path& path) {
   if (!in.Has("kind") || in.GetString("kind") != kCheckpointKind) {
     throw CheckpointError(path.string() + ": not an rlnav training checkpoint");
   }
+  if (in.Has("apex/updates") && !in.Has("trainer/env")) {
+    throw CheckpointError(path.string() +
+                          ": a train_apex checkpoint (it has apex/... entries and no trainer "
+                          "state): continue it with rlnav.distributed.train_apex(..., "
+                          "resume=True), or start a run from its agent with --warm-start");
+  }
   if (in.GetString("trainer/env") != env_.name() ||
       in.GetInt("trainer/observation_dim") != agent_.observation_dim()) {
     throw CheckpointError(path.string() + ": checkpoint is for env '" +

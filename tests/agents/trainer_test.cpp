@@ -327,6 +327,26 @@ TEST_F(TrainerTest, CorruptedOrMismatchedCheckpointIsRejected) {
   PointEnv env3;
   Trainer wrong(env3, *td3, tc);
   EXPECT_THROW(wrong.Resume(path), CheckpointError);
+  // A train_apex learner's checkpoint (apex/... entries, no trainer state) names what takes it.
+  {
+    ArchiveWriter apex;
+    apex.PutString("kind", "rlnav-checkpoint");
+    apex.PutInt("trainer/observation_dim", 1);
+    apex.PutInt("trainer/has_replay", 0);
+    apex.PutInt("apex/updates", 5);
+    apex.Save(path);
+  }
+  try {
+    other.Resume(path);
+    FAIL() << "train_apex checkpoint accepted";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("a train_apex checkpoint (it has apex/... entries and no "
+                                         "trainer state): continue it with "
+                                         "rlnav.distributed.train_apex(..., resume=True)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(other.total_steps(), 0);
 }
 
 // A warm start takes the agent of another run's checkpoint (its networks, optimisers and alpha)
