@@ -129,6 +129,21 @@ void ReplayBuffer::Load(std::string_view prefix, const ArchiveReader& in) {
   }
   size_ = size;
   next_ = next;
+  if (size_ < capacity_ && next_ != size_) {
+    // A full ring of a smaller capacity: its oldest transition is at `next`. Laid out oldest
+    // first, the ring continues at size_ as it would have in this capacity; left as it was, the
+    // next writes would overwrite [next, size) while size_ grew over empty slots, which sampling
+    // would then draw.
+    auto rotate = [&](nn::Matrix<float>& m) {
+      const nn::Matrix<float> filled = m.leftCols(size_);
+      m.leftCols(size_ - next_) = filled.rightCols(size_ - next_);
+      m.middleCols(size_ - next_, next_) = filled.leftCols(next_);
+    };
+    for (nn::Matrix<float>* m :
+         {&observations_, &actions_, &rewards_, &next_observations_, &terminals_, &steps_})
+      rotate(*m);
+    next_ = size_;
+  }
 }
 
 }  // namespace rlnav::agents

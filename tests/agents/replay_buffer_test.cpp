@@ -91,5 +91,35 @@ TEST(ReplayBufferTest, SaveLoadRoundTripIsExact) {
   EXPECT_THROW(wrong.Load("replay", in), ArchiveError);
 }
 
+TEST(ReplayBufferTest, AFullRingLoadedIntoALargerCapacityContinuesOldestFirst) {
+  // Capacity 4 after 6 transitions holds 2, 3, 4, 5 with the next write at slot 2.
+  ReplayBuffer a(1, 1, 4);
+  for (int k = 0; k < 6; ++k)
+    a.Add(Vec({k + 1.0}), Vec({0.0}), k + 1.0, Vec({0.0}), false);
+  ArchiveWriter out;
+  a.Save("replay", out);
+  const ArchiveReader in = ArchiveReader::Parse(out.Bytes(), "mem");
+  ReplayBuffer b(1, 1, 8);
+  b.Load("replay", in);
+  ASSERT_EQ(b.size(), 4);
+  Batch t;
+  for (int i = 0; i < 4; ++i) {
+    b.Get(i, &t);
+    EXPECT_EQ(t.rewards(0, 0), static_cast<float>(i + 3)) << i;
+    EXPECT_EQ(t.observations(0, 0), static_cast<float>(i + 3)) << i;
+  }
+  // The next writes fill slots 4, 5, ...: every slot below size() holds a stored transition.
+  for (int k = 6; k < 10; ++k)
+    b.Add(Vec({k + 1.0}), Vec({0.0}), k + 1.0, Vec({0.0}), false);
+  ASSERT_EQ(b.size(), 8);
+  for (int i = 0; i < 8; ++i) {
+    b.Get(i, &t);
+    EXPECT_EQ(t.rewards(0, 0), static_cast<float>(i + 3)) << i;
+  }
+  // Into a smaller capacity it does not fit.
+  ReplayBuffer small(1, 1, 3);
+  EXPECT_THROW(small.Load("replay", in), ArchiveError);
+}
+
 }  // namespace
 }  // namespace rlnav::agents
