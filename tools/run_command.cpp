@@ -2,6 +2,7 @@
 // evaluation episodes with a policy (a trained model or a classical controller; by default the best
 // available), written as episode records with the trajectory and time-series images, metrics.json
 // and the markdown metrics table, which is also printed.
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -104,11 +105,13 @@ void RunRun(const RunOptions& o) {
                            : MakeNamedPolicy(name, spec.ObservationSpaceOf(i).size()));
   }
   // The label of the run: its agents' distinct policies, in agent order.
+  std::vector<std::string> distinct;
+  for (const NamedPolicy& p : policies)
+    if (std::find(distinct.begin(), distinct.end(), p.label) == distinct.end())
+      distinct.push_back(p.label);
   std::string label;
-  for (const NamedPolicy& p : policies) {
-    if (label == p.label || label.ends_with(" + " + p.label)) continue;
-    label += label.empty() ? p.label : " + " + p.label;
-  }
+  for (const std::string& l : distinct)
+    label += label.empty() ? l : " + " + l;
   const fs::path out =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-" + LocalTimeStamp()) : fs::path(o.out);
   // What `run` writes into its directory; --force removes exactly these (and a formation run's
