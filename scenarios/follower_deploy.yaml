@@ -15,4 +15,16 @@ config:
         - {center: [-4.0, -2.0], radius: 0.20}  # 4
         - {center: [3.0, -3.0], radius: 0.60}   # 5, smaller
 # Table 5.3: 20 randomized trials.
+# A safety layer around each follower's policy in `rlnav run` and `rlnav eval`
+# (agents::ContactShield, docs/agents.md): a 1 s prediction from the observation and the edge
+# reading; an action that would bring the follower within `margin` of contact with its leader,
+# within `obstacle_margin` of an obstacle's collision distance or within `bound_margin` of the
+# +-5 m relative bound is replaced by the nearest one that does not. Not part of the SAC
+# agent and not used in training: `--no-shield` runs the policy alone (Tables 5.3 and 5.5 report
+# both).
+follower_shield:
+  margin: 0.1            # m, beyond leader-follower contact (centre distance 0.2 m)
+  horizon: 1.0           # s
+  obstacle_margin: 0.1   # m, beyond d_min = 0.1 m
+  bound_margin: 0.25     # m, inside |x_rel|, |y_rel| < 5 m
 evaluation: {episodes: 20, seed: 5300}

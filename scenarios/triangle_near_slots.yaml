@@ -29,4 +29,17 @@ config:
   max_steps: 600
 encoder: {kind: lstm, model: encoder.rlnn}   # the frozen LSTM encoder, as follower_train.yaml
 leader_policy: {kind: model, model: leader_sac.policy}   # the trained SAC-LSTM leader (Table 5.2)
+# A safety layer around each follower's policy in `rlnav run` and `rlnav eval`
+# (agents::ContactShield, docs/agents.md): a 1 s prediction from the observation and the edge
+# reading; an action that would bring the follower within `margin` of contact with its leader,
+# within `obstacle_margin` of an obstacle's collision distance or within `bound_margin` of the
+# +-5 m relative bound is replaced by the nearest one that does not. The followers share their
+# planned paths (`share_paths`), so each also keeps `margin` off the other. Not part of the SAC
+# agent and not used in training: `--no-shield` runs the policies alone (Table 5.5 reports both).
+follower_shield:
+  margin: 0.1            # m, beyond leader-follower contact (centre distance 0.2 m)
+  horizon: 1.0           # s
+  obstacle_margin: 0.1   # m, beyond d_min = 0.1 m
+  bound_margin: 0.25     # m, inside |x_rel|, |y_rel| < 5 m
+  share_paths: true      # each shield keeps off the other follower's planned path
 evaluation: {episodes: 10, seed: 5400}   # Table 5.5: 10 randomized trials

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rlnav/agents/controllers.h"
 #include "rlnav/env/gym.h"
 #include "rlnav/eval/episode_record.h"
 #include "rlnav/eval/episode_runner.h"
@@ -50,6 +51,15 @@ NamedPolicy BestAvailablePolicy(const EnvBase& env, int agent = 0);
 /// agents observe `observation_dim` values. "formation" (what drives each follower of a formation)
 /// looks for formation_<algo>.policy first, then follower_<algo>.policy, else `follow`.
 NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim);
+
+/// Puts each follower agent's policy (policies[i] drives agent i of `env`) inside the scenario's
+/// follower shield (agents::ShieldFollower with scenario.follower_shield) when the scenario
+/// enables it, adding " + shield" to its label; with share_paths and more than one follower, the
+/// shields share one agents::ShieldBoard. Returns the shields (owned by the policies), none when
+/// nothing was done.
+std::vector<const agents::ContactShield*> ApplyFollowerShield(const Scenario& scenario,
+                                                              const EnvBase& env,
+                                                              std::vector<NamedPolicy>* policies);
 
 /// The evaluation set of `scenario` with `episodes` episodes (0: evaluation.episodes): episode i
 /// is reset with evaluation.SeedOf(i), from evaluation.starts[i] where the scenario has one

@@ -38,6 +38,7 @@ struct EvalOptions {
   bool episodes_given = false;
   bool force = false;
   bool no_images = false;
+  bool no_shield = false;  // evaluate without the scenario's follower_shield
 };
 
 struct EpisodeSummary {
@@ -68,7 +69,8 @@ void RunEval(const EvalOptions& o) {
                      std::to_string(o.episodes));
   }
   if (o.out.empty()) throw UsageError("--out: expected a directory, got an empty path");
-  const Scenario scenario = LoadScenarioByName(o.scenario);
+  Scenario scenario = LoadScenarioByName(o.scenario);
+  if (o.no_shield) scenario.follower_shield.enabled = false;
   std::unique_ptr<Env> env = Build(scenario).env;
   if (!env) {
     throw UsageError("scenario '" + scenario.name +
@@ -76,7 +78,14 @@ void RunEval(const EvalOptions& o) {
                      "rlnav run");
   }
   const int obs_dim = env->observation_space().size();
-  std::unique_ptr<Policy> policy = MakeNamedPolicy(o.policy, obs_dim).policy;
+  std::vector<NamedPolicy> named;
+  named.push_back(MakeNamedPolicy(o.policy, obs_dim));
+  named[0].label = o.policy;
+  const std::vector<const agents::ContactShield*> shields =
+      ApplyFollowerShield(scenario, *env, &named);
+  const agents::ContactShield* shield = shields.empty() ? nullptr : shields[0];
+  std::unique_ptr<Policy> policy = std::move(named[0].policy);
+  const std::string label = named[0].label;  // the --policy text, + " + shield"
   const bool follower = scenario.kind() == EnvKind::kFollower;
   std::vector<StartPoses> starts;
   if (!o.seeds.empty()) {
@@ -176,7 +185,7 @@ void RunEval(const EvalOptions& o) {
                                               "written");
   }
   if (!o.no_images) {
-    WriteEpisodeImages(records, scenario.name + ": " + o.policy, out / "trajectory.png",
+    WriteEpisodeImages(records, scenario.name + ": " + label, out / "trajectory.png",
                        out / "timeseries.png");
   }
 
@@ -196,7 +205,7 @@ void RunEval(const EvalOptions& o) {
 
   std::string md = "| Policy | Success Rate (%) | Avg. Reward | Reward Std. Dev. | ";
   md += "Avg. Settling Time (s) | Avg. Final Distance (m) |\n|---|---|---|---|---|---|\n| ";
-  md += o.policy;
+  md += label;
   md += " | " + Fixed(100.0 * m.success_rate, 1) + " | " + Fixed(m.reward_mean, 2) + " | " +
         Fixed(m.reward_std, 2) + " | " + Fixed(m.settling_time_mean, 2) + " | " +
         Fixed(m.final_distance_mean, 4) + " |\n";
@@ -207,6 +216,12 @@ void RunEval(const EvalOptions& o) {
   }
   WriteFileAtomically(out / "metrics.md", md);
   std::printf("%s", md.c_str());
+  if (shield != nullptr) {
+    std::fprintf(stderr,
+                 "eval: follower_shield replaced %ld of the follower's actions (--no-shield "
+                 "evaluates without it)\n",
+                 shield->interventions());
+  }
   if (completed < episodes) {
     throw Interrupted(interrupt.signal(), "eval: " + interrupt.signal_name() + " after " +
                                               std::to_string(completed) + " of " +
@@ -237,6 +252,8 @@ void RegisterEval(CLI::App& app) {
   cmd->add_flag("--force", options->force,
                 "replace the outputs of an earlier evaluation in --out (otherwise a directory "
                 "that holds files is refused)");
+  cmd->add_flag("--no-shield", options->no_shield,
+                "evaluate the follower without the scenario's follower_shield (the policy alone)");
   cmd->add_flag("--no-images", options->no_images,
                 "do not draw trajectory.png and timeseries.png of the episodes");
   cmd->callback([options, episodes] {

@@ -37,6 +37,7 @@ struct RunOptions {
   std::string out;  // empty: runs/<scenario>-<YYYYmmdd-HHMMSS>
   bool force = false;
   bool no_images = false;
+  bool no_shield = false;  // run without the scenario's follower_shield
 };
 
 std::string LocalTimeStamp() {
@@ -71,7 +72,8 @@ void RunRun(const RunOptions& o) {
     throw UsageError("--episodes: expected 1 to " + std::to_string(kMaxEpisodes) + ", got " +
                      std::to_string(o.episodes));
   }
-  const Scenario scenario = LoadScenarioByName(o.scenario);
+  Scenario scenario = LoadScenarioByName(o.scenario);
+  if (o.no_shield) scenario.follower_shield.enabled = false;  // scenario.yaml says what ran
   const bool formation = scenario.kind() == EnvKind::kFormation;
   std::unique_ptr<EnvBase> env = Build(scenario).TakeEnv();
   // One policy per agent, each its own instance (a formation's followers each get one).
@@ -104,6 +106,8 @@ void RunRun(const RunOptions& o) {
                            ? BestAvailablePolicy(*env, i)
                            : MakeNamedPolicy(name, spec.ObservationSpaceOf(i).size()));
   }
+  const std::vector<const agents::ContactShield*> shields =
+      ApplyFollowerShield(scenario, *env, &policies);
   // The label of the run: its agents' distinct policies, in agent order.
   std::vector<std::string> distinct;
   for (const NamedPolicy& p : policies)
@@ -197,6 +201,14 @@ void RunRun(const RunOptions& o) {
   WriteFileAtomically(out / "metrics.md", table);
   SaveScenario(scenario, out / "scenario.yaml");
   std::cout << table;
+  if (!shields.empty()) {
+    long replaced = 0;
+    for (const agents::ContactShield* shield : shields)
+      replaced += shield->interventions();
+    std::cerr << "run: follower_shield replaced " << replaced << " of the followers' actions ("
+              << shields.size() << " follower" << (shields.size() == 1 ? "" : "s")
+              << "; --no-shield runs without it)\n";
+  }
   std::cerr << "run: wrote " << completed << " records, "
             << (o.no_images ? "" : "trajectory.png, timeseries.png, ")
             << (formation ? "metrics_<follower>.json" : "metrics.json") << " and metrics.md to "
@@ -233,6 +245,8 @@ void RegisterRun(CLI::App& app) {
                 "replace the outputs of an earlier run in --out (otherwise a directory that "
                 "holds files is refused)");
   cmd->add_flag("--no-images", o->no_images, "do not draw trajectory.png and timeseries.png");
+  cmd->add_flag("--no-shield", o->no_shield,
+                "run the followers without the scenario's follower_shield (the policies alone)");
   cmd->callback([o, episodes] {
     o->episodes_given = episodes->count() > 0;
     RunRun(*o);

@@ -6,6 +6,9 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "rlnav/env/world.h"
 
 namespace rlnav::agents {
 namespace {
@@ -168,6 +171,296 @@ void HoldPolicy::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> actio
 void HoldPolicy::Reset() {
   step_ = 0;
   inner_->Reset();
+}
+
+}  // namespace rlnav::agents
+
+namespace rlnav::agents {
+
+struct ContactShield::Motion {
+  double x = 0.0, y = 0.0, theta = 0.0, v = 0.0, w = 0.0;       // follower
+  double lx = 0.0, ly = 0.0, ltheta = 0.0, lv = 0.0, lw = 0.0;  // leader
+};
+
+namespace {
+
+void CheckShieldValue(bool ok, const char* field, const std::string& expected, double got) {
+  if (ok) return;
+  throw std::invalid_argument(std::string("ContactShield: ") + field + ": expected " + expected +
+                              ", got " + std::to_string(got));
+}
+
+}  // namespace
+
+ContactShield::ContactShield(std::unique_ptr<Policy> inner, const ContactShieldConfig& config,
+                             const ShieldedFollower& follower)
+    : inner_(std::move(inner)), config_(config), follower_(follower) {
+  if (!inner_) {
+    throw std::invalid_argument("ContactShield: inner policy: expected a policy, got null");
+  }
+  const auto finite = [](double v) { return std::isfinite(v); };
+  CheckShieldValue(finite(config.margin) && config.margin >= 0.0, "margin", "a finite value >= 0",
+                   config.margin);
+  CheckShieldValue(finite(config.horizon) && config.horizon > 0.0 && config.horizon <= 10.0,
+                   "horizon", "a value in (0, 10] s", config.horizon);
+  CheckShieldValue(
+      finite(config.rollout_dt) && config.rollout_dt > 0.0 && config.rollout_dt <= config.horizon,
+      "rollout_dt", "a value in (0, horizon]", config.rollout_dt);
+  CheckShieldValue(finite(config.range) && config.range > 0.0, "range", "a finite value > 0",
+                   config.range);
+  CheckShieldValue(finite(config.bound_margin) && config.bound_margin >= 0.0, "bound_margin",
+                   "a finite value >= 0", config.bound_margin);
+  CheckShieldValue(finite(follower.relative_bound) && follower.relative_bound >= 0.0,
+                   "relative_bound", "a finite value >= 0", follower.relative_bound);
+  CheckShieldValue(finite(config.obstacle_margin) && config.obstacle_margin >= 0.0,
+                   "obstacle_margin", "a finite value >= 0", config.obstacle_margin);
+  CheckShieldValue(finite(follower.obstacle_distance) && follower.obstacle_distance >= 0.0,
+                   "obstacle_distance", "a finite value >= 0", follower.obstacle_distance);
+  CheckShieldValue(finite(follower.contact_distance) && follower.contact_distance > 0.0,
+                   "contact_distance", "a finite value > 0", follower.contact_distance);
+  CheckShieldValue(finite(follower.control_period) && follower.control_period > 0.0,
+                   "control_period", "a finite value > 0", follower.control_period);
+  CheckShieldValue(finite(follower.v_max) && follower.v_max >= 0.0, "v_max", "a finite value >= 0",
+                   follower.v_max);
+  CheckShieldValue(finite(follower.omega_max) && follower.omega_max >= 0.0, "omega_max",
+                   "a finite value >= 0", follower.omega_max);
+  CheckShieldValue(finite(follower.limits.max_acceleration) && follower.limits.max_acceleration > 0,
+                   "max_acceleration", "a finite value > 0", follower.limits.max_acceleration);
+  CheckShieldValue(finite(follower.limits.max_angular_acceleration) &&
+                       follower.limits.max_angular_acceleration > 0,
+                   "max_angular_acceleration", "a finite value > 0",
+                   follower.limits.max_angular_acceleration);
+  CheckShieldValue(follower.slot.allFinite(), "slot", "finite values", follower.slot.norm());
+}
+
+double ContactShield::Advance(Motion* m, double a_force, double a_torque, bool brake,
+                              double duration, bool check,
+                              std::vector<Eigen::Vector2d>* record) const {
+  const double dt = config_.rollout_dt;
+  const double accel = follower_.limits.max_acceleration;
+  const double alpha = follower_.limits.max_angular_acceleration;
+  const double leader_clear = follower_.contact_distance + config_.margin;
+  const double obstacle_clear = follower_.obstacle_distance + config_.obstacle_margin;
+  const int steps = std::max(1, static_cast<int>(std::lround(duration / dt)));
+  const int per_period = std::max(1, static_cast<int>(std::lround(follower_.control_period / dt)));
+  if (record != nullptr) record->clear();
+  double slack = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < steps; ++k) {
+    const double f = brake ? std::clamp(-m->v / (accel * dt), -1.0, 1.0) : a_force;
+    m->v += f * accel * dt;
+    if (follower_.v_max > 0.0) m->v = std::clamp(m->v, -follower_.v_max, follower_.v_max);
+    m->w += a_torque * alpha * dt;
+    if (follower_.omega_max > 0.0) {
+      m->w = std::clamp(m->w, -follower_.omega_max, follower_.omega_max);
+    }
+    m->theta += m->w * dt;
+    m->x += m->v * std::cos(m->theta) * dt;
+    m->y += m->v * std::sin(m->theta) * dt;
+    m->ltheta += m->lw * dt;
+    m->lx += m->lv * std::cos(m->ltheta) * dt;
+    m->ly += m->lv * std::sin(m->ltheta) * dt;
+    if (!check && record == nullptr) continue;
+    // Where the follower is in the leader's frame at this instant (what the board shares).
+    const double c = std::cos(m->ltheta), s = std::sin(m->ltheta);
+    const double rx = m->x - m->lx, ry = m->y - m->ly;
+    const Eigen::Vector2d q(c * rx + s * ry, -s * rx + c * ry);
+    if (record != nullptr) record->push_back(q);
+    if (!check) continue;
+    if (board_ != nullptr) {
+      for (std::size_t j = 0; j < board_->paths_.size(); ++j) {
+        const ShieldBoard::Path& other = board_->paths_[j];
+        if (static_cast<int>(j) == board_index_ || other.step < 0 || other.step > step_ ||
+            step_ - other.step > 1) {
+          continue;  // itself, nothing shared yet, or older than the previous step
+        }
+        const auto index = static_cast<std::size_t>(k + (step_ - other.step) * per_period);
+        if (index >= other.points.size()) continue;
+        slack = std::min(slack, (q - other.points[index]).norm() -
+                                    (follower_.radius + other.radius + config_.margin));
+      }
+    }
+    if (leader_in_range_) {
+      slack = std::min(slack, std::hypot(m->lx - m->x, m->ly - m->y) - leader_clear);
+    }
+    if (follower_.relative_bound > 0.0) {
+      // The slot error in the follower frame against the relative bound (|x_rel|, |y_rel|).
+      const double sx = m->lx + c * follower_.slot.x() - s * follower_.slot.y() - m->x;
+      const double sy = m->ly + s * follower_.slot.x() + c * follower_.slot.y() - m->y;
+      const double fc = std::cos(m->theta), fs = std::sin(m->theta);
+      const double x_rel = fc * sx + fs * sy, y_rel = -fs * sx + fc * sy;
+      slack = std::min(slack, follower_.relative_bound - config_.bound_margin -
+                                  std::max(std::abs(x_rel), std::abs(y_rel)));
+    }
+    for (const Eigen::Vector3d& plane : planes_) {
+      slack = std::min(slack, plane[2] - plane[0] * m->x - plane[1] * m->y - obstacle_clear);
+    }
+  }
+  return slack;
+}
+
+void ContactShield::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
+  CheckSizes(input, action, 10, "ContactShield");
+  inner_->Act(input, action);
+  const auto& o = input.observation;
+  const double vf = o[2], wf = o[3], sin_rel = o[4], cos_rel = o[5], vl = o[8], wl = o[9];
+  const double dx = follower_.slot.x(), dy = follower_.slot.y();
+  Motion now;
+  now.v = vf;
+  now.w = wf;
+  now.ltheta = std::atan2(sin_rel, cos_rel);
+  now.lv = vl;
+  now.lw = wl;
+  if (has_previous_) {
+    // (x_g, y_g) is the previous step's error: the leader relative to the follower then, moved
+    // on by one control period with that step's speeds and action, in today's follower frame.
+    const double ps = previous_[4], pc = previous_[5];
+    Motion back;
+    back.v = previous_[0];
+    back.w = previous_[1];
+    back.lx = o[0] - (pc * dx - ps * dy);
+    back.ly = o[1] - (ps * dx + pc * dy);
+    back.ltheta = std::atan2(ps, pc);
+    back.lv = previous_[2];
+    back.lw = previous_[3];
+    Advance(&back, previous_action_[0], previous_action_[1], false, follower_.control_period, false,
+            nullptr);
+    const double cx = back.lx - back.x, cy = back.ly - back.y;
+    const double c = std::cos(back.theta), s = std::sin(back.theta);
+    now.lx = c * cx + s * cy;
+    now.ly = -s * cx + c * cy;
+  } else {
+    // At reset the observation's error is the current one.
+    now.lx = o[0] - (cos_rel * dx - sin_rel * dy);
+    now.ly = o[1] - (sin_rel * dx + cos_rel * dy);
+  }
+  leader_in_range_ = std::hypot(now.lx, now.ly) <= config_.range;
+  // Each obstacle within range as the half-plane beyond its nearest boundary point (the edge
+  // reading is the current step's, in the follower frame): n . p <= d, n the unit vector to it.
+  planes_.clear();
+  if (config_.avoid_obstacles && input.edges != nullptr) {
+    const EdgeMatrix& rows = input.edges->rows;
+    const Eigen::Index present = std::min<Eigen::Index>(input.edges->num_present, rows.rows());
+    for (Eigen::Index r = rows.rows() - present; r < rows.rows(); ++r) {
+      const double length = std::hypot(rows(r, 0), rows(r, 1));
+      if (!(rows(r, 2) > 0.0 && rows(r, 2) <= config_.range && length > 1e-9)) continue;
+      planes_.emplace_back(rows(r, 0) / length, rows(r, 1) / length, rows(r, 2));
+    }
+  }
+  const bool finite = std::isfinite(action[0]) && std::isfinite(action[1]);
+  const double af = finite ? std::clamp(action[0], -1.0, 1.0) : 0.0;
+  const double at = finite ? std::clamp(action[1], -1.0, 1.0) : 0.0;
+  bool chosen_brake = false;
+  if (finite && (leader_in_range_ || !planes_.empty() || board_ != nullptr)) {
+    Motion m = now;
+    if (Advance(&m, af, at, false, config_.horizon, true, nullptr) < 0.0) {
+      bool best_safe = false;
+      double best_score = -std::numeric_limits<double>::infinity();
+      double best_f = af, best_t = at;
+      bool best_brake = false;
+      const auto consider = [&](double f, double t, bool brake) {
+        Motion path = now;
+        const double slack = Advance(&path, f, t, brake, config_.horizon, true, nullptr);
+        const double command =
+            brake ? std::clamp(-vf / (follower_.limits.max_acceleration * follower_.control_period),
+                               -1.0, 1.0)
+                  : f;
+        const bool safe = slack >= 0.0;
+        const double cost = (command - af) * (command - af) + (t - at) * (t - at);
+        const double score = safe ? -cost : slack;
+        if ((safe && !best_safe) || (safe == best_safe && score > best_score)) {
+          best_safe = safe;
+          best_score = score;
+          best_f = command;
+          best_t = t;
+          best_brake = brake;
+        }
+      };
+      for (double f : {-1.0, -0.5, 0.0, 0.5, 1.0})
+        for (double t : {-1.0, 0.0, 1.0})
+          consider(f, t, false);
+      for (double t : {-1.0, 0.0, 1.0})
+        consider(0.0, t, true);
+      action[0] = best_f;
+      action[1] = best_t;
+      chosen_brake = best_brake;
+      ++interventions_;
+    }
+  }
+  if (board_ != nullptr) {
+    // Share the path of the action returned, for the other followers' shields.
+    ShieldBoard::Path& own = board_->paths_[static_cast<std::size_t>(board_index_)];
+    Motion path = now;
+    Advance(&path, std::isfinite(action[0]) ? std::clamp(action[0], -1.0, 1.0) : 0.0,
+            std::isfinite(action[1]) ? std::clamp(action[1], -1.0, 1.0) : 0.0, chosen_brake,
+            config_.horizon, false, &own.points);
+    own.step = step_;
+    own.radius = follower_.radius;
+  }
+  ++step_;
+  previous_ << vf, wf, vl, wl, sin_rel, cos_rel;
+  const bool now_finite = std::isfinite(action[0]) && std::isfinite(action[1]);
+  previous_action_[0] = now_finite ? std::clamp(action[0], -1.0, 1.0) : 0.0;
+  previous_action_[1] = now_finite ? std::clamp(action[1], -1.0, 1.0) : 0.0;
+  has_previous_ = true;
+}
+
+void ContactShield::JoinBoard(std::shared_ptr<ShieldBoard> board, int index) {
+  if (!board || index < 0 || index >= static_cast<int>(board->paths_.size())) {
+    throw std::invalid_argument("ContactShield::JoinBoard: expected a board and an index in [0, " +
+                                std::to_string(board ? board->paths_.size() : 0) + "), got " +
+                                std::to_string(index));
+  }
+  board_ = std::move(board);
+  board_index_ = index;
+}
+
+ShieldBoard::ShieldBoard(int followers) {
+  if (followers < 1) {
+    throw std::invalid_argument("ShieldBoard: followers: expected >= 1, got " +
+                                std::to_string(followers));
+  }
+  paths_.resize(static_cast<std::size_t>(followers));
+}
+
+void ContactShield::Reset() {
+  step_ = 0;
+  if (board_ != nullptr) board_->paths_[static_cast<std::size_t>(board_index_)] = {};
+  has_previous_ = false;
+  previous_action_.setZero();
+  inner_->Reset();
+}
+
+ShieldedFollower FollowerModel(const EnvBase& env, int agent) {
+  const EnvSpec& spec = env.spec();
+  const int robot = spec.AgentRobot(agent);
+  const RobotSpec& r = spec.robots[static_cast<std::size_t>(robot)];
+  if (r.role != RobotRole::kFollower || r.leader < 0) {
+    throw std::invalid_argument("follower_shield: agent " + std::to_string(agent) + " ('" + r.name +
+                                "') is not a follower with a leader");
+  }
+  const World* world = env.world();
+  if (world == nullptr) {
+    throw std::invalid_argument("follower_shield: env '" + spec.name + "' has no world");
+  }
+  const RobotConfig& self = world->config().robots[static_cast<std::size_t>(robot)];
+  const RobotConfig& leader = world->config().robots[static_cast<std::size_t>(r.leader)];
+  ShieldedFollower f;
+  f.slot = r.slot;
+  f.contact_distance = self.radius + leader.radius;
+  f.radius = self.radius;
+  // obstacle_distance and relative_bound keep their defaults (the follower reward's, SPEC §5),
+  // which the env does not expose: a caller with the env's config sets them.
+  f.control_period = spec.control_period;
+  f.v_max = self.v_max;
+  f.omega_max = self.omega_max;
+  f.limits.max_acceleration = self.force_max / self.mass;
+  f.limits.max_angular_acceleration = self.torque_max / self.inertia;
+  return f;
+}
+
+std::unique_ptr<ContactShield> ShieldFollower(std::unique_ptr<Policy> inner, const EnvBase& env,
+                                              int agent, const ContactShieldConfig& config) {
+  return std::make_unique<ContactShield>(std::move(inner), config, FollowerModel(env, agent));
 }
 
 }  // namespace rlnav::agents

@@ -167,6 +167,32 @@ void CheckLeaderPolicy(const LeaderPolicySpec& p) {
   }
 }
 
+void CheckFollowerShield(const FollowerShieldSpec& spec) {
+  if (!spec.enabled) return;
+  const agents::ContactShieldConfig& c = spec.config;
+  if (!(std::isfinite(c.margin) && c.margin >= 0.0)) {
+    Fail("follower_shield.margin", "expected a finite value >= 0 m, got " + Number(c.margin));
+  }
+  if (!(std::isfinite(c.horizon) && c.horizon > 0.0 && c.horizon <= 10.0)) {
+    Fail("follower_shield.horizon", "expected a value in (0, 10] s, got " + Number(c.horizon));
+  }
+  if (!(std::isfinite(c.rollout_dt) && c.rollout_dt > 0.0 && c.rollout_dt <= c.horizon)) {
+    Fail("follower_shield.rollout_dt", "expected a value in (0, horizon = " + Number(c.horizon) +
+                                           "] s, got " + Number(c.rollout_dt));
+  }
+  if (!(std::isfinite(c.range) && c.range > 0.0)) {
+    Fail("follower_shield.range", "expected a finite value > 0 m, got " + Number(c.range));
+  }
+  if (!(std::isfinite(c.bound_margin) && c.bound_margin >= 0.0)) {
+    Fail("follower_shield.bound_margin",
+         "expected a finite value >= 0 m, got " + Number(c.bound_margin));
+  }
+  if (!(std::isfinite(c.obstacle_margin) && c.obstacle_margin >= 0.0)) {
+    Fail("follower_shield.obstacle_margin",
+         "expected a finite value >= 0 m, got " + Number(c.obstacle_margin));
+  }
+}
+
 void CheckPositive(const std::string& field, double value) {
   if (!(std::isfinite(value) && value > 0.0)) {
     Fail(field, "expected a finite value > 0, got " + Number(value));
@@ -351,6 +377,7 @@ void Validate(const Scenario& s) {
   CheckAgent(s.agent);
   CheckTraining(s.training);
   CheckLeaderPolicy(s.leader_policy);
+  CheckFollowerShield(s.follower_shield);
   std::visit([](const auto& c) { ValidateConfig(c, "config."); }, s.config);
 }
 

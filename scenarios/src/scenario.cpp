@@ -42,9 +42,9 @@ constexpr std::array<LeaderPolicySpec::Kind, 4> kLeaderPolicyKinds = {
     LeaderPolicySpec::Kind::kApf, LeaderPolicySpec::Kind::kModel};
 constexpr std::array<std::string_view, 3> kAlgorithmNames = {"sac", "td3", "ddpg"};
 
-constexpr std::array<std::string_view, 10> kTopLevelKeys = {
-    "name",    "description",   "base",  "env",      "config",
-    "encoder", "leader_policy", "agent", "training", "evaluation"};
+constexpr std::array<std::string_view, 11> kTopLevelKeys = {
+    "name",          "description",     "base",  "env",      "config",    "encoder",
+    "leader_policy", "follower_shield", "agent", "training", "evaluation"};
 
 template <class Enum, std::size_t N>
 std::string_view NameOf(Enum value, const std::array<Enum, N>& values,
@@ -164,6 +164,23 @@ void ReadLeaderPolicy(const YamlNode& node, const std::filesystem::path& dir, Mo
     out->action = {action[0], action[1]};
   }
   if (model) models->Read(node.Require("model"), dir, &out->model);
+}
+
+// A follower_shield map replaces the base's whole; its keys override the ContactShield defaults.
+void ReadFollowerShield(const YamlNode& node, FollowerShieldSpec* out) {
+  node.CheckKeys({"enabled", "margin", "horizon", "rollout_dt", "range", "avoid_obstacles",
+                  "obstacle_margin", "bound_margin", "share_paths"});
+  *out = FollowerShieldSpec{};
+  out->enabled = true;
+  node.Get("enabled", &out->enabled);
+  node.Get("margin", &out->config.margin);
+  node.Get("horizon", &out->config.horizon);
+  node.Get("rollout_dt", &out->config.rollout_dt);
+  node.Get("range", &out->config.range);
+  node.Get("avoid_obstacles", &out->config.avoid_obstacles);
+  node.Get("obstacle_margin", &out->config.obstacle_margin);
+  node.Get("bound_margin", &out->config.bound_margin);
+  node.Get("share_paths", &out->share_paths);
 }
 
 std::vector<int> ReadHidden(const YamlNode& node) {
@@ -526,6 +543,13 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
       }
       ReadLeaderPolicy(*policy, Directory(layer.document.file()), &models, &s.leader_policy);
     }
+    if (auto shield = root.Find("follower_shield")) {
+      if (k != EnvKind::kFollower && k != EnvKind::kFormation) {
+        root.FailKey("follower_shield", "key does not apply to env '" + std::string(ToString(k)) +
+                                            "' (only follower and formation have followers)");
+      }
+      ReadFollowerShield(*shield, &s.follower_shield);
+    }
     if (auto agent = root.Find("agent")) ReadAgent(*agent, &s.agent);
     if (auto training = root.Find("training")) {
       ReadTraining(*training, k, Directory(layer.document.file()), &models, &s.training);
@@ -688,6 +712,20 @@ std::string EmitScenario(const Scenario& s) {
       out << YAML::Key << "model" << YAML::Value << ModelText(p.model);
     }
     if (p.hold_steps != 0) out << YAML::Key << "hold_steps" << YAML::Value << p.hold_steps;
+    out << YAML::EndMap;
+  }
+  if (s.follower_shield.enabled) {
+    const agents::ContactShieldConfig& c = s.follower_shield.config;
+    out << YAML::Key << "follower_shield" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "margin" << YAML::Value << FormatNumber(c.margin);
+    out << YAML::Key << "horizon" << YAML::Value << FormatNumber(c.horizon);
+    out << YAML::Key << "rollout_dt" << YAML::Value << FormatNumber(c.rollout_dt);
+    out << YAML::Key << "range" << YAML::Value << FormatNumber(c.range);
+    out << YAML::Key << "avoid_obstacles" << YAML::Value << (c.avoid_obstacles ? "true" : "false");
+    out << YAML::Key << "obstacle_margin" << YAML::Value << FormatNumber(c.obstacle_margin);
+    out << YAML::Key << "bound_margin" << YAML::Value << FormatNumber(c.bound_margin);
+    out << YAML::Key << "share_paths" << YAML::Value
+        << (s.follower_shield.share_paths ? "true" : "false");
     out << YAML::EndMap;
   }
   EmitAgent(out, s.agent);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -163,6 +165,186 @@ TEST(HoldPolicyTest, ZeroForTheHeldStepsThenTheInnerPolicyAndAgainAfterReset) {
   }
   EXPECT_THROW(HoldPolicy(nullptr, 1), std::invalid_argument);
   EXPECT_THROW(HoldPolicy(std::make_unique<Counting>(&resets), -1), std::invalid_argument);
+}
+
+// --- ContactShield -------------------------------------------------------------------------
+
+// Every step the same action.
+class Constant final : public Policy {
+ public:
+  Constant(double a_force, double a_torque) : a_(a_force, a_torque) {}
+  void Act(const PolicyInput&, Eigen::Ref<Eigen::VectorXd> action) override { action = a_; }
+
+ private:
+  Eigen::Vector2d a_;
+};
+
+struct ShieldRun {
+  TerminationReason reason = TerminationReason::kNone;
+  double nearest = 1e9;  // smallest leader-follower centre distance over the episode
+  long steps = 0;
+};
+
+// A follower env without obstacles, the leader driven by `leader_action`, the leader at (3, 0)
+// facing +x (3 m from the goal, so that no episode ends in success) and the follower at
+// `follower` relative to it (m, rad); `policy` drives the follower for at most `steps` steps.
+ShieldRun RunShieldEpisode(Policy& policy, Eigen::Vector2d leader_action, Pose2 follower,
+                           int steps) {
+  FollowerConfig config;
+  config.leader.world.obstacles.clear();
+  config.leader.world.robots[0].v_max = 2.0;
+  config.leader.world.robots[0].omega_max = 4.0;
+  config.follower.v_max = 2.0;
+  config.follower.omega_max = 4.0;
+  auto encoder = std::make_shared<NearestRowsEncoder>();
+  FollowerEnv env(config, encoder, [leader_action] {
+    return std::make_unique<Constant>(leader_action.x(), leader_action.y());
+  });
+  const Pose2 poses[2] = {Pose2{3.0, 0.0, 0.0},
+                          Pose2{3.0 + follower.x, follower.y, follower.theta}};
+  env.SetNextStart(poses);
+  ResetResult reset = env.Reset(7);
+  policy.Reset();
+  Eigen::VectorXd obs = reset.observation, action(2);
+  ShieldRun run;
+  for (int k = 0; k < steps; ++k) {
+    policy.Act(PolicyInput{obs, nullptr}, action);
+    StepResult step = env.Step(action);
+    obs = step.observation;
+    ++run.steps;
+    const World& world = *env.world();
+    const RobotState l = world.robot_state(0), f = world.robot_state(1);
+    run.nearest = std::min(run.nearest, std::hypot(l.x - f.x, l.y - f.y));
+    if (step.terminated || step.truncated) {
+      run.reason = step.info.reason;
+      break;
+    }
+  }
+  return run;
+}
+
+std::unique_ptr<ContactShield> Shielded(std::unique_ptr<Policy> inner, double margin = 0.1) {
+  ContactShieldConfig config;
+  config.margin = margin;
+  ShieldedFollower follower;  // slot (-1, 0), radii 0.1 + 0.1, the follower scenarios' limits
+  return std::make_unique<ContactShield>(std::move(inner), config, follower);
+}
+
+// A follower 2 m behind a parked leader driving straight at it at full force hits it; with the
+// shield it stops short of contact + margin and is never replaced while far away.
+TEST(ContactShieldTest, StopsAFollowerThatDrivesIntoAParkedLeader) {
+  Constant ram(1.0, 0.0);
+  const ShieldRun bare = RunShieldEpisode(ram, {0.0, 0.0}, Pose2{-2.0, 0.0, 0.0}, 100);
+  EXPECT_EQ(bare.reason, TerminationReason::kCollision);
+  EXPECT_LE(bare.nearest, 0.2 + 1e-9);
+
+  auto shield = Shielded(std::make_unique<Constant>(1.0, 0.0));
+  const ShieldRun guarded = RunShieldEpisode(*shield, {0.0, 0.0}, Pose2{-2.0, 0.0, 0.0}, 100);
+  EXPECT_EQ(guarded.steps, 100);
+  EXPECT_EQ(guarded.reason, TerminationReason::kNone);
+  EXPECT_GT(guarded.nearest, 0.2 + 0.05);  // contact 0.2 m, margin 0.1 m (less the model error)
+  EXPECT_GT(shield->interventions(), 0);
+  EXPECT_LT(shield->interventions(), 100);  // the first steps, 2 m away, pass through
+}
+
+// A leader reversing at full force into a follower at rest 1 m behind it: the follower's own
+// policy does nothing, the shield drives it out of the way.
+TEST(ContactShieldTest, MovesAFollowerOutOfTheWayOfAReversingLeader) {
+  Constant idle(0.0, 0.0);
+  const ShieldRun bare = RunShieldEpisode(idle, {-1.0, 0.0}, Pose2{-1.0, 0.0, 0.0}, 60);
+  EXPECT_EQ(bare.reason, TerminationReason::kCollision);
+
+  auto shield = Shielded(std::make_unique<Constant>(0.0, 0.0));
+  const ShieldRun guarded = RunShieldEpisode(*shield, {-1.0, 0.0}, Pose2{-1.0, 0.0, 0.0}, 60);
+  EXPECT_NE(guarded.reason, TerminationReason::kCollision);
+  EXPECT_GT(guarded.nearest, 0.2);
+  EXPECT_GT(shield->interventions(), 0);
+}
+
+// Far from the leader (beyond range) or on a course that stays clear, the inner action passes
+// through bit for bit.
+TEST(ContactShieldTest, LeavesAClearActionUnchanged) {
+  auto shield = Shielded(std::make_unique<Constant>(0.3, -0.7));
+  Eigen::VectorXd obs = Eigen::VectorXd::Zero(26), action(2);
+  // Slot error (0.5, 0.2), theta_rel 0: the leader 1.5 m ahead, both at rest.
+  obs << 0.5, 0.2, 0.0, 0.0, 0.0, 1.0, 3.0, 4.0, 0.0, 0.0, Eigen::VectorXd::Zero(16);
+  shield->Act(PolicyInput{obs, nullptr}, action);
+  EXPECT_EQ(action[0], 0.3);
+  EXPECT_EQ(action[1], -0.7);
+  EXPECT_EQ(shield->interventions(), 0);
+  // The leader 0.25 m ahead, at rest: holding a_F = 0.3 closes in, so the action is replaced by
+  // one that keeps clear, here one that backs off or brakes.
+  shield->Reset();
+  obs.head<2>() << -0.75, 0.0;
+  shield->Act(PolicyInput{obs, nullptr}, action);
+  EXPECT_EQ(shield->interventions(), 1);
+  EXPECT_LE(action[0], 0.0);
+}
+
+// Reset forgets the previous step: after an episode and Reset, the same observations give the
+// same actions as a fresh shield.
+TEST(ContactShieldTest, ResetForgetsThePreviousStep) {
+  auto used = Shielded(std::make_unique<Constant>(1.0, 0.0));
+  auto fresh = Shielded(std::make_unique<Constant>(1.0, 0.0));
+  Eigen::VectorXd obs = Eigen::VectorXd::Zero(26), a(2), b(2);
+  obs.head<10>() << -0.6, 0.1, 0.8, 0.3, 0.1, 0.99, 0.0, 0.0, -0.4, 0.5;
+  for (int k = 0; k < 5; ++k)
+    used->Act(PolicyInput{obs, nullptr}, a);
+  used->Reset();
+  obs.head<10>() << -0.7, 0.0, 0.6, 0.0, 0.0, 1.0, 0.0, 0.0, -0.5, 0.0;
+  used->Act(PolicyInput{obs, nullptr}, a);
+  fresh->Act(PolicyInput{obs, nullptr}, b);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(used->interventions(), 6);  // the first five and this one
+}
+
+TEST(ContactShieldTest, RefusesBadSettingsByName) {
+  const auto message = [](ContactShieldConfig config, ShieldedFollower follower) {
+    try {
+      ContactShield shield(std::make_unique<Constant>(0.0, 0.0), config, follower);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  ContactShieldConfig c;
+  c.margin = -0.1;
+  EXPECT_EQ(message(c, {}), "ContactShield: margin: expected a finite value >= 0, got -0.100000");
+  c = {};
+  c.rollout_dt = 2.0;
+  EXPECT_EQ(message(c, {}),
+            "ContactShield: rollout_dt: expected a value in (0, horizon], got 2.000000");
+  ShieldedFollower f;
+  f.contact_distance = 0.0;
+  EXPECT_EQ(message({}, f),
+            "ContactShield: contact_distance: expected a finite value > 0, got 0.000000");
+  EXPECT_THROW(ContactShield(nullptr, {}, {}), std::invalid_argument);
+}
+
+// ShieldFollower reads the follower's slot, radii and limits from the env, and refuses an agent
+// that is not a follower.
+TEST(ContactShieldTest, ShieldFollowerTakesOnlyFollowers) {
+  NavigationEnv navigation;
+  try {
+    ShieldFollower(std::make_unique<Constant>(0.0, 0.0), navigation, 0, {});
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "follower_shield: agent 0 ('robot') is not a follower with a leader");
+  }
+  FollowerConfig config;
+  config.slot = {-0.5, 0.3};
+  FollowerEnv follower(config, std::make_shared<NearestRowsEncoder>(),
+                       [] { return std::make_unique<Constant>(0.0, 0.0); });
+  follower.Reset(1);
+  auto shield = ShieldFollower(std::make_unique<Constant>(0.0, 0.0), follower, 0, {});
+  ASSERT_NE(shield, nullptr);
+  // Slot (-0.5, 0.3): an error of (-0.5, 0.3) with theta_rel 0 puts the leader at the follower's
+  // centre, which the shield must see as a contact whatever the action.
+  Eigen::VectorXd obs = Eigen::VectorXd::Zero(10 + 15), action(2);
+  obs.head<6>() << -0.5, 0.3, 0.0, 0.0, 0.0, 1.0;
+  shield->Act(PolicyInput{obs, nullptr}, action);
+  EXPECT_EQ(shield->interventions(), 1);
 }
 
 }  // namespace

@@ -167,6 +167,29 @@ TEST(ScenarioFilesTest, EveryExperimentFileLoads) {
   EXPECT_GE(loaded, 20);
 }
 
+// follower_shield: a map turns it on with the ContactShield defaults for the keys it omits; a
+// child's map replaces its base's whole, and `enabled: false` turns a base's shield off.
+TEST(ScenarioFilesTest, FollowerShieldLayers) {
+  const std::filesystem::path dir = TempDir("shield");
+  Write(dir / "base.yaml", "env: follower\nfollower_shield: {margin: 0.25, range: 2}\n");
+  Write(dir / "same.yaml", "base: base.yaml\n");
+  Write(dir / "other.yaml", "base: base.yaml\nfollower_shield: {horizon: 1.5}\n");
+  Write(dir / "off.yaml", "base: base.yaml\nfollower_shield: {enabled: false}\n");
+  const Scenario base = LoadScenario(dir / "same.yaml");
+  EXPECT_TRUE(base.follower_shield.enabled);
+  EXPECT_EQ(base.follower_shield.config.margin, 0.25);
+  EXPECT_EQ(base.follower_shield.config.range, 2.0);
+  EXPECT_EQ(base.follower_shield.config.horizon, 1.0);
+  EXPECT_EQ(base.follower_shield.config.rollout_dt, 0.05);
+  const Scenario other = LoadScenario(dir / "other.yaml");
+  EXPECT_TRUE(other.follower_shield.enabled);
+  EXPECT_EQ(other.follower_shield.config.margin, 0.1);
+  EXPECT_EQ(other.follower_shield.config.horizon, 1.5);
+  EXPECT_FALSE(LoadScenario(dir / "off.yaml").follower_shield.enabled);
+  EXPECT_EQ(EmitScenario(LoadScenario(dir / "off.yaml")).find("follower_shield"),
+            std::string::npos);
+}
+
 TEST(ScenarioFilesTest, ThesisValuesOfTheBuiltins) {
   const Scenario nav = BuiltinScenario("navigation");
   EXPECT_EQ(nav.kind(), EnvKind::kNavigation);
@@ -261,6 +284,12 @@ TEST(ScenarioFilesTest, FollowerDeployDiffersFromTrainExactlyAsSpec5) {
   EXPECT_EQ(obstacles[4].radius, 0.60);
   obstacles[1].velocity = {0.0, 0.25};
   obstacles[4].radius = 0.80;
+  // And the deployment's follower shield (rlnav run and eval only), with margin 0.1 m over 1 s.
+  EXPECT_TRUE(deploy.follower_shield.enabled);
+  EXPECT_EQ(deploy.follower_shield.config.margin, 0.1);
+  EXPECT_EQ(deploy.follower_shield.config.horizon, 1.0);
+  EXPECT_FALSE(train.follower_shield.enabled);
+  deploy.follower_shield = {};
   EXPECT_EQ(ConfigText(deploy), ConfigText(train));
   // The follower's own settings are inherited from the train file.
   EXPECT_EQ(Fol(deploy).max_steps, 600);
@@ -622,9 +651,10 @@ std::string ManyObstacles(int n) {
 INSTANTIATE_TEST_SUITE_P(
     Table, MalformedScenarioTest,
     ::testing::Values(
-        BadScenario{"UnknownTopLevelKey", "env: leader\npolicy: sac\n",
-                    "s.yaml:2:1: policy: unknown key (expected one of: name, description, base, "
-                    "env, config, encoder, leader_policy, agent, training, evaluation)"},
+        BadScenario{
+            "UnknownTopLevelKey", "env: leader\npolicy: sac\n",
+            "s.yaml:2:1: policy: unknown key (expected one of: name, description, base, "
+            "env, config, encoder, leader_policy, follower_shield, agent, training, evaluation)"},
         BadScenario{"UnknownNestedKey", "env: leader\nconfig:\n  reward: {parking: 1}\n",
                     "s.yaml:3:12: config.reward.parking: unknown key (expected one of: park,"},
         BadScenario{"UnknownEnv", "env: racing\n",
@@ -695,6 +725,20 @@ INSTANTIATE_TEST_SUITE_P(
                     "env: follower\nleader_policy: {kind: constant, action: [2, 0]}\n",
                     "s.yaml:2:33: leader_policy.action: expected [a_F, a_T] each in [-1, 1], got "
                     "[2, 0]"},
+        BadScenario{"FollowerShieldOnNavigation", "env: navigation\nfollower_shield: {}\n",
+                    "s.yaml:2:1: follower_shield: key does not apply to env 'navigation' (only "
+                    "follower and formation have followers)"},
+        BadScenario{"FollowerShieldMargin", "env: follower\nfollower_shield: {margin: -0.5}\n",
+                    "s.yaml:2:27: follower_shield.margin: expected a finite value >= 0 m, got "
+                    "-0.5"},
+        BadScenario{"FollowerShieldRolloutStep",
+                    "env: formation\nfollower_shield:\n  horizon: 0.5\n  rollout_dt: 0.75\n",
+                    "s.yaml:4:15: follower_shield.rollout_dt: expected a value in (0, horizon = "
+                    "0.5] s, got 0.75"},
+        BadScenario{"FollowerShieldKey", "env: follower\nfollower_shield: {margin: 0.1, gap: 2}\n",
+                    "s.yaml:2:32: follower_shield.gap: unknown key (expected one of: enabled, "
+                    "margin, horizon, rollout_dt, range, avoid_obstacles, obstacle_margin, "
+                    "bound_margin, share_paths)"},
         BadScenario{"EncoderKind", "env: leader\nencoder: {kind: cnn}\n",
                     "s.yaml:2:17: encoder.kind: expected one of: nearest_rows, lstm, got 'cnn'"},
         BadScenario{"EncoderLstmRows",
@@ -1021,6 +1065,27 @@ std::vector<Perturbation> Perturbations() {
                  s.leader_policy.kind = LeaderPolicySpec::Kind::kModel;
                  s.leader_policy.model = LeaderPolicyFile();
                }});
+  // The follower shield: on with its defaults, and each of its values changed.
+  p.push_back(
+      {"follower_shield", K::kFollower, [](Scenario& s) { s.follower_shield.enabled = true; }});
+  for (double agents::ContactShieldConfig::*m :
+       {&agents::ContactShieldConfig::margin, &agents::ContactShieldConfig::horizon,
+        &agents::ContactShieldConfig::rollout_dt, &agents::ContactShieldConfig::range,
+        &agents::ContactShieldConfig::obstacle_margin,
+        &agents::ContactShieldConfig::bound_margin}) {
+    p.push_back({"follower_shield.value", K::kFormation, [m](Scenario& s) {
+                   s.follower_shield.enabled = true;
+                   s.follower_shield.config.*m *= 0.75;
+                 }});
+  }
+  p.push_back({"follower_shield.share_paths", K::kFormation, [](Scenario& s) {
+                 s.follower_shield.enabled = true;
+                 s.follower_shield.share_paths = false;
+               }});
+  p.push_back({"follower_shield.avoid_obstacles", K::kFollower, [](Scenario& s) {
+                 s.follower_shield.enabled = true;
+                 s.follower_shield.config.avoid_obstacles = false;
+               }});
   // The agent's and the trainer's keys: a changed value of each field on its own.
   const auto changed = [](double v) { return v == 0.0 ? 0.25 : 0.5 * v; };
   p.push_back({"agent.algorithm", K::kLeader, [](Scenario& s) { s.agent.algorithm = "td3"; }});
@@ -1159,9 +1224,10 @@ TEST(ScenarioRoundTripTest, EveryFieldSurvivesSaveAndLoad) {
     SaveScenario(changed, file);
     EXPECT_EQ(EmitScenario(LoadScenario(file)), text);  // and read back
   }
-  // 40 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 5 agent
-  // keys by hand and 27 through pointers, 21 training keys, 7 + 16 + 21 reward weights.
-  EXPECT_EQ(index, 40 + 4 + 5 + 27 + 21 + 7 + 16 + 21);
+  // 40 env, encoder, policy and evaluation fields, 4 encoder and leader policy kinds, 9 follower
+  // shield cases, 5 agent keys by hand and 27 through pointers, 21 training keys, 7 + 16 + 21
+  // reward weights.
+  EXPECT_EQ(index, 40 + 4 + 5 + 9 + 27 + 21 + 7 + 16 + 21);
 }
 
 TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {

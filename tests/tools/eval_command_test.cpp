@@ -84,6 +84,31 @@ TEST(EvalCommandTest, APathLengthIsTheAgentsPathInTheWorldForAFollowerToo) {
   fs::remove_all(dir);
 }
 
+// follower_deploy's follower shield: trial 2 (seed 5301) of the shipped follower ends in a contact
+// with the leader (the follower starts ahead-left of it and the leader turns into it); inside the
+// shield it succeeds. --no-shield evaluates the policy alone. (Tied to the shipped models: a new
+// follower or leader may need another trial here.)
+TEST(EvalCommandTest, TheFollowerShieldTurnsTrialTwoIntoASuccess) {
+  const fs::path dir = test::CaseDirectory("rlnav_eval_");
+  const test::CommandResult on = test::RunRlnav(
+      dir, "eval follower_deploy --policy follower_sac.policy --episodes 2 --out on --no-images");
+  ASSERT_EQ(on.code, 0) << on.err;
+  EXPECT_NE(on.out.find("| follower_sac.policy + shield | 100.0 |"), std::string::npos) << on.out;
+  EXPECT_NE(on.err.find("eval: follower_shield replaced "), std::string::npos) << on.err;
+  const test::CommandResult off = test::RunRlnav(
+      dir,
+      "eval follower_deploy --policy follower_sac.policy --episodes 2 --no-shield --out off "
+      "--no-images");
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_NE(off.out.find("| follower_sac.policy | 50.0 |"), std::string::npos) << off.out;
+  CsvReader episodes = CsvReader::Load(dir / "off" / "episodes.csv");
+  const int reason = episodes.RequireColumn("reason");
+  ASSERT_TRUE(episodes.Next());
+  ASSERT_TRUE(episodes.Next());
+  EXPECT_EQ(episodes.Field(reason), "collision");
+  fs::remove_all(dir);
+}
+
 TEST(EvalCommandTest, NoImagesFlagLeavesThemOut) {
   const fs::path dir = test::CaseDirectory("rlnav_eval_");
   const test::CommandResult run =

@@ -84,7 +84,7 @@ TEST_F(RunCommandTest, WritesRecordsImagesAndMetricsThatAgree) {
   // The table is printed and saved, the follower (agent) row first, then the scripted leader.
   const std::string table = ReadTextFile(out / "metrics.md");
   EXPECT_NE(run.out.find(table), std::string::npos);
-  const std::size_t follower_row = table.find("| follow (follower) | 3 |");
+  const std::size_t follower_row = table.find("| follow + shield (follower) | 3 |");
   const std::size_t leader_row = table.find("| leader_sac.policy (leader, env-driven) | 3 |");
   ASSERT_NE(follower_row, std::string::npos) << table;
   ASSERT_NE(leader_row, std::string::npos) << table;
@@ -142,8 +142,35 @@ TEST_F(RunCommandTest, DefaultOutputIsATimeStampedRunDirectory) {
   EXPECT_EQ(name[15 + 8], '-') << name;
   EXPECT_TRUE(fs::exists(dir_ / "runs" / name / "metrics.json"));
   EXPECT_FALSE(fs::exists(dir_ / "runs" / name / "trajectory.png"));  // --no-images
-  // The shipped follower model (models/follower_sac.policy) is the best available.
-  EXPECT_NE(run.out.find("| follower_sac.policy (follower) |"), std::string::npos) << run.out;
+  // The shipped follower model (models/follower_sac.policy) is the best available, inside
+  // follower_deploy's follower shield.
+  EXPECT_NE(run.out.find("| follower_sac.policy + shield (follower) |"), std::string::npos)
+      << run.out;
+}
+
+// follower_deploy's follower_shield wraps the follower's policy; --no-shield runs the policy
+// alone, and the scenario.yaml of each run says which ran.
+TEST_F(RunCommandTest, TheScenariosShieldWrapsTheFollowerAndNoShieldTurnsItOff) {
+  const CommandResult on = Run("run short.yaml --episodes 1 --no-images --out on");
+  ASSERT_EQ(on.code, 0) << on.err;
+  EXPECT_NE(on.out.find("policy follower_sac.policy + shield\n"), std::string::npos) << on.out;
+  EXPECT_NE(on.err.find("run: follower_shield replaced "), std::string::npos) << on.err;
+  EXPECT_NE(on.err.find(" of the followers' actions (1 follower; --no-shield runs without it)"),
+            std::string::npos)
+      << on.err;
+  EXPECT_NE(ReadTextFile(dir_ / "on" / "scenario.yaml").find("follower_shield:"),
+            std::string::npos);
+  const CommandResult off = Run("run short.yaml --episodes 1 --no-images --no-shield --out off");
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_NE(off.out.find("policy follower_sac.policy\n"), std::string::npos) << off.out;
+  EXPECT_NE(off.out.find("| follower_sac.policy (follower) |"), std::string::npos) << off.out;
+  EXPECT_EQ(off.err.find("follower_shield"), std::string::npos) << off.err;
+  EXPECT_EQ(ReadTextFile(dir_ / "off" / "scenario.yaml").find("follower_shield"),
+            std::string::npos);
+  // Without a shield in the scenario there is nothing to turn off: the flag changes nothing.
+  const CommandResult nav = Run("run navigation --episodes 1 --no-images --no-shield --out nav");
+  ASSERT_EQ(nav.code, 0) << nav.err;
+  EXPECT_EQ(nav.out.find("shield"), std::string::npos) << nav.out;
 }
 
 TEST_F(RunCommandTest, NavigationUsesTheShippedModelAndTheFixedStarts) {
@@ -211,7 +238,7 @@ TEST_F(RunCommandTest, PolicyIsGivenOnceForEveryAgentOrOncePerAgent) {
   ASSERT_EQ(each.code, 0) << each.err;
   EXPECT_NE(each.out.find("policy leader_sac.policy + follow"), std::string::npos) << each.out;
   EXPECT_NE(each.out.find("leader_sac.policy (leader)"), std::string::npos) << each.out;
-  EXPECT_NE(each.out.find("follow (follower_2)"), std::string::npos) << each.out;
+  EXPECT_NE(each.out.find("follow + shield (follower_2)"), std::string::npos) << each.out;
   // 'default' gives an agent its own default: the same episode as no --policy at all.
   ASSERT_EQ(Run("run agents.yaml --policy default --policy default --policy default --out d").code,
             0);
@@ -278,8 +305,10 @@ TEST_F(RunCommandTest, FormationRunsEveryFollowerAndWritesOneMetricsFilePerFollo
   const std::string table = ReadTextFile(out / "metrics.md");
   // Each follower runs its own instance of the shipped formation follower
   // (models/formation_sac.policy, taken before the follower's follower_sac.policy).
-  EXPECT_NE(table.find("| formation_sac.policy (follower_1) | 2 |"), std::string::npos) << table;
-  EXPECT_NE(table.find("| formation_sac.policy (follower_2) | 2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| formation_sac.policy + shield (follower_1) | 2 |"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| formation_sac.policy + shield (follower_2) | 2 |"), std::string::npos)
+      << table;
   EXPECT_NE(table.find("(leader, env-driven) | 2 |"), std::string::npos) << table;
   EXPECT_EQ(render::ReadImage(out / "trajectory.png").width, 1200);
 

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <memory>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "rlnav/env/gym.h"
 
@@ -107,5 +110,118 @@ class HoldPolicy final : public Policy {
   int hold_steps_;
   int step_ = 0;
 };
+
+/// A safety layer around a follower policy (the Eq. 4.18 observation): keeps the follower off its
+/// leader, which does not see it, and (avoid_obstacles) off the obstacles. Every step it predicts
+/// `horizon` seconds ahead: the leader keeping its current (v_L, w_L), each obstacle of the edge
+/// reading standing still as the half-plane beyond its nearest boundary point, and the follower
+/// holding the inner policy's action, as a unicycle with its actuator and speed limits. If at a
+/// rollout step the follower comes within contact_distance + margin of the leader or within
+/// obstacle_distance + obstacle_margin of an obstacle plane, or its slot error within
+/// bound_margin of the relative bound, the action is replaced by the
+/// candidate nearest to it (in action space) whose prediction stays clear, or, if none does, by
+/// the one with the largest worst slack. Candidates: a_F in {-1, -0.5, 0, 0.5, 1} x a_T in
+/// {-1, 0, 1}, and braking to rest with each a_T. The observation's slot error is the previous
+/// step's (SPEC §5), so the leader's position is found one control period back and moved on with
+/// the previous observation's speeds and the action this layer returned then. A deployment aid
+/// (`follower_shield` in a scenario, for `rlnav run` and `rlnav eval`): it reads the observation
+/// and the edge reading, nothing else of the env.
+struct ContactShieldConfig {
+  double margin = 0.1;       ///< m, kept beyond contact (> 0 predicted centre distance)
+  double horizon = 1.0;      ///< s, prediction length
+  double rollout_dt = 0.05;  ///< s, prediction step (<= horizon)
+  double range = 3.0;        ///< m, a leader or obstacle farther than this is not checked
+  /// Keep off the obstacles too: each obstacle of the edge reading (PolicyInput.edges) within
+  /// range, as the half-plane beyond its nearest boundary point, held still over the horizon.
+  bool avoid_obstacles = true;
+  double obstacle_margin = 0.1;  ///< m, kept beyond the obstacle collision distance
+  /// m, kept inside the follower's relative bound (|x_rel|, |y_rel| < relative_bound - this):
+  /// leaving it is a failure too.
+  double bound_margin = 0.25;
+};
+
+/// What ContactShield needs of the follower it protects (ShieldFollower reads it from an env).
+struct ShieldedFollower {
+  Eigen::Vector2d slot{-1.0, 0.0};  ///< m, the slot offset in the leader frame
+  double contact_distance = 0.2;    ///< m, leader radius + follower radius
+  double obstacle_distance = 0.1;   ///< m, d_min at which the follower collides (SPEC §5)
+  double radius = 0.1;              ///< m, its own radius (against the other followers)
+  double relative_bound = 5.0;      ///< m, the follower reward's relative bound (0: none)
+  double control_period = 0.1;      ///< s, one env step
+  double v_max = 2.0;               ///< m/s, the follower's speed limit (0: none)
+  double omega_max = 4.0;           ///< rad/s, its turn-rate limit (0: none)
+  ActuatorLimits limits{};          ///< its F_max / m and T_max / I_zz
+};
+
+/// What the shields of one formation's followers share (ContactShield::JoinBoard): the path each
+/// follower will take over the horizon, as the positions in its leader's frame at each rollout
+/// instant, so that each shield keeps off the other followers too (margin beyond the sum of the
+/// radii). A follower acting later in a step reads this step's paths of those before it, one
+/// acting earlier the previous step's (shifted by one control period).
+class ShieldBoard {
+ public:
+  /// Room for `followers` (>= 1) paths; throws std::invalid_argument otherwise.
+  explicit ShieldBoard(int followers);
+
+ private:
+  friend class ContactShield;
+  struct Path {
+    long step = -1;  // the shield's step that wrote it; -1: none this episode
+    double radius = 0.1;
+    std::vector<Eigen::Vector2d> points;  // rollout instants 1..K, leader frame
+  };
+  std::vector<Path> paths_;
+};
+
+class ContactShield final : public Policy {
+ public:
+  /// Throws std::invalid_argument naming the field if `inner` is null or a value is out of range
+  /// (margin >= 0, 0 < rollout_dt <= horizon <= 10 s, range > 0, contact_distance > 0,
+  /// control_period > 0, limits > 0, speed limits >= 0).
+  ContactShield(std::unique_ptr<Policy> inner, const ContactShieldConfig& config,
+                const ShieldedFollower& follower);
+  void Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) override;
+  void Reset() override;
+  /// Steps whose action this layer replaced, since construction.
+  long interventions() const { return interventions_; }
+  /// Shares this follower's path on `board` as entry `index` and keeps off the other entries'
+  /// followers. Throws std::invalid_argument if board is null or index out of its range.
+  void JoinBoard(std::shared_ptr<ShieldBoard> board, int index);
+
+ private:
+  struct Motion;  // the follower and the leader, in the follower's frame at the current step
+  // Moves `m` on by `duration` (follower: [a_F, a_T] held, or braking to rest with a_T; leader:
+  // its v and w kept). With `check`, returns the smallest slack after each rollout step (the
+  // start is not counted, so that a follower already inside a margin may move off): the leader
+  // distance less contact + margin, each obstacle plane's clearance less obstacle_distance +
+  // obstacle_margin; negative = unsafe.
+  // With `record`, the follower's position in the leader frame after each rollout step is
+  // written there (what the board shares).
+  double Advance(Motion* m, double a_force, double a_torque, bool brake, double duration,
+                 bool check, std::vector<Eigen::Vector2d>* record) const;
+
+  std::unique_ptr<Policy> inner_;
+  ContactShieldConfig config_;
+  ShieldedFollower follower_;
+  bool has_previous_ = false;
+  Eigen::Matrix<double, 6, 1> previous_;  // v_F, w_F, v_L, w_L, sin, cos of the previous step
+  Eigen::Vector2d previous_action_{0.0, 0.0};
+  long interventions_ = 0;
+  bool leader_in_range_ = false;
+  std::vector<Eigen::Vector3d> planes_;  // this step's obstacles: [n_x, n_y, d], n . p <= d
+  std::shared_ptr<ShieldBoard> board_;   // null: not sharing
+  int board_index_ = -1;
+  long step_ = 0;  // steps since Reset
+};
+
+/// What a ContactShield needs of agent `agent` of `env`: its slot and leader from env.spec(), the
+/// radii, the follower's actuators and speed limits from env.world(); obstacle_distance and
+/// relative_bound keep their defaults (the env does not expose its reward). Throws
+/// std::invalid_argument if the agent's robot is not a follower or the env has no world.
+ShieldedFollower FollowerModel(const EnvBase& env, int agent);
+
+/// `inner` inside a ContactShield with FollowerModel(env, agent).
+std::unique_ptr<ContactShield> ShieldFollower(std::unique_ptr<Policy> inner, const EnvBase& env,
+                                              int agent, const ContactShieldConfig& config);
 
 }  // namespace rlnav::agents

@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "rlnav/agents/controllers.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/agents/trainer.h"
 #include "rlnav/encoder/collision_dataset.h"
@@ -86,6 +87,18 @@ struct LeaderPolicySpec {
   int hold_steps = 0;
 };
 
+/// The safety layer `rlnav run` and `rlnav eval` put around every follower agent's policy
+/// (agents::ContactShield, which keeps a follower off its leader); off unless a scenario sets
+/// `follower_shield`. A deployment aid: `rlnav train`, its in-training evaluations and the Python
+/// envs do not use it, and `--no-shield` turns it off for a run.
+struct FollowerShieldSpec {
+  bool enabled = false;
+  agents::ContactShieldConfig config;  ///< margin, horizon, rollout_dt, range, obstacles
+  /// A formation's followers share their planned paths (agents::ShieldBoard), so that each
+  /// shield keeps off the other followers, which its observation does not show.
+  bool share_paths = true;
+};
+
 /// The agent `rlnav train` trains (Section 3.3, Table 4.3): the algorithm and the hyper-parameters
 /// of every algorithm (each algorithm reads its own struct).
 struct AgentSpec {
@@ -135,11 +148,12 @@ struct ScenarioSource;
 
 /// One experiment.
 struct Scenario {
-  std::string name;                ///< defaults to the file's stem
-  std::string description;         ///< free text, may be empty
-  EnvConfig config;                ///< the env's config; its alternative is the env kind
-  EncoderSpec encoder;             ///< leader, follower, formation
-  LeaderPolicySpec leader_policy;  ///< follower, formation
+  std::string name;                    ///< defaults to the file's stem
+  std::string description;             ///< free text, may be empty
+  EnvConfig config;                    ///< the env's config; its alternative is the env kind
+  EncoderSpec encoder;                 ///< leader, follower, formation
+  LeaderPolicySpec leader_policy;      ///< follower, formation
+  FollowerShieldSpec follower_shield;  ///< follower, formation
   AgentSpec agent;
   TrainingSpec training;
   EvaluationSpec evaluation;
