@@ -233,9 +233,11 @@ ContactShield::ContactShield(std::unique_ptr<Policy> inner, const ContactShieldC
   CheckShieldValue(follower.slot.allFinite(), "slot", "finite values", follower.slot.norm());
 }
 
-double ContactShield::Advance(Motion* m, double a_force, double a_torque, bool brake,
-                              double duration, bool check,
+double ContactShield::Advance(Motion* m, double a_force, double a_torque, double brake_after,
+                              double duration, Checks checks,
                               std::vector<Eigen::Vector2d>* record) const {
+  const bool check = checks != Checks::kNone;
+  const bool moving = checks == Checks::kAll;  // the leader and the other followers too
   const double dt = config_.rollout_dt;
   const double accel = follower_.limits.max_acceleration;
   const double alpha = follower_.limits.max_angular_acceleration;
@@ -246,6 +248,7 @@ double ContactShield::Advance(Motion* m, double a_force, double a_torque, bool b
   if (record != nullptr) record->clear();
   double slack = std::numeric_limits<double>::infinity();
   for (int k = 0; k < steps; ++k) {
+    const bool brake = k * dt >= brake_after - 1e-9;
     const double f = brake ? std::clamp(-m->v / (accel * dt), -1.0, 1.0) : a_force;
     m->v += f * accel * dt;
     if (follower_.v_max > 0.0) m->v = std::clamp(m->v, -follower_.v_max, follower_.v_max);
@@ -266,7 +269,7 @@ double ContactShield::Advance(Motion* m, double a_force, double a_torque, bool b
     const Eigen::Vector2d q(c * rx + s * ry, -s * rx + c * ry);
     if (record != nullptr) record->push_back(q);
     if (!check) continue;
-    if (board_ != nullptr) {
+    if (moving && board_ != nullptr) {
       for (std::size_t j = 0; j < board_->paths_.size(); ++j) {
         const ShieldBoard::Path& other = board_->paths_[j];
         if (static_cast<int>(j) == board_index_ || other.step < 0 || other.step > step_ ||
@@ -279,7 +282,7 @@ double ContactShield::Advance(Motion* m, double a_force, double a_torque, bool b
                                     (follower_.radius + other.radius + config_.margin));
       }
     }
-    if (leader_in_range_) {
+    if (moving && leader_in_range_) {
       slack = std::min(slack, std::hypot(m->lx - m->x, m->ly - m->y) - leader_clear);
     }
     if (follower_.relative_bound > 0.0) {
@@ -296,6 +299,23 @@ double ContactShield::Advance(Motion* m, double a_force, double a_torque, bool b
     }
   }
   return slack;
+}
+
+double ContactShield::Slack(const Motion& now, double a_force, double a_torque, bool brake) const {
+  // Held over the horizon against everything; then, for what stands still (the obstacles and the
+  // bound), applied for one control period and braked to rest: an action whose stop is unsafe is
+  // refused before the follower is too fast to stop in time.
+  Motion held = now;
+  const double moving = Advance(&held, a_force, a_torque, brake ? 0.0 : kNever, config_.horizon,
+                                Checks::kAll, nullptr);
+  Motion stopped = now;
+  stopped.lv = 0.0;  // the bound moves with the leader; here the follower's own stop is checked
+  stopped.lw = 0.0;
+  const double period = brake ? 0.0 : follower_.control_period;
+  const double stop = period + (std::abs(now.v) + follower_.limits.max_acceleration * period) /
+                                   follower_.limits.max_acceleration;
+  return std::min(moving, Advance(&stopped, a_force, a_torque, period, stop + config_.rollout_dt,
+                                  Checks::kStatic, nullptr));
 }
 
 void ContactShield::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
@@ -322,8 +342,8 @@ void ContactShield::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> ac
     back.ltheta = std::atan2(ps, pc);
     back.lv = previous_[2];
     back.lw = previous_[3];
-    Advance(&back, previous_action_[0], previous_action_[1], false, follower_.control_period, false,
-            nullptr);
+    Advance(&back, previous_action_[0], previous_action_[1], kNever, follower_.control_period,
+            Checks::kNone, nullptr);
     const double cx = back.lx - back.x, cy = back.ly - back.y;
     const double c = std::cos(back.theta), s = std::sin(back.theta);
     now.lx = c * cx + s * cy;
@@ -350,16 +370,15 @@ void ContactShield::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> ac
   const double af = finite ? std::clamp(action[0], -1.0, 1.0) : 0.0;
   const double at = finite ? std::clamp(action[1], -1.0, 1.0) : 0.0;
   bool chosen_brake = false;
-  if (finite && (leader_in_range_ || !planes_.empty() || board_ != nullptr)) {
-    Motion m = now;
-    if (Advance(&m, af, at, false, config_.horizon, true, nullptr) < 0.0) {
+  if (finite && (leader_in_range_ || !planes_.empty() || board_ != nullptr ||
+                 follower_.relative_bound > 0.0)) {
+    if (Slack(now, af, at, false) < 0.0) {
       bool best_safe = false;
       double best_score = -std::numeric_limits<double>::infinity();
       double best_f = af, best_t = at;
       bool best_brake = false;
       const auto consider = [&](double f, double t, bool brake) {
-        Motion path = now;
-        const double slack = Advance(&path, f, t, brake, config_.horizon, true, nullptr);
+        const double slack = Slack(now, f, t, brake);
         const double command =
             brake ? std::clamp(-vf / (follower_.limits.max_acceleration * follower_.control_period),
                                -1.0, 1.0)
@@ -391,8 +410,8 @@ void ContactShield::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> ac
     ShieldBoard::Path& own = board_->paths_[static_cast<std::size_t>(board_index_)];
     Motion path = now;
     Advance(&path, std::isfinite(action[0]) ? std::clamp(action[0], -1.0, 1.0) : 0.0,
-            std::isfinite(action[1]) ? std::clamp(action[1], -1.0, 1.0) : 0.0, chosen_brake,
-            config_.horizon, false, &own.points);
+            std::isfinite(action[1]) ? std::clamp(action[1], -1.0, 1.0) : 0.0,
+            chosen_brake ? 0.0 : kNever, config_.horizon, Checks::kNone, &own.points);
     own.step = step_;
     own.radius = follower_.radius;
   }

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -182,16 +184,18 @@ class Constant final : public Policy {
 struct ShieldRun {
   TerminationReason reason = TerminationReason::kNone;
   double nearest = 1e9;  // smallest leader-follower centre distance over the episode
+  double d_min = 1e9;    // smallest follower-obstacle edge distance (info.d_min)
   long steps = 0;
 };
 
-// A follower env without obstacles, the leader driven by `leader_action`, the leader at (3, 0)
-// facing +x (3 m from the goal, so that no episode ends in success) and the follower at
+// A follower env (without obstacles unless given), the leader driven by `leader_action`, the leader
+// at (3, 0) facing +x (3 m from the goal, so that no episode ends in success) and the follower at
 // `follower` relative to it (m, rad); `policy` drives the follower for at most `steps` steps.
-ShieldRun RunShieldEpisode(Policy& policy, Eigen::Vector2d leader_action, Pose2 follower,
-                           int steps) {
+ShieldRun RunShieldEpisode(Policy& policy, Eigen::Vector2d leader_action, Pose2 follower, int steps,
+                           std::vector<ObstacleConfig> obstacles = {}) {
   FollowerConfig config;
-  config.leader.world.obstacles.clear();
+  config.leader.world.obstacles = std::move(obstacles);
+  config.leader.obstacle_jitter = 0.0;
   config.leader.world.robots[0].v_max = 2.0;
   config.leader.world.robots[0].omega_max = 4.0;
   config.follower.v_max = 2.0;
@@ -208,10 +212,11 @@ ShieldRun RunShieldEpisode(Policy& policy, Eigen::Vector2d leader_action, Pose2 
   Eigen::VectorXd obs = reset.observation, action(2);
   ShieldRun run;
   for (int k = 0; k < steps; ++k) {
-    policy.Act(PolicyInput{obs, nullptr}, action);
+    policy.Act(PolicyInput{obs, env.edges(0)}, action);
     StepResult step = env.Step(action);
     obs = step.observation;
     ++run.steps;
+    run.d_min = std::min(run.d_min, step.info.d_min);
     const World& world = *env.world();
     const RobotState l = world.robot_state(0), f = world.robot_state(1);
     run.nearest = std::min(run.nearest, std::hypot(l.x - f.x, l.y - f.y));
@@ -319,6 +324,93 @@ TEST(ContactShieldTest, RefusesBadSettingsByName) {
   EXPECT_EQ(message({}, f),
             "ContactShield: contact_distance: expected a finite value > 0, got 0.000000");
   EXPECT_THROW(ContactShield(nullptr, {}, {}), std::invalid_argument);
+}
+
+// A follower in its slot facing an obstacle 1 m to its left drives into it at full force; with
+// the shield (which reads the edge reading) it stops short of the collision distance.
+TEST(ContactShieldTest, StopsAFollowerThatDrivesIntoAnObstacle) {
+  ObstacleConfig pillar;
+  pillar.center = {2.0, 1.5};
+  pillar.radius = 0.5;
+  Constant ram(1.0, 0.0);
+  const Pose2 start{-1.0, 0.0, std::numbers::pi / 2};  // the slot, facing +y
+  const ShieldRun bare = RunShieldEpisode(ram, {0.0, 0.0}, start, 60, {pillar});
+  EXPECT_EQ(bare.reason, TerminationReason::kCollision);
+  EXPECT_LE(bare.d_min, 0.1);
+
+  auto shield = Shielded(std::make_unique<Constant>(1.0, 0.0));
+  const ShieldRun guarded = RunShieldEpisode(*shield, {0.0, 0.0}, start, 60, {pillar});
+  EXPECT_EQ(guarded.steps, 60);
+  EXPECT_EQ(guarded.reason, TerminationReason::kNone);
+  EXPECT_GT(guarded.d_min, 0.1 + 0.05);  // collision at 0.1 m, obstacle margin 0.1 m
+  EXPECT_GT(shield->interventions(), 0);
+
+  ContactShieldConfig blind;  // avoid_obstacles off: the leader only, and it is far
+  blind.avoid_obstacles = false;
+  ContactShield leader_only(std::make_unique<Constant>(1.0, 0.0), blind, ShieldedFollower{});
+  EXPECT_EQ(RunShieldEpisode(leader_only, {0.0, 0.0}, start, 60, {pillar}).reason,
+            TerminationReason::kCollision);
+}
+
+// A follower 4.4 m behind its slot that reverses leaves the +-5 m relative bound; the shield keeps
+// it inside.
+TEST(ContactShieldTest, KeepsAFollowerInsideTheRelativeBound) {
+  Constant back(-1.0, 0.0);
+  const Pose2 start{-5.4, 0.0, 0.0};  // x_rel = 4.4 m
+  const ShieldRun bare = RunShieldEpisode(back, {0.0, 0.0}, start, 60);
+  EXPECT_EQ(bare.reason, TerminationReason::kBoundary);
+  auto shield = Shielded(std::make_unique<Constant>(-1.0, 0.0));
+  const ShieldRun guarded = RunShieldEpisode(*shield, {0.0, 0.0}, start, 60);
+  EXPECT_EQ(guarded.steps, 60);
+  EXPECT_EQ(guarded.reason, TerminationReason::kNone);
+}
+
+// The observation of a follower at `pose` (leader frame; the leader at rest at the origin facing
+// +x, far from this follower) with slot `slot`, moving at `v`.
+Eigen::VectorXd FollowerObservationAt(Pose2 pose, Eigen::Vector2d slot, double v) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const Eigen::Vector2d e(slot.x() - pose.x, slot.y() - pose.y);
+  Eigen::VectorXd obs = Eigen::VectorXd::Zero(26);
+  obs.head<10>() << c * e.x() + s * e.y(), -s * e.x() + c * e.y(), v, 0.0, std::sin(-pose.theta),
+      std::cos(-pose.theta), 0.0, 0.0, 0.0, 0.0;
+  return obs;
+}
+
+// Two followers 1.2 m apart driving at each other at 0.5 m/s: their shields do not see each other
+// unless they share a ShieldBoard; then the one acting second changes its action on the first's
+// path (here to the nearest safe one, a full turn).
+TEST(ContactShieldTest, FollowersOnOneBoardKeepOffEachOther) {
+  const Eigen::Vector2d slot_a(-1.0, 0.75), slot_b(-1.0, -0.75);
+  const Pose2 pose_a{-4.0, 0.6, -std::numbers::pi / 2}, pose_b{-4.0, -0.6, std::numbers::pi / 2};
+  const Eigen::VectorXd obs_a = FollowerObservationAt(pose_a, slot_a, 0.5);
+  const Eigen::VectorXd obs_b = FollowerObservationAt(pose_b, slot_b, 0.5);
+  const auto make = [](Eigen::Vector2d slot) {
+    ShieldedFollower f;
+    f.slot = slot;
+    return std::make_unique<ContactShield>(std::make_unique<Constant>(0.5, 0.0),
+                                           ContactShieldConfig{}, f);
+  };
+  Eigen::VectorXd a(2), b(2);
+  {
+    auto sa = make(slot_a), sb = make(slot_b);
+    sa->Act(PolicyInput{obs_a, nullptr}, a);
+    sb->Act(PolicyInput{obs_b, nullptr}, b);
+    EXPECT_EQ(a, Eigen::Vector2d(0.5, 0.0));  // the leader is 4 m away: nothing to avoid
+    EXPECT_EQ(b, Eigen::Vector2d(0.5, 0.0));
+    EXPECT_EQ(sa->interventions() + sb->interventions(), 0);
+  }
+  auto board = std::make_shared<ShieldBoard>(2);
+  auto sa = make(slot_a), sb = make(slot_b);
+  sa->JoinBoard(board, 0);
+  sb->JoinBoard(board, 1);
+  sa->Act(PolicyInput{obs_a, nullptr}, a);
+  EXPECT_EQ(sa->interventions(), 0);  // first to act: nothing shared yet
+  sb->Act(PolicyInput{obs_b, nullptr}, b);
+  EXPECT_EQ(sb->interventions(), 1);
+  EXPECT_EQ(b[0], 0.5);
+  EXPECT_EQ(std::abs(b[1]), 1.0);
+  EXPECT_THROW(sa->JoinBoard(board, 2), std::invalid_argument);
+  EXPECT_THROW(ShieldBoard(0), std::invalid_argument);
 }
 
 // ShieldFollower reads the follower's slot, radii and limits from the env, and refuses an agent

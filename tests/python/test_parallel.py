@@ -77,10 +77,11 @@ def test_a_done_agent_leaves_agents_and_the_episode_ends_when_all_are_done():
 
 
 def test_python_formation_episode_equals_rlnav_run_bit_for_bit(rlnav_cli, tmp_path):
-    """The shipped follower policy on both followers, through PettingZoo and through `rlnav run`."""
+    """The shipped follower policy on both followers, through PettingZoo and through `rlnav run`
+    (--no-shield: the policies alone, as the Python envs run them)."""
     out = tmp_path / "run"
     subprocess.run([rlnav_cli, "run", "triangle_near_slots", "--policy", "follower_sac.policy",
-                    "--episodes", "1", "--out", out, "--no-images"],
+                    "--episodes", "1", "--out", out, "--no-images", "--no-shield"],
                    check=True, capture_output=True)
     cpp = rlnav.read_record(out / "episodes" / "ep000")
     policy = rlnav.load_policy("follower_sac.policy")
@@ -207,7 +208,7 @@ def test_the_shipped_leader_fed_from_outside_reproduces_the_inside_driven_episod
     episode ends (once parked it is held at rest, while the inside policy acts on)."""
     out = tmp_path / "run"
     subprocess.run([rlnav_cli, "run", "triangle_near_slots", "--policy", "follower_sac.policy",
-                    "--episodes", "1", "--out", out, "--no-images"],
+                    "--episodes", "1", "--out", out, "--no-images", "--no-shield"],
                    check=True, capture_output=True)
     cpp = rlnav.read_record(out / "episodes" / "ep000")
     leader_policy = rlnav.load_policy("leader_sac.policy")
@@ -244,7 +245,7 @@ def test_rlnav_run_drives_the_leader_agent_with_the_leader_policy_as_pettingzoo_
     through PettingZoo bit for bit."""
     out = tmp_path / "run"
     subprocess.run([rlnav_cli, "run", LEADER_AGENT, "--episodes", "1", "--out", out,
-                    "--no-images"], check=True, capture_output=True)
+                    "--no-images", "--no-shield"], check=True, capture_output=True)
     cpp = rlnav.read_record(out / "episodes" / "ep000")
     leader_policy = rlnav.load_policy("leader_sac.policy")
     shipped = [name for name in ("formation_sac.policy", "follower_sac.policy")

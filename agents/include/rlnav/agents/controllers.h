@@ -2,6 +2,7 @@
 // baselines for `rlnav eval` and scripted leaders for the follower env.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -190,15 +191,21 @@ class ContactShield final : public Policy {
 
  private:
   struct Motion;  // the follower and the leader, in the follower's frame at the current step
-  // Moves `m` on by `duration` (follower: [a_F, a_T] held, or braking to rest with a_T; leader:
-  // its v and w kept). With `check`, returns the smallest slack after each rollout step (the
-  // start is not counted, so that a follower already inside a margin may move off): the leader
-  // distance less contact + margin, each obstacle plane's clearance less obstacle_distance +
-  // obstacle_margin; negative = unsafe.
-  // With `record`, the follower's position in the leader frame after each rollout step is
-  // written there (what the board shares).
-  double Advance(Motion* m, double a_force, double a_torque, bool brake, double duration,
-                 bool check, std::vector<Eigen::Vector2d>* record) const;
+  enum class Checks { kNone, kAll, kStatic };  // kStatic: the obstacles and the bound only
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  // Moves `m` on by `duration`: the follower holds [a_F, a_T] and brakes to rest from
+  // `brake_after` seconds on (0: at once; kNever: never), the leader keeps its v and w. Returns
+  // the smallest slack after each rollout step (the start is not counted, so that a follower
+  // already inside a margin may move off): the leader's distance less contact + margin, the
+  // other followers' (the board) likewise, each obstacle plane's clearance less
+  // obstacle_distance + obstacle_margin, the bound less bound_margin less the slot error's
+  // larger component; negative = unsafe. With `record`, the follower's position in the leader
+  // frame after each rollout step is written there (what the board shares).
+  double Advance(Motion* m, double a_force, double a_torque, double brake_after, double duration,
+                 Checks checks, std::vector<Eigen::Vector2d>* record) const;
+  // The worst slack of a candidate: held over the horizon (kAll), and applied for one control
+  // period then braked to rest (kStatic).
+  double Slack(const Motion& now, double a_force, double a_torque, bool brake) const;
 
   std::unique_ptr<Policy> inner_;
   ContactShieldConfig config_;
