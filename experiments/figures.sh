@@ -6,8 +6,8 @@ cd "$(dirname "$0")/.."
 R=${1:-build/release/tools/rlnav}
 I=docs/images
 L=experiments/table_5_2/eval/leader_sac/records
-F=experiments/table_5_3/eval/follower_sac/records
-T=experiments/table_5_5/eval/formation_sac_triangle_near_slots/episodes
+F=experiments/table_5_3/eval/follower_sac_shield/records
+T=experiments/table_5_5/eval/formation_sac_shield_triangle_near_slots/episodes
 five() { echo "$1/ep000 $1/ep001 $1/ep002 $1/ep003 $1/ep004"; }
 lab="trial-1,trial-2,trial-3,trial-4,trial-5"
 
@@ -23,7 +23,7 @@ lab="trial-1,trial-2,trial-3,trial-4,trial-5"
 "$R" plot training experiments/table_5_3/runs/sac_sacleader_nstep3_s1/train_log.csv \
   --labels follower-seed-1 --threshold 4200 --out $I/follower_training.png \
   --title "SAC-LSTM follower training on follower_train (Fig. 5.11)"
-# Figs. 5.12-5.14: leader and follower on follower_deploy, trials 1-5
+# Figs. 5.12-5.14: leader and follower on follower_deploy, trials 1-5 (the follower inside its shield)
 "$R" plot trajectory $(five $F) --labels $lab --out $I/follower_deploy_trials.png \
   --title "Leader and follower, follower_deploy trials 1-5 (Fig. 5.12)"
 "$R" plot timeseries $(five $F) --labels $lab --panels x,y,theta --out $I/follower_deploy_pose.png \

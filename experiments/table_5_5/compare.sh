@@ -5,8 +5,10 @@
 #
 # usage: experiments/table_5_5/compare.sh OUT TAG=POLICY [TAG=POLICY ...]
 #   e.g. experiments/table_5_5/compare.sh /tmp/cmp shipped=models/follower_sac.policy
-# RLNAV (default build/release/tools/rlnav), EPISODES (default 100) and SCENARIOS (default: the
-# two shipped triangles and every file of experiments/table_5_5/schedules) may be set.
+# RLNAV (default build/release/tools/rlnav), EPISODES (default 100), SCENARIOS (default: the
+# two shipped triangles and every file of experiments/table_5_5/schedules) and RUN_ARGS (extra
+# `rlnav run` options, e.g. --no-shield for the policies without the scenarios' follower shield,
+# as every comparison before Dec 15 session 8 ran) may be set.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:?usage: compare.sh OUT TAG=POLICY [TAG=POLICY ...]}
@@ -20,8 +22,9 @@ for spec in "$@"; do
   policy=${spec#*=}
   for s in $scenarios; do
     dir="$out/${tag}_$(basename "$s" .yaml)"
+    # shellcheck disable=SC2086  # RUN_ARGS is a list of options
     if ! log=$("$rlnav" run "$s" --policy "$policy" --episodes "$episodes" --no-images \
-      --out "$dir" --force 2>&1); then
+      ${RUN_ARGS:-} --out "$dir" --force 2>&1); then
       echo "$log" >&2
       exit 1
     fi
