@@ -2,12 +2,16 @@
 // networks and the navigation observation (6), and batch-1 action selection; then the phases of
 // one `leader_train` training step (Section 4.4.2: the env step, the LSTM encoder inside it, the
 // exploration action, the replay sample, the SAC update at the batch sizes used, on 1 and 2
-// threads), so that where a leader training step goes is measured, not guessed.
+// threads), so that where a leader training step goes is measured, not guessed. Last, the follower
+// shield's cost per step (agents::ContactShield) next to the follower policy's own batch-1 action.
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <random>
 
 #include <benchmark/benchmark.h>
 
+#include "rlnav/agents/controllers.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/agents/replay_buffer.h"
 #include "rlnav/encoder/frozen_encoder.h"
@@ -143,6 +147,52 @@ void LeaderSacUpdate(benchmark::State& state) {
   }
 }
 
+// The follower shield around a constant policy (its own cost only), on a follower observation
+// (26 values) with five obstacles in its edge reading and the leader 0.6 m ahead: `clear` keeps the
+// policy's action after checking it (at rest, a_F = 0), `replaced` searches the candidates (at
+// 0.5 m/s, a_F = 1: heading for the leader). Compare with FollowerPolicyAct, the SAC follower's
+// batch-1 action.
+void FollowerShield(benchmark::State& state, double a_force, double v) {
+  class Constant final : public rlnav::Policy {
+   public:
+    explicit Constant(double f) : f_(f) {}
+    void Act(const rlnav::PolicyInput&, Eigen::Ref<Eigen::VectorXd> a) override { a << f_, 0.0; }
+
+   private:
+    double f_;
+  };
+  rlnav::agents::ContactShield shield(std::make_unique<Constant>(a_force), {}, {});
+  Eigen::VectorXd obs = Eigen::VectorXd::Zero(26), action(2);
+  // Slot error (-0.4, 0): the leader 0.6 m ahead, at rest; the follower at v.
+  obs.head<10>() << -0.4, 0.0, v, 0.0, 0.0, 1.0, 3.0, 1.0, 0.0, 0.0;
+  rlnav::EdgeReading edges;
+  edges.rows.setZero(10, 3);
+  edges.rows.col(2).setConstant(10.0);
+  for (int r = 5; r < 10; ++r) {
+    const double angle = 0.7 * r, d = 0.4 + 0.3 * (9 - r);
+    edges.rows.row(r) << d * std::cos(angle), d * std::sin(angle), d;
+  }
+  edges.num_present = 5;
+  edges.d_min = 0.4;
+  for (auto _ : state) {
+    shield.Act(rlnav::PolicyInput{obs, &edges}, action);
+    benchmark::DoNotOptimize(action.data());
+  }
+  state.counters["replaced"] = benchmark::Counter(
+      static_cast<double>(shield.interventions()) /
+      static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations())));
+}
+
+void FollowerPolicyAct(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  auto agent = MakeAgent("sac", 26, 2, AgentConfigs{}, rng);
+  Eigen::VectorXd obs = Eigen::VectorXd::Constant(26, 0.3), action(2);
+  for (auto _ : state) {
+    agent->Act(rlnav::PolicyInput{obs, nullptr}, action);
+    benchmark::DoNotOptimize(action.data());
+  }
+}
+
 BENCHMARK(LeaderEnvStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LeaderEncoder)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LeaderExplore)->Unit(benchmark::kMicrosecond);
@@ -159,6 +209,9 @@ BENCHMARK_CAPTURE(Update, ddpg_batch512, "ddpg")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Act, sac, "sac")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(Act, td3, "td3")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(Explore, sac, "sac")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(FollowerShield, clear, 0.0, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(FollowerShield, replaced, 1.0, 0.5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(FollowerPolicyAct)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

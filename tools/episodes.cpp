@@ -111,36 +111,27 @@ NamedPolicy BestAvailablePolicy(std::string_view env_name, int observation_dim) 
 std::vector<const agents::ContactShield*> ApplyFollowerShield(const Scenario& scenario,
                                                               const EnvBase& env,
                                                               std::vector<NamedPolicy>* policies) {
-  std::vector<const agents::ContactShield*> shields;
-  if (!scenario.follower_shield.enabled) return shields;
+  std::vector<const agents::ContactShield*> applied;
+  if (!scenario.follower_shield.enabled) return applied;
+  // Only the followers' policies go into shields; the others stay where they are.
   const EnvSpec& spec = env.spec();
-  std::vector<int> followers;
-  for (int i = 0; i < static_cast<int>(policies->size()); ++i) {
-    if (spec.robots[static_cast<std::size_t>(spec.AgentRobot(i))].role == RobotRole::kFollower) {
-      followers.push_back(i);
+  std::vector<std::unique_ptr<Policy>> inners(policies->size());
+  for (std::size_t i = 0; i < policies->size(); ++i) {
+    if (spec.robots[static_cast<std::size_t>(spec.AgentRobot(static_cast<int>(i)))].role ==
+        RobotRole::kFollower) {
+      inners[i] = std::move((*policies)[i].policy);
     }
   }
-  std::shared_ptr<agents::ShieldBoard> board;
-  if (scenario.follower_shield.share_paths && followers.size() > 1) {
-    board = std::make_shared<agents::ShieldBoard>(static_cast<int>(followers.size()));
-  }
-  for (std::size_t k = 0; k < followers.size(); ++k) {
-    NamedPolicy& p = (*policies)[static_cast<std::size_t>(followers[k])];
-    // The collision distance and relative bound of the scenario's follower reward.
-    agents::ShieldedFollower model = agents::FollowerModel(env, followers[k]);
-    const FollowerReward& reward = scenario.kind() == EnvKind::kFollower
-                                       ? std::get<FollowerConfig>(scenario.config).reward
-                                       : std::get<FormationConfig>(scenario.config).follower.reward;
-    model.obstacle_distance = reward.collision_distance;
-    model.relative_bound = reward.relative_bound;
-    auto shield = std::make_unique<agents::ContactShield>(std::move(p.policy),
-                                                          scenario.follower_shield.config, model);
-    if (board) shield->JoinBoard(board, static_cast<int>(k));
-    shields.push_back(shield.get());
-    p.policy = std::move(shield);
+  std::vector<std::unique_ptr<agents::ContactShield>> shields =
+      MakeFollowerShields(scenario, env, std::move(inners));
+  for (std::size_t i = 0; i < policies->size(); ++i) {
+    NamedPolicy& p = (*policies)[i];
+    if (!shields[i]) continue;  // not a follower
+    applied.push_back(shields[i].get());
+    p.policy = std::move(shields[i]);
     p.label += " + shield";
   }
-  return shields;
+  return applied;
 }
 
 EpisodePlan EvaluationPlan(const Scenario& scenario, int episodes) {

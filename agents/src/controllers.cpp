@@ -195,9 +195,6 @@ void CheckShieldValue(bool ok, const char* field, const std::string& expected, d
 ContactShield::ContactShield(std::unique_ptr<Policy> inner, const ContactShieldConfig& config,
                              const ShieldedFollower& follower)
     : inner_(std::move(inner)), config_(config), follower_(follower) {
-  if (!inner_) {
-    throw std::invalid_argument("ContactShield: inner policy: expected a policy, got null");
-  }
   const auto finite = [](double v) { return std::isfinite(v); };
   CheckShieldValue(finite(config.margin) && config.margin >= 0.0, "margin", "a finite value >= 0",
                    config.margin);
@@ -319,8 +316,17 @@ double ContactShield::Slack(const Motion& now, double a_force, double a_torque, 
 }
 
 void ContactShield::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
+  if (!inner_) {
+    throw std::logic_error(
+        "ContactShield::Act: no inner policy (a filter-only shield): use Filter");
+  }
   CheckSizes(input, action, 10, "ContactShield");
   inner_->Act(input, action);
+  Filter(input, action);
+}
+
+void ContactShield::Filter(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
+  CheckSizes(input, action, 10, "ContactShield");
   const auto& o = input.observation;
   const double vf = o[2], wf = o[3], sin_rel = o[4], cos_rel = o[5], vl = o[8], wl = o[9];
   const double dx = follower_.slot.x(), dy = follower_.slot.y();
@@ -446,7 +452,7 @@ void ContactShield::Reset() {
   if (board_ != nullptr) board_->paths_[static_cast<std::size_t>(board_index_)] = {};
   has_previous_ = false;
   previous_action_.setZero();
-  inner_->Reset();
+  if (inner_) inner_->Reset();
 }
 
 ShieldedFollower FollowerModel(const EnvBase& env, int agent) {

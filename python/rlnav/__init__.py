@@ -18,15 +18,15 @@ from rlnav._rlnav import (
 )
 from rlnav.env import REGISTERED, EnvFactory, RlnavEnv, make
 from rlnav.parallel import FormationParallelEnv, RlnavParallelEnv
-from rlnav.policies import Encoder, Policy, evaluate, load_encoder, load_policy, run_episodes
+from rlnav.policies import (Encoder, FollowerShield, Policy, evaluate, load_encoder, load_policy,
+                            run_episodes)
 from rlnav.records import metrics, read_record, time_series_image, trajectory_image
 from rlnav.vector import RlnavVectorEnv
 
 __all__ = [
-    "EnvFactory", "Encoder", "EpisodeRecord", "FormationParallelEnv", "Policy", "RlnavEnv",
-    "RlnavParallelEnv",
-    "RlnavVectorEnv", "RobotTrack", "evaluate", "load_encoder", "load_policy", "make",
-    "metrics", "model_directory", "read_record", "run_episodes", "scenario_directory",
+    "EnvFactory", "Encoder", "EpisodeRecord", "FollowerShield", "FormationParallelEnv", "Policy",
+    "RlnavEnv", "RlnavParallelEnv", "RlnavVectorEnv", "RobotTrack", "evaluate", "load_encoder",
+    "load_policy", "make", "metrics", "model_directory", "read_record", "run_episodes", "scenario_directory",
     "scenario_names", "time_series_image", "trajectory_image",
 ]
 

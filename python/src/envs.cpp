@@ -8,6 +8,7 @@
 
 #include <pybind11/stl.h>
 
+#include "rlnav/agents/controllers.h"
 #include "rlnav/env/vector_env.h"
 
 namespace rlnav::python {
@@ -278,7 +279,75 @@ std::vector<std::vector<double>> EvaluationStarts(const Scenario& s) {
 
 }  // namespace
 
+namespace {
+
+// The scenario's follower shields (rlnav::MakeFollowerShields, filter-only) for one PyEnv: the
+// policy acts in Python, the shield filters its action with the env's edge reading.
+class PyFollowerShield {
+ public:
+  explicit PyFollowerShield(const PyEnv& env)
+      : env_(&env), shields_(MakeFollowerShields(env.scenario(), env.env())) {
+    if (shields_.empty()) {
+      throw std::invalid_argument("scenario '" + env.scenario().name +
+                                  "' has no follower_shield (docs/scenarios.md)");
+    }
+  }
+
+  // The action to send for `agent` (index), `action` being its policy's for `observation`.
+  py::array_t<double> Filter(int agent, const DoubleArray& observation, const DoubleArray& action) {
+    const int agents = env_->env().num_agents();
+    if (agent < 0 || agent >= agents) {
+      throw std::invalid_argument("agent: expected an index in [0, " + std::to_string(agents) +
+                                  "), got " + std::to_string(agent));
+    }
+    const EnvSpec& spec = env_->spec();
+    const int dim = spec.ObservationSpaceOf(agent).size();
+    if (observation.ndim() != 1 || observation.shape(0) != dim) {
+      throw std::invalid_argument("observation: expected a 1-d array of " + std::to_string(dim) +
+                                  " values, got shape " + ShapeString(observation));
+    }
+    Eigen::VectorXd a = ActionView(action, 2);
+    if (a.size() != 2) {
+      throw std::invalid_argument("action: expected 2 values, got " + std::to_string(a.size()));
+    }
+    agents::ContactShield* shield = shields_[static_cast<std::size_t>(agent)].get();
+    if (shield != nullptr) {
+      const Eigen::Map<const Eigen::VectorXd> obs(observation.data(), dim);
+      shield->Filter(PolicyInput{obs, env_->env().edges(agent)}, a);
+    }
+    return CopyVector(a);
+  }
+
+  void Reset() {
+    for (auto& s : shields_)
+      if (s) s->Reset();
+  }
+
+  long interventions() const {
+    long n = 0;
+    for (const auto& s : shields_)
+      if (s) n += s->interventions();
+    return n;
+  }
+
+ private:
+  const PyEnv* env_;
+  std::vector<std::unique_ptr<agents::ContactShield>> shields_;
+};
+
+}  // namespace
+
 void BindEnvs(py::module_& m) {
+  py::class_<PyFollowerShield>(
+      m, "FollowerShield",
+      "The scenario's follower shield (follower_shield, agents::ContactShield) around policies "
+      "acting in Python: filter(agent, observation, action) -> the action to send.")
+      .def(py::init<const PyEnv&>(), py::arg("env"), py::keep_alive<1, 2>())
+      .def("filter", &PyFollowerShield::Filter, py::arg("agent"), py::arg("observation"),
+           py::arg("action"))
+      .def("reset", &PyFollowerShield::Reset)
+      .def_property_readonly("interventions", &PyFollowerShield::interventions);
+
   py::class_<PyEnv>(m, "Env", "A scenario's env, single- or multi-agent (rlnav::EnvBase).")
       .def(py::init([](const std::string& scenario) {
              return std::make_unique<PyEnv>(LoadScenarioByName(scenario));
@@ -295,6 +364,10 @@ void BindEnvs(py::module_& m) {
       .def_property_readonly("scenario_name", [](const PyEnv& e) { return e.scenario().name; })
       .def_property_readonly("scenario_yaml",
                              [](const PyEnv& e) { return EmitScenario(e.scenario()); })
+      .def_property_readonly(
+          "has_follower_shield",
+          [](const PyEnv& e) { return e.scenario().follower_shield.enabled; },
+          "The scenario sets follower_shield (rlnav.FollowerShield, rlnav run and eval use it).")
       .def_property_readonly("num_agents", [](const PyEnv& e) { return e.spec().num_agents(); })
       .def_property_readonly(
           "robots", [](const PyEnv& e) { return RobotsOf(e.spec()); },

@@ -586,3 +586,47 @@ Scenario LoadScenarioByName(std::string_view path_or_name) {
 }
 
 }  // namespace rlnav
+
+namespace rlnav {
+
+std::vector<std::unique_ptr<agents::ContactShield>> MakeFollowerShields(
+    const Scenario& scenario, const EnvBase& env, std::vector<std::unique_ptr<Policy>> inners) {
+  std::vector<std::unique_ptr<agents::ContactShield>> shields;
+  if (!scenario.follower_shield.enabled) return shields;
+  if (scenario.kind() != EnvKind::kFollower && scenario.kind() != EnvKind::kFormation) {
+    throw std::invalid_argument("follower_shield: scenario '" + scenario.name +
+                                "' has no followers");
+  }
+  const FollowerReward& reward = scenario.kind() == EnvKind::kFollower
+                                     ? std::get<FollowerConfig>(scenario.config).reward
+                                     : std::get<FormationConfig>(scenario.config).follower.reward;
+  const EnvSpec& spec = env.spec();
+  const int agents = env.num_agents();
+  int followers = 0;
+  for (int i = 0; i < agents; ++i)
+    followers +=
+        spec.robots[static_cast<std::size_t>(spec.AgentRobot(i))].role == RobotRole::kFollower;
+  std::shared_ptr<agents::ShieldBoard> board;
+  if (scenario.follower_shield.share_paths && followers > 1) {
+    board = std::make_shared<agents::ShieldBoard>(followers);
+  }
+  inners.resize(static_cast<std::size_t>(agents));
+  shields.resize(static_cast<std::size_t>(agents));
+  int index = 0;
+  for (int i = 0; i < agents; ++i) {
+    if (spec.robots[static_cast<std::size_t>(spec.AgentRobot(i))].role != RobotRole::kFollower) {
+      continue;
+    }
+    agents::ShieldedFollower model = agents::FollowerModel(env, i);
+    model.obstacle_distance = reward.collision_distance;
+    model.relative_bound = reward.relative_bound;
+    auto& shield = shields[static_cast<std::size_t>(i)];
+    shield = std::make_unique<agents::ContactShield>(std::move(inners[static_cast<std::size_t>(i)]),
+                                                     scenario.follower_shield.config, model);
+    if (board) shield->JoinBoard(board, index);
+    ++index;
+  }
+  return shields;
+}
+
+}  // namespace rlnav

@@ -286,6 +286,31 @@ TEST(ContactShieldTest, LeavesAClearActionUnchanged) {
   EXPECT_LE(action[0], 0.0);
 }
 
+// Filter on the inner policy's action gives what Act gives, step by step.
+TEST(ContactShieldTest, FilterOnThePoliciesActionEqualsAct) {
+  ObstacleConfig pillar;
+  pillar.center = {2.0, 1.5};
+  pillar.radius = 0.5;
+  auto shield = Shielded(std::make_unique<Constant>(1.0, 0.05));
+  const ShieldRun acted =
+      RunShieldEpisode(*shield, {0.0, 0.0}, Pose2{-1.0, 0.0, std::numbers::pi / 2}, 60, {pillar});
+  class Filtered final : public Policy {
+   public:
+    void Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) override {
+      action << 1.0, 0.05;
+      filter_.Filter(input, action);
+    }
+    void Reset() override { filter_.Reset(); }
+    ContactShield filter_{nullptr, {}, {}};
+  } filtered;
+  const ShieldRun by_filter =
+      RunShieldEpisode(filtered, {0.0, 0.0}, Pose2{-1.0, 0.0, std::numbers::pi / 2}, 60, {pillar});
+  EXPECT_EQ(by_filter.steps, acted.steps);
+  EXPECT_EQ(by_filter.d_min, acted.d_min);
+  EXPECT_EQ(filtered.filter_.interventions(), shield->interventions());
+  EXPECT_GT(shield->interventions(), 0);
+}
+
 // Reset forgets the previous step: after an episode and Reset, the same observations give the
 // same actions as a fresh shield.
 TEST(ContactShieldTest, ResetForgetsThePreviousStep) {
@@ -323,7 +348,10 @@ TEST(ContactShieldTest, RefusesBadSettingsByName) {
   f.contact_distance = 0.0;
   EXPECT_EQ(message({}, f),
             "ContactShield: contact_distance: expected a finite value > 0, got 0.000000");
-  EXPECT_THROW(ContactShield(nullptr, {}, {}), std::invalid_argument);
+  // Without an inner policy it is a filter: Act refuses, Filter works on a given action.
+  ContactShield filter(nullptr, {}, {});
+  Eigen::VectorXd obs = Eigen::VectorXd::Zero(10), action(2);
+  EXPECT_THROW(filter.Act(PolicyInput{obs, nullptr}, action), std::logic_error);
 }
 
 // A follower in its slot facing an obstacle 1 m to its left drives into it at full force; with

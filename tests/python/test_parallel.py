@@ -100,6 +100,42 @@ def test_python_formation_episode_equals_rlnav_run_bit_for_bit(rlnav_cli, tmp_pa
         assert np.array_equal(cpp.robots[robot].terms, py.robots[robot].terms)
 
 
+@pytest.mark.parametrize("episode", [0, 3])
+def test_the_follower_shield_through_pettingzoo_equals_rlnav_run_bit_for_bit(rlnav_cli, tmp_path,
+                                                                             episode):
+    """triangle_thesis with its follower shield: rlnav.FollowerShield around the shipped formation
+    follower in PettingZoo, filtering every follower in agent order, against `rlnav run` (whose
+    default puts the same shield around the same policy): the same episode bit for bit."""
+    out = tmp_path / "run"
+    subprocess.run([rlnav_cli, "run", "triangle_thesis", "--episodes", str(episode + 1), "--out",
+                    out, "--no-images"], check=True, capture_output=True)
+    cpp = rlnav.read_record(out / "episodes" / f"ep{episode:03d}")
+    policy = rlnav.load_policy("formation_sac.policy")
+    env = rlnav.RlnavParallelEnv("triangle_thesis", record=True)
+    shield = rlnav.FollowerShield(env)
+    obs, _ = env.reset(seed=env.evaluation_seeds[episode])
+    shield.reset()
+    while env.agents:
+        obs, *_ = env.step({a: shield.filter(a, obs[a], policy.act(obs[a])) for a in env.agents})
+    assert shield.interventions > 0
+    py = env.episode_record()
+    assert (py.num_steps, py.reason, py.success) == (cpp.num_steps, cpp.reason, cpp.success)
+    for robot in range(3):
+        for field in ("x", "y", "a_force", "a_torque"):
+            a, b = getattr(cpp.robots[robot], field), getattr(py.robots[robot], field)
+            assert np.array_equal(a, b, equal_nan=True), (robot, field)
+
+
+def test_the_follower_shield_is_the_scenarios():
+    with pytest.raises(ValueError, match="scenario 'navigation' has no follower_shield"):
+        rlnav.FollowerShield(rlnav.RlnavEnv("navigation"))
+    shield = rlnav.FollowerShield(rlnav.RlnavParallelEnv("triangle_near_slots"))
+    with pytest.raises(ValueError, match=r"observation: expected a 1-d array of 26 values"):
+        shield.filter(0, np.zeros(3), np.zeros(2))
+    with pytest.raises(ValueError, match=r"agent: expected an index in \[0, 2\), got 5"):
+        shield.filter(5, np.zeros(26), np.zeros(2))
+
+
 def test_a_single_agent_env_is_a_one_agent_parallel_env_with_the_same_episode():
     parallel = rlnav.RlnavParallelEnv("navigation")
     single = rlnav.RlnavEnv("navigation")

@@ -24,6 +24,28 @@ def test_evaluate_the_shipped_sac_agent_in_three_lines_as_rlnav_eval_does(rlnav_
             assert metrics[key] == value, key  # %.17g round-trips: bit-equal
 
 
+@pytest.mark.parametrize("shield", [True, False])
+def test_evaluate_a_follower_with_and_without_its_shield_as_rlnav_eval_does(rlnav_cli, tmp_path,
+                                                                            shield):
+    """follower_deploy's first two trials: the second is a follower-leader contact without the
+    scenario's follower shield and a success inside it; rlnav.evaluate takes the shield as rlnav
+    eval does (by default; shield=False as --no-shield), to the bit."""
+    metrics = rlnav.evaluate("follower_deploy", "follower_sac.policy", episodes=2, shield=shield)
+    assert metrics["success_rate"] == (1.0 if shield else 0.5)
+    out = tmp_path / "eval"
+    subprocess.run([rlnav_cli, "eval", "follower_deploy", "--policy", "follower_sac.policy",
+                    "--episodes", "2", "--out", out, "--no-images"]
+                   + ([] if shield else ["--no-shield"]), check=True, capture_output=True)
+    cpp = json.loads((out / "metrics.json").read_text())
+    for key, value in cpp.items():
+        if value is None:
+            assert np.isnan(metrics[key]), key
+        else:
+            assert metrics[key] == value, key
+    with pytest.raises(ValueError, match="scenario 'navigation' has no follower_shield"):
+        rlnav.evaluate("navigation", "navigation_sac.policy", episodes=1, shield=True)
+
+
 def test_act_batch_equals_act_row_by_row():
     policy = rlnav.load_policy("navigation_sac.policy")
     assert policy.observation_dim == 6

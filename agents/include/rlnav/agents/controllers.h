@@ -176,12 +176,17 @@ class ShieldBoard {
 
 class ContactShield final : public Policy {
  public:
-  /// Throws std::invalid_argument naming the field if `inner` is null or a value is out of range
-  /// (margin >= 0, 0 < rollout_dt <= horizon <= 10 s, range > 0, contact_distance > 0,
-  /// control_period > 0, limits > 0, speed limits >= 0).
+  /// Throws std::invalid_argument naming the field if a value is out of range (margin >= 0,
+  /// 0 < rollout_dt <= horizon <= 10 s, range > 0, contact_distance > 0, control_period > 0,
+  /// limits > 0, speed limits >= 0). A null `inner` makes a filter-only shield (Filter, for a
+  /// policy that acts elsewhere, e.g. in Python).
   ContactShield(std::unique_ptr<Policy> inner, const ContactShieldConfig& config,
                 const ShieldedFollower& follower);
+  /// The inner policy's action, then Filter. Throws std::logic_error for a filter-only shield.
   void Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) override;
+  /// Replaces `action` (the policy's, for `input`) if it is unsafe; once per control step, in
+  /// step order (the shield keeps the previous step's speeds and action).
+  void Filter(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action);
   void Reset() override;
   /// Steps whose action this layer replaced, since construction.
   long interventions() const { return interventions_; }

@@ -89,8 +89,9 @@ struct LeaderPolicySpec {
 
 /// The safety layer `rlnav run` and `rlnav eval` put around every follower agent's policy
 /// (agents::ContactShield, which keeps a follower off its leader); off unless a scenario sets
-/// `follower_shield`. A deployment aid: `rlnav train`, its in-training evaluations and the Python
-/// envs do not use it, and `--no-shield` turns it off for a run.
+/// `follower_shield`. A deployment aid: `rlnav train` and its in-training evaluations do not use
+/// it, the Python envs only through rlnav.FollowerShield (rlnav.evaluate does, as `rlnav eval`),
+/// and `--no-shield` turns it off for a run.
 struct FollowerShieldSpec {
   bool enabled = false;
   agents::ContactShieldConfig config;  ///< margin, horizon, rollout_dt, range, obstacles
@@ -294,5 +295,14 @@ BuiltScenario Build(const Scenario& scenario);
 /// partners act with training.partner_policy (its file read once). Throws as Build, and
 /// std::invalid_argument at training.partner_policy for a formation without one.
 std::unique_ptr<Env> BuildTrainingEnv(const Scenario& scenario);
+
+/// The follower shields of `scenario` for `env` (an env built from it): one per agent of env, in
+/// agent order, null for an agent that is not a follower; empty if the scenario's
+/// follower_shield is off. Each takes the collision distance and relative bound of the scenario's
+/// follower reward; with share_paths and more than one follower they share one ShieldBoard (and
+/// must then act, or filter, in agent order every step). `inners[i]` is moved into agent i's
+/// shield; missing or null entries make filter-only shields (ContactShield::Filter).
+std::vector<std::unique_ptr<agents::ContactShield>> MakeFollowerShields(
+    const Scenario& scenario, const EnvBase& env, std::vector<std::unique_ptr<Policy>> inners = {});
 
 }  // namespace rlnav
