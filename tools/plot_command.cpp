@@ -82,14 +82,36 @@ void CheckOutput(const std::string& out, const std::string& extension) {
   PrepareOutputFile(path);
 }
 
+// The --labels values split at every comma not escaped as "\,", which stands for a comma in a
+// label (and "\\" for a backslash); the option may also be repeated.
+std::vector<std::string> SplitLabels(const std::vector<std::string>& values) {
+  std::vector<std::string> labels;
+  for (const std::string& value : values) {
+    std::string label;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      const char c = value[i];
+      if (c == '\\' && i + 1 < value.size() && (value[i + 1] == ',' || value[i + 1] == '\\')) {
+        label += value[++i];
+      } else if (c == ',') {
+        labels.push_back(label);
+        label.clear();
+      } else {
+        label += c;
+      }
+    }
+    labels.push_back(label);
+  }
+  return labels;
+}
+
 std::vector<std::string> Labels(const FigureOptions& o, bool parent_of_file) {
   if (!o.labels.empty()) {
-    if (o.labels.size() != o.inputs.size()) {
+    const std::vector<std::string> labels = SplitLabels(o.labels);
+    if (labels.size() != o.inputs.size()) {
       throw UsageError("--labels: expected one label per input (" +
-                       std::to_string(o.inputs.size()) + "), got " +
-                       std::to_string(o.labels.size()));
+                       std::to_string(o.inputs.size()) + "), got " + std::to_string(labels.size()));
     }
-    return o.labels;
+    return labels;
   }
   std::vector<std::string> labels;
   for (const std::string& input : o.inputs) {
@@ -258,8 +280,9 @@ void AddFigureOptions(CLI::App* cmd, FigureOptions* o, const std::string& inputs
                       const std::string& what) {
   cmd->add_option(inputs, o->inputs, what)->required();
   cmd->add_option("--out", o->out, "FILE.png to write (atomically)")->required();
-  cmd->add_option("--labels", o->labels, "legend label per input (default: its directory name)")
-      ->delimiter(',');
+  cmd->add_option("--labels", o->labels,
+                  "legend label per input, comma-separated or repeated; '\\,' is a comma in a "
+                  "label (default: its directory name)");
   cmd->add_option("--title", o->title, "figure title");
   cmd->add_option("--width", o->width, "figure width, pixels (default 1200)");
   cmd->add_option("--height", o->height,

@@ -160,6 +160,14 @@ TEST_F(PlotCommandTest, BadInputExitsWithCodeTwo) {
   ExpectUsageError("plot trajectory ep --out nodir/t.png", "directory 'nodir' does not exist");
   ExpectUsageError("plot trajectory ep --labels a,b --out t.png",
                    "--labels: expected one label per input (1), got 2");
+  // A comma escaped as '\,' stays in its label; the option may be repeated.
+  ExpectUsageError("plot trajectory ep --labels 'a,b\\,c,d' --out t.png",
+                   "--labels: expected one label per input (1), got 3");
+  ExpectUsageError("plot trajectory ep --labels a --labels 'b\\,c' --out t.png",
+                   "--labels: expected one label per input (1), got 2");
+  const test::CommandResult comma =
+      Run("plot trajectory ep --labels 'east\\, west' --out comma.png");
+  EXPECT_EQ(comma.code, 0) << comma.err;
   ExpectUsageError("plot trajectory --out t.png", "records is required");
   ExpectUsageError("plot timeseries ep --panels x,speed --out t.png",
                    "--panels: unknown quantity 'speed'");
