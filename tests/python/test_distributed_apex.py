@@ -176,7 +176,6 @@ def test_a_scenario_that_fails_to_load_on_a_collector(ray_cluster, tmp_path, mon
     models = tmp_path / "models"
     models.mkdir()
     shutil.copy(ROOT / "models" / "encoder.rlnn", models / "driver_only_encoder.rlnn")
-    shutil.copy(ROOT / "models" / "encoder.rlnn", models)  # the base scenario's
     monkeypatch.setenv("RLNAV_MODEL_DIR", str(models))
     scenario = tmp_path / "leader.yaml"
     scenario.write_text(f"base: {ROOT / 'scenarios' / 'leader_train.yaml'}\n"
