@@ -113,20 +113,18 @@ std::vector<const agents::ContactShield*> ApplyFollowerShield(const Scenario& sc
                                                               std::vector<NamedPolicy>* policies) {
   std::vector<const agents::ContactShield*> applied;
   if (!scenario.follower_shield.enabled) return applied;
-  // Only the followers' policies go into shields; the others stay where they are.
-  const EnvSpec& spec = env.spec();
-  std::vector<std::unique_ptr<Policy>> inners(policies->size());
-  for (std::size_t i = 0; i < policies->size(); ++i) {
-    if (spec.robots[static_cast<std::size_t>(spec.AgentRobot(static_cast<int>(i)))].role ==
-        RobotRole::kFollower) {
-      inners[i] = std::move((*policies)[i].policy);
-    }
-  }
+  std::vector<std::unique_ptr<Policy>> inners;
+  for (NamedPolicy& p : *policies)
+    inners.push_back(std::move(p.policy));
+  // The followers' policies move into their shields; the other entries keep theirs.
   std::vector<std::unique_ptr<agents::ContactShield>> shields =
-      MakeFollowerShields(scenario, env, std::move(inners));
+      MakeFollowerShields(scenario, env, &inners);
   for (std::size_t i = 0; i < policies->size(); ++i) {
     NamedPolicy& p = (*policies)[i];
-    if (!shields[i]) continue;  // not a follower
+    if (!shields[i]) {
+      p.policy = std::move(inners[i]);  // not a follower
+      continue;
+    }
     applied.push_back(shields[i].get());
     p.policy = std::move(shields[i]);
     p.label += " + shield";

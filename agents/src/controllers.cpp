@@ -411,21 +411,21 @@ void ContactShield::Filter(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd>
       ++interventions_;
     }
   }
+  // The action as the env applies it (clipped; a non-finite one is refused there, taken as 0).
+  const bool now_finite = std::isfinite(action[0]) && std::isfinite(action[1]);
+  previous_action_[0] = now_finite ? std::clamp(action[0], -1.0, 1.0) : 0.0;
+  previous_action_[1] = now_finite ? std::clamp(action[1], -1.0, 1.0) : 0.0;
   if (board_ != nullptr) {
     // Share the path of the action returned, for the other followers' shields.
     ShieldBoard::Path& own = board_->paths_[static_cast<std::size_t>(board_index_)];
     Motion path = now;
-    Advance(&path, std::isfinite(action[0]) ? std::clamp(action[0], -1.0, 1.0) : 0.0,
-            std::isfinite(action[1]) ? std::clamp(action[1], -1.0, 1.0) : 0.0,
-            chosen_brake ? 0.0 : kNever, config_.horizon, Checks::kNone, &own.points);
+    Advance(&path, previous_action_[0], previous_action_[1], chosen_brake ? 0.0 : kNever,
+            config_.horizon, Checks::kNone, &own.points);
     own.step = step_;
     own.radius = follower_.radius;
   }
   ++step_;
   previous_ << vf, wf, vl, wl, sin_rel, cos_rel;
-  const bool now_finite = std::isfinite(action[0]) && std::isfinite(action[1]);
-  previous_action_[0] = now_finite ? std::clamp(action[0], -1.0, 1.0) : 0.0;
-  previous_action_[1] = now_finite ? std::clamp(action[1], -1.0, 1.0) : 0.0;
   has_previous_ = true;
 }
 

@@ -25,11 +25,7 @@ class FollowerShield:
 
     def __init__(self, env: Any):
         base = getattr(env, "unwrapped", env)
-        core = getattr(base, "core", base)
-        if not core.has_follower_shield:
-            raise ValueError(f"scenario '{core.scenario_name}' has no follower_shield "
-                             "(docs/scenarios.md)")
-        self._shield = _rlnav.FollowerShield(core)
+        self._shield = _rlnav.FollowerShield(getattr(base, "core", base))
         self._agents = list(getattr(base, "possible_agents", []))
 
     def filter(self, agent: int | str, observation: Any, action: Any):

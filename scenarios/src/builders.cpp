@@ -590,7 +590,7 @@ Scenario LoadScenarioByName(std::string_view path_or_name) {
 namespace rlnav {
 
 std::vector<std::unique_ptr<agents::ContactShield>> MakeFollowerShields(
-    const Scenario& scenario, const EnvBase& env, std::vector<std::unique_ptr<Policy>> inners) {
+    const Scenario& scenario, const EnvBase& env, std::vector<std::unique_ptr<Policy>>* inners) {
   std::vector<std::unique_ptr<agents::ContactShield>> shields;
   if (!scenario.follower_shield.enabled) return shields;
   if (scenario.kind() != EnvKind::kFollower && scenario.kind() != EnvKind::kFormation) {
@@ -610,7 +610,11 @@ std::vector<std::unique_ptr<agents::ContactShield>> MakeFollowerShields(
   if (scenario.follower_shield.share_paths && followers > 1) {
     board = std::make_shared<agents::ShieldBoard>(followers);
   }
-  inners.resize(static_cast<std::size_t>(agents));
+  if (inners != nullptr && inners->size() != static_cast<std::size_t>(agents)) {
+    throw std::invalid_argument("MakeFollowerShields: expected one policy per agent (" +
+                                std::to_string(agents) + "), got " +
+                                std::to_string(inners->size()));
+  }
   shields.resize(static_cast<std::size_t>(agents));
   int index = 0;
   for (int i = 0; i < agents; ++i) {
@@ -621,7 +625,9 @@ std::vector<std::unique_ptr<agents::ContactShield>> MakeFollowerShields(
     model.obstacle_distance = reward.collision_distance;
     model.relative_bound = reward.relative_bound;
     auto& shield = shields[static_cast<std::size_t>(i)];
-    shield = std::make_unique<agents::ContactShield>(std::move(inners[static_cast<std::size_t>(i)]),
+    std::unique_ptr<Policy> inner;
+    if (inners != nullptr) inner = std::move((*inners)[static_cast<std::size_t>(i)]);
+    shield = std::make_unique<agents::ContactShield>(std::move(inner),
                                                      scenario.follower_shield.config, model);
     if (board) shield->JoinBoard(board, index);
     ++index;

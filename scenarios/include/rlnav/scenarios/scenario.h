@@ -300,9 +300,12 @@ std::unique_ptr<Env> BuildTrainingEnv(const Scenario& scenario);
 /// agent order, null for an agent that is not a follower; empty if the scenario's
 /// follower_shield is off. Each takes the collision distance and relative bound of the scenario's
 /// follower reward; with share_paths and more than one follower they share one ShieldBoard (and
-/// must then act, or filter, in agent order every step). `inners[i]` is moved into agent i's
-/// shield; missing or null entries make filter-only shields (ContactShield::Filter).
+/// must then act, or filter, in agent order every step). With `inners` (one entry per agent),
+/// each follower agent's policy is moved out of its entry into its shield and the other entries
+/// are left as they are; without it, or for a null entry, the shield is filter-only
+/// (ContactShield::Filter).
 std::vector<std::unique_ptr<agents::ContactShield>> MakeFollowerShields(
-    const Scenario& scenario, const EnvBase& env, std::vector<std::unique_ptr<Policy>> inners = {});
+    const Scenario& scenario, const EnvBase& env,
+    std::vector<std::unique_ptr<Policy>>* inners = nullptr);
 
 }  // namespace rlnav
