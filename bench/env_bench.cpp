@@ -54,6 +54,19 @@ void BM_ControlStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlStep)->Name("control_step/1robot_10obstacles");
 
+// The same with Bullet's classes as shipped (BulletPipeline::kStock): what World's shortcuts save.
+void BM_ControlStepStockBullet(benchmark::State& state) {
+  World world(TenObstacles(), BulletPipeline::kStock);
+  long k = 0;
+  for (auto _ : state) {
+    if (k % 300 == 0) world.Reset();
+    Drive(world, k++);
+    world.Step();
+    benchmark::DoNotOptimize(world.robot_state(0).x);
+  }
+}
+BENCHMARK(BM_ControlStepStockBullet)->Name("control_step/1robot_10obstacles/stock_bullet");
+
 void BM_Sense(benchmark::State& state) {
   World world(TenObstacles());
   EdgeReading reading;

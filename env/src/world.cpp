@@ -35,6 +35,98 @@ void DisableBulletProfiler() {
   });
 }
 
+// Bullet's pipeline with three of its steps cut to what they compute for rlnav's bodies (World
+// builds every body: no damping, no additional damping, no CCD threshold, no gyroscopic flag).
+// Each cut runs only when its condition holds and hands over to Bullet's own code otherwise; the
+// results are bit-identical to Bullet's (WorldTest.ShortcutsStepBitIdenticallyToStockBullet).
+// Measured with perf on bench/vector_env_bench navigation/step, they were a third of a step:
+// - createPredictiveContacts: Bullet integrates every body's transform to test it against the
+//   body's CCD motion threshold and, with no threshold set, throws the result away.
+// - predictUnconstraintMotion: Bullet damps every velocity by pow(1 - damping, h), exactly 1 for
+//   zero damping. (A body's additional damping cannot be read back; World never sets it.)
+// - solveGroup of an island without contacts or joints: the sequential-impulse solver copies each
+//   body into its pool, iterates over no constraint and writes back v + F h / m and w + I^-1 T h.
+//   That write-back is done here directly, with the same operations in the same order.
+class DynamicsWorld final : public btDiscreteDynamicsWorld {
+ public:
+  DynamicsWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase,
+                btConstraintSolver* solver, btCollisionConfiguration* config, bool shortcuts)
+      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, config), shortcuts_(shortcuts) {}
+
+ protected:
+  void createPredictiveContacts(btScalar h) override {
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      if (!shortcuts_ || m_nonStaticRigidBodies[i]->getCcdSquareMotionThreshold() != 0) {
+        btDiscreteDynamicsWorld::createPredictiveContacts(h);
+        return;
+      }
+    }
+    releasePredictiveContacts();
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i)
+      m_nonStaticRigidBodies[i]->setHitFraction(1.0);
+  }
+
+  void predictUnconstraintMotion(btScalar h) override {
+    if (!shortcuts_) {
+      btDiscreteDynamicsWorld::predictUnconstraintMotion(h);
+      return;
+    }
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* body = m_nonStaticRigidBodies[i];
+      if (body->isStaticOrKinematicObject()) continue;
+      if (body->getLinearDamping() != 0 || body->getAngularDamping() != 0) body->applyDamping(h);
+      body->predictIntegratedTransform(h, body->getInterpolationWorldTransform());
+    }
+  }
+
+ private:
+  bool shortcuts_;
+};
+
+class ConstraintSolver final : public btSequentialImpulseConstraintSolver {
+ public:
+  explicit ConstraintSolver(bool shortcuts) : shortcuts_(shortcuts) {}
+
+  btScalar solveGroup(btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds,
+                      int num_manifolds, btTypedConstraint** constraints, int num_constraints,
+                      const btContactSolverInfo& info, btIDebugDraw* draw,
+                      btDispatcher* dispatcher) override {
+    if (!shortcuts_ || num_manifolds != 0 || num_constraints != 0 || !Free(bodies, num_bodies)) {
+      return btSequentialImpulseConstraintSolver::solveGroup(
+          bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, draw,
+          dispatcher);
+    }
+    const btScalar h = info.m_timeStep;
+    const btVector3 no_delta(0, 0, 0);  // the solver's velocity change, none without constraints
+    for (int i = 0; i < num_bodies; ++i) {
+      btRigidBody* body = btRigidBody::upcast(bodies[i]);
+      const btVector3 force_impulse = body->getTotalForce() * body->getInvMass() * h;
+      const btVector3 torque_impulse =
+          body->getTotalTorque() * body->getInvInertiaTensorWorld() * h;
+      body->setLinearVelocity((body->getLinearVelocity() + no_delta) + force_impulse);
+      body->setAngularVelocity((body->getAngularVelocity() + no_delta) + torque_impulse);
+      body->setCompanionId(-1);
+    }
+    return 0;
+  }
+
+ private:
+  // Every body dynamic, with no gyroscopic term: what the write-back above covers.
+  static bool Free(btCollisionObject** bodies, int n) {
+    constexpr int kGyroscopic = BT_ENABLE_GYROSCOPIC_FORCE_EXPLICIT |
+                                BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_WORLD |
+                                BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY;
+    for (int i = 0; i < n; ++i) {
+      const btRigidBody* body = btRigidBody::upcast(bodies[i]);
+      if (body == nullptr || body->getInvMass() == 0 || (body->getFlags() & kGyroscopic) != 0)
+        return false;
+    }
+    return true;
+  }
+
+  bool shortcuts_;
+};
+
 double Clip(double a) {
   return std::clamp(a, -1.0, 1.0);
 }
@@ -47,8 +139,8 @@ struct World::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
-  std::unique_ptr<btDiscreteDynamicsWorld> world;
+  std::unique_ptr<ConstraintSolver> solver;
+  std::unique_ptr<DynamicsWorld> world;
 
   struct Robot {
     std::unique_ptr<btCollisionShape> shape;
@@ -72,14 +164,14 @@ struct World::Impl {
   long steps = 0;
   bool numerical_failure = false;
 
-  Impl() {
+  explicit Impl(bool shortcuts) {
     DisableBulletProfiler();
     collision_config = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
-    solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-    world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                      solver.get(), collision_config.get());
+    solver = std::make_unique<ConstraintSolver>(shortcuts);
+    world = std::make_unique<DynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
+                                            collision_config.get(), shortcuts);
     world->setGravity(btVector3(0, 0, 0));
     // Only robots (active) and kinematic obstacles (moved by us) need their AABBs refreshed.
     world->setForceUpdateAllAabbs(false);
@@ -303,7 +395,8 @@ namespace {
 std::atomic<long> g_worlds_constructed{0};
 }  // namespace
 
-World::World(const WorldConfig& config) : impl_(std::make_unique<Impl>()) {
+World::World(const WorldConfig& config, BulletPipeline pipeline)
+    : impl_(std::make_unique<Impl>(pipeline == BulletPipeline::kShortcuts)) {
   g_worlds_constructed.fetch_add(1, std::memory_order_relaxed);
   Reset(config);
 }

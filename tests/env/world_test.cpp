@@ -1,10 +1,12 @@
 #include "rlnav/env/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -365,6 +367,85 @@ TEST(World, ObstaclesStopARobotDrivenIntoThem) {
     EXPECT_LT(world.robot_state(0).x, 0.92) << "sync " << sync;
     EXPECT_GT(world.robot_state(0).x, 0.85) << "sync " << sync;
     EXPECT_LT(r.d_min, 0.11);
+  }
+}
+
+// The shortcut pipeline (the default) against Bullet's stock classes, bit for bit, on what takes
+// each of its paths: free flight (the solver's shortcut), contacts with static and moving boxes
+// and circles, and three robots that push each other (Bullet's solver), with and without
+// substep obstacle sync and speed limits. Random full-scale actions, one robot reversing into
+// the others; the test also checks that contacts and free flight both happened.
+TEST(World, ShortcutsStepBitIdenticallyToStockBullet) {
+  for (const bool sync : {false, true}) {
+    WorldConfig c = TwoRobotsAmongObstacles();
+    c.physics.obstacle_substep_sync = sync;
+    c.workspace.half_extent = {4.0, 4.0};  // a small arena: the bouncing box crosses it often
+    c.obstacles[5].center = {0.0, 2.0};
+    c.obstacles[5].size = {2.0, 0.4};
+    RobotConfig third;
+    third.name = "third";
+    third.pose = {-2.0, 0.05, 0.0};  // behind the first: pushes it into the wall
+    third.v_max = 1.0;
+    third.omega_max = 3.0;
+    c.robots[0].pose = {-1.0, 0.0, 0.0};
+    c.robots[1].pose = {-1.0, 0.3, -0.5};
+    c.robots.push_back(third);
+    ObstacleConfig wall;
+    wall.shape = ObstacleShape::kBox;
+    wall.center = {1.5, 0.0};
+    wall.size = {0.3, 4.0};
+    wall.yaw = 0.2;
+    c.obstacles.push_back(wall);
+    World stock(c, BulletPipeline::kStock);
+    World shortcuts(c);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    EdgeReading ra, rb;
+    double least_d_min = 1e9;
+    int steps_in_contact = 0, steps_free = 0;
+    double most_lateral = 0.0;
+    for (int k = 0; k < 600; ++k) {
+      for (int i = 0; i < 3; ++i) {
+        const double af = i == 1 ? unit(rng) : 0.6 + 0.4 * unit(rng);
+        const double at = (i == 1 ? 1.0 : 0.2) * unit(rng);
+        stock.SetAction(i, af, at);
+        shortcuts.SetAction(i, af, at);
+      }
+      stock.Step();
+      shortcuts.Step();
+      for (int i = 0; i < 3; ++i) {
+        const RobotState a = stock.robot_state(i), b = shortcuts.robot_state(i);
+        ASSERT_EQ(a.x, b.x) << "step " << k << " robot " << i << " sync " << sync;
+        ASSERT_EQ(a.y, b.y) << "step " << k << " robot " << i;
+        ASSERT_EQ(a.theta, b.theta) << "step " << k << " robot " << i;
+        ASSERT_EQ(a.v, b.v) << "step " << k << " robot " << i;
+        ASSERT_EQ(a.omega, b.omega) << "step " << k << " robot " << i;
+        const RobotCounters& ca = stock.robot_counters(i);
+        const RobotCounters& cb = shortcuts.robot_counters(i);
+        ASSERT_EQ(ca.work_force, cb.work_force) << "step " << k << " robot " << i;
+        ASSERT_EQ(ca.work_torque, cb.work_torque) << "step " << k << " robot " << i;
+        ASSERT_EQ(ca.max_lateral_removed, cb.max_lateral_removed) << "step " << k;
+        most_lateral = std::max(most_lateral, cb.max_lateral_removed);
+        ASSERT_EQ(ca.path_length, cb.path_length) << "step " << k << " robot " << i;
+        stock.Sense(i, &ra);
+        shortcuts.Sense(i, &rb);
+        ASSERT_EQ(ra.d_min, rb.d_min) << "step " << k << " robot " << i;
+        least_d_min = std::min(least_d_min, ra.d_min);
+        // d_min is centre to edge: 0.1 m (the radius) at contact.
+        (ra.d_min < 0.11 || stock.NearestRobotDistance(i) < 0.21 ? steps_in_contact : steps_free)++;
+      }
+      // Back into the arena when one leaves it (the world has no terminal bounds of its own).
+      if (k % 100 == 99) {
+        stock.Reset();
+        shortcuts.Reset();
+      }
+    }
+    EXPECT_FALSE(shortcuts.numerical_failure());
+    EXPECT_LT(least_d_min, 0.1) << "sync " << sync;  // pressed into an obstacle
+    EXPECT_GT(steps_in_contact, 100) << "sync " << sync;
+    EXPECT_GT(steps_free, 100) << "sync " << sync;
+    // Sideways pushes: contacts moved the robots, as only Bullet's solver does.
+    EXPECT_GT(most_lateral, 1e-3) << "sync " << sync;
   }
 }
 

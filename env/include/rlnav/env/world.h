@@ -33,6 +33,18 @@ struct RobotCounters {
   double path_length = 0.0;  ///< m
 };
 
+/// How a World drives Bullet. Both give bit-identical results (WorldTest checks it on contacts,
+/// moving obstacles and robots pushing each other); the stock pipeline is there to check that.
+enum class BulletPipeline {
+  /// Bullet's btDiscreteDynamicsWorld and btSequentialImpulseConstraintSolver with the work that
+  /// computes nothing for rlnav's bodies skipped (no CCD, no damping; the solver's pass over an
+  /// island without contacts): a quarter to a third less time per control step (env_bench
+  /// control_step rows, stock_bullet against the default).
+  kShortcuts,
+  /// Bullet's classes exactly as it ships them.
+  kStock,
+};
+
 /// Owns every Bullet object of one simulation. Robots are dynamic bodies driven by a force along
 /// their heading and a torque about z, whose velocity is turned with the body after every substep
 /// keeping its signed speed (no-slip, Eq. 3.1, 3.3, SPEC §2); obstacles are kinematic bodies
@@ -40,7 +52,7 @@ struct RobotCounters {
 class World {
  public:
   /// Validates and builds. Throws std::invalid_argument on a bad config.
-  explicit World(const WorldConfig& config);
+  explicit World(const WorldConfig& config, BulletPipeline pipeline = BulletPipeline::kShortcuts);
   ~World();
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;
