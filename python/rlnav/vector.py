@@ -94,20 +94,21 @@ class RlnavVectorEnv(VectorEnv):
     def step(
         self, actions: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        if not self._same_step:
+            return self._core.step(actions)  # the binding's tuple as it is (nothing to add)
         observations, rewards, terminations, truncations, infos = self._core.step(actions)
-        if self._same_step:
-            # The envs that ended were reset in this step: their ending as Gymnasium's
-            # SyncVectorEnv reports it ("final_obs", "final_info" and their masks).
-            for i in np.flatnonzero(terminations | truncations):
-                i = int(i)
-                infos = self._add_info(
-                    infos,
-                    {
-                        "final_obs": self._core.final_observation(i),
-                        "final_info": self._core.final_info(i),
-                    },
-                    i,
-                )
+        # The envs that ended were reset in this step: their ending as Gymnasium's
+        # SyncVectorEnv reports it ("final_obs", "final_info" and their masks).
+        for i in np.flatnonzero(terminations | truncations):
+            i = int(i)
+            infos = self._add_info(
+                infos,
+                {
+                    "final_obs": self._core.final_observation(i),
+                    "final_info": self._core.final_info(i),
+                },
+                i,
+            )
         return observations, rewards, terminations, truncations, infos
 
     @property

@@ -6,21 +6,33 @@
 
 namespace rlnav::python {
 
+PyObject* FreshArrayOfType(int type, py::ssize_t rows, py::ssize_t cols) {
+  const auto& api = py::detail::npy_api::get();
+  Py_intptr_t shape[2] = {rows, cols};
+  PyObject* descr = api.PyArray_DescrFromType_(type);
+  if (descr == nullptr) throw py::error_already_set();
+  // NewFromDescr takes the reference to descr, also when it fails.
+  PyObject* a = api.PyArray_NewFromDescr_(api.PyArray_Type_, descr, cols < 0 ? 1 : 2, shape,
+                                          nullptr, nullptr, 0, nullptr);
+  if (a == nullptr) throw py::error_already_set();
+  return a;
+}
+
 py::array_t<double> CopyVector(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
+  auto out = FreshArray<double>(static_cast<py::ssize_t>(v.size()));
   std::memcpy(out.mutable_data(), v.data(), sizeof(double) * static_cast<std::size_t>(v.size()));
   return out;
 }
 
 py::array_t<double> CopyColumnsAsRows(const Eigen::MatrixXd& m) {
-  py::array_t<double> out({static_cast<py::ssize_t>(m.cols()), static_cast<py::ssize_t>(m.rows())});
+  auto out = FreshArray<double>(m.cols(), m.rows());
   std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
   return out;
 }
 
 py::array_t<bool> CopyFlags(const Eigen::Array<bool, Eigen::Dynamic, 1>& flags) {
   static_assert(sizeof(bool) == 1);
-  py::array_t<bool> out(static_cast<py::ssize_t>(flags.size()));
+  auto out = FreshArray<bool>(static_cast<py::ssize_t>(flags.size()));
   std::memcpy(out.mutable_data(), flags.data(), static_cast<std::size_t>(flags.size()));
   return out;
 }
@@ -107,26 +119,30 @@ InfoKeys::VectorInfo InfoKeys::MakeVector(py::ssize_t n) const {
   }
   VectorInfo v;
   v.columns.reserve(terms_.size() + 3);
+  // Keys and masks set with PyDict_SetItem (no error but memory: then it throws).
+  auto set = [&](const py::str& key, const py::str& mask_key, const py::handle& a) {
+    if (PyDict_SetItem(v.dict.ptr(), key.ptr(), a.ptr()) != 0 ||
+        PyDict_SetItem(v.dict.ptr(), mask_key.ptr(), mask_.ptr()) != 0) {
+      throw py::error_already_set();
+    }
+  };
   auto column = [&](const py::str& key, const py::str& mask_key) {
-    py::array_t<double> a(n);
+    auto a = FreshArray<double>(n);
     v.columns.push_back(a.mutable_data());
-    v.dict[key] = a;
-    v.dict[mask_key] = mask_;
+    set(key, mask_key, a);
   };
   for (std::size_t j = 0; j < terms_.size(); ++j)
     column(terms_[j], term_masks_[j]);
   column(d_min_, d_min_mask_);
   column(d_goal_, d_goal_mask_);
-  static const auto* object_dtype = new py::dtype("O");  // leaked: outlives the interpreter
-  py::array reasons(*object_dtype, std::vector<py::ssize_t>{n});
+  auto reasons =
+      py::reinterpret_steal<py::array>(FreshArrayOfType(py::detail::npy_api::NPY_OBJECT_, n));
   v.reasons = static_cast<PyObject**>(reasons.mutable_data());
-  v.dict[reason_] = reasons;
-  v.dict[reason_mask_] = mask_;
+  set(reason_, reason_mask_, reasons);
   column(time_, time_mask_);
-  py::array_t<std::int64_t> steps(n);
+  auto steps = FreshArray<std::int64_t>(n);
   v.steps = steps.mutable_data();
-  v.dict[step_] = steps;
-  v.dict[step_mask_] = mask_;
+  set(step_, step_mask_, steps);
   return v;
 }
 

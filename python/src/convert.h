@@ -22,6 +22,17 @@ namespace py = pybind11;
 /// C-contiguous float64 array.
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+/// FreshArray of NumPy type number `type` (e.g. NPY_OBJECT, whose elements start as NULL).
+PyObject* FreshArrayOfType(int type, py::ssize_t rows, py::ssize_t cols = -1);
+/// A fresh, uninitialised, C-contiguous array of shape (rows) or (rows, cols), made with NumPy's
+/// C API directly: py::array_t's constructor also builds its shape and strides as heap vectors,
+/// which on a vector env's step (a dozen arrays) was half the cost of making the outputs.
+template <typename T>
+py::array_t<T> FreshArray(py::ssize_t rows, py::ssize_t cols = -1) {
+  return py::reinterpret_steal<py::array_t<T>>(
+      FreshArrayOfType(py::detail::npy_format_descriptor<T>::value, rows, cols));
+}
+
 /// A fresh 1-d float64 array holding a copy of `v`.
 py::array_t<double> CopyVector(const Eigen::Ref<const Eigen::VectorXd>& v);
 /// A fresh (n x size) float64 array holding a copy of the column-major (size x n) `m`: column i

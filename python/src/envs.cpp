@@ -167,6 +167,9 @@ class PyVectorEnv {
       py::gil_scoped_release release;
       vector_.Step(batch, [&] {
         py::gil_scoped_acquire gil;
+        // The last step's result is let go here, where the workers step meanwhile: if the
+        // caller dropped it, its arrays are freed now instead of on the caller's serial path.
+        last_result_ = py::tuple();
         out.emplace(Outputs::Make(keys, vector_.num_envs(), vector_.observations().rows()));
       });
     }
@@ -186,8 +189,10 @@ class PyVectorEnv {
     } else {
       infos = Keys().VectorDict(vector_.infos());  // new keys (`keys` is gone after this)
     }
-    return py::make_tuple(std::move(out->observations), std::move(out->rewards),
-                          std::move(out->terminated), std::move(out->truncated), std::move(infos));
+    last_result_ =
+        py::make_tuple(std::move(out->observations), std::move(out->rewards),
+                       std::move(out->terminated), std::move(out->truncated), std::move(infos));
+    return last_result_;
   }
 
   py::array_t<bool> autoreset() const { return CopyFlags(vector_.autoreset()); }
@@ -230,15 +235,17 @@ class PyVectorEnv {
     InfoKeys::VectorInfo info;
     static Outputs Make(const InfoKeys& keys, int n, Eigen::Index obs_dim) {
       const auto rows = static_cast<py::ssize_t>(n);
-      return {py::array_t<double>({rows, static_cast<py::ssize_t>(obs_dim)}),
-              py::array_t<double>(rows), py::array_t<bool>(rows), py::array_t<bool>(rows),
-              keys.MakeVector(rows)};
+      return {FreshArray<double>(rows, static_cast<py::ssize_t>(obs_dim)), FreshArray<double>(rows),
+              FreshArray<bool>(rows), FreshArray<bool>(rows), keys.MakeVector(rows)};
     }
   };
 
   VectorEnv vector_;
   std::vector<std::optional<std::uint64_t>> seeds_;
   std::unique_ptr<InfoKeys> keys_;
+  // The tuple the last Step returned, held until the next Step's `alongside` (see there). The
+  // arrays are never written after they are returned: holding them changes nothing a caller sees.
+  py::tuple last_result_;
 };
 
 // [(low, high)] of every agent's observation space, in agent order.

@@ -1,5 +1,7 @@
 """rlnav.vector: the native vector env against Gymnasium's SyncVectorEnv and its semantics."""
 
+import weakref
+
 import gymnasium
 import numpy as np
 import pytest
@@ -124,6 +126,30 @@ def test_returned_arrays_are_fresh_copies():
     env.step(np.ones((2, 2)))
     assert np.array_equal(obs0, kept)
     assert not np.shares_memory(obs0, obs1)
+
+
+def test_a_steps_arrays_never_change_and_are_freed_one_step_after_they_are_dropped():
+    env = rlnav.RlnavVectorEnv("navigation", num_envs=3, num_threads=2)
+    env.reset(seed=4)
+    rng = np.random.default_rng(0)
+    first = env.step(rng.uniform(-1, 1, (3, 2)))
+
+    def arrays_of(result):  # everything but the masks (one shared read-only array by design)
+        return [*result[:4], *(v for k, v in result[4].items() if not k.startswith("_"))]
+
+    arrays = arrays_of(first)
+    kept = [a.copy() for a in arrays]
+    for _ in range(3):
+        later = arrays_of(env.step(rng.uniform(-1, 1, (3, 2))))
+        assert not any(np.shares_memory(a, b) for a in arrays for b in later)
+    for a, k in zip(arrays, kept):
+        assert np.array_equal(a, k) if a.dtype != object else list(a) == list(k)
+    # The binding holds the last result until its next step's output arrays are made (so that
+    # freeing them overlaps the stepping): one step later, a dropped result is gone.
+    obs = weakref.ref(env.step(np.zeros((3, 2)))[0])
+    assert obs() is not None
+    env.step(np.zeros((3, 2)))
+    assert obs() is None
 
 
 def test_bad_actions_and_modes_raise_value_errors():
