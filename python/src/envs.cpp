@@ -161,18 +161,25 @@ class PyVectorEnv {
     // envs meanwhile), and filled once the batch is done: the serial Python work between two
     // batches is then the copies alone. The info keys are the last batch's (an env's reward
     // terms are fixed); if they ever differed, the info dict is made again after the step.
+    // The GIL is held until `alongside` has made them, let go of while the caller steps its
+    // envs, and taken back after the batch (two hand-overs per step; a rejected action, or a
+    // failure to make the outputs, keeps it throughout).
     std::optional<Outputs> out;
     const InfoKeys& keys = Keys();
-    {
-      py::gil_scoped_release release;
+    PyThreadState* released = nullptr;
+    try {
       vector_.Step(batch, [&] {
-        py::gil_scoped_acquire gil;
         // The last step's result is let go here, where the workers step meanwhile: if the
         // caller dropped it, its arrays are freed now instead of on the caller's serial path.
         last_result_ = py::tuple();
         out.emplace(Outputs::Make(keys, vector_.num_envs(), vector_.observations().rows()));
+        released = PyEval_SaveThread();
       });
+    } catch (...) {
+      if (released != nullptr) PyEval_RestoreThread(released);
+      throw;
     }
+    if (released != nullptr) PyEval_RestoreThread(released);
     const Eigen::MatrixXd& obs = vector_.observations();
     std::memcpy(out->observations.mutable_data(), obs.data(),
                 sizeof(double) * static_cast<std::size_t>(obs.size()));
