@@ -2,6 +2,8 @@
 
 import os
 import pathlib
+import shutil
+import tempfile
 
 import pytest
 
@@ -69,6 +71,15 @@ def ray_cluster(rlnav_cli):
     os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
     os.environ["RAY_USAGE_STATS_ENABLED"] = "0"
     os.environ.setdefault("RLNAV_CLI", str(rlnav_cli))
+    # This run's scratch files (the driver's, and the workers', which inherit TMPDIR) go to a
+    # directory of its own: the tests that check that no scratch directory is left behind then
+    # see this run's only, also when another test run shares the machine's temp directory. Ray's
+    # own session files stay where they were (RAY_TMPDIR).
+    shared_tmp = tempfile.gettempdir()
+    scratch = tempfile.mkdtemp(prefix="rlnav-pytest-")
+    os.environ.setdefault("RAY_TMPDIR", shared_tmp)
+    os.environ["TMPDIR"] = scratch
+    tempfile.tempdir = scratch
     import ray
     from ray._private import ray_constants
 
@@ -81,3 +92,6 @@ def ray_cluster(rlnav_cli):
     finally:
         ray.shutdown()
         cluster.shutdown()
+        tempfile.tempdir = None
+        os.environ["TMPDIR"] = shared_tmp
+        shutil.rmtree(scratch, ignore_errors=True)
