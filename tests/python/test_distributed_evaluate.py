@@ -189,10 +189,12 @@ def test_more_actors_than_free_cpus_times_out_with_a_clear_error(ray_cluster):
 
     import rlnav.distributed as rd
 
+    # The third actor can never start; the two others must within the timeout, which is long
+    # enough for them on a loaded machine too (3 s was not, once: 2 of 3 were reported).
     with pytest.raises(rd.ClusterError, match=r"1 of 3 evaluation actors .* did not start "
-                                              r"within 3 s; the cluster has 2 CPUs"):
+                                              r"within 8 s; the cluster has 2 CPUs"):
         rd.evaluate("navigation", "navigation_sac.policy", episodes=6, workers=3,
-                    startup_timeout=3)
+                    startup_timeout=8)
     # The actors were killed: the whole cluster is free again (Ray frees them asynchronously).
     deadline = time.monotonic() + 20
     while ray.available_resources().get("CPU", 0) != 2 and time.monotonic() < deadline:
