@@ -42,8 +42,8 @@ void Drive(World& w, long k) {
   w.SetAction(0, af, at);
 }
 
-void BM_ControlStep(benchmark::State& state) {
-  World world(TenObstacles());
+void ControlSteps(benchmark::State& state, BulletPipeline pipeline) {
+  World world(TenObstacles(), pipeline);
   long k = 0;
   for (auto _ : state) {
     if (k % 300 == 0) world.Reset();
@@ -52,18 +52,15 @@ void BM_ControlStep(benchmark::State& state) {
     benchmark::DoNotOptimize(world.robot_state(0).x);
   }
 }
+
+void BM_ControlStep(benchmark::State& state) {
+  ControlSteps(state, BulletPipeline::kShortcuts);
+}
 BENCHMARK(BM_ControlStep)->Name("control_step/1robot_10obstacles");
 
 // The same with Bullet's classes as shipped (BulletPipeline::kStock): what World's shortcuts save.
 void BM_ControlStepStockBullet(benchmark::State& state) {
-  World world(TenObstacles(), BulletPipeline::kStock);
-  long k = 0;
-  for (auto _ : state) {
-    if (k % 300 == 0) world.Reset();
-    Drive(world, k++);
-    world.Step();
-    benchmark::DoNotOptimize(world.robot_state(0).x);
-  }
+  ControlSteps(state, BulletPipeline::kStock);
 }
 BENCHMARK(BM_ControlStepStockBullet)->Name("control_step/1robot_10obstacles/stock_bullet");
 
