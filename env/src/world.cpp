@@ -55,11 +55,9 @@ class DynamicsWorld final : public btDiscreteDynamicsWorld {
 
  protected:
   void createPredictiveContacts(btScalar h) override {
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
-      if (!shortcuts_ || m_nonStaticRigidBodies[i]->getCcdSquareMotionThreshold() != 0) {
-        btDiscreteDynamicsWorld::createPredictiveContacts(h);
-        return;
-      }
+    if (!shortcuts_ || AnyCcdThreshold()) {
+      btDiscreteDynamicsWorld::createPredictiveContacts(h);
+      return;
     }
     releasePredictiveContacts();
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i)
@@ -80,6 +78,12 @@ class DynamicsWorld final : public btDiscreteDynamicsWorld {
   }
 
  private:
+  bool AnyCcdThreshold() const {
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i)
+      if (m_nonStaticRigidBodies[i]->getCcdSquareMotionThreshold() != 0) return true;
+    return false;
+  }
+
   bool shortcuts_;
 };
 

@@ -75,7 +75,7 @@ def ray_cluster(rlnav_cli):
     # directory of its own: the tests that check that no scratch directory is left behind then
     # see this run's only, also when another test run shares the machine's temp directory. Ray's
     # own session files stay where they were (RAY_TMPDIR).
-    shared_tmp = tempfile.gettempdir()
+    shared_tmp, tmpdir_before = tempfile.gettempdir(), os.environ.get("TMPDIR")
     scratch = tempfile.mkdtemp(prefix="rlnav-pytest-")
     os.environ.setdefault("RAY_TMPDIR", shared_tmp)
     os.environ["TMPDIR"] = scratch
@@ -93,5 +93,8 @@ def ray_cluster(rlnav_cli):
         ray.shutdown()
         cluster.shutdown()
         tempfile.tempdir = None
-        os.environ["TMPDIR"] = shared_tmp
+        if tmpdir_before is None:
+            os.environ.pop("TMPDIR")
+        else:
+            os.environ["TMPDIR"] = tmpdir_before
         shutil.rmtree(scratch, ignore_errors=True)
