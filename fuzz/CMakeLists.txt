@@ -6,11 +6,21 @@
 set(RLNAV_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz target runs in ctest, its replay included")
 add_custom_target(fuzz)
 
-# rlnav_add_fuzzer(NAME LIBS lib... [MAX_LEN bytes]): fuzz/NAME.cpp, seeds in fuzz/corpus/NAME.
+# rlnav_add_fuzzer(NAME LIBS lib... [MAX_LEN bytes] [RSS_LIMIT_MB mb]): fuzz/NAME.cpp, seeds in
+# fuzz/corpus/NAME. An input that takes more than RSS_LIMIT_MB of memory (libFuzzer's
+# -rss_limit_mb; also its -malloc_limit_mb, the largest single allocation) fails the run, so that a
+# memory bomb such as the YAML alias bombs of fuzz/corpus/ is found, not only a crash. 512 MB by
+# default: with -max_len=65536 the readers of text formats should need a few tens of MB (an
+# estimate; kMaxYamlNodes bounds a YAML document to 100,000 nodes), on top of AddressSanitizer's
+# quarantine of freed memory (at most 256 MB); the issue's alias bomb (419 bytes) took 1.8 GB
+# before the limits.
 function(rlnav_add_fuzzer name)
-  cmake_parse_arguments(ARG "" "MAX_LEN" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "MAX_LEN;RSS_LIMIT_MB" "LIBS" ${ARGN})
   if(NOT ARG_MAX_LEN)
     set(ARG_MAX_LEN 65536)
+  endif()
+  if(NOT ARG_RSS_LIMIT_MB)
+    set(ARG_RSS_LIMIT_MB 512)
   endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} rlnav_build_flags)
@@ -25,8 +35,9 @@ function(rlnav_add_fuzzer name)
   endif()
   add_test(NAME fuzz_${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ctest_run.sh $<TARGET_FILE:${name}>
-                   -max_total_time=${RLNAV_FUZZ_SECONDS} -timeout=60 -rss_limit_mb=2048
-                   -max_len=${ARG_MAX_LEN} -print_final_stats=1 ${dirs})
+                   -max_total_time=${RLNAV_FUZZ_SECONDS} -timeout=60
+                   -rss_limit_mb=${ARG_RSS_LIMIT_MB} -max_len=${ARG_MAX_LEN} -print_final_stats=1
+                   ${dirs})
   set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endfunction()
@@ -39,9 +50,11 @@ rlnav_add_fuzzer(episode_record_fuzz LIBS rlnav::eval rlnav::io)
 rlnav_add_fuzzer(training_log_fuzz LIBS rlnav::render)
 rlnav_add_fuzzer(policy_fuzz LIBS rlnav::agents)
 rlnav_add_fuzzer(rlnn_fuzz LIBS rlnav::encoder rlnav::nn)
-rlnav_add_fuzzer(checkpoint_fuzz LIBS rlnav::agents rlnav::env rlnav::io)
+# Each input builds two SAC trainers (replay buffers, networks, Adam states) and resumes twice; the
+# step target builds four envs with an LSTM encoder and a SAC leader: both keep the 2 GB limit.
+rlnav_add_fuzzer(checkpoint_fuzz LIBS rlnav::agents rlnav::env rlnav::io RSS_LIMIT_MB 2048)
 # A byte is an action component: 400 bytes are up to 200 steps of a single-agent env.
-rlnav_add_fuzzer(step_fuzz LIBS rlnav::scenarios rlnav::env MAX_LEN 400)
+rlnav_add_fuzzer(step_fuzz LIBS rlnav::scenarios rlnav::env MAX_LEN 400 RSS_LIMIT_MB 2048)
 
 # Writes the generated seeds of checkpoint_fuzz and policy_fuzz (fuzz/make_corpus.py runs it).
 add_executable(make_seeds make_seeds.cpp)

@@ -53,6 +53,27 @@ obstacles:
 """)
 
 
+def alias_bomb(levels):
+    """Anchors a, b, c, ... nested `levels` deep, each a list of ten aliases of the one before:
+    10**levels nodes once expanded (docs/reliability.md, "Memory from small inputs")."""
+    lines = ["a: &a [" + ", ".join(["lol"] * 10) + "]"]
+    for i in range(1, levels):
+        name, alias = chr(ord("a") + i), "*" + chr(ord("a") + i - 1)
+        lines.append(f"{name}: &{name} [" + ", ".join([alias] * 10) + "]")
+    return "\n".join(lines) + "\n"
+
+
+def memory_bombs():
+    # Small inputs that once took gigabytes or the stack: the issue's alias bomb (7 levels, 1.8 GB
+    # in `rlnav check`), one of 10 levels, and lists nested 1000 deep. They must be refused at
+    # once; -rss_limit_mb (fuzz/CMakeLists.txt) fails the run if a mutation of them is not.
+    for target, tail in (("scenario_yaml_fuzz", "env: navigation\n"),
+                         ("world_yaml_fuzz", "robots: [{name: a, pose: [0, 0, 0]}]\n")):
+        out(target, "alias_bomb_7_levels.yaml", alias_bomb(7) + tail)
+        out(target, "alias_bomb_10_levels.yaml", alias_bomb(10) + tail)
+        out(target, "nested_1000_deep.yaml", tail + "x: " + "[" * 1000 + "]" * 1000 + "\n")
+
+
 def actions():
     # box_patrol.yaml's robots are a and b.
     rows = ["step,robot,a_force,a_torque"]
@@ -135,6 +156,7 @@ if __name__ == "__main__":
         if target not in ("checkpoint_fuzz", "policy_fuzz") or len(sys.argv) > 1:
             shutil.rmtree(os.path.join(CORPUS, target))
     scenarios()
+    memory_bombs()
     actions()
     starts()
     training_logs()

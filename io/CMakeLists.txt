@@ -7,6 +7,7 @@ add_library(rlnav_io
   src/file_io.cpp
   src/input_error.cpp
   src/json.cpp
+  src/same_file.cpp
   src/text.cpp
   src/training_log.cpp)
 add_library(rlnav::io ALIAS rlnav_io)

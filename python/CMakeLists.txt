@@ -20,10 +20,12 @@ pybind11_add_module(rlnav_python MODULE NO_EXTRAS
   src/convert.cpp
   src/envs.cpp
   src/learn.cpp
+  src/run.cpp
   src/tools.cpp)
 set_target_properties(rlnav_python PROPERTIES OUTPUT_NAME _rlnav
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rlnav)
-target_link_libraries(rlnav_python PRIVATE rlnav::scenarios rlnav::eval rlnav::render rlnav_build_flags)
+target_link_libraries(rlnav_python PRIVATE rlnav::run rlnav::scenarios rlnav::eval rlnav::render
+                      rlnav_build_flags)
 
 # The pure-Python sources beside the extension (re-copied at every build).
 add_custom_target(rlnav_python_sources

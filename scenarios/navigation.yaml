@@ -15,6 +15,8 @@ config:
         mass: 1.0            # kg, Table 4.2
         inertia: 0.005       # kg m^2
         radius: 0.10         # m
+        v_max: 2.0           # m/s, motor saturation (SPEC §2, amended Dec 24, 2026: as every env)
+        omega_max: 4.0       # rad/s
   max_steps: 300             # Table 4.4
   start_radius: 2.0          # m, bound - 0.5 m (Section 4.2.2)
   start_min_goal_distance: 1.0   # m

@@ -29,6 +29,7 @@ rlnav_module(nn)
 rlnav_module(encoder)
 rlnav_module(agents)
 rlnav_module(render)
+rlnav_module(run)
 add_subdirectory(tools)
 add_subdirectory(fuzz)
 

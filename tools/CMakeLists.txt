@@ -21,5 +21,6 @@ target_sources(rlnav PRIVATE train_command.cpp eval_command.cpp)
 target_link_libraries(rlnav PRIVATE rlnav::agents)
 # `rlnav run SCENARIO` and what it shares with `rlnav eval`: recorded episodes, images, progress.
 target_sources(rlnav PRIVATE run_command.cpp episodes.cpp progress.cpp)
+target_link_libraries(rlnav PRIVATE rlnav::run)
 # What every command that writes a run directory shares: the directory lock and Ctrl-C handling.
 target_sources(rlnav PRIVATE interrupt.cpp run_directory.cpp)

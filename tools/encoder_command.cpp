@@ -72,6 +72,8 @@ void RunDataset(const DatasetOptions& options) {
   if (!options.config.empty()) {
     // InputErrors (file:line:column: key: ...) exit with 2 as they are.
     const EncoderDatasetSpec spec = LoadEncoderDatasetByName(options.config);
+    // The file it was read from (a built-in name's too) may not be the output.
+    CheckDistinctFiles({{"--config", spec.file}}, {{"--out", options.out}});
     config = spec.dataset;
     if (!options.seed_given) seed = spec.seed;
   } else {
@@ -198,6 +200,7 @@ void PrintMetrics(const BinaryMetrics& m) {
 void RunTrain(const TrainOptions& options) {
   CheckOutputDirectory("--out", options.out);
   if (!options.log.empty()) CheckOutputDirectory("--log", options.log);
+  CheckDistinctFiles({{"--data", options.data}}, {{"--out", options.out}, {"--log", options.log}});
   EncoderTrainConfig config;
   try {
     config = EncoderRecipe::Named(options.recipe).training;

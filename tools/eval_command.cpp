@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -23,6 +24,7 @@
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/run/runner.h"
 #include "rlnav/scenarios/scenario.h"
 #include "run_directory.h"
 
@@ -31,7 +33,7 @@ namespace {
 
 struct EvalOptions {
   std::string scenario;
-  std::string policy;
+  std::string policy = "default";
   std::string seeds;
   std::string out;
   int episodes = 0;
@@ -69,40 +71,37 @@ void RunEval(const EvalOptions& o) {
                      std::to_string(o.episodes));
   }
   if (o.out.empty()) throw UsageError("--out: expected a directory, got an empty path");
-  Scenario scenario = LoadScenarioByName(o.scenario);
-  if (o.no_shield) scenario.follower_shield.enabled = false;
-  std::unique_ptr<Env> env = Build(scenario).env;
-  if (!env) {
-    throw UsageError("scenario '" + scenario.name +
+  Scenario loaded = LoadScenarioByName(o.scenario);
+  if (loaded.kind() == EnvKind::kFormation) {
+    throw UsageError("scenario '" + loaded.name +
                      "' is a formation (multi-agent) scenario: eval runs single-agent envs; use "
                      "rlnav run");
   }
-  const int obs_dim = env->observation_space().size();
-  std::vector<NamedPolicy> named;
-  named.push_back(MakeNamedPolicy(o.policy, obs_dim));
-  named[0].label = o.policy;
-  const std::vector<const agents::ContactShield*> shields =
-      ApplyFollowerShield(scenario, *env, &named);
-  const agents::ContactShield* shield = shields.empty() ? nullptr : shields[0];
-  std::unique_ptr<Policy> policy = std::move(named[0].policy);
-  const std::string label = named[0].label;  // the --policy text, + " + shield"
+  // "default": the best policy shipped for the scenario's agent, as `rlnav run` takes it.
+  const PolicySource source =
+      o.policy == "default" ? PolicySource{o.policy, std::nullopt} : ResolvePolicySource(o.policy);
+  ScenarioRunner runner(std::move(loaded), std::span(&source, 1),
+                        o.no_shield ? ShieldChoice::kOff : ShieldChoice::kScenario);
+  const Scenario& scenario = runner.scenario();
+  const int obs_dim = runner.env().spec().ObservationSpaceOf(0).size();
+  const std::string label = runner.label();  // the --policy text, + " + shield"
   const bool follower = scenario.kind() == EnvKind::kFollower;
-  std::vector<StartPoses> starts;
+  PlanRequest request;
   if (!o.seeds.empty()) {
     const double follower_radius =
         follower ? std::get<FollowerConfig>(scenario.config).follower.radius : 0.0;
-    starts = ReadStarts(o.seeds, follower, scenario.world(), follower_radius);
-    if (starts.size() > static_cast<std::size_t>(kMaxEpisodes)) {
+    for (StartPoses& start : ReadStarts(o.seeds, follower, scenario.world(), follower_radius))
+      request.starts.push_back(std::move(start));
+    if (request.starts.size() > static_cast<std::size_t>(kMaxEpisodes)) {
       throw UsageError("--seeds: expected at most " + std::to_string(kMaxEpisodes) +
-                       " starts, got " + std::to_string(starts.size()));
+                       " starts, got " + std::to_string(request.starts.size()));
     }
-  } else if (!o.episodes_given) {
-    for (const Pose2& p : scenario.evaluation.starts)
-      starts.push_back({p});
+  } else if (o.episodes_given) {
+    request.episodes = o.episodes;
+    request.drawn_starts = true;
   }
-  const int episodes = !starts.empty()    ? static_cast<int>(starts.size())
-                       : o.episodes_given ? o.episodes
-                                          : scenario.evaluation.episodes;
+  const EpisodePlan plan = MakeEpisodePlan(scenario, request);
+  const int episodes = static_cast<int>(plan.size());
   const std::filesystem::path out = o.out;
   RunDirectory directory(
       out, "--out", o.force ? RunDirectory::Existing::kReplace : RunDirectory::Existing::kRefuse,
@@ -114,7 +113,6 @@ void RunEval(const EvalOptions& o) {
   // Only the first kMaxImageEpisodes records stay in memory, for the images.
   std::vector<EpisodeRecord> records;
   std::vector<EpisodeMetrics> metrics;
-  EpisodeRecorder recorder;
   const InterruptGuard interrupt;
   ProgressBar progress("eval " + scenario.name, episodes, "episodes");
   for (int i = 0; i < episodes && !interrupt.requested(); ++i) {
@@ -146,10 +144,7 @@ void RunEval(const EvalOptions& o) {
       record.EndRow();
       last = step;
     };
-    const std::span<const Pose2> start =
-        starts.empty() ? std::span<const Pose2>() : starts[static_cast<std::size_t>(i)];
-    EpisodeRecord episode_record =
-        RunEpisode(*env, *policy, scenario.evaluation.SeedOf(i), start, recorder, observe);
+    EpisodeRecord episode_record = runner.Run(plan, static_cast<std::size_t>(i), observe);
     const StepResult& step = last;
     summary.reason = std::string(ToString(step.info.reason));
     summary.success = step.info.reason == TerminationReason::kSuccess;
@@ -170,8 +165,9 @@ void RunEval(const EvalOptions& o) {
     metrics.push_back(ComputeEpisodeMetrics(episode_record));
     // The agent's robot's path in the world (as metrics.json): a follower's observation holds its
     // slot error, not its position.
-    summary.path_length =
-        metrics.back().robots[static_cast<std::size_t>(env->spec().AgentRobot(0))].path_length;
+    summary.path_length = metrics.back()
+                              .robots[static_cast<std::size_t>(runner.env().spec().AgentRobot(0))]
+                              .path_length;
     summaries.push_back(summary);
     if (static_cast<int>(records.size()) < kMaxImageEpisodes) {
       records.push_back(std::move(episode_record));
@@ -216,11 +212,11 @@ void RunEval(const EvalOptions& o) {
   }
   WriteFileAtomically(out / "metrics.md", md);
   std::printf("%s", md.c_str());
-  if (shield != nullptr) {
+  if (!runner.shields().empty()) {
     std::fprintf(stderr,
                  "eval: follower_shield replaced %ld of the follower's actions (--no-shield "
                  "evaluates without it)\n",
-                 shield->interventions());
+                 runner.interventions());
   }
   if (completed < episodes) {
     throw Interrupted(interrupt.signal(), "eval: " + interrupt.signal_name() + " after " +
@@ -240,8 +236,9 @@ void RegisterEval(CLI::App& app) {
       ->required();
   cmd->add_option("--policy", options->policy,
                   "policy file from `rlnav train` (or a shipped model's name, e.g. "
-                  "navigation_sac.policy), or go-to-goal, apf, follow, random")
-      ->required();
+                  "navigation_sac.policy), go-to-goal, apf, follow, random, or default (the best "
+                  "shipped policy for the scenario's agent, as `rlnav run`)")
+      ->default_str("default");
   CLI::Option* episodes =
       cmd->add_option("--episodes", options->episodes,
                       "episodes from random starts, 1 to 10000 (default: the scenario's "

@@ -107,7 +107,7 @@ ActionTable ReadActions(const std::filesystem::path& path, const WorldConfig& wo
 
 std::vector<StartPoses> ReadStarts(const std::filesystem::path& path, bool two_poses,
                                    const WorldConfig& world, double follower_radius) {
-  std::string text = ReadTextFile(path);
+  std::string text = ReadTextFile(path, kStartsFileSizeLimit);
   if (text.starts_with(kUtf8Bom)) text.erase(0, kUtf8Bom.size());
   std::vector<StartPoses> starts;
   std::size_t pos = 0;

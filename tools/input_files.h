@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rlnav/env/config.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav::tools {
 
@@ -26,11 +27,16 @@ ActionTable ReadActions(const std::filesystem::path& path, const WorldConfig& wo
 /// follower's), as RunEpisode takes it.
 using StartPoses = std::vector<Pose2>;
 
+/// The most an `eval --seeds` file may have: 4 MiB. Its most useful starts, one per episode of the
+/// largest evaluation (10,000), take ~1.3 MB as leader+follower poses written to 17 digits.
+inline constexpr FileSizeLimit kStartsFileSizeLimit{std::uintmax_t{4} << 20, "a starts file"};
+
 /// Reads an `eval --seeds` file: one start per line, "x,y,theta" or with `two_poses`
 /// "xL,yL,thetaL,xF,yF,thetaF"; `#` starts a comment, blank lines are skipped, a UTF-8 BOM is
 /// accepted. Each start is held to what evaluation.starts is (CheckStartPose): inside the
 /// workspace and clear of the obstacles; `world` holds the robots (leader, then follower for two
-/// poses). Throws UsageError "path:line: ..." for a malformed line and for a file without starts.
+/// poses). Throws UsageError "path:line: ..." for a malformed line and for a file without starts,
+/// and InputError as ReadTextFile (not a regular file, larger than kStartsFileSizeLimit).
 std::vector<StartPoses> ReadStarts(const std::filesystem::path& path, bool two_poses,
                                    const WorldConfig& world, double follower_radius);
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.h"
@@ -132,6 +133,24 @@ std::vector<std::string> Labels(const FigureOptions& o, bool parent_of_file) {
   return unique;
 }
 
+// The files of the records a command reads, named "record 'ep0'" in messages.
+std::vector<NamedFile> RecordFiles(const std::vector<std::string>& records) {
+  std::vector<NamedFile> files;
+  for (const std::string& record : records) {
+    for (std::string_view name : {kEpisodeCsv, kRobotsCsv, kObstaclesCsv})
+      files.push_back({"record " + Quote(record), fs::path(record) / name});
+  }
+  return files;
+}
+
+// The files a command reads as given (logs, metrics.json), named "input 'log.csv'" in messages.
+std::vector<NamedFile> InputFiles(const std::vector<std::string>& paths) {
+  std::vector<NamedFile> files;
+  for (const std::string& path : paths)
+    files.push_back({"input " + Quote(path), path});
+  return files;
+}
+
 std::vector<EpisodeRecord> ReadRecords(const std::vector<std::string>& paths) {
   std::vector<EpisodeRecord> records;
   for (const std::string& p : paths) {
@@ -159,6 +178,7 @@ render::Style FigureStyle(const FigureOptions& o, int default_height = 900) {
 
 void RunTrajectory(const PlotOptions& o) {
   CheckOutput(o.out, ".png");
+  CheckDistinctFiles(RecordFiles(o.inputs), {{"--out", o.out}});
   const render::Style style = FigureStyle(o);
   const std::vector<EpisodeRecord> records = ReadRecords(o.inputs);
   const std::vector<std::string> labels = Labels(o, false);
@@ -169,6 +189,7 @@ void RunTrajectory(const PlotOptions& o) {
 
 void RunTimeSeries(const PlotOptions& o) {
   CheckOutput(o.out, ".png");
+  CheckDistinctFiles(RecordFiles(o.inputs), {{"--out", o.out}});
   std::vector<render::Quantity> panels;
   for (const std::string& name : o.panels) {
     try {
@@ -189,6 +210,7 @@ void RunTimeSeries(const PlotOptions& o) {
 // Several training logs are drawn one under the other in a single image.
 void RunTraining(const PlotOptions& o) {
   CheckOutput(o.out, ".png");
+  CheckDistinctFiles(InputFiles(o.inputs), {{"--out", o.out}});
   const render::Style style = FigureStyle(o);
   const std::vector<std::string> labels = Labels(o, false);
   render::Image stacked;
@@ -211,6 +233,7 @@ void RunTraining(const PlotOptions& o) {
 
 void RunBars(const PlotOptions& o) {
   CheckOutput(o.out, ".png");
+  CheckDistinctFiles(InputFiles(o.inputs), {{"--out", o.out}});
   const render::Style style = FigureStyle(o);
   if (o.metrics.empty()) throw UsageError("--metric: expected at least one metric name");
   for (const std::string& m : o.metrics) {
@@ -231,6 +254,7 @@ void RunBars(const PlotOptions& o) {
 
 void RunVideo(const VideoCommandOptions& o) {
   CheckOutput(o.out, "");
+  CheckDistinctFiles(RecordFiles({o.record}), {{"--out", o.out}});
   if (!(o.fps > 0.0 && o.fps <= render::kMaxVideoFps)) {
     throw UsageError("--fps: expected 0 < fps <= " + Number(render::kMaxVideoFps) + ", got " +
                      Number(o.fps));
@@ -260,8 +284,20 @@ void RunVideo(const VideoCommandOptions& o) {
 void RunMetrics(const MetricsCommandOptions& o) {
   CheckOutput(o.out, ".json");
   if (!o.markdown.empty()) CheckOutput(o.markdown, ".md");
+  CheckDistinctFiles(RecordFiles(o.records), {{"--out", o.out}, {"--markdown", o.markdown}});
+  const std::vector<EpisodeRecord> records = ReadRecords(o.records);
+  // The metrics of different env kinds mean different things (a follower's success is its
+  // formation's): one row aggregates one kind.
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    if (records[i].env != records[0].env) {
+      throw UsageError("records " + Quote(o.records[0]) + " (env " + Quote(records[0].env) +
+                       ") and " + Quote(o.records[i]) + " (env " + Quote(records[i].env) +
+                       ") are of different env kinds; aggregate the records of one kind at a "
+                       "time");
+    }
+  }
   std::vector<EpisodeMetrics> episodes;
-  for (const EpisodeRecord& r : ReadRecords(o.records))
+  for (const EpisodeRecord& r : records)
     episodes.push_back(ComputeEpisodeMetrics(r));
   const AggregateMetrics aggregate = Aggregate(episodes, o.robot);
   WriteMetricsJson(aggregate, o.out);

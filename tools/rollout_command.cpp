@@ -44,8 +44,11 @@ void RunRollout(const RolloutOptions& options) {
   if (!out_dir.empty() && !std::filesystem::is_directory(out_dir)) {
     throw UsageError("--out: directory '" + out_dir.string() + "' does not exist");
   }
-  // A FIFO, a device or /dev/stdout is refused before the rollout, not after it.
+  // A FIFO, a device or /dev/stdout is refused before the rollout, not after it, and so is an
+  // output that would replace an input.
   PrepareOutputFile(out_path);
+  CheckDistinctFiles({{"--world", options.world}, {"--actions", options.actions}},
+                     {{"--out", out_path}});
   const WorldConfig config = LoadWorldYaml(options.world);
   const ActionTable table = ReadActions(options.actions, config);
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "rlnav/eval/episode_record.h"
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/run/runner.h"
 #include "rlnav/scenarios/scenario.h"
 #include "run_directory.h"
 
@@ -72,50 +74,18 @@ void RunRun(const RunOptions& o) {
     throw UsageError("--episodes: expected 1 to " + std::to_string(kMaxEpisodes) + ", got " +
                      std::to_string(o.episodes));
   }
-  Scenario scenario = LoadScenarioByName(o.scenario);
-  if (o.no_shield) scenario.follower_shield.enabled = false;  // scenario.yaml says what ran
+  std::vector<PolicySource> sources;
+  for (const std::string& name : o.policies)
+    sources.push_back(name == "default" ? PolicySource{name, std::nullopt}
+                                        : ResolvePolicySource(name));
+  // --no-shield turns the scenario's follower_shield off, so scenario.yaml says what ran.
+  ScenarioRunner runner(LoadScenarioByName(o.scenario), sources,
+                        o.no_shield ? ShieldChoice::kOff : ShieldChoice::kScenario);
+  const Scenario& scenario = runner.scenario();
   const bool formation = scenario.kind() == EnvKind::kFormation;
-  std::unique_ptr<EnvBase> env = Build(scenario).TakeEnv();
-  // One policy per agent, each its own instance (a formation's followers each get one).
-  const int agents = env->num_agents();
-  const EnvSpec& spec = env->spec();
-  std::string agent_list;  // "leader 22, follower_1 26, follower_2 26"
-  bool sizes_differ = false;
-  for (int i = 0; i < agents; ++i) {
-    if (i > 0) agent_list += ", ";
-    agent_list += spec.robots[static_cast<std::size_t>(spec.AgentRobot(i))].name + " " +
-                  std::to_string(spec.ObservationSpaceOf(i).size());
-    sizes_differ |= spec.ObservationSpaceOf(i).size() != spec.ObservationSpaceOf(0).size();
-  }
-  const auto given = static_cast<int>(o.policies.size());
-  if (given > 1 && given != agents) {
-    throw UsageError("--policy: expected one policy for every agent or one per agent (" +
-                     std::to_string(agents) + ": " + agent_list + "), got " +
-                     std::to_string(given));
-  }
-  if (given == 1 && sizes_differ && o.policies[0] != "default") {
-    throw UsageError("--policy: the agents observe different sizes (" + agent_list +
-                     "): give one --policy per agent, in that order ('default' for an agent's "
-                     "own)");
-  }
-  std::vector<NamedPolicy> policies;
-  for (int i = 0; i < agents; ++i) {
-    const std::string& name =
-        given == 0 ? "default" : o.policies[static_cast<std::size_t>(given == 1 ? 0 : i)];
-    policies.push_back(name == "default"
-                           ? BestAvailablePolicy(*env, i)
-                           : MakeNamedPolicy(name, spec.ObservationSpaceOf(i).size()));
-  }
-  const std::vector<const agents::ContactShield*> shields =
-      ApplyFollowerShield(scenario, *env, &policies);
-  // The label of the run: its agents' distinct policies, in agent order.
-  std::vector<std::string> distinct;
-  for (const NamedPolicy& p : policies)
-    if (std::find(distinct.begin(), distinct.end(), p.label) == distinct.end())
-      distinct.push_back(p.label);
-  std::string label;
-  for (const std::string& l : distinct)
-    label += label.empty() ? l : " + " + l;
+  const EnvSpec& spec = runner.env().spec();
+  const int agents = runner.env().num_agents();
+  const std::string label = runner.label();
   const fs::path out =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-" + LocalTimeStamp()) : fs::path(o.out);
   // What `run` writes into its directory; --force removes exactly these (and a formation run's
@@ -126,7 +96,9 @@ void RunRun(const RunOptions& o) {
        "scenario.yaml", "metrics_*"},
       {"episodes"});
 
-  const EpisodePlan plan = EvaluationPlan(scenario, o.episodes_given ? o.episodes : 0);
+  PlanRequest request;
+  request.episodes = o.episodes_given ? o.episodes : 0;
+  const EpisodePlan plan = MakeEpisodePlan(scenario, request);
   const long episodes = static_cast<long>(plan.seeds.size());
   std::cerr << "run: " << scenario.name << " (" << ToString(scenario.kind()) << "), policy "
             << label << ", " << episodes << " episodes -> " << out.string() << "\n";
@@ -134,16 +106,10 @@ void RunRun(const RunOptions& o) {
   // images, so that memory does not grow with the episode count.
   std::vector<EpisodeRecord> records;
   std::vector<EpisodeMetrics> metrics;
-  EpisodeRecorder recorder;
   const InterruptGuard interrupt;
   ProgressBar progress("run " + scenario.name, episodes, "episodes");
   for (long i = 0; i < episodes && !interrupt.requested(); ++i) {
-    const auto index = static_cast<std::size_t>(i);
-    std::vector<Policy*> agents;
-    for (NamedPolicy& p : policies)
-      agents.push_back(p.policy.get());
-    EpisodeRecord record =
-        RunEpisode(*env, agents, plan.seeds[index], plan.starts[index], recorder);
+    EpisodeRecord record = runner.Run(plan, static_cast<std::size_t>(i));
     metrics.push_back(ComputeEpisodeMetrics(record));
     char name[32];
     std::snprintf(name, sizeof name, "ep%03ld", i);
@@ -184,7 +150,7 @@ void RunRun(const RunOptions& o) {
       std::string row = LeaderPolicyLabel(scenario.leader_policy);
       for (int i = 0; i < agents; ++i) {
         if (spec.robots[static_cast<std::size_t>(spec.AgentRobot(i))].name == robot.robot)
-          row = policies[static_cast<std::size_t>(i)].label;
+          row = runner.policy_label(i);
       }
       row += " (" + robot.robot + (robot.agent ? ")" : ", env-driven)");
       rows.push_back({row, Aggregate(metrics, robot.robot)});
@@ -201,13 +167,10 @@ void RunRun(const RunOptions& o) {
   WriteFileAtomically(out / "metrics.md", table);
   SaveScenario(scenario, out / "scenario.yaml");
   std::cout << table;
-  if (!shields.empty()) {
-    long replaced = 0;
-    for (const agents::ContactShield* shield : shields)
-      replaced += shield->interventions();
-    std::cerr << "run: follower_shield replaced " << replaced << " of the followers' actions ("
-              << shields.size() << " follower" << (shields.size() == 1 ? "" : "s")
-              << "; --no-shield runs without it)\n";
+  if (const auto& shields = runner.shields(); !shields.empty()) {
+    std::cerr << "run: follower_shield replaced " << runner.interventions()
+              << " of the followers' actions (" << shields.size() << " follower"
+              << (shields.size() == 1 ? "" : "s") << "; --no-shield runs without it)\n";
   }
   std::cerr << "run: wrote " << completed << " records, "
             << (o.no_images ? "" : "trajectory.png, timeseries.png, ")

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/input_error.h"
 #include "rlnav/io/text.h"
 
 namespace rlnav::tools {
@@ -41,6 +42,15 @@ std::filesystem::path PrepareOutputFile(const std::filesystem::path& path) {
   const std::filesystem::path dir = target.parent_path();
   RemoveStaleTemporaries(dir.empty() ? std::filesystem::path(".") : dir);
   return target;
+}
+
+void CheckDistinctFiles(const std::vector<NamedFile>& inputs,
+                        const std::vector<NamedFile>& outputs) {
+  try {
+    RequireDistinctFiles(inputs, outputs);
+  } catch (const InputError& e) {
+    throw UsageError(e.what());
+  }
 }
 
 RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "rlnav/io/same_file.h"
+
 namespace rlnav::tools {
 
 /// What every command that writes an output file does first: resolves `path` as
@@ -18,6 +20,13 @@ namespace rlnav::tools {
 /// target's directory (RemoveStaleTemporaries; files of live processes and anything else are left
 /// alone). Returns the resolved path.
 std::filesystem::path PrepareOutputFile(const std::filesystem::path& path);
+
+/// What every command that reads and writes files checks before its work: no output is one of its
+/// inputs or another of its outputs (rlnav::RequireDistinctFiles: paths compared by the file they
+/// reach). Throws UsageError (exit 2) "--out: 'A.csv' is also --actions; an output may not replace
+/// an input".
+void CheckDistinctFiles(const std::vector<NamedFile>& inputs,
+                        const std::vector<NamedFile>& outputs);
 
 class RunDirectory {
  public:

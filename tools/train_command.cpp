@@ -37,6 +37,7 @@ struct TrainOptions {
   bool no_replay = false;
   bool quiet = false;
   bool snapshots = false;
+  bool allow_scenario_change = false;
   // Set only when the flag is given: each overrides the scenario's key named in its help.
   std::optional<std::string> out, resume, model, warm_start;
   std::optional<std::uint64_t> seed;
@@ -223,6 +224,20 @@ void RunTrain(const TrainOptions& o) {
     }
     PrepareOutputFile(model);  // a FIFO or a device is refused before training, not after
   }
+  // No output may replace what the run reads (the scenario, its model files, the checkpoint it
+  // resumes or starts from) or another output; --resume DIR/checkpoint.rlckpt is continued in
+  // place. Checked before --force removes anything.
+  CheckDistinctFiles({{"the scenario file", scenario.file},
+                      {"encoder.model", trained.encoder.model},
+                      {"leader_policy.model", trained.leader_policy.model},
+                      {"training.partner_policy", trained.training.partner_policy},
+                      {"--resume", o.resume.value_or("")},
+                      {"--warm-start", o.warm_start.value_or("")}},
+                     {{"--out's checkpoint.rlckpt", out / "checkpoint.rlckpt", "--resume"},
+                      {"--out's train_log.csv", out / "train_log.csv"},
+                      {"--out's best.policy", out / "best.policy"},
+                      {"--out's summary.json", out / "summary.json"},
+                      {o.model ? "--model" : "the policy file (default --model)", model}});
   // A resumed run continues in its directory; a new one needs a new or empty one (--force: the
   // earlier run's files are replaced).
   const RunDirectory::Existing existing = o.resume  ? RunDirectory::Existing::kReuse
@@ -239,6 +254,9 @@ void RunTrain(const TrainOptions& o) {
   output.progress = !o.quiet;
   if (o.snapshots) output.snapshot_dir = out;
   agents::Trainer trainer(*env, *agent, config, output);
+  // The whole task (reward, world, agent and training settings), so that --resume continues only
+  // the run it was written by.
+  trainer.SetScenario(TrainingScenarioText(trained, algo), o.allow_scenario_change);
   if (config.curriculum_episodes > 0) {
     // Start-distance curriculum (a training aid): the trainer's evaluation env, cloned above,
     // keeps the scenario's own start radius.
@@ -271,10 +289,24 @@ void RunTrain(const TrainOptions& o) {
     std::cerr << "train: the agent starts from " << *o.warm_start << "\n";
   }
   if (o.resume) {
+    agents::Trainer::ResumeReport report;
     try {
-      trainer.Resume(*o.resume);
+      report = trainer.Resume(*o.resume);
+    } catch (const agents::ScenarioChangeError& e) {
+      throw UsageError(std::string("--resume: ") + e.what() +
+                       "; resume with the scenario and options it was trained with, or pass "
+                       "--allow-scenario-change to continue it on this one");
     } catch (const agents::CheckpointError& e) {
       throw UsageError(std::string("--resume: ") + e.what());
+    }
+    if (report.scenario.empty()) {
+      std::cerr << "train: warning: --resume: " << *o.resume
+                << " holds no scenario (written before checkpoints kept it); it is continued on "
+                   "the assumption that this is the scenario it was trained on\n";
+    } else if (!report.difference.empty()) {
+      std::cerr << "train: warning: --allow-scenario-change: " << *o.resume
+                << " was trained on another scenario (first difference at " << report.difference
+                << "); it is continued on this one\n";
     }
     std::cerr << "train: resumed " << *o.resume << " at episode " << trainer.episodes() << ", step "
               << trainer.total_steps() << "\n";
@@ -348,6 +380,9 @@ void RegisterTrain(CLI::App& app) {
   }
   cmd->add_flag("--no-replay-checkpoint", o.no_replay,
                 "leave the replay buffer out of checkpoints (smaller; resume is then inexact)");
+  cmd->add_flag("--allow-scenario-change", o.allow_scenario_change,
+                "let --resume continue a checkpoint trained on another scenario (another "
+                "reward, world, agent or training setting; refused otherwise)");
   cmd->add_flag("--quiet", o.quiet, "no progress output");
   cmd->add_flag("--snapshots", o.snapshots,
                 "keep the policy of every checkpoint as OUT/snapshot_ep<N>.policy (to choose one "

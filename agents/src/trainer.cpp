@@ -11,11 +11,14 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <variant>
 
 #include "rlnav/agents/collector.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav::agents {
 namespace {
@@ -37,6 +40,33 @@ std::string FormatDuration(double seconds) {
     std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
   }
   return buffer;
+}
+
+// Where `saved` (a checkpoint's scenario text) first differs from `now`, by line, each line
+// without its indentation: "line 12: 'success: 500' in the checkpoint, 'success: 600' now";
+// empty if the texts are equal.
+std::string FirstDifference(std::string_view saved, std::string_view now) {
+  if (saved == now) return {};
+  const auto next_line = [](std::string_view* text) {
+    const std::size_t end = text->find('\n');
+    const std::string_view line = text->substr(0, end);
+    text->remove_prefix(end == std::string_view::npos ? text->size() : end + 1);
+    return line;
+  };
+  const auto shown = [](std::string_view line, bool ended) {
+    return ended ? std::string("the end of the text") : Quote(Trim(line));
+  };
+  for (int line = 1;; ++line) {
+    const bool saved_ended = saved.empty();
+    const bool now_ended = now.empty();
+    if (saved_ended && now_ended) return "line " + std::to_string(line - 1) + ": its line end";
+    const std::string_view a = next_line(&saved);
+    const std::string_view b = next_line(&now);
+    if (a != b || saved_ended != now_ended) {
+      return "line " + std::to_string(line) + ": " + shown(a, saved_ended) +
+             " in the checkpoint, " + shown(b, now_ended) + " now";
+    }
+  }
 }
 
 }  // namespace
@@ -335,6 +365,7 @@ void TrainerState::Save(ArchiveWriter& out) const {
   out.PutDoubles("trainer/log", FlattenTrainingLog(log));
   out.PutInt("trainer/in_episode", in_episode ? 1 : 0);
   if (seed) out.PutString("trainer/seed", std::to_string(*seed));
+  if (!scenario.empty()) out.PutString("trainer/scenario", scenario);
   out.PutDoubles("trainer/episode_actions", episode_actions);
   std::vector<double> fields;
   for (const EpisodeField& f : kEpisodeFields)
@@ -367,6 +398,7 @@ TrainerState TrainerState::Load(const ArchiveReader& in) {
     }
     s.seed = seed;
   }
+  if (in.Has("trainer/scenario")) s.scenario = in.GetString("trainer/scenario");
   s.episode_actions.assign(in.DoubleCount("trainer/episode_actions"), 0.0);
   in.GetDoubles("trainer/episode_actions", s.episode_actions);
   std::vector<double> fields(kEpisodeFields.size());
@@ -407,7 +439,12 @@ void Trainer::WarmStart(const std::filesystem::path& path) {
   agent_.Load(in);
 }
 
-void Trainer::Resume(const std::filesystem::path& path) {
+void Trainer::SetScenario(std::string text, bool allow_change) {
+  state_.scenario = std::move(text);
+  allow_scenario_change_ = allow_change;
+}
+
+Trainer::ResumeReport Trainer::Resume(const std::filesystem::path& path) {
   const ArchiveReader in = ArchiveReader::Load(path);
   if (!in.Has("kind") || in.GetString("kind") != kCheckpointKind) {
     throw CheckpointError(path.string() + ": not an rlnav training checkpoint");
@@ -424,6 +461,18 @@ void Trainer::Resume(const std::filesystem::path& path) {
                           in.GetString("trainer/env") + "', this run uses '" +
                           std::string(env_.name()) + "'");
   }
+  // The env kind and sizes can agree while the task differs (another reward, world or agent
+  // setting): the scenario text tells, before anything is loaded.
+  ResumeReport report;
+  if (in.Has("trainer/scenario")) report.scenario = in.GetString("trainer/scenario");
+  if (!report.scenario.empty() && !state_.scenario.empty()) {
+    report.difference = FirstDifference(report.scenario, state_.scenario);
+  }
+  if (!report.difference.empty() && !allow_scenario_change_) {
+    const std::string what =
+        ": the checkpoint was trained on another scenario (first difference at ";
+    throw ScenarioChangeError(path.string() + what + report.difference + ")");
+  }
   agent_.Load(in);
   if (in.GetInt("trainer/has_replay") != 0) replay_.Load("replay", in);
   TrainerState state = TrainerState::Load(in);
@@ -437,6 +486,7 @@ void Trainer::Resume(const std::filesystem::path& path) {
                           ")");
   }
   state.seed = config_.seed;
+  state.scenario = std::move(state_.scenario);  // this run's, in the checkpoints it writes
   state_ = std::move(state);
   if (state_.in_episode) {
     // Rebuild the env's mid-episode state: same reset seed, same actions.
@@ -469,6 +519,7 @@ void Trainer::Resume(const std::filesystem::path& path) {
       }
     }
   }
+  return report;
 }
 
 }  // namespace rlnav::agents

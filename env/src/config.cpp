@@ -50,6 +50,14 @@ double WrapAngle(double angle) {
   return a;
 }
 
+RobotConfig SpeedLimitedRobot(const std::string& name) {
+  RobotConfig r;
+  r.name = name;
+  r.v_max = 2.0;      // m/s, SPEC §2
+  r.omega_max = 4.0;  // rad/s, SPEC §2
+  return r;
+}
+
 void Validate(const WorldConfig& config) {
   if (!(config.physics.control_dt > 0.0 && config.physics.control_dt <= kMaxControlDt)) {
     Fail("physics.control_dt", "0 < value <= 1 (s)", config.physics.control_dt);

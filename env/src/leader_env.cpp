@@ -31,14 +31,6 @@ std::vector<ObstacleConfig> Table47Obstacles() {
           Circle(3.0, -3.0, 0.80, 0.0, 0.0)};
 }
 
-RobotConfig SpeedLimitedRobot(const std::string& name) {
-  RobotConfig r;
-  r.name = name;
-  r.v_max = 2.0;      // m/s, SPEC §2
-  r.omega_max = 4.0;  // rad/s, SPEC §2
-  return r;
-}
-
 WorldConfig LeaderScene::DefaultWorld() {
   WorldConfig w;
   w.workspace.half_extent = {10.0, 10.0};  // 20 x 20 m (Table 4.2)

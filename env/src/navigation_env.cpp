@@ -16,8 +16,8 @@ const std::array<std::string, 6> kTerms{"r_s", "r_c", "r_p", "r_d", "r_v", "r_w"
 
 WorldConfig NavigationConfig::DefaultWorld() {
   WorldConfig w;
-  w.workspace.half_extent = {2.5, 2.5};  // 5 x 5 m (Section 4.3.2)
-  w.robots.push_back(RobotConfig{});
+  w.workspace.half_extent = {2.5, 2.5};            // 5 x 5 m (Section 4.3.2)
+  w.robots.push_back(SpeedLimitedRobot("robot"));  // SPEC §2 (amended Dec 24): the same robot
   return w;
 }
 

@@ -7,19 +7,24 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <tuple>
 #include <utility>
 
 #include "rlnav/io/csv.h"
+#include "rlnav/io/input_error.h"
 #include "rlnav/io/text.h"
 
 namespace rlnav {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = std::numbers::pi;
 
 // robots.csv: these columns, then one column per reward term (the union over the robots, in the
 // order first seen).
@@ -60,6 +65,57 @@ std::vector<std::string> Columns(std::span<const std::string_view> fixed) {
   return std::vector<std::string>(fixed.begin(), fixed.end());
 }
 
+// The values a record column can hold (docs/records.md, "Value checks").
+struct ValueRange {
+  double low;
+  double high;
+  std::string_view unit;   // appended in parentheses; empty: none
+  bool infinity;           // +inf is valid too (d_min without obstacles)
+  std::string_view shown;  // the interval as messages show it; empty: [low, high]
+};
+
+constexpr ValueRange kLength{-kMaxRecordLength, kMaxRecordLength, "m", false, ""};
+constexpr ValueRange kDistance{0.0, kMaxRecordLength, "m", false, ""};
+constexpr ValueRange kClearance{-kMaxRecordLength, kMaxRecordLength, "m", true, ""};
+constexpr ValueRange kAngle{-kPi, kPi, "rad", false, "[-pi, pi]"};
+constexpr ValueRange kYaw{-kMaxRecordYaw, kMaxRecordYaw, "rad", false, ""};
+constexpr ValueRange kSpeed{-kMaxRecordSpeed, kMaxRecordSpeed, "m/s", false, ""};
+constexpr ValueRange kTurnRate{-kMaxRecordSpeed, kMaxRecordSpeed, "rad/s", false, ""};
+constexpr ValueRange kAction{-1.0, 1.0, "", false, ""};
+constexpr ValueRange kRewardRange{-kMaxRecordReward, kMaxRecordReward, "", false, ""};
+constexpr ValueRange kTime{0.0, kMaxRecordTime, "s", false, ""};
+
+bool Holds(const ValueRange& range, double v) {
+  return (v >= range.low && v <= range.high) || (range.infinity && v == kInf);
+}
+
+std::string Expected(const ValueRange& range) {
+  std::string text = "expected a finite number in ";
+  if (range.shown.empty()) {
+    text += '[';
+    text += FormatShortestDouble(range.low);
+    text += ", ";
+    text += FormatShortestDouble(range.high);
+    text += ']';
+  } else {
+    text += range.shown;
+  }
+  if (!range.unit.empty()) {
+    text += " (";
+    text += range.unit;
+    text += ')';
+  }
+  if (range.infinity) text += " or inf";
+  return text;
+}
+
+// Field `column` as a number in `range`; throws InputError naming the file, line and column.
+double Checked(const CsvReader& csv, int column, const ValueRange& range) {
+  const double v = csv.Double(column);
+  if (!Holds(range, v)) csv.Fail(column, Expected(range) + ", got " + Quote(csv.Field(column)));
+  return v;
+}
+
 bool Flag(const CsvReader& csv, int column) {
   const long v = csv.Integer(column);
   if (v != 0 && v != 1) csv.Fail(column, "expected 0 or 1, got " + Quote(csv.Field(column)));
@@ -84,7 +140,7 @@ void CheckStep(const CsvReader& csv, int c_step, int c_t, long expected, double*
   if (step != expected) {
     csv.Fail(c_step, "expected step " + std::to_string(expected) + ", got " + std::to_string(step));
   }
-  const double t = csv.FiniteDouble(c_t);
+  const double t = Checked(csv, c_t, kTime);
   if (first_of_step) {
     *time_of_step = t;
   } else if (t != *time_of_step) {
@@ -107,7 +163,10 @@ EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path,
   if (!csv.Next()) csv.FailRow("expected one row after the header, got none");
   EpisodeRecord r;
   r.env = csv.Field(c[0]);
-  if (r.env.empty()) csv.Fail(c[0], "expected an env name, got an empty field");
+  if (std::find(kRecordEnvNames.begin(), kRecordEnvNames.end(), r.env) == kRecordEnvNames.end()) {
+    csv.Fail(c[0], "expected an env kind (navigation, leader, follower or formation), got " +
+                       Quote(r.env));
+  }
   if (const std::string& s = csv.Field(c[1]); !s.empty()) {
     std::uint64_t seed = 0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), seed);
@@ -116,8 +175,11 @@ EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path,
     }
     r.seed = seed;
   }
+  // The control steps and workspaces rlnav::Validate(WorldConfig) accepts.
   r.dt = csv.FiniteDouble(c[2]);
-  if (!(r.dt > 0.0)) csv.Fail(c[2], "expected > 0, got " + csv.Field(c[2]));
+  if (!(r.dt > 0.0 && r.dt <= 1.0)) {
+    csv.Fail(c[2], "expected 0 < dt <= 1 (s), got " + csv.Field(c[2]));
+  }
   const long steps = csv.Integer(c[3]);
   if (steps < 1) csv.Fail(c[3], "expected >= 1, got " + csv.Field(c[3]));
   std::error_code ec;
@@ -135,7 +197,20 @@ EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path,
   r.times.resize(static_cast<std::size_t>(steps));
   r.reason = Reason(csv, c[4]);
   r.success = Flag(csv, c[5]);
-  r.half_extent = {csv.FiniteDouble(c[6]), csv.FiniteDouble(c[7])};
+  // The recorder sets both from the agents' endings: success exactly when the reason is.
+  if (r.success != (r.reason == TerminationReason::kSuccess)) {
+    csv.Fail(c[5], std::string("expected ") + (r.success ? "0" : "1") + " with reason " +
+                       Quote(ToString(r.reason)) + " (success is 1 exactly when the reason is " +
+                       "success), got " + csv.Field(c[5]));
+  }
+  for (int i : {0, 1}) {
+    const int column = c[6 + static_cast<std::size_t>(i)];
+    const double h = csv.FiniteDouble(column);
+    if (!(h > 0.0 && h <= 1e6)) {
+      csv.Fail(column, "expected 0 < value <= 1e6 (m), got " + csv.Field(column));
+    }
+    r.half_extent[i] = h;
+  }
   if (csv.Next()) csv.FailRow("expected a single row, got another");
   return r;
 }
@@ -180,6 +255,23 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
   std::size_t robot = 0;  // index within the step
   bool first_step = true;
   double step_time = 0.0;
+  // The first state, reward or term outside its column's range, held until the end of the file:
+  // the last step of a robot that ended with reason `numerical` holds the non-finite state the
+  // world reached, as the recorder wrote it; anywhere else it is an error.
+  std::optional<InputError> held;
+  long held_step = -1;
+  const auto value = [&](int column, const ValueRange& range) {
+    const double v = csv.Double(column);
+    if (!held && !Holds(range, v)) {
+      try {
+        csv.Fail(column, Expected(range) + ", got " + Quote(csv.Field(column)));
+      } catch (const InputError& e) {
+        held = e;
+        held_step = step;
+      }
+    }
+    return v;
+  };
   while (csv.Next()) {
     const std::string& name = csv.Field(c[kRobot]);
     if (!first_step && robot == r->robots.size()) {
@@ -209,7 +301,7 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
                  "expected one of robot, leader, follower, got " + Quote(csv.Field(c[kRole])));
       }
       track.agent = Flag(csv, c[kAgent]);
-      track.radius = csv.FiniteDouble(c[kRadius]);
+      track.radius = Checked(csv, c[kRadius], kDistance);
       std::vector<int> own;
       if (track.agent) {
         for (int col : term_columns) {
@@ -251,29 +343,31 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
                           : "expected an empty field (the robot has no such term), got " +
                                 Quote(csv.Field(col)));
       }
-      if (has) track.terms.push_back(csv.Double(col));
+      if (has) track.terms.push_back(value(col, kRewardRange));
     }
     RobotSample s;
-    s.x = csv.Double(c[kX]);
-    s.y = csv.Double(c[kY]);
-    s.theta = csv.Double(c[kTheta]);
-    s.v = csv.Double(c[kV]);
-    s.omega = csv.Double(c[kOmega]);
-    s.a_force = csv.Double(c[kForce]);
-    s.a_torque = csv.Double(c[kTorque]);
-    s.d_min = csv.Double(c[kDMin]);
-    s.d_goal = csv.Double(c[kDGoal]);
+    s.x = value(c[kX], kLength);
+    s.y = value(c[kY], kLength);
+    s.theta = value(c[kTheta], kAngle);
+    s.v = value(c[kV], kSpeed);
+    s.omega = value(c[kOmega], kTurnRate);
+    // Recorded clipped, whatever the state: never a numerical failure's.
+    s.a_force = Checked(csv, c[kForce], kAction);
+    s.a_torque = Checked(csv, c[kTorque], kAction);
+    s.d_min = value(c[kDMin], kClearance);
+    s.d_goal = value(c[kDGoal], kDistance);
     const bool follower = track.role == RobotRole::kFollower;
-    for (auto [col, field] : {std::pair{c[kXRel], &s.x_rel}, std::pair{c[kYRel], &s.y_rel},
-                              std::pair{c[kThetaRel], &s.theta_rel}}) {
+    for (auto [col, field, range] :
+         {std::tuple{c[kXRel], &s.x_rel, &kLength}, std::tuple{c[kYRel], &s.y_rel, &kLength},
+          std::tuple{c[kThetaRel], &s.theta_rel, &kAngle}}) {
       if (!follower && !csv.Field(col).empty()) {
         csv.Fail(col, "expected an empty field for a robot with role " +
                           Quote(ToString(track.role)) + ", got " + Quote(csv.Field(col)));
       }
-      *field = follower ? csv.Double(col) : kNaN;
+      *field = follower ? value(col, *range) : kNaN;
     }
     if (track.agent) {
-      s.reward = csv.Double(c[kReward]);
+      s.reward = value(c[kReward], kRewardRange);
     } else if (!csv.Field(c[kReward]).empty()) {
       csv.Fail(c[kReward],
                "expected an empty field for a robot that is not an agent (agent = 0), got " +
@@ -291,6 +385,12 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
     csv.FailRow("expected " + std::to_string(steps) + " steps of " +
                 std::to_string(r->robots.size()) + " robots (episode.csv: steps), the file ends " +
                 "in step " + std::to_string(step) + " after " + std::to_string(robot) + " rows");
+  }
+  if (held) {
+    const bool numerical = std::any_of(r->robots.begin(), r->robots.end(), [](const RobotTrack& t) {
+      return t.samples.back().reason == TerminationReason::kNumerical;
+    });
+    if (held_step != steps - 1 || !numerical) throw *held;
   }
 }
 
@@ -346,11 +446,11 @@ void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
                          " as in step 0, got " + Quote(shape_name));
     }
     ObstacleSample s;
-    s.center = {csv.FiniteDouble(c[4]), csv.FiniteDouble(c[5])};
-    s.velocity = {csv.FiniteDouble(c[6]), csv.FiniteDouble(c[7])};
-    s.radius = csv.FiniteDouble(c[8]);
-    s.size = {csv.FiniteDouble(c[9]), csv.FiniteDouble(c[10])};
-    s.yaw = csv.FiniteDouble(c[11]);
+    s.center = {Checked(csv, c[4], kLength), Checked(csv, c[5], kLength)};
+    s.velocity = {Checked(csv, c[6], kSpeed), Checked(csv, c[7], kSpeed)};
+    s.radius = Checked(csv, c[8], kDistance);
+    s.size = {Checked(csv, c[9], kDistance), Checked(csv, c[10], kDistance)};
+    s.yaw = Checked(csv, c[11], kYaw);
     r->obstacles[index].samples.push_back(s);
     ++index;
   }
@@ -630,6 +730,19 @@ void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path
   const std::size_t steps = record.times.size();
   if (steps == 0) throw std::invalid_argument("WriteEpisodeRecord: times: expected >= 1 step");
   if (record.robots.empty()) throw std::invalid_argument("WriteEpisodeRecord: robots: empty");
+  // What ReadEpisodeRecord refuses is not written either.
+  if (std::find(kRecordEnvNames.begin(), kRecordEnvNames.end(), record.env) ==
+      kRecordEnvNames.end()) {
+    throw std::invalid_argument(
+        "WriteEpisodeRecord: env: expected navigation, leader, follower or formation, got " +
+        Quote(record.env));
+  }
+  if (record.success != (record.reason == TerminationReason::kSuccess)) {
+    throw std::invalid_argument(
+        "WriteEpisodeRecord: success: expected true exactly when the reason is success, got " +
+        std::string(record.success ? "true" : "false") + " with reason " +
+        Quote(ToString(record.reason)));
+  }
   // The union of the term names: a robot's name not seen before goes right after the name before
   // it in the robot's own list (the first at the front), so that the union has an order every
   // robot's names follow whenever they agree on the order of the names they share (robots with

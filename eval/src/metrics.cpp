@@ -184,6 +184,14 @@ EpisodeMetrics ComputeEpisodeMetrics(const EpisodeRecord& record, const MetricsO
 
 AggregateMetrics Aggregate(std::span<const EpisodeMetrics> episodes, std::string_view robot) {
   if (episodes.empty()) throw std::invalid_argument("Aggregate: no episodes");
+  for (std::size_t i = 1; i < episodes.size(); ++i) {
+    if (episodes[i].env != episodes[0].env) {
+      throw std::invalid_argument("Aggregate: episode " + std::to_string(i) + " is of env " +
+                                  Quote(episodes[i].env) + ", episode 0 of env " +
+                                  Quote(episodes[0].env) +
+                                  "; aggregate the episodes of one env kind at a time");
+    }
+  }
   AggregateMetrics a;
   a.episodes = static_cast<int>(episodes.size());
   Mean success, reward, settling, distance, collision, path, clearance, formation, formation_time,
@@ -290,7 +298,7 @@ AggregateMetrics ParseMetricsJson(std::string_view text, const std::string& file
 }
 
 AggregateMetrics ReadMetricsJson(const std::filesystem::path& path) {
-  return ParseMetricsJson(ReadTextFile(path), path.string());
+  return ParseMetricsJson(ReadTextFile(path, kJsonFileSizeLimit), path.string());
 }
 
 std::string MetricsMarkdownTable(std::span<const LabeledMetrics> rows) {

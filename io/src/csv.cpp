@@ -63,7 +63,7 @@ CsvReader CsvReader::Parse(std::string text, std::string file) {
 }
 
 CsvReader CsvReader::Load(const std::filesystem::path& path) {
-  return Parse(ReadTextFile(path), path.string());
+  return Parse(ReadTextFile(path, kCsvFileSizeLimit), path.string());
 }
 
 bool CsvReader::ReadLine() {

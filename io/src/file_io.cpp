@@ -10,10 +10,9 @@
 #include <charconv>
 #include <climits>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include "rlnav/io/input_error.h"
 
@@ -118,23 +117,66 @@ bool ProcessRuns(long pid) {
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
 }
 
+[[noreturn]] void FailToRead(const fs::path& path, const std::string& detail) {
+  throw InputError({path.string()}, "", detail);
+}
+
+[[noreturn]] void FailTooLarge(const fs::path& path, std::uintmax_t bytes,
+                               const FileSizeLimit& limit) {
+  FailToRead(path, std::to_string(bytes) + " bytes, more than the " + FormatByteCount(limit.bytes) +
+                       " " + std::string(limit.kind) + " may have");
+}
+
 }  // namespace
 
-std::string ReadTextFile(const fs::path& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    throw InputError({path.string()}, "", "cannot read file: is a directory");
+std::string FormatByteCount(std::uintmax_t bytes) {
+  constexpr std::pair<std::uintmax_t, const char*> kUnits[] = {
+      {std::uintmax_t{1} << 30, "GiB"}, {std::uintmax_t{1} << 20, "MiB"}, {1024, "KiB"}};
+  for (const auto& [unit, name] : kUnits) {
+    if (bytes >= unit && bytes % unit == 0) return std::to_string(bytes / unit) + " " + name;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError({path.string()}, "", std::string("cannot read file: ") + std::strerror(errno));
+  return std::to_string(bytes) + (bytes == 1 ? " byte" : " bytes");
+}
+
+std::string ReadTextFile(const fs::path& path, const FileSizeLimit& limit) {
+  // O_NONBLOCK: opening a FIFO does not wait for a writer (it is refused below); reads of a
+  // regular file ignore the flag.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) FailToRead(path, std::string("cannot read file: ") + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    FailToRead(path, std::string("cannot read file: ") + std::strerror(errno));
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    throw InputError({path.string()}, "", "cannot read file: read error");
+  // A device or a FIFO has no size to check and may never end (/dev/zero, /dev/urandom).
+  if (S_ISDIR(st.st_mode)) FailToRead(path, "cannot read file: is a directory");
+  if (!S_ISREG(st.st_mode)) {
+    FailToRead(
+        path, std::string("cannot read file: is ") + FileKind(st.st_mode) + ", not a regular file");
   }
-  return std::move(buffer).str();
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  if (size > limit.bytes) FailTooLarge(path, size, limit);
+  // Read until the end, at most one byte past the limit, so that a file that grows while it is
+  // read is stopped too (st_size is only where the reading starts; /proc files report 0).
+  std::string bytes;
+  bytes.reserve(static_cast<std::size_t>(size));
+  std::vector<char> chunk(std::size_t{1} << 16);
+  for (;;) {
+    // bytes.size() <= limit.bytes here; one byte more than the room shows a file past the limit.
+    const std::uintmax_t room = limit.bytes - bytes.size();
+    const std::size_t want =
+        room < chunk.size() ? static_cast<std::size_t>(room) + 1 : chunk.size();
+    const ssize_t n = ::read(fd, chunk.data(), want);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) FailToRead(path, std::string("cannot read file: ") + std::strerror(errno));
+    if (n == 0) break;
+    bytes.append(chunk.data(), static_cast<std::size_t>(n));
+    if (bytes.size() > limit.bytes) FailTooLarge(path, bytes.size(), limit);
+  }
+  return bytes;
 }
 
 fs::path ResolveOutputPath(const fs::path& path) {

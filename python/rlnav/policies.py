@@ -4,10 +4,9 @@
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import Any, Sequence
 
 from rlnav import _rlnav
-from rlnav.env import RlnavEnv
 
 Policy = _rlnav.Policy
 Encoder = _rlnav.Encoder
@@ -59,37 +58,31 @@ def run_episodes(
     policy: Any,
     episodes: int | None = None,
     shield: bool | None = None,
+    seeds: int | Sequence[int] | None = None,
 ) -> list[_rlnav.EpisodeRecord]:
-    """Runs the scenario's evaluation protocol with ``policy`` (anything with ``act(obs)``)
-    and returns one record per
-    episode: episode i is reset with the scenario's seed i and, if the scenario lists starts,
-    from start i (as ``rlnav eval``). ``episodes`` defaults to the scenario's count. ``shield``:
-    None uses the scenario's follower shield if it has one (as ``rlnav eval``), False runs the
-    policy alone (``rlnav eval --no-shield``), True requires the shield."""
-    env = RlnavEnv(scenario, record=True)
-    if shield is None:
-        shield = env.core.has_follower_shield
-    guard = FollowerShield(env) if shield else None
-    seeds = env.core.evaluation_seeds
-    starts = env.core.evaluation_starts
-    count = len(seeds) if episodes is None else episodes
-    if not 1 <= count <= len(seeds):
-        raise ValueError(f"episodes: expected 1..{len(seeds)}, got {count}")
-    records = []
-    for i in range(count):
-        options = {"start": starts[i]} if starts else None
-        obs, _ = env.reset(seed=seeds[i], options=options)
-        if guard is not None:
-            guard.reset()
-        while True:
-            action = policy.act(obs)
-            if guard is not None:
-                action = guard.filter(0, obs, action)
-            obs, _, terminated, truncated, _ = env.step(action)
-            if terminated or truncated:
-                break
-        records.append(env.episode_record())
-    return records
+    """Runs ``rlnav eval``'s episodes of ``policy`` on the scenario through the library's run
+    layer (the runner of ``rlnav run`` and ``rlnav eval``) and returns one record per episode.
+
+    - ``episodes`` and ``seeds`` None: the scenario's evaluation protocol (its starts and seeds;
+      ``rlnav eval SCENARIO``). ``episodes=N``: N episodes from drawn starts reset with the
+      scenario's seeds (``rlnav eval SCENARIO --episodes N``). ``seeds``: an int is the first
+      seed (episode i gets seeds + i, with ``episodes``), a sequence one seed per episode, each
+      from a drawn start.
+    - ``policy``: a policy file or the name of a shipped model, a controller name (go-to-goal,
+      apf, follow, random), an :class:`rlnav.Policy`, or any object with ``act(obs) -> action``
+      (e.g. a Stable-Baselines3 model behind an adapter); a list gives one per agent
+      (as ``rlnav run --policy``).
+    - ``shield``: None uses the scenario's follower shield if it has one (as ``rlnav eval``),
+      False runs the policy alone (``rlnav eval --no-shield``), True requires the shield."""
+    runner = _runner(scenario, policy, shield)
+    return [runner.run(seed, start) for seed, start in runner.plan(episodes, seeds)]
+
+
+def _runner(scenario: str | os.PathLike, policy: Any, shield: bool | None) -> Any:
+    if shield is not None and not isinstance(shield, bool):
+        raise TypeError(f"shield: expected None, True or False, got {shield!r}")
+    policies = list(policy) if isinstance(policy, list) else [policy]
+    return _rlnav.ScenarioRunner(os.fspath(scenario), policies, shield)
 
 
 def evaluate(
@@ -97,12 +90,10 @@ def evaluate(
     policy: Any,
     episodes: int | None = None,
     shield: bool | None = None,
+    seeds: int | Sequence[int] | None = None,
 ) -> dict[str, Any]:
     """The metrics (``metrics.json`` keys: success_rate, reward_mean, settling_time_mean, ...) of
-    ``policy`` on the scenario's evaluation protocol: the same numbers ``rlnav eval`` gives (with
-    the scenario's follower shield unless ``shield=False``, as ``rlnav eval --no-shield``).
-    ``policy`` is a policy file or name, or any object with ``act(obs) -> action`` (e.g. a
-    Stable-Baselines3 model behind an adapter, examples/python/sb3_sac_navigation.py)."""
-    if isinstance(policy, (str, os.PathLike)):
-        policy = load_policy(policy)
-    return _rlnav.aggregate_metrics(run_episodes(scenario, policy, episodes, shield))
+    ``policy`` on the scenario's evaluation protocol (:func:`run_episodes`): the numbers ``rlnav
+    eval`` gives for the same arguments (with the scenario's follower shield unless
+    ``shield=False``, as ``rlnav eval --no-shield``)."""
+    return _rlnav.aggregate_metrics(run_episodes(scenario, policy, episodes, shield, seeds))

@@ -7,6 +7,7 @@ namespace rlnav::python {
 void BindEnvs(pybind11::module_& m);
 void BindTools(pybind11::module_& m);
 void BindLearn(pybind11::module_& m);
+void BindRun(pybind11::module_& m);
 }  // namespace rlnav::python
 
 PYBIND11_MODULE(_rlnav, m) {
@@ -14,4 +15,5 @@ PYBIND11_MODULE(_rlnav, m) {
   rlnav::python::BindEnvs(m);
   rlnav::python::BindTools(m);
   rlnav::python::BindLearn(m);
+  rlnav::python::BindRun(m);  // after BindTools: it takes rlnav.Policy objects
 }

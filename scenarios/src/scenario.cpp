@@ -410,11 +410,13 @@ void CollectLayers(YamlDocument document, std::vector<std::filesystem::path>* ch
     }
     std::optional<YamlDocument> base_document;
     try {
-      base_document = YamlDocument::Parse(ReadTextFile(path), path.lexically_normal().string());
+      base_document = YamlDocument::Parse(ReadTextFile(path, kYamlFileSizeLimit),
+                                          path.lexically_normal().string());
     } catch (const InputError& e) {
-      // A base that cannot be read is reported where it is named; errors inside it stay there.
+      // A base that cannot be read is reported where it is named, with the file it resolves to
+      // ("<path>: cannot read file: ..."); errors inside it stay there.
       if (e.location().line != 0) throw;
-      base->Fail("cannot read base scenario: " + e.detail());
+      base->Fail(std::string("cannot read base scenario: ") + e.what());
     }
     chain->push_back(canonical);
     CollectLayers(std::move(*base_document), chain, layers);
@@ -753,6 +755,32 @@ std::string EmitScenario(const Scenario& s) {
   std::string text = out.c_str();
   text += '\n';
   return text;
+}
+
+std::string TrainingScenarioText(const Scenario& scenario, std::string_view algorithm) {
+  Scenario s = scenario;
+  s.name = "training";
+  s.description.clear();
+  s.file.clear();
+  s.source = nullptr;
+  s.evaluation = EvaluationSpec{};
+  s.follower_shield = FollowerShieldSpec{};
+  s.agent.algorithm = std::string(algorithm);
+  const agents::AgentConfigs configs;
+  if (algorithm != "ddpg") s.agent.configs.ddpg = configs.ddpg;
+  if (algorithm != "td3") s.agent.configs.td3 = configs.td3;
+  if (algorithm != "sac") s.agent.configs.sac = configs.sac;
+  const agents::TrainerConfig defaults;
+  agents::TrainerConfig& t = s.training.trainer;
+  t.max_episodes = defaults.max_episodes;
+  t.max_wall_seconds = defaults.max_wall_seconds;
+  t.checkpoint_every = defaults.checkpoint_every;
+  t.checkpoint_replay = defaults.checkpoint_replay;
+  t.update_threads = defaults.update_threads;
+  t.progress_seconds = defaults.progress_seconds;
+  t.seed = defaults.seed;
+  s.training.stop_score.reset();
+  return EmitScenario(s);
 }
 
 void SaveScenario(const Scenario& scenario, const std::filesystem::path& path) {

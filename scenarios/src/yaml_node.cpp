@@ -1,5 +1,6 @@
 #include "rlnav/scenarios/yaml_node.h"
 
+#include <algorithm>
 #include <charconv>
 #include <limits>
 #include <map>
@@ -38,7 +39,6 @@ namespace {
 using internal::YamlDocumentData;
 using internal::YamlNodeData;
 
-constexpr int kMaxDepth = 256;
 constexpr std::string_view kPlainTag = "?";
 constexpr std::string_view kQuotedTag = "!";
 
@@ -47,58 +47,138 @@ SourceLocation ToLocation(const std::string& file, const YAML::Mark& mark) {
   return {file, mark.line + 1, mark.column + 1};
 }
 
-// The start of each document of a YAML stream: the mark of its first token and of its root node
-// (what YAML::Node::Mark() of that document's root is). The events inside a document are
-// ignored; only their marks matter.
-class DocumentMarks : public YAML::EventHandler {
+// Reads the events of a YAML stream from yaml-cpp's parser, before any node is built: the start of
+// each document (the mark of its first token and of its root node, what YAML::Node::Mark() of that
+// document's root is), and the limits on what a document would expand to. Nodes are counted as
+// they come, an alias as the nodes of the anchor it repeats (kMaxYamlNodes), and every node's
+// nesting is checked before yaml-cpp's recursive parser goes into it (kMaxYamlDepth): an alias
+// bomb or a deep nesting is an InputError at the node that passes the limit, before it has cost
+// memory.
+class StreamScan : public YAML::EventHandler {
  public:
   struct Document {
     YAML::Mark start;
     YAML::Mark root = YAML::Mark::null_mark();
   };
-  std::vector<Document> documents;
 
-  void OnDocumentStart(const YAML::Mark& mark) override { documents.push_back({mark}); }
+  StreamScan(std::string_view text, const std::string& file) : text_(text), file_(file) {}
+
+  const std::vector<Document>& documents() const { return documents_; }
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    documents_.push_back({mark});
+    // Anchors and the node count are per document (yaml-cpp numbers anchors from 1 in each).
+    nodes_ = 0;
+    anchors_.clear();
+  }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { Leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                 const std::string&) override {
-    Node(mark);
+    Leaf(mark, anchor);
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    Node(mark, 0);
+    if (anchor >= anchors_.size() || anchors_[anchor] < 0) {
+      throw InputError(ToLocation(file_, mark), "",
+                       AliasAt(mark) + " is inside the node its anchor names (a recursive alias)");
+    }
+    Count(mark, anchors_[anchor], [&] {
+      return AliasAt(mark) + " expands the document to more than " + std::to_string(kMaxYamlNodes) +
+             " nodes, the most a YAML document may have";
+    });
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
-    Node(mark);
+    Open(mark, anchor);
   }
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+  void OnSequenceEnd() override { Close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value) override {
-    Node(mark);
+    Open(mark, anchor);
   }
-  void OnMapEnd() override {}
+  void OnMapEnd() override { Close(); }
 
  private:
-  void Node(const YAML::Mark& mark) {
-    if (!documents.empty() && documents.back().root.is_null()) documents.back().root = mark;
+  struct Collection {
+    YAML::anchor_t anchor;
+    long nodes_before;  // nodes_ before the collection
+  };
+
+  // Records the root of the document, makes room for the node's anchor and checks its nesting.
+  void Node(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (!documents_.empty() && documents_.back().root.is_null()) documents_.back().root = mark;
+    if (anchor != 0 && anchors_.size() <= anchor) anchors_.resize(anchor + 1, kOpen);
+    if (open_.size() > static_cast<std::size_t>(kMaxYamlDepth)) {
+      throw InputError(
+          ToLocation(file_, mark), "",
+          "expected nesting at most " + std::to_string(kMaxYamlDepth) + " levels deep");
+    }
   }
+  template <class Message>
+  void Count(const YAML::Mark& mark, long nodes, const Message& message) {
+    nodes_ += nodes;  // both at most kMaxYamlNodes: no overflow
+    if (nodes_ > kMaxYamlNodes) throw InputError(ToLocation(file_, mark), "", message());
+  }
+  void Count(const YAML::Mark& mark) {
+    Count(mark, 1, [] {
+      return "expected at most " + std::to_string(kMaxYamlNodes) +
+             " nodes in a YAML document, got more";
+    });
+  }
+  void Leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    Node(mark, anchor);
+    Count(mark);
+    if (anchor != 0) anchors_[anchor] = 1;
+  }
+  void Open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    Node(mark, anchor);
+    open_.push_back({anchor, nodes_});
+    Count(mark);
+  }
+  void Close() {
+    const Collection c = open_.back();
+    open_.pop_back();
+    if (c.anchor != 0) anchors_[c.anchor] = nodes_ - c.nodes_before;
+  }
+  // "the alias *name" at `mark`, its name from the text (yaml-cpp's events carry its number).
+  std::string AliasAt(const YAML::Mark& mark) const {
+    constexpr std::size_t kShown = 60;
+    const std::size_t pos = static_cast<std::size_t>(mark.pos);
+    if (pos >= text_.size() || text_[pos] != '*') return "an alias";
+    const std::size_t end = std::min(text_.find_first_of(" \t\r\n,[]{}", pos), text_.size());
+    if (end - pos > kShown) return "the alias " + std::string(text_.substr(pos, kShown)) + "...";
+    return "the alias " + std::string(text_.substr(pos, end - pos));
+  }
+
+  static constexpr long kOpen = -1;  // an anchor whose node has not ended yet
+
+  std::string_view text_;
+  const std::string& file_;
+  std::vector<Document> documents_;
+  long nodes_ = 0;
+  // By yaml-cpp's anchor number: the nodes of the anchored node, aliases expanded, or kOpen.
+  std::vector<long> anchors_;
+  std::vector<Collection> open_;
 };
 
 // The documents of `text`, each as its start and root marks, read by yaml-cpp's parser one
-// document at a time. yaml-cpp 0.7's own loop (YAML::LoadAll) does not return on a stream in
-// which a token that cannot start a node follows a document (a `,`, `]`, `}` or `?` left at the
-// top level, e.g. a line starting with ", 2, 0]" below a block mapping): the parser then reports
-// an empty document without consuming the token, again and again, with memory growing
-// (fuzz/known/). Here a document that starts where the one before it started is that case, and
-// an InputError at the token.
-std::vector<DocumentMarks::Document> ReadDocumentMarks(std::string_view text,
-                                                       const std::string& file) {
+// document at a time, within the limits StreamScan checks. yaml-cpp 0.7's own loop
+// (YAML::LoadAll) does not return on a stream in which a token that cannot start a node follows a
+// document (a `,`, `]`, `}` or `?` left at the top level, e.g. a line starting with ", 2, 0]"
+// below a block mapping): the parser then reports an empty document without consuming the token,
+// again and again, with memory growing (fuzz/regressions/). Here a document that starts where the
+// one before it started is that case, and an InputError at the token.
+std::vector<StreamScan::Document> ReadDocumentMarks(std::string_view text,
+                                                    const std::string& file) {
   std::istringstream stream{std::string(text)};
   YAML::Parser parser(stream);
-  DocumentMarks marks;
-  while (parser.HandleNextDocument(marks)) {
-    const std::size_t n = marks.documents.size();
-    if (n >= 2 && marks.documents[n - 1].start.pos == marks.documents[n - 2].start.pos) {
-      const YAML::Mark& at = marks.documents[n - 1].start;
+  StreamScan scan(text, file);
+  while (parser.HandleNextDocument(scan)) {
+    const std::vector<StreamScan::Document>& documents = scan.documents();
+    const std::size_t n = documents.size();
+    if (n >= 2 && documents[n - 1].start.pos == documents[n - 2].start.pos) {
+      const YAML::Mark& at = documents[n - 1].start;
       const std::size_t pos = static_cast<std::size_t>(at.pos);
       const std::string token =
           pos < text.size() ? Quote(text.substr(pos, 1)) : std::string("the end of the file");
@@ -107,7 +187,7 @@ std::vector<DocumentMarks::Document> ReadDocumentMarks(std::string_view text,
           "YAML syntax error: expected a node or the end of the document, got " + token);
     }
   }
-  return marks.documents;
+  return scan.documents();
 }
 
 std::string JoinKey(const std::string& path, std::string_view key) {
@@ -136,13 +216,25 @@ SourceLocation ValueLocation(const std::string& file, const YAML::Node& key,
   return ToLocation(file, key.Mark());
 }
 
+// The start of a key path too long to show whole.
+std::string Shorten(const std::string& path) {
+  constexpr std::size_t kShown = 60;
+  return path.size() <= kShown ? path : path.substr(0, kShown) + "...";
+}
+
 // Records the location of every node and enforces the structural rules yaml-cpp does not: unique,
-// scalar keys.
+// scalar keys. Aliases are walked into as often as they occur; StreamScan has bounded that to
+// kMaxYamlNodes nodes, and the nesting they expand to is checked here.
 void Walk(const YAML::Node& node, const std::string& path, const SourceLocation& location,
           int depth, YamlDocumentData* doc) {
-  if (depth > kMaxDepth) {
-    throw InputError(location, path,
-                     "expected nesting at most " + std::to_string(kMaxDepth) + " levels deep");
+  if (depth > kMaxYamlDepth) {
+    throw InputError(location, Shorten(path),
+                     "expected nesting at most " + std::to_string(kMaxYamlDepth) + " levels deep");
+  }
+  if (path.size() > kMaxYamlKeyPathLength) {
+    throw InputError(location, Shorten(path),
+                     "expected a key path of at most " + std::to_string(kMaxYamlKeyPathLength) +
+                         " characters, got " + std::to_string(path.size()));
   }
   doc->locations.emplace(path, location);
   if (node.IsMap()) {
@@ -517,10 +609,15 @@ YamlDocument::YamlDocument(std::shared_ptr<const internal::YamlDocumentData> dat
 YamlDocument YamlDocument::Parse(std::string_view text, std::string file) {
   auto doc = std::make_shared<YamlDocumentData>();
   doc->file = std::move(file);
-  // The stream is checked first (ReadDocumentMarks: yaml-cpp's YAML::LoadAll can loop forever),
-  // then its one document is built by YAML::Load, which reads only the first.
+  if (text.size() > kMaxYamlBytes) {
+    throw InputError({doc->file}, "",
+                     std::to_string(text.size()) + " bytes, more than the " +
+                         FormatByteCount(kMaxYamlBytes) + " a YAML document may have");
+  }
+  // The stream is checked first (ReadDocumentMarks: the limits, and yaml-cpp's YAML::LoadAll can
+  // loop forever), then its one document is built by YAML::Load, which reads only the first.
   try {
-    const std::vector<DocumentMarks::Document> documents = ReadDocumentMarks(text, doc->file);
+    const std::vector<StreamScan::Document> documents = ReadDocumentMarks(text, doc->file);
     if (documents.size() > 1) {
       throw InputError(ToLocation(doc->file, documents[1].root), "",
                        "expected one YAML document, got " + std::to_string(documents.size()));
@@ -536,7 +633,7 @@ YamlDocument YamlDocument::Parse(std::string_view text, std::string file) {
 }
 
 YamlDocument YamlDocument::Load(const std::filesystem::path& path) {
-  return Parse(ReadTextFile(path), path.string());
+  return Parse(ReadTextFile(path, kYamlFileSizeLimit), path.string());
 }
 
 YamlNode YamlDocument::root() const {

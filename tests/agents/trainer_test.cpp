@@ -85,6 +85,7 @@ TEST_F(TrainerTest, TrainerStateWritesItsDocumentedEntriesAndReadsThemBack) {
       .env = "point",
       .observation_dim = 1,
       .seed = 42,
+      .scenario = "env: point\n",
       .rng = std::mt19937_64(5),
       .total_steps = 77,
       .log = {{.episode = 1, .steps = 20, .reward = -3.5, .running_average = -3.5, .q0 = 0.25}},
@@ -111,12 +112,14 @@ TEST_F(TrainerTest, TrainerStateWritesItsDocumentedEntriesAndReadsThemBack) {
   EXPECT_EQ(episode,
             (std::vector<double>{1.5, 2.5, 3.5, 4.5, 6, 7, 0.125, 9.5, 10.5, 11.5, 12, 13.5}));
   EXPECT_EQ(in.GetString("trainer/seed"), "42");
+  EXPECT_EQ(in.GetString("trainer/scenario"), "env: point\n");
   EXPECT_EQ(in.DoubleCount("trainer/log"), 10u);
   EXPECT_EQ(in.GetInt("trainer/in_episode"), 1);
 
   const TrainerState back = TrainerState::Load(in);
   EXPECT_EQ(back.env, "point");
   EXPECT_EQ(back.seed, std::optional<std::uint64_t>(42));
+  EXPECT_EQ(back.scenario, "env: point\n");
   EXPECT_EQ(back.rng, s.rng);
   EXPECT_EQ(back.total_steps, 77);
   ASSERT_EQ(back.log.size(), 1u);
@@ -285,6 +288,68 @@ TEST_F(TrainerTest, MidEpisodeCheckpointUnderAnotherSeedIsAClearError) {
   PointRun same("sac", TinyTrainer(), 11);
   same.trainer.Resume(checkpoint);
   EXPECT_EQ(same.trainer.total_steps(), 133);
+}
+
+// The env kind and sizes agree, the task does not: a checkpoint keeps its run's scenario text
+// (SetScenario), and Resume refuses another unless allowed, naming the first line that differs.
+TEST_F(TrainerTest, ACheckpointOfAnotherScenarioIsRefusedUnlessTheChangeIsAllowed) {
+  TrainerConfig tc = TinyTrainer();
+  tc.max_episodes = 2;
+  const std::string trained = "env: point\nreward:\n  success: 500\n";
+  const std::string changed = "env: point\nreward:\n  success: 600\n";
+  const fs::path path = dir_ / "ck.rlckpt";
+  {
+    PointRun run("sac", tc, 11);
+    run.trainer.SetScenario(trained);
+    run.trainer.Run();
+    run.trainer.SaveCheckpoint(path);
+  }
+  EXPECT_EQ(ArchiveReader::Load(path).GetString("trainer/scenario"), trained);
+
+  PointRun other("sac", tc, 11);
+  other.trainer.SetScenario(changed);
+  try {
+    other.trainer.Resume(path);
+    FAIL() << "a checkpoint of another scenario was resumed";
+  } catch (const ScenarioChangeError& e) {  // a CheckpointError the caller can tell apart
+    EXPECT_EQ(std::string(e.what()),
+              path.string() +
+                  ": the checkpoint was trained on another scenario (first difference at line "
+                  "3: 'success: 500' in the checkpoint, 'success: 600' now)");
+  }
+  EXPECT_EQ(other.trainer.total_steps(), 0);
+
+  // Allowed: resumed, the difference reported, and the next checkpoint holds this run's text.
+  PointRun allowed("sac", tc, 11);
+  allowed.trainer.SetScenario(changed, true);
+  const Trainer::ResumeReport report = allowed.trainer.Resume(path);
+  EXPECT_EQ(report.scenario, trained);
+  EXPECT_EQ(report.difference, "line 3: 'success: 500' in the checkpoint, 'success: 600' now");
+  EXPECT_EQ(allowed.trainer.episodes(), 2);
+  EXPECT_EQ(allowed.trainer.state().scenario, changed);
+  allowed.trainer.SaveCheckpoint(dir_ / "again.rlckpt");
+  EXPECT_EQ(ArchiveReader::Load(dir_ / "again.rlckpt").GetString("trainer/scenario"), changed);
+
+  // The same text resumes without a difference.
+  PointRun same("sac", tc, 11);
+  same.trainer.SetScenario(trained);
+  EXPECT_TRUE(same.trainer.Resume(path).difference.empty());
+
+  // A checkpoint without a scenario (written before they were kept) still resumes; the report
+  // says it holds none.
+  const fs::path old = dir_ / "old.rlckpt";
+  {
+    PointRun run("sac", tc, 11);
+    run.trainer.Run();
+    run.trainer.SaveCheckpoint(old);
+  }
+  EXPECT_FALSE(ArchiveReader::Load(old).Has("trainer/scenario"));
+  PointRun later("sac", tc, 11);
+  later.trainer.SetScenario(changed);
+  const Trainer::ResumeReport none = later.trainer.Resume(old);
+  EXPECT_TRUE(none.scenario.empty());
+  EXPECT_TRUE(none.difference.empty());
+  EXPECT_EQ(later.trainer.episodes(), 2);
 }
 
 TEST_F(TrainerTest, CorruptedOrMismatchedCheckpointIsRejected) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -15,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.h"
+#include "error_of.h"
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/navigation_env.h"
 #include "rlnav/io/file_io.h"
@@ -467,10 +469,13 @@ TEST_F(EpisodeRecordTest, FormationRecordRoundTripsExactly) {
   // Not-applicable fields are empty: the leader's x_rel..reward and terms.
   const std::string robots = ReadTextFile(dir_ / "robots.csv");
   EXPECT_NE(robots.find(",,,,,none,,,\n"), std::string::npos) << robots;
-  // A hand-set NaN in an applicable field is written as nan and read back.
+  // A non-finite state is written as nan or -inf and read back where a numerical failure explains
+  // it: the last step of a robot that ended with reason `numerical` (elsewhere it is refused:
+  // ValueChecksTest).
   EpisodeRecord odd = back;
-  odd.robots[1].samples[2].x_rel = kNaN;
-  odd.robots[1].samples[3].x = -kInf;
+  odd.robots[1].samples[5].x_rel = kNaN;
+  odd.robots[1].samples[5].x = -kInf;
+  odd.robots[1].samples[5].reason = TerminationReason::kNumerical;
   odd.seed.reset();
   WriteEpisodeRecord(odd, dir_);
   ExpectSameRecord(odd, ReadEpisodeRecord(dir_));
@@ -537,6 +542,20 @@ TEST_F(EpisodeRecordTest, WriteRejectsInconsistentRecords) {
   r = recorder.record();
   r.robots[0].term_names[2] = "x";  // a fixed column
   EXPECT_THROW(WriteEpisodeRecord(r, dir_), std::invalid_argument);
+  // What the reader refuses: an env that is no env kind, success beside another reason.
+  r = recorder.record();
+  r.env = "bogus";
+  EXPECT_NE(test::ErrorOf<std::invalid_argument>([&] { WriteEpisodeRecord(r, dir_); })
+                .find("WriteEpisodeRecord: env: expected navigation, leader, follower or "
+                      "formation, got 'bogus'"),
+            std::string::npos);
+  r = recorder.record();
+  r.success = true;
+  r.reason = TerminationReason::kTimeLimit;
+  EXPECT_NE(test::ErrorOf<std::invalid_argument>([&] { WriteEpisodeRecord(r, dir_); })
+                .find("WriteEpisodeRecord: success: expected true exactly when the reason is "
+                      "success, got true with reason 'time_limit'"),
+            std::string::npos);
   EXPECT_FALSE(fs::exists(dir_));
 }
 
@@ -601,6 +620,114 @@ TEST_F(MalformedRecordTest, GivesFileLineAndColumn) {
               "obstacles.csv:5: shape: expected box as in step 0, got 'circle'");
   ExpectError("obstacles.csv", "\n1,0.10000000000000001,1,", "\n1,0.10000000000000001,3,",
               "obstacles.csv:5: obstacle: expected obstacle 1, got 3");
+}
+
+TEST_F(MalformedRecordTest, AnEnvThatIsNoKindOrASuccessBesideAnotherReasonIsRefused) {
+  ExpectError("episode.csv", "formation,5,", "bogus,5,",
+              "episode.csv:2: env: expected an env kind (navigation, leader, follower or "
+              "formation), got 'bogus'");
+  ExpectError("episode.csv", ",none,0,", ",success,0,",
+              "episode.csv:2: success: expected 1 with reason 'success' (success is 1 exactly "
+              "when the reason is success), got 0");
+  ExpectError("episode.csv", ",none,0,", ",none,1,",
+              "episode.csv:2: success: expected 0 with reason 'none'");
+  ExpectError("episode.csv", "formation,5,0.10000000000000001,", "formation,5,5,",
+              "episode.csv:2: dt: expected 0 < dt <= 1 (s), got 5");
+}
+
+// The one-step formation record (robots.csv: leader, left, right in lines 2-4 for step 0 and 5-7
+// for step 1; obstacles.csv: lines 2-3 and 4-5), changed by `change` and written; ReadChanged
+// returns the error of reading it back ("" if it reads).
+class ValueChecksTest : public EpisodeRecordTest {
+ protected:
+  std::string ReadChanged(const std::function<void(EpisodeRecord&)>& change) {
+    WriteOneStepFormationRecord(dir_);
+    EpisodeRecord r = ReadEpisodeRecord(dir_);
+    change(r);
+    fs::remove_all(dir_);
+    WriteEpisodeRecord(r, dir_);
+    return test::ErrorOf<InputError>([&] { ReadEpisodeRecord(dir_); });
+  }
+};
+
+TEST_F(ValueChecksTest, ANonFiniteOrAbsurdValueNamesFileLineAndColumn) {
+  const std::string length = "expected a finite number in [-1e+07, 1e+07] (m), got ";
+  EXPECT_EQ(ReadChanged([](EpisodeRecord& r) { r.robots[1].samples[1].x = kNaN; }),
+            (dir_ / "robots.csv").string() + ":6: x: " + length + "'nan'");
+  EXPECT_EQ(ReadChanged([](EpisodeRecord& r) { r.robots[1].samples[1].y = 1e308; }),
+            (dir_ / "robots.csv").string() + ":6: y: " + length + "'1e+308'");
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.robots[2].samples[1].reward = 1e308;
+            }).find("robots.csv:7: reward: expected a finite number in [-1e+12, 1e+12], got "),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.robots[1].samples[0].d_goal = kNaN;
+            }).find("robots.csv:3: d_goal: expected a finite number in [0, 1e+07] (m), got 'nan'"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.robots[0].samples[1].theta = 4.0;
+            }).find("robots.csv:5: theta: expected a finite number in [-pi, pi] (rad), got '4'"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.robots[1].samples[1].v = -kInf;
+            }).find("robots.csv:6: v: expected a finite number in [-1e+06, 1e+06] (m/s)"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.robots[1].samples[1].a_force = 2.0;
+            }).find("robots.csv:6: a_force: expected a finite number in [-1, 1], got '2'"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) { r.robots[1].terms[3] = kInf; })  // step 1, r_t
+                .find("robots.csv:6: r_t: expected a finite number in [-1e+12, 1e+12], got 'inf'"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) { r.robots[2].samples[1].d_min = -kInf; })
+                .find("robots.csv:7: d_min: expected a finite number in [-1e+07, 1e+07] (m) or "
+                      "inf, got '-inf'"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.obstacles[0].samples[1].center.x() = 2e7;
+            }).find("obstacles.csv:4: x: " + length + "'20000000'"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.obstacles[1].samples[0].size.y() = -1.0;
+            }).find("obstacles.csv:3: size_y: expected a finite number in [0, 1e+07] (m)"),
+            std::string::npos);
+  // What the library writes is read: d_min +inf without obstacles, extremes inside the bounds.
+  EXPECT_EQ(ReadChanged([](EpisodeRecord& r) {
+              r.robots[2].samples[1].d_min = kInf;
+              r.robots[1].samples[1].x = -kMaxRecordLength;
+              r.robots[1].samples[1].theta = std::numbers::pi;
+            }),
+            "");
+}
+
+// A numerical failure (World::numerical_failure) leaves non-finite states in the last step, which
+// the recorder writes as they are: accepted there when a robot ended with reason `numerical`,
+// refused in an earlier step or without that reason.
+TEST_F(ValueChecksTest, NonFiniteValuesAreReadOnlyInTheLastStepOfANumericalFailure) {
+  const auto failed = [](EpisodeRecord& r) {
+    r.reason = TerminationReason::kNumerical;
+    r.robots[1].samples[1].reason = TerminationReason::kNumerical;
+    for (RobotTrack& t : r.robots) {
+      t.samples[1].x = kNaN;
+      t.samples[1].v = kInf;
+      t.samples[1].d_min = kNaN;
+    }
+    r.robots[1].samples[1].reward = kNaN;
+    r.robots[1].terms[4] = 1e300;
+  };
+  EXPECT_EQ(ReadChanged(failed), "");
+  EXPECT_TRUE(std::isnan(ReadEpisodeRecord(dir_).robots[0].samples[1].x));
+  EXPECT_NE(ReadChanged([&](EpisodeRecord& r) {
+              failed(r);
+              r.robots[2].samples[0].y = kNaN;
+            }).find("robots.csv:4: y: "),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([&](EpisodeRecord& r) {
+              failed(r);
+              r.reason = TerminationReason::kNone;
+              r.robots[1].samples[1].reason = TerminationReason::kNone;
+            }).find("robots.csv:5: x: "),
+            std::string::npos);
 }
 
 // A record directory without its files names the first one the reader needs: episode.csv, then

@@ -248,6 +248,21 @@ AggregateMetrics Sample() {
   return Aggregate(e);
 }
 
+// A navigation episode and a follower episode give no meaningful row: the aggregate refuses them.
+TEST(Metrics, AggregateRefusesEpisodesOfDifferentEnvs) {
+  const std::vector<EpisodeMetrics> e{ComputeEpisodeMetrics(Successful()),
+                                      ComputeEpisodeMetrics(LeaderFollower(true))};
+  try {
+    Aggregate(e, "follower");
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "Aggregate: episode 1 is of env 'follower', episode 0 of env 'navigation'; aggregate "
+              "the episodes of one env kind at a time");
+  }
+  EXPECT_EQ(Aggregate(std::span(e).first(1)).episodes, 1);
+}
+
 TEST(MetricsJson, RoundTripsExactlyWithNullForNaN) {
   const AggregateMetrics a = Sample();
   const std::string json = FormatMetricsJson(a);

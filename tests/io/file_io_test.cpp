@@ -237,5 +237,70 @@ TEST_F(FileIoTest, ReadingADirectoryIsAnInputError) {
   }
 }
 
+// Issue 29: `rlnav check /dev/zero` read until an allocation failed, without naming the file.
+
+// The message of the InputError `fn` throws, or "(no error)".
+template <class Fn>
+std::string ReadError(Fn fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST_F(FileIoTest, DevicesAndFifosAreRefusedBeforeAnythingIsRead) {
+  // /dev/null first: read as a file it ends at once, and the assertion ends the test before
+  // /dev/zero, which would be read until the memory runs out.
+  ASSERT_EQ(ReadError([] { ReadTextFile("/dev/null"); }),
+            "/dev/null: cannot read file: is a character device, not a regular file");
+  EXPECT_EQ(ReadError([] { ReadTextFile("/dev/zero"); }),
+            "/dev/zero: cannot read file: is a character device, not a regular file");
+  fs::create_symlink("/dev/zero", dir_ / "zero.yaml");
+  EXPECT_EQ(ReadError([&] { ReadTextFile(dir_ / "zero.yaml"); }),
+            (dir_ / "zero.yaml").string() +
+                ": cannot read file: is a character device, not a regular file");
+  // Without a writer, opening a FIFO to read would wait for one.
+  ASSERT_EQ(::mkfifo((dir_ / "pipe").c_str(), 0600), 0);
+  EXPECT_EQ(ReadError([&] { ReadTextFile(dir_ / "pipe"); }),
+            (dir_ / "pipe").string() + ": cannot read file: is a FIFO, not a regular file");
+}
+
+TEST_F(FileIoTest, AFileLargerThanItsLimitIsRefusedNamingTheLimit) {
+  const FileSizeLimit limit{10, "a test file"};
+  EXPECT_EQ(ReadTextFile(Write("ten.txt", "0123456789"), limit), "0123456789");
+  const fs::path eleven = Write("eleven.txt", "0123456789\n");
+  EXPECT_EQ(ReadError([&] { ReadTextFile(eleven, limit); }),
+            eleven.string() + ": 11 bytes, more than the 10 bytes a test file may have");
+  const fs::path big = Write("big.yaml", std::string((9 << 20) + 1, '#'));
+  EXPECT_EQ(ReadError([&] {
+              ReadTextFile(big, {std::uintmax_t{1} << 20, "a YAML file"});
+            }),
+            big.string() + ": 9437185 bytes, more than the 1 MiB a YAML file may have");
+  EXPECT_EQ(ReadTextFile(big).size(), (9u << 20) + 1);  // no limit by default
+}
+
+// A file can grow while it is read, or not know its size: /proc files have st_size 0. The read
+// stops one byte past the limit whatever the size said.
+TEST_F(FileIoTest, AFileLongerThanItsSizeSaidIsStoppedAtTheLimit) {
+  ASSERT_EQ(fs::file_size("/proc/self/maps"), 0u);
+  EXPECT_GT(ReadTextFile("/proc/self/maps").size(), 16u);
+  EXPECT_EQ(ReadError([] {
+              ReadTextFile("/proc/self/maps", {16, "a test file"});
+            }),
+            "/proc/self/maps: 17 bytes, more than the 16 bytes a test file may have");
+}
+
+TEST(FormatByteCountTest, ExactMultiplesOfABinaryUnitAreWrittenInThatUnit) {
+  EXPECT_EQ(FormatByteCount(0), "0 bytes");
+  EXPECT_EQ(FormatByteCount(1), "1 byte");
+  EXPECT_EQ(FormatByteCount(1536), "1536 bytes");
+  EXPECT_EQ(FormatByteCount(1024), "1 KiB");
+  EXPECT_EQ(FormatByteCount(std::uintmax_t{4} << 20), "4 MiB");
+  EXPECT_EQ(FormatByteCount(std::uintmax_t{1} << 30), "1 GiB");
+  EXPECT_EQ(FormatByteCount(std::uintmax_t{3} << 40), "3072 GiB");
+}
+
 }  // namespace
 }  // namespace rlnav

@@ -3,6 +3,7 @@ episodes gathered from the actors are byte for byte those of a local `rlnav eval
 seeds, whichever node ran which episode; bad input is a clear error on the driver."""
 
 import filecmp
+import json
 import os
 import pathlib
 import shutil
@@ -151,37 +152,98 @@ def test_leader_with_obstacles_and_the_lstm_encoder(ray_cluster, rlnav_cli, tmp_
     assert result.records[0].num_obstacles > 0
 
 
-def test_a_scenario_that_fails_to_load_on_a_worker(ray_cluster, tmp_path):
+def test_a_scenario_or_policy_that_fails_to_load(ray_cluster, tmp_path):
     import rlnav.distributed as rd
 
+    # The plan is made on the driver by the library: a bad scenario fails there, at its line.
     bad = tmp_path / "bad.yaml"
     bad.write_text(f"base: {NAVIGATION}\nconfig:\n  max_stepz: 10\n")
-    with pytest.raises(rd.WorkerError, match=r"failed to load on a worker: ValueError: .*bad\.yaml"
-                                             r":3:3: config\.max_stepz: unknown key"):
+    with pytest.raises(ValueError, match=r"bad\.yaml:3:3: config\.max_stepz: unknown key"):
         rd.evaluate(bad, "navigation_sac.policy", episodes=2)
-    with pytest.raises(rd.WorkerError, match=r"No such file or directory \[worker \d+ on "
-                                             r"127\.0\.0\.1, node [0-9a-f]{8}\]$"):
+    with pytest.raises(ValueError, match=r"missing\.yaml"):
         rd.evaluate(tmp_path / "missing.yaml", "navigation_sac.policy", episodes=2)
-    # A policy for another observation: the worker says which.
-    with pytest.raises(rd.WorkerError, match="takes 22 observations, scenario 'navigation' "
-                                             "gives 6"):
+    # A policy for another observation is built, and refused, on the worker, which says so.
+    with pytest.raises(rd.WorkerError, match=r"failed to load on a worker: ValueError: policy: "
+                                             r"'leader_sac.policy' takes a 22-value observation, "
+                                             r"the env gives 6 \[worker \d+ on 127\.0\.0\.1, "
+                                             r"node [0-9a-f]{8}\]$"):
         rd.evaluate("navigation", "leader_sac.policy", episodes=2)
+    with pytest.raises(rd.WorkerError, match="shield: scenario 'navigation' has no "
+                                             "follower_shield"):
+        rd.evaluate("navigation", "go-to-goal", episodes=1, shield=True)
 
 
 def test_bad_arguments_are_refused_on_the_driver(ray_cluster, tmp_path):
     import rlnav.distributed as rd
 
-    with pytest.raises(FileNotFoundError, match="no_such.policy"):
+    with pytest.raises(ValueError, match="policy: 'no_such.policy' is neither one of go-to-goal"):
         rd.evaluate("navigation", "no_such.policy", episodes=2)
     with pytest.raises(ValueError, match="episodes: 3 given with 2 seeds"):
         rd.evaluate("navigation", "navigation_sac.policy", episodes=3, seeds=[1, 2])
     with pytest.raises(ValueError, match="expected 1 to 10000"):
         rd.evaluate("navigation", "navigation_sac.policy", episodes=0)
+    # Checked before a list of 10^9 seeds is made (it was made first).
+    with pytest.raises(ValueError, match="episodes: expected 1 to 10000, got 1000000000"):
+        rd.evaluate("navigation", "navigation_sac.policy", episodes=10**9)
+    with pytest.raises(TypeError, match="seeds: expected an int or a sequence of ints, got '123'"):
+        rd.evaluate("navigation", "navigation_sac.policy", seeds="123")
+    with pytest.raises(TypeError, match="seeds: expected ints, got 1.7"):
+        rd.evaluate("navigation", "navigation_sac.policy", seeds=[1.7])
+    with pytest.raises(TypeError, match="episodes: expected an int, got 2.5"):
+        rd.evaluate("navigation", "navigation_sac.policy", episodes=2.5)
+    with pytest.raises(ValueError, match="episodes_per_task: expected >= 1, got 0"):
+        rd.evaluate("navigation", "navigation_sac.policy", episodes=2, episodes_per_task=0)
     with pytest.raises(TypeError, match="pickled"):
         rd.evaluate("navigation", object(), episodes=2)
+    with pytest.raises(ValueError, match="out: expected a directory, got an empty path"):
+        rd.evaluate("navigation", "navigation_sac.policy", episodes=1, out="", force=True)
     rd.evaluate("navigation", "navigation_sac.policy", episodes=1, out=tmp_path)
     with pytest.raises(FileExistsError, match="force=True"):
         rd.evaluate("navigation", "navigation_sac.policy", episodes=1, out=tmp_path)
+
+
+# Every built-in single-agent scenario with its default policy and its env's controller: the
+# three doors run the episodes through the same run layer, so their metrics.json are the same
+# bytes (before, the distributed actors dropped the follower shield and refused controllers).
+DOOR_CASES = [
+    ("navigation", "go-to-goal"), ("corridor_boxes", "apf"), ("dense_moving", "apf"),
+    ("leader_deploy", "apf"), ("leader_train", "apf"), ("follower_deploy", "follow"),
+    ("follower_train", "follow"),
+]
+
+
+@pytest.mark.parametrize("scenario,controller", DOOR_CASES)
+def test_every_door_gives_the_same_metrics(ray_cluster, rlnav_cli, tmp_path, scenario,
+                                           controller):
+    import rlnav
+    import rlnav.distributed as rd
+    from rlnav import _rlnav
+
+    assert sorted(s for s, _ in DOOR_CASES) == sorted(
+        n for n in rlnav.scenario_names() if not n.startswith("triangle_"))
+    for policy in ("default", controller):
+        local = local_eval(rlnav_cli, tmp_path / f"local-{policy}", scenario, policy,
+                           "--episodes", "3")
+        expected = (local / "metrics.json").read_bytes()
+        python = _rlnav.metrics_json(rlnav.run_episodes(scenario, policy, episodes=3))
+        assert python.encode() == expected, (scenario, policy)
+        ray = rd.evaluate(scenario, policy, episodes=3, workers=2, episodes_per_task=1)
+        assert ray.metrics_json.encode() == expected, (scenario, policy)
+        # (as JSON: a NaN metric, e.g. a navigation run's tracking error, is unequal to itself)
+        assert json.dumps(rlnav.evaluate(scenario, policy, episodes=3)) == json.dumps(ray.metrics)
+
+
+def test_the_shield_is_the_scenarios_in_every_door(ray_cluster, rlnav_cli, tmp_path):
+    import rlnav
+    import rlnav.distributed as rd
+
+    for shield, args in ((None, ()), (False, ("--no-shield",))):
+        local = local_eval(rlnav_cli, tmp_path / f"local-{shield}", "follower_deploy",
+                           "follower_sac.policy", "--episodes", "4", *args)
+        ray = rd.evaluate("follower_deploy", "follower_sac.policy", episodes=4, shield=shield)
+        assert ray.metrics_json.encode() == (local / "metrics.json").read_bytes(), shield
+        assert json.dumps(rlnav.evaluate("follower_deploy", "follower_sac.policy", episodes=4,
+                                         shield=shield)) == json.dumps(ray.metrics)
 
 
 def test_more_actors_than_free_cpus_times_out_with_a_clear_error(ray_cluster):
@@ -288,5 +350,5 @@ def test_the_command_line_on_an_existing_cluster_by_its_address(ray_cluster, rln
          "no_such.policy", "--episodes", "2", "--address", ray_cluster.address],
         capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2
-    assert "rlnav.distributed: error: policy: no such file or shipped model: 'no_such.policy'" \
-        in bad.stderr
+    assert "rlnav.distributed: error: policy: 'no_such.policy' is neither one of go-to-goal, apf, " \
+        "follow, random nor a policy file (" in bad.stderr

@@ -19,6 +19,7 @@
 #include "rlnav/agents/agent.h"
 #include "rlnav/encoder/frozen_encoder.h"
 #include "rlnav/eval/check_env.h"
+#include "rlnav/eval/episode_record.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/scenarios/world_yaml.h"
 
@@ -233,7 +234,12 @@ TEST(ScenarioFilesTest, ThesisValuesOfTheBuiltins) {
       EXPECT_EQ(s.training.trainer.max_episodes, 15000) << name;
     }
   }
-  EXPECT_EQ(Nav(BuiltinScenario("navigation")).world.robots[0].v_max, 0.0);
+  // `navigation` too since SPEC §2's Dec 24, 2026 amendment: the file's robot and the env's
+  // default.
+  EXPECT_EQ(Nav(BuiltinScenario("navigation")).world.robots[0].v_max, 2.0);
+  EXPECT_EQ(Nav(BuiltinScenario("navigation")).world.robots[0].omega_max, 4.0);
+  EXPECT_EQ(NavigationConfig{}.world.robots[0].v_max, 2.0);
+  EXPECT_EQ(NavigationConfig{}.world.robots[0].omega_max, 4.0);
 
   const Scenario dense = BuiltinScenario("dense_moving");
   int moving = 0;
@@ -442,6 +448,42 @@ TEST(ScenarioBindingsTest, TrainerConfigForUsesTheFileThenTable44) {
   EXPECT_EQ(TrainerConfigFor(set, "td3").stop_score, 10.0);
   EXPECT_EQ(TrainerConfigFor(set, "td3").average_window, 7);
   EXPECT_THROW(TrainerConfigFor(nav, "ppo"), std::invalid_argument);
+}
+
+// What `rlnav train --resume` compares: the task and the training dynamics, not the name, the
+// evaluation protocol or the limits that only end or checkpoint a run.
+TEST(ScenarioBindingsTest, TrainingScenarioTextChangesWithTheTaskOnly) {
+  const std::string base = "env: navigation\n";
+  const auto text = [&](const std::string& extra, std::string_view algorithm = "sac") {
+    return TrainingScenarioText(ParseScenario(base + extra, "a.yaml"), algorithm);
+  };
+  const std::string plain = text("");
+  EXPECT_NE(plain.find("success: 500"), std::string::npos) << plain;  // the reward is in it
+  for (const char* same :
+       {"name: other\ndescription: renamed\n", "evaluation: {episodes: 3, seed: 9}\n",
+        "training: {max_episodes: 3, max_wall_seconds: 60, checkpoint_every: 7, "
+        "checkpoint_replay: false, update_threads: 2, seed: 5, stop_score: 10}\n",
+        "agent: {td3: {actor_learning_rate: 0.5}}\n"}) {
+    EXPECT_EQ(text(same), plain) << same;
+  }
+  for (const char* other : {"config: {reward: {success: 600}}\n", "training: {batch_size: 64}\n",
+                            "agent: {sac: {actor_learning_rate: 0.5}}\n",
+                            "config: {world: {workspace: {half_extent: [3, 3]}}}\n"}) {
+    EXPECT_NE(text(other), plain) << other;
+  }
+  EXPECT_NE(text("", "td3"), plain);  // --algo
+  // The text is a scenario: it loads back as one.
+  EXPECT_EQ(TrainingScenarioText(ParseScenario(plain, "t.yaml"), "sac"), plain);
+}
+
+// An episode record's env must be an env kind (ReadEpisodeRecord): eval's list is this one.
+TEST(ScenarioBindingsTest, EveryEnvKindIsARecordEnvName) {
+  const std::vector<std::string_view> names(kRecordEnvNames.begin(), kRecordEnvNames.end());
+  std::vector<std::string_view> kinds;
+  for (EnvKind kind :
+       {EnvKind::kNavigation, EnvKind::kLeader, EnvKind::kFollower, EnvKind::kFormation})
+    kinds.push_back(ToString(kind));
+  EXPECT_EQ(names, kinds);
 }
 
 TEST(ScenarioBindingsTest, BuiltinTrainingSettingsAreTheThesisTables) {
@@ -915,7 +957,9 @@ TEST(MalformedScenarioFilesTest, UnreadableFileBadBaseAndCycles) {
 
   Write(dir / "bad_base.yaml", "env: leader\nbase: nowhere.yaml\n");
   EXPECT_NE(LoadError(dir / "bad_base.yaml")
-                .find("bad_base.yaml:2:7: base: cannot read base scenario: cannot read file"),
+                .find("bad_base.yaml:2:7: base: cannot read base scenario: " +
+                      (dir / "nowhere.yaml").lexically_normal().string() +
+                      ": cannot read file: No such file or directory"),
             std::string::npos)
       << LoadError(dir / "bad_base.yaml");
 
@@ -941,6 +985,41 @@ TEST(MalformedScenarioFilesTest, UnreadableFileBadBaseAndCycles) {
                       "the base"),
             std::string::npos)
       << LoadError(dir / "kind.yaml");
+}
+
+// Issue 29: `rlnav check /dev/zero` and `base: /dev/zero` read until an allocation failed, and a
+// 9 MB scenario took 710 MB. Every file of the chain is read by ReadTextFile with the YAML limit.
+TEST(MalformedScenarioFilesTest, DevicesAndFilesLargerThanTheYamlLimitAreRefusedNamingThem) {
+  const std::filesystem::path dir = TempDir("memory");
+  // /dev/null first: read as a file it is an empty base (another error), and the assertion ends
+  // the test before /dev/zero, which would be read until the memory runs out.
+  Write(dir / "null_base.yaml", "base: /dev/null\nenv: leader\n");
+  ASSERT_EQ(LoadError(dir / "null_base.yaml"),
+            (dir / "null_base.yaml").string() +
+                ":1:7: base: cannot read base scenario: /dev/null: cannot read file: is a "
+                "character device, not a regular file");
+  Write(dir / "zero_base.yaml", "base: /dev/zero\nenv: leader\n");
+  EXPECT_EQ(LoadError(dir / "zero_base.yaml"),
+            (dir / "zero_base.yaml").string() +
+                ":1:7: base: cannot read base scenario: /dev/zero: cannot read file: is a "
+                "character device, not a regular file");
+  EXPECT_EQ(LoadError("/dev/zero"),
+            "/dev/zero: cannot read file: is a character device, not a regular file");
+
+  // A comment, so that the file would be cheap to parse if it were read: the size decides.
+  const std::string nine_mb = "#" + std::string(9 * 1024 * 1024 - 2, ' ') + "\n";
+  Write(dir / "big.yaml", nine_mb);
+  EXPECT_EQ(LoadError(dir / "big.yaml"), (dir / "big.yaml").string() +
+                                             ": 9437184 bytes, more than the 1 MiB a YAML file "
+                                             "may have");
+  Write(dir / "big_base.yaml", "base: big.yaml\nenv: leader\n");
+  EXPECT_EQ(LoadError(dir / "big_base.yaml"),
+            (dir / "big_base.yaml").string() +
+                ":1:7: base: cannot read base scenario: " + (dir / "big.yaml").string() +
+                ": 9437184 bytes, more than the 1 MiB a YAML file may have");
+  EXPECT_NE(ParseError(nine_mb).find(
+                "s.yaml: 9437184 bytes, more than the 1 MiB a YAML document may have"),
+            std::string::npos);
 }
 
 // --- round trip ---

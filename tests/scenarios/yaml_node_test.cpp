@@ -1,6 +1,7 @@
 #include "rlnav/scenarios/yaml_node.h"
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "rlnav/io/file_io.h"
+#include "scratch_dir.h"
 
 namespace rlnav {
 namespace {
@@ -324,6 +326,114 @@ TEST(YamlNodeTest, AStrayTokenAfterADocumentIsASyntaxErrorNotAHang) {
   EXPECT_EQ(ParseErrorWithin("a: 1\n---\nb: 2\n---\nc: 3\n", 20),
             "t.yaml:3:1: expected one YAML document, got 3");
   EXPECT_EQ(ParseErrorWithin("---\n---\n", 20), "t.yaml:3:1: expected one YAML document, got 2");
+}
+
+// --- issue 29: memory from small inputs ---
+
+// A "billion laughs" document: `levels` anchors a, b, c, ..., each a list of ten aliases of the one
+// before (a: ten scalars), 10^levels nodes once expanded.
+std::string AliasBomb(int levels) {
+  std::string text = "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (char level = 'b'; level < 'a' + levels; ++level) {
+    const std::string alias = std::string("*") + static_cast<char>(level - 1);
+    text += std::string(1, level) + ": &" + level + " [";
+    for (int i = 0; i < 10; ++i)
+      text += (i > 0 ? ", " : "") + alias;
+    text += "]\n";
+  }
+  return text;
+}
+
+// The 419-byte bomb of the issue (7 levels) took 1.8 GB in `rlnav check`, 10 levels ran out of
+// memory: the walk over the document recorded a key path for every node of the expanded tree. The
+// nodes are now counted as yaml-cpp parses, an alias as the nodes its anchor has: line 5's 8th
+// alias passes 100,000 (1 + 12 + 112 + 1112 + 11112 + 2 + 8 * 11111 = 101,239 nodes).
+TEST(YamlNodeTest, AnAliasBombIsRefusedAtTheAliasThatPassesTheNodeLimit) {
+  const std::string expected =
+      "bomb.yaml:5:36: the alias *d expands the document to more than 100000 nodes, the most a "
+      "YAML document may have";
+  // 6 levels first (10^6 nodes, ~200 MB without the limit): the assertion ends the test before
+  // the issue's 7 and 10 levels if the limit is missing.
+  ASSERT_EQ(ErrorOf([] { YamlDocument::Parse(AliasBomb(6), "bomb.yaml"); }), expected);
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Parse(AliasBomb(7), "bomb.yaml"); }), expected);
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Parse(AliasBomb(10), "bomb.yaml"); }), expected);
+  // Aliases within the limit read as their anchor, at the paths they are reached by.
+  const YamlNode root = Root("a: &a [1, 2]\nb: *a\nc: [*a, *a]\n");
+  EXPECT_EQ(root.Require("b").As<std::vector<double>>(), (std::vector<double>{1, 2}));
+  EXPECT_EQ(root.Require("c").At(1).At(0).path(), "c[1][0]");
+  EXPECT_EQ(root.Require("c").At(1).At(1).As<int>(), 2);
+  // An alias inside its own anchor's node would expand without end.
+  EXPECT_EQ(ErrorOf([] { Root("a: &a [1, *a]\n"); }),
+            "t.yaml:1:11: the alias *a is inside the node its anchor names (a recursive alias)");
+}
+
+TEST(YamlNodeTest, ANodeCountPastTheLimitIsRefusedWhileParsing) {
+  // A list and 100,000 items: the last one is node 100,001, at column 2 + 2 * 99,999.
+  std::string list = "[";
+  for (int i = 0; i < 100000; ++i)
+    list += i > 0 ? ",0" : "0";
+  list += "]\n";
+  EXPECT_EQ(ErrorOf([&] { Root(list); }),
+            "t.yaml:1:200000: expected at most 100000 nodes in a YAML document, got more");
+}
+
+// yaml-cpp's parser recurses once per level of nesting (and gives up at 500 with "bad file"); the
+// nesting is checked as the parser reports each node, so it never goes past 64, and the levels an
+// alias adds are checked where the document is walked.
+TEST(YamlNodeTest, NestingDeeperThanTheLimitIsRefusedBeforeTheParserRecursesIntoIt) {
+  const auto nested = [](int levels) {
+    return std::string(static_cast<std::size_t>(levels), '[') +
+           std::string(static_cast<std::size_t>(levels), ']') + "\n";
+  };
+  EXPECT_EQ(Root(nested(65)).size(), 1u);  // the innermost list is 64 levels below the root
+  EXPECT_EQ(ErrorOf([&] { Root(nested(66)); }),
+            "t.yaml:1:66: expected nesting at most 64 levels deep");
+  EXPECT_EQ(ErrorOf([&] { Root(nested(100000)); }),
+            "t.yaml:1:66: expected nesting at most 64 levels deep");
+  // 40 levels under a, reached 31 levels deep under b: 71 once expanded.
+  const std::string text =
+      "a: &a " + nested(40) + "b: " + std::string(30, '[') + "*a" + std::string(30, ']') + "\n";
+  const std::string message = ErrorOf([&] { Root(text); });
+  EXPECT_EQ(message.rfind("t.yaml:1:", 0), 0u) << message;
+  EXPECT_NE(message.find(": b[0][0][0][0]"), std::string::npos) << message;
+  EXPECT_NE(message.find("...: expected nesting at most 64 levels deep"), std::string::npos)
+      << message;
+}
+
+TEST(YamlNodeTest, AKeyPathLongerThanTheLimitIsRefused) {
+  // Every node's key path is kept for error locations: a long key above a long list (a 1 MB key
+  // over 100,000 items) would have been 100 GB of paths.
+  EXPECT_EQ(Root(std::string(256, 'k') + ": 1\n").Require(std::string(256, 'k')).As<int>(), 1);
+  EXPECT_EQ(ErrorOf([] { Root(std::string(300, 'k') + ": 1\n"); }),
+            "t.yaml:1:303: " + std::string(60, 'k') +
+                "...: expected a key path of at most 256 characters, got 300");
+}
+
+// `rlnav check /dev/zero` read until an allocation failed, and the message did not name the file.
+TEST(YamlNodeTest, TextsAndFilesLargerThanTheLimitAndDevicesAreRefusedNamingThem) {
+  const std::filesystem::path dir = test::CaseDirectory("rlnav_");
+  // /dev/null first: read as a file it is an empty document, and the assertion ends the test
+  // before /dev/zero, which would be read until the memory runs out.
+  ASSERT_EQ(ErrorOf([] { YamlDocument::Load("/dev/null"); }),
+            "/dev/null: cannot read file: is a character device, not a regular file");
+  EXPECT_EQ(ErrorOf([] { YamlDocument::Load("/dev/zero"); }),
+            "/dev/zero: cannot read file: is a character device, not a regular file");
+  const std::filesystem::path fifo = dir / "pipe.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(ErrorOf([&] { YamlDocument::Load(fifo); }),
+            fifo.string() + ": cannot read file: is a FIFO, not a regular file");
+
+  // Comments, cheap to parse: only the size decides.
+  std::string largest(kMaxYamlBytes, ' ');  // "#   ...   \n", kMaxYamlBytes in all
+  largest.front() = '#';
+  largest.back() = '\n';
+  EXPECT_TRUE(YamlDocument::Parse(largest, "t.yaml").root().IsNull());
+  EXPECT_EQ(ErrorOf([&] { YamlDocument::Parse(largest + "\n", "t.yaml"); }),
+            "t.yaml: 1048577 bytes, more than the 1 MiB a YAML document may have");
+  const std::filesystem::path big = test::WriteFile(dir / "big.yaml", largest + "\n");
+  EXPECT_EQ(ErrorOf([&] { YamlDocument::Load(big); }),
+            big.string() + ": 1048577 bytes, more than the 1 MiB a YAML file may have");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(YamlNodeTest, NodesKeepTheirDocumentAlive) {

@@ -36,7 +36,7 @@ foreach(command check bench encoder train fidelity)
 endforeach()
 # What `run` and `eval` share (tools/episodes.cpp), its source compiled into the test.
 rlnav_add_test(tools_episodes_test SOURCES episodes_test.cpp ${PROJECT_SOURCE_DIR}/tools/episodes.cpp
-               LIBS rlnav::scenarios rlnav::render rlnav::eval CLI11::CLI11)
+               LIBS rlnav::run rlnav::render CLI11::CLI11)
 target_include_directories(tools_episodes_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 # The program itself (tools/main.cpp): commands, version, exit codes.
 rlnav_add_test(tools_main_test SOURCES main_test.cpp LIBS rlnav::io)

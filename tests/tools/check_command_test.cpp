@@ -57,7 +57,8 @@ TEST_F(CheckCommandTest, MalformedFilesExitTwoWithTheirMessage) {
       {"no_robot.yaml", "env: navigation\nconfig: {world: {robots: []}}\n",
        "no_robot.yaml:2:18: config.world.robots: expected at least one robot, got 0"},
       {"bad_base.yaml", "base: missing.yaml\n",
-       "bad_base.yaml:1:7: base: cannot read base scenario: cannot read file"},
+       "bad_base.yaml:1:7: base: cannot read base scenario: " + (dir_ / "missing.yaml").string() +
+           ": cannot read file: No such file or directory"},
       {"cycle.yaml", "base: cycle.yaml\nenv: leader\n", "cycle.yaml:1:7: base: base cycle"},
   };
   for (const BadFile& c : cases) {
@@ -74,6 +75,46 @@ TEST_F(CheckCommandTest, MalformedFilesExitTwoWithTheirMessage) {
   EXPECT_EQ(unknown.code, 2);
   EXPECT_NE(unknown.err.find("unknown scenario 'no_such_builtin' (built-in: "), std::string::npos)
       << unknown.err;
+}
+
+// Issue 29: `rlnav check /dev/zero` read until an allocation failed, without naming the file; an
+// alias bomb of a few hundred bytes took gigabytes.
+TEST_F(CheckCommandTest, DevicesHugeFilesAndAliasBombsExitTwoNamingTheFileAndTheLimit) {
+  // /dev/null first: read as a file it is an empty scenario (another error), and the assertion
+  // ends the test before /dev/zero, which would be read until the memory runs out.
+  const CommandResult null = Run("check /dev/null");
+  ASSERT_NE(null.err.find("/dev/null: cannot read file: is a character device, not a regular file"),
+            std::string::npos)
+      << null.err;
+  const CommandResult zero = Run("check /dev/zero");
+  EXPECT_EQ(zero.code, 2);
+  EXPECT_NE(zero.err.find("/dev/zero: cannot read file: is a character device, not a regular file"),
+            std::string::npos)
+      << zero.err;
+  const std::filesystem::path big = Write("big.yaml", "#" + std::string(9 << 20, ' ') + "\n");
+  const CommandResult huge = Run("check " + big.string());
+  EXPECT_EQ(huge.code, 2);
+  EXPECT_NE(huge.err.find(big.string() + ": 9437186 bytes, more than the 1 MiB a YAML file may "
+                                         "have"),
+            std::string::npos)
+      << huge.err;
+  // Anchors nested 6 deep, ten aliases each: 10^6 nodes once expanded, refused at the alias that
+  // passes 100,000 (the 8th on line 5). The issue's bomb has 7 levels (10^7 nodes, 1.8 GB before
+  // the limit) and fails at the same alias; 6 keep this test cheap even without the limit.
+  std::string bomb = "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (char level = 'b'; level <= 'f'; ++level) {
+    const std::string alias = std::string("*") + static_cast<char>(level - 1);
+    bomb += std::string(1, level) + ": &" + level + " [";
+    for (int i = 0; i < 10; ++i)
+      bomb += (i > 0 ? ", " : "") + alias;
+    bomb += "]\n";
+  }
+  const CommandResult laughs = Run("check " + Write("bomb.yaml", bomb).string());
+  EXPECT_EQ(laughs.code, 2);
+  EXPECT_NE(laughs.err.find("bomb.yaml:5:36: the alias *d expands the document to more than "
+                            "100000 nodes, the most a YAML document may have"),
+            std::string::npos)
+      << laughs.err;
 }
 
 TEST_F(CheckCommandTest, HelpAndMissingArgument) {

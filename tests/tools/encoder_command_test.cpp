@@ -141,5 +141,30 @@ TEST(EncoderDatasetCommandTest, ConfigFileSetsTheDataset) {
   fs::remove_all(dir);
 }
 
+// Issue 29 class 3: the dataset, the model and the log are three files; the dataset file may not
+// be replaced by what it trains, nor a --config file by the dataset it draws.
+TEST_F(EncoderCommandTest, AnOutputThatIsAnInputOrAnotherOutputIsRefused) {
+  ASSERT_EQ(Encoder("dataset --samples 50 --seed 3 --out d.csv").code, 0);
+  const std::string data = ReadTextFile(dir_ / "d.csv");
+  const auto refused = [&](const std::string& args, const std::string& message) {
+    const test::CommandResult r = Encoder(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+  };
+  refused("train --data d.csv --out d.csv",
+          "--out: 'd.csv' is also --data; an output may not replace an input");
+  refused("train --data d.csv --out m.rlnn --log ./d.csv",
+          "--log: './d.csv' is also --data; an output may not replace an input");
+  refused("train --data d.csv --out m.rlnn --log m.rlnn",
+          "--log: 'm.rlnn' is also --out; two outputs of one command may not be one file");
+  EXPECT_EQ(ReadTextFile(dir_ / "d.csv"), data);
+  EXPECT_FALSE(fs::exists(dir_ / "m.rlnn"));
+  const std::string config = "dataset: {num_samples: 30}\nseed: 2\n";
+  Write("c.yaml", config);
+  refused("dataset --config c.yaml --out c.yaml",
+          "--out: 'c.yaml' is also --config; an output may not replace an input");
+  EXPECT_EQ(ReadTextFile(dir_ / "c.yaml"), config);
+}
+
 }  // namespace
 }  // namespace rlnav

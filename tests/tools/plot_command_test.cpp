@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -199,6 +200,64 @@ TEST_F(PlotCommandTest, BadInputExitsWithCodeTwo) {
   ExpectUsageError("plot bars bad.json --metric success_rate --out b.png",
                    "bad.json:3:19: success_rate: expected a number or null, got 'yes'");
   ExpectUsageError("metrics ep --robot nobody --out m.json", "has no robot 'nobody'");
+}
+
+// Issue 29 class 3: an output may not replace a file of a record it reads (a link into the
+// record, a path inside it) or another output; the record stays as it was.
+TEST_F(PlotCommandTest, AnOutputThatIsARecordFileOrAnotherOutputIsRefused) {
+  RecordEpisode({-1.5, 0.5, 0.0}, 1.5, dir_ / "ep");
+  const std::string robots = ReadTextFile(dir_ / "ep" / "robots.csv");
+  fs::create_symlink("ep/robots.csv", dir_ / "m.json");
+  ExpectUsageError("metrics ep --out m.json",
+                   "--out: 'm.json' is also record 'ep' ('ep/robots.csv'); an output may not "
+                   "replace an input");
+  fs::create_symlink("ep/episode.csv", dir_ / "t.png");
+  ExpectUsageError("plot trajectory ep --out t.png", "--out: 't.png' is also record 'ep'");
+  ExpectUsageError("plot timeseries ep --out t.png", "--out: 't.png' is also record 'ep'");
+  ExpectUsageError("video ep --out ep/obstacles.csv",
+                   "--out: 'ep/obstacles.csv' is also record 'ep'; an output may not");
+  fs::create_symlink("n.json", dir_ / "n.md");
+  ExpectUsageError("metrics ep --out n.json --markdown n.md",
+                   "--markdown: 'n.md' is also --out ('n.json'); two outputs of one command may "
+                   "not be one file");
+  EXPECT_EQ(ReadTextFile(dir_ / "ep" / "robots.csv"), robots);
+  EXPECT_FALSE(fs::exists(dir_ / "n.json"));
+}
+
+// Issue 29 class 4: a non-finite or absurd value in a record is an input error naming the file,
+// line and column in every command that reads records (was: exit 0, a null metric, a dropped
+// track), and so are records of two env kinds in one metrics row.
+TEST_F(PlotCommandTest, ANonFiniteValueOrRecordsOfTwoEnvKindsAreInputErrors) {
+  const EpisodeRecord good = RecordEpisode({-1.5, 0.5, 0.0}, 1.5, dir_ / "good");
+  const auto write = [&](const std::string& name, const std::function<void(EpisodeRecord&)>& f) {
+    EpisodeRecord r = good;
+    f(r);
+    WriteEpisodeRecord(r, dir_ / name);
+  };
+  write("nan_x", [](EpisodeRecord& r) { r.robots[0].samples[1].x = std::nan(""); });
+  for (const char* command : {"metrics nan_x --out m.json", "plot trajectory nan_x --out t.png",
+                              "plot timeseries nan_x --out t.png", "video nan_x --out v.avi"}) {
+    ExpectUsageError(command,
+                     "nan_x/robots.csv:3: x: expected a finite number in [-1e+07, 1e+07] (m), "
+                     "got 'nan'");
+  }
+  write("huge_reward", [](EpisodeRecord& r) { r.robots[0].samples[2].reward = 1e308; });
+  ExpectUsageError("metrics huge_reward --out m.json",
+                   "huge_reward/robots.csv:4: reward: expected a finite number in [-1e+12, "
+                   "1e+12], got '1e+308'");
+  write("nan_goal", [](EpisodeRecord& r) { r.robots[0].samples[1].d_goal = std::nan(""); });
+  ExpectUsageError("metrics nan_goal --out m.json", "nan_goal/robots.csv:3: d_goal: ");
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "t.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "v.avi"));
+
+  // The same episode under another env kind: two kinds in one row are refused.
+  write("follower", [](EpisodeRecord& r) { r.env = "follower"; });
+  ExpectUsageError("metrics good follower --out m.json",
+                   "records 'good' (env 'navigation') and 'follower' (env 'follower') are of "
+                   "different env kinds");
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+  EXPECT_EQ(Run("metrics good --out m.json").code, 0);
 }
 
 }  // namespace

@@ -190,6 +190,30 @@ TEST_F(RolloutCommandTest, OutputThroughALinkWritesItsTargetAndOtherFilesAreRefu
       << run.err;
 }
 
+// Issue 29 class 3: --out may not replace an input, also through a link; the input is kept.
+TEST_F(RolloutCommandTest, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
+  const std::string actions = "step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n";
+  Write("A.csv", actions);
+  test::CommandResult run = Rollout("--world world.yaml --actions A.csv --out A.csv");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("rlnav: error: --out: 'A.csv' is also --actions; an output may not "
+                         "replace an input"),
+            std::string::npos)
+      << run.err;
+  fs::create_symlink("A.csv", dir_ / "L.csv");
+  run = Rollout("--world world.yaml --actions A.csv --out L.csv");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("--out: 'L.csv' is also --actions ('A.csv')"), std::string::npos)
+      << run.err;
+  EXPECT_EQ(ReadTextFile(dir_ / "A.csv"), actions);
+  run = Rollout("--world world.yaml --actions A.csv --out ./world.yaml");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("--out: './world.yaml' is also --world; an output may not"),
+            std::string::npos)
+      << run.err;
+  EXPECT_EQ(ReadTextFile(dir_ / "world.yaml"), kWorld);
+}
+
 struct BadInput {
   const char* name;
   const char* actions;  // ACTIONS.csv text; the world is kWorld unless `world` is set

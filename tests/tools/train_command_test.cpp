@@ -1,5 +1,7 @@
 // `rlnav train` end to end: the scenario's training section, flags, and what it writes.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -116,6 +118,119 @@ TEST_F(TrainCommandTest, TheLogAndCheckpointAreTheSharedFormats) {
   EXPECT_EQ(checkpoint.GetString("kind"), "rlnav-checkpoint");
   EXPECT_EQ(checkpoint.GetString("agent/algorithm"), "ddpg");
   EXPECT_EQ(checkpoint.DoubleCount("trainer/log"), 3u * kTrainingLogColumns.size());
+}
+
+// Issue 29 class 3: no output of a run may replace what it reads or another of its outputs; each
+// is refused before anything is trained, removed or written.
+TEST_F(TrainCommandTest, AnOutputThatWouldReplaceAnInputOrAnotherOutputIsRefused) {
+  const fs::path& dir = dir_;
+  WriteTiny("td3", "max_episodes: 2, batch_size: 64, eval_every: 0, checkpoint_every: 1");
+  const auto refused = [&](const std::string& args, const std::string& message) {
+    const test::CommandResult run = Run("train tiny.yaml --quiet " + args);
+    EXPECT_EQ(run.code, 2) << args << "\n" << run.err;
+    EXPECT_NE(run.err.find(message), std::string::npos) << args << "\n" << run.err;
+  };
+  refused("--out new --model tiny.yaml",
+          "--model: 'tiny.yaml' is also the scenario file; an output may not replace an input");
+  EXPECT_FALSE(fs::exists(dir / "new"));
+
+  // A run to continue: its checkpoint may be rewritten in place by --resume, not replaced by
+  // another output, nor removed by --force before a warm start reads it.
+  ASSERT_EQ(Run("train tiny.yaml --quiet --out clob").code, 0);
+  const std::string checkpoint = ReadTextFile(dir / "clob" / "checkpoint.rlckpt");
+  const std::string log = ReadTextFile(dir / "clob" / "train_log.csv");
+  refused("--out clob --force --model clob/checkpoint.rlckpt",
+          "--model: 'clob/checkpoint.rlckpt' is also --out's checkpoint.rlckpt; two outputs of "
+          "one command may not be one file");
+  refused("--out clob --force --model clob/train_log.csv",
+          "--model: 'clob/train_log.csv' is also --out's train_log.csv");
+  refused("--out clob --resume clob/checkpoint.rlckpt --model clob/checkpoint.rlckpt",
+          "--model: 'clob/checkpoint.rlckpt' is also --resume; an output may not replace an "
+          "input");
+  refused("--out clob --resume clob/checkpoint.rlckpt --model clob/summary.json",
+          "--model: 'clob/summary.json' is also --out's summary.json");
+  refused("--out clob --force --warm-start clob/checkpoint.rlckpt",
+          "--out's checkpoint.rlckpt: 'clob/checkpoint.rlckpt' is also --warm-start");
+  EXPECT_EQ(ReadTextFile(dir / "clob" / "checkpoint.rlckpt"), checkpoint);
+  EXPECT_EQ(ReadTextFile(dir / "clob" / "train_log.csv"), log);
+  const test::CommandResult resumed =
+      Run("train tiny.yaml --quiet --out clob --resume clob/checkpoint.rlckpt --max-episodes 3");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(ReadTextFile(dir / "clob" / "summary.json").find("\"episodes\": 3,"),
+            std::string::npos);
+}
+
+// The checkpoint at `path` as one written before checkpoints kept their scenario: every entry but
+// trainer/scenario, read by the archive layout of rlnav/io/archive.h.
+void DropTheScenarioEntry(const fs::path& path) {
+  const std::string bytes = ReadTextFile(path);
+  std::size_t at = 12;  // magic "RLNAVCKP", u32 version
+  const auto read = [&](std::size_t size) {
+    std::uint64_t value = 0;
+    std::memcpy(&value, bytes.data() + at, size);  // little-endian, as this machine
+    at += size;
+    return value;
+  };
+  ArchiveWriter out;
+  const std::uint64_t count = read(4);
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const std::size_t key_size = read(4);
+    const std::string key = bytes.substr(at, key_size);
+    at += key_size;
+    const std::size_t value_size = read(8);
+    if (key != "trainer/scenario") out.PutBytes(key, bytes.substr(at, value_size));
+    at += value_size;
+  }
+  out.Save(path);
+}
+
+// Issue 29 class 4: the checkpoint keeps the whole task (TrainingScenarioText), and a resume on a
+// scenario of the same env kind with another reward is refused unless the change is allowed; an
+// older checkpoint without it resumes with a warning.
+TEST_F(TrainCommandTest, AResumeOnAnotherScenarioIsRefusedUnlessTheChangeIsAllowed) {
+  const fs::path& dir = dir_;
+  WriteTiny("td3", "max_episodes: 2, batch_size: 64, eval_every: 0, checkpoint_every: 1");
+  ASSERT_EQ(Run("train tiny.yaml --quiet --out t").code, 0);
+  const ArchiveReader written = ArchiveReader::Load(dir / "t" / "checkpoint.rlckpt");
+  EXPECT_NE(written.GetString("trainer/scenario").find("success: 500"), std::string::npos);
+  Write("other.yaml", test::BaseScenario("navigation.yaml") +
+                          "name: tiny\nagent: {algorithm: td3}\ntraining: {max_episodes: 2, "
+                          "batch_size: 64, eval_every: 0, checkpoint_every: 1}\n"
+                          "config: {reward: {success: 600}}\n");
+  const std::string checkpoint = ReadTextFile(dir / "t" / "checkpoint.rlckpt");
+  test::CommandResult run =
+      Run("train other.yaml --quiet --out t --resume t/checkpoint.rlckpt --max-episodes 3");
+  EXPECT_EQ(run.code, 2) << run.err;
+  for (const char* piece :
+       {"rlnav: error: --resume: t/checkpoint.rlckpt: the checkpoint was trained on another "
+        "scenario (first difference at line ",
+        ": 'success: 500' in the checkpoint, 'success: 600' now)",
+        "pass --allow-scenario-change"}) {
+    EXPECT_NE(run.err.find(piece), std::string::npos) << piece << "\n" << run.err;
+  }
+  EXPECT_EQ(ReadTextFile(dir / "t" / "checkpoint.rlckpt"), checkpoint);
+
+  run =
+      Run("train other.yaml --quiet --out t --resume t/checkpoint.rlckpt --max-episodes 3 "
+          "--allow-scenario-change");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.err.find("train: warning: --allow-scenario-change: t/checkpoint.rlckpt was "
+                         "trained on another scenario"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(ArchiveReader::Load(dir / "t" / "checkpoint.rlckpt")
+                .GetString("trainer/scenario")
+                .find("success: 600"),
+            std::string::npos);
+
+  // A checkpoint from before the scenario was kept: resumed, with a warning.
+  DropTheScenarioEntry(dir / "t" / "checkpoint.rlckpt");
+  ASSERT_FALSE(ArchiveReader::Load(dir / "t" / "checkpoint.rlckpt").Has("trainer/scenario"));
+  run = Run("train tiny.yaml --quiet --out t --resume t/checkpoint.rlckpt --max-episodes 4");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.err.find("train: warning: --resume: t/checkpoint.rlckpt holds no scenario"),
+            std::string::npos)
+      << run.err;
 }
 
 }  // namespace

@@ -31,12 +31,16 @@ def main(argv: list[str] | None = None) -> int:
 
     ev = commands.add_parser("evaluate", help="rlnav eval's episodes on the cluster")
     ev.add_argument("scenario")
-    ev.add_argument("--policy", required=True, help="a .policy file or a shipped model's name")
+    ev.add_argument("--policy", default="default",
+                    help="a .policy file, a shipped model's name, go-to-goal, apf, follow, random, "
+                         "or default (the best shipped policy; as rlnav eval --policy)")
     ev.add_argument("--episodes", type=int, help="random-start episodes (rlnav eval --episodes)")
     ev.add_argument("--seeds", type=int, nargs="+",
                     help="one seed per episode, or with --episodes the first seed")
     ev.add_argument("--out", help="write records/ and metrics.json here")
     ev.add_argument("--force", action="store_true", help="replace an earlier evaluation in --out")
+    ev.add_argument("--no-shield", action="store_true",
+                    help="without the scenario's follower_shield (rlnav eval --no-shield)")
     ev.add_argument("--workers", type=int, help="actors, one CPU each (default: every CPU)")
     ev.add_argument("--address", help="the cluster (host:port; default: a local Ray)")
 
@@ -64,7 +68,8 @@ def main(argv: list[str] | None = None) -> int:
                 seeds = seeds[0]
             result = rd.evaluate(args.scenario, args.policy, episodes=args.episodes, seeds=seeds,
                                  out=args.out, force=args.force, workers=args.workers,
-                                 address=args.address)
+                                 address=args.address,
+                                 shield=False if args.no_shield else None)
             print(result.metrics_json, end="")
             nodes = ", ".join(f"{n[:8]}: {c}" for n, c in sorted(result.episodes_per_node.items()))
             print(f"{len(result.records)} episodes in {result.seconds:.1f} s on "

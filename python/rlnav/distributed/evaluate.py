@@ -32,36 +32,28 @@ RECORD_FILES = ("episode.csv", "robots.csv", "obstacles.csv")
 
 
 class _EvaluationWorker:
-    """One Ray actor: an env of the scenario and the policy, built inside the actor. They are
-    built in the constructor, so that an actor Ray restarts on another node (its node died) has
-    them again; a failure is kept and raised by every call, with the worker's own message."""
+    """One Ray actor: the library's run layer (``rlnav.ScenarioRunner``: the scenario's env, the
+    policy inside the scenario's deployment layers, as ``rlnav eval`` runs them), built inside the
+    actor. It is built in the constructor, so that an actor Ray restarts on another node (its node
+    died) has it again; a failure is kept and raised by every call, with the worker's own
+    message."""
 
-    def __init__(self, scenario: str, policy_name: str, policy_bytes: bytes) -> None:
+    def __init__(self, scenario: str, policy: tuple[str, bytes | None],
+                 shield: bool | None) -> None:
         self._error: Exception | None = None
         try:
-            self._load(scenario, policy_name, policy_bytes)
+            self._load(scenario, policy, shield)
         except Exception as e:  # raised again by setup() and run(), on the driver's request
             self._error = e
 
-    def _load(self, scenario: str, policy_name: str, policy_bytes: bytes) -> None:
+    def _load(self, scenario: str, policy: tuple[str, bytes | None],
+              shield: bool | None) -> None:
         import ray
 
-        import rlnav
+        from rlnav import _rlnav
 
         self._node = ray.get_runtime_context().get_node_id()
-        # Nothing is left on the worker's disk: Ray kills actors without running destructors.
-        with tempfile.TemporaryDirectory(prefix="rlnav-eval-worker-") as scratch:
-            policy_path = os.path.join(scratch, os.path.basename(policy_name))
-            with open(policy_path, "wb") as f:
-                f.write(policy_bytes)
-            self._policy = rlnav.load_policy(policy_path)
-        self._env = rlnav.RlnavEnv(scenario, record=True)
-        obs_dim = self._env.observation_space.shape[0]
-        if self._policy.observation_dim != obs_dim:
-            raise ValueError(
-                f"policy {policy_name!r} takes {self._policy.observation_dim} observations, "
-                f"scenario {scenario!r} gives {obs_dim}"
-            )
+        self._runner = _rlnav.ScenarioRunner(scenario, [policy], shield)
 
     def where(self) -> str:
         """Which process on which machine this actor is, for error messages."""
@@ -73,22 +65,6 @@ class _EvaluationWorker:
             raise self._error
         return {"node": self._node, "pid": os.getpid()}
 
-    def plan(self, episodes: int | None, seeds: list[int] | None) -> list[tuple[int, list | None]]:
-        """(seed, start) of every episode, as ``rlnav eval`` chooses them: the scenario's starts
-        (and its seeds) without ``episodes`` and ``seeds``, else random starts with the
-        scenario's seeds (``--episodes N``) or the given ones."""
-        core = self._env.core
-        if seeds is not None:
-            return [(int(s), None) for s in seeds]
-        if episodes is None:
-            starts = core.evaluation_starts
-            count = len(starts) if starts else len(core.evaluation_seeds)
-            return [
-                (core.evaluation_seed(i), list(starts[i]) if starts else None)
-                for i in range(count)
-            ]
-        return [(core.evaluation_seed(i), None) for i in range(episodes)]
-
     def run(self, jobs: list[tuple[int, int, list | None]]
             ) -> tuple[list[tuple[int, str, list[bytes]]], float]:
         """Runs episodes (index, seed, start) and returns (index, node, record file bytes) of
@@ -99,24 +75,15 @@ class _EvaluationWorker:
         results = []
         with tempfile.TemporaryDirectory(prefix="rlnav-eval-worker-") as scratch:
             for index, seed, start in jobs:
-                results.append(self._episode(index, seed, start, os.path.join(scratch, "record")))
+                directory = os.path.join(scratch, "record")
+                self._runner.run(seed, start).write(directory)
+                files = []
+                for name in RECORD_FILES:
+                    with open(os.path.join(directory, name), "rb") as f:
+                        files.append(f.read())
+                shutil.rmtree(directory)
+                results.append((index, self._node, files))
         return results, time.process_time() - cpu
-
-    def _episode(self, index: int, seed: int, start: list | None,
-                 directory: str) -> tuple[int, str, list[bytes]]:
-        options = {"start": start} if start is not None else None
-        obs, _ = self._env.reset(seed=seed, options=options)
-        while True:
-            obs, _, terminated, truncated, _ = self._env.step(self._policy.act(obs))
-            if terminated or truncated:
-                break
-        self._env.episode_record().write(directory)
-        files = []
-        for name in RECORD_FILES:
-            with open(os.path.join(directory, name), "rb") as f:
-                files.append(f.read())
-        shutil.rmtree(directory)
-        return index, self._node, files
 
 
 @dataclasses.dataclass
@@ -142,26 +109,23 @@ class Evaluation:
     gather_seconds: float
 
 
-def _policy_file(policy: Any) -> tuple[str, bytes]:
-    """The name and bytes of a policy given as a file, a shipped model's name, or a loaded
-    rlnav.Policy."""
+def _policy_source(policy: Any) -> tuple[str, bytes | None]:
+    """The policy made portable by the library (a controller's name, or a policy file's name and
+    bytes), from a name, a file or a loaded rlnav.Policy."""
     import rlnav
+    from rlnav import _rlnav
 
     if isinstance(policy, rlnav.Policy):
-        path = pathlib.Path(policy.path)
-    elif isinstance(policy, (str, os.PathLike)):
-        path = pathlib.Path(policy)
-        if not path.is_file() and path.parent == pathlib.Path("."):
-            path = pathlib.Path(rlnav.model_directory()) / path
-        if not path.is_file():
-            raise FileNotFoundError(f"policy: no such file or shipped model: {os.fspath(policy)!r}")
-    else:
-        raise TypeError(
-            "policy: expected a .policy file, a shipped model's name or an rlnav.Policy, got "
-            f"{type(policy).__name__} (a Python policy object would have to be pickled to the "
-            "workers; save it as a .policy file)"
-        )
-    return path.name, path.read_bytes()
+        return _rlnav.policy_source(os.fspath(policy.path))
+    if isinstance(policy, (str, os.PathLike)):
+        if os.fspath(policy) == "default":  # the best shipped policy, chosen on the worker
+            return ("default", None)
+        return _rlnav.policy_source(os.fspath(policy))
+    raise TypeError(
+        "policy: expected a .policy file, a shipped model's name, a controller's name or an "
+        f"rlnav.Policy, got {type(policy).__name__} (a Python policy object would have to be "
+        "pickled to the workers; save it as a .policy file)"
+    )
 
 
 def _worker_error(e: BaseException, what: str, actor: Any = None) -> WorkerError:
@@ -197,6 +161,7 @@ def evaluate(
     address: str | None = None,
     workers: int | None = None,
     episodes_per_task: int | None = None,
+    shield: bool | None = None,
     startup_timeout: float = 120.0,
     task_timeout: float = 600.0,
     on_progress: Callable[[int, int], None] | None = None,
@@ -211,9 +176,13 @@ def evaluate(
       ``episodes`` too, an int seed gives that many episodes and a sequence must have that
       length. The same episodes are what ``rlnav eval`` runs for a scenario whose ``evaluation``
       has these seeds, with ``--episodes`` (tests/python/test_distributed_evaluate.py).
-    - ``scenario`` is resolved on the workers: a built-in name, or a YAML file that every node
-      can read. ``policy`` is a ``.policy`` file, a shipped model's name or an
-      :class:`rlnav.Policy`; its bytes are sent to the actors.
+    - ``scenario`` is resolved on the driver (for the plan) and on the workers: a built-in name,
+      or a YAML file that every node can read. ``policy`` is a ``.policy`` file, a shipped
+      model's name, a controller's name (go-to-goal, apf, follow, random) or an
+      :class:`rlnav.Policy`, resolved as ``rlnav eval --policy`` resolves it; a file's bytes are
+      sent to the actors. ``shield`` as :func:`rlnav.evaluate`: None the scenario's follower
+      shield (as ``rlnav eval``), False the policy alone, True requires the shield. Each actor
+      runs its episodes through the library's run layer, the runner ``rlnav eval`` uses.
     - ``out``: writes ``records/epNNN/`` and ``metrics.json`` there as ``rlnav eval`` does (an
       existing ``metrics.json`` or ``records`` is refused unless ``force``).
     - ``workers``: actors of one CPU each (default: the cluster's CPUs, at most one per
@@ -231,47 +200,43 @@ def evaluate(
     import rlnav
     from rlnav import _rlnav
 
-    if isinstance(seeds, bool) or (seeds is not None and not isinstance(seeds, int)
-                                   and not isinstance(seeds, Sequence)):
-        raise TypeError(f"seeds: expected an int or a sequence of ints, got {type(seeds).__name__}")
-    if isinstance(seeds, int):
-        if episodes is None:
-            raise ValueError("seeds: a first seed needs episodes=N")
-        seeds = [seeds + i for i in range(episodes)]
-    if seeds is not None:
-        seeds = [int(s) for s in seeds]
-        if episodes is not None and episodes != len(seeds):
-            raise ValueError(f"episodes: {episodes} given with {len(seeds)} seeds")
-        if not seeds:
-            raise ValueError("seeds: expected at least one seed")
-        for s in seeds:
-            if not 0 <= s < 2**64:
-                raise ValueError(f"seeds: expected values in [0, 2^64), got {s}")
-    if episodes is not None and not 1 <= episodes <= 10000:
-        raise ValueError(f"episodes: expected 1 to 10000 (as rlnav eval), got {episodes}")
+    if shield is not None and not isinstance(shield, bool):
+        raise TypeError(f"shield: expected None, True or False, got {shield!r}")
+    scenario = os.fspath(scenario)
+    # The plan is the library's (rlnav eval's): it checks episodes and seeds before anything runs.
+    plan = _rlnav.episode_plan(scenario, episodes, seeds)
+    count = len(plan)
     if out is not None:
+        if os.fspath(out) == "":
+            raise ValueError("out: expected a directory, got an empty path")
         out = pathlib.Path(out)
         if not force and ((out / "metrics.json").exists() or (out / "records").exists()):
             raise FileExistsError(
                 f"out: {os.fspath(out)!r} holds an earlier evaluation (pass force=True)"
             )
-    policy_name, policy_bytes = _policy_file(policy)
-    scenario = os.fspath(scenario)
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)):
+        raise TypeError(f"workers: expected an int, got {workers!r}")
+    if episodes_per_task is not None and (isinstance(episodes_per_task, bool)
+                                          or not isinstance(episodes_per_task, int)):
+        raise TypeError(f"episodes_per_task: expected an int, got {episodes_per_task!r}")
+    if episodes_per_task is not None and episodes_per_task < 1:
+        raise ValueError(f"episodes_per_task: expected >= 1, got {episodes_per_task}")
+    source = _policy_source(policy)
+    policy_name = source[0]
     connect(address)
     cpus = cluster_cpus()
     if workers is None:
         workers = max(1, cpus)
     if workers < 1:
         raise ValueError(f"workers: expected >= 1, got {workers}")
-    upper = len(seeds) if seeds is not None else (episodes if episodes is not None else workers)
-    workers = min(workers, upper)
+    workers = min(workers, count)
 
     started = time.monotonic()
     actor_class = ray.remote(_EvaluationWorker).options(
         num_cpus=1, max_restarts=3, max_task_retries=-1, scheduling_strategy="SPREAD"
     )
-    policy_ref = ray.put(policy_bytes)
-    actors = [actor_class.remote(scenario, policy_name, policy_ref) for _ in range(workers)]
+    source_ref = ray.put(source)
+    actors = [actor_class.remote(scenario, source_ref, shield) for _ in range(workers)]
     try:
         setups = [a.setup.remote() for a in actors]
         ready, pending = ray.wait(setups, num_returns=len(setups), timeout=startup_timeout)
@@ -295,11 +260,6 @@ def evaluate(
             except Exception as e:
                 raise _worker_error(e, f"scenario {scenario!r} / policy {policy_name!r} failed "
                                        f"to load on a worker", actors[setups.index(ref)]) from e
-        try:
-            plan = ray.get(actors[0].plan.remote(episodes, seeds), timeout=task_timeout)
-        except Exception as e:
-            raise _worker_error(e, f"scenario {scenario!r}: no evaluation plan") from e
-        count = len(plan)
         if episodes_per_task is None:
             episodes_per_task = max(1, min(50, math.ceil(count / (4 * workers))))
         jobs = [(i, plan[i][0], plan[i][1]) for i in range(count)]

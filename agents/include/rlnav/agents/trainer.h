@@ -85,6 +85,10 @@ struct TrainerState {
   /// TrainerConfig::seed, which decides the episodes' resets; unset in a checkpoint written
   /// before the seed was stored.
   std::optional<std::uint64_t> seed;
+  /// What the run trains on, as the caller names it (Trainer::SetScenario; `rlnav train`: the
+  /// scenario's TrainingScenarioText); empty if none was set or the checkpoint was written before
+  /// it was stored.
+  std::string scenario;
   std::mt19937_64 rng;                  ///< exploration, warm-up actions and replay sampling
   std::int64_t total_steps = 0;         ///< env steps in total
   std::vector<EpisodeLog> log;          ///< completed episodes
@@ -110,6 +114,13 @@ struct TrainerState {
   /// Reads what Save wrote. Throws CheckpointError naming the file for a missing or malformed
   /// entry.
   static TrainerState Load(const ArchiveReader& in);
+};
+
+/// Resume was given a checkpoint of another scenario (Trainer::SetScenario) and the change is not
+/// allowed; the message names the first line that differs.
+class ScenarioChangeError : public CheckpointError {
+ public:
+  using CheckpointError::CheckpointError;
 };
 
 /// Where the trainer writes; empty paths are skipped.
@@ -141,9 +152,28 @@ class Trainer {
 
   /// Writes the full training state to `path` (atomic, checksummed).
   void SaveCheckpoint(const std::filesystem::path& path) const;
-  /// Restores the state SaveCheckpoint wrote. Throws CheckpointError if the file is corrupt or
-  /// belongs to another algorithm, architecture or env.
-  void Resume(const std::filesystem::path& path);
+  /// Names what this run trains on (`text`: anything that changes when the task does; `rlnav
+  /// train` passes the scenario's TrainingScenarioText). Every checkpoint keeps it, and Resume
+  /// refuses a checkpoint that holds another unless `allow_change` (a deliberate change of the
+  /// task in the middle of a run). Not set (empty): Resume does not compare. Call before Resume.
+  void SetScenario(std::string text, bool allow_change = false);
+
+  /// What Resume found of the scenario the checkpoint was trained on.
+  struct ResumeReport {
+    /// The checkpoint's TrainerState::scenario: empty if it holds none (written before scenarios
+    /// were stored, or by a trainer without SetScenario).
+    std::string scenario;
+    /// Where it first differs from SetScenario's text (a change `allow_change` let through):
+    /// "line 12: 'success: 500' in the checkpoint, 'success: 600' now"; empty if it does not
+    /// differ or either is empty.
+    std::string difference;
+  };
+
+  /// Restores the state SaveCheckpoint wrote; the checkpoints written after it hold this run's
+  /// SetScenario text. Throws CheckpointError if the file is corrupt or belongs to another
+  /// algorithm, architecture or env, and ScenarioChangeError (a CheckpointError) if, unless
+  /// allowed, it belongs to another scenario (the message names the first line that differs).
+  ResumeReport Resume(const std::filesystem::path& path);
   /// Starts this run from the agent of the checkpoint at `path` (its networks, optimiser state
   /// and entropy weight), written by a run of the same algorithm and sizes on any env: a
   /// fine-tune in another env (e.g. the formation from a follower run). The trainer's own state
@@ -186,6 +216,7 @@ class Trainer {
   TrainerOutput output_;
   std::unique_ptr<Env> eval_env_;
   std::function<void(long)> episode_hook_;
+  bool allow_scenario_change_ = false;
   struct Pending {
     Eigen::VectorXd observation, action;
     double reward = 0.0;

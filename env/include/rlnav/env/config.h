@@ -53,6 +53,12 @@ struct RobotConfig : RobotBody {
   Pose2 pose;                  ///< start pose; v = omega = 0 at start unless v0, omega0 are set
 };
 
+/// The robot of every env (SPEC §2; `navigation` too since the Dec 24, 2026 amendment): the
+/// Table 4.2 body with motor saturation v_max = 2.0 m/s (the thesis leader's peak speed,
+/// Fig. 5.10) and omega_max = 4.0 rad/s, clamped after every substep. A bare RobotConfig (as
+/// WORLD.yaml and the fidelity study use) has no limits.
+RobotConfig SpeedLimitedRobot(const std::string& name);
+
 /// Obstacle outline (SPEC §3).
 enum class ObstacleShape { kCircle, kBox };
 

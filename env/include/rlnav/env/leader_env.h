@@ -17,11 +17,6 @@ namespace rlnav {
 /// Table 4.7: the leader's five training obstacles (two moving at constant velocity).
 std::vector<ObstacleConfig> Table47Obstacles();
 
-/// The robot of `leader`, `follower` and `formation` (SPEC §2): the Table 4.2 body with motor
-/// saturation v_max = 2.0 m/s (the thesis leader's peak speed, Fig. 5.10) and omega_max =
-/// 4.0 rad/s, clamped after every substep.
-RobotConfig SpeedLimitedRobot(const std::string& name);
-
 /// The Gaussian obstacle repulsion r_prox = proximity exp(-d_min^2 / 2 sigma^2) for d_min <=
 /// proximity_range (Eq. 4.16, 4.26): the reward part `leader` and `follower` share.
 struct ProximityReward {

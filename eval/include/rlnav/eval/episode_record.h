@@ -4,6 +4,7 @@
 // CSV files that round-trip exactly (docs/records.md).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -161,6 +162,25 @@ class EpisodeRecorder {
   bool outcome_set_ = false;  // SetOutcome was called in this episode
 };
 
+/// The env names a record may hold: the EnvSpec::name of every env kind.
+inline constexpr std::array<std::string_view, 4> kRecordEnvNames{"navigation", "leader", "follower",
+                                                                 "formation"};
+
+/// The values ReadEpisodeRecord accepts beyond "a number" (docs/records.md, "Value checks"): far
+/// beyond what an env writes, so that only a damaged or hand-made file is refused.
+/// Lengths (x, y, d_min, d_goal, x_rel, y_rel, radii, sizes): |v| <= 1e7 m, ten times the largest
+/// workspace half extent rlnav::Validate(WorldConfig) accepts (1e6 m).
+inline constexpr double kMaxRecordLength = 1e7;
+/// Speeds (v, omega, an obstacle's vx, vy): |v| <= 1e6 m/s or rad/s.
+inline constexpr double kMaxRecordSpeed = 1e6;
+/// An obstacle's yaw, which a world may give unwrapped: |yaw| <= 1e6 rad.
+inline constexpr double kMaxRecordYaw = 1e6;
+/// A step's reward and each reward term: |v| <= 1e12 (the thesis's largest term is 2500; a sum
+/// over the longest episode, 10^5 steps, stays finite).
+inline constexpr double kMaxRecordReward = 1e12;
+/// Time since reset: 0 <= t <= 1e7 s (the longest episode is 10^5 steps of at most 1 s).
+inline constexpr double kMaxRecordTime = 1e7;
+
 /// File names inside a record directory.
 inline constexpr std::string_view kEpisodeCsv = "episode.csv";
 inline constexpr std::string_view kRobotsCsv = "robots.csv";
@@ -168,11 +188,17 @@ inline constexpr std::string_view kObstaclesCsv = "obstacles.csv";
 
 /// Writes `record` into directory `dir` (created if missing) as episode.csv, robots.csv and
 /// obstacles.csv (layout in docs/records.md), each atomically, numbers with %.17g. Throws
-/// std::invalid_argument if the record is inconsistent (a track length differs from times).
+/// std::invalid_argument if the record is inconsistent (a track length differs from times, `env`
+/// is not one of kRecordEnvNames, `success` disagrees with `reason`).
 void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path& dir);
 
 /// Reads a record directory written by WriteEpisodeRecord; bit-exact inverse. Throws InputError
-/// ("robots.csv:12: x: expected a finite number, got 'abc'") for a malformed file.
+/// ("robots.csv:12: x: expected a number, got 'abc'") for a malformed file, and for a value its
+/// column cannot hold ("robots.csv:12: x: expected a finite number in [-1e+07, 1e+07] (m), got
+/// 'nan'"; the bounds above, docs/records.md): an `env` that is not an env kind, `success`
+/// disagreeing with `reason`, a non-finite or absurd number. Only the last step of a record in
+/// which a robot ended with reason `numerical` may hold non-finite or absurd states, rewards and
+/// terms: the world's state became non-finite there, and the recorder wrote it as it was.
 EpisodeRecord ReadEpisodeRecord(const std::filesystem::path& dir);
 
 }  // namespace rlnav

@@ -87,8 +87,9 @@ struct AggregateMetrics {
 };
 
 /// Aggregates robot `robot` over `episodes`. An empty name takes each episode's only agent.
-/// Throws std::invalid_argument if `episodes` is empty, the robot is missing from an episode, or
-/// (empty name) an episode has no or several agents.
+/// Throws std::invalid_argument if `episodes` is empty, the episodes are of different envs (a
+/// follower's success is not a navigation robot's: one row aggregates one env kind), the robot is
+/// missing from an episode, or (empty name) an episode has no or several agents.
 AggregateMetrics Aggregate(std::span<const EpisodeMetrics> episodes, std::string_view robot = {});
 
 /// The keys of metrics.json in order: "episodes", "success_rate", ..., "tracking_error_post_mean".
@@ -104,7 +105,7 @@ void WriteMetricsJson(const AggregateMetrics& metrics, const std::filesystem::pa
 /// once; numbers or null). `file` names the text in messages. Throws InputError
 /// ("metrics.json:3:18: reward_std: expected a number or null, got 'x'").
 AggregateMetrics ParseMetricsJson(std::string_view text, const std::string& file);
-/// Reads and parses the file at `path`.
+/// Reads and parses the file at `path` (a regular file of at most kJsonFileSizeLimit, 1 MiB).
 AggregateMetrics ReadMetricsJson(const std::filesystem::path& path);
 
 /// One row of a metrics table.

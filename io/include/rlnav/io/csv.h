@@ -12,9 +12,17 @@
 #include <string_view>
 #include <vector>
 
+#include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
 
 namespace rlnav {
+
+/// The most a CSV file that CsvReader::Load reads may have: 1 GiB. The largest file a valid run
+/// writes is an episode record's obstacles.csv of the longest episode (kMaxEpisodeSteps = 100,000
+/// steps) with the most obstacles (100), about 0.75 GB at ~75 bytes a row; a training log of
+/// 1,000,000 episodes is ~150 MB. The reader holds the whole text, and the parsed rows take about
+/// as much again.
+inline constexpr FileSizeLimit kCsvFileSizeLimit{std::uintmax_t{1} << 30, "a CSV file"};
 
 /// Reads a CSV text row by row:
 ///
@@ -26,8 +34,8 @@ class CsvReader {
   /// Reads the header of `text`; `file` names it in messages. Throws InputError if the text is
   /// empty, the header is malformed or has an empty or duplicate column name.
   static CsvReader Parse(std::string text, std::string file);
-  /// Reads the file at `path` (named as given). Throws InputError if it cannot be read, and as
-  /// Parse.
+  /// Reads the file at `path` (named as given). Throws InputError if it cannot be read, is not a
+  /// regular file or is larger than kCsvFileSizeLimit (ReadTextFile), and as Parse.
   static CsvReader Load(const std::filesystem::path& path);
 
   const std::string& file() const { return file_; }

@@ -2,15 +2,35 @@
 // command-line tools.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <string_view>
 
 namespace rlnav {
 
-/// Returns the bytes of the file at `path`. Throws InputError ("<path>: cannot read file:
-/// <reason>") if it does not exist, is a directory or cannot be read.
-std::string ReadTextFile(const std::filesystem::path& path);
+/// The most bytes ReadTextFile reads of a file, and what such a file is called in the message.
+/// Each reader of a user's file passes its format's limit (kYamlFileSizeLimit in
+/// rlnav/scenarios/yaml_node.h, kCsvFileSizeLimit in rlnav/io/csv.h, kJsonFileSizeLimit in
+/// rlnav/io/json.h), so that a huge or endless input is a clear error instead of the machine's
+/// memory. The default is no limit (the checksummed binary formats, checked against their headers).
+struct FileSizeLimit {
+  std::uintmax_t bytes = std::numeric_limits<std::uintmax_t>::max();  ///< the most a file may have
+  std::string_view kind = "a file";  ///< e.g. "a YAML file" ("... the 1 MiB a YAML file may have")
+};
+
+/// "1 MiB", "4 KiB", "1 GiB" for an exact multiple of a binary unit, else "<n> bytes": how limits
+/// are written in messages.
+std::string FormatByteCount(std::uintmax_t bytes);
+
+/// Returns the bytes of the regular file (or link to one) at `path`, at most `limit.bytes` of them.
+/// Throws InputError "<path>: cannot read file: <reason>" if it does not exist, cannot be read, is
+/// a directory ("is a directory"), or is not a regular file ("is a character device, not a regular
+/// file": /dev/zero, a FIFO, a socket; refused before anything is read, and without waiting for a
+/// FIFO's writer), and InputError "<path>: 9437184 bytes, more than the 1 MiB a YAML file may
+/// have" if it is larger than the limit, or grows beyond it while it is read.
+std::string ReadTextFile(const std::filesystem::path& path, const FileSizeLimit& limit = {});
 
 /// Where an atomic write of `path` goes: `path` itself if it does not exist or is a regular file;
 /// for a symbolic link (or a chain of them, at most 40) the file it finally names, so that the

@@ -12,9 +12,14 @@
 #include <string>
 #include <string_view>
 
+#include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
 
 namespace rlnav {
+
+/// The most a JSON file rlnav reads back (metrics.json: `rlnav plot metrics`) may have: 1 MiB, a
+/// thousand times the ~1 kB rlnav writes.
+inline constexpr FileSizeLimit kJsonFileSizeLimit{std::uintmax_t{1} << 20, "a JSON file"};
 
 /// Builds such an object member by member; Text() closes it.
 class JsonObjectWriter {

@@ -204,6 +204,16 @@ void SaveScenario(const Scenario& scenario, const std::filesystem::path& path);
 /// std::invalid_argument for an unknown algorithm.
 agents::TrainerConfig TrainerConfigFor(const Scenario& scenario, std::string_view algorithm);
 
+/// What a training run of `scenario` with `algorithm` depends on, as canonical text: EmitScenario
+/// of a copy with `algorithm` as agent.algorithm and, set to their defaults, what does not change
+/// the task or the training dynamics — the name, description, evaluation and follower_shield
+/// sections, the other algorithms' agent settings, and the training keys that only end or
+/// checkpoint a run (max_episodes, max_wall_seconds, stop_score, checkpoint_every,
+/// checkpoint_replay), update_threads (bit-identical results) and seed (Trainer::Resume checks it
+/// on its own). `rlnav train` keeps it in every checkpoint and resumes only a checkpoint of the
+/// same text (Trainer::SetScenario; docs/agents.md, "Checkpoint format"). Throws as EmitScenario.
+std::string TrainingScenarioText(const Scenario& scenario, std::string_view algorithm);
+
 /// Where the `model:` of an encoder or leader policy is found: an absolute path as is; a
 /// relative one against `scenario_dir` if that file exists, else, for a bare file name, in
 /// ModelDirectory(). Throws std::invalid_argument naming the places looked in if there is none.

@@ -27,9 +27,36 @@
 
 #include <Eigen/Core>
 
+#include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
 
 namespace rlnav {
+
+// Limits on every YAML input — a scenario and each file of its `base:` chain, WORLD.yaml, an
+// encoder dataset file, and text given to YamlDocument::Parse — so that a small file cannot take
+// the machine's memory or stack. Passing one is an InputError naming the file (and the line and
+// column where the limit is passed) and the limit (docs/scenarios.md, "Limits").
+
+/// The most bytes of YAML text: 1 MiB. The shipped scenarios have less than 5 kB; the largest
+/// valid one (10,000 evaluation starts) about 0.3 MB. yaml-cpp's scanner holds the tokens of a
+/// flow collection (~100 bytes each, up to two a byte) before it reports its first node, so this
+/// bounds that memory too.
+inline constexpr std::size_t kMaxYamlBytes = std::size_t{1} << 20;
+/// The limit ReadTextFile applies to YAML files: kMaxYamlBytes, "a YAML file".
+inline constexpr FileSizeLimit kYamlFileSizeLimit{kMaxYamlBytes, "a YAML file"};
+/// The most nodes (scalars, nulls, lists and maps, keys included) of a document, an alias counted
+/// as all the nodes of the anchor it repeats: 100,000. Counted while yaml-cpp parses, before the
+/// document is built or walked, so that an alias bomb (419 bytes: anchors nested 7 deep with ten
+/// aliases each, 10^7 nodes once expanded) is refused at the alias that passes the limit. The
+/// largest valid scenario has ~50,000.
+inline constexpr long kMaxYamlNodes = 100000;
+/// The most levels of nesting of lists and maps, aliases expanded: 64 (a scenario needs 6). Also
+/// checked while parsing, so that yaml-cpp's recursive parser never goes deeper.
+inline constexpr int kMaxYamlDepth = 64;
+/// The longest key path of a node ("config.world.obstacles[12].velocity[1]" has 38 characters):
+/// 256. Every node's path is kept for error locations, so this bounds them to kMaxYamlNodes short
+/// strings.
+inline constexpr std::size_t kMaxYamlKeyPathLength = 256;
 
 namespace internal {
 struct YamlNodeData;
@@ -158,10 +185,13 @@ std::vector<double> YamlNode::As<std::vector<double>>() const;
 class YamlDocument {
  public:
   /// Parses `text`; `file` names it in messages. Throws InputError on a syntax error (at
-  /// yaml-cpp's mark), on several documents, on duplicate or non-scalar keys.
+  /// yaml-cpp's mark), on several documents, on duplicate or non-scalar keys, and past any of the
+  /// limits above ("bomb.yaml:5:36: the alias *d expands the document to more than 100000 nodes,
+  /// the most a YAML document may have").
   static YamlDocument Parse(std::string_view text, std::string file);
   /// Reads and parses the file at `path` (named in messages as given). Throws InputError if it
-  /// cannot be read, and as Parse.
+  /// cannot be read, is not a regular file or has more than kMaxYamlBytes (ReadTextFile), and as
+  /// Parse.
   static YamlDocument Load(const std::filesystem::path& path);
 
   /// The top-level node (null for an empty file).
