@@ -1,9 +1,11 @@
 #include "episodes.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 #include "rlnav/render/from_records.h"
+#include "rlnav/run/policies.h"
 #include "rlnav/render/plots.h"
 
 namespace rlnav::tools {
@@ -32,6 +34,22 @@ void WriteEpisodeImages(std::span<const EpisodeRecord> records, const std::strin
   // As `rlnav plot timeseries`: 160 px a panel plus margins, at least the default 900.
   style.height_px = std::max(style.height_px, 160 * static_cast<int>(plot.panels.size()) + 120);
   render::WritePng(render::DrawTimeSeries(plot, style).image, timeseries);
+}
+
+std::vector<NamedFile> ScenarioInputs(const Scenario& scenario,
+                                      std::span<const std::string> policies) {
+  std::vector<NamedFile> inputs = {{"the scenario file", scenario.file},
+                                   {"encoder.model", scenario.encoder.model},
+                                   {"leader_policy.model", scenario.leader_policy.model}};
+  for (const std::string& name : policies) {
+    if (name == "default" || IsControllerName(name)) continue;
+    try {
+      inputs.push_back({"--policy", ResolveModelPath(name, fs::current_path())});
+    } catch (const std::invalid_argument&) {
+      // Not a file: the runner has refused it already.
+    }
+  }
+  return inputs;
 }
 
 }  // namespace rlnav::tools

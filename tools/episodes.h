@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "rlnav/eval/episode_record.h"
+#include "rlnav/io/same_file.h"
 #include "rlnav/scenarios/scenario.h"
 
 namespace rlnav::tools {
@@ -34,5 +35,11 @@ inline constexpr std::size_t kMaxLegendEntries = 40;
 void WriteEpisodeImages(std::span<const EpisodeRecord> records, const std::string& title,
                         const std::filesystem::path& trajectory,
                         const std::filesystem::path& timeseries);
+
+/// The files a run or an evaluation of `scenario` reads, for CheckDistinctFiles: the scenario
+/// file, its encoder and leader policy models, and the file of each policy named in `policies`
+/// (controllers and "default" name none).
+std::vector<NamedFile> ScenarioInputs(const Scenario& scenario,
+                                      std::span<const std::string> policies);
 
 }  // namespace rlnav::tools

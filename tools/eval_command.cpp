@@ -103,6 +103,13 @@ void RunEval(const EvalOptions& o) {
   const EpisodePlan plan = MakeEpisodePlan(scenario, request);
   const int episodes = static_cast<int>(plan.size());
   const std::filesystem::path out = o.out;
+  std::vector<NamedFile> inputs = ScenarioInputs(scenario, std::span(&o.policy, 1));
+  inputs.push_back({"--seeds", o.seeds});
+  CheckDistinctFiles(inputs, {{"--out's metrics.json", out / "metrics.json"},
+                              {"--out's metrics.md", out / "metrics.md"},
+                              {"--out's episodes.csv", out / "episodes.csv"},
+                              {"--out's trajectory.png", out / "trajectory.png"},
+                              {"--out's timeseries.png", out / "timeseries.png"}});
   RunDirectory directory(
       out, "--out", o.force ? RunDirectory::Existing::kReplace : RunDirectory::Existing::kRefuse,
       {"episodes", "records", "episodes.csv", "trajectory.png", "timeseries.png", "metrics.json",

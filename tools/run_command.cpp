@@ -88,6 +88,16 @@ void RunRun(const RunOptions& o) {
   const std::string label = runner.label();
   const fs::path out =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-" + LocalTimeStamp()) : fs::path(o.out);
+  std::vector<NamedFile> outputs = {{"--out's metrics.json", out / "metrics.json"},
+                                    {"--out's metrics.md", out / "metrics.md"},
+                                    {"--out's scenario.yaml", out / "scenario.yaml"},
+                                    {"--out's trajectory.png", out / "trajectory.png"},
+                                    {"--out's timeseries.png", out / "timeseries.png"}};
+  for (int i = 0; i < agents; ++i) {
+    const std::string& robot = spec.robots[static_cast<std::size_t>(spec.AgentRobot(i))].name;
+    outputs.push_back({"--out's metrics_" + robot + ".json", out / ("metrics_" + robot + ".json")});
+  }
+  CheckDistinctFiles(ScenarioInputs(scenario, o.policies), outputs);
   // What `run` writes into its directory; --force removes exactly these (and a formation run's
   // metrics_<follower>.json) before writing.
   RunDirectory directory(

@@ -120,5 +120,27 @@ TEST(EvalCommandTest, NoImagesFlagLeavesThemOut) {
   fs::remove_all(dir);
 }
 
+TEST(EvalCommandTest, DefaultsToTheShippedPolicyAndRefusesOutputsThatAreInputs) {
+  const fs::path dir = test::CaseDirectory("rlnav_eval_");
+  // --policy defaults to the best shipped policy, as `rlnav run` takes it.
+  const test::CommandResult run = test::RunRlnav(dir, "eval navigation --episodes 1 --out e");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("| navigation_sac.policy |"), std::string::npos) << run.out;
+
+  // A policy file where eval would write metrics.json is refused before anything is written.
+  fs::create_directories(dir / "clob");
+  fs::copy_file(fs::path(RLNAV_SOURCE_DIR) / "models" / "navigation_sac.policy",
+                dir / "clob" / "metrics.json");
+  const test::CommandResult clob = test::RunRlnav(
+      dir, "eval navigation --policy clob/metrics.json --episodes 1 --out clob --force");
+  EXPECT_EQ(clob.code, 2);
+  EXPECT_NE(clob.err.find("--out's metrics.json: 'clob/metrics.json' is also --policy ("),
+            std::string::npos)
+      << clob.err;
+  EXPECT_NE(clob.err.find("); an output may not replace an input"), std::string::npos) << clob.err;
+  EXPECT_EQ(fs::file_size(dir / "clob" / "metrics.json"),
+            fs::file_size(fs::path(RLNAV_SOURCE_DIR) / "models" / "navigation_sac.policy"));
+}
+
 }  // namespace
 }  // namespace rlnav
