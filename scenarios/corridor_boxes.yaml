@@ -12,6 +12,8 @@ config:
     robots:
       - name: leader
         pose: [0, 0, 0]
+        v_max: 2.0       # m/s, motor saturation on every robot (SPEC §2; missing here until Dec 24)
+        omega_max: 4.0   # rad/s
     obstacles:
       - {shape: box, center: [0.0, 6.0], size: [20.0, 8.0]}    # north wall, inner face y = 2
       - {shape: box, center: [0.0, -6.0], size: [20.0, 8.0]}   # south wall, inner face y = -2

@@ -11,6 +11,8 @@ config:
     robots:
       - name: leader
         pose: [0, 0, 0]
+        v_max: 2.0       # m/s, motor saturation on every robot (SPEC §2; missing here until Dec 24)
+        omega_max: 4.0   # rad/s
     obstacles:
       - {center: [-6.0, 6.0], radius: 0.5, motion: bounce, velocity: [0.4, -0.3]}
       - {center: [6.0, 6.0], radius: 0.4, motion: bounce, velocity: [-0.3, -0.4]}

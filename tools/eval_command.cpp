@@ -1,7 +1,8 @@
 // `rlnav eval SCENARIO --policy MODEL|go-to-goal|apf|follow|random --out DIR`: deterministic
 // evaluation episodes (Table 5.1 protocol) with metrics.json, a markdown table in the thesis's
 // columns, a per-episode summary, one CSV per episode, and the trajectory and time-series images.
-// The episodes are run and recorded by episodes.h, which `rlnav run` shares.
+// The episodes are planned, run and recorded by the run layer (rlnav/run/runner.h), as `rlnav run`
+// and every Python door run them.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -95,6 +96,12 @@ void RunEval(const EvalOptions& o) {
     if (request.starts.size() > static_cast<std::size_t>(kMaxEpisodes)) {
       throw UsageError("--seeds: expected at most " + std::to_string(kMaxEpisodes) +
                        " starts, got " + std::to_string(request.starts.size()));
+    }
+    if (o.episodes_given && o.episodes != static_cast<int>(request.starts.size())) {
+      throw UsageError("--episodes: " + std::to_string(o.episodes) + " given with the " +
+                       std::to_string(request.starts.size()) +
+                       " starts of --seeds (one episode "
+                       "per start: leave --episodes out)");
     }
   } else if (o.episodes_given) {
     request.episodes = o.episodes;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -211,8 +212,9 @@ VectorEnv::VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config) {
 VectorEnv::~VectorEnv() = default;
 
 void VectorEnv::Init(const EnvFactory& factory, const VectorEnvConfig& config) {
-  if (config.num_envs < 1) {
-    throw std::invalid_argument("vector env: num_envs: expected >= 1, got " +
+  if (config.num_envs < 1 || config.num_envs > kMaxVectorEnvs) {
+    throw std::invalid_argument("vector env: num_envs: expected 1 to " +
+                                std::to_string(kMaxVectorEnvs) + ", got " +
                                 std::to_string(config.num_envs));
   }
   if (config.num_threads < 1) {
@@ -290,6 +292,13 @@ const Env& VectorEnv::env(int i) const {
 }
 
 void VectorEnv::Reset(std::optional<std::uint64_t> seed) {
+  // Env i is reset with seed + i: refused where that would wrap past 2^64 - 1.
+  const auto last = static_cast<std::uint64_t>(num_envs_ - 1);
+  if (seed && *seed > std::numeric_limits<std::uint64_t>::max() - last) {
+    throw std::invalid_argument("vector env: seed: " + std::to_string(*seed) + " + " +
+                                std::to_string(last) +
+                                " (env i is reset with seed + i) passes 2^64 - 1");
+  }
   seed_ = seed;
   seeds_ = {};
   ready_ = true;  // even if an env fails: it is marked for reset at the next Step

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "rlnav/io/csv.h"
+#include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
 #include "rlnav/io/text.h"
 
@@ -726,7 +727,7 @@ void EpisodeRecorder::AppendRow(const World& world, std::span<const Info> infos,
   record_.success = all_success;
 }
 
-void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path& dir) {
+EpisodeRecordFiles FormatEpisodeRecord(const EpisodeRecord& record) {
   const std::size_t steps = record.times.size();
   if (steps == 0) throw std::invalid_argument("WriteEpisodeRecord: times: expected >= 1 step");
   if (record.robots.empty()) throw std::invalid_argument("WriteEpisodeRecord: robots: empty");
@@ -790,8 +791,6 @@ void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path
                                   std::to_string(record.obstacles[j].samples.size()));
     }
   }
-  std::filesystem::create_directories(dir);
-
   CsvWriter episode(Columns(kEpisodeColumns));
   episode.Add(std::string_view(record.env));
   const std::string seed = record.seed ? std::to_string(*record.seed) : std::string();
@@ -853,9 +852,15 @@ void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path
       obstacles.EndRow();
     }
   }
-  episode.Save(dir / kEpisodeCsv);
-  robots.Save(dir / kRobotsCsv);
-  obstacles.Save(dir / kObstaclesCsv);
+  return {episode.text(), robots.text(), obstacles.text()};
+}
+
+void WriteEpisodeRecord(const EpisodeRecord& record, const std::filesystem::path& dir) {
+  const EpisodeRecordFiles files = FormatEpisodeRecord(record);
+  std::filesystem::create_directories(dir);
+  WriteFileAtomically(dir / kEpisodeCsv, files.episode_csv);
+  WriteFileAtomically(dir / kRobotsCsv, files.robots_csv);
+  WriteFileAtomically(dir / kObstaclesCsv, files.obstacles_csv);
 }
 
 EpisodeRecord ReadEpisodeRecord(const std::filesystem::path& dir) {

@@ -33,8 +33,11 @@ def _box(low: np.ndarray, high: np.ndarray) -> spaces.Box:
     )
 
 
-def _set_start(core: _rlnav.Env, options: dict[str, Any]) -> None:
-    """Applies reset options "poses" (one per world robot) or "start" (a one-robot world)."""
+def _start_poses(core: _rlnav.Env, options: dict[str, Any]) -> list | None:
+    """The poses of reset options "poses" (one per world robot) or "start" (a one-robot world),
+    for core.reset(seed, poses), which checks the seed first, then the poses as ``rlnav eval
+    --seeds`` does (inside the workspace, clear of the obstacles), and uses them for that reset
+    only."""
     unknown = set(options) - {"start", "poses"}
     if unknown:
         raise ValueError(f"options: unknown keys {sorted(unknown)} (expected 'start' or 'poses')")
@@ -46,9 +49,10 @@ def _set_start(core: _rlnav.Env, options: dict[str, Any]) -> None:
                 f"options['start']: env '{core.name}' has {len(core.robots)} robots: give "
                 f"options['poses'], one [x, y, theta] per robot"
             )
-        core.set_next_start([options["start"]])
-    elif "poses" in options:
-        core.set_next_start([list(p) for p in options["poses"]])
+        return [list(options["start"])]
+    if "poses" in options:
+        return [list(p) for p in options["poses"]]
+    return None
 
 
 class RlnavEnv(gymnasium.Env[np.ndarray, np.ndarray]):
@@ -108,15 +112,15 @@ class RlnavEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        if options:
-            _set_start(self._core, options)
+        poses = _start_poses(self._core, options) if options else None
         if seed is None and not self._seeded:
             # A first reset without a seed draws one from np_random (seeded from entropy), as
             # Gymnasium's own envs do; later unseeded resets continue the env's own RNG.
             seed = int(self.np_random.integers(0, 2**63))
+        result = self._core.reset(seed, poses)
         if seed is not None:
             self._seeded = True
-        return self._core.reset(seed)
+        return result
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict]:
         return self._core.step(action)

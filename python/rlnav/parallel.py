@@ -13,7 +13,7 @@ from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 
 from rlnav import _rlnav
-from rlnav.env import _box, _set_start
+from rlnav.env import _box, _start_poses
 
 
 class RlnavParallelEnv(ParallelEnv):
@@ -79,8 +79,8 @@ class RlnavParallelEnv(ParallelEnv):
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
-        if options and "poses" in options:
-            _set_start(self._core, {"poses": options["poses"]})
+        poses = _start_poses(self._core, {"poses": options["poses"]}) \
+            if options and "poses" in options else None
         if seed is not None:
             self._np_random, _ = seeding.np_random(seed)
         elif not self._seeded:
@@ -88,9 +88,9 @@ class RlnavParallelEnv(ParallelEnv):
             if self._np_random is None:
                 self._np_random, _ = seeding.np_random()
             seed = int(self._np_random.integers(0, 2**63))
+        observations, infos = self._core.reset_agents(seed, poses)
         if seed is not None:
             self._seeded = True
-        observations, infos = self._core.reset_agents(seed)
         self.agents = list(self.possible_agents)
         for info in infos:
             info["formation_success"] = False
@@ -99,6 +99,11 @@ class RlnavParallelEnv(ParallelEnv):
     def step(self, actions: dict[str, np.ndarray]):
         if not self.agents:
             raise RuntimeError("step: the episode has ended (every agent is done); call reset()")
+        if not isinstance(actions, dict):
+            raise TypeError(
+                f"actions: expected a dict {{agent name: action}} of the live agents "
+                f"{self.agents}, got {type(actions).__name__}"
+            )
         missing = [a for a in self.agents if a not in actions]
         if missing:
             raise ValueError(f"actions: expected an action for every live agent, missing {missing}")

@@ -28,7 +28,13 @@ class FollowerShield:
         self._agents = list(getattr(base, "possible_agents", []))
 
     def filter(self, agent: int | str, observation: Any, action: Any):
-        index = self._agents.index(agent) if isinstance(agent, str) else int(agent)
+        if isinstance(agent, str):
+            if agent not in self._agents:
+                raise ValueError(f"agent: {agent!r} is not an agent of the env "
+                                 f"(agents: {self._agents})")
+            index = self._agents.index(agent)
+        else:
+            index = int(agent)
         return self._shield.filter(index, observation, action)
 
     def reset(self) -> None:

@@ -1,6 +1,7 @@
 #include "convert.h"
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -168,6 +169,50 @@ void InfoKeys::FillVector(const VectorInfo& v, std::span<const Info> infos) cons
     py::str s = ReasonString(infos[i].reason);
     Py_XDECREF(v.reasons[i]);
     v.reasons[i] = s.release().ptr();
+  }
+}
+
+std::optional<std::uint64_t> SeedArg(const py::handle& seed, const char* what) {
+  if (seed.is_none()) return std::nullopt;
+  if (!PyLong_Check(seed.ptr()) || PyBool_Check(seed.ptr())) {
+    throw py::type_error(std::string(what) + ": expected an int or None, got " +
+                         std::string(py::repr(seed)));
+  }
+  int overflow = 0;
+  const long long small = PyLong_AsLongLongAndOverflow(seed.ptr(), &overflow);
+  if (overflow == 0) {
+    if (small < 0) {
+      throw std::invalid_argument(std::string(what) + ": expected an int in [0, 2^64), got " +
+                                  std::to_string(small));
+    }
+    return static_cast<std::uint64_t>(small);
+  }
+  const unsigned long long big = PyLong_AsUnsignedLongLong(seed.ptr());
+  if (big == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw std::invalid_argument(std::string(what) + ": expected an int in [0, 2^64), got " +
+                                std::string(py::repr(seed)));
+  }
+  return static_cast<std::uint64_t>(big);
+}
+
+void RequireFinite(const DoubleArray& a, const char* what) {
+  const double* p = a.data();
+  for (py::ssize_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(p[i])) {
+      throw std::invalid_argument(std::string(what) + ": expected finite values, got " +
+                                  std::string(py::repr(py::float_(p[i]))) + " at flat index " +
+                                  std::to_string(i));
+    }
+  }
+}
+
+ExclusiveUse::Scope::Scope(ExclusiveUse* use, const char* what) : use_(use) {
+  if (use_->busy_.exchange(true, std::memory_order_acquire)) {
+    throw std::runtime_error(std::string(what) +
+                             ": called while another thread is using this object; it is not "
+                             "thread-safe: give each thread its own (docs/python.md, "
+                             "\"Threads\")");
   }
 }
 

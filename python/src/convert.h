@@ -3,7 +3,9 @@
 // with keys made once, and the action arrays the envs take.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +46,36 @@ py::array_t<bool> CopyFlags(const Eigen::Array<bool, Eigen::Dynamic, 1>& flags);
 /// `action` as a 1-d view on its data; throws std::invalid_argument "action: expected a 1-d
 /// array of N values, got shape (...)" if it is not 1-d (the env checks the size and values).
 Eigen::Map<const Eigen::VectorXd> ActionView(const DoubleArray& action, int expected);
+
+/// A seed from Python: None is nullopt; an int in [0, 2^64) its value. Throws py::type_error for
+/// anything else ("seed: expected an int or None, got 1.5") and std::invalid_argument for an int
+/// out of range ("seed: expected an int in [0, 2^64), got 2**70's value"), naming `what`.
+std::optional<std::uint64_t> SeedArg(const py::handle& seed, const char* what = "seed");
+
+/// Throws std::invalid_argument "`what`: expected finite values, got nan at index 3" if `a` holds
+/// a NaN or an infinity (a policy, the encoder and the shield would turn it into NaN or [0, 0]).
+void RequireFinite(const DoubleArray& a, const char* what);
+
+/// Refuses a second thread inside an object that one thread is using. The bound envs, vector
+/// envs, shields and runners let go of the GIL while they step, so two Python threads could
+/// otherwise step one C++ object at once (a crash, or mixed results). Each public method that
+/// touches the object's state holds a Scope for its whole call.
+class ExclusiveUse {
+ public:
+  class Scope {
+   public:
+    Scope(ExclusiveUse* use, const char* what);
+    ~Scope() { use_->busy_.store(false, std::memory_order_release); }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    ExclusiveUse* use_;
+  };
+
+ private:
+  std::atomic<bool> busy_{false};
+};
 
 /// "(2, 3)": a numpy shape as Python prints it.
 std::string ShapeString(const py::array& a);

@@ -10,6 +10,7 @@
 
 #include "rlnav/agents/controllers.h"
 #include "rlnav/env/vector_env.h"
+#include "rlnav/run/runner.h"
 
 namespace rlnav::python {
 
@@ -28,7 +29,10 @@ const Env& PyEnv::single() const {
   return *single_;
 }
 
-void PyEnv::ResetInto(std::optional<std::uint64_t> seed) {
+void PyEnv::ResetInto(const py::object& seed_arg, const py::object& poses) {
+  // The seed first, then the start: a reset refused for either leaves no start pending.
+  const std::optional<std::uint64_t> seed = SeedArg(seed_arg);
+  if (!poses.is_none()) SetNextStart(poses.cast<std::vector<std::vector<double>>>());
   py::gil_scoped_release release;
   env_->ResetAgentsInto(seed, &resets_);
   recorded_ = false;
@@ -52,14 +56,16 @@ const InfoKeys& PyEnv::Keys(std::size_t agent, const Info& info) {
   return *keys;
 }
 
-py::tuple PyEnv::Reset(std::optional<std::uint64_t> seed) {
+py::tuple PyEnv::Reset(const py::object& seed, const py::object& poses) {
+  const ExclusiveUse::Scope scope(&use_, "Env.reset");
   single();
-  ResetInto(seed);
+  ResetInto(seed, poses);
   const ResetResult& r = resets_[0];
   return py::make_tuple(CopyVector(r.observation), Keys(0, r.info).Dict(r.info));
 }
 
 py::tuple PyEnv::Step(const DoubleArray& action) {
+  const ExclusiveUse::Scope scope(&use_, "Env.step");
   const Env& env = single();
   const Eigen::Map<const Eigen::VectorXd> a = ActionView(action, env.action_space().size());
   StepInto(Eigen::Map<const Eigen::MatrixXd>(a.data(), a.size(), 1));
@@ -68,8 +74,9 @@ py::tuple PyEnv::Step(const DoubleArray& action) {
                         py::bool_(s.truncated), Keys(0, s.info).Dict(s.info));
 }
 
-py::tuple PyEnv::ResetAgents(std::optional<std::uint64_t> seed) {
-  ResetInto(seed);
+py::tuple PyEnv::ResetAgents(const py::object& seed, const py::object& poses) {
+  const ExclusiveUse::Scope scope(&use_, "Env.reset_agents");
+  ResetInto(seed, poses);
   py::list observations, infos;
   for (std::size_t i = 0; i < resets_.size(); ++i) {
     const ResetResult& r = resets_[i];
@@ -80,6 +87,7 @@ py::tuple PyEnv::ResetAgents(std::optional<std::uint64_t> seed) {
 }
 
 py::tuple PyEnv::StepAgents(const DoubleArray& actions) {
+  const ExclusiveUse::Scope scope(&use_, "Env.step_agents");
   const int agents = env_->num_agents();
   const int dim = env_->action_space().size();
   if (actions.ndim() != 2 || actions.shape(0) != agents || actions.shape(1) != dim) {
@@ -109,6 +117,7 @@ void PyEnv::SetNextStart(const std::vector<std::vector<double>>& poses) {
     }
     p.push_back({poses[i][0], poses[i][1], poses[i][2]});
   }
+  CheckStartPoses(*env_, p);
   env_->SetNextStart(p);
 }
 
@@ -133,15 +142,22 @@ class PyVectorEnv {
   int num_threads() const { return vector_.num_threads(); }
 
   py::tuple Reset(const py::object& seed) {
+    const ExclusiveUse::Scope scope(&use_, "VectorEnv.reset");
     if (seed.is_none()) {
       py::gil_scoped_release release;
       vector_.Reset();
     } else if (py::isinstance<py::int_>(seed)) {
-      const auto s = seed.cast<std::uint64_t>();
+      const std::uint64_t s = *SeedArg(seed);
       py::gil_scoped_release release;
       vector_.Reset(s);
     } else {
-      seeds_ = seed.cast<std::vector<std::optional<std::uint64_t>>>();
+      if (!py::isinstance<py::sequence>(seed) || py::isinstance<py::str>(seed)) {
+        throw py::type_error("seed: expected None, an int or one int or None per env, got " +
+                             std::string(py::repr(seed)));
+      }
+      seeds_.clear();
+      for (const py::handle& s : py::reinterpret_borrow<py::sequence>(seed))
+        seeds_.push_back(SeedArg(s, "seed[i]"));
       py::gil_scoped_release release;
       vector_.Reset(seeds_);
     }
@@ -150,6 +166,7 @@ class PyVectorEnv {
   }
 
   py::tuple Step(const DoubleArray& actions) {
+    const ExclusiveUse::Scope scope(&use_, "VectorEnv.step");
     const int dim = vector_.single_action_space().size();
     if (actions.ndim() != 2 || actions.shape(0) != vector_.num_envs() || actions.shape(1) != dim) {
       throw std::invalid_argument("actions: expected shape (" + std::to_string(num_envs()) + ", " +
@@ -202,10 +219,14 @@ class PyVectorEnv {
     return last_result_;
   }
 
-  py::array_t<bool> autoreset() const { return CopyFlags(vector_.autoreset()); }
+  py::array_t<bool> autoreset() const {
+    const ExclusiveUse::Scope scope(&use_, "VectorEnv.autoreset");
+    return CopyFlags(vector_.autoreset());
+  }
   bool same_step() const { return vector_.autoreset_mode() == AutoresetMode::kSameStep; }
   // Same-step mode: env i's observation and info at the end of its episode in the last step.
   py::array_t<double> FinalObservation(int i) const {
+    const ExclusiveUse::Scope scope(&use_, "VectorEnv.final_observation");
     CheckIndex(i);
     const Eigen::MatrixXd& f = vector_.final_observations();
     py::array_t<double> a(f.rows());
@@ -213,6 +234,7 @@ class PyVectorEnv {
     return a;
   }
   py::dict FinalInfo(int i) {
+    const ExclusiveUse::Scope scope(&use_, "VectorEnv.final_info");
     CheckIndex(i);
     return Keys().Dict(vector_.final_infos()[static_cast<std::size_t>(i)]);
   }
@@ -248,6 +270,7 @@ class PyVectorEnv {
   };
 
   VectorEnv vector_;
+  mutable ExclusiveUse use_;
   std::vector<std::optional<std::uint64_t>> seeds_;
   std::unique_ptr<InfoKeys> keys_;
   // The tuple the last Step returned, held until the next Step's `alongside` (see there). The
@@ -309,6 +332,9 @@ class PyFollowerShield {
 
   // The action to send for `agent` (index), `action` being its policy's for `observation`.
   py::array_t<double> Filter(int agent, const DoubleArray& observation, const DoubleArray& action) {
+    const ExclusiveUse::Scope scope(&use_, "FollowerShield.filter");
+    // It reads the env's edge reading: the env may not step meanwhile.
+    const ExclusiveUse::Scope env_scope(&env_->use(), "FollowerShield.filter (its env)");
     const int agents = env_->env().num_agents();
     if (agent < 0 || agent >= agents) {
       throw std::invalid_argument("agent: expected an index in [0, " + std::to_string(agents) +
@@ -320,6 +346,8 @@ class PyFollowerShield {
       throw std::invalid_argument("observation: expected a 1-d array of " + std::to_string(dim) +
                                   " values, got shape " + ShapeString(observation));
     }
+    RequireFinite(observation, "observation");
+    RequireFinite(action, "action");
     Eigen::VectorXd a = ActionView(action, 2);
     if (a.size() != 2) {
       throw std::invalid_argument("action: expected 2 values, got " + std::to_string(a.size()));
@@ -333,6 +361,7 @@ class PyFollowerShield {
   }
 
   void Reset() {
+    const ExclusiveUse::Scope scope(&use_, "FollowerShield.reset");
     for (auto& s : shields_)
       if (s) s->Reset();
   }
@@ -347,6 +376,7 @@ class PyFollowerShield {
  private:
   const PyEnv* env_;
   std::vector<std::unique_ptr<agents::ContactShield>> shields_;
+  ExclusiveUse use_;
 };
 
 }  // namespace
@@ -436,15 +466,27 @@ void BindEnvs(py::module_& m) {
           "evaluation.seeds[episode] if listed, else evaluation.seed + episode.")
       .def_property_readonly("evaluation_starts",
                              [](const PyEnv& e) { return EvaluationStarts(e.scenario()); })
-      .def("reset", &PyEnv::Reset, py::arg("seed") = py::none())
+      .def("reset", &PyEnv::Reset, py::arg("seed") = py::none(), py::arg("poses") = py::none())
       .def("step", &PyEnv::Step, py::arg("action"))
-      .def("reset_agents", &PyEnv::ResetAgents, py::arg("seed") = py::none())
+      .def("reset_agents", &PyEnv::ResetAgents, py::arg("seed") = py::none(),
+           py::arg("poses") = py::none())
       .def("step_agents", &PyEnv::StepAgents, py::arg("actions"))
-      .def("set_next_start", &PyEnv::SetNextStart, py::arg("poses"),
-           "The next reset starts the robots at `poses`, one [x, y, theta] per world robot.")
+      .def(
+          "set_next_start",
+          [](PyEnv& env, const std::vector<std::vector<double>>& poses) {
+            const ExclusiveUse::Scope scope(&env.use(), "Env.set_next_start");
+            env.SetNextStart(poses);
+          },
+          py::arg("poses"),
+          "The next reset starts the robots at `poses`, one [x, y, theta] per world robot.")
       .def_property("recording", &PyEnv::recording, &PyEnv::set_recording)
-      .def("record", &PyEnv::record, py::return_value_policy::copy,
-           "A copy of the episode recorded so far (an EpisodeRecord).");
+      .def(
+          "record",
+          [](const PyEnv& env) {
+            const ExclusiveUse::Scope scope(&env.use(), "Env.record");
+            return env.record();  // a copy, made while no other thread steps the env
+          },
+          "A copy of the episode recorded so far (an EpisodeRecord).");
 
   py::class_<PyVectorEnv>(m, "VectorEnv", "rlnav::VectorEnv: N copies of an env on C++ threads.")
       .def(py::init([](const PyEnv& prototype, int num_envs, int num_threads, int spin_rounds,

@@ -29,17 +29,22 @@ class PyEnv {
   /// the env and its agent count if it has several agents.
   const Env& single() const;
 
-  /// Single-agent form: (observation, info); the observation is a fresh array.
-  py::tuple Reset(std::optional<std::uint64_t> seed);
+  /// Single-agent form: (observation, info); the observation is a fresh array. `seed` is None or
+  /// an int in [0, 2^64) (SeedArg); `poses` (one [x, y, theta] per world robot), if given, is
+  /// checked (CheckStartPoses) after the seed and used by this reset only.
+  py::tuple Reset(const py::object& seed, const py::object& poses = py::none());
   /// Single-agent form: (observation, reward, terminated, truncated, info).
   py::tuple Step(const DoubleArray& action);
-  /// Every agent: ([observation], [info]).
-  py::tuple ResetAgents(std::optional<std::uint64_t> seed);
+  /// Every agent: ([observation], [info]); `seed` and `poses` as Reset.
+  py::tuple ResetAgents(const py::object& seed, const py::object& poses = py::none());
   /// Every agent, `actions` (agents x action size), row i for agent i: ([observation], [reward],
   /// [terminated], [truncated], [info]). A done agent reports its last results with reward 0.
   py::tuple StepAgents(const DoubleArray& actions);
-  /// The next reset starts the robots at `poses`, one [x, y, theta] per world robot.
+  /// The next reset starts the robots at `poses`, one [x, y, theta] per world robot, each
+  /// finite, inside the workspace and clear of the obstacles (CheckStartPoses, as the CLI).
   void SetNextStart(const std::vector<std::vector<double>>& poses);
+  /// Held by every method that uses the env (ExclusiveUse): a second thread gets a clear error.
+  ExclusiveUse& use() const { return use_; }
 
   /// Records every following episode (true) or not; takes effect at the next reset.
   void set_recording(bool on) { recording_ = on; }
@@ -48,7 +53,7 @@ class PyEnv {
   const EpisodeRecord& record() const;
 
  private:
-  void ResetInto(std::optional<std::uint64_t> seed);
+  void ResetInto(const py::object& seed, const py::object& poses);
   void StepInto(const Eigen::Ref<const Eigen::MatrixXd>& actions);
   /// Agent `agent`'s info keys (agents of one env may have different reward terms).
   const InfoKeys& Keys(std::size_t agent, const Info& info);
@@ -62,6 +67,7 @@ class PyEnv {
   EpisodeRecorder recorder_;
   bool recording_ = false;
   bool recorded_ = false;  // the recorder holds the current episode
+  mutable ExclusiveUse use_;
 };
 
 void BindEnvs(py::module_& m);

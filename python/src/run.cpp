@@ -216,6 +216,7 @@ class PyRunner {
         poses.push_back(Pose2{p[0], p[1], p[2]});
       }
     }
+    const ExclusiveUse::Scope scope(&use_, "ScenarioRunner.run");
     py::gil_scoped_release release;
     return runner_->Run(seed, poses);
   }
@@ -231,6 +232,7 @@ class PyRunner {
 
  private:
   std::unique_ptr<ScenarioRunner> runner_;
+  ExclusiveUse use_;
 };
 
 }  // namespace

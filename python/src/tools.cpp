@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -29,10 +30,12 @@ std::filesystem::path ModelPath(const std::string& name) {
   return ResolveModelPath(name, std::filesystem::current_path());
 }
 
+// Policy and Encoder may be shared between Python threads: their networks' scratch is the one
+// shared state, taken under a mutex (a call is 1-2 us), and every call writes its own outputs.
 class PyPolicy {
  public:
   explicit PyPolicy(const std::string& path)
-      : path_(ModelPath(path)), policy_(agents::LoadPolicy(path_)), action_(2) {
+      : path_(ModelPath(path)), policy_(agents::LoadPolicy(path_)) {
     observation_dim_ = static_cast<int>(policy_->network().input_size());
   }
 
@@ -45,12 +48,15 @@ class PyPolicy {
                                   std::to_string(observation_dim_) + " values, got shape " +
                                   ShapeString(observation));
     }
+    RequireFinite(observation, "observation");
     const Eigen::Map<const Eigen::VectorXd> obs(observation.data(), observation.shape(0));
+    Eigen::VectorXd action(2);
     {
       py::gil_scoped_release release;
-      policy_->Act(PolicyInput{obs, nullptr}, action_);
+      const std::lock_guard<std::mutex> lock(mutex_);
+      policy_->Act(PolicyInput{obs, nullptr}, action);
     }
-    return CopyVector(action_);
+    return CopyVector(action);
   }
 
   /// (B x observation_dim) observations to (B x 2) actions.
@@ -60,14 +66,17 @@ class PyPolicy {
                                   std::to_string(observation_dim_) + "), got " +
                                   ShapeString(observations));
     }
+    RequireFinite(observations, "observations");
     const auto batch = static_cast<Eigen::Index>(observations.shape(0));
     const Eigen::Map<const Eigen::MatrixXd> obs(observations.data(), observation_dim_, batch);
     Eigen::MatrixXd actions(2, batch);
     {
       py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      Eigen::VectorXd action(2);
       for (Eigen::Index i = 0; i < batch; ++i) {
-        policy_->Act(PolicyInput{obs.col(i), nullptr}, action_);
-        actions.col(i) = action_;
+        policy_->Act(PolicyInput{obs.col(i), nullptr}, action);
+        actions.col(i) = action;
       }
     }
     return CopyColumnsAsRows(actions);
@@ -76,17 +85,14 @@ class PyPolicy {
  private:
   std::filesystem::path path_;
   std::unique_ptr<agents::ActorPolicy> policy_;
-  Eigen::VectorXd action_;
+  std::mutex mutex_;  // the network's scratch
   int observation_dim_ = 0;
 };
 
 class PyEncoder {
  public:
   explicit PyEncoder(const std::string& path)
-      : path_(ModelPath(path)),
-        encoder_(LoadEncoder(path_)),
-        edges_(encoder_->input_rows(), 3),
-        z_(encoder_->latent_dim()) {}
+      : path_(ModelPath(path)), encoder_(LoadEncoder(path_)) {}
 
   int latent_dim() const { return encoder_->latent_dim(); }
   int input_rows() const { return encoder_->input_rows(); }
@@ -102,14 +108,18 @@ class PyEncoder {
                                   ", 3) or (batch, " + std::to_string(rows) + ", 3), got " +
                                   ShapeString(edges));
     }
+    RequireFinite(edges, "edges");
     const Eigen::Index batch = single ? 1 : edges.shape(0);
     Eigen::MatrixXd z(latent_dim(), batch);
     {
       py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      EdgeMatrix one(rows, 3);
+      Eigen::VectorXd latent(latent_dim());
       for (Eigen::Index b = 0; b < batch; ++b) {
-        std::memcpy(edges_.data(), edges.data() + b * rows * 3, sizeof(double) * rows * 3);
-        encoder_->Encode(edges_, z_);
-        z.col(b) = z_;
+        std::memcpy(one.data(), edges.data() + b * rows * 3, sizeof(double) * rows * 3);
+        encoder_->Encode(one, latent);
+        z.col(b) = latent;
       }
     }
     if (single) return CopyVector(z.col(0));
@@ -119,8 +129,7 @@ class PyEncoder {
  private:
   std::filesystem::path path_;
   std::shared_ptr<const FrozenEncoder> encoder_;
-  EdgeMatrix edges_;
-  Eigen::VectorXd z_;
+  std::mutex mutex_;  // the network's scratch
 };
 
 py::array_t<std::uint8_t> ImageArray(const render::Image& image) {
@@ -305,6 +314,18 @@ void BindTools(py::module_& m) {
           },
           py::arg("directory"),
           "Writes episode.csv, robots.csv and obstacles.csv into `directory`.")
+      .def(
+          "files",
+          [](const EpisodeRecord& r) {
+            EpisodeRecordFiles f;
+            {
+              py::gil_scoped_release release;
+              f = FormatEpisodeRecord(r);
+            }
+            return py::make_tuple(py::bytes(f.episode_csv), py::bytes(f.robots_csv),
+                                  py::bytes(f.obstacles_csv));
+          },
+          "(episode.csv, robots.csv, obstacles.csv) as bytes: what `write` writes, in memory.")
       .def("__repr__", [](const EpisodeRecord& r) {
         return "<EpisodeRecord env=" + r.env + " steps=" + std::to_string(r.num_steps()) +
                " reason=" + std::string(ToString(r.reason)) + ">";
@@ -409,6 +430,7 @@ void BindTools(py::module_& m) {
   m.def(
       "render_env",
       [](const PyEnv& env, int width, int height) {
+        const ExclusiveUse::Scope scope(&env.use(), "render");
         const EpisodeRecord& record = env.record();
         render::Figure figure;
         {

@@ -20,6 +20,28 @@ std::unique_ptr<EnvBase> BuildEnv(Scenario* scenario, ShieldChoice shield) {
 
 }  // namespace
 
+void CheckStartPoses(const EnvBase& env, std::span<const Pose2> start) {
+  const EnvSpec& spec = env.spec();
+  if (start.size() != spec.robots.size()) {
+    throw std::invalid_argument("start: expected " + std::to_string(spec.robots.size()) +
+                                " poses (one per robot: " + std::to_string(spec.robots.size()) +
+                                " in env '" + spec.name + "'), got " +
+                                std::to_string(start.size()));
+  }
+  if (env.world() == nullptr) {
+    throw std::invalid_argument("start: env '" + spec.name + "' has no world to start in");
+  }
+  const WorldConfig& world = env.world()->config();
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    try {
+      CheckStartPose(world, world.robots.at(i).radius, start[i]);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("start[" + std::to_string(i) + "] (" + spec.robots[i].name +
+                                  "): " + e.what());
+    }
+  }
+}
+
 ScenarioRunner::ScenarioRunner(Scenario scenario, std::span<const PolicySource> policies,
                                ShieldChoice shield, const std::string& option)
     : scenario_(std::move(scenario)), env_(BuildEnv(&scenario_, shield)) {
@@ -60,6 +82,7 @@ EpisodeRecord ScenarioRunner::Run(const EpisodePlan& plan, std::size_t index,
 
 EpisodeRecord ScenarioRunner::Run(std::uint64_t seed, std::span<const Pose2> start,
                                   const StepObserver& observer) {
+  if (!start.empty()) CheckStartPoses(*env_, start);
   return RunEpisode(*env_, agents_, seed, start, recorder_, observer);
 }
 

@@ -352,3 +352,35 @@ def test_the_command_line_on_an_existing_cluster_by_its_address(ray_cluster, rln
     assert bad.returncode == 2
     assert "rlnav.distributed: error: policy: 'no_such.policy' is neither one of go-to-goal, apf, " \
         "follow, random nor a policy file (" in bad.stderr
+
+
+def test_ctrl_c_keeps_the_episodes_that_completed_and_leaves_nothing_behind(ray_cluster,
+                                                                           rlnav_cli, tmp_path):
+    """Issue 29: Ctrl-C after 2,900 of 3,000 episodes kept nothing and left .tmp files in
+    /tmp/rlnav-eval-worker-*. Now the completed episodes are written as rlnav eval writes them,
+    and the actors write nothing to disk."""
+    import rlnav
+    import rlnav.distributed as rd
+
+    def on_progress(done, total):
+        if done >= 12:
+            raise KeyboardInterrupt  # as Ctrl-C does on the driver's main thread
+
+    before = set(pathlib.Path(tempfile.gettempdir()).glob("rlnav-eval-worker-*"))
+    with pytest.raises(rd.Interrupted, match=r"interrupted after \d+ of 3000 episodes; their "
+                                             r"records and metrics.json are in ") as caught:
+        rd.evaluate("navigation", "go-to-goal", episodes=3000, out=tmp_path / "ray",
+                    episodes_per_task=2, on_progress=on_progress)
+    evaluation = caught.value.evaluation
+    done = len(evaluation.records)
+    assert 12 <= done < 3000
+    names = sorted(p.name for p in (tmp_path / "ray" / "records").iterdir())
+    assert names == sorted(f"ep{i:03d}" for i in range(3000)
+                           if any(r.seed == 5100 + i for r in evaluation.records))
+    assert (tmp_path / "ray" / "metrics.json").read_text() == evaluation.metrics_json
+    assert json.loads(evaluation.metrics_json)["episodes"] == done
+    # Each record is the one rlnav eval runs for its index.
+    first = names[0]
+    assert evaluation.records[0].seed == 5100 + int(first[2:])
+    assert set(pathlib.Path(tempfile.gettempdir()).glob("rlnav-eval-worker-*")) <= before
+    assert not list((tmp_path / "ray" / "records").glob(".*.tmp"))

@@ -2,6 +2,8 @@
 
 import pickle
 import subprocess
+import sys
+import textwrap
 
 import gymnasium
 import numpy as np
@@ -223,3 +225,59 @@ def test_python_episodes_equal_rlnav_eval_bit_for_bit(rlnav_cli, tmp_path):
         for field in ("x", "y", "theta", "v", "omega", "a_force", "a_torque", "reward"):
             assert np.array_equal(getattr(cpp.robots[0], field), getattr(py.robots[0], field)), field
         assert np.array_equal(cpp.robots[0].terms, py.robots[0].terms)
+
+
+def test_one_env_stepped_from_two_threads_is_a_clear_error_not_a_crash():
+    """Issue 29: two Python threads stepping one env crashed the interpreter (exit 139); the
+    second thread now gets a RuntimeError while the first goes on."""
+    code = textwrap.dedent("""
+        import threading, time, numpy as np, rlnav
+        env = rlnav.RlnavEnv("navigation")
+        env.reset(seed=1)
+        errors, steps = [], [0]
+        def drive():
+            deadline = time.monotonic() + 10
+            while time.monotonic() < deadline and not errors:
+                try:
+                    _, _, term, trunc, _ = env.step(np.array([0.3, 0.1]))
+                    steps[0] += 1
+                    if term or trunc:
+                        env.reset()
+                except RuntimeError as e:
+                    errors.append(str(e))
+        threads = [threading.Thread(target=drive) for _ in range(2)]
+        for t in threads: t.start()
+        for t in threads: t.join()
+        print(steps[0] > 0, errors[0] if errors else "no error")
+    """)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("True Env."), done.stdout
+    assert "called while another thread is using this object; it is not thread-safe" \
+        in done.stdout
+
+
+def test_reset_checks_the_seed_then_the_start_as_the_command_line_does():
+    env = rlnav.RlnavEnv("navigation")
+    with pytest.raises(ValueError, match=r"start\[0\] \(robot\): expected a finite pose inside "
+                                         r"the workspace \(\|x\| < 2.5, \|y\| < 2.5\), got "
+                                         r"\[10, 0, 0\]"):
+        env.reset(seed=1, options={"start": [10, 0, 0]})
+    leader = rlnav.RlnavEnv("leader_deploy")
+    with pytest.raises(ValueError, match=r"start\[0\] \(leader\): expected a start clear of the "
+                                         r"obstacles, got \[-4, 2, 0\], which overlaps "
+                                         r"obstacles\[0\]"):
+        leader.reset(seed=1, options={"start": [-4.0, 2.0, 0.0]})
+    # A seed out of range is refused before the start is taken: nothing is left pending.
+    with pytest.raises(ValueError, match=r"seed: expected an int in \[0, 2\^64\), got "
+                                         r"1180591620717411303424"):
+        env.reset(seed=2**70, options={"start": [1.0, 0.0, 0.0]})
+    obs, _ = env.reset(seed=3)
+    drawn, _ = rlnav.RlnavEnv("navigation").reset(seed=3)
+    np.testing.assert_array_equal(obs, drawn)  # the refused start was not used
+    with pytest.raises(ValueError, match=r"seed: expected an int in \[0, 2\^64\), got "
+                                         r"18446744073709551616"):
+        env.reset(seed=2**64)
+    obs, _ = env.reset(seed=2**64 - 1)  # the largest seed is fine
+    assert np.isfinite(obs).all()

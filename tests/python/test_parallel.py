@@ -55,6 +55,14 @@ def test_agents_spaces_and_infos():
         env.step({"follower_1": np.zeros(2)})
     with pytest.raises(ValueError, match=r"expected shape \(2,\)"):
         env.step({"follower_1": np.zeros(3), "follower_2": np.zeros(2)})
+    # A list instead of the dict (was: numpy's "truth value of an array ... is ambiguous").
+    with pytest.raises(TypeError, match=r"actions: expected a dict \{agent name: action\} of the "
+                                        r"live agents \['follower_1', 'follower_2'\], got list"):
+        env.step([np.zeros(2), np.zeros(2)])
+    # Poses are checked as the command line checks them (x = 100 was accepted).
+    with pytest.raises(ValueError, match=r"start\[1\] \(follower_1\): expected a finite pose "
+                                         r"inside the workspace"):
+        env.reset(seed=1, options={"poses": [[0, 0, 0], [100, 0, 0], [-1, -1, 0]]})
 
 
 def test_a_done_agent_leaves_agents_and_the_episode_ends_when_all_are_done():

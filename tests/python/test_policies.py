@@ -89,3 +89,55 @@ def test_encoder_maps_edge_rows_to_16_values_in_the_open_unit_interval():
     assert np.array_equal(batch[0], z_far) and np.array_equal(batch[1], z_near)
     with pytest.raises(ValueError, match=r"expected shape \(10, 3\) or \(batch, 10, 3\)"):
         encoder.encode(np.zeros((9, 3)))
+
+
+def test_one_policy_shared_by_two_threads_gives_each_its_own_action():
+    """Issue 29: a Policy called from two threads sometimes returned the other thread's action
+    (19 in about 1 M calls); each call now writes its own output."""
+    import threading
+
+    policy = rlnav.load_policy("navigation_sac.policy")
+    observations = [np.array([0.5, -0.3, 0.1, 0.0, 1.0, 0.0]),
+                    np.array([-1.2, 0.8, 0.4, -0.5, 0.0, -1.0])]
+    expected = [policy.act(o) for o in observations]
+    assert not np.array_equal(expected[0], expected[1])
+    wrong = [0, 0]
+
+    def call(k):
+        o, e = observations[k], expected[k]
+        for _ in range(60000):
+            if not np.array_equal(policy.act(o), e):
+                wrong[k] += 1
+
+    threads = [threading.Thread(target=call, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert wrong == [0, 0]
+
+
+def test_non_finite_inputs_are_refused_by_name():
+    policy = rlnav.load_policy("navigation_sac.policy")
+    with pytest.raises(ValueError, match="observation: expected finite values, got nan at flat "
+                                         "index 2"):
+        policy.act(np.array([0.5, -0.3, np.nan, 0.0, 1.0, 0.0]))
+    with pytest.raises(ValueError, match="observations: expected finite values, got inf"):
+        policy.act_batch(np.array([[0.5, -0.3, 0.1, np.inf, 1.0, 0.0]]))
+    encoder = rlnav.load_encoder()
+    edges = np.zeros((10, 3))
+    edges[:, 2] = 10.0
+    edges[9, 0] = np.nan
+    with pytest.raises(ValueError, match="edges: expected finite values, got nan at flat index 27"):
+        encoder.encode(edges)
+    env = rlnav.RlnavEnv("follower_deploy")
+    obs, _ = env.reset(seed=1)
+    shield = rlnav.FollowerShield(env)
+    with pytest.raises(ValueError, match="action: expected finite values"):
+        shield.filter(0, obs, np.array([np.nan, 0.0]))
+    bad = obs.copy()
+    bad[0] = np.inf
+    with pytest.raises(ValueError, match="observation: expected finite values"):
+        shield.filter(0, bad, np.array([0.0, 0.0]))
+    with pytest.raises(ValueError, match=r"agent: 'ghost' is not an agent of the env"):
+        shield.filter("ghost", obs, np.array([0.0, 0.0]))

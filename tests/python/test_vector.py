@@ -165,3 +165,20 @@ def test_bad_actions_and_modes_raise_value_errors():
         rlnav.RlnavVectorEnv("navigation", num_envs=2, autoreset_mode=AutoresetMode.DISABLED)
     with pytest.raises(RuntimeError, match="SAME_STEP only"):
         env._core.final_observation(0)
+
+
+def test_seeds_past_two_to_the_64_and_too_many_envs_are_refused():
+    core = rlnav.RlnavEnv("navigation").core
+    vector = rlnav.RlnavVectorEnv("navigation", num_envs=4)
+    # Env i is reset with seed + i: a seed whose last env would wrap is refused (it wrapped).
+    with pytest.raises(ValueError, match=r"vector env: seed: 18446744073709551613 \+ 3 \(env i "
+                                         r"is reset with seed \+ i\) passes 2\^64 - 1"):
+        vector.reset(seed=2**64 - 3)
+    vector.reset(seed=2**64 - 4)
+    with pytest.raises(ValueError, match=r"seed: expected an int in \[0, 2\^64\)"):
+        vector.reset(seed=2**64)
+    with pytest.raises(ValueError, match=r"seed\[i\]: expected an int in \[0, 2\^64\), got -1"):
+        vector.reset(seed=[1, 2, 3, -1])
+    with pytest.raises(ValueError, match="vector env: num_envs: expected 1 to 1024, got 10000"):
+        rlnav.RlnavVectorEnv("navigation", num_envs=10000)
+    assert core is not None

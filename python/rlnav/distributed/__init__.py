@@ -19,7 +19,7 @@ from rlnav.distributed._cluster import (
     connect,
 )
 from rlnav.distributed.apex import ApexResult, collect, train_apex
-from rlnav.distributed.evaluate import Evaluation, evaluate
+from rlnav.distributed.evaluate import Evaluation, Interrupted, evaluate
 from rlnav.distributed.sweep import (
     TABLE_COLUMNS,
     Trial,
@@ -32,7 +32,8 @@ from rlnav.distributed.sweep import (
 )
 
 __all__ = [
-    "ApexResult", "ClusterError", "DistributedError", "Evaluation", "TABLE_COLUMNS", "Trial",
+    "ApexResult", "ClusterError", "DistributedError", "Evaluation", "Interrupted", "TABLE_COLUMNS",
+    "Trial",
     "TrialError", "TrialResult", "WorkerError", "collect", "connect", "evaluate", "grid",
     "load_results", "sweep", "table", "table_markdown", "train_apex",
 ]

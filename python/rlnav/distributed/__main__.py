@@ -111,6 +111,9 @@ def main(argv: list[str] | None = None) -> int:
     except rd.DistributedError as e:
         print(f"rlnav.distributed: {type(e).__name__}: {e}", file=sys.stderr)
         return 1
+    except rd.Interrupted as e:
+        print(f"rlnav.distributed: {e}", file=sys.stderr)
+        return 130
     return 0
 
 

@@ -72,17 +72,10 @@ class _EvaluationWorker:
         if self._error is not None:
             raise self._error
         cpu = time.process_time()
-        results = []
-        with tempfile.TemporaryDirectory(prefix="rlnav-eval-worker-") as scratch:
-            for index, seed, start in jobs:
-                directory = os.path.join(scratch, "record")
-                self._runner.run(seed, start).write(directory)
-                files = []
-                for name in RECORD_FILES:
-                    with open(os.path.join(directory, name), "rb") as f:
-                        files.append(f.read())
-                shutil.rmtree(directory)
-                results.append((index, self._node, files))
+        # The record's files are made in memory: an actor killed mid-run (Ctrl-C on the driver,
+        # a lost node) leaves nothing on its machine's disk.
+        results = [(index, self._node, list(self._runner.run(seed, start).files()))
+                   for index, seed, start in jobs]
         return results, time.process_time() - cpu
 
 
@@ -107,6 +100,16 @@ class Evaluation:
     #: Wall seconds the driver spent after the last episode: writing and reading the records,
     #: computing the metrics.
     gather_seconds: float
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`evaluate`: the episodes that completed are written (with ``out``)
+    as ``rlnav eval`` writes them after an interrupt, and are :attr:`evaluation`."""
+
+    def __init__(self, message: str, evaluation: "Evaluation") -> None:
+        super().__init__(message)
+        #: What completed: the records and metrics of the episodes done, in episode order.
+        self.evaluation = evaluation
 
 
 def _policy_source(policy: Any) -> tuple[str, bytes | None]:
@@ -194,6 +197,9 @@ def evaluate(
       actor whose node dies is restarted elsewhere and its episodes rerun (same seeds, same
       records); an actor that cannot be restarted leaves its episodes to the others.
       ``on_progress(done, total)`` is called on the driver as episodes arrive.
+    - Ctrl-C (KeyboardInterrupt) stops the actors and writes the episodes that completed (their
+      records under their own indices, and metrics.json over them, with ``out``), then raises
+      :class:`Interrupted` holding them, as ``rlnav eval`` does. Actors write nothing to disk.
     """
     import ray
 
@@ -271,6 +277,7 @@ def evaluate(
         queue = list(reversed(chunks))  # popped from the end: in episode order
         live = set(range(len(actors)))
         worker_cpu = 0.0
+        interrupted = False
 
         def submit(actor: Any) -> None:
             if queue:
@@ -280,45 +287,50 @@ def evaluate(
         for actor in actors:  # two requests per actor hide the round trip
             submit(actor)
             submit(actor)
-        while in_flight:
-            done, _ = ray.wait(list(in_flight), num_returns=1, timeout=task_timeout)
-            if not done:
-                waiting = sorted(j[0] for _, chunk in in_flight.values() for j in chunk)
-                raise ClusterError(
-                    f"no evaluation episode finished within {task_timeout:g} s (episodes "
-                    f"{waiting[:10]}{' ...' if len(waiting) > 10 else ''} pending)"
-                )
-            ref = done[0]
-            actor, chunk = in_flight.pop(ref)
-            try:
-                results, cpu_seconds = ray.get(ref)
-                worker_cpu += cpu_seconds
-            except ray.exceptions.RayActorError as e:
-                # The actor is gone for good (Ray retries a request while it restarts the actor
-                # elsewhere, up to max_restarts): its episodes go to the other actors.
-                queue.append(chunk)
-                live.discard(next(i for i, a in enumerate(actors) if a is actor))
-                if not live:
-                    raise ClusterError(f"every evaluation actor died ({e})") from e
-                for other in [a for i, a in enumerate(actors) if i in live]:
-                    if not any(a is other for a, _ in in_flight.values()):
-                        submit(other)
-                continue
-            except Exception as e:
-                raise _worker_error(
-                    e, f"episodes {chunk[0][0]}-{chunk[-1][0]} (seed {chunk[0][1]}, ...) of "
-                       f"scenario {scenario!r} failed on a worker", actor) from e
-            for index, node, record_files in results:
-                files[index] = record_files
-                per_node[node] = per_node.get(node, 0) + 1
-            submit(actor)
-            if on_progress is not None:
-                on_progress(len(files), count)
+        # Ctrl-C: the episodes that completed are kept and written, as rlnav eval does.
+        try:
+            while in_flight:
+                done, _ = ray.wait(list(in_flight), num_returns=1, timeout=task_timeout)
+                if not done:
+                    waiting = sorted(j[0] for _, chunk in in_flight.values() for j in chunk)
+                    raise ClusterError(
+                        f"no evaluation episode finished within {task_timeout:g} s (episodes "
+                        f"{waiting[:10]}{' ...' if len(waiting) > 10 else ''} pending)"
+                    )
+                ref = done[0]
+                actor, chunk = in_flight.pop(ref)
+                try:
+                    results, cpu_seconds = ray.get(ref)
+                    worker_cpu += cpu_seconds
+                except ray.exceptions.RayActorError as e:
+                    # The actor is gone for good (Ray retries a request while it restarts the
+                    # actor elsewhere, up to max_restarts): its episodes go to the other actors.
+                    queue.append(chunk)
+                    live.discard(next(i for i, a in enumerate(actors) if a is actor))
+                    if not live:
+                        raise ClusterError(f"every evaluation actor died ({e})") from e
+                    for other in [a for i, a in enumerate(actors) if i in live]:
+                        if not any(a is other for a, _ in in_flight.values()):
+                            submit(other)
+                    continue
+                except Exception as e:
+                    raise _worker_error(
+                        e, f"episodes {chunk[0][0]}-{chunk[-1][0]} (seed {chunk[0][1]}, ...) of "
+                           f"scenario {scenario!r} failed on a worker", actor) from e
+                for index, node, record_files in results:
+                    files[index] = record_files
+                    per_node[node] = per_node.get(node, 0) + 1
+                submit(actor)
+                if on_progress is not None:
+                    on_progress(len(files), count)
+        except KeyboardInterrupt:
+            interrupted = True
     finally:
         for a in actors:
             ray.kill(a)
 
     gather_started = time.monotonic()
+    done = sorted(files)  # all episodes, or those that completed before Ctrl-C
     scratch = None
     if out is None:
         scratch = tempfile.mkdtemp(prefix="rlnav-eval-")
@@ -329,25 +341,34 @@ def evaluate(
             shutil.rmtree(records_dir)
     try:
         records = []
-        for i in range(count):
-            directory = records_dir / f"ep{i:03d}"
-            directory.mkdir(parents=True)
+        records_dir.mkdir(parents=True)
+        for i in done:
+            # Each record appears whole: written into a temporary sibling, renamed into place.
+            final = records_dir / f"ep{i:03d}"
+            partial = records_dir / f".ep{i:03d}.{os.getpid()}.tmp"
+            partial.mkdir()
             for name, data in zip(RECORD_FILES, files[i]):
-                (directory / name).write_bytes(data)
-            records.append(_rlnav.read_record(os.fspath(directory)))
-        metrics_json = _rlnav.metrics_json(records)
-        if out is not None:
+                (partial / name).write_bytes(data)
+            os.replace(partial, final)
+            records.append(_rlnav.read_record(os.fspath(final)))
+        metrics_json = _rlnav.metrics_json(records) if records else ""
+        if out is not None and records:
             _write_atomically(out / "metrics.json", metrics_json)
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
-    return Evaluation(
-        metrics=rlnav.metrics(records),
+    evaluation = Evaluation(
+        metrics=rlnav.metrics(records) if records else {},
         metrics_json=metrics_json,
         records=records,
-        episodes=[(seed, start) for seed, start in plan],
+        episodes=[(plan[i][0], plan[i][1]) for i in done],
         episodes_per_node=per_node,
         seconds=time.monotonic() - started,
         worker_cpu_seconds=worker_cpu,
         gather_seconds=time.monotonic() - gather_started,
     )
+    if interrupted:
+        where = f"; their records and metrics.json are in {os.fspath(out)!r}" if out else ""
+        raise Interrupted(f"interrupted after {len(done)} of {count} episodes{where}",
+                          evaluation)
+    return evaluation

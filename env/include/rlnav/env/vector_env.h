@@ -26,6 +26,10 @@ enum class AutoresetMode {
   kSameStep,  ///< in the Step that ended it: the batch holds the reset, final_* the ending
 };
 
+/// The most envs one VectorEnv holds: an env with the LSTM encoder and 10 obstacles takes about
+/// 7 MB, so 1024 are about 7 GB; more would exhaust a machine's memory before failing clearly.
+inline constexpr int kMaxVectorEnvs = 1024;
+
 /// Configuration of a VectorEnv.
 struct VectorEnvConfig {
   int num_envs = 8;     ///< N, the number of env copies (>= 1)
@@ -95,9 +99,9 @@ class VectorEnv {
   Env& env(int i);
   const Env& env(int i) const;
 
-  /// Resets every env: with a seed, env i gets `seed + i` (mod 2^64); without, every env
-  /// continues its own RNG. The batch then holds the reset observations and infos, rewards 0,
-  /// all flags false.
+  /// Resets every env: with a seed, env i gets `seed + i`; without, every env continues its own
+  /// RNG. The batch then holds the reset observations and infos, rewards 0, all flags false.
+  /// Throws std::invalid_argument for a seed whose seed + i would pass 2^64 - 1.
   void Reset(std::optional<std::uint64_t> seed = std::nullopt);
   /// Resets every env, env i with `seeds[i]` (an empty entry continues that env's RNG), as
   /// Gymnasium's `reset(seed=[...])`. Throws std::invalid_argument unless seeds has N entries.

@@ -186,6 +186,18 @@ inline constexpr std::string_view kEpisodeCsv = "episode.csv";
 inline constexpr std::string_view kRobotsCsv = "robots.csv";
 inline constexpr std::string_view kObstaclesCsv = "obstacles.csv";
 
+/// The text of a record's three files, as WriteEpisodeRecord writes them.
+struct EpisodeRecordFiles {
+  std::string episode_csv;
+  std::string robots_csv;
+  std::string obstacles_csv;
+};
+
+/// The files of `record` (layout in docs/records.md), byte for byte what WriteEpisodeRecord
+/// writes; throws as WriteEpisodeRecord for an inconsistent record. What rlnav.distributed's
+/// actors send instead of writing files of their own.
+EpisodeRecordFiles FormatEpisodeRecord(const EpisodeRecord& record);
+
 /// Writes `record` into directory `dir` (created if missing) as episode.csv, robots.csv and
 /// obstacles.csv (layout in docs/records.md), each atomically, numbers with %.17g. Throws
 /// std::invalid_argument if the record is inconsistent (a track length differs from times, `env`

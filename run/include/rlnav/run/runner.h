@@ -31,6 +31,11 @@ enum class ShieldChoice {
   kRequired,  ///< as the scenario says, which must have one (shield=True)
 };
 
+/// Checks a start for `env` as `rlnav eval --seeds` does (CheckStartPose): one pose per world
+/// robot, each finite, inside the workspace and clear of the obstacles. Throws
+/// std::invalid_argument "start[1] (follower): expected a start clear of the obstacles, ...".
+void CheckStartPoses(const EnvBase& env, std::span<const Pose2> start);
+
 /// The scenario's env with one policy per agent inside the scenario's deployment layers.
 class ScenarioRunner {
  public:
