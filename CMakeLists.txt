@@ -20,6 +20,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(RlnavOptions)
 include(RlnavDependencies)
+include(RlnavModule)
 
 # Modules listed in RLNAV_EXCLUDE are left out (for working on one module while another is mid-edit).
 set(RLNAV_EXCLUDE "" CACHE STRING "Modules to leave out of the build (development only)")

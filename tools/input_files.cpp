@@ -85,10 +85,10 @@ ActionTable ReadActions(const std::filesystem::path& path, const WorldConfig& wo
       ++r;
     if (r == num_robots) {
       csv.Fail(c_robot,
-               "unknown robot " + Quote(name) + " (the world's robots: " + robot_list + ")");
+               "unknown robot " + QuoteExcerpt(name) + " (the world's robots: " + robot_list + ")");
     }
     if (line_of[r] != 0) {
-      csv.Fail(c_robot, "duplicate row for robot " + Quote(name) + " in step " +
+      csv.Fail(c_robot, "duplicate row for robot " + QuoteExcerpt(name) + " in step " +
                             std::to_string(step) + " (first on line " + std::to_string(line_of[r]) +
                             ")");
     }
@@ -133,10 +133,10 @@ std::vector<StartPoses> ReadStarts(const std::filesystem::path& path, bool two_p
       const double v = std::strtod(field.c_str(), &tail);
       if (tail == field.c_str() || !std::isfinite(v) ||
           std::string(tail).find_first_not_of(" \t\r") != std::string::npos) {
+        // An excerpt: a binary file is one "line" of kilobytes (issue 29).
         std::string message = path.string();
-        message += ":" + std::to_string(line) + ": expected a number, got '";
-        message += field;
-        message += "'";
+        message += ":" + std::to_string(line) + ": expected a number, got ";
+        message += QuoteExcerpt(field);
         throw UsageError(message);
       }
       values.push_back(v);

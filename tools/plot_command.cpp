@@ -268,6 +268,9 @@ void RunVideo(const VideoCommandOptions& o) {
   const std::vector<EpisodeRecord> records = ReadRecords({o.record});
   const std::vector<std::string> labels{BaseName(o.record)};
   const render::Scene scene = render::SceneFromRecords(records, labels);
+  // The scene is the record's (ReadEpisodeRecord refuses what cannot be drawn); only what is left,
+  // the frame count, is the flags' (a record with a box of size 0 was blamed on --fps).
+  render::ValidateScene(scene);
   render::VideoOptions options;
   options.fps = o.fps;
   options.playback_speed = o.speed;

@@ -13,6 +13,7 @@
 #include "internal.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav::agents {
 namespace internal {
@@ -132,7 +133,7 @@ std::unique_ptr<ActorPolicy> ParsePolicy(std::string_view bytes, const std::stri
   const std::string& algorithm = in.GetString("algorithm");
   const ActorKind kind = algorithm == "sac" ? ActorKind::kTanhGaussian : ActorKind::kDeterministic;
   if (algorithm != "sac" && algorithm != "td3" && algorithm != "ddpg") {
-    throw CheckpointError(name + ": unknown algorithm '" + algorithm + "'");
+    throw CheckpointError(name + ": unknown algorithm " + QuoteExcerpt(algorithm));
   }
   // The sizes are checked before the network is allocated: each within bounds, and together
   // asking for no more parameters than the file can hold (4 bytes each), so a corrupted size is a

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "internal.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav::agents {
 
@@ -145,8 +146,9 @@ void DeterministicAgent::Save(ArchiveWriter& out) const {
 
 void DeterministicAgent::Load(const ArchiveReader& in) {
   if (in.GetString("agent/algorithm") != algorithm()) {
-    throw CheckpointError(in.name() + ": checkpoint holds a '" + in.GetString("agent/algorithm") +
-                          "' agent, not '" + std::string(algorithm()) + "'");
+    throw CheckpointError(in.name() + ": checkpoint holds a " +
+                          QuoteExcerpt(in.GetString("agent/algorithm")) + " agent, not " +
+                          Quote(algorithm()));
   }
   nn::GetParameters(in, "agent/actor", actor_.parameters());
   nn::GetParameters(in, "agent/target_actor", target_actor_.parameters());

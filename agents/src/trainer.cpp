@@ -394,7 +394,7 @@ TrainerState TrainerState::Load(const ArchiveReader& in) {
     std::uint64_t seed = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), seed);
     if (ec != std::errc() || end != text.data() + text.size()) {
-      in.Fail("trainer/seed", "expected a seed, got '" + text + "'");
+      in.Fail("trainer/seed", "expected a seed, got " + QuoteExcerpt(text));
     }
     s.seed = seed;
   }

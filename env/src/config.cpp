@@ -14,31 +14,70 @@ namespace {
   FailExpected(field, expected, actual);  // the shortest text that reads back as `actual`
 }
 
-// Upper bounds (docs/world_yaml.md): a control step longer than 1 s cannot be steered (a robot at
-// its 2 m/s limit crosses the thesis's 5 m workspace in 2.5 s); 1000 substeps is a 0.1 ms Bullet
-// step at 10 Hz, a hundred times finer than the thesis's, and keeps a step near 1 ms instead of
-// hanging; a scenario holds at most 100 obstacles, so further encoder rows could only be padding.
+// The bounds of docs/world_yaml.md. Wide enough for any real mobile robot, they keep every valid
+// world finite: the largest accelerations they allow, kMaxForce / kMinMass = 1e12 m/s^2 and
+// kMaxTorque / kMinInertia = 1e18 rad/s^2, over the longest run (10^5 control steps of 1 s in an
+// env, ~2e8 from rollout's largest ACTIONS.csv) give speeds below 1e27 and squares (the rewards')
+// below 1e54 (issue 29: inertia 1e-300 gave a yaw rate whose square was inf, reward -inf).
+//
+// A control step longer than 1 s cannot be steered (a robot at its 2 m/s limit crosses the
+// thesis's 5 m workspace in 2.5 s); one shorter than 0.1 ms (10 kHz, ten times a fast motor loop)
+// is no control step, and keeps the Bullet step, and the 1 / h of its contact solver, finite.
+constexpr double kMinControlDt = 1e-4;
 constexpr double kMaxControlDt = 1.0;
+// 1000 substeps is a 0.1 ms Bullet step at 10 Hz, a hundred times finer than the thesis's, and
+// keeps a step near 1 ms instead of hanging.
+constexpr int kMaxSubsteps = 1000;
 // A workspace of +-1000 km is the fidelity harness's open field (eval/src/fidelity.cpp); a larger
 // one is a typo, not a world (the thesis's is +-10 m).
 constexpr double kMaxHalfExtent = 1e6;
-constexpr int kMaxSubsteps = 1000;
+// A scenario holds at most 100 obstacles, so further encoder rows could only be padding.
 constexpr int kMaxSensorRows = 100;
+// m: a position (start pose, obstacle centre, waypoint) or the sensor's padding distance within
+// ten times the largest workspace, as records hold lengths (1e300 made distances inf).
+constexpr double kMaxPosition = 1e7;
+constexpr double kMinMass = 1e-6;      // kg: a 1 mg microrobot
+constexpr double kMaxMass = 1e6;       // kg: a 1000 t haul truck
+constexpr double kMinInertia = 1e-12;  // kg m^2: 1 mg at a 1 mm radius of gyration
+constexpr double kMaxInertia = 1e9;    // kg m^2: 1000 t at a 30 m radius of gyration
+constexpr double kMinRadius = 1e-3;    // m: a 2 mm microrobot's disc
+constexpr double kMaxRadius = 10.0;    // m: a 20 m disc is a building, not a mobile robot
+constexpr double kMaxForce = 1e6;      // N: above the traction of the largest haul trucks
+constexpr double kMaxTorque = 1e6;     // N m: as kMaxForce at a 1 m lever
+// m/s and rad/s: a speed limit, initial speed or obstacle speed up to three times the speed of
+// sound, a turn rate up to 160 turns a second; records hold up to 1e6.
+constexpr double kMaxSpeed = 1e3;
+constexpr double kMaxTurnRate = 1e3;
+// m: an obstacle's radius or side, from a 1 mm post to a wall across the largest workspace ten
+// times over (records hold lengths up to 1e7).
+constexpr double kMinObstacleSize = 1e-3;
+constexpr double kMaxObstacleSize = 1e7;
+// rad: a box's yaw as records hold it (they do not wrap it).
+constexpr double kMaxYaw = 1e6;
 
 [[noreturn]] void FailInteger(const std::string& field, const std::string& expected, long actual) {
   throw std::invalid_argument(ExpectedGot(field, expected, std::to_string(actual)));
 }
 
-void RequirePositive(const std::string& field, double value) {
-  if (!(std::isfinite(value) && value > 0.0)) Fail(field, "a finite value > 0", value);
+// "low <= value <= high (unit)", numbers as they read back.
+std::string Between(double low, double high, const char* unit) {
+  return FormatShortestDouble(low) + " <= value <= " + FormatShortestDouble(high) + " (" + unit +
+         ")";
 }
 
-void RequireNonNegative(const std::string& field, double value) {
-  if (!(std::isfinite(value) && value >= 0.0)) Fail(field, "a finite value >= 0", value);
+void RequireIn(const std::string& field, double value, double low, double high, const char* unit) {
+  if (!(value >= low && value <= high)) Fail(field, Between(low, high, unit), value);
 }
 
 void RequireFinite(const std::string& field, double value) {
   if (!std::isfinite(value)) Fail(field, "a finite value", value);
+}
+
+void RequireCount(const std::string& field, std::size_t count, int most, const char* what) {
+  if (count > static_cast<std::size_t>(most)) {
+    throw std::invalid_argument(field + ": expected at most " + std::to_string(most) + " " + what +
+                                ", got " + std::to_string(count));
+  }
 }
 
 }  // namespace
@@ -59,8 +98,9 @@ RobotConfig SpeedLimitedRobot(const std::string& name) {
 }
 
 void Validate(const WorldConfig& config) {
-  if (!(config.physics.control_dt > 0.0 && config.physics.control_dt <= kMaxControlDt)) {
-    Fail("physics.control_dt", "0 < value <= 1 (s)", config.physics.control_dt);
+  const double dt = config.physics.control_dt;
+  if (!(dt >= kMinControlDt && dt <= kMaxControlDt)) {
+    Fail("physics.control_dt", Between(kMinControlDt, kMaxControlDt, "s"), dt);
   }
   if (config.physics.substeps < 1 || config.physics.substeps > kMaxSubsteps) {
     FailInteger("physics.substeps", "an integer in [1, " + std::to_string(kMaxSubsteps) + "]",
@@ -76,53 +116,61 @@ void Validate(const WorldConfig& config) {
     FailInteger("sensor.max_rows", "an integer in [1, " + std::to_string(kMaxSensorRows) + "]",
                 config.sensor.max_rows);
   }
-  RequireFinite("sensor.pad_distance", config.sensor.pad_distance);
+  RequireIn("sensor.pad_distance", config.sensor.pad_distance, -kMaxPosition, kMaxPosition, "m");
   if (!(config.sensor.range > 0.0)) Fail("sensor.range", "a value > 0", config.sensor.range);
 
   if (config.robots.empty()) {
     throw std::invalid_argument("robots: expected at least one robot, got 0");
   }
+  // The counts before the items, so that a huge list is refused before it is walked.
+  RequireCount("robots", config.robots.size(), kMaxWorldRobots, "robots");
+  RequireCount("obstacles", config.obstacles.size(), kMaxWorldObstacles, "obstacles");
   std::set<std::string> names;
   for (std::size_t i = 0; i < config.robots.size(); ++i) {
     const RobotConfig& r = config.robots[i];
     const std::string p = "robots[" + std::to_string(i) + "]";
     if (r.name.empty()) throw std::invalid_argument(p + ".name: expected a non-empty name");
-    if (!names.insert(r.name).second) {
-      throw std::invalid_argument(p + ".name: expected a unique name, got duplicate '" + r.name +
-                                  "'");
+    if (FindInvalidUtf8(r.name) != std::string::npos) {  // records and metrics.md hold it
+      throw std::invalid_argument(p + ".name: expected UTF-8 text, got " + QuoteExcerpt(r.name));
     }
-    RequireFinite(p + ".pose[0]", r.pose.x);
-    RequireFinite(p + ".pose[1]", r.pose.y);
+    if (!names.insert(r.name).second) {
+      throw std::invalid_argument(p + ".name: expected a unique name, got duplicate " +
+                                  Quote(r.name));
+    }
+    RequireIn(p + ".pose[0]", r.pose.x, -kMaxPosition, kMaxPosition, "m");
+    RequireIn(p + ".pose[1]", r.pose.y, -kMaxPosition, kMaxPosition, "m");
     RequireFinite(p + ".pose[2]", r.pose.theta);
-    RequirePositive(p + ".mass", r.mass);
-    RequirePositive(p + ".inertia", r.inertia);
-    RequirePositive(p + ".radius", r.radius);
-    RequireNonNegative(p + ".force_max", r.force_max);
-    RequireNonNegative(p + ".torque_max", r.torque_max);
-    RequireNonNegative(p + ".v_max", r.v_max);
-    RequireNonNegative(p + ".omega_max", r.omega_max);
-    RequireFinite(p + ".v0", r.v0);
-    RequireFinite(p + ".omega0", r.omega0);
+    RequireIn(p + ".mass", r.mass, kMinMass, kMaxMass, "kg");
+    RequireIn(p + ".inertia", r.inertia, kMinInertia, kMaxInertia, "kg m^2");
+    RequireIn(p + ".radius", r.radius, kMinRadius, kMaxRadius, "m");
+    RequireIn(p + ".force_max", r.force_max, 0.0, kMaxForce, "N");
+    RequireIn(p + ".torque_max", r.torque_max, 0.0, kMaxTorque, "N m");
+    RequireIn(p + ".v_max", r.v_max, 0.0, kMaxSpeed, "m/s; 0: no limit");
+    RequireIn(p + ".omega_max", r.omega_max, 0.0, kMaxTurnRate, "rad/s; 0: no limit");
+    RequireIn(p + ".v0", r.v0, -kMaxSpeed, kMaxSpeed, "m/s");
+    RequireIn(p + ".omega0", r.omega0, -kMaxTurnRate, kMaxTurnRate, "rad/s");
   }
 
   for (std::size_t i = 0; i < config.obstacles.size(); ++i) {
     const ObstacleConfig& o = config.obstacles[i];
     const std::string p = "obstacles[" + std::to_string(i) + "]";
-    RequireFinite(p + ".center[0]", o.center.x());
-    RequireFinite(p + ".center[1]", o.center.y());
+    RequireIn(p + ".center[0]", o.center.x(), -kMaxPosition, kMaxPosition, "m");
+    RequireIn(p + ".center[1]", o.center.y(), -kMaxPosition, kMaxPosition, "m");
     if (o.shape == ObstacleShape::kCircle) {
-      RequirePositive(p + ".radius", o.radius);
+      RequireIn(p + ".radius", o.radius, kMinObstacleSize, kMaxObstacleSize, "m");
     } else {
-      RequirePositive(p + ".size[0]", o.size.x());
-      RequirePositive(p + ".size[1]", o.size.y());
-      RequireFinite(p + ".yaw", o.yaw);
+      RequireIn(p + ".size[0]", o.size.x(), kMinObstacleSize, kMaxObstacleSize, "m");
+      RequireIn(p + ".size[1]", o.size.y(), kMinObstacleSize, kMaxObstacleSize, "m");
+      RequireIn(p + ".yaw", o.yaw, -kMaxYaw, kMaxYaw, "rad");
     }
-    RequireFinite(p + ".velocity[0]", o.velocity.x());
-    RequireFinite(p + ".velocity[1]", o.velocity.y());
-    RequireNonNegative(p + ".speed", o.speed);
+    RequireIn(p + ".velocity[0]", o.velocity.x(), -kMaxSpeed, kMaxSpeed, "m/s");
+    RequireIn(p + ".velocity[1]", o.velocity.y(), -kMaxSpeed, kMaxSpeed, "m/s");
+    RequireIn(p + ".speed", o.speed, 0.0, kMaxSpeed, "m/s");
+    RequireCount(p + ".waypoints", o.waypoints.size(), kMaxObstacleWaypoints, "waypoints");
     for (std::size_t k = 0; k < o.waypoints.size(); ++k) {
-      RequireFinite(p + ".waypoints[" + std::to_string(k) + "][0]", o.waypoints[k].x());
-      RequireFinite(p + ".waypoints[" + std::to_string(k) + "][1]", o.waypoints[k].y());
+      const std::string w = p + ".waypoints[" + std::to_string(k) + "]";
+      RequireIn(w + "[0]", o.waypoints[k].x(), -kMaxPosition, kMaxPosition, "m");
+      RequireIn(w + "[1]", o.waypoints[k].y(), -kMaxPosition, kMaxPosition, "m");
     }
     if (o.motion == ObstacleMotion::kWaypoints) {
       if (o.waypoints.empty()) {
@@ -130,7 +178,7 @@ void Validate(const WorldConfig& config) {
                                     ".waypoints: expected at least one waypoint for motion "
                                     "'waypoints', got none");
       }
-      RequirePositive(p + ".speed", o.speed);
+      if (!(o.speed > 0.0)) Fail(p + ".speed", "a value > 0 for motion 'waypoints'", o.speed);
     }
     if (o.motion == ObstacleMotion::kBounce) {
       // The AABB must fit and start inside the bounds, otherwise the reflection is undefined.

@@ -51,11 +51,6 @@ void CheckArchive::Fail(std::string_view key, const std::string& expected,
 
 void CheckArchive::Visit(std::string_view key, WorldConfig* world) const {
   const std::string path = prefix_ + std::string(key);
-  if (world->obstacles.size() > static_cast<std::size_t>(kMaxWorldObstacles)) {
-    throw std::invalid_argument(path + ".obstacles: expected at most " +
-                                std::to_string(kMaxWorldObstacles) + " obstacles, got " +
-                                std::to_string(world->obstacles.size()));
-  }
   try {
     Validate(*world);
   } catch (const std::invalid_argument& e) {

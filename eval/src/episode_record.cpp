@@ -113,13 +113,14 @@ std::string Expected(const ValueRange& range) {
 // Field `column` as a number in `range`; throws InputError naming the file, line and column.
 double Checked(const CsvReader& csv, int column, const ValueRange& range) {
   const double v = csv.Double(column);
-  if (!Holds(range, v)) csv.Fail(column, Expected(range) + ", got " + Quote(csv.Field(column)));
+  if (!Holds(range, v))
+    csv.Fail(column, Expected(range) + ", got " + QuoteExcerpt(csv.Field(column)));
   return v;
 }
 
 bool Flag(const CsvReader& csv, int column) {
   const long v = csv.Integer(column);
-  if (v != 0 && v != 1) csv.Fail(column, "expected 0 or 1, got " + Quote(csv.Field(column)));
+  if (v != 0 && v != 1) csv.Fail(column, "expected 0 or 1, got " + QuoteExcerpt(csv.Field(column)));
   return v == 1;
 }
 
@@ -130,7 +131,7 @@ TerminationReason Reason(const CsvReader& csv, int column) {
     csv.Fail(column,
              "expected one of none, success, collision, boundary, time_limit, leader_failed, "
              "numerical, got " +
-                 Quote(csv.Field(column)));
+                 QuoteExcerpt(csv.Field(column)));
   }
 }
 
@@ -166,13 +167,14 @@ EpisodeRecord ReadEpisodeCsv(const std::filesystem::path& path,
   r.env = csv.Field(c[0]);
   if (std::find(kRecordEnvNames.begin(), kRecordEnvNames.end(), r.env) == kRecordEnvNames.end()) {
     csv.Fail(c[0], "expected an env kind (navigation, leader, follower or formation), got " +
-                       Quote(r.env));
+                       QuoteExcerpt(r.env));
   }
   if (const std::string& s = csv.Field(c[1]); !s.empty()) {
     std::uint64_t seed = 0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), seed);
     if (ec != std::errc() || end != s.data() + s.size()) {
-      csv.Fail(c[1], "expected an unsigned 64-bit integer or an empty field, got " + Quote(s));
+      csv.Fail(c[1],
+               "expected an unsigned 64-bit integer or an empty field, got " + QuoteExcerpt(s));
     }
     r.seed = seed;
   }
@@ -265,7 +267,7 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
     const double v = csv.Double(column);
     if (!held && !Holds(range, v)) {
       try {
-        csv.Fail(column, Expected(range) + ", got " + Quote(csv.Field(column)));
+        csv.Fail(column, Expected(range) + ", got " + QuoteExcerpt(csv.Field(column)));
       } catch (const InputError& e) {
         held = e;
         held_step = step;
@@ -288,21 +290,31 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
       csv.FailRow("expected " + std::to_string(steps) + " steps (episode.csv: steps), got more");
     }
     CheckStep(csv, c[kStep], c[kT], step, &step_time, robot == 0);
+    // Time moves forward from step to step (every reader of a record, a plot or a video, assumes
+    // it); a record that went back in time used to reach the renderer and be blamed on --fps.
+    if (robot == 0 && step > 0 && !(step_time > r->times[static_cast<std::size_t>(step - 1)])) {
+      csv.Fail(c[kT], "expected a time after step " + std::to_string(step - 1) + "'s " +
+                          FormatCsvDouble(r->times[static_cast<std::size_t>(step - 1)]) + ", got " +
+                          csv.Field(c[kT]));
+    }
     if (first_step) {
       if (name.empty()) csv.Fail(c[kRobot], "expected a robot name, got an empty field");
       if (r->FindRobot(name) >= 0) {
-        csv.Fail(c[kRobot], "duplicate row for robot " + Quote(name) + " in step 0");
+        csv.Fail(c[kRobot], "duplicate row for robot " + QuoteExcerpt(name) + " in step 0");
       }
       RobotTrack track;
       track.name = name;
       try {
         track.role = ParseRobotRole(csv.Field(c[kRole]));
       } catch (const std::invalid_argument&) {
-        csv.Fail(c[kRole],
-                 "expected one of robot, leader, follower, got " + Quote(csv.Field(c[kRole])));
+        csv.Fail(c[kRole], "expected one of robot, leader, follower, got " +
+                               QuoteExcerpt(csv.Field(c[kRole])));
       }
       track.agent = Flag(csv, c[kAgent]);
       track.radius = Checked(csv, c[kRadius], kDistance);
+      if (!(track.radius > 0.0)) {
+        csv.Fail(c[kRadius], "expected a radius > 0 (m), got " + csv.Field(c[kRadius]));
+      }
       std::vector<int> own;
       if (track.agent) {
         for (int col : term_columns) {
@@ -318,12 +330,13 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
     } else {
       const RobotTrack& expect = r->robots[robot];
       if (name != expect.name) {
-        csv.Fail(c[kRobot], "expected robot " + Quote(expect.name) + " (robots come in the order " +
-                                "of step 0 in every step), got " + Quote(name));
+        csv.Fail(c[kRobot], "expected robot " + QuoteExcerpt(expect.name) +
+                                " (robots come in the order of step 0 in every step), got " +
+                                QuoteExcerpt(name));
       }
       if (csv.Field(c[kRole]) != ToString(expect.role)) {
         csv.Fail(c[kRole], "expected " + Quote(ToString(expect.role)) + " as in step 0, got " +
-                               Quote(csv.Field(c[kRole])));
+                               QuoteExcerpt(csv.Field(c[kRole])));
       }
       if (Flag(csv, c[kAgent]) != expect.agent) {
         csv.Fail(c[kAgent], "expected " + std::to_string(expect.agent ? 1 : 0) +
@@ -342,7 +355,7 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
         csv.Fail(col, has ? std::string("expected a value (the robot has this term), got an "
                                         "empty field")
                           : "expected an empty field (the robot has no such term), got " +
-                                Quote(csv.Field(col)));
+                                QuoteExcerpt(csv.Field(col)));
       }
       if (has) track.terms.push_back(value(col, kRewardRange));
     }
@@ -363,7 +376,7 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
           std::tuple{c[kThetaRel], &s.theta_rel, &kAngle}}) {
       if (!follower && !csv.Field(col).empty()) {
         csv.Fail(col, "expected an empty field for a robot with role " +
-                          Quote(ToString(track.role)) + ", got " + Quote(csv.Field(col)));
+                          Quote(ToString(track.role)) + ", got " + QuoteExcerpt(csv.Field(col)));
       }
       *field = follower ? value(col, *range) : kNaN;
     }
@@ -372,7 +385,7 @@ void ReadRobotsCsv(const std::filesystem::path& path, EpisodeRecord* r) {
     } else if (!csv.Field(c[kReward]).empty()) {
       csv.Fail(c[kReward],
                "expected an empty field for a robot that is not an agent (agent = 0), got " +
-                   Quote(csv.Field(c[kReward])));
+                   QuoteExcerpt(csv.Field(c[kReward])));
     } else {
       s.reward = kNaN;
     }
@@ -434,7 +447,8 @@ void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
     const std::string& shape_name = csv.Field(c[3]);
     const std::optional<ObstacleShape> found = kShapeNames.Find(shape_name);
     if (!found) {
-      csv.Fail(c[3], "expected " + kShapeNames.Join(", ", " or ") + ", got " + Quote(shape_name));
+      csv.Fail(c[3],
+               "expected " + kShapeNames.Join(", ", " or ") + ", got " + QuoteExcerpt(shape_name));
     }
     const ObstacleShape shape = *found;
     if (first_step) {
@@ -444,7 +458,7 @@ void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
       r->obstacles.push_back(std::move(track));
     } else if (shape != r->obstacles[index].shape) {
       csv.Fail(c[3], "expected " + std::string(ShapeName(r->obstacles[index].shape)) +
-                         " as in step 0, got " + Quote(shape_name));
+                         " as in step 0, got " + QuoteExcerpt(shape_name));
     }
     ObstacleSample s;
     s.center = {Checked(csv, c[4], kLength), Checked(csv, c[5], kLength)};
@@ -452,6 +466,18 @@ void ReadObstaclesCsv(const std::filesystem::path& path, EpisodeRecord* r) {
     s.radius = Checked(csv, c[8], kDistance);
     s.size = {Checked(csv, c[9], kDistance), Checked(csv, c[10], kDistance)};
     s.yaw = Checked(csv, c[11], kYaw);
+    // The shape's own dimensions are positive (the other columns are 0 as the recorder writes
+    // them); a box of size 0 used to reach the renderer and be blamed on --fps.
+    if (shape == ObstacleShape::kCircle && !(s.radius > 0.0)) {
+      csv.Fail(c[8], "expected a radius > 0 (m) for a circle, got " + csv.Field(c[8]));
+    }
+    for (int k = 0; k < 2 && shape == ObstacleShape::kBox; ++k) {
+      if (!(s.size[k] > 0.0)) {
+        csv.Fail(c[9 + static_cast<std::size_t>(k)],
+                 "expected a size > 0 (m) for a box, got " +
+                     csv.Field(c[9 + static_cast<std::size_t>(k)]));
+      }
+    }
     r->obstacles[index].samples.push_back(s);
     ++index;
   }

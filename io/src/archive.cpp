@@ -5,6 +5,7 @@
 #include "rlnav/io/binary.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 namespace {
@@ -106,7 +107,7 @@ ArchiveReader ArchiveReader::Parse(std::string_view bytes, std::string name) {
     if (in.remaining() < key_size + 8ull) fail("truncated entry table");
     std::string key(in.Bytes(key_size));
     const std::uint64_t value_size = in.U64();
-    if (in.remaining() < value_size) fail("truncated entry '" + key + "'");
+    if (in.remaining() < value_size) fail("truncated entry " + QuoteExcerpt(key));
     reader.entries_.emplace(std::move(key), std::string(in.Bytes(value_size)));
   }
   if (in.remaining() != 0) fail("unexpected bytes after the last entry");

@@ -56,7 +56,7 @@ CsvReader CsvReader::Parse(std::string text, std::string file) {
                      ", got an empty field");
     }
     if (!seen.insert(name).second) {
-      reader.FailRow("header: duplicate column " + Quote(name));
+      reader.FailRow("header: duplicate column " + QuoteExcerpt(name));
     }
   }
   return reader;
@@ -103,7 +103,7 @@ bool CsvReader::ReadLine() {
         }
         if (i < line.size() && line[i] != ',') {
           FailRow("field " + std::to_string(fields_.size() + 1) +
-                  ": expected ',' after a quoted field, got '" + std::string(1, line[i]) + "'");
+                  ": expected ',' after a quoted field, got " + QuoteExcerpt(line.substr(i, 1)));
         }
       } else {
         const std::size_t comma = line.find(',', i);
@@ -111,7 +111,7 @@ bool CsvReader::ReadLine() {
         field.assign(line.substr(i, stop - i));
         if (field.find('"') != std::string::npos) {
           FailRow("field " + std::to_string(fields_.size() + 1) +
-                  ": expected '\"' only around a quoted field, got " + Quote(field));
+                  ": expected '\"' only around a quoted field, got " + QuoteExcerpt(field));
         }
         i = stop;
       }
@@ -144,7 +144,7 @@ int CsvReader::RequireColumn(std::string_view name) const {
       header += h;
     }
     throw InputError({file_, header_line_, 0}, "",
-                     "missing column " + Quote(name) + " (header: " + header + ")");
+                     "missing column " + Quote(name) + " (header: " + QuoteExcerpt(header) + ")");
   }
   return column;
 }
@@ -187,17 +187,18 @@ double CsvReader::Double(int column) const {
   double value = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec == std::errc::result_out_of_range) {
-    Fail(column, "expected a number within the range of a double, got " + Quote(field));
+    Fail(column, "expected a number within the range of a double, got " + QuoteExcerpt(field));
   }
   if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-    Fail(column, "expected a number, got " + Quote(field));
+    Fail(column, "expected a number, got " + QuoteExcerpt(field));
   }
   return value;
 }
 
 double CsvReader::FiniteDouble(int column) const {
   const double value = Double(column);
-  if (!std::isfinite(value)) Fail(column, "expected a finite number, got " + Quote(Field(column)));
+  if (!std::isfinite(value))
+    Fail(column, "expected a finite number, got " + QuoteExcerpt(Field(column)));
   return value;
 }
 
@@ -207,7 +208,7 @@ long CsvReader::Integer(int column) const {
   long value = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-    Fail(column, "expected an integer, got " + Quote(field));
+    Fail(column, "expected an integer, got " + QuoteExcerpt(field));
   }
   return value;
 }

@@ -90,7 +90,7 @@ std::string JsonObjectReader::Found() const {
   std::size_t end = pos_;
   while (end < text_.size() && end - pos_ < 12 && text_[end] != '\n' && text_[end] != ',')
     ++end;
-  return Quote(text_.substr(pos_, end - pos_));
+  return QuoteExcerpt(text_.substr(pos_, end - pos_));
 }
 
 void JsonObjectReader::Fail(const std::string& key, const std::string& detail) const {

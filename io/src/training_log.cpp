@@ -6,6 +6,7 @@
 
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav {
 namespace {
@@ -75,7 +76,8 @@ std::vector<TrainingLogRow> LoadTrainingLogCsv(const std::filesystem::path& path
                                                       : csv.Double(column);
     }
     if (!std::isfinite(row.reward)) {
-      csv.Fail(index[kReward], "expected a finite number, got '" + csv.Field(index[kReward]) + "'");
+      csv.Fail(index[kReward],
+               "expected a finite number, got " + QuoteExcerpt(csv.Field(index[kReward])));
     }
   }
   if (rows.empty()) csv.FailRow("expected at least one row, got a header and no rows");

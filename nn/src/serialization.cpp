@@ -10,6 +10,7 @@
 #include "rlnav/io/binary.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
+#include "rlnav/io/text.h"
 
 namespace rlnav::nn {
 namespace {
@@ -192,8 +193,8 @@ void ReadNameAndShape(BinaryReader& in, const FileKind& kind, const std::filesys
   const std::string name(in.Bytes(name_size));
   if (name != target.name) {
     Fail(kind.op, path,
-         "parameter " + std::to_string(k) + " name mismatch: file has '" + name + "', " +
-             kind.owner + " has '" + target.name + "'");
+         "parameter " + std::to_string(k) + " name mismatch: file has " + QuoteExcerpt(name) +
+             ", " + kind.owner + " has " + Quote(target.name));
   }
   need(16, "shape");
   const std::uint64_t rows = in.U64();

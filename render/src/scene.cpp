@@ -112,6 +112,33 @@ void ValidateSeries(const RobotSeries& r, const std::string& where) {
   }
 }
 
+Eigen::Vector3d PoseAt(const RobotSeries& r, double t) {
+  if (t <= r.times.front()) return r.poses.front();
+  if (t >= r.times.back()) return r.poses.back();
+  const auto it = std::upper_bound(r.times.begin(), r.times.end(), t);
+  const std::size_t i = std::size_t(it - r.times.begin());
+  const double dt = r.times[i] - r.times[i - 1];
+  const double u = dt > 0 ? (t - r.times[i - 1]) / dt : 1.0;
+  const Eigen::Vector3d& a = r.poses[i - 1];
+  const Eigen::Vector3d& b = r.poses[i];
+  double dth = std::remainder(b.z() - a.z(), 2 * std::numbers::pi);
+  Eigen::Vector3d p = a + u * (b - a);
+  p.z() = a.z() + u * dth;
+  return p;
+}
+
+Eigen::Vector2d TimeSpan(const Scene& scene) {
+  double lo = scene.robots.front().times.front();
+  double hi = scene.robots.front().times.back();
+  for (const auto& r : scene.robots) {
+    lo = std::min(lo, r.times.front());
+    hi = std::max(hi, r.times.back());
+  }
+  return {lo, hi};
+}
+
+}  // namespace internal
+
 void ValidateScene(const Scene& scene) {
   if (!(scene.half_extents.x() > 0) || !(scene.half_extents.y() > 0) ||
       !scene.half_extents.allFinite()) {
@@ -121,7 +148,7 @@ void ValidateScene(const Scene& scene) {
   }
   if (scene.robots.empty()) throw std::invalid_argument("Scene.robots is empty");
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
-    ValidateSeries(scene.robots[i], "Scene.robots[" + std::to_string(i) + "]");
+    internal::ValidateSeries(scene.robots[i], "Scene.robots[" + std::to_string(i) + "]");
   }
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
@@ -155,37 +182,11 @@ void ValidateScene(const Scene& scene) {
     }
   }
   for (double t : scene.snapshot_times)
-    RequireFinite(t, "Scene.snapshot_times entry");
+    internal::RequireFinite(t, "Scene.snapshot_times entry");
   if (!(scene.robot_radius > 0)) {
     throw std::invalid_argument("Scene.robot_radius must be positive, got " +
                                 std::to_string(scene.robot_radius));
   }
 }
 
-Eigen::Vector3d PoseAt(const RobotSeries& r, double t) {
-  if (t <= r.times.front()) return r.poses.front();
-  if (t >= r.times.back()) return r.poses.back();
-  const auto it = std::upper_bound(r.times.begin(), r.times.end(), t);
-  const std::size_t i = std::size_t(it - r.times.begin());
-  const double dt = r.times[i] - r.times[i - 1];
-  const double u = dt > 0 ? (t - r.times[i - 1]) / dt : 1.0;
-  const Eigen::Vector3d& a = r.poses[i - 1];
-  const Eigen::Vector3d& b = r.poses[i];
-  double dth = std::remainder(b.z() - a.z(), 2 * std::numbers::pi);
-  Eigen::Vector3d p = a + u * (b - a);
-  p.z() = a.z() + u * dth;
-  return p;
-}
-
-Eigen::Vector2d TimeSpan(const Scene& scene) {
-  double lo = scene.robots.front().times.front();
-  double hi = scene.robots.front().times.back();
-  for (const auto& r : scene.robots) {
-    lo = std::min(lo, r.times.front());
-    hi = std::max(hi, r.times.back());
-  }
-  return {lo, hi};
-}
-
-}  // namespace internal
 }  // namespace rlnav::render

@@ -13,8 +13,6 @@ namespace rlnav::render::internal {
 /// Throws std::invalid_argument naming `where` and the field if `r` is malformed: no samples,
 /// mismatched optional lengths, decreasing times, non-finite values.
 void ValidateSeries(const RobotSeries& r, const std::string& where);
-/// Validates the whole scene (extents, obstacles, robots, goals, snapshot times).
-void ValidateScene(const Scene& scene);
 /// Pose of `r` at time `t` (linear interpolation, heading along the shorter arc; held at the ends).
 Eigen::Vector3d PoseAt(const RobotSeries& r, double t);
 /// Earliest and latest time stamp over all robots.

@@ -175,7 +175,7 @@ std::string SnapshotLabel(const std::vector<double>& times) {
 
 Figure DrawTrajectoryPlot(const Scene& scene, const Style& style) {
   const internal::Metrics m(style);
-  internal::ValidateScene(scene);
+  ValidateScene(scene);
   const std::vector<Color> colors = SeriesColors(scene.robots, style);
 
   std::vector<LegendItem> items;

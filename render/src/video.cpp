@@ -19,6 +19,7 @@
 #include "canvas.h"
 #include "files.h"
 #include "rlnav/io/file_io.h"
+#include "rlnav/io/text.h"
 #include "rlnav/render/plots.h"
 #include "scene_internal.h"
 #include "world.h"
@@ -110,13 +111,13 @@ int CountFrames(const std::filesystem::path& file) {
 
 int VideoFrameCount(const Scene& scene, const VideoOptions& options) {
   ValidateOptions(options);
-  internal::ValidateScene(scene);
+  ValidateScene(scene);
   const Eigen::Vector2d span = internal::TimeSpan(scene);
   // A small tolerance so that a span of exactly k frame steps gives k + 1 frames.
   const double frames = std::floor((span.y() - span.x()) / FrameStep(options) + 1e-9) + 1.0;
   if (!(frames <= kMaxVideoFrames)) {
     throw std::invalid_argument("video: expected at most " + std::to_string(kMaxVideoFrames) +
-                                " frames, got " + std::to_string(frames) +
+                                " frames, got " + FormatShortestDouble(frames) +
                                 " (lower the fps or raise the playback speed)");
   }
   return static_cast<int>(frames);

@@ -17,6 +17,7 @@
 #include "rlnav/env/nearest_rows_encoder.h"
 #include "rlnav/env/one_learner_env.h"
 #include "rlnav/io/input_error.h"
+#include "rlnav/io/text.h"
 #include "rlnav/scenarios/scenario.h"
 #include "scenario_fields.h"
 #include "scenario_source.h"
@@ -238,7 +239,7 @@ void CheckNonNegative(const std::string& field, double value) {
 
 void CheckAgent(const AgentSpec& a) {
   if (a.algorithm != "sac" && a.algorithm != "td3" && a.algorithm != "ddpg") {
-    Fail("agent.algorithm", "expected one of: sac, td3, ddpg, got '" + a.algorithm + "'");
+    Fail("agent.algorithm", "expected one of: sac, td3, ddpg, got " + QuoteExcerpt(a.algorithm));
   }
   const agents::SacConfig& sac = a.configs.sac;
   CheckCommon(sac, "agent.sac.");
@@ -372,6 +373,14 @@ void CheckStartPose(const WorldConfig& world, double robot_radius, const Pose2& 
 
 void Validate(const Scenario& s) {
   if (s.name.empty()) Fail("name", "expected a non-empty name");
+  // Written into file names, metrics.json and metrics.md; a YAML file's are checked as it is read,
+  // a name from the file's stem or from code here.
+  for (const auto& [key, text] :
+       {std::pair{"name", &s.name}, std::pair{"description", &s.description}}) {
+    if (FindInvalidUtf8(*text) != std::string::npos) {
+      Fail(key, "expected UTF-8 text, got " + QuoteExcerpt(*text));
+    }
+  }
   CheckEvaluation(s);
   CheckEncoder(s);
   CheckAgent(s.agent);
@@ -518,7 +527,7 @@ std::filesystem::path ResolveModelPath(const std::string& model,
   std::error_code ec;
   if (path.is_absolute()) {
     if (std::filesystem::is_regular_file(path, ec)) return path.lexically_normal();
-    throw std::invalid_argument("expected an existing model file, got '" + model + "'");
+    throw std::invalid_argument("expected an existing model file, got " + Quote(model));
   }
   const std::filesystem::path local = (scenario_dir / path).lexically_normal();
   if (std::filesystem::is_regular_file(local, ec)) return local;
@@ -534,9 +543,8 @@ std::filesystem::path ResolveModelPath(const std::string& model,
     message += ModelDirectory().string();
     message += "'";
   }
-  message += ", got '";
-  message += model;
-  message += "'";
+  message += ", got ";
+  message += Quote(model);
   throw std::invalid_argument(message);
 }
 

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "rlnav/io/text.h"
+
 namespace rlnav::internal {
 
 void YamlReadArchive::Visit(std::string_view key, std::vector<Eigen::Vector2d>* list,
@@ -32,8 +34,8 @@ void YamlReadArchive::VisitBody(std::string_view key, RobotBody* body, std::stri
   } else if (robot.name != kFormerName) {
     node->Require("name").Fail(
         "key has no effect in this env (the env names its followers follower_1, follower_2, "
-        "...); expected it left out or 'follower' as older files write it, got '" +
-        robot.name + "'");
+        "...); expected it left out or 'follower' as older files write it, got " +
+        QuoteExcerpt(robot.name));
   }
   if (robot.pose.x != 0.0 || robot.pose.y != 0.0 || robot.pose.theta != 0.0) {
     node->Require("pose").Fail(

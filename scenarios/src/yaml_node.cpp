@@ -180,8 +180,8 @@ std::vector<StreamScan::Document> ReadDocumentMarks(std::string_view text,
     if (n >= 2 && documents[n - 1].start.pos == documents[n - 2].start.pos) {
       const YAML::Mark& at = documents[n - 1].start;
       const std::size_t pos = static_cast<std::size_t>(at.pos);
-      const std::string token =
-          pos < text.size() ? Quote(text.substr(pos, 1)) : std::string("the end of the file");
+      const std::string token = pos < text.size() ? QuoteExcerpt(text.substr(pos, 1))
+                                                  : std::string("the end of the file");
       throw InputError(
           ToLocation(file, at), "",
           "YAML syntax error: expected a node or the end of the document, got " + token);
@@ -222,9 +222,22 @@ std::string Shorten(const std::string& path) {
   return path.size() <= kShown ? path : path.substr(0, kShown) + "...";
 }
 
-// Records the location of every node and enforces the structural rules yaml-cpp does not: unique,
-// scalar keys. Aliases are walked into as often as they occur; StreamScan has bounded that to
-// kMaxYamlNodes nodes, and the nesting they expand to is checked here.
+// YAML is Unicode text, and every string read from it (a scenario's name and description, robot
+// names, paths) ends up in records, metrics.json, metrics.md and file names; yaml-cpp passes bytes
+// that are not UTF-8 through. `what` is "text" or "a key in UTF-8 text".
+void RequireUtf8(const std::string& text, const SourceLocation& location, const std::string& path,
+                 const char* what) {
+  if (const std::size_t bad = FindInvalidUtf8(text); bad != std::string::npos) {
+    throw InputError(location, Shorten(path),
+                     std::string("expected ") + what + ", got " + QuoteExcerpt(text) + " (byte " +
+                         std::to_string(bad + 1) + " is not UTF-8)");
+  }
+}
+
+// Records the location of every node and enforces the structural rules yaml-cpp does not: unique
+// scalar keys, and UTF-8 text in every scalar. Aliases are walked into as often as they occur;
+// StreamScan has bounded that to kMaxYamlNodes nodes, and the nesting they expand to is checked
+// here.
 void Walk(const YAML::Node& node, const std::string& path, const SourceLocation& location,
           int depth, YamlDocumentData* doc) {
   if (depth > kMaxYamlDepth) {
@@ -245,6 +258,7 @@ void Walk(const YAML::Node& node, const std::string& path, const SourceLocation&
       if (!key.IsScalar()) {
         throw InputError(key_location, path, "expected a scalar key, got a complex key");
       }
+      RequireUtf8(key.Scalar(), key_location, path, "a key in UTF-8 text");
       const std::string child = JoinKey(path, key.Scalar());
       const auto [first, inserted] = seen.emplace(key.Scalar(), key_location.line);
       if (!inserted) {
@@ -260,6 +274,8 @@ void Walk(const YAML::Node& node, const std::string& path, const SourceLocation&
           item.Mark().is_null() ? location : ToLocation(doc->file, item.Mark());
       Walk(item, JoinIndex(path, i), item_location, depth + 1, doc);
     }
+  } else if (node.IsScalar()) {
+    RequireUtf8(node.Scalar(), location, path, "UTF-8 text");
   }
 }
 
@@ -374,9 +390,9 @@ std::string YamlNode::Describe() const {
     case Kind::kNull:
       return "null";
     case Kind::kScalar:
-      if (node.Tag() == kQuotedTag) return "a quoted string " + Quote(node.Scalar());
-      if (node.Tag() != kPlainTag) return Quote(node.Scalar()) + " tagged " + node.Tag();
-      return Quote(node.Scalar());
+      if (node.Tag() == kQuotedTag) return "a quoted string " + QuoteExcerpt(node.Scalar());
+      if (node.Tag() != kPlainTag) return QuoteExcerpt(node.Scalar()) + " tagged " + node.Tag();
+      return QuoteExcerpt(node.Scalar());
     case Kind::kList:
       return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
     case Kind::kMap:

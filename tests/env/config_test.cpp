@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,17 @@ WorldConfig OneRobot() {
   WorldConfig c;
   c.robots.push_back(RobotConfig{});
   return c;
+}
+
+// The first obstacle of `c` (a default circle, added if there is none); FirstBox makes it a box.
+ObstacleConfig& FirstObstacle(WorldConfig& c) {
+  if (c.obstacles.empty()) c.obstacles.emplace_back();
+  return c.obstacles[0];
+}
+
+ObstacleConfig& FirstBox(WorldConfig& c) {
+  FirstObstacle(c).shape = ObstacleShape::kBox;
+  return c.obstacles[0];
 }
 
 std::string ErrorOf(const WorldConfig& c) {
@@ -52,7 +64,7 @@ TEST(Validate, DefaultsAreValidAndMatchSpec) {
 TEST(Validate, NamesTheFieldExpectedAndActual) {
   WorldConfig c = OneRobot();
   c.robots[0].mass = -1.0;
-  EXPECT_EQ(ErrorOf(c), "robots[0].mass: expected a finite value > 0, got -1");
+  EXPECT_EQ(ErrorOf(c), "robots[0].mass: expected 1e-06 <= value <= 1e+06 (kg), got -1");
 
   c = OneRobot();
   c.physics.substeps = 0;
@@ -73,9 +85,9 @@ TEST(Validate, BoundsTheStepAndTheSensorFromAbove) {
 
   c = OneRobot();
   c.physics.control_dt = 1e6;
-  EXPECT_EQ(ErrorOf(c), "physics.control_dt: expected 0 < value <= 1 (s), got 1e+06");
+  EXPECT_EQ(ErrorOf(c), "physics.control_dt: expected 1e-04 <= value <= 1 (s), got 1e+06");
   c.physics.control_dt = std::nan("");
-  EXPECT_EQ(ErrorOf(c), "physics.control_dt: expected 0 < value <= 1 (s), got nan");
+  EXPECT_EQ(ErrorOf(c), "physics.control_dt: expected 1e-04 <= value <= 1 (s), got nan");
   c.physics.control_dt = 1.0;
   EXPECT_EQ(ErrorOf(c), "");
 
@@ -84,6 +96,115 @@ TEST(Validate, BoundsTheStepAndTheSensorFromAbove) {
   EXPECT_EQ(ErrorOf(c), "sensor.max_rows: expected an integer in [1, 100], got 100000000");
   c.sensor.max_rows = 100;
   EXPECT_EQ(ErrorOf(c), "");
+}
+
+// Issue 29 item 1: `inertia: 1e-300` passed and gave a reward of -inf. Every physical parameter
+// now has a physically meaningful range, wide enough for any real robot (both ends accepted)
+// and narrow enough that the physics stays finite (world_test: the extreme bodies).
+TEST(Validate, HoldsEveryPhysicalParameterToAPhysicalRange) {
+  struct Case {
+    const char* field;
+    void (*set)(WorldConfig&, double);
+    double low, high;     // accepted: the bounds themselves
+    double bad;           // refused with `message`
+    const char* message;  // after "<field>: "
+  };
+  const std::vector<Case> cases = {
+      {"robots[0].mass", [](WorldConfig& c, double v) { c.robots[0].mass = v; }, 1e-6, 1e6, 1e-300,
+       "expected 1e-06 <= value <= 1e+06 (kg), got 1e-300"},
+      {"robots[0].inertia", [](WorldConfig& c, double v) { c.robots[0].inertia = v; }, 1e-12, 1e9,
+       1e-300, "expected 1e-12 <= value <= 1e+09 (kg m^2), got 1e-300"},
+      {"robots[0].radius", [](WorldConfig& c, double v) { c.robots[0].radius = v; }, 1e-3, 10.0,
+       100.0, "expected 0.001 <= value <= 10 (m), got 100"},
+      {"robots[0].force_max", [](WorldConfig& c, double v) { c.robots[0].force_max = v; }, 0.0, 1e6,
+       1e306, "expected 0 <= value <= 1e+06 (N), got 1e+306"},
+      {"robots[0].torque_max", [](WorldConfig& c, double v) { c.robots[0].torque_max = v; }, 0.0,
+       1e6, -1.0, "expected 0 <= value <= 1e+06 (N m), got -1"},
+      {"robots[0].v_max", [](WorldConfig& c, double v) { c.robots[0].v_max = v; }, 0.0, 1e3, 1e300,
+       "expected 0 <= value <= 1000 (m/s; 0: no limit), got 1e+300"},
+      {"robots[0].omega_max", [](WorldConfig& c, double v) { c.robots[0].omega_max = v; }, 0.0, 1e3,
+       2e3, "expected 0 <= value <= 1000 (rad/s; 0: no limit), got 2000"},
+      {"robots[0].v0", [](WorldConfig& c, double v) { c.robots[0].v0 = v; }, -1e3, 1e3, -1e300,
+       "expected -1000 <= value <= 1000 (m/s), got -1e+300"},
+      {"robots[0].omega0", [](WorldConfig& c, double v) { c.robots[0].omega0 = v; }, -1e3, 1e3, 1e5,
+       "expected -1000 <= value <= 1000 (rad/s), got 1e+05"},
+      {"robots[0].pose[0]", [](WorldConfig& c, double v) { c.robots[0].pose.x = v; }, -1e7, 1e7,
+       1e300, "expected -1e+07 <= value <= 1e+07 (m), got 1e+300"},
+      {"physics.control_dt", [](WorldConfig& c, double v) { c.physics.control_dt = v; }, 1e-4, 1.0,
+       1e-300, "expected 1e-04 <= value <= 1 (s), got 1e-300"},
+      {"sensor.pad_distance", [](WorldConfig& c, double v) { c.sensor.pad_distance = v; }, -1e7,
+       1e7, 1e300, "expected -1e+07 <= value <= 1e+07 (m), got 1e+300"},
+      {"obstacles[0].radius", [](WorldConfig& c, double v) { FirstObstacle(c).radius = v; }, 1e-3,
+       1e7, 1e-300, "expected 0.001 <= value <= 1e+07 (m), got 1e-300"},
+      {"obstacles[0].size[1]", [](WorldConfig& c, double v) { FirstBox(c).size.y() = v; }, 1e-3,
+       1e7, 1e300, "expected 0.001 <= value <= 1e+07 (m), got 1e+300"},
+      {"obstacles[0].yaw", [](WorldConfig& c, double v) { FirstBox(c).yaw = v; }, -1e6, 1e6, 1e300,
+       "expected -1e+06 <= value <= 1e+06 (rad), got 1e+300"},
+      {"obstacles[0].center[1]", [](WorldConfig& c, double v) { FirstObstacle(c).center.y() = v; },
+       -1e7, 1e7, -1e300, "expected -1e+07 <= value <= 1e+07 (m), got -1e+300"},
+      {"obstacles[0].velocity[0]",
+       [](WorldConfig& c, double v) {
+         FirstObstacle(c).motion = ObstacleMotion::kLinear;
+         FirstObstacle(c).velocity.x() = v;
+       },
+       -1e3, 1e3, 1e300, "expected -1000 <= value <= 1000 (m/s), got 1e+300"},
+      {"obstacles[0].speed",
+       [](WorldConfig& c, double v) {
+         ObstacleConfig& o = FirstObstacle(c);
+         o.motion = ObstacleMotion::kWaypoints;
+         o.waypoints = {{1.0, 1.0}};
+         o.speed = v;
+       },
+       1e-300, 1e3, 1e300, "expected 0 <= value <= 1000 (m/s), got 1e+300"},
+      {"obstacles[0].waypoints[0][0]",
+       [](WorldConfig& c, double v) {
+         FirstObstacle(c).waypoints = {{v, 0.0}};
+       },
+       -1e7, 1e7, 1e300, "expected -1e+07 <= value <= 1e+07 (m), got 1e+300"},
+  };
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.field);
+    for (double accepted : {k.low, k.high}) {
+      WorldConfig c = OneRobot();
+      c.workspace.half_extent = {1e6, 1e6};  // room for the largest bodies
+      k.set(c, accepted);
+      EXPECT_EQ(ErrorOf(c), "") << accepted;
+    }
+    WorldConfig c = OneRobot();
+    k.set(c, k.bad);
+    EXPECT_EQ(ErrorOf(c), std::string(k.field) + ": " + k.message);
+  }
+}
+
+// Issue 29 item 2: a formation of 1,000 followers passed `rlnav check` and ran for minutes. The
+// counts that multiply the cost of a step are capped where the obstacles' is, in Validate.
+TEST(Validate, CapsTheRobotsObstaclesAndWaypointsOfAWorld) {
+  WorldConfig c = OneRobot();
+  for (int i = 1; i < kMaxWorldRobots; ++i) {
+    c.robots.push_back(RobotConfig{});
+    c.robots.back().name = std::to_string(i);  // ("r" + ... trips a GCC 12 false warning)
+    c.robots.back().name.insert(0, 1, 'r');
+  }
+  EXPECT_EQ(ErrorOf(c), "");
+  c.robots.push_back(RobotConfig{});
+  c.robots.back().name = "one_too_many";
+  EXPECT_EQ(ErrorOf(c), "robots: expected at most 17 robots, got 18");
+
+  c = OneRobot();
+  c.obstacles.assign(kMaxWorldObstacles, ObstacleConfig{});
+  EXPECT_EQ(ErrorOf(c), "");
+  c.obstacles.emplace_back();
+  EXPECT_EQ(ErrorOf(c), "obstacles: expected at most 100 obstacles, got 101");
+
+  c = OneRobot();
+  ObstacleConfig patrol;
+  patrol.motion = ObstacleMotion::kWaypoints;
+  patrol.speed = 0.5;
+  patrol.waypoints.assign(kMaxObstacleWaypoints, Eigen::Vector2d(1.0, 1.0));
+  c.obstacles = {patrol};
+  EXPECT_EQ(ErrorOf(c), "");
+  c.obstacles[0].waypoints.emplace_back(2.0, 2.0);
+  EXPECT_EQ(ErrorOf(c), "obstacles[0].waypoints: expected at most 100 waypoints, got 101");
 }
 
 TEST(Validate, NamesTheFieldOfRobotsAndObstacles) {
@@ -96,7 +217,7 @@ TEST(Validate, NamesTheFieldOfRobotsAndObstacles) {
   c = OneRobot();
   c.obstacles.push_back(ObstacleConfig{});
   c.obstacles[0].radius = 0.0;
-  EXPECT_EQ(ErrorOf(c), "obstacles[0].radius: expected a finite value > 0, got 0");
+  EXPECT_EQ(ErrorOf(c), "obstacles[0].radius: expected 0.001 <= value <= 1e+07 (m), got 0");
 
   c = OneRobot();
   ObstacleConfig w;
@@ -114,6 +235,10 @@ TEST(Validate, NamesTheFieldOfRobotsAndObstacles) {
   c.obstacles.push_back(b);
   EXPECT_NE(ErrorOf(c).find("obstacles[0].center[0]: expected |x| <= half_extent"),
             std::string::npos);
+
+  c = OneRobot();
+  c.robots[0].name = "r\xff";  // records and metrics.md hold it (issue 29)
+  EXPECT_EQ(ErrorOf(c), "robots[0].name: expected UTF-8 text, got 'r\\xff'");
 
   c = OneRobot();
   c.robots[0].pose.theta = std::nan("");

@@ -103,11 +103,11 @@ TEST(ValidateConfigTest, NamesTheFirstFieldOutOfRangeWithItsPath) {
   FollowerConfig follower;
   follower.leader.world.robots[0].mass = -1.0;  // the world's own check, under the part's path
   EXPECT_EQ(ValidationError(follower),
-            "config.leader.world.robots[0].mass: expected a finite value > 0, got -1");
+            "config.leader.world.robots[0].mass: expected 1e-06 <= value <= 1e+06 (kg), got -1");
   follower = {};
   follower.follower.inertia = 0.0;  // the body, as the only robot of a world
   EXPECT_EQ(ValidationError(follower),
-            "config.follower.inertia: expected a finite value > 0, got 0");
+            "config.follower.inertia: expected 1e-12 <= value <= 1e+09 (kg m^2), got 0");
   follower = {};
   follower.follower_name.clear();
   EXPECT_EQ(ValidationError(follower), "config.follower.name: expected a non-empty name");
@@ -119,6 +119,12 @@ TEST(ValidateConfigTest, NamesTheFirstFieldOutOfRangeWithItsPath) {
   FormationConfig formation;
   formation.slots.clear();
   EXPECT_EQ(ValidationError(formation), "config.slots: expected at least one slot, got 0");
+  // Issue 29: 1,000 slots passed and ran for minutes; the followers are capped as the obstacles.
+  formation.slots.assign(kMaxFormationFollowers, Eigen::Vector2d(-1.0, 0.0));
+  EXPECT_EQ(ValidationError(formation), "(no error)");
+  formation.slots.emplace_back(-2.0, 0.0);
+  EXPECT_EQ(ValidationError(formation),
+            "config.slots: expected at most 16 slots (one follower each), got 17");
   formation = {};
   formation.slots[1].y() = kInf;
   EXPECT_EQ(ValidationError(formation), "config.slots[1][1]: expected a finite value, got inf");

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -257,18 +258,78 @@ TEST(World, StepAndSenseDoNotAllocateAfterTheFirstEpisode) {
   EXPECT_EQ(allocations, 0);
 }
 
-TEST(World, ReportsNumericalFailureAndStopsIntegrating) {
-  RobotConfig r;
-  r.mass = 1e-3;
-  r.force_max = 1e306;
-  World world(OneRobot(r));
-  world.SetAction(0, 1.0, 0.0);
-  for (int k = 0; k < 5 && !world.numerical_failure(); ++k)
-    world.Step();
-  EXPECT_TRUE(world.numerical_failure());
-  const long steps = world.steps();
-  world.Step();
-  EXPECT_EQ(world.steps(), steps + 1);
+// Issue 29: Validate's bounds keep every world finite. At their corners (the lightest body with
+// the least inertia and the strongest motors, beside the heaviest and largest one it overlaps, an
+// obstacle at the fastest speed, the thinnest longest box; the coarsest and the finest step) the
+// state stays finite under full commands, and the light body accelerates as the closed form says.
+// (A numerical failure, which a body of 1e-3 kg pushed with 1e306 N used to show, can no longer be
+// configured: World::numerical_failure stays as the guard of tier 3.)
+TEST(World, TheExtremeBodiesTheBoundsAllowStayFinite) {
+  RobotConfig light;
+  light.name = "light";
+  light.mass = 1e-6;
+  light.inertia = 1e-12;
+  light.radius = 1e-3;
+  light.force_max = 1e6;
+  light.torque_max = 1e6;
+  {
+    WorldConfig c = OneRobot(light);
+    c.physics.control_dt = 1.0;
+    c.physics.substeps = 1;
+    c.workspace.half_extent = {1e6, 1e6};
+    World world(c);
+    for (int k = 0; k < 100; ++k) {
+      world.SetAction(0, 1.0, 0.0);
+      world.Step();
+    }
+    // v_n = a h n, x_n = a h^2 n (n + 1) / 2 with a = 1e12 m/s^2, h = 1 s, n = 100.
+    EXPECT_NEAR(world.robot_state(0).v, 1e14, 1e14 * 1e-12);
+    EXPECT_NEAR(world.robot_state(0).x, 5.05e15, 5.05e15 * 1e-12);
+  }
+  for (const auto& [dt, substeps] : {std::pair{1.0, 1}, std::pair{1e-4, 1000}}) {
+    SCOPED_TRACE("control_dt " + std::to_string(dt));
+    WorldConfig c;
+    c.physics.control_dt = dt;
+    c.physics.substeps = substeps;
+    c.workspace.half_extent = {1e6, 1e6};
+    RobotConfig heavy;
+    heavy.name = "heavy";
+    heavy.pose = {0.0015, 0.0, 0.0};  // overlapping the light one
+    heavy.mass = 1e6;
+    heavy.inertia = 1e9;
+    heavy.radius = 10.0;
+    heavy.force_max = 1e6;
+    heavy.torque_max = 1e6;
+    c.robots = {light, heavy};
+    ObstacleConfig fast;
+    fast.center = {0.0, 0.5};
+    fast.radius = 0.6;
+    fast.motion = ObstacleMotion::kLinear;
+    fast.velocity = {1e3, -1e3};
+    ObstacleConfig wall;
+    wall.shape = ObstacleShape::kBox;
+    wall.center = {3.0, 0.0};
+    wall.size = {1e-3, 1e7};
+    wall.yaw = 1e6;
+    c.obstacles = {fast, wall};
+    World world(c);
+    EdgeReading reading;
+    for (int k = 0; k < 300; ++k) {
+      const double turn = (k / 7) % 2 == 0 ? 1.0 : -1.0;
+      world.SetAction(0, 1.0, turn);
+      world.SetAction(1, turn, 1.0);
+      world.Step();
+      for (int i = 0; i < 2; ++i) {
+        const RobotState s = world.robot_state(i);
+        ASSERT_TRUE(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.theta) &&
+                    std::isfinite(s.v) && std::isfinite(s.omega))
+            << "robot " << i << " at step " << k;
+        world.Sense(i, &reading);
+        ASSERT_TRUE(reading.rows.allFinite()) << "robot " << i << " at step " << k;
+      }
+    }
+    EXPECT_FALSE(world.numerical_failure());
+  }
 }
 
 TEST(World, RejectsBadActionsAndIndicesAndClipsRange) {

@@ -650,6 +650,33 @@ class ValueChecksTest : public EpisodeRecordTest {
   }
 };
 
+// Issue 29: what the renderer cannot draw got past the reader, and `rlnav video` blamed --fps: a
+// shape without its own size, a robot without a radius, a time that does not move forward.
+TEST_F(ValueChecksTest, AShapeOrRobotWithoutSizeAndATimeThatDoesNotAdvanceAreRefused) {
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.obstacles[1].samples[1].size.x() = 0.0;
+            }).find("obstacles.csv:5: size_x: expected a size > 0 (m) for a box, got 0"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.obstacles[0].samples[0].radius = 0.0;
+            }).find("obstacles.csv:2: radius: expected a radius > 0 (m) for a circle, got 0"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.robots[2].radius = 0.0;
+            }).find("robots.csv:4: radius: expected a radius > 0 (m), got 0"),
+            std::string::npos);
+  EXPECT_NE(ReadChanged([](EpisodeRecord& r) {
+              r.times[1] = r.times[0];
+            }).find("robots.csv:5: t: expected a time after step 0's 0, got 0"),
+            std::string::npos);
+  // The columns a shape does not use hold 0, as the recorder writes them, and are read.
+  EXPECT_EQ(ReadChanged([](EpisodeRecord& r) {
+              r.obstacles[0].samples[0].size = {0.0, 0.0};
+              r.obstacles[1].samples[0].radius = 0.0;
+            }),
+            "");
+}
+
 TEST_F(ValueChecksTest, ANonFiniteOrAbsurdValueNamesFileLineAndColumn) {
   const std::string length = "expected a finite number in [-1e+07, 1e+07] (m), got ";
   EXPECT_EQ(ReadChanged([](EpisodeRecord& r) { r.robots[1].samples[1].x = kNaN; }),

@@ -118,7 +118,7 @@ TEST(CsvReaderTest, HeaderErrors) {
             "t.csv:2: header: duplicate column 'a'");
   const CsvReader csv = CsvReader::Parse("step,robot\n", "t.csv");
   EXPECT_EQ(ErrorOf([&] { csv.RequireColumn("a_force"); }),
-            "t.csv:1: missing column 'a_force' (header: step,robot)");
+            "t.csv:1: missing column 'a_force' (header: 'step,robot')");
   EXPECT_EQ(ErrorOf([&] { csv.CheckColumns({"step"}); }),
             "t.csv:1: robot: unexpected column (expected: step)");
   EXPECT_EQ(ErrorOf([&] { csv.CheckColumns({"robot", "step", "x"}); }), "(no error)");

@@ -25,6 +25,56 @@ TEST(Text, QuoteShowsTheValueInSingleQuotes) {
   EXPECT_EQ(Quote("it's"), "'it's'");  // as found: no escaping
 }
 
+// Issue 29: `eval --seeds` given a binary file echoed 4 KB of raw bytes to the terminal.
+TEST(Text, QuoteExcerptShowsAShortPrintableExcerptOfWhatAFileHolds) {
+  EXPECT_EQ(QuoteExcerpt("1.5"), "'1.5'");
+  EXPECT_EQ(QuoteExcerpt(std::string("a\0b\x1b[2J\x7f", 8)), "'a\\x00b\\x1b[2J\\x7f'");
+  EXPECT_EQ(QuoteExcerpt("\t\r\n"), "'\\t\\r\\n'");
+  // Valid UTF-8 is kept, C1 controls and invalid bytes are escaped byte by byte.
+  EXPECT_EQ(QuoteExcerpt("caf\xc3\xa9 20\xc2\xb0"), "'caf\xc3\xa9 20\xc2\xb0'");
+  EXPECT_EQ(QuoteExcerpt("\xc2\x9b"
+                         "6n"),
+            "'\\xc2\\x9b6n'");
+  EXPECT_EQ(QuoteExcerpt("\xff\xfe"
+                         "a\xc3"),
+            "'\\xff\\xfea\\xc3'");
+  EXPECT_EQ(
+      QuoteExcerpt("\xc0\xaf\xed\xa0\x80\xf4\x90\x80\x80"),  // overlong, surrogate, > U+10FFFF
+      "'\\xc0\\xaf\\xed\\xa0\\x80\\xf4\\x90\\x80\\x80'");
+  // At most kMaxExcerptBytes bytes of the text, cut between characters, then its length.
+  const std::string binary(4096, '\x01');
+  // (Built by appending: GCC 12 warns falsely about "'" + std::string(...) here.)
+  std::string escaped = "'";
+  for (std::size_t i = 0; i < kMaxExcerptBytes; ++i)
+    escaped += "\\x01";
+  escaped += "'... (4096 bytes)";
+  EXPECT_EQ(QuoteExcerpt(binary), escaped);
+  const std::string long_text = std::string(kMaxExcerptBytes - 1, 'a') + "\xc3\xa9" + "zz";
+  std::string cut = "'";
+  cut.append(kMaxExcerptBytes - 1, 'a');
+  cut += "'... (" + std::to_string(kMaxExcerptBytes + 3) + " bytes)";
+  EXPECT_EQ(QuoteExcerpt(long_text), cut);
+  std::string whole = "'";
+  whole.append(kMaxExcerptBytes, 'b');
+  whole += "'";
+  EXPECT_EQ(QuoteExcerpt(std::string(kMaxExcerptBytes, 'b')), whole);
+  // Quote escapes alike but shows the whole text (a path or a name).
+  std::string path = "'";
+  path.append(100, 'p');
+  path += "\\n'";
+  EXPECT_EQ(Quote(std::string(100, 'p') + "\n"), path);
+}
+
+TEST(Text, FindInvalidUtf8GivesTheOffsetOfTheFirstBadByte) {
+  EXPECT_EQ(FindInvalidUtf8(""), std::string_view::npos);
+  EXPECT_EQ(FindInvalidUtf8("plain caf\xc3\xa9 \xf0\x9f\x99\x82"), std::string_view::npos);
+  EXPECT_EQ(FindInvalidUtf8("bad\xff\xfename"), 3u);
+  EXPECT_EQ(FindInvalidUtf8("x\xc3"), 1u);             // truncated
+  EXPECT_EQ(FindInvalidUtf8("ab\xe0\x80\x80"), 2u);    // overlong
+  EXPECT_EQ(FindInvalidUtf8("\xed\xa0\x80"), 0u);      // a UTF-16 surrogate
+  EXPECT_EQ(FindInvalidUtf8("\xf4\x90\x80\x80"), 0u);  // past U+10FFFF
+}
+
 TEST(Text, TrimDropsSpacesAndTabsAtTheEndsOnly) {
   EXPECT_EQ(Trim(" \t a b\t "), "a b");
   EXPECT_EQ(Trim("x"), "x");

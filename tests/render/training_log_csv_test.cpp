@@ -46,7 +46,7 @@ TEST(TrainingLogCsv, ReadsNamedColumnsAndEmptyCellsAsNaN) {
 TEST(TrainingLogCsv, ErrorsNameThePathLineAndColumn) {
   const auto missing = WriteCsv("missing", "episode,reward,eval_score,q0\n1,2,3,4\n");
   EXPECT_NE(ErrorOf(missing).find("log.csv:1: missing column 'running_average' (header: "
-                                  "episode,reward,eval_score,q0)"),
+                                  "'episode,reward,eval_score,q0')"),
             std::string::npos)
       << ErrorOf(missing);
   const auto bad = WriteCsv("bad",

@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "scratch_dir.h"
 
 #include "rlnav/env/one_learner_env.h"
@@ -227,6 +228,22 @@ TEST(BuildTest, ErrorsOnlyBuildingShowsAreReportedAtTheKey) {
               0u)
         << e.what();
   }
+}
+
+// Issue 29: a name that is not UTF-8 (a file's stem, or set in code; a YAML file's own is refused
+// as it is read) was written raw into metrics.md.
+TEST(ValidateTest, TheNameAndDescriptionAreUtf8Text) {
+  Scenario s;
+  s.name = "caf\xc3\xa9";
+  s.config = NavigationConfig{};
+  EXPECT_NO_THROW(Validate(s));
+  s.name = "bad\xff";
+  EXPECT_EQ(test::ErrorOf<std::invalid_argument>([&] { Validate(s); }),
+            "name: expected UTF-8 text, got 'bad\\xff'");
+  s.name = "good";
+  s.description = std::string("nul \0 and \xc3", 11);
+  EXPECT_EQ(test::ErrorOf<std::invalid_argument>([&] { Validate(s); }),
+            "description: expected UTF-8 text, got 'nul \\x00 and \\xc3'");
 }
 
 // Validate checks what it can without building: the nearest-rows encoder against the sensor.

@@ -690,6 +690,14 @@ std::string ManyObstacles(int n) {
   return text;
 }
 
+// A formation of `n` slots in a row behind the leader.
+std::string ManySlots(int n) {
+  std::string text = "env: formation\nconfig: {slots: [";
+  for (int i = 0; i < n; ++i)
+    text += (i > 0 ? ", [-1, " : "[-1, ") + std::to_string(0.25 * i) + "]";
+  return text + "]}\n";
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Table, MalformedScenarioTest,
     ::testing::Values(
@@ -707,14 +715,30 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:2:21: config.max_steps: expected an integer, got 'many'"},
         BadScenario{"QuotedNumber", "env: navigation\nconfig: {start_radius: \"2\"}\n",
                     "s.yaml:2:24: config.start_radius: expected a number, got a quoted string '2'"},
-        BadScenario{
-            "NegativeRadius",
-            "env: leader\nconfig:\n  world:\n    obstacles:\n"
-            "      - {center: [1, 1], radius: -0.5}\n",
-            "s.yaml:5:34: config.world.obstacles[0].radius: expected a finite value > 0, got -0.5"},
+        BadScenario{"NegativeRadius",
+                    "env: leader\nconfig:\n  world:\n    obstacles:\n"
+                    "      - {center: [1, 1], radius: -0.5}\n",
+                    "s.yaml:5:34: config.world.obstacles[0].radius: expected 0.001 <= value <= "
+                    "1e+07 (m), got -0.5"},
         BadScenario{"TooManyObstacles", ManyObstacles(kMaxScenarioObstacles + 1),
                     "s.yaml:4:5: config.world.obstacles: expected at most 100 obstacles, got "
                     "101"},
+        // Issue 29: a body of 1e-300 kg m^2 passed and gave a reward of -inf; a formation of 1,000
+        // followers passed and ran for minutes.
+        BadScenario{"InertiaTiny",
+                    "env: navigation\nconfig:\n  world:\n    robots:\n"
+                    "      - {name: robot, pose: [0, 0, 0], inertia: 1e-300}\n",
+                    "s.yaml:5:49: config.world.robots[0].inertia: expected 1e-12 <= value <= 1e+09 "
+                    "(kg m^2), got 1e-300"},
+        BadScenario{"FollowerRadiusHuge", "env: follower\nconfig:\n  follower: {radius: 100}\n",
+                    "s.yaml:3:22: config.follower.radius: expected 0.001 <= value <= 10 (m), got "
+                    "100"},
+        BadScenario{"TooManySlots", ManySlots(kMaxFormationFollowers + 1),
+                    "s.yaml:2:10: config.slots: expected at most 16 slots (one follower each), got "
+                    "17"},
+        BadScenario{"NameNotUtf8", "env: navigation\nname: \"bad\xff\xfename\"\n",
+                    "s.yaml:2:7: name: expected UTF-8 text, got 'bad\\xff\\xfename' (byte 4 is "
+                    "not UTF-8)"},
         BadScenario{"MissingRobot", "env: navigation\nconfig:\n  world: {robots: []}\n",
                     "s.yaml:3:11: config.world.robots: expected at least one robot, got 0"},
         BadScenario{"RobotWithoutPose",
@@ -726,10 +750,11 @@ INSTANTIATE_TEST_SUITE_P(
                     "workspace.half_extent), got -1"},
         BadScenario{"StartRadius", "env: navigation\nconfig: {start_radius: 0.5}\n",
                     "s.yaml:2:24: config.start_radius: expected > start_min_goal_distance"},
-        BadScenario{"FollowerBody",
-                    "env: follower\nleader_policy: {kind: constant, action: [0, "
-                    "0]}\nconfig:\n  follower: {mass: -1}\n",
-                    "s.yaml:4:20: config.follower.mass: expected a finite value > 0, got -1"},
+        BadScenario{
+            "FollowerBody",
+            "env: follower\nleader_policy: {kind: constant, action: [0, "
+            "0]}\nconfig:\n  follower: {mass: -1}\n",
+            "s.yaml:4:20: config.follower.mass: expected 1e-06 <= value <= 1e+06 (kg), got -1"},
         BadScenario{"FollowerLeaderPart", "env: follower\nconfig:\n  leader: {start_radius: 0}\n",
                     "s.yaml:3:26: config.leader.start_radius: expected 0 < value < 10"},
         // The leader of a follower has no step limit or reward of its own: older files list them
@@ -892,10 +917,10 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:2:23: config.slots[0][1]: expected a finite value, got nan"},
         BadScenario{"MaxStepsHuge", "env: navigation\nconfig: {max_steps: 2000000000}\n",
                     "s.yaml:2:21: config.max_steps: expected <= 100000, got 2000000000"},
-        BadScenario{"ControlDtHuge",
-                    "env: navigation\nconfig:\n  world: {physics: {control_dt: 1e6}}\n",
-                    "s.yaml:3:33: config.world.physics.control_dt: expected 0 < value <= 1 (s), "
-                    "got 1e+06"},
+        BadScenario{
+            "ControlDtHuge", "env: navigation\nconfig:\n  world: {physics: {control_dt: 1e6}}\n",
+            "s.yaml:3:33: config.world.physics.control_dt: expected 1e-04 <= value <= 1 (s), "
+            "got 1e+06"},
         BadScenario{"SubstepsHuge",
                     "env: navigation\nconfig:\n  world: {physics: {substeps: 100000000}}\n",
                     "s.yaml:3:31: config.world.physics.substeps: expected an integer in [1, "

@@ -91,6 +91,23 @@ TEST_P(MalformedWorldTest, NamesFileLineKeyAndProblem) {
 
 const std::string kR(kRobot);
 
+// A world of `n` robots in a row.
+std::string ManyRobots(int n) {
+  std::string text = "robots:\n";
+  for (int i = 0; i < n; ++i)
+    text += "  - {name: r" + std::to_string(i) + ", pose: [" + std::to_string(i) + ", 0, 0]}\n";
+  return text;
+}
+
+// A world whose one obstacle patrols `n` waypoints.
+std::string LongPatrol(int n) {
+  std::string text = kR + "obstacles:\n  - center: [1, 1]\n    motion: waypoints\n    speed: 1\n" +
+                     "    waypoints: [";
+  for (int i = 0; i < n; ++i)
+    text += (i > 0 ? ", [" : "[") + std::to_string(i % 5) + ", 2]";
+  return text + "]\n";
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Cases, MalformedWorldTest,
     ::testing::Values(
@@ -181,7 +198,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "list of 1 item"},
         // Out-of-range values found by rlnav::Validate, reported at the key's line.
         BadWorld{"NegativeMass", kR + "  - name: b\n    pose: [1, 1, 0]\n    mass: -1\n",
-                 "w.yaml:6:11: robots[1].mass: expected a finite value > 0, got -1"},
+                 "w.yaml:6:11: robots[1].mass: expected 1e-06 <= value <= 1e+06 (kg), got -1"},
         BadWorld{"ZeroSubsteps", "physics:\n  control_dt: 0.1\n  substeps: 0\n" + kR,
                  "w.yaml:3:13: physics.substeps: expected an integer in [1, 1000], got 0"},
         BadWorld{"NegativeHalfExtent", "workspace: {half_extent: [5, -1]}\n" + kR,
@@ -199,8 +216,21 @@ INSTANTIATE_TEST_SUITE_P(
                  "w.yaml:2:1: robots: expected at least one robot, got 0"},
         BadWorld{"DuplicateRobotName", kR + "  - name: a\n    pose: [1, 1, 0]\n",
                  "w.yaml:4:11: robots[1].name: expected a unique name, got duplicate 'a'"},
+        // Issue 29: physical parameters in physical ranges, and bounded counts.
+        BadWorld{"TinyInertia", kR + "    inertia: 1e-300\n",
+                 "w.yaml:4:14: robots[0].inertia: expected 1e-12 <= value <= 1e+09 (kg m^2), got "
+                 "1e-300"},
+        BadWorld{"HugeObstacleSpeed",
+                 kR + "obstacles:\n  - {center: [1, 1], radius: 0.5, motion: linear, velocity: "
+                      "[1e9, 0]}\n",
+                 "w.yaml:5:62: obstacles[0].velocity[0]: expected -1000 <= value <= 1000 (m/s), "
+                 "got 1e+09"},
+        BadWorld{"TooManyRobots", ManyRobots(kMaxWorldRobots + 1),
+                 "w.yaml:1:1: robots: expected at most 17 robots, got 18"},
+        BadWorld{"TooManyWaypoints", LongPatrol(kMaxObstacleWaypoints + 1),
+                 "w.yaml:8:5: obstacles[0].waypoints: expected at most 100 waypoints, got 101"},
         BadWorld{"InfinitePose", "robots:\n  - name: a\n    pose: [0, .inf, 0]\n",
-                 "w.yaml:3:15: robots[0].pose[1]: expected a finite value, got inf"},
+                 "w.yaml:3:15: robots[0].pose[1]: expected -1e+07 <= value <= 1e+07 (m), got inf"},
         // A field the file leaves at its default is reported at its enclosing map.
         BadWorld{"WaypointsMotionWithoutWaypoints",
                  kR + "obstacles:\n  - {center: [1, 1], motion: waypoints, speed: 1}\n",
@@ -303,7 +333,7 @@ TEST(WorldYamlTest, ErrorIsAnInvalidArgumentWithItsParts) {
     EXPECT_EQ(input->location().line, 4);
     EXPECT_EQ(input->location().column, 13);
     EXPECT_EQ(input->key(), "robots[0].radius");
-    EXPECT_EQ(input->detail(), "expected a finite value > 0, got -0.1");
+    EXPECT_EQ(input->detail(), "expected 0.001 <= value <= 10 (m), got -0.1");
   }
 }
 
@@ -376,8 +406,8 @@ TEST(WorldYamlTest, RoundTripKeepsEveryBitOfAwkwardValues) {
     RobotConfig r;
     r.name = name;
     r.pose = Pose2{static_cast<double>(c.robots.size()), -1e-300, -std::numbers::pi + 1e-12};
-    r.v0 = 5e-324;  // the smallest denormal
-    r.omega_max = 1e300;
+    r.v0 = 5e-324;                           // the smallest denormal
+    r.omega_max = std::nextafter(1e3, 0.0);  // the largest below the bound
     c.robots.push_back(r);
   }
   ObstacleConfig box;
@@ -390,7 +420,7 @@ TEST(WorldYamlTest, RoundTripKeepsEveryBitOfAwkwardValues) {
   c.obstacles.push_back(box);
   ObstacleConfig patrol;
   patrol.motion = ObstacleMotion::kWaypoints;
-  patrol.waypoints = {{0.1, 0.2}, {0.3, 0.4}, {1e10, -1e-10}};
+  patrol.waypoints = {{0.1, 0.2}, {0.3, 0.4}, {1e7, -1e-10}};
   patrol.speed = 0.7;
   c.obstacles.push_back(patrol);
 
@@ -435,8 +465,9 @@ TEST(WorldYamlTest, WorldNodeCanBeEmbeddedInALargerFile) {
     ReadWorldConfig(doc.root().Require("env").Require("world"));
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "s.yaml:4:42: env.world.robots[0].mass: expected a finite value > 0, got 0");
+    EXPECT_EQ(
+        std::string(e.what()),
+        "s.yaml:4:42: env.world.robots[0].mass: expected 1e-06 <= value <= 1e+06 (kg), got 0");
   }
 }
 

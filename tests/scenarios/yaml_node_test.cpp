@@ -409,6 +409,23 @@ TEST(YamlNodeTest, AKeyPathLongerThanTheLimitIsRefused) {
                 "...: expected a key path of at most 256 characters, got 300");
 }
 
+// Issue 29: a scenario `name:` with invalid UTF-8 was written raw into metrics.md. YAML is Unicode
+// text: a scalar (a key too) that is not UTF-8 is refused at its line, quoted with its bad bytes
+// escaped; UTF-8, and YAML's own escapes of code points, are read as they are.
+TEST(YamlNodeTest, AScalarThatIsNotUtf8IsRefusedAtItsLine) {
+  EXPECT_EQ(ErrorOf([] { Root("env: leader\nname: bad\xff\xfename\n"); }),
+            "t.yaml:2:7: name: expected UTF-8 text, got 'bad\\xff\\xfename' (byte 4 is not "
+            "UTF-8)");
+  EXPECT_EQ(ErrorOf([] { Root("description: \"cut \xc3\"\n"); }),
+            "t.yaml:1:14: description: expected UTF-8 text, got 'cut \\xc3' (byte 5 is not UTF-8)");
+  EXPECT_EQ(ErrorOf([] { Root("k\xe9y: 1\n"); }),
+            "t.yaml:1:1: expected a key in UTF-8 text, got 'k\\xe9y' (byte 2 is not UTF-8)");
+  EXPECT_EQ(ErrorOf([] { Root("robots:\n  - {name: \"r\xc0\"}\n"); }),
+            "t.yaml:2:12: robots[0].name: expected UTF-8 text, got 'r\\xc0' (byte 2 is not UTF-8)");
+  EXPECT_EQ(Root("name: caf\xc3\xa9\n").Require("name").As<std::string>(), "caf\xc3\xa9");
+  EXPECT_EQ(Root("name: \"\\xff\"\n").Require("name").As<std::string>(), "\xc3\xbf");  // U+00FF
+}
+
 // `rlnav check /dev/zero` read until an allocation failed, and the message did not name the file.
 TEST(YamlNodeTest, TextsAndFilesLargerThanTheLimitAndDevicesAreRefusedNamingThem) {
   const std::filesystem::path dir = test::CaseDirectory("rlnav_");

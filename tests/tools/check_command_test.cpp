@@ -53,7 +53,8 @@ TEST_F(CheckCommandTest, MalformedFilesExitTwoWithTheirMessage) {
        "wrong_type.yaml:2:10: config.max_steps: expected an integer, got a list of 1 item"},
       {"negative_radius.yaml",
        "env: leader\nconfig:\n  world:\n    obstacles: [{center: [1, 1], radius: -1}]\n",
-       "negative_radius.yaml:4:42: config.world.obstacles[0].radius: expected a finite value > 0"},
+       "negative_radius.yaml:4:42: config.world.obstacles[0].radius: expected 0.001 <= value <= "
+       "1e+07 (m)"},
       {"no_robot.yaml", "env: navigation\nconfig: {world: {robots: []}}\n",
        "no_robot.yaml:2:18: config.world.robots: expected at least one robot, got 0"},
       {"bad_base.yaml", "base: missing.yaml\n",
@@ -115,6 +116,44 @@ TEST_F(CheckCommandTest, DevicesHugeFilesAndAliasBombsExitTwoNamingTheFileAndThe
                             "100000 nodes, the most a YAML document may have"),
             std::string::npos)
       << laughs.err;
+}
+
+// Issue 29: `inertia: 1e-300` passed `rlnav check` up to a reward of -inf (and made `rlnav run`
+// abort blaming the action); a formation of 1,000 slots passed and then ran for minutes.
+TEST_F(CheckCommandTest, UnphysicalBodiesAndHugeFormationsExitTwoAtTheKey) {
+  const CommandResult inertia =
+      Run("check " + Write("inertia.yaml", test::BaseScenario("navigation.yaml") +
+                                               "config:\n  world:\n    robots:\n      - {name: "
+                                               "robot, pose: [0, 0, 0], inertia: 1e-300}\n")
+                         .string());
+  EXPECT_EQ(inertia.code, 2);
+  EXPECT_NE(inertia.err.find("inertia.yaml:5:49: config.world.robots[0].inertia: expected 1e-12 "
+                             "<= value <= 1e+09 (kg m^2), got 1e-300"),
+            std::string::npos)
+      << inertia.err;
+
+  std::string slots = test::BaseScenario("triangle_near_slots.yaml") + "config:\n  slots: [";
+  for (int i = 0; i < 1000; ++i)
+    slots += (i > 0 ? ", [-1, " : "[-1, ") + std::to_string(i % 20 - 10) + "]";
+  const CommandResult formation = Run("check " + Write("slots.yaml", slots + "]\n").string());
+  EXPECT_EQ(formation.code, 2);
+  EXPECT_NE(formation.err.find("slots.yaml:3:3: config.slots: expected at most 16 slots (one "
+                               "follower each), got 1000"),
+            std::string::npos)
+      << formation.err;
+}
+
+// Issue 29: a scenario `name:` with invalid UTF-8 was accepted and written raw into metrics.md.
+TEST_F(CheckCommandTest, ANameThatIsNotUtf8IsRefusedAtItsLine) {
+  const CommandResult run =
+      Run("check " +
+          Write("name.yaml", test::BaseScenario("navigation.yaml") + "name: bad\xff\xfename\n")
+              .string());
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("name.yaml:2:7: name: expected UTF-8 text, got 'bad\\xff\\xfename' (byte "
+                         "4 is not UTF-8)"),
+            std::string::npos)
+      << run.err;
 }
 
 TEST_F(CheckCommandTest, HelpAndMissingArgument) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -258,6 +259,54 @@ TEST_F(PlotCommandTest, ANonFiniteValueOrRecordsOfTwoEnvKindsAreInputErrors) {
                    "different env kinds");
   EXPECT_FALSE(fs::exists(dir_ / "m.json"));
   EXPECT_EQ(Run("metrics good --out m.json").code, 0);
+}
+
+// Issue 29: `rlnav video` on a record that cannot be drawn (there: a half extent of 0, which the
+// reader now refuses; here a box of size 0, a robot of radius 0, a time that goes back) blamed
+// --fps. The reader names the record's file, line and field, and nothing is written.
+TEST_F(PlotCommandTest, ARecordThatCannotBeDrawnNamesItsFieldNotTheFlags) {
+  const EpisodeRecord good = RecordEpisode({-1.5, 0.5, 0.0}, 1.5, dir_ / "good");
+  const auto write = [&](const std::string& name, const std::function<void(EpisodeRecord&)>& f) {
+    EpisodeRecord r = good;
+    f(r);
+    WriteEpisodeRecord(r, dir_ / name);
+  };
+  const auto with_obstacle = [&](ObstacleShape shape, double radius, Eigen::Vector2d size) {
+    return [=](EpisodeRecord& r) {
+      ObstacleTrack track;
+      track.shape = shape;
+      ObstacleSample sample;
+      sample.center = {1.0, 1.0};
+      sample.radius = radius;
+      sample.size = size;
+      track.samples.assign(r.times.size(), sample);
+      r.obstacles = {track};
+    };
+  };
+  write("flat_box", with_obstacle(ObstacleShape::kBox, 0.0, {0.0, 1.0}));
+  write("point_circle", with_obstacle(ObstacleShape::kCircle, 0.0, {0.0, 0.0}));
+  write("point_robot", [](EpisodeRecord& r) { r.robots[0].radius = 0.0; });
+  write("back_in_time", [](EpisodeRecord& r) { r.times[2] = r.times[1]; });
+  const std::pair<std::string, std::string> cases[] = {
+      {"flat_box", "flat_box/obstacles.csv:2: size_x: expected a size > 0 (m) for a box, got 0"},
+      {"point_circle",
+       "point_circle/obstacles.csv:2: radius: expected a radius > 0 (m) for a circle, got 0"},
+      {"point_robot", "point_robot/robots.csv:2: radius: expected a radius > 0 (m), got 0"},
+      {"back_in_time", "back_in_time/robots.csv:4: t: expected a time after step 1's 0.1"},
+  };
+  for (const auto& [record, message] : cases) {
+    for (const std::string& command :
+         {"video " + record + " --out v.avi", "plot trajectory " + record + " --out t.png"}) {
+      ExpectUsageError(command, message);
+      EXPECT_EQ(Run(command).err.find("--fps"), std::string::npos) << command;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "v.avi"));
+  EXPECT_FALSE(fs::exists(dir_ / "t.png"));
+  // The good record draws; an fps that makes too many frames is still the flags'.
+  EXPECT_EQ(Run("video good --out v.avi").code, 0);
+  ExpectUsageError("video good --out w.avi --speed 1e-9",
+                   "--fps, --speed: video: expected at most 1000000 frames, got ");
 }
 
 }  // namespace

@@ -376,6 +376,35 @@ TEST_F(ReliabilityTest, StartsFilesAreHeldToTheWorkspaceAndTheObstacles) {
   EXPECT_EQ(ReadMetricsJson(dir_ / "e" / "metrics.json").episodes, 1);
 }
 
+// Issue 29: `--seeds` given a binary file echoed 4 KB of raw bytes to the terminal, and so did the
+// CSV readers (ACTIONS.csv, training logs, encoder datasets). What a file holds is quoted as a
+// short excerpt with the bytes that are not printable escaped (rlnav::QuoteExcerpt).
+TEST_F(ReliabilityTest, ABinaryInputIsQuotedAsAShortPrintableExcerpt) {
+  std::string binary;
+  for (int i = 0; binary.size() < 4096; ++i) {
+    const auto byte = static_cast<char>((i * 151 + 7) % 256);
+    if (byte != '\n' && byte != '\r' && byte != ',' && byte != '#') binary += byte;
+  }
+  WriteFileAtomically(dir_ / "binary.dat", binary);
+  Write("world.yaml", "robots:\n  - {name: a, pose: [0, 0, 0]}\n");
+  for (const char* command :
+       {"eval navigation --policy go-to-goal --seeds binary.dat --out e",
+        "rollout --world world.yaml --actions binary.dat --out t.csv",
+        "plot training binary.dat --out p.png", "encoder train --data binary.dat --out m.rlnn"}) {
+    const CommandResult r = RunExpecting(2, command);
+    EXPECT_LT(r.err.size(), 400u) << command << "\n" << r.err;
+    EXPECT_TRUE(std::all_of(r.err.begin(), r.err.end(),
+                            [](char c) { return c == '\n' || (c >= ' ' && c <= '~'); }))
+        << command << "\n"
+        << r.err;
+  }
+  const CommandResult seeds = Run("eval navigation --policy go-to-goal --seeds binary.dat --out e");
+  EXPECT_NE(seeds.err.find("binary.dat:1: expected a number, got '\\x07\\x9e"), std::string::npos)
+      << seeds.err;
+  EXPECT_NE(seeds.err.find("'... (4096 bytes)"), std::string::npos) << seeds.err;
+  EXPECT_FALSE(fs::exists(dir_ / "e"));
+}
+
 // Issue 14 item 8: `start_radius: .inf` loaded and failed at run time without a file or line.
 TEST_F(ReliabilityTest, AnInfiniteStartRadiusNamesFileLineAndKey) {
   Write("inf.yaml", test::BaseScenario("navigation.yaml") + "config:\n  start_radius: .inf\n");

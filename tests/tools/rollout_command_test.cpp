@@ -241,7 +241,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadInput{"EmptyActions", "", "actions.csv:1: expected a header line, got an empty file"},
         BadInput{"MissingColumn", "step,robot,a_force\n0,a,1\n",
-                 "actions.csv:1: missing column 'a_torque' (header: step,robot,a_force)"},
+                 "actions.csv:1: missing column 'a_torque' (header: 'step,robot,a_force')"},
         BadInput{"ExtraColumn", "step,robot,a_force,a_torque,note\n",
                  "actions.csv:1: note: unexpected column (expected: step, robot, a_force, "
                  "a_torque)"},
@@ -285,7 +285,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"DuplicateRow", "step,robot,a_force,a_torque\n0,a,0,0\n0,a,1,0\n",
                  "actions.csv:3: robot: duplicate row for robot 'a' in step 0 (first on line 2)"},
         BadInput{"BadWorld", kHeader,
-                 "world.yaml:2:21: robots[0].mass: expected a finite value > 0, got -1",
+                 "world.yaml:2:21: robots[0].mass: expected 1e-06 <= value <= 1e+06 (kg), got -1",
                  "robots:\n  - {name: a, mass: -1, pose: [0, 0, 0]}\n"},
         BadInput{"UnknownWorldKey", kHeader,
                  "world.yaml:1:11: physics.substep: unknown key (expected one of: control_dt, "

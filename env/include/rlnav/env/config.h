@@ -91,6 +91,21 @@ struct SensorConfig {
   bool robots_as_obstacles = false;  ///< other robots' discs appear as obstacle rows
 };
 
+/// The most robots a world may hold: the largest formation's leader and its 16 followers
+/// (kMaxFormationFollowers, rlnav/env/schema.h). Every robot is a Bullet body and, with
+/// `robots_as_obstacles`, an obstacle row of every other robot's reading (O(n^2) per step).
+inline constexpr int kMaxWorldRobots = 17;
+
+/// The most obstacles a world may hold. The edge sensor measures every obstacle with FCL at every
+/// step and sorts them, so a step costs O(n log n) in the obstacle count; 100 keeps a step of the
+/// densest world below a millisecond while leaving room for ten times the thesis's densest layout.
+inline constexpr int kMaxWorldObstacles = 100;
+
+/// The most waypoints one obstacle's patrol may have: its position is found by walking the
+/// polygon at every evaluation (O(n), up to twice per substep), and 100 corners are far more
+/// than a patrol route needs.
+inline constexpr int kMaxObstacleWaypoints = 100;
+
 /// Everything a World is built from.
 struct WorldConfig {
   PhysicsConfig physics;
@@ -100,8 +115,11 @@ struct WorldConfig {
   std::vector<ObstacleConfig> obstacles;
 };
 
-/// Throws std::invalid_argument naming the offending field (e.g. "robots[1].mass: expected > 0,
-/// got -1") if `config` is not physically meaningful.
+/// Throws std::invalid_argument naming the offending field (e.g. "robots[1].mass: expected 1e-06
+/// <= value <= 1e+06 (kg), got -1") if `config` is not physically meaningful: every parameter
+/// within the bounds of docs/world_yaml.md (wide enough for any real mobile robot, narrow enough
+/// that no valid world reaches a non-finite state), at most kMaxWorldRobots robots,
+/// kMaxWorldObstacles obstacles and kMaxObstacleWaypoints waypoints per obstacle.
 void Validate(const WorldConfig& config);
 
 /// Wraps an angle to (-pi, pi].

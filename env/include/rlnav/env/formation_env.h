@@ -31,7 +31,8 @@ inline constexpr std::array<Choice<FormationSpawn>, 2> kFormationSpawnNames{{
 struct FormationConfig {
   /// Leader, follower body, rewards, spawn radius and thresholds, shared with `follower`.
   FollowerPart follower;
-  /// m, one slot per follower in the leader frame; default: the triangle of Section 5.4.
+  /// m, one slot per follower in the leader frame, 1 to kMaxFormationFollowers (16) slots;
+  /// default: the triangle of Section 5.4.
   std::vector<Eigen::Vector2d> slots{{-1.0, 0.75}, {-1.0, -0.75}};
   FormationSpawn spawn = FormationSpawn::kNearSlots;
   /// m, `thesis` spawn: the followers' row lies this far behind the slots' mean position in the
@@ -71,6 +72,9 @@ struct FormationConfig {
     a->VisitPart("follower", &follower);
     a->Visit("slots", &slots, Range::Finite());
     a->Rule("slots", !slots.empty(), "at least one slot", static_cast<double>(slots.size()));
+    static_assert(kMaxFormationFollowers == 16, "the message below spells the limit");
+    a->Rule("slots", slots.size() <= static_cast<std::size_t>(kMaxFormationFollowers),
+            "at most 16 slots (one follower each)", static_cast<double>(slots.size()));
     a->VisitChoice("spawn", &spawn, kFormationSpawnNames);
     a->Visit("thesis_spawn_behind", &thesis_spawn_behind, Range::NonNegative());
     a->Visit("thesis_spawn_spacing", &thesis_spawn_spacing, Range::NonNegative());

@@ -44,11 +44,10 @@ namespace rlnav {
 /// recorder reserves this many steps up front; the thesis's longest is 600).
 inline constexpr int kMaxEpisodeSteps = 100000;
 
-/// The most obstacles an env's world may hold. The edge sensor measures every obstacle with FCL at
-/// every step and sorts them, so a step costs O(n log n) in the obstacle count; 100 keeps a step of
-/// the densest world below a millisecond while leaving room for ten times the thesis's densest
-/// layout.
-inline constexpr int kMaxWorldObstacles = 100;
+/// The most followers (`slots`) a formation may have: each costs an edge-sensor reading, an encoder
+/// pass and a policy evaluation per step, and a Bullet body; 16 is eight times the thesis's
+/// triangle (2 followers), and with the leader a world of kMaxWorldRobots robots.
+inline constexpr int kMaxFormationFollowers = kMaxWorldRobots - 1;
 
 /// The valid values of a floating-point field. NaN is never valid; +-inf only if a bound allows it.
 struct Range {
@@ -146,7 +145,7 @@ class CheckArchive {
       Visit(std::string(key) + "[" + std::to_string(i) + "]", &(*list)[i], r);
     }
   }
-  /// At most kMaxWorldObstacles obstacles, then rlnav::Validate(WorldConfig).
+  /// rlnav::Validate(WorldConfig) (which holds the counts of robots and obstacles too).
   void Visit(std::string_view key, WorldConfig* world) const;
   /// The body as the only robot of a world (rlnav::Validate); a given name must be non-empty.
   void VisitBody(std::string_view key, RobotBody* body, std::string* name) const;

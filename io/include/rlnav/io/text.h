@@ -13,8 +13,24 @@
 
 namespace rlnav {
 
-/// `text` in single quotes, as messages show a value that was found: 'text'.
+/// `text` in single quotes, as messages show a name or a path: 'text'. Only what a terminal would
+/// not print as text is escaped, as QuoteExcerpt does; quotes and backslashes are kept as they are.
 std::string Quote(std::string_view text);
+
+/// The most bytes of a text found in a file that QuoteExcerpt shows.
+inline constexpr std::size_t kMaxExcerptBytes = 40;
+
+/// Text found in a file (a field, a scalar, a line) as a message shows it: in single quotes, at
+/// most its first kMaxExcerptBytes bytes (cut between characters), then "... (N bytes)" if it is
+/// longer. Control characters (C0, DEL, C1) and the bytes of invalid UTF-8 are escaped as \t,
+/// \n, \r or \xNN; valid UTF-8 characters are shown as they are: 'a\x00b', 'café',
+/// '\xff\xfe\x00...'... (4096 bytes). Use it wherever a message echoes what a file holds, so
+/// that a binary file puts neither kilobytes nor terminal escapes on the screen.
+std::string QuoteExcerpt(std::string_view text);
+
+/// The offset of the first byte of `text` that does not belong to a valid UTF-8 character
+/// (overlong forms, UTF-16 surrogates and code points past U+10FFFF are invalid), or npos.
+std::size_t FindInvalidUtf8(std::string_view text);
 
 /// `text` without the spaces and tabs at its ends (what a CSV field or a list item is read as).
 std::string_view Trim(std::string_view text);

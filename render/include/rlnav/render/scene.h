@@ -66,6 +66,14 @@ struct Scene {
   double robot_radius = 0.10;  ///< Robot disc radius for snapshots and videos, metres.
 };
 
+/// Throws std::invalid_argument naming the field ("Scene.obstacles[0].size must be positive and yaw
+/// finite") if `scene` cannot be drawn: extents not positive and finite, no robots, a series
+/// without samples, with lengths that differ, times that decrease or values that are not finite,
+/// an obstacle without a positive size, path times that do not increase, a robot radius not
+/// positive. Every drawing of a scene checks it; a caller that checks it first can tell a bad
+/// scene from bad drawing options (`rlnav video`: the record from --fps).
+void ValidateScene(const Scene& scene);
+
 /// Quantities a time-series panel can show.
 enum class Quantity {
   kX,         ///< Global x, m.

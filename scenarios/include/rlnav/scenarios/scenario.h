@@ -48,7 +48,7 @@ enum class EnvKind { kNavigation, kLeader, kFollower, kFormation };
 /// "navigation", "leader", "follower", "formation".
 std::string_view ToString(EnvKind kind);
 
-/// The most obstacles a scenario world may hold: the envs' own limit (rlnav/env/schema.h).
+/// The most obstacles a scenario world may hold: the worlds' own limit (rlnav/env/config.h).
 inline constexpr int kMaxScenarioObstacles = kMaxWorldObstacles;
 
 /// The config of the env a scenario builds; the alternative is the env kind (EnvKind's order).

@@ -1,0 +1,30 @@
+# rlnav_add_module(NAME [STATIC] [PUBLIC lib...] [PRIVATE lib...] [DEFINITIONS def...]): the
+# library rlnav_NAME of every NAME/src/*.cpp, with the alias rlnav::NAME (its export name NAME),
+# NAME/include as its public headers, the project's warnings and flags (rlnav_build_flags,
+# private), and its install rules in the rlnavTargets export set. PUBLIC libraries are those the
+# module's public headers include; PRIVATE those only its sources use. Called from each module's
+# CMakeLists.txt, which adds what is the module's own (data files, definitions).
+function(rlnav_add_module name)
+  cmake_parse_arguments(ARG "STATIC" "" "PUBLIC;PRIVATE;DEFINITIONS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  if(ARG_STATIC)
+    add_library(rlnav_${name} STATIC ${sources})
+  else()
+    add_library(rlnav_${name} ${sources})
+  endif()
+  add_library(rlnav::${name} ALIAS rlnav_${name})
+  set_target_properties(rlnav_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME rlnav_${name})
+  target_include_directories(rlnav_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(rlnav_${name}
+    PUBLIC ${ARG_PUBLIC}
+    PRIVATE ${ARG_PRIVATE} $<BUILD_INTERFACE:rlnav_build_flags>)
+  if(ARG_DEFINITIONS)
+    target_compile_definitions(rlnav_${name} PUBLIC ${ARG_DEFINITIONS})
+  endif()
+  install(TARGETS rlnav_${name} EXPORT rlnavTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
