@@ -3,7 +3,6 @@
 // with keys made once, and the action arrays the envs take.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -15,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "rlnav/env/gym.h"
+#include "rlnav/run/concurrency.h"
 
 namespace rlnav::python {
 
@@ -55,27 +55,6 @@ std::optional<std::uint64_t> SeedArg(const py::handle& seed, const char* what = 
 /// Throws std::invalid_argument "`what`: expected finite values, got nan at index 3" if `a` holds
 /// a NaN or an infinity (a policy, the encoder and the shield would turn it into NaN or [0, 0]).
 void RequireFinite(const DoubleArray& a, const char* what);
-
-/// Refuses a second thread inside an object that one thread is using. The bound envs, vector
-/// envs, shields and runners let go of the GIL while they step, so two Python threads could
-/// otherwise step one C++ object at once (a crash, or mixed results). Each public method that
-/// touches the object's state holds a Scope for its whole call.
-class ExclusiveUse {
- public:
-  class Scope {
-   public:
-    Scope(ExclusiveUse* use, const char* what);
-    ~Scope() { use_->busy_.store(false, std::memory_order_release); }
-    Scope(const Scope&) = delete;
-    Scope& operator=(const Scope&) = delete;
-
-   private:
-    ExclusiveUse* use_;
-  };
-
- private:
-  std::atomic<bool> busy_{false};
-};
 
 /// "(2, 3)": a numpy shape as Python prints it.
 std::string ShapeString(const py::array& a);

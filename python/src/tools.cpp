@@ -20,6 +20,7 @@
 #include "rlnav/eval/metrics.h"
 #include "rlnav/render/from_records.h"
 #include "rlnav/render/plots.h"
+#include "rlnav/run/concurrency.h"
 #include "rlnav/scenarios/scenario.h"
 
 namespace rlnav::python {
@@ -31,12 +32,14 @@ std::filesystem::path ModelPath(const std::string& name) {
 }
 
 // Policy and Encoder may be shared between Python threads: their networks' scratch is the one
-// shared state, taken under a mutex (a call is 1-2 us), and every call writes its own outputs.
+// shared state, taken under a mutex (a call is 1-2 us; SharedPolicy), and every call writes its
+// own outputs.
 class PyPolicy {
  public:
-  explicit PyPolicy(const std::string& path)
-      : path_(ModelPath(path)), policy_(agents::LoadPolicy(path_)) {
-    observation_dim_ = static_cast<int>(policy_->network().input_size());
+  explicit PyPolicy(const std::string& path) : path_(ModelPath(path)) {
+    std::unique_ptr<agents::ActorPolicy> actor = agents::LoadPolicy(path_);
+    observation_dim_ = static_cast<int>(actor->network().input_size());
+    policy_ = std::make_unique<SharedPolicy>(std::move(actor));
   }
 
   int observation_dim() const { return observation_dim_; }
@@ -53,7 +56,6 @@ class PyPolicy {
     Eigen::VectorXd action(2);
     {
       py::gil_scoped_release release;
-      const std::lock_guard<std::mutex> lock(mutex_);
       policy_->Act(PolicyInput{obs, nullptr}, action);
     }
     return CopyVector(action);
@@ -72,7 +74,6 @@ class PyPolicy {
     Eigen::MatrixXd actions(2, batch);
     {
       py::gil_scoped_release release;
-      const std::lock_guard<std::mutex> lock(mutex_);
       Eigen::VectorXd action(2);
       for (Eigen::Index i = 0; i < batch; ++i) {
         policy_->Act(PolicyInput{obs.col(i), nullptr}, action);
@@ -84,8 +85,7 @@ class PyPolicy {
 
  private:
   std::filesystem::path path_;
-  std::unique_ptr<agents::ActorPolicy> policy_;
-  std::mutex mutex_;  // the network's scratch
+  std::unique_ptr<SharedPolicy> policy_;  // callable from any thread
   int observation_dim_ = 0;
 };
 
