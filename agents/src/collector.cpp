@@ -1,5 +1,7 @@
 #include "rlnav/agents/collector.h"
 
+#include "rlnav/agents/trainer.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +12,15 @@
 #include "rlnav/io/archive.h"
 
 namespace rlnav::agents {
+
+std::uint64_t CollectorSeed(std::uint64_t seed, std::uint64_t index, std::uint64_t resume,
+                            std::uint64_t restart) {
+  if (resume == 0 && restart == 0) return (seed << 20) + 1000003u * (index + 1);
+  std::uint64_t x = SplitMix64(seed);
+  for (const std::uint64_t value : {index, resume, restart})
+    x = SplitMix64(x ^ value);
+  return x;
+}
 double EvaluatePolicy(Env& env, Policy& policy, int episodes, std::uint64_t first_seed) {
   if (episodes < 1) {
     throw std::invalid_argument("EvaluatePolicy: episodes: expected >= 1, got " +

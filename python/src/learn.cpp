@@ -301,6 +301,27 @@ void BindLearn(py::module_& m) {
       py::arg("rows"), py::arg("path"),
       "Writes train_log.csv atomically from rows of the 10 columns (episode, steps, reward, "
       "running_average, eval_score, q0, critic_loss, actor_loss, alpha, wall_time).");
+  m.def(
+      "read_training_log",
+      [](const std::filesystem::path& path) {
+        std::vector<double> flat;
+        {
+          py::gil_scoped_release release;
+          flat = FlattenTrainingLog(LoadTrainingLogCsv(path));
+        }
+        const std::size_t width = kTrainingLogColumns.size();
+        std::vector<std::vector<double>> rows;
+        for (std::size_t i = 0; i + width <= flat.size(); i += width)
+          rows.emplace_back(flat.begin() + static_cast<std::ptrdiff_t>(i),
+                            flat.begin() + static_cast<std::ptrdiff_t>(i + width));
+        return rows;
+      },
+      py::arg("path"),
+      "The rows of a train_log.csv as lists of the 10 columns of write_training_log (NaN for an "
+      "empty cell).");
+  m.def("collector_seed", &agents::CollectorSeed, py::arg("seed"), py::arg("index"),
+        py::arg("resume") = 0, py::arg("restart") = 0,
+        "The seed of collector `index` of an Ape-X run (agents::CollectorSeed).");
 }
 
 }  // namespace rlnav::python

@@ -401,5 +401,16 @@ TEST(EvaluatePolicyTest, IsTheMeanReturnOfDeterministicEpisodesFromConsecutiveSe
   EXPECT_THROW(EvaluatePolicy(env, agent, 0, 1), std::invalid_argument);
 }
 
+// The Ape-X collectors' seeds (rlnav.distributed.train_apex), against the values of the rule as
+// python/rlnav/distributed/apex.py computed it before it called this function.
+TEST(CollectorSeedTest, TheSeedsOfFirstResumedAndRestartedCollectors) {
+  EXPECT_EQ(CollectorSeed(4, 0), 5194307u);  // (4 << 20) + 1000003
+  EXPECT_EQ(CollectorSeed(4, 1), 6194310u);
+  EXPECT_EQ(CollectorSeed(4, 0, 1), 17287174475999137261u);
+  EXPECT_EQ(CollectorSeed(5, 1, 0, 2), 8790595785624007359u);
+  EXPECT_EQ(CollectorSeed((1ull << 63) + 5, 3), 9242892u);  // mod 2^64
+  EXPECT_EQ(CollectorSeed(~0ull, 7, 2, 1), 17319137152075903990u);
+}
+
 }  // namespace
 }  // namespace rlnav::agents

@@ -198,9 +198,11 @@ def test_more_collectors_than_cpus_is_a_clear_error_after_the_startup_timeout(ra
 
     import rlnav.distributed as rd
 
+    # 8 s: long enough for the two actors that can start on a loaded machine too (with 3 s, 2 of
+    # 3 were once reported missing while a build ran beside the tests).
     with pytest.raises(rd.ClusterError, match=r"1 of 3 collector actors \(1 CPU each\) did not "
-                                              r"start within 3 s; the cluster has 2 CPUs"):
-        rd.train_apex("navigation", 3, out=tmp_path, startup_timeout=3)
+                                              r"start within 8 s; the cluster has 2 CPUs"):
+        rd.train_apex("navigation", 3, out=tmp_path, startup_timeout=8)
     # The actors were killed: the whole cluster is free again (Ray frees them asynchronously).
     deadline = time.monotonic() + 20
     while ray.available_resources().get("CPU", 0) != 2 and time.monotonic() < deadline:

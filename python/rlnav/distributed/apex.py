@@ -13,7 +13,6 @@ and a collector whose process or node dies is replaced (docs/distributed.md, "Re
 from __future__ import annotations
 
 import copy
-import csv
 import dataclasses
 import json
 import math
@@ -37,19 +36,8 @@ STATE_FILE = "apex_state.json"
 #: Files of an Ape-X run directory (the names `rlnav train` gives them, and the state file).
 RUN_FILES = ("train_log.csv", "checkpoint.rlckpt", STATE_FILE, "best.policy", "summary.json")
 
-#: train_log.csv's columns, in the order of train_apex's rows.
-LOG_COLUMNS = ("episode", "steps", "reward", "running_average", "eval_score", "q0",
-               "critic_loss", "actor_loss", "alpha", "wall_time")
-
 _STATE_FORMAT = "rlnav-apex-state"
 _STATE_VERSION = 1
-
-
-def _splitmix64(x: int) -> int:
-    x = (x + 0x9E3779B97F4A7C15) % 2**64
-    x = ((x ^ (x >> 30)) * 0xBF58476D1CE4E5B9) % 2**64
-    x = ((x ^ (x >> 27)) * 0x94D049BB133111EB) % 2**64
-    return x ^ (x >> 31)
 
 
 def collector_seed(seed: int, index: int, resume: int = 0, restart: int = 0) -> int:
@@ -57,14 +45,11 @@ def collector_seed(seed: int, index: int, resume: int = 0, restart: int = 0) -> 
     ``collector_seed + i``. ``resume`` counts the run's resumes (0: its first call) and
     ``restart`` is the run's collector restart count when a collector was started in place of a
     dead one (0: at the start of a call); a resumed or restarted collector gets a seed of its
-    own (a SplitMix64 hash of all four), so that it does not replay the episodes collected
-    before."""
-    if resume == 0 and restart == 0:
-        return ((seed << 20) + 1_000_003 * (index + 1)) % 2**64
-    x = _splitmix64(seed % 2**64)
-    for value in (index, resume, restart):
-        x = _splitmix64(x ^ value)
-    return x
+    own, so that it does not replay the episodes collected before. The rule is the library's
+    (``agents::CollectorSeed``)."""
+    from rlnav import _rlnav
+
+    return _rlnav.collector_seed(seed % 2**64, index, resume, restart)
 
 
 class _CollectorWorker:
@@ -249,11 +234,10 @@ def _prepare(out: pathlib.Path, stem: str, force: bool) -> None:
 
 
 def _read_log(path: pathlib.Path) -> list[list[float]]:
-    """The rows of a train_log.csv (SaveTrainingLogCsv's %.17g round-trips; NaN is an empty
-    cell)."""
-    with open(path, newline="") as f:
-        return [[float(r[c]) if r[c] not in ("", None) else math.nan for c in LOG_COLUMNS]
-                for r in csv.DictReader(f)]
+    """The rows of a train_log.csv, read by the library (NaN for an empty cell)."""
+    from rlnav import _rlnav
+
+    return _rlnav.read_training_log(os.fspath(path))
 
 
 def _same_row(a: Sequence[float], b: Sequence[float | None]) -> bool:

@@ -31,6 +31,15 @@ namespace rlnav::agents {
 /// i reset with seed first_seed + i; returns the mean total reward. What Trainer::Evaluate runs.
 double EvaluatePolicy(Env& env, Policy& policy, int episodes, std::uint64_t first_seed);
 
+/// The seed of collector `index` of an Ape-X run with `seed` (rlnav.distributed.train_apex): its
+/// env i first resets with CollectorSeed(...) + i. `resume` counts the run's resumes (0: its first
+/// call) and `restart` is the run's collector restart count when a collector was started in
+/// place of a dead one (0: at the start of a call). A first collector gets (seed << 20) +
+/// 1000003 (index + 1), mod 2^64; a resumed or restarted one a seed of its own, a SplitMix64 hash
+/// of all four, so that it does not replay the episodes collected before.
+std::uint64_t CollectorSeed(std::uint64_t seed, std::uint64_t index, std::uint64_t resume = 0,
+                            std::uint64_t restart = 0);
+
 /// Configuration of a Collector.
 struct CollectorConfig {
   int num_envs = 4;     ///< env copies stepped in lock-step (>= 1)
