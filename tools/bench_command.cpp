@@ -66,6 +66,7 @@ void RunBench(const BenchOptions& o) {
   const long episodes = RunEpisodes(*env, o.steps, rng, &progress);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.Update(o.steps);  // every step ran (the loop reports every kProgressEvery)
   progress.Finish();
   std::cout << "scenario: " << s.name << " (" << ToString(s.kind()) << ", "
             << s.world().obstacles.size() << " obstacles)\n";

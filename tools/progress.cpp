@@ -51,7 +51,8 @@ void ProgressBar::Update(long done) {
 void ProgressBar::Finish() {
   if (finished_) return;
   finished_ = true;
-  Print(total_, true);
+  // What was done: after Ctrl-C at 2,105 of 10,000 the line read 10000/10000.
+  Print(done_, true);
 }
 
 void ProgressBar::Print(long done, bool final) {

@@ -16,7 +16,8 @@ class ProgressBar {
               bool terminal = StderrIsATerminal());
   /// Reports `done` of the total units completed (redraws at most 10 times a second).
   void Update(long done);
-  /// Prints the final state (done = total) and ends the line.
+  /// Prints the final state (the last Update's count: the total when every unit completed,
+  /// fewer after an interrupt) and ends the line.
   void Finish();
 
   /// Whether stderr is a terminal (isatty), the default of the constructor's `terminal`.

@@ -21,6 +21,7 @@ TEST(ProgressBar, WithoutATerminalPrintsPlainLinesEndingInTheTotal) {
     ProgressBar bar("run test", 4, "episodes", 1000.0, /*terminal=*/false);
     bar.Update(1);
     bar.Update(2);
+    bar.Update(4);
     bar.Finish();
   }
   const std::string err = ::testing::internal::GetCapturedStderr();
@@ -33,6 +34,7 @@ TEST(ProgressBar, WithoutATerminalPrintsPlainLinesEndingInTheTotal) {
   {
     ProgressBar bar("every", 2, "steps", 0.0, /*terminal=*/false);
     bar.Update(1);
+    bar.Update(2);
     bar.Finish();
   }
   const std::string every = ::testing::internal::GetCapturedStderr();
@@ -46,12 +48,27 @@ TEST(ProgressBar, OnATerminalRedrawsOneLineInPlace) {
   {
     ProgressBar bar("run test", 4, "episodes", 1000.0, /*terminal=*/true);
     bar.Update(2);
+    bar.Update(4);
     bar.Finish();
   }
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(err.rfind("\rrun test [", 0), 0u) << err;
   EXPECT_NE(err.find("[##############################] 4/4 episodes"), std::string::npos) << err;
   EXPECT_EQ(err.find('\n'), err.size() - 1) << err;  // one line, ended once, at the end
+}
+
+// Interrupted: the final line says how many completed, not the total (issue 28: after Ctrl-C at
+// 2,105 of 10,000 episodes it read 10000/10000).
+TEST(ProgressBar, AnInterruptedRunEndsAtWhatWasDone) {
+  ::testing::internal::CaptureStderr();
+  {
+    ProgressBar bar("eval x", 10000, "episodes", 1000.0, /*terminal=*/false);
+    bar.Update(2105);
+    bar.Finish();
+  }
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("2105/10000 episodes"), std::string::npos) << err;
+  EXPECT_EQ(err.find("10000/10000"), std::string::npos) << err;
 }
 
 }  // namespace
