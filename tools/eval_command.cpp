@@ -39,6 +39,7 @@ struct EvalOptions {
   std::string out;
   int episodes = 0;
   bool episodes_given = false;
+  bool out_given = false;
   bool force = false;
   bool no_images = false;
   bool no_shield = false;  // evaluate without the scenario's follower_shield
@@ -71,7 +72,9 @@ void RunEval(const EvalOptions& o) {
     throw UsageError("--episodes: expected 1 to " + std::to_string(kMaxEpisodes) + ", got " +
                      std::to_string(o.episodes));
   }
-  if (o.out.empty()) throw UsageError("--out: expected a directory, got an empty path");
+  if (o.out_given && o.out.empty()) {
+    throw UsageError("--out: expected a directory, got an empty path");
+  }
   Scenario loaded = LoadScenarioByName(o.scenario);
   if (loaded.kind() == EnvKind::kFormation) {
     throw UsageError("scenario '" + loaded.name +
@@ -109,7 +112,9 @@ void RunEval(const EvalOptions& o) {
   }
   const EpisodePlan plan = MakeEpisodePlan(scenario, request);
   const int episodes = static_cast<int>(plan.size());
-  const std::filesystem::path out = o.out;
+  // As `rlnav run`: a dated run directory unless --out names one.
+  const std::filesystem::path out =
+      o.out_given ? std::filesystem::path(o.out) : DatedRunDirectory(scenario.name, "eval");
   std::vector<NamedFile> inputs = ScenarioInputs(scenario, std::span(&o.policy, 1));
   inputs.push_back({"--seeds", o.seeds});
   CheckDistinctFiles(inputs, {{"--out's metrics.json", out / "metrics.json"},
@@ -259,7 +264,9 @@ void RegisterEval(CLI::App& app) {
                       "evaluation starts)");
   cmd->add_option("--seeds", options->seeds,
                   "starts file, one per line: x,y,theta (follower: xL,yL,thL,xF,yF,thF)");
-  cmd->add_option("--out", options->out, "output directory (new or empty)")->required();
+  CLI::Option* out = cmd->add_option(
+      "--out", options->out,
+      "output directory, new or empty (default: runs/<scenario>-eval-<YYYYmmdd-HHMMSS>)");
   cmd->add_flag("--force", options->force,
                 "replace the outputs of an earlier evaluation in --out (otherwise a directory "
                 "that holds files is refused)");
@@ -267,8 +274,9 @@ void RegisterEval(CLI::App& app) {
                 "evaluate the follower without the scenario's follower_shield (the policy alone)");
   cmd->add_flag("--no-images", options->no_images,
                 "do not draw trajectory.png and timeseries.png of the episodes");
-  cmd->callback([options, episodes] {
+  cmd->callback([options, episodes, out] {
     options->episodes_given = episodes->count() > 0;
+    options->out_given = out->count() > 0;
     RunEval(*options);
   });
 }

@@ -42,15 +42,6 @@ struct RunOptions {
   bool no_shield = false;  // run without the scenario's follower_shield
 };
 
-std::string LocalTimeStamp() {
-  const std::time_t now = std::time(nullptr);
-  std::tm local{};
-  localtime_r(&now, &local);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y%m%d-%H%M%S", &local);
-  return buffer;
-}
-
 // What drives the scenario's scripted leader, for the table.
 std::string LeaderPolicyLabel(const LeaderPolicySpec& spec) {
   switch (spec.kind) {
@@ -86,8 +77,7 @@ void RunRun(const RunOptions& o) {
   const EnvSpec& spec = runner.env().spec();
   const int agents = runner.env().num_agents();
   const std::string label = runner.label();
-  const fs::path out =
-      o.out.empty() ? fs::path("runs") / (scenario.name + "-" + LocalTimeStamp()) : fs::path(o.out);
+  const fs::path out = o.out.empty() ? DatedRunDirectory(scenario.name) : fs::path(o.out);
   std::vector<NamedFile> outputs = {{"--out's metrics.json", out / "metrics.json"},
                                     {"--out's metrics.md", out / "metrics.md"},
                                     {"--out's scenario.yaml", out / "scenario.yaml"},

@@ -1,5 +1,7 @@
 #include "run_directory.h"
 
+#include <ctime>
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -15,6 +17,18 @@
 #include "rlnav/io/text.h"
 
 namespace rlnav::tools {
+
+std::filesystem::path DatedRunDirectory(const std::string& name, std::string_view kind) {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
+  std::string dir = name + "-";
+  if (!kind.empty()) dir += std::string(kind) + "-";
+  return std::filesystem::path("runs") / (dir + stamp);
+}
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -14,6 +14,10 @@
 
 namespace rlnav::tools {
 
+/// The default run directory of `run` and `eval`: runs/<name>-<YYYYmmdd-HHMMSS> (local time),
+/// with `kind` ("eval") after the name when given: runs/<name>-eval-<time>.
+std::filesystem::path DatedRunDirectory(const std::string& name, std::string_view kind = {});
+
 /// What every command that writes an output file does first: resolves `path` as
 /// ResolveOutputPath does (a symbolic link's target; a FIFO, a device or /dev/stdout is refused
 /// before the work, not after it) and removes the temporaries that killed writers left in the

@@ -126,6 +126,17 @@ TEST(EvalCommandTest, DefaultsToTheShippedPolicyAndRefusesOutputsThatAreInputs) 
   const test::CommandResult run = test::RunRlnav(dir, "eval navigation --episodes 1 --out e");
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_NE(run.out.find("| navigation_sac.policy |"), std::string::npos) << run.out;
+  // --out defaults to a dated run directory, as `rlnav run`'s (it was required).
+  const test::CommandResult dated = test::RunRlnav(dir, "eval navigation --episodes 1");
+  ASSERT_EQ(dated.code, 0) << dated.err;
+  int runs = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "runs")) {
+    EXPECT_EQ(e.path().filename().string().rfind("navigation-eval-", 0), 0u) << e.path();
+    EXPECT_EQ(e.path().filename().string().size(), std::string("navigation-eval-").size() + 15);
+    EXPECT_TRUE(fs::exists(e.path() / "metrics.json"));
+    ++runs;
+  }
+  EXPECT_EQ(runs, 1);
 
   // A policy file where eval would write metrics.json is refused before anything is written.
   fs::create_directories(dir / "clob");
