@@ -32,7 +32,8 @@ struct FigureOptions {
   std::vector<std::string> labels;
   std::string title;
   int width = 1200;
-  int height = 0;  // 0: 900, or for time series 160 per panel + 120 if that is more
+  int height = 0;             // 0: 900, or for time series 160 per panel + 120 if that is more
+  std::vector<int> episodes;  // records: which episodes of a run directory (empty: all)
 };
 
 struct PlotOptions : FigureOptions {
@@ -43,6 +44,7 @@ struct PlotOptions : FigureOptions {
 
 struct VideoCommandOptions {
   std::string record;
+  std::vector<int> episodes;  // of a run directory: the one to draw
   std::string out;
   double fps = 10.0;
   double speed = 1.0;
@@ -51,6 +53,7 @@ struct VideoCommandOptions {
 
 struct MetricsCommandOptions {
   std::vector<std::string> records;
+  std::vector<int> episodes;  // of a run directory (empty: all)
   std::string out;
   std::string robot;
   std::string markdown;
@@ -133,6 +136,66 @@ std::vector<std::string> Labels(const FigureOptions& o, bool parent_of_file) {
   return unique;
 }
 
+// The record directories `paths` name: a record directory itself, or every record of a run
+// directory (`rlnav run`'s episodes/epNNN, `rlnav eval`'s records/epNNN), or of those only the
+// `episodes` given (their NNN). Throws UsageError naming a path that is neither, and an episode
+// that a run directory does not hold.
+std::vector<std::string> ExpandRunDirectories(const std::vector<std::string>& paths,
+                                              const std::vector<int>& episodes) {
+  std::vector<std::string> records;
+  for (const std::string& p : paths) {
+    const fs::path dir(p);
+    if (fs::exists(dir / kEpisodeCsv) || !fs::is_directory(dir)) {
+      if (!episodes.empty()) {
+        throw UsageError("--episodes: " + Quote(p) +
+                         " is one record, not a run directory (rlnav run or eval's --out)");
+      }
+      records.push_back(p);
+      continue;
+    }
+    fs::path sub;
+    for (const char* name : {"episodes", "records"}) {
+      if (fs::exists(dir / name / "ep000" / kEpisodeCsv)) {
+        sub = dir / name;
+        break;
+      }
+    }
+    if (sub.empty()) {
+      throw UsageError(Quote(p) + " is neither a record directory (" + std::string(kEpisodeCsv) +
+                       ", " + std::string(kRobotsCsv) + " and " + std::string(kObstaclesCsv) +
+                       " inside) nor a run directory (episodes/ep000 or records/ep000 inside)");
+    }
+    std::vector<std::string> all;
+    for (const fs::directory_entry& e : fs::directory_iterator(sub)) {
+      const std::string name = e.path().filename().string();
+      if (name.size() >= 4 && name.rfind("ep", 0) == 0 &&
+          name.find_first_not_of("0123456789", 2) == std::string::npos &&
+          fs::exists(e.path() / kEpisodeCsv)) {
+        all.push_back(name);
+      }
+    }
+    std::sort(all.begin(), all.end(), [](const std::string& a, const std::string& b) {
+      return std::stol(a.substr(2)) < std::stol(b.substr(2));
+    });
+    if (episodes.empty()) {
+      for (const std::string& name : all)
+        records.push_back((sub / name).string());
+      continue;
+    }
+    for (int i : episodes) {
+      char name[32];
+      std::snprintf(name, sizeof name, "ep%03d", i);
+      if (i < 0 || std::find(all.begin(), all.end(), name) == all.end()) {
+        throw UsageError("--episodes: " + Quote(p) + " holds episodes 0 to " +
+                         std::to_string(static_cast<long>(all.size()) - 1) + ", not " +
+                         std::to_string(i));
+      }
+      records.push_back((sub / name).string());
+    }
+  }
+  return records;
+}
+
 // The files of the records a command reads, named "record 'ep0'" in messages.
 std::vector<NamedFile> RecordFiles(const std::vector<std::string>& records) {
   std::vector<NamedFile> files;
@@ -176,7 +239,9 @@ render::Style FigureStyle(const FigureOptions& o, int default_height = 900) {
   return style;
 }
 
-void RunTrajectory(const PlotOptions& o) {
+void RunTrajectory(const PlotOptions& given) {
+  PlotOptions o = given;
+  o.inputs = ExpandRunDirectories(given.inputs, given.episodes);
   CheckOutput(o.out, ".png");
   CheckDistinctFiles(RecordFiles(o.inputs), {{"--out", o.out}});
   const render::Style style = FigureStyle(o);
@@ -187,7 +252,9 @@ void RunTrajectory(const PlotOptions& o) {
   render::WritePng(render::DrawTrajectoryPlot(scene, style).image, o.out);
 }
 
-void RunTimeSeries(const PlotOptions& o) {
+void RunTimeSeries(const PlotOptions& given) {
+  PlotOptions o = given;
+  o.inputs = ExpandRunDirectories(given.inputs, given.episodes);
   CheckOutput(o.out, ".png");
   CheckDistinctFiles(RecordFiles(o.inputs), {{"--out", o.out}});
   std::vector<render::Quantity> panels;
@@ -252,7 +319,14 @@ void RunBars(const PlotOptions& o) {
   render::WritePng(render::DrawBarChart(chart, style).image, o.out);
 }
 
-void RunVideo(const VideoCommandOptions& o) {
+void RunVideo(const VideoCommandOptions& given) {
+  VideoCommandOptions o = given;
+  const std::vector<std::string> chosen = ExpandRunDirectories({given.record}, given.episodes);
+  if (chosen.size() != 1) {
+    throw UsageError(Quote(given.record) + " holds " + std::to_string(chosen.size()) +
+                     " episodes: choose one with --episodes N");
+  }
+  o.record = chosen[0];
   CheckOutput(o.out, "");
   CheckDistinctFiles(RecordFiles({o.record}), {{"--out", o.out}});
   if (!(o.fps > 0.0 && o.fps <= render::kMaxVideoFps)) {
@@ -284,7 +358,9 @@ void RunVideo(const VideoCommandOptions& o) {
   std::cout << o.out << ": " << info.frames << " frames, " << info.duration_s << " s\n";
 }
 
-void RunMetrics(const MetricsCommandOptions& o) {
+void RunMetrics(const MetricsCommandOptions& given) {
+  MetricsCommandOptions o = given;
+  o.records = ExpandRunDirectories(given.records, given.episodes);
   CheckOutput(o.out, ".json");
   if (!o.markdown.empty()) CheckOutput(o.markdown, ".md");
   CheckDistinctFiles(RecordFiles(o.records), {{"--out", o.out}, {"--markdown", o.markdown}});
@@ -339,13 +415,20 @@ void RegisterPlot(CLI::App& app) {
   auto trajectory = std::make_shared<PlotOptions>();
   auto* t = plot->add_subcommand(
       "trajectory", "Trajectory plot (Fig. 5.4, 5.8, 5.12, 5.16) of one or more episode records");
-  AddFigureOptions(t, trajectory.get(), "records", "RECORD directories (see `rlnav metrics`)");
+  AddFigureOptions(t, trajectory.get(), "records",
+                   "RECORD directories, or run directories of rlnav run/eval (all their episodes, "
+                   "or --episodes)");
+  t->add_option("--episodes", trajectory->episodes,
+                "of a run directory: these episodes only, e.g. 1,3 (their epNNN)")
+      ->delimiter(',');
   t->callback([trajectory] { RunTrajectory(*trajectory); });
 
   auto series = std::make_shared<PlotOptions>();
   auto* s = plot->add_subcommand(
       "timeseries", "Stacked time series (Fig. 5.9, 5.10, 5.13, 5.14, 5.17, 5.18) of records");
-  AddFigureOptions(s, series.get(), "records", "RECORD directories");
+  AddFigureOptions(s, series.get(), "records", "RECORD or run directories (as for trajectory)");
+  s->add_option("--episodes", series->episodes, "of a run directory: these episodes only")
+      ->delimiter(',');
   s->add_option("--panels", series->panels,
                 "comma-separated quantities: x,y,theta,v,omega,x_rel,y_rel,theta_rel (default: "
                 "x,y,theta,v,omega, plus the relative errors if a record has a follower)")
@@ -375,7 +458,9 @@ void RegisterVideo(CLI::App& app) {
   auto o = std::make_shared<VideoCommandOptions>();
   auto* cmd = app.add_subcommand(
       "video", "Episode video of a record: .avi (MJPG) or .mp4, one frame per 1/fps s of video");
-  cmd->add_option("record", o->record, "RECORD directory")->required();
+  cmd->add_option("record", o->record, "RECORD directory, or a run directory with --episodes N")
+      ->required();
+  cmd->add_option("--episodes", o->episodes, "of a run directory: the episode to draw");
   cmd->add_option("--out", o->out, "FILE.avi or FILE.mp4 to write (atomically)")->required();
   cmd->add_option("--fps", o->fps, "frames per second, at most 240 (default 10)");
   cmd->add_option("--speed", o->speed, "simulated seconds per video second (default 1)");
@@ -389,7 +474,12 @@ void RegisterMetrics(CLI::App& app) {
       "metrics",
       "Aggregate metrics (Tables 5.1-5.5) of episode records to metrics.json, and "
       "print them as a markdown table");
-  cmd->add_option("records", o->records, "RECORD directories")->required();
+  cmd->add_option("records", o->records,
+                  "RECORD directories, or run directories of rlnav run/eval (all their episodes, "
+                  "or --episodes)")
+      ->required();
+  cmd->add_option("--episodes", o->episodes, "of a run directory: these episodes only, e.g. 1,3")
+      ->delimiter(',');
   cmd->add_option("--out", o->out, "metrics.json to write (atomically)")->required();
   cmd->add_option("--robot", o->robot, "robot to aggregate (default: each record's only agent)");
   cmd->add_option("--markdown", o->markdown, "also write the table to this .md file");

@@ -309,5 +309,37 @@ TEST_F(PlotCommandTest, ARecordThatCannotBeDrawnNamesItsFieldNotTheFlags) {
                    "--fps, --speed: video: expected at most 1000000 frames, got ");
 }
 
+// Issue 28: plot, video and metrics take the run directory of `rlnav run` (episodes/epNNN) or
+// `rlnav eval` (records/epNNN): all its episodes, or --episodes. Pointed at one they failed with
+// ".../episode.csv: cannot read file".
+TEST_F(PlotCommandTest, ARunDirectoryStandsForItsEpisodes) {
+  RunExpecting(0, "run navigation --policy go-to-goal --episodes 3 --out r --no-images");
+  RunExpecting(0, "eval navigation --policy go-to-goal --episodes 2 --out e --no-images");
+  RunExpecting(0, "plot trajectory r --out all.png");
+  RunExpecting(0,
+               "plot trajectory r/episodes/ep000 r/episodes/ep001 r/episodes/ep002 --out "
+               "each.png");
+  EXPECT_EQ(render::ReadImage(dir_ / "all.png").rgb, render::ReadImage(dir_ / "each.png").rgb);
+  RunExpecting(0, "plot timeseries r --episodes 0,2 --out two.png");
+  RunExpecting(0, "plot timeseries r/episodes/ep000 r/episodes/ep002 --out two_each.png");
+  EXPECT_EQ(render::ReadImage(dir_ / "two.png").rgb, render::ReadImage(dir_ / "two_each.png").rgb);
+  // metrics over the run directory: the run's own metrics.json, byte for byte.
+  RunExpecting(0, "metrics r --out m.json");
+  EXPECT_EQ(ReadTextFile(dir_ / "m.json"), ReadTextFile(dir_ / "r" / "metrics.json"));
+  RunExpecting(0, "metrics e --out em.json");
+  EXPECT_EQ(ReadTextFile(dir_ / "em.json"), ReadTextFile(dir_ / "e" / "metrics.json"));
+  ExpectUsageError("video r --out v.avi", "'r' holds 3 episodes: choose one with --episodes N");
+  RunExpecting(0, "video e --episodes 1 --out v.avi --fps 5");
+  EXPECT_TRUE(fs::exists(dir_ / "v.avi"));
+  ExpectUsageError("plot trajectory e --episodes 5 --out x.png",
+                   "--episodes: 'e' holds episodes 0 to 1, not 5");
+  ExpectUsageError("plot trajectory r/episodes/ep000 --episodes 0 --out x.png",
+                   "--episodes: 'r/episodes/ep000' is one record, not a run directory");
+  fs::create_directories(dir_ / "empty");
+  ExpectUsageError("metrics empty --out x.json",
+                   "'empty' is neither a record directory (episode.csv, robots.csv and "
+                   "obstacles.csv inside) nor a run directory");
+}
+
 }  // namespace
 }  // namespace rlnav
