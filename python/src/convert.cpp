@@ -172,11 +172,22 @@ void InfoKeys::FillVector(const VectorInfo& v, std::span<const Info> infos) cons
   }
 }
 
-std::optional<std::uint64_t> SeedArg(const py::handle& seed, const char* what) {
-  if (seed.is_none()) return std::nullopt;
-  if (!PyLong_Check(seed.ptr()) || PyBool_Check(seed.ptr())) {
+py::object AsInteger(const py::handle& v) {
+  if (PyBool_Check(v.ptr()) || !PyIndex_Check(v.ptr())) return py::object();
+  PyObject* index = PyNumber_Index(v.ptr());
+  if (index == nullptr) {
+    PyErr_Clear();
+    return py::object();
+  }
+  return py::reinterpret_steal<py::object>(index);
+}
+
+std::optional<std::uint64_t> SeedArg(const py::handle& seed_arg, const char* what) {
+  if (seed_arg.is_none()) return std::nullopt;
+  const py::object seed = AsInteger(seed_arg);
+  if (!seed) {
     throw py::type_error(std::string(what) + ": expected an int or None, got " +
-                         std::string(py::repr(seed)));
+                         std::string(py::repr(seed_arg)));
   }
   int overflow = 0;
   const long long small = PyLong_AsLongLongAndOverflow(seed.ptr(), &overflow);

@@ -47,6 +47,10 @@ py::array_t<bool> CopyFlags(const Eigen::Array<bool, Eigen::Dynamic, 1>& flags);
 /// array of N values, got shape (...)" if it is not 1-d (the env checks the size and values).
 Eigen::Map<const Eigen::VectorXd> ActionView(const DoubleArray& action, int expected);
 
+/// An integer from Python as a Python int: an int or anything with __index__ (numpy's integers),
+/// not a bool or a float. Null (no exception set) if `v` is none of those.
+py::object AsInteger(const py::handle& v);
+
 /// A seed from Python: None is nullopt; an int in [0, 2^64) its value. Throws py::type_error for
 /// anything else ("seed: expected an int or None, got 1.5") and std::invalid_argument for an int
 /// out of range ("seed: expected an int in [0, 2^64), got 2**70's value"), naming `what`.

@@ -146,7 +146,7 @@ class PyVectorEnv {
     if (seed.is_none()) {
       py::gil_scoped_release release;
       vector_.Reset();
-    } else if (py::isinstance<py::int_>(seed)) {
+    } else if (AsInteger(seed)) {
       const std::uint64_t s = *SeedArg(seed);
       py::gil_scoped_release release;
       vector_.Reset(s);
@@ -156,8 +156,10 @@ class PyVectorEnv {
                              std::string(py::repr(seed)));
       }
       seeds_.clear();
-      for (const py::handle& s : py::reinterpret_borrow<py::sequence>(seed))
-        seeds_.push_back(SeedArg(s, "seed[i]"));
+      for (const py::handle& s : py::reinterpret_borrow<py::sequence>(seed)) {
+        const std::string what = "seed[" + std::to_string(seeds_.size()) + "]";
+        seeds_.push_back(SeedArg(s, what.c_str()));
+      }
       py::gil_scoped_release release;
       vector_.Reset(seeds_);
     }

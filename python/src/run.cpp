@@ -90,10 +90,9 @@ std::optional<PolicySource> SourceOf(const py::handle& p, const py::handle& poli
 }
 
 std::uint64_t Seed(const py::handle& s) {
-  if (!py::isinstance<py::int_>(s) || py::isinstance<py::bool_>(s)) {
-    throw py::type_error("seeds: expected ints, got " + std::string(py::repr(s)));
-  }
-  const py::int_ value = py::reinterpret_borrow<py::int_>(s);
+  const py::object index = AsInteger(s);  // an int, or a numpy integer
+  if (!index) throw py::type_error("seeds: expected ints, got " + std::string(py::repr(s)));
+  const py::int_ value = py::reinterpret_borrow<py::int_>(index);
   if (value < py::int_(0) ||
       value >= py::int_(py::module_::import("builtins").attr("pow")(2, 64))) {
     throw std::invalid_argument("seeds: expected values in [0, 2^64), got " +
@@ -108,20 +107,21 @@ py::list PlanList(const Scenario& scenario, const py::object& episodes, const py
                   bool drawn_starts) {
   PlanRequest request;
   if (!episodes.is_none()) {
-    if (!py::isinstance<py::int_>(episodes) || py::isinstance<py::bool_>(episodes)) {
+    const py::object index = AsInteger(episodes);  // an int, or a numpy integer
+    if (!index) {
       throw py::type_error("episodes: expected an int, got " + std::string(py::repr(episodes)));
     }
-    const long long n = episodes.cast<long long>();
-    if (n < 1 || n > kMaxEvaluationEpisodes) {
+    const py::int_ n = py::reinterpret_borrow<py::int_>(index);
+    if (n < py::int_(1) || n > py::int_(kMaxEvaluationEpisodes)) {
       throw std::invalid_argument("episodes: expected 1 to " +
                                   std::to_string(kMaxEvaluationEpisodes) + ", got " +
-                                  std::to_string(n));
+                                  std::string(py::str(n)));
     }
-    request.episodes = static_cast<int>(n);
+    request.episodes = n.cast<int>();
     request.drawn_starts = drawn_starts;
   }
   if (!seeds.is_none()) {
-    if (py::isinstance<py::int_>(seeds) && !py::isinstance<py::bool_>(seeds)) {
+    if (AsInteger(seeds)) {
       request.first_seed = Seed(seeds);
     } else if (py::isinstance<py::str>(seeds) || py::isinstance<py::bytes>(seeds) ||
                !py::isinstance<py::sequence>(seeds)) {

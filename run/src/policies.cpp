@@ -34,7 +34,11 @@ std::string ReadBytes(const fs::path& path, const std::string& what) {
     throw std::invalid_argument(what + ": '" + path.string() + "' is not a regular file");
   }
   const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec || size > kMaxPolicyBytes) {
+  if (ec) {
+    throw std::invalid_argument(what + ": cannot read the size of '" + path.string() +
+                                "': " + ec.message());
+  }
+  if (size > kMaxPolicyBytes) {
     throw std::invalid_argument(what + ": '" + path.string() + "' has " + std::to_string(size) +
                                 " bytes, more than the " + std::to_string(kMaxPolicyBytes >> 20) +
                                 " MiB a policy file may have");

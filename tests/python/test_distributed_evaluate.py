@@ -384,3 +384,33 @@ def test_ctrl_c_keeps_the_episodes_that_completed_and_leaves_nothing_behind(ray_
     assert evaluation.records[0].seed == 5100 + int(first[2:])
     assert set(pathlib.Path(tempfile.gettempdir()).glob("rlnav-eval-worker-*")) <= before
     assert not list((tmp_path / "ray" / "records").glob(".*.tmp"))
+
+
+def test_ctrl_c_before_any_episode_completed_writes_nothing(ray_cluster, tmp_path):
+    import ray
+
+    import rlnav.distributed as rd
+
+    rd.evaluate("navigation", "go-to-goal", episodes=2, out=tmp_path / "ray")
+    earlier = (tmp_path / "ray" / "metrics.json").read_bytes()
+    # Ctrl-C while the driver waits for the first episode: the first ray.wait (the actors'
+    # start) goes through, the next one is interrupted.
+    original, calls = ray.wait, []
+
+    def interrupted_wait(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 1:
+            return original(*args, **kwargs)
+        raise KeyboardInterrupt
+
+    ray.wait = interrupted_wait
+    try:
+        with pytest.raises(rd.Interrupted, match=r"interrupted before the first of 50 episodes "
+                                                 r"completed; nothing written"):
+            rd.evaluate("navigation", "go-to-goal", episodes=50, out=tmp_path / "ray",
+                        force=True)
+    finally:
+        ray.wait = original
+    # The earlier evaluation is left as it was (its records and metrics.json).
+    assert (tmp_path / "ray" / "metrics.json").read_bytes() == earlier
+    assert sorted(p.name for p in (tmp_path / "ray" / "records").iterdir()) == ["ep000", "ep001"]

@@ -141,3 +141,14 @@ def test_non_finite_inputs_are_refused_by_name():
         shield.filter(0, bad, np.array([0.0, 0.0]))
     with pytest.raises(ValueError, match=r"agent: 'ghost' is not an agent of the env"):
         shield.filter("ghost", obs, np.array([0.0, 0.0]))
+
+
+def test_numpy_integers_are_ints_for_episodes_and_seeds():
+    by_int = rlnav.evaluate("navigation", "go-to-goal", episodes=2, seeds=[3, 5])
+    by_numpy = rlnav.evaluate("navigation", "go-to-goal", episodes=np.int64(2),
+                              seeds=np.array([3, 5], dtype=np.uint64))
+    assert json.dumps(by_int) == json.dumps(by_numpy)
+    with pytest.raises(TypeError, match="episodes: expected an int, got True"):
+        rlnav.evaluate("navigation", "go-to-goal", episodes=True)
+    with pytest.raises(ValueError, match="episodes: expected 1 to 10000, got 9223372036854775808"):
+        rlnav.evaluate("navigation", "go-to-goal", episodes=2**63)

@@ -177,7 +177,7 @@ def test_seeds_past_two_to_the_64_and_too_many_envs_are_refused():
     vector.reset(seed=2**64 - 4)
     with pytest.raises(ValueError, match=r"seed: expected an int in \[0, 2\^64\)"):
         vector.reset(seed=2**64)
-    with pytest.raises(ValueError, match=r"seed\[i\]: expected an int in \[0, 2\^64\), got -1"):
+    with pytest.raises(ValueError, match=r"seed\[3\]: expected an int in \[0, 2\^64\), got -1"):
         vector.reset(seed=[1, 2, 3, -1])
     with pytest.raises(ValueError, match="vector env: num_envs: expected 1 to 1024, got 10000"):
         rlnav.RlnavVectorEnv("navigation", num_envs=10000)

@@ -49,11 +49,11 @@ TEST(ScenarioRunnerTest, TheShieldAsTheScenarioSaysOffOrRequired) {
   ScenarioRunner shielded(BuiltinScenario("follower_deploy"), std::vector<PolicySource>{});
   EXPECT_EQ(shielded.label(), "follower_sac.policy + shield");
   ASSERT_EQ(shielded.shields().size(), 1u);
-  PlanRequest one;
-  one.episodes = 1;
-  const EpisodePlan plan = MakeEpisodePlan(shielded.scenario(), one);
-  const EpisodeRecord with = shielded.Run(plan, 0);
-  EXPECT_EQ(shielded.interventions(), shielded.shields()[0]->interventions());
+  // Trial 2 (index 1) of follower_deploy is the one the policy alone fails and the shield saves
+  // (tools_eval_command_test TheFollowerShieldTurnsTrialTwoIntoASuccess).
+  const EpisodePlan plan = MakeEpisodePlan(shielded.scenario());
+  const EpisodeRecord with = shielded.Run(plan, 1);
+  ASSERT_GT(shielded.interventions(), 0);
 
   ScenarioRunner alone(BuiltinScenario("follower_deploy"), std::vector<PolicySource>{},
                        ShieldChoice::kOff);
@@ -61,10 +61,10 @@ TEST(ScenarioRunnerTest, TheShieldAsTheScenarioSaysOffOrRequired) {
   EXPECT_TRUE(alone.shields().empty());
   EXPECT_FALSE(alone.scenario().follower_shield.enabled);  // what ran, as scenario.yaml says
   EXPECT_EQ(alone.interventions(), 0);
-  const EpisodeRecord without = alone.Run(plan, 0);
-  if (shielded.interventions() > 0) {
-    EXPECT_NE(Xs(with, 1), Xs(without, 1));
-  }
+  const EpisodeRecord without = alone.Run(plan, 1);
+  EXPECT_NE(Xs(with, 1), Xs(without, 1));
+  EXPECT_TRUE(with.success);
+  EXPECT_FALSE(without.success);
 
   try {
     ScenarioRunner(BuiltinScenario("navigation"), std::vector<PolicySource>{},

@@ -331,6 +331,14 @@ def evaluate(
 
     gather_started = time.monotonic()
     done = sorted(files)  # all episodes, or those that completed before Ctrl-C
+    if interrupted and not done:
+        # As rlnav eval: nothing completed, nothing written, and an earlier evaluation in `out`
+        # is left as it was.
+        raise Interrupted(
+            f"interrupted before the first of {count} episodes completed; nothing written",
+            Evaluation(metrics={}, metrics_json="", records=[], episodes=[],
+                       episodes_per_node=per_node, seconds=time.monotonic() - started,
+                       worker_cpu_seconds=worker_cpu, gather_seconds=0.0))
     scratch = None
     if out is None:
         scratch = tempfile.mkdtemp(prefix="rlnav-eval-")
@@ -339,6 +347,8 @@ def evaluate(
         records_dir = out / "records"
         if records_dir.exists():
             shutil.rmtree(records_dir)
+        # An earlier evaluation's metrics.json (force=True) goes with its records.
+        (out / "metrics.json").unlink(missing_ok=True)
     try:
         records = []
         records_dir.mkdir(parents=True)

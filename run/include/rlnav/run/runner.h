@@ -3,7 +3,8 @@
 // the scenario's env, puts the agents' policies inside the scenario's deployment layers (the
 // follower shield) and runs and records episodes of an EpisodePlan.
 //
-//   ScenarioRunner runner(LoadScenarioByName("follower_deploy"), {});  // its shipped policies
+//   // Its shipped policies (no names: each agent's BestAvailablePolicy).
+//   ScenarioRunner runner(LoadScenarioByName("follower_deploy"), std::vector<PolicySource>{});
 //   const EpisodePlan plan = MakeEpisodePlan(runner.scenario());
 //   for (std::size_t i = 0; i < plan.size(); ++i) records.push_back(runner.Run(plan, i));
 #pragma once
