@@ -45,7 +45,7 @@ void CheckStartPoses(const EnvBase& env, std::span<const Pose2> start) {
 ScenarioRunner::ScenarioRunner(Scenario scenario, std::span<const PolicySource> policies,
                                ShieldChoice shield, const std::string& option)
     : scenario_(std::move(scenario)), env_(BuildEnv(&scenario_, shield)) {
-  Init(AgentPolicies(*env_, policies, option), shield);
+  Init(AgentPolicies(*env_, policies, option));
 }
 
 ScenarioRunner::ScenarioRunner(Scenario scenario, std::vector<NamedPolicy> policies,
@@ -59,12 +59,12 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, std::vector<NamedPolicy> polic
   for (const NamedPolicy& p : policies) {
     if (!p.policy) throw std::invalid_argument("policies: a policy is null");
   }
-  Init(std::move(policies), shield);
+  Init(std::move(policies));
 }
 
 ScenarioRunner::~ScenarioRunner() = default;
 
-void ScenarioRunner::Init(std::vector<NamedPolicy> policies, ShieldChoice) {
+void ScenarioRunner::Init(std::vector<NamedPolicy> policies) {
   policies_ = std::move(policies);
   shields_ = ApplyFollowerShield(scenario_, *env_, &policies_);
   for (NamedPolicy& p : policies_)

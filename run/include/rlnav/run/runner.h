@@ -72,7 +72,8 @@ class ScenarioRunner {
   long interventions() const;
 
  private:
-  void Init(std::vector<NamedPolicy> policies, ShieldChoice shield);
+  // The policies inside the scenario's shield (BuildEnv has applied the ShieldChoice to it).
+  void Init(std::vector<NamedPolicy> policies);
 
   Scenario scenario_;
   std::unique_ptr<EnvBase> env_;
