@@ -64,16 +64,6 @@ double FitCritic(Net& critic, Net::Workspace& ws, nn::Adam<float>& adam,
 
 }  // namespace internal
 
-void CheckActorCriticConfig(const ActorCriticConfig& config, std::string_view prefix) {
-  // The keys the scenario loader does not check (it checks hidden, the learning rates,
-  // gradient_threshold, tau and gamma when a file is loaded).
-  if (!(std::isfinite(config.l2_regularization) && config.l2_regularization >= 0.0)) {
-    std::string key(prefix);
-    key += "l2_regularization";
-    FailExpected(key, "a finite value >= 0", config.l2_regularization);
-  }
-}
-
 namespace {
 
 void ActorForward(const nn::Sequential<float>& actor, nn::Sequential<float>::Workspace& ws,

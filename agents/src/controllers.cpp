@@ -196,21 +196,9 @@ ContactShield::ContactShield(std::unique_ptr<Policy> inner, const ContactShieldC
                              const ShieldedFollower& follower)
     : inner_(std::move(inner)), config_(config), follower_(follower) {
   const auto finite = [](double v) { return std::isfinite(v); };
-  CheckShieldValue(finite(config.margin) && config.margin >= 0.0, "margin", "a finite value >= 0",
-                   config.margin);
-  CheckShieldValue(finite(config.horizon) && config.horizon > 0.0 && config.horizon <= 10.0,
-                   "horizon", "a value in (0, 10] s", config.horizon);
-  CheckShieldValue(
-      finite(config.rollout_dt) && config.rollout_dt > 0.0 && config.rollout_dt <= config.horizon,
-      "rollout_dt", "a value in (0, horizon]", config.rollout_dt);
-  CheckShieldValue(finite(config.range) && config.range > 0.0, "range", "a finite value > 0",
-                   config.range);
-  CheckShieldValue(finite(config.bound_margin) && config.bound_margin >= 0.0, "bound_margin",
-                   "a finite value >= 0", config.bound_margin);
+  ValidateConfig(config, "ContactShield: ");
   CheckShieldValue(finite(follower.relative_bound) && follower.relative_bound >= 0.0,
                    "relative_bound", "a finite value >= 0", follower.relative_bound);
-  CheckShieldValue(finite(config.obstacle_margin) && config.obstacle_margin >= 0.0,
-                   "obstacle_margin", "a finite value >= 0", config.obstacle_margin);
   CheckShieldValue(finite(follower.obstacle_distance) && follower.obstacle_distance >= 0.0,
                    "obstacle_distance", "a finite value >= 0", follower.obstacle_distance);
   CheckShieldValue(finite(follower.contact_distance) && follower.contact_distance > 0.0,

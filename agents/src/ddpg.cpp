@@ -186,39 +186,6 @@ void DeterministicAgent::Load(const ArchiveReader& in) {
   }
 }
 
-void CheckDdpgConfig(const DdpgConfig& c, std::string_view prefix) {
-  CheckActorCriticConfig(c, prefix);
-  const auto fail = [prefix](std::string_view name, std::string_view expected, double got) {
-    std::string key(prefix);
-    key += name;
-    FailExpected(key, expected, got);
-  };
-  if (!(std::isfinite(c.exploration_std) && c.exploration_std >= 0.0)) {
-    fail("exploration_std", "a finite value >= 0", c.exploration_std);
-  }
-  if (!(c.exploration_std_decay_rate >= 0.0 && c.exploration_std_decay_rate < 1.0)) {
-    fail("exploration_std_decay_rate", "a value in [0, 1)", c.exploration_std_decay_rate);
-  }
-  if (!(c.exploration_std_min >= 0.0 && c.exploration_std_min <= c.exploration_std)) {
-    std::string expected = "a value in [0, exploration_std = ";
-    expected += FormatShortestDouble(c.exploration_std);
-    expected += ']';
-    fail("exploration_std_min", expected, c.exploration_std_min);
-  }
-  if (!c.exploration_ou) return;
-  if (!(std::isfinite(c.ou_sample_time) && c.ou_sample_time > 0.0)) {
-    fail("ou_sample_time", "a finite value > 0 s", c.ou_sample_time);
-  }
-  // MATLAB's stability condition |1 - theta Ts| < 1 (and no undamped random walk).
-  const double pull = c.ou_mean_attraction * c.ou_sample_time;
-  if (!(pull > 0.0 && pull < 2.0)) {
-    std::string expected = "0 < ou_mean_attraction * ou_sample_time (";
-    expected += FormatShortestDouble(c.ou_sample_time);
-    expected += " s) < 2";
-    fail("ou_mean_attraction", expected, c.ou_mean_attraction);
-  }
-}
-
 namespace {
 
 DeterministicAgent::Options DdpgOptions(const DdpgConfig& c);
@@ -237,7 +204,7 @@ Td3Agent::Td3Agent(int observation_dim, int action_dim, const Td3Config& config,
 namespace {
 
 DeterministicAgent::Options DdpgOptions(const DdpgConfig& c) {
-  CheckDdpgConfig(c, "agent.ddpg.");
+  ValidateConfig(c, "agent.ddpg.");
   DeterministicAgent::Options o;
   o.twin = false;
   o.common = c;
@@ -254,7 +221,7 @@ DeterministicAgent::Options DdpgOptions(const DdpgConfig& c) {
 }
 
 DeterministicAgent::Options Td3Options(const Td3Config& c) {
-  CheckActorCriticConfig(c, "agent.td3.");
+  ValidateConfig(c, "agent.td3.");
   return {.twin = true,
           .common = c,
           .ou = c.exploration,

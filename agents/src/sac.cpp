@@ -30,14 +30,7 @@ SacAgent::SacAgent(int observation_dim, int action_dim, const SacConfig& config,
             internal::MakeNetwork(observation_dim, config.hidden, 2 * action_dim,
                                   nn::Activation::kNone, config.glorot_init, rng)),
       config_(config) {
-  CheckActorCriticConfig(config, "agent.sac.");
-  if (!(config.initial_alpha > 0.0)) {
-    throw std::invalid_argument("SacConfig.initial_alpha must be > 0, got " +
-                                std::to_string(config.initial_alpha));
-  }
-  if (!(config.log_std_min < config.log_std_max)) {
-    throw std::invalid_argument("SacConfig.log_std_min must be < log_std_max");
-  }
+  ValidateConfig(config, "agent.sac.");
   for (int i = 0; i < 2; ++i) {
     critics_.push_back(internal::MakeNetwork(observation_dim + action_dim, config.hidden, 1,
                                              nn::Activation::kNone, config.glorot_init, rng));

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rlnav/io/text.h"
+
 namespace rlnav {
 namespace {
 
@@ -47,6 +49,10 @@ void CheckArchive::Fail(std::string_view key, const std::string& expected,
   message += ", got ";
   message += got;
   throw std::invalid_argument(message);
+}
+
+std::string CheckArchive::QuoteChoice(const std::string& text) {
+  return QuoteExcerpt(text);
 }
 
 void CheckArchive::Visit(std::string_view key, WorldConfig* world) const {
@@ -116,8 +122,9 @@ std::string IntRange::Expected(long v) const {
 }
 
 std::string IntRange::Doc() const {
-  if (high == std::numeric_limits<long>::max()) return "≥ " + Grouped(std::to_string(low));
-  return Grouped(std::to_string(low)) + " … " + Grouped(std::to_string(high));
+  const std::string lo = low_name.empty() ? Grouped(std::to_string(low)) : low_name;
+  if (high == std::numeric_limits<long>::max()) return "≥ " + lo;
+  return lo + " … " + Grouped(std::to_string(high));
 }
 
 }  // namespace rlnav

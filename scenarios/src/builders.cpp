@@ -159,154 +159,9 @@ PolicyFactory BuildUnheldLeaderPolicy(const Scenario& s, int latent_dim) {
   return [action] { return std::make_unique<ConstantPolicy>(action); };
 }
 
-void CheckLeaderPolicy(const LeaderPolicySpec& p) {
-  if (p.hold_steps < 0 || p.hold_steps > 600) {
-    Fail("leader_policy.hold_steps",
-         "expected an integer in [0, 600], got " + std::to_string(p.hold_steps));
-  }
-  if (p.kind == LeaderPolicySpec::Kind::kConstant &&
-      !(std::abs(p.action.x()) <= 1.0 && std::abs(p.action.y()) <= 1.0)) {
-    Fail("leader_policy.action", "expected [a_F, a_T] each in [-1, 1], got [" +
-                                     Number(p.action.x()) + ", " + Number(p.action.y()) + "]");
-  }
-}
-
-void CheckFollowerShield(const FollowerShieldSpec& spec) {
-  if (!spec.enabled) return;
-  const agents::ContactShieldConfig& c = spec.config;
-  if (!(std::isfinite(c.margin) && c.margin >= 0.0)) {
-    Fail("follower_shield.margin", "expected a finite value >= 0 m, got " + Number(c.margin));
-  }
-  if (!(std::isfinite(c.horizon) && c.horizon > 0.0 && c.horizon <= 10.0)) {
-    Fail("follower_shield.horizon", "expected a value in (0, 10] s, got " + Number(c.horizon));
-  }
-  if (!(std::isfinite(c.rollout_dt) && c.rollout_dt > 0.0 && c.rollout_dt <= c.horizon)) {
-    Fail("follower_shield.rollout_dt", "expected a value in (0, horizon = " + Number(c.horizon) +
-                                           "] s, got " + Number(c.rollout_dt));
-  }
-  if (!(std::isfinite(c.range) && c.range > 0.0)) {
-    Fail("follower_shield.range", "expected a finite value > 0 m, got " + Number(c.range));
-  }
-  if (!(std::isfinite(c.bound_margin) && c.bound_margin >= 0.0)) {
-    Fail("follower_shield.bound_margin",
-         "expected a finite value >= 0 m, got " + Number(c.bound_margin));
-  }
-  if (!(std::isfinite(c.obstacle_margin) && c.obstacle_margin >= 0.0)) {
-    Fail("follower_shield.obstacle_margin",
-         "expected a finite value >= 0 m, got " + Number(c.obstacle_margin));
-  }
-}
-
-void CheckPositive(const std::string& field, double value) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    Fail(field, "expected a finite value > 0, got " + Number(value));
-  }
-}
-
-void CheckUnit(const std::string& field, double value) {
-  if (!(value > 0.0 && value <= 1.0)) Fail(field, "expected 0 < value <= 1, got " + Number(value));
-}
-
-void CheckAtLeast(const std::string& field, long value, long minimum) {
-  if (value < minimum) {
-    Fail(field, "expected >= " + std::to_string(minimum) + ", got " + std::to_string(value));
-  }
-}
-
-void CheckAtMost(const std::string& field, long value, long maximum) {
-  if (value > maximum) {
-    Fail(field, "expected <= " + std::to_string(maximum) + ", got " + std::to_string(value));
-  }
-}
-
-// The fields every algorithm shares; `prefix` is e.g. "agent.sac.".
-template <class C>
-void CheckCommon(const C& c, const std::string& prefix) {
-  if (c.hidden.empty()) Fail(prefix + "hidden", "expected at least one hidden layer, got none");
-  for (std::size_t i = 0; i < c.hidden.size(); ++i) {
-    CheckAtLeast(prefix + "hidden[" + std::to_string(i) + "]", c.hidden[i], 1);
-    CheckAtMost(prefix + "hidden[" + std::to_string(i) + "]", c.hidden[i], kMaxHiddenSize);
-  }
-  CheckPositive(prefix + "actor_learning_rate", c.actor_learning_rate);
-  CheckPositive(prefix + "critic_learning_rate", c.critic_learning_rate);
-  CheckPositive(prefix + "gradient_threshold", c.gradient_threshold);
-  CheckUnit(prefix + "tau", c.tau);
-  CheckUnit(prefix + "gamma", c.gamma);
-  agents::CheckActorCriticConfig(c, prefix);  // the agents' own keys (e.g. l2_regularization)
-}
-
-void CheckNonNegative(const std::string& field, double value) {
-  if (!(std::isfinite(value) && value >= 0.0)) {
-    Fail(field, "expected a finite value >= 0, got " + Number(value));
-  }
-}
-
-void CheckAgent(const AgentSpec& a) {
-  if (a.algorithm != "sac" && a.algorithm != "td3" && a.algorithm != "ddpg") {
-    Fail("agent.algorithm", "expected one of: sac, td3, ddpg, got " + QuoteExcerpt(a.algorithm));
-  }
-  const agents::SacConfig& sac = a.configs.sac;
-  CheckCommon(sac, "agent.sac.");
-  CheckPositive("agent.sac.initial_alpha", sac.initial_alpha);
-  CheckPositive("agent.sac.alpha_learning_rate", sac.alpha_learning_rate);
-  if (!std::isfinite(sac.target_entropy)) {
-    Fail("agent.sac.target_entropy", "expected a finite value, got " + Number(sac.target_entropy));
-  }
-  if (!(std::isfinite(sac.log_std_min) && std::isfinite(sac.log_std_max) &&
-        sac.log_std_min < sac.log_std_max)) {
-    Fail("agent.sac.log_std_max", "expected a finite value > log_std_min (" +
-                                      Number(sac.log_std_min) + "), got " +
-                                      Number(sac.log_std_max));
-  }
-  const agents::Td3Config& td3 = a.configs.td3;
-  CheckCommon(td3, "agent.td3.");
-  CheckNonNegative("agent.td3.exploration.sigma", td3.exploration.sigma);
-  CheckNonNegative("agent.td3.exploration.theta", td3.exploration.theta);
-  CheckPositive("agent.td3.exploration.dt", td3.exploration.dt);
-  if (!std::isfinite(td3.exploration.mean)) {
-    Fail("agent.td3.exploration.mean",
-         "expected a finite value, got " + Number(td3.exploration.mean));
-  }
-  CheckNonNegative("agent.td3.target_noise", td3.target_noise);
-  CheckNonNegative("agent.td3.target_noise_clip", td3.target_noise_clip);
-  CheckAtLeast("agent.td3.policy_delay", td3.policy_delay, 1);
-  CheckCommon(a.configs.ddpg, "agent.ddpg.");
-  CheckNonNegative("agent.ddpg.exploration_std", a.configs.ddpg.exploration_std);
-  agents::CheckDdpgConfig(a.configs.ddpg, "agent.ddpg.");
-}
-
-void CheckTraining(const TrainingSpec& t) {
-  const agents::TrainerConfig& c = t.trainer;
-  CheckAtLeast("training.max_episodes", c.max_episodes, 1);
-  CheckAtMost("training.max_episodes", c.max_episodes, kMaxTrainingEpisodes);
-  CheckAtLeast("training.batch_size", c.batch_size, 1);
-  CheckAtLeast("training.replay_capacity", static_cast<long>(c.replay_capacity), c.batch_size);
-  CheckAtLeast("training.warmup_actions", c.warmup_actions, 0);
-  CheckAtLeast("training.update_after", c.update_after, 0);
-  CheckAtLeast("training.update_every", c.update_every, 1);
-  CheckAtLeast("training.updates_per_round", c.updates_per_round, 1);
-  CheckAtLeast("training.eval_every", c.eval_every, 0);
-  CheckAtLeast("training.eval_episodes", c.eval_episodes, 1);
-  CheckAtMost("training.eval_episodes", c.eval_episodes, kMaxEvaluationEpisodes);
-  CheckAtLeast("training.checkpoint_every", c.checkpoint_every, 0);
-  CheckNonNegative("training.max_wall_seconds", c.max_wall_seconds);
-  CheckAtMost("training.replay_capacity", static_cast<long>(c.replay_capacity), kMaxReplayCapacity);
-  if (c.update_threads != 1 && c.update_threads != 2) {
-    Fail("training.update_threads", "expected 1 or 2, got " + std::to_string(c.update_threads));
-  }
-  CheckAtLeast("training.n_step", c.n_step, 1);
-  CheckAtMost("training.n_step", c.n_step, 1000);
-  CheckAtLeast("training.curriculum_episodes", c.curriculum_episodes, 0);
-  // Its relation to the leader's start radius is checked where the curriculum is set up.
-  CheckPositive("training.curriculum_start_radius", c.curriculum_start_radius);
-  if (t.stop_score && !std::isfinite(*t.stop_score)) {
-    Fail("training.stop_score", "expected a finite value, got " + Number(*t.stop_score));
-  }
-  if (t.average_window) CheckAtLeast("training.average_window", *t.average_window, 1);
-}
-
-// The nearest-rows encoder's keys against the world's sensor, without building it.
-void CheckEncoder(const Scenario& s) {
+// The rows the nearest-rows encoder keeps against the world's sensor (the section's own ranges are
+// its schema's).
+void CheckEncoderRows(const Scenario& s) {
   if (s.kind() == EnvKind::kNavigation || s.encoder.kind != EncoderSpec::Kind::kNearestRows) return;
   const int input_rows = s.world().sensor.max_rows;
   if (s.encoder.rows < 1 || s.encoder.rows > input_rows) {
@@ -314,26 +169,12 @@ void CheckEncoder(const Scenario& s) {
          "expected 1 <= rows <= input_rows (world.sensor.max_rows = " + std::to_string(input_rows) +
              "), got " + std::to_string(s.encoder.rows));
   }
-  if (!(s.encoder.scale > 0.0) || !std::isfinite(s.encoder.scale)) {
-    Fail("encoder.scale", "expected a finite value > 0, got " + Number(s.encoder.scale));
-  }
 }
 
-void CheckEvaluation(const Scenario& s) {
+// Each fixed start against the world (the section's own ranges are its schema's).
+void CheckEvaluationStarts(const Scenario& s) {
   const EvaluationSpec& e = s.evaluation;
-  if (e.episodes < 1)
-    Fail("evaluation.episodes", "expected >= 1, got " + std::to_string(e.episodes));
-  CheckAtMost("evaluation.episodes", e.episodes, kMaxEvaluationEpisodes);
-  const std::string episodes = " (episodes: " + std::to_string(e.episodes) + ")";
-  if (!e.seeds.empty() && e.seeds.size() != static_cast<std::size_t>(e.episodes)) {
-    Fail("evaluation.seeds",
-         "expected one seed per episode" + episodes + ", got " + std::to_string(e.seeds.size()));
-  }
   if (e.starts.empty()) return;
-  if (e.starts.size() != static_cast<std::size_t>(e.episodes)) {
-    Fail("evaluation.starts",
-         "expected one start per episode" + episodes + ", got " + std::to_string(e.starts.size()));
-  }
   const WorldConfig& world = s.world();
   const double radius = world.robots.empty() ? 0.0 : world.robots[0].radius;
   for (std::size_t i = 0; i < e.starts.size(); ++i) {
@@ -386,12 +227,16 @@ void Validate(const Scenario& s) {
       Fail(key, "expected UTF-8 text, got " + QuoteExcerpt(*text));
     }
   }
-  CheckEvaluation(s);
-  CheckEncoder(s);
-  CheckAgent(s.agent);
-  CheckTraining(s.training);
-  CheckLeaderPolicy(s.leader_policy);
-  CheckFollowerShield(s.follower_shield);
+  // Each section against its schema, then the rules across sections.
+  const EnvKind kind = s.kind();
+  ValidateConfig(s.evaluation, "evaluation.", kind);
+  CheckEvaluationStarts(s);
+  CheckEncoderRows(s);
+  if (kind != EnvKind::kNavigation) ValidateConfig(s.encoder, "encoder.");
+  ValidateConfig(s.agent, "agent.");
+  ValidateConfig(s.training, "training.", kind);
+  ValidateConfig(s.leader_policy, "leader_policy.");
+  if (s.follower_shield.enabled) ValidateConfig(s.follower_shield, "follower_shield.");
   std::visit([](const auto& c) { ValidateConfig(c, "config."); }, s.config);
 }
 

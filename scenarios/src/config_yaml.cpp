@@ -1,10 +1,114 @@
 #include "config_yaml.h"
 
+#include <limits>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 
 #include "rlnav/io/text.h"
 
 namespace rlnav::internal {
+
+std::filesystem::path ReadModel(const YamlNode& node, const std::filesystem::path& dir) {
+  const std::string text = node.As<std::string>();
+  if (text.empty()) node.FailExpected("the path of a model file");
+  try {
+    return ResolveModelPath(text, dir);
+  } catch (const std::invalid_argument& e) {
+    node.Fail(e.what());
+  }
+}
+
+std::uint64_t ReadSeed(const YamlNode& node) {
+  const long value = node.As<long>();
+  if (value < 0) node.FailExpected("an integer >= 0");
+  return static_cast<std::uint64_t>(value);
+}
+
+void YamlReadArchive::Visit(std::string_view key, std::uint64_t* v) {
+  if (std::optional<YamlNode> node = node_.Find(key)) *v = ReadSeed(*node);
+}
+
+void YamlReadArchive::Visit(std::string_view key, std::optional<double>* v, const Range&) {
+  if (std::optional<YamlNode> node = node_.Find(key)) *v = node->As<double>();
+}
+
+void YamlReadArchive::Visit(std::string_view key, std::optional<int>* v, const IntRange&) {
+  if (std::optional<YamlNode> node = node_.Find(key)) *v = node->As<int>();
+}
+
+void YamlReadArchive::Visit(std::string_view key, std::vector<int>* list, const IntRange&) {
+  std::optional<YamlNode> node = node_.Find(key);
+  if (!node) return;
+  list->clear();
+  node->ForEachListItem(
+      [list](const YamlNode& item, std::size_t) { list->push_back(item.As<int>()); });
+}
+
+void YamlReadArchive::Visit(std::string_view key, std::vector<std::uint64_t>* list) {
+  std::optional<YamlNode> node = node_.Find(key);
+  if (!node) return;
+  list->clear();
+  node->ForEachListItem(
+      [list](const YamlNode& item, std::size_t) { list->push_back(ReadSeed(item)); });
+}
+
+void YamlReadArchive::Visit(std::string_view key, std::vector<Pose2>* list) {
+  std::optional<YamlNode> node = node_.Find(key);
+  if (!node) return;
+  list->clear();
+  node->ForEachListItem([list](const YamlNode& item, std::size_t) {
+    const auto pose = item.AsNumbers<3>("[x, y, theta]");
+    list->push_back(Pose2{pose[0], pose[1], pose[2]});
+  });
+}
+
+void YamlReadArchive::VisitModel(std::string_view key, std::filesystem::path* path) {
+  std::optional<YamlNode> node = node_.Find(key);
+  if (!node) return;
+  if (models_ == nullptr || models_->models == nullptr) {
+    node->Fail("a model file cannot be named here");
+  }
+  models_->models->Read(*node, models_->dir, path);
+}
+
+void YamlEmitArchive::Visit(std::string_view key, std::vector<int>* list, const IntRange&) {
+  Key(key);
+  out_ << YAML::Flow << YAML::BeginSeq;
+  for (int v : *list)
+    out_ << v;
+  out_ << YAML::EndSeq;
+}
+
+void YamlEmitArchive::Visit(std::string_view key, std::vector<std::uint64_t>* list) {
+  Key(key);
+  out_ << YAML::Flow << YAML::BeginSeq;
+  for (std::uint64_t v : *list)
+    out_ << v;
+  out_ << YAML::EndSeq;
+}
+
+void YamlEmitArchive::Visit(std::string_view key, std::vector<Pose2>* list) {
+  Key(key);
+  out_ << YAML::BeginSeq;
+  for (const Pose2& p : *list) {
+    out_ << YAML::Flow << YAML::BeginSeq << FormatNumber(p.x) << FormatNumber(p.y)
+         << FormatNumber(p.theta) << YAML::EndSeq;
+  }
+  out_ << YAML::EndSeq;
+}
+
+void YamlEmitArchive::VisitModel(std::string_view key, std::filesystem::path* path) {
+  if (path->empty()) return;
+  Key(key);
+  std::error_code ec;
+  const std::filesystem::path shipped = ModelDirectory() / path->filename();
+  if (std::filesystem::exists(shipped, ec) && std::filesystem::equivalent(shipped, *path, ec)) {
+    out_ << path->filename().string();
+  } else {
+    out_ << std::filesystem::absolute(*path).lexically_normal().string();
+  }
+}
 
 void YamlReadArchive::Visit(std::string_view key, std::vector<Eigen::Vector2d>* list,
                             const Range&) {

@@ -1,10 +1,14 @@
-// The YAML archives of the env config schemas (rlnav/env/schema.h): reading a config struct from a
-// map onto its current values (keys left out keep them), emitting every key, and listing the keys
-// the strict reader accepts. One Serialize per struct drives all three, so that a field cannot be
-// read but not written, or accepted but not checked. yaml-cpp stays in src/.
+// The YAML archives of the schemas (rlnav/env/schema.h: the env configs; rlnav/agents/configs.h
+// and rlnav/scenarios/scenario.h: the other scenario sections): reading a struct from a map onto
+// its current values (keys left out keep them), emitting every key, and listing the keys the
+// strict reader accepts. One Serialize per struct drives all three, so that a field cannot be read
+// but not written, or accepted but not checked. yaml-cpp stays in src/.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -14,10 +18,60 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rlnav/env/schema.h"
+#include "rlnav/scenarios/scenario.h"
 #include "rlnav/scenarios/yaml_node.h"
 #include "world_yaml_internal.h"
 
 namespace rlnav::internal {
+
+/// A seed: an integer >= 0.
+std::uint64_t ReadSeed(const YamlNode& node);
+
+/// The model file a `model:` value names (ResolveModelPath relative to `dir`, the directory of
+/// the file the node is in); an error at the key if there is none.
+std::filesystem::path ReadModel(const YamlNode& node, const std::filesystem::path& dir);
+
+// The `model:` values of a scenario's layers, looked up once every layer has been read, so that
+// a value a later layer replaces is never looked up: a child that names its own encoder model
+// loads where its base's model file does not exist.
+class ModelPaths {
+ public:
+  // Sets `*target` to the value of `node` as written (`dir`: the directory of the file the node
+  // is in); Resolve() replaces it with the file's path. `target` must outlive Resolve().
+  void Read(const YamlNode& node, const std::filesystem::path& dir, std::filesystem::path* target) {
+    const std::string text = node.As<std::string>();
+    if (text.empty()) node.FailExpected("the path of a model file");
+    *target = text;
+    entries_.push_back(Entry{node, dir, target, text});
+  }
+  // Looks up each target's value as its last layer wrote it, reporting a missing file at that
+  // layer's key; a target that a later layer reset (a leader_policy map replaces its base's
+  // whole) or set again is looked up once, for the value it holds.
+  void Resolve() {
+    std::vector<const std::filesystem::path*> done;
+    for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
+      if (std::find(done.begin(), done.end(), it->target) != done.end()) continue;
+      done.push_back(it->target);
+      if (it->target->native() == it->text) *it->target = ReadModel(it->node, it->dir);
+    }
+  }
+
+ private:
+  struct Entry {
+    YamlNode node;
+    std::filesystem::path dir;
+    std::filesystem::path* target;
+    std::string text;
+  };
+  std::vector<Entry> entries_;
+};
+
+/// Where a reader puts the `model:` values it meets: the directory of the file being read and the
+/// scenario's ModelPaths. Without one a model key is an error (a config that holds none).
+struct ModelContext {
+  std::filesystem::path dir;
+  ModelPaths* models = nullptr;
+};
 
 /// The keys a struct's map may hold (retired ones included), in schema order.
 class KeysArchive {
@@ -34,12 +88,21 @@ class KeysArchive {
   void VisitChoice(std::string_view key, Rest&&...) {
     Add(key);
   }
+  template <class... Rest>
+  void VisitModel(std::string_view key, Rest&&...) {
+    Add(key);
+  }
   template <class T>
   void VisitPart(std::string_view key, T*) {
     Add(key);
   }
-  void Rule(std::string_view, bool, std::string_view, double) {}
+  template <class Got>
+  void Rule(std::string_view, bool, std::string_view, const Got&) {}
   void Retired(std::string_view key, double, std::string_view) { Add(key); }
+  /// Every key is listed, whether it applies or not (a reader then says why it does not).
+  bool Applies(std::string_view, bool, std::string_view) { return true; }
+  void Require(std::string_view, bool) {}
+  bool WrittenIf(std::string_view, bool) { return true; }
 
   const std::vector<std::string_view>& keys() const { return keys_; }
 
@@ -57,14 +120,30 @@ class KeysArchive {
 /// checks the merged scenario once).
 class YamlReadArchive {
  public:
-  explicit YamlReadArchive(const YamlNode& node) : node_(node) {}
+  explicit YamlReadArchive(const YamlNode& node, const ModelContext* models = nullptr)
+      : node_(node), models_(models) {}
 
   void Visit(std::string_view key, double* v, const Range&) { node_.Get(key, v); }
   void Visit(std::string_view key, int* v, const IntRange&) { node_.Get(key, v); }
   void Visit(std::string_view key, bool* v) { node_.Get(key, v); }
   void Visit(std::string_view key, Eigen::Vector2d* v, const Range&) { node_.Get(key, v); }
+  void Visit(std::string_view key, long* v, const IntRange&) { node_.Get(key, v); }
+  /// An integer >= 0.
+  void Visit(std::string_view key, std::uint64_t* v);
+  void Visit(std::string_view key, std::optional<double>* v, const Range&);
+  void Visit(std::string_view key, std::optional<int>* v, const IntRange&);
   /// A list replaces the current one whole.
   void Visit(std::string_view key, std::vector<Eigen::Vector2d>* list, const Range&);
+  void Visit(std::string_view key, std::vector<int>* list, const IntRange&);
+  void Visit(std::string_view key, std::vector<std::uint64_t>* list);
+  void Visit(std::string_view key, std::vector<Pose2>* list);
+  /// The value as written; the ModelContext's ModelPaths finds the file once every layer is read.
+  void VisitModel(std::string_view key, std::filesystem::path* path);
+  template <std::size_t N>
+  void VisitChoice(std::string_view key, std::string* v,
+                   const std::array<std::string_view, N>& names) {
+    if (std::optional<YamlNode> node = node_.Find(key)) *v = names[node->AsChoice(names)];
+  }
   /// `physics`, `workspace` and `sensor` merge key by key; `robots` and `obstacles` replace.
   void Visit(std::string_view key, WorldConfig* world);
   /// The robot keys of docs/world_yaml.md; `name` only if the config names the robot, `pose`
@@ -81,24 +160,38 @@ class YamlReadArchive {
   }
   template <class T>
   void VisitPart(std::string_view key, T* part) {
-    if (std::optional<YamlNode> node = node_.Find(key)) ReadStruct(*node, part);
+    if (std::optional<YamlNode> node = node_.Find(key)) ReadStruct(*node, part, models_);
   }
-  void Rule(std::string_view, bool, std::string_view, double) {}
+  template <class Got>
+  void Rule(std::string_view, bool, std::string_view, const Got&) {}
   /// Accepted with exactly `value`; any other value is an error at the key (it has no effect).
   void Retired(std::string_view key, double value, std::string_view why);
+  /// A key that does not apply is an error at the key, `why` its message.
+  bool Applies(std::string_view key, bool applies, std::string_view why) {
+    if (!applies && node_.Has(key)) node_.FailKey(key, std::string(why));
+    return applies;
+  }
+  /// "missing required key" at the map if `required` and the map does not set it.
+  void Require(std::string_view key, bool required) {
+    if (required && !node_.Has(key)) node_.Require(key);
+  }
+  bool WrittenIf(std::string_view, bool) { return true; }
 
-  /// Checks the keys of the map `node` against T's schema, then reads them onto `*out`.
-  template <class T>
-  static void ReadStruct(const YamlNode& node, T* out) {
+  /// Checks the keys of the map `node` against T's schema, then reads them onto `*out`; `args`
+  /// go to Serialize after the archive (a scenario section's env kind).
+  template <class T, class... Args>
+  static void ReadStruct(const YamlNode& node, T* out, const ModelContext* models = nullptr,
+                         Args... args) {
     KeysArchive keys;
-    out->Serialize(&keys);
+    out->Serialize(&keys, args...);
     node.CheckKeys(keys.keys());
-    YamlReadArchive reader(node);
-    out->Serialize(&reader);
+    YamlReadArchive reader(node, models);
+    out->Serialize(&reader, args...);
   }
 
  private:
   YamlNode node_;
+  const ModelContext* models_;
 };
 
 /// Emits every key of a struct into the current map, in schema order (retired keys are not
@@ -124,6 +217,36 @@ class YamlEmitArchive {
     EmitVector(*v);
   }
   void Visit(std::string_view key, std::vector<Eigen::Vector2d>* list, const Range&);
+  void Visit(std::string_view key, long* v, const IntRange&) {
+    Key(key);
+    out_ << *v;
+  }
+  void Visit(std::string_view key, std::uint64_t* v) {
+    Key(key);
+    out_ << *v;
+  }
+  /// Not written when not set.
+  void Visit(std::string_view key, std::optional<double>* v, const Range&) {
+    if (!v->has_value()) return;
+    Key(key);
+    out_ << FormatNumber(**v);
+  }
+  void Visit(std::string_view key, std::optional<int>* v, const IntRange&) {
+    if (!v->has_value()) return;
+    Key(key);
+    out_ << **v;
+  }
+  void Visit(std::string_view key, std::vector<int>* list, const IntRange&);
+  void Visit(std::string_view key, std::vector<std::uint64_t>* list);
+  void Visit(std::string_view key, std::vector<Pose2>* list);
+  /// A shipped model by its bare name (portable), any other as the absolute path it was resolved
+  /// to; not written when empty.
+  void VisitModel(std::string_view key, std::filesystem::path* path);
+  template <std::size_t N>
+  void VisitChoice(std::string_view key, std::string* v, const std::array<std::string_view, N>&) {
+    Key(key);
+    out_ << *v;
+  }
   void Visit(std::string_view key, WorldConfig* world) {
     Key(key);
     EmitWorld(out_, *world);
@@ -144,15 +267,20 @@ class YamlEmitArchive {
     Key(key);
     EmitStruct(&out_, part);
   }
-  void Rule(std::string_view, bool, std::string_view, double) {}
+  template <class Got>
+  void Rule(std::string_view, bool, std::string_view, const Got&) {}
   void Retired(std::string_view, double, std::string_view) {}
+  /// A key that does not apply is not written.
+  bool Applies(std::string_view, bool applies, std::string_view) { return applies; }
+  void Require(std::string_view, bool) {}
+  bool WrittenIf(std::string_view, bool written) { return written; }
 
-  /// Emits `*value` as a map.
-  template <class T>
-  static void EmitStruct(YAML::Emitter* out, T* value) {
+  /// Emits `*value` as a map; `args` go to Serialize after the archive.
+  template <class T, class... Args>
+  static void EmitStruct(YAML::Emitter* out, T* value, Args... args) {
     *out << YAML::BeginMap;
     YamlEmitArchive archive(out);
-    value->Serialize(&archive);
+    value->Serialize(&archive, args...);
     *out << YAML::EndMap;
   }
 

@@ -27,13 +27,9 @@
 namespace rlnav {
 namespace {
 
+using internal::ModelContext;
 using internal::ModelPaths;
-using internal::ReadAgent;
-using internal::ReadEncoder;
-using internal::ReadEvaluation;
-using internal::ReadFollowerShield;
-using internal::ReadLeaderPolicy;
-using internal::ReadTraining;
+using internal::YamlReadArchive;
 
 constexpr std::array<std::string_view, 4> kKindNames = {"navigation", "leader", "follower",
                                                         "formation"};
@@ -205,39 +201,39 @@ Scenario ReadLayers(const std::vector<Layer>& layers) {
   s.config = DefaultEnvConfig(*kind);
   const EnvKind k = *kind;
 
+  // Each section is read by its struct's schema (Serialize), key by key onto the layers below,
+  // except leader_policy and follower_shield, whose maps replace the base's whole.
   ModelPaths models;
   for (const Layer& layer : layers) {
     const YamlNode& root = layer.root;
+    const ModelContext context{Directory(layer.document.file()), &models};
     if (auto config = root.Find("config")) {
-      std::visit([&](auto& c) { internal::YamlReadArchive::ReadStruct(*config, &c); }, s.config);
+      std::visit([&](auto& c) { YamlReadArchive::ReadStruct(*config, &c); }, s.config);
+    }
+    for (const internal::Section& section : internal::kSections) {
+      if (root.Has(section.key) && !section.applies(k)) {
+        root.FailKey(section.key, "key does not apply to env '" + std::string(ToString(k)) + "' (" +
+                                      std::string(section.why) + ")");
+      }
     }
     if (auto encoder = root.Find("encoder")) {
-      if (k == EnvKind::kNavigation) {
-        root.FailKey("encoder",
-                     "key does not apply to env 'navigation' (it observes no obstacles)");
-      }
-      ReadEncoder(*encoder, Directory(layer.document.file()), &models, &s.encoder);
+      YamlReadArchive::ReadStruct(*encoder, &s.encoder, &context);
     }
     if (auto policy = root.Find("leader_policy")) {
-      if (k != EnvKind::kFollower && k != EnvKind::kFormation) {
-        root.FailKey("leader_policy", "key does not apply to env '" + std::string(ToString(k)) +
-                                          "' (only follower and formation have a scripted leader)");
-      }
-      ReadLeaderPolicy(*policy, Directory(layer.document.file()), &models, &s.leader_policy);
+      s.leader_policy = LeaderPolicySpec{};
+      YamlReadArchive::ReadStruct(*policy, &s.leader_policy, &context);
     }
     if (auto shield = root.Find("follower_shield")) {
-      if (k != EnvKind::kFollower && k != EnvKind::kFormation) {
-        root.FailKey("follower_shield", "key does not apply to env '" + std::string(ToString(k)) +
-                                            "' (only follower and formation have followers)");
-      }
-      ReadFollowerShield(*shield, &s.follower_shield);
+      s.follower_shield = FollowerShieldSpec{};
+      s.follower_shield.enabled = true;
+      YamlReadArchive::ReadStruct(*shield, &s.follower_shield);
     }
-    if (auto agent = root.Find("agent")) ReadAgent(*agent, &s.agent);
+    if (auto agent = root.Find("agent")) YamlReadArchive::ReadStruct(*agent, &s.agent);
     if (auto training = root.Find("training")) {
-      ReadTraining(*training, k, Directory(layer.document.file()), &models, &s.training);
+      YamlReadArchive::ReadStruct(*training, &s.training, &context, k);
     }
     if (auto evaluation = root.Find("evaluation")) {
-      ReadEvaluation(*evaluation, k, &s.evaluation);
+      YamlReadArchive::ReadStruct(*evaluation, &s.evaluation, &context, k);
     }
   }
   models.Resolve();

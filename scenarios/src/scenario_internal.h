@@ -1,6 +1,6 @@
-// The pieces of the scenario binding that its files share: reading a scenario's sections
-// (scenario_read.cpp), emitting (scenario_emit.cpp), layered loading (scenario.cpp) and encoder
-// dataset files (encoder_dataset.cpp). yaml-cpp types stay in src/.
+// The pieces of the scenario binding that its files share: emitting (scenario_emit.cpp), layered
+// loading (scenario.cpp) and encoder dataset files (encoder_dataset.cpp); the sections themselves
+// are read and written by their schemas (config_yaml.h). yaml-cpp types stay in src/.
 #pragma once
 
 #include <algorithm>
@@ -18,30 +18,38 @@
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
 
+#include "config_yaml.h"
 #include "rlnav/scenarios/scenario.h"
 #include "rlnav/scenarios/yaml_node.h"
 #include "scenario_fields.h"
 
 namespace rlnav::internal {
 
-// The encoder and leader_policy kinds as the files name them (read and emitted).
-constexpr std::array<std::string_view, 2> kEncoderKindNames = {"nearest_rows", "lstm"};
-constexpr std::array<EncoderSpec::Kind, 2> kEncoderKinds = {EncoderSpec::Kind::kNearestRows,
-                                                            EncoderSpec::Kind::kLstm};
-constexpr std::array<std::string_view, 4> kLeaderPolicyKindNames = {"constant", "go-to-goal", "apf",
-                                                                    "model"};
-constexpr std::array<LeaderPolicySpec::Kind, 4> kLeaderPolicyKinds = {
-    LeaderPolicySpec::Kind::kConstant, LeaderPolicySpec::Kind::kGoToGoal,
-    LeaderPolicySpec::Kind::kApf, LeaderPolicySpec::Kind::kModel};
+/// The sections of a scenario file that only some env kinds have: read (an error where one does
+/// not apply) and emitted by that rule.
+struct Section {
+  std::string_view key;
+  bool (*applies)(EnvKind kind);
+  std::string_view why;  ///< why it does not apply to the others
+};
 
-// The name at the index of `value` in `values`; "?" if it is not there.
-template <class Enum, std::size_t N>
-std::string_view NameOf(Enum value, const std::array<Enum, N>& values,
-                        const std::array<std::string_view, N>& names) {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (values[i] == value) return names[i];
+inline bool HasLeaderPolicy(EnvKind kind) {
+  return kind == EnvKind::kFollower || kind == EnvKind::kFormation;
+}
+
+inline constexpr std::array<Section, 3> kSections = {{
+    {"encoder", [](EnvKind kind) { return kind != EnvKind::kNavigation; },
+     "it observes no obstacles"},
+    {"leader_policy", HasLeaderPolicy, "only follower and formation have a scripted leader"},
+    {"follower_shield", HasLeaderPolicy, "only follower and formation have followers"},
+}};
+
+/// Whether the section `key` of kSections applies to `kind`.
+inline bool SectionApplies(std::string_view key, EnvKind kind) {
+  for (const Section& s : kSections) {
+    if (s.key == key) return s.applies(kind);
   }
-  return "?";
+  return true;
 }
 
 // --- reading ---
@@ -66,60 +74,6 @@ void ReadFields(const YamlNode& node, const std::array<Field<S>, N>& fields, S* 
     std::visit([&](auto member) { node.Get(fields[i].key, &(out->*member)); }, fields[i].member);
   }
 }
-
-/// The model file a `model:` value names (ResolveModelPath relative to `dir`, the directory of
-/// the file the node is in); an error at the key if there is none.
-std::filesystem::path ReadModel(const YamlNode& node, const std::filesystem::path& dir);
-
-// The `model:` values of a scenario's layers, looked up once every layer has been read, so that
-// a value a later layer replaces is never looked up: a child that names its own encoder model
-// loads where its base's model file does not exist.
-class ModelPaths {
- public:
-  // Sets `*target` to the value of `node` as written (`dir`: the directory of the file the node
-  // is in); Resolve() replaces it with the file's path. `target` must outlive Resolve().
-  void Read(const YamlNode& node, const std::filesystem::path& dir, std::filesystem::path* target) {
-    const std::string text = node.As<std::string>();
-    if (text.empty()) node.FailExpected("the path of a model file");
-    *target = text;
-    entries_.push_back(Entry{node, dir, target, text});
-  }
-  // Looks up each target's value as its last layer wrote it, reporting a missing file at that
-  // layer's key; a target that a later layer reset (a leader_policy map replaces its base's
-  // whole) or set again is looked up once, for the value it holds.
-  void Resolve() {
-    std::vector<const std::filesystem::path*> done;
-    for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
-      if (std::find(done.begin(), done.end(), it->target) != done.end()) continue;
-      done.push_back(it->target);
-      if (it->target->native() == it->text) *it->target = ReadModel(it->node, it->dir);
-    }
-  }
-
- private:
-  struct Entry {
-    YamlNode node;
-    std::filesystem::path dir;
-    std::filesystem::path* target;
-    std::string text;
-  };
-  std::vector<Entry> entries_;
-};
-
-/// The section readers of one layer (`dir`: the directory of the file the node is in; model
-/// paths are read into `models`, for ReadLayers to resolve once every layer is read).
-void ReadEncoder(const YamlNode& node, const std::filesystem::path& dir, ModelPaths* models,
-                 EncoderSpec* out);
-void ReadLeaderPolicy(const YamlNode& node, const std::filesystem::path& dir, ModelPaths* models,
-                      LeaderPolicySpec* out);
-void ReadFollowerShield(const YamlNode& node, FollowerShieldSpec* out);
-void ReadAgent(const YamlNode& node, AgentSpec* out);
-void ReadTraining(const YamlNode& node, EnvKind kind, const std::filesystem::path& dir,
-                  ModelPaths* models, TrainingSpec* out);
-void ReadEvaluation(const YamlNode& node, EnvKind kind, EvaluationSpec* out);
-
-/// A seed: an integer >= 0.
-std::uint64_t ReadSeed(const YamlNode& node);
 
 // --- emitting ---
 

@@ -339,11 +339,10 @@ TEST(ContactShieldTest, RefusesBadSettingsByName) {
   };
   ContactShieldConfig c;
   c.margin = -0.1;
-  EXPECT_EQ(message(c, {}), "ContactShield: margin: expected a finite value >= 0, got -0.100000");
+  EXPECT_EQ(message(c, {}), "ContactShield: margin: expected a finite value >= 0, got -0.1");
   c = {};
   c.rollout_dt = 2.0;
-  EXPECT_EQ(message(c, {}),
-            "ContactShield: rollout_dt: expected a value in (0, horizon], got 2.000000");
+  EXPECT_EQ(message(c, {}), "ContactShield: rollout_dt: expected 0 < value <= 1 (horizon), got 2");
   ShieldedFollower f;
   f.contact_distance = 0.0;
   EXPECT_EQ(message({}, f),

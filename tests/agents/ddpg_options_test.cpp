@@ -404,11 +404,11 @@ TEST(DdpgOptionsTest, BadValuesNameTheScenarioKey) {
   };
   EXPECT_EQ(ddpg([](DdpgConfig& c) { c.l2_regularization = -1.0; }),
             "agent.ddpg.l2_regularization: expected a finite value >= 0, got -1");
-  EXPECT_EQ(ddpg([](DdpgConfig& c) { c.exploration_std_min = 0.2; }),
-            "agent.ddpg.exploration_std_min: expected a value in [0, exploration_std = 0.1], got "
-            "0.2");
+  EXPECT_EQ(
+      ddpg([](DdpgConfig& c) { c.exploration_std_min = 0.2; }),
+      "agent.ddpg.exploration_std_min: expected 0 <= value <= 0.1 (exploration_std), got 0.2");
   EXPECT_EQ(ddpg([](DdpgConfig& c) { c.exploration_std_decay_rate = 1.5; }),
-            "agent.ddpg.exploration_std_decay_rate: expected a value in [0, 1), got 1.5");
+            "agent.ddpg.exploration_std_decay_rate: expected 0 <= value < 1, got 1.5");
   EXPECT_EQ(ddpg([](DdpgConfig& c) {
               c.exploration_ou = true;
               c.ou_mean_attraction = 30.0;

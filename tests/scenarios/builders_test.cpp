@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -68,6 +70,35 @@ class OpenCounter {
   std::map<int, std::string> watches_;
 };
 
+// The named shipped models copied into the case's own directory, which ModelDirectory() is while
+// this lives ($RLNAV_MODEL_DIR): an inotify watch sees the opens of every process, and ctest runs
+// other tests, which read the shipped models, beside this one.
+class PrivateModels {
+ public:
+  explicit PrivateModels(std::initializer_list<const char*> names)
+      : dir_(test::CaseDirectory("rlnav_models_")) {
+    const std::filesystem::path shipped = ModelDirectory();
+    for (const char* name : names)
+      std::filesystem::copy_file(shipped / name, dir_ / name);
+    if (const char* old = std::getenv("RLNAV_MODEL_DIR")) old_ = old;
+    setenv("RLNAV_MODEL_DIR", dir_.c_str(), 1);
+  }
+  ~PrivateModels() {
+    if (old_) {
+      setenv("RLNAV_MODEL_DIR", old_->c_str(), 1);
+    } else {
+      unsetenv("RLNAV_MODEL_DIR");
+    }
+    std::filesystem::remove_all(dir_);
+  }
+  PrivateModels(const PrivateModels&) = delete;
+  PrivateModels& operator=(const PrivateModels&) = delete;
+
+ private:
+  std::filesystem::path dir_;
+  std::optional<std::string> old_;
+};
+
 TEST(BuildTest, AFollowerScenarioReadsEachModelOnceAndBuildsOneWorld) {
   const std::filesystem::path dir = test::CaseDirectory("rlnav_builders_");
   std::filesystem::copy_file(ModelDirectory() / "encoder.rlnn", dir / "enc.rlnn");
@@ -119,6 +150,7 @@ TEST(BuildTest, AFollowerScenarioReadsEachModelOnceAndBuildsOneWorld) {
 }
 
 TEST(BuildTest, AFormationScenarioBuildsOneWorldAndReadsEachModelOnce) {
+  const PrivateModels models({"encoder.rlnn", "leader_sac.policy"});
   OpenCounter counter;
   counter.Watch(ModelDirectory() / "encoder.rlnn");
   counter.Watch(ModelDirectory() / "leader_sac.policy");
@@ -144,6 +176,7 @@ TEST(BuildTest, AFormationScenarioBuildsOneWorldAndReadsEachModelOnce) {
 // `rlnav train` on a formation trains one follower among partners: a one-agent OneLearnerEnv
 // over the formation, its partner policy read once; the other kinds train their own env.
 TEST(BuildTest, TheTrainingEnvOfAFormationIsOneLearnerAmongPartners) {
+  const PrivateModels models({"encoder.rlnn", "leader_sac.policy", "follower_sac.policy"});
   OpenCounter counter;
   counter.Watch(ModelDirectory() / "encoder.rlnn");
   counter.Watch(ModelDirectory() / "leader_sac.policy");

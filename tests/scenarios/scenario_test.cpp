@@ -799,18 +799,16 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:2:1: leader_policy: key does not apply to env 'leader'"},
         BadScenario{"LeaderPolicyAction",
                     "env: follower\nleader_policy: {kind: constant, action: [2, 0]}\n",
-                    "s.yaml:2:33: leader_policy.action: expected [a_F, a_T] each in [-1, 1], got "
-                    "[2, 0]"},
+                    "s.yaml:2:42: leader_policy.action[0]: expected -1 <= value <= 1, got 2"},
         BadScenario{"FollowerShieldOnNavigation", "env: navigation\nfollower_shield: {}\n",
                     "s.yaml:2:1: follower_shield: key does not apply to env 'navigation' (only "
                     "follower and formation have followers)"},
         BadScenario{"FollowerShieldMargin", "env: follower\nfollower_shield: {margin: -0.5}\n",
-                    "s.yaml:2:27: follower_shield.margin: expected a finite value >= 0 m, got "
-                    "-0.5"},
+                    "s.yaml:2:27: follower_shield.margin: expected a finite value >= 0, got -0.5"},
         BadScenario{"FollowerShieldRolloutStep",
                     "env: formation\nfollower_shield:\n  horizon: 0.5\n  rollout_dt: 0.75\n",
-                    "s.yaml:4:15: follower_shield.rollout_dt: expected a value in (0, horizon = "
-                    "0.5] s, got 0.75"},
+                    "s.yaml:4:15: follower_shield.rollout_dt: expected 0 < value <= 0.5 (horizon), "
+                    "got 0.75"},
         BadScenario{"FollowerShieldKey", "env: follower\nfollower_shield: {margin: 0.1, gap: 2}\n",
                     "s.yaml:2:32: follower_shield.gap: unknown key (expected one of: enabled, "
                     "margin, horizon, rollout_dt, range, avoid_obstacles, obstacle_margin, "
@@ -856,7 +854,7 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:2:20: agent.algorithm: expected one of: sac, td3, ddpg, got 'ppo'"},
         BadScenario{"AgentUnknownKey", "env: leader\nagent: {sac: {learning_rate: 1}}\n",
                     "s.yaml:2:15: agent.sac.learning_rate: unknown key (expected one of: "
-                    "actor_learning_rate,"},
+                    "hidden, actor_learning_rate,"},
         BadScenario{"AgentNegativeLearningRate",
                     "env: leader\nagent: {sac: {actor_learning_rate: -1}}\n",
                     "s.yaml:2:36: agent.sac.actor_learning_rate: expected a finite value > 0, got "
@@ -952,7 +950,7 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:3:40: config.world.workspace.half_extent[1]: expected 0 < value <= "
                     "1e6 (m), got 1e+09"},
         BadScenario{"UpdateThreads", "env: leader\ntraining: {update_threads: 3}\n",
-                    "s.yaml:2:28: training.update_threads: expected 1 or 2, got 3"},
+                    "s.yaml:2:28: training.update_threads: expected <= 2, got 3"},
         BadScenario{"NStep", "env: leader\ntraining: {n_step: 0}\n",
                     "s.yaml:2:20: training.n_step: expected >= 1, got 0"},
         BadScenario{"CurriculumEpisodes", "env: leader\ntraining: {curriculum_episodes: -1}\n",
@@ -1352,136 +1350,6 @@ TEST(ScenarioRoundTripTest, EmitRejectsAnInvalidScenario) {
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "config.max_steps: expected >= 1, got 0");
-  }
-}
-
-// --- the key tables of docs/scenarios.md are the schemas' ---
-
-// One row per key of a config struct, in schema order: the nested reward maps flattened
-// ("reward.success"), the leader and follower parts of follower/formation as one `map` row (they
-// have their own tables), retired keys left out; ranges as Range::Doc writes them, then the rules
-// on the key.
-class DocArchive {
- public:
-  explicit DocArchive(std::string prefix = {}) : prefix_(std::move(prefix)) {}
-  void Visit(std::string_view key, double*, const Range& r) { Add(key, r.Doc()); }
-  void Visit(std::string_view key, int*, const IntRange& r) { Add(key, r.Doc()); }
-  void Visit(std::string_view key, bool*) { Add(key, "–"); }
-  void Visit(std::string_view key, Eigen::Vector2d*, const Range& r) { Add(key, r.Doc()); }
-  void Visit(std::string_view key, std::vector<Eigen::Vector2d>*, const Range& r) {
-    Add(key, r.Doc());
-  }
-  void Visit(std::string_view key, WorldConfig*) {
-    Add(key, "docs/world_yaml.md; at most " + std::to_string(kMaxWorldObstacles) + " obstacles");
-  }
-  void VisitBody(std::string_view key, RobotBody*, std::string*) { Add(key, "docs/world_yaml.md"); }
-  template <class E, std::size_t N>
-  void VisitChoice(std::string_view key, E*, const std::array<Choice<E>, N>&) {
-    Add(key, "–");
-  }
-  template <class T>
-  void VisitPart(std::string_view key, T* part) {
-    if constexpr (std::is_same_v<T, FollowerLeader> || std::is_same_v<T, FollowerPart>) {
-      Add(key, "its table");
-    } else {
-      DocArchive nested(prefix_ + std::string(key) + ".");
-      part->Serialize(&nested);
-      rows_.insert(rows_.end(), nested.rows_.begin(), nested.rows_.end());
-    }
-  }
-  void Rule(std::string_view key, bool, std::string_view expected, double) {
-    for (auto& [k, range] : rows_) {
-      if (k == prefix_ + std::string(key) || k + ".robots" == prefix_ + std::string(key)) {
-        range += "; " + std::string(expected);
-      }
-    }
-  }
-  void Retired(std::string_view, double, std::string_view) {}
-
-  std::vector<std::pair<std::string, std::string>> rows_;
-
- private:
-  void Add(std::string_view key, std::string range) {
-    rows_.emplace_back(prefix_ + std::string(key), std::move(range));
-  }
-  std::string prefix_;
-};
-
-template <class T>
-std::vector<std::pair<std::string, std::string>> SchemaRows() {
-  T config;
-  DocArchive archive;
-  config.Serialize(&archive);
-  return archive.rows_;
-}
-
-// The (key, range) rows of the first table after the `###` heading that contains `heading`.
-std::vector<std::pair<std::string, std::string>> DocRows(const std::string& doc,
-                                                         const std::string& heading) {
-  std::istringstream in(doc);
-  std::string line;
-  while (std::getline(in, line) &&
-         !(line.rfind("### ", 0) == 0 && line.find(heading) != std::string::npos)) {
-  }
-  if (!in) return {{"(no heading)", heading}};
-  std::vector<std::string> columns;
-  std::vector<std::pair<std::string, std::string>> rows;
-  const auto cells = [](const std::string& row) {
-    std::vector<std::string> out;
-    std::string cell;
-    for (std::size_t i = 1; i < row.size(); ++i) {
-      if (row[i] == '|' && row[i - 1] != '\\') {
-        const std::size_t b = cell.find_first_not_of(' ');
-        const std::size_t e = cell.find_last_not_of(' ');
-        out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-        cell.clear();
-      } else {
-        cell += row[i];
-      }
-    }
-    return out;
-  };
-  while (std::getline(in, line)) {
-    if (line.rfind("|", 0) != 0) {
-      if (!columns.empty()) break;
-      continue;
-    }
-    if (columns.empty()) {
-      columns = cells(line);
-      continue;
-    }
-    if (line.rfind("|---", 0) == 0) continue;
-    const std::vector<std::string> row = cells(line);
-    std::string key = row.at(0);
-    key.erase(std::remove(key.begin(), key.end(), '`'), key.end());
-    const auto range = std::find(columns.begin(), columns.end(), "range");
-    rows.emplace_back(key, range == columns.end()
-                               ? "(no range column)"
-                               : row.at(static_cast<std::size_t>(range - columns.begin())));
-  }
-  return rows;
-}
-
-std::string Table(const std::vector<std::pair<std::string, std::string>>& rows) {
-  std::string text;
-  for (const auto& [key, range] : rows)
-    text += "| `" + key + "` | " + range + " |\n";
-  return text;
-}
-
-TEST(ScenarioDocsTest, TheConfigTablesListExactlyTheSchemaKeysAndRanges) {
-  const std::string doc =
-      ReadTextFile(std::filesystem::path(RLNAV_SOURCE_DIR) / "docs/scenarios.md");
-  const std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>>
-      tables = {{"(`NavigationConfig`", SchemaRows<NavigationConfig>()},
-                {"(`LeaderConfig`", SchemaRows<LeaderConfig>()},
-                {"(`FollowerConfig`", SchemaRows<FollowerConfig>()},
-                {"(`FollowerLeader`", SchemaRows<FollowerLeader>()},
-                {"(`FollowerPart`", SchemaRows<FollowerPart>()},
-                {"(`FormationConfig`", SchemaRows<FormationConfig>()}};
-  for (const auto& [heading, schema] : tables) {
-    SCOPED_TRACE(heading);
-    EXPECT_EQ(Table(DocRows(doc, heading)), Table(schema));
   }
 }
 

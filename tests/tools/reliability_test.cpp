@@ -334,7 +334,7 @@ TEST_F(ReliabilityTest, NonsenseFlagValuesExitTwoNamingTheFlag) {
       {"train tiny.yaml --stop-score nan --out t",
        "--stop-score: training.stop_score: expected a finite value, got nan"},
       {"train tiny.yaml --threads 3 --out t",
-       "--threads: training.update_threads: expected 1 or 2, got 3"},
+       "--threads: training.update_threads: expected <= 2, got 3"},
       {"train tiny.yaml --batch 0 --out t", "--batch: training.batch_size: expected >= 1, got 0"},
       {"train tiny.yaml --n-step 5000 --out t",
        "--n-step: training.n_step: expected <= 1000, got 5000"},

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "rlnav/agents/configs.h"
 #include "rlnav/agents/replay_buffer.h"
 #include "rlnav/env/gym.h"
 #include "rlnav/io/archive.h"
@@ -23,35 +24,6 @@ namespace rlnav::agents {
 /// checksum mismatch, wrong kind, missing entry, shape mismatch): the error of io's named-entry
 /// archive, which both files are. The message names the file.
 using CheckpointError = ArchiveError;
-
-/// The hyper-parameters every actor-critic agent has (Table 4.3 defaults); DdpgConfig, Td3Config
-/// and SacConfig add their own.
-struct ActorCriticConfig {
-  std::vector<int> hidden = {128, 128, 128};  ///< units per hidden ReLU layer, actor and critics
-  double actor_learning_rate = 1e-4;          ///< Adam step size of the actor
-  double critic_learning_rate = 1e-3;         ///< Adam step size of the critic(s)
-  double gradient_threshold = 5.0;            ///< L2 gradient-norm clip, per network or tensor
-  double tau = 5e-3;    ///< target smoothing factor (Polyak), per target update
-  double gamma = 0.99;  ///< discount per control step (MATLAB's default)
-  // MATLAB's optimiser and network defaults (docs/ddpg_matlab_defaults.md), off by default.
-  /// Clip each parameter tensor's gradient to gradient_threshold on its own (MATLAB's
-  /// GradientThresholdMethod "l2norm", its default) instead of the network's global norm.
-  bool gradient_threshold_per_parameter = false;
-  /// L2 regularisation factor lambda (MATLAB's L2RegularizationFactor, default 1e-4): lambda w is
-  /// added to every weight gradient of the actor and the critics before clipping; 0 = none.
-  double l2_regularization = 0.0;
-  /// Regularise the biases too (MATLAB's layers default to BiasL2Factor 0: weights only).
-  bool l2_biases = false;
-  /// Glorot-uniform weights in every layer (MATLAB's fullyConnectedLayer default) instead of
-  /// He-uniform in the ReLU layers; biases start at 0 either way.
-  bool glorot_init = false;
-};
-
-/// Checks the MATLAB-option fields of `config` (the others are checked by the scenario loader and
-/// by the optimiser); a bad value throws std::invalid_argument whose message starts with `prefix`
-/// and the key, e.g. "agent.ddpg.l2_regularization: expected a finite value >= 0, got -1". Every
-/// agent's constructor calls it with "agent.<algorithm>.".
-void CheckActorCriticConfig(const ActorCriticConfig& config, std::string_view prefix);
 
 /// What one Update did. Fields that the update did not compute are NaN.
 struct UpdateStats {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "rlnav/agents/configs.h"
 #include "rlnav/env/gym.h"
 
 namespace rlnav::agents {
@@ -112,35 +113,6 @@ class HoldPolicy final : public Policy {
   int step_ = 0;
 };
 
-/// A safety layer around a follower policy (the Eq. 4.18 observation): keeps the follower off its
-/// leader, which does not see it, and (avoid_obstacles) off the obstacles. Every step it predicts
-/// `horizon` seconds ahead: the leader keeping its current (v_L, w_L), each obstacle of the edge
-/// reading standing still as the half-plane beyond its nearest boundary point, and the follower
-/// holding the inner policy's action, as a unicycle with its actuator and speed limits. If at a
-/// rollout step the follower comes within contact_distance + margin of the leader or within
-/// obstacle_distance + obstacle_margin of an obstacle plane, or its slot error within
-/// bound_margin of the relative bound, the action is replaced by the
-/// candidate nearest to it (in action space) whose prediction stays clear, or, if none does, by
-/// the one with the largest worst slack. Candidates: a_F in {-1, -0.5, 0, 0.5, 1} x a_T in
-/// {-1, 0, 1}, and braking to rest with each a_T. The observation's slot error is the previous
-/// step's (SPEC §5), so the leader's position is found one control period back and moved on with
-/// the previous observation's speeds and the action this layer returned then. A deployment aid
-/// (`follower_shield` in a scenario, for `rlnav run` and `rlnav eval`): it reads the observation
-/// and the edge reading, nothing else of the env.
-struct ContactShieldConfig {
-  double margin = 0.1;       ///< m, kept beyond contact (> 0 predicted centre distance)
-  double horizon = 1.0;      ///< s, prediction length
-  double rollout_dt = 0.05;  ///< s, prediction step (<= horizon)
-  double range = 3.0;        ///< m, a leader or obstacle farther than this is not checked
-  /// Keep off the obstacles too: each obstacle of the edge reading (PolicyInput.edges) within
-  /// range, as the half-plane beyond its nearest boundary point, held still over the horizon.
-  bool avoid_obstacles = true;
-  double obstacle_margin = 0.1;  ///< m, kept beyond the obstacle collision distance
-  /// m, kept inside the follower's relative bound (|x_rel|, |y_rel| < relative_bound - this):
-  /// leaving it is a failure too.
-  double bound_margin = 0.25;
-};
-
 /// What ContactShield needs of the follower it protects (ShieldFollower reads it from an env).
 struct ShieldedFollower {
   Eigen::Vector2d slot{-1.0, 0.0};  ///< m, the slot offset in the leader frame
@@ -174,6 +146,22 @@ class ShieldBoard {
   std::vector<Path> paths_;
 };
 
+/// A safety layer around a follower policy (the Eq. 4.18 observation): keeps the follower off its
+/// leader, which does not see it, and (avoid_obstacles) off the obstacles. Every step it predicts
+/// `horizon` seconds ahead: the leader keeping its current (v_L, w_L), each obstacle of the edge
+/// reading standing still as the half-plane beyond its nearest boundary point, and the follower
+/// holding the inner policy's action, as a unicycle with its actuator and speed limits. If at a
+/// rollout step the follower comes within contact_distance + margin of the leader or within
+/// obstacle_distance + obstacle_margin of an obstacle plane, or its slot error within
+/// bound_margin of the relative bound, the action is replaced by the
+/// candidate nearest to it (in action space) whose prediction stays clear, or, if none does, by
+/// the one with the largest worst slack. Candidates: a_F in {-1, -0.5, 0, 0.5, 1} x a_T in
+/// {-1, 0, 1}, and braking to rest with each a_T. The observation's slot error is the previous
+/// step's (SPEC §5), so the leader's position is found one control period back and moved on with
+/// the previous observation's speeds and the action this layer returned then. A deployment aid
+/// (`follower_shield` in a scenario, for `rlnav run` and `rlnav eval`): it reads the observation
+/// and the edge reading, nothing else of the env.
+/// Its settings are a ContactShieldConfig (rlnav/agents/configs.h).
 class ContactShield final : public Policy {
  public:
   /// Throws std::invalid_argument naming the field if a value is out of range (margin >= 0,

@@ -8,40 +8,11 @@
 #include <vector>
 
 #include "rlnav/agents/agent.h"
+#include "rlnav/agents/configs.h"
 #include "rlnav/agents/noise.h"
 #include "rlnav/nn/optimizer.h"
 
 namespace rlnav::agents {
-
-/// DDPG hyper-parameters (Table 4.3 defaults): the common ones and its Gaussian action noise.
-/// The exploration_* and ou_* keys after exploration_std switch to MATLAB's noise models
-/// (MatlabActionNoise, docs/ddpg_matlab_defaults.md); left at their defaults, the noise is the
-/// plain Gaussian of exploration_std, drawn as before.
-struct DdpgConfig : ActorCriticConfig {
-  double exploration_std = 0.1;  ///< Gaussian action noise sigma, action units (OU: its s)
-  /// MATLAB's DDPG default noise, Ornstein-Uhlenbeck x' = x - theta x Ts + s sqrt(Ts) N, instead
-  /// of Gaussian; s starts at exploration_std (MATLAB's default StandardDeviation is 0.3).
-  bool exploration_ou = false;
-  double ou_mean_attraction = 0.15;  ///< OU theta, 1/s (MATLAB's MeanAttractionConstant)
-  double ou_sample_time = 0.1;       ///< OU Ts, s: the control period (MATLAB's SampleTime)
-  /// s <- max(s (1 - rate), exploration_std_min) after every exploration action, over the whole
-  /// training (MATLAB's StandardDeviationDecayRate, default 0), in [0, 1).
-  double exploration_std_decay_rate = 0.0;
-  double exploration_std_min = 0.0;  ///< floor of the decay, action units (StandardDeviationMin)
-};
-
-/// Checks DdpgConfig's noise keys and CheckActorCriticConfig's; a bad value throws
-/// std::invalid_argument naming `prefix` and the key ("agent.ddpg.exploration_std_min: ...").
-void CheckDdpgConfig(const DdpgConfig& config, std::string_view prefix);
-
-/// TD3 hyper-parameters (Table 4.3 defaults): the common ones (its targets move once per actor
-/// update), OU exploration noise, target policy smoothing and the delayed actor.
-struct Td3Config : ActorCriticConfig {
-  OrnsteinUhlenbeckConfig exploration{};  ///< OU noise sigma 0.1, theta 0.15, dt 0.1 s
-  double target_noise = 0.2;              ///< target policy smoothing noise sigma, action units
-  double target_noise_clip = 0.5;         ///< |target noise| clip, action units
-  int policy_delay = 2;                   ///< critic updates per actor and target update
-};
 
 /// Shared implementation of DDPG (one critic, actor every update, Gaussian noise) and TD3.
 class DeterministicAgent : public Agent {

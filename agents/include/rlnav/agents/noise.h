@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "rlnav/agents/configs.h"
+
 namespace rlnav::agents {
 
 /// Independent N(0, std^2) per action element.
@@ -16,17 +18,6 @@ struct GaussianNoise {
 
   /// Writes one sample into `out` (its size is the action size).
   void Sample(std::mt19937_64& rng, Eigen::Ref<Eigen::VectorXd> out) const;
-};
-
-/// Ornstein-Uhlenbeck process dx = theta (mean - x) dt + sigma dW, sampled with its exact
-/// discretisation x' = mean + (x - mean) e^{-theta dt} + sigma sqrt((1 - e^{-2 theta dt}) / (2
-/// theta)) N, so the stationary variance is sigma^2 / (2 theta) for any dt, as for the continuous
-/// process.
-struct OrnsteinUhlenbeckConfig {
-  double mean = 0.0;    ///< long-run mean mu, action units
-  double sigma = 0.1;   ///< diffusion sigma, action units per sqrt(s) (Table 4.3: 0.1)
-  double theta = 0.15;  ///< mean attraction, 1/s (MATLAB's default 0.15)
-  double dt = 0.1;      ///< s between samples (the control period, Table 4.4)
 };
 
 class OrnsteinUhlenbeckNoise {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rlnav/agents/agent.h"
+#include "rlnav/agents/configs.h"
 #include "rlnav/nn/optimizer.h"
 
 namespace rlnav::agents {
@@ -15,15 +16,6 @@ namespace rlnav::agents {
 namespace internal {
 class PairRunner;
 }  // namespace internal
-
-/// SAC hyper-parameters (Table 4.3 defaults): the common ones and the entropy weight's.
-struct SacConfig : ActorCriticConfig {
-  double initial_alpha = 1.0;         ///< entropy weight at the start
-  double alpha_learning_rate = 1e-4;  ///< Adam step size of log(alpha)
-  double target_entropy = -2.0;       ///< nats; -act_dim (Table 4.3)
-  double log_std_min = -20.0;         ///< clamp of the actor's log std (rad-free units)
-  double log_std_max = 2.0;           ///< clamp of the actor's log std
-};
 
 /// log p(a) of a = tanh(u), u ~ N(mean, e^{2 log_std}), evaluated at the pre-squash value u:
 /// log N(u; mean, std) - log(1 - tanh(u)^2), the latter as 2 (log 2 - u - softplus(-2u)) so it

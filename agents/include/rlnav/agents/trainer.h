@@ -15,47 +15,13 @@
 #include <vector>
 
 #include "rlnav/agents/agent.h"
+#include "rlnav/agents/configs.h"
 #include "rlnav/agents/replay_buffer.h"
 #include "rlnav/env/gym.h"
 #include "rlnav/io/archive.h"
 #include "rlnav/io/training_log.h"
 
 namespace rlnav::agents {
-
-/// Training management (Table 4.4 defaults; the SAC column for the threshold and window).
-struct TrainerConfig {
-  int max_episodes = 10000;                  ///< E_max
-  int batch_size = 512;                      ///< transitions per update (Table 4.3)
-  std::int64_t replay_capacity = 1'000'000;  ///< transitions (Table 4.3)
-  int warmup_actions = 512;                  ///< first env steps with uniform random actions
-  /// Env steps before the first update (a training aid; 0: updates start once the buffer holds
-  /// one batch, SPEC §7). A warm-started fine-tune (Trainer::WarmStart) can fill its empty buffer
-  /// with the warm policy's own experience before the critics and the actor move.
-  int update_after = 0;
-  int update_every = 1;       ///< env steps between update rounds
-  int updates_per_round = 1;  ///< gradient updates per round (UTD ratio numerator)
-  /// Threads of each update (1 or 2: SAC's twin critics in parallel); bit-identical results.
-  int update_threads = 1;
-  /// Start-distance curriculum (a training aid; evaluation always uses the env's own starts):
-  /// over the first curriculum_episodes episodes the start radius grows linearly from
-  /// curriculum_start_radius to the env's own (`leader` only; 0 episodes: off).
-  int curriculum_episodes = 0;
-  /// Transitions of n-step returns (a training aid): r is the discounted sum of the next n
-  /// rewards (fewer at the end of an episode) and the target bootstraps gamma^n later; 1 is
-  /// one-step TD (Table 4.3), bit-identical to before this option existed.
-  int n_step = 1;
-  double curriculum_start_radius = 2.0;  ///< m, the radius of episode 1
-  int eval_every = 50;                   ///< episodes between evaluations (0: never)
-  int eval_episodes = 10;                ///< deterministic episodes per evaluation
-  std::uint64_t eval_seed = 1'000'000;   ///< evaluation episode i resets with eval_seed + i
-  double stop_score = 505.0;             ///< stop when an evaluation mean reaches this
-  int average_window = 100;              ///< episodes in the running average of the log
-  std::uint64_t seed = 1;                ///< seeds the network init, noise, replay and env
-  int checkpoint_every = 50;             ///< episodes between checkpoints (0: never)
-  bool checkpoint_replay = true;         ///< include the replay buffer (exact resume)
-  double max_wall_seconds = 0.0;         ///< s of training before stopping (0: no limit)
-  double progress_seconds = 10.0;        ///< s between progress lines when not a TTY
-};
 
 /// TrainerConfig with the Table 4.4 threshold and window of `algorithm` ("ddpg"/"td3": 495, 50;
 /// "sac": 505, 100).

@@ -19,6 +19,27 @@
 //   Rule(key, bool holds, std::string_view expected, double got)   a rule across fields
 //   Retired(key, double value, std::string_view why)
 //
+// and, for the scenario sections outside the env configs (agent, training, encoder, leader policy,
+// follower shield, evaluation: rlnav/agents/configs.h, rlnav/scenarios/scenario.h):
+//
+//   Visit(key, long*, const IntRange&)                  a 64-bit integer in a range
+//   Visit(key, std::uint64_t*)                          a seed: an integer >= 0
+//   Visit(key, std::optional<double>*, const Range&)    a number in a range, or not set
+//   Visit(key, std::optional<int>*, const IntRange&)
+//   Visit(key, std::vector<int>*, const IntRange&)      a list, each in the range
+//   Visit(key, std::vector<std::uint64_t>*)             a list of seeds
+//   Visit(key, std::vector<Pose2>*)                     a list of [x, y, theta]
+//   VisitModel(key, std::filesystem::path*)             a model file (found as ResolveModelPath)
+//   VisitChoice(key, std::string*, const std::array<std::string_view, N>&)   one of the names
+//   Rule(key, bool holds, std::string_view expected, std::string_view got)
+//   bool Applies(key, bool applies, std::string_view why)   whether the key applies (the fields
+//       visited under it); `why` is the error a file that sets a key that does not apply gets
+//   Require(key, bool required)                         a file's map must set the key
+//   bool WrittenIf(key, bool written)                   the emitter writes the key only if
+//       `written` (a key added after checkpoints were written, or one that is off by default)
+//
+// An archive that does not care about a call takes it with a template that does nothing (the
+// keys, reading and emitting archives of the scenario loader, the checking archive below).
 // A retired key had no effect and older files (EmitScenario before Dec 2026) still hold it with
 // `value`: it is accepted with exactly that value and refused with any other (it would be silently
 // ignored), and it is never written.
@@ -26,8 +47,11 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -99,9 +123,14 @@ struct Range {
 struct IntRange {
   long low = std::numeric_limits<long>::min();
   long high = std::numeric_limits<long>::max();
+  /// The lower bound as docs/scenarios.md names it when it is another field ("`batch_size`");
+  /// empty: the number.
+  std::string low_name;
 
-  static IntRange AtLeast(long low) { return {low, std::numeric_limits<long>::max()}; }
-  static IntRange Between(long low, long high) { return {low, high}; }
+  static IntRange AtLeast(long low) { return {low, std::numeric_limits<long>::max(), {}}; }
+  static IntRange Between(long low, long high, std::string low_name = {}) {
+    return {low, high, std::move(low_name)};
+  }
   bool Contains(long v) const { return v >= low && v <= high; }
   /// ">= 1" or "<= 100000", whichever bound `v` breaks.
   std::string Expected(long v) const;
@@ -159,11 +188,63 @@ class CheckArchive {
   void Rule(std::string_view key, bool holds, std::string_view expected, double got) const {
     if (!holds) Fail(key, std::string(expected), FormatRangeNumber(got));
   }
+  void Rule(std::string_view key, bool holds, std::string_view expected,
+            std::string_view got) const {
+    if (!holds) Fail(key, std::string(expected), std::string(got));
+  }
   void Retired(std::string_view, double, std::string_view) const {}
+
+  void Visit(std::string_view key, long* v, const IntRange& r) const {
+    if (!r.Contains(*v)) Fail(key, r.Expected(*v), std::to_string(*v));
+  }
+  void Visit(std::string_view key, std::uint64_t* v) const {
+    // Files hold seeds as signed 64-bit integers (the reader refuses negative ones).
+    if (*v > static_cast<std::uint64_t>(std::numeric_limits<long>::max())) {
+      Fail(key, "an integer <= " + std::to_string(std::numeric_limits<long>::max()),
+           std::to_string(*v));
+    }
+  }
+  void Visit(std::string_view key, std::optional<double>* v, const Range& r) const {
+    if (v->has_value()) Visit(key, &**v, r);
+  }
+  void Visit(std::string_view key, std::optional<int>* v, const IntRange& r) const {
+    if (v->has_value()) Visit(key, &**v, r);
+  }
+  void Visit(std::string_view key, std::vector<int>* list, const IntRange& r) const {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      Visit(std::string(key) + "[" + std::to_string(i) + "]", &(*list)[i], r);
+    }
+  }
+  void Visit(std::string_view key, std::vector<std::uint64_t>* list) const {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      Visit(std::string(key) + "[" + std::to_string(i) + "]", &(*list)[i]);
+    }
+  }
+  /// A pose's place is checked against its world where the world is known (CheckStartPose).
+  void Visit(std::string_view, std::vector<Pose2>*) const {}
+  /// Whether the file exists is checked as it is read, whether it loads as it is built.
+  void VisitModel(std::string_view, std::filesystem::path*) const {}
+  template <std::size_t N>
+  void VisitChoice(std::string_view key, std::string* v,
+                   const std::array<std::string_view, N>& names) const {
+    std::string list;
+    for (std::string_view name : names) {
+      if (name == *v) return;
+      if (!list.empty()) list += ", ";
+      list += name;
+    }
+    Fail(key, "one of: " + list, QuoteChoice(*v));
+  }
+  /// A key that does not apply is not checked.
+  bool Applies(std::string_view, bool applies, std::string_view) const { return applies; }
+  void Require(std::string_view, bool) const {}
+  bool WrittenIf(std::string_view, bool) const { return true; }
 
  private:
   [[noreturn]] void Fail(std::string_view key, const std::string& expected,
                          const std::string& got) const;
+  /// `text` quoted for a message, at most 60 bytes of it (QuoteExcerpt).
+  static std::string QuoteChoice(const std::string& text);
   std::string prefix_;
 };
 
@@ -172,11 +253,12 @@ class CheckArchive {
 /// Checks every field of `config` against its schema. Throws std::invalid_argument
 /// "<prefix><field path>: expected ..., got ..." (e.g. "reward.goal_tolerance: expected a finite
 /// value > 0, got -0.1") at the first field out of range or rule broken.
-template <class Config>
-void ValidateConfig(const Config& config, std::string prefix = {}) {
+/// `args` go to Serialize after the archive (a scenario section's env kind).
+template <class Config, class... Args>
+void ValidateConfig(const Config& config, std::string prefix = {}, Args... args) {
   internal::CheckArchive archive(std::move(prefix));
   // The checking archive only reads; Serialize takes pointers because the other archives write.
-  const_cast<Config&>(config).Serialize(&archive);
+  const_cast<Config&>(config).Serialize(&archive, args...);
 }
 
 }  // namespace rlnav

@@ -17,6 +17,8 @@
 //   BuiltScenario built = Build(s);                          // built.env: the LeaderEnv
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -29,6 +31,7 @@
 
 #include <Eigen/Core>
 
+#include "rlnav/agents/configs.h"
 #include "rlnav/agents/controllers.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/agents/trainer.h"
@@ -68,6 +71,25 @@ struct EncoderSpec {
   double scale = 10.0;  ///< m, nearest_rows: every value is divided by this (> 0)
   /// lstm: the model file (rlnav encoder train), as resolved by ResolveModelPath
   std::filesystem::path model;
+
+  static constexpr std::array<Choice<Kind>, 2> kKinds = {
+      {{Kind::kNearestRows, "nearest_rows"}, {Kind::kLstm, "lstm"}}};
+
+  /// rows <= world.sensor.max_rows is the scenario's rule (Validate), the world being elsewhere.
+  template <class A>
+  void Serialize(A* a) {
+    a->VisitChoice("kind", &kind, kKinds);
+    const bool lstm = kind == Kind::kLstm;
+    constexpr std::string_view kSized =
+        "key does not apply to encoder kind 'lstm' (its size is the model's)";
+    if (a->Applies("rows", !lstm, kSized)) a->Visit("rows", &rows, IntRange::AtLeast(1));
+    if (a->Applies("scale", !lstm, kSized)) a->Visit("scale", &scale, Range::Positive());
+    if (a->Applies("model", lstm,
+                   "key does not apply to encoder kind 'nearest_rows' (use kind: lstm)")) {
+      a->VisitModel("model", &model);
+      a->Require("model", model.empty());
+    }
+  }
 };
 
 /// The Policy that drives the leader of the follower and formation envs.
@@ -85,6 +107,34 @@ struct LeaderPolicySpec {
   /// Control steps the leader stands still at the start of every episode (any kind; a formation
   /// schedule, agents::HoldPolicy), 0..600.
   int hold_steps = 0;
+
+  static constexpr std::array<Choice<Kind>, 4> kKinds = {{{Kind::kConstant, "constant"},
+                                                          {Kind::kGoToGoal, "go-to-goal"},
+                                                          {Kind::kApf, "apf"},
+                                                          {Kind::kModel, "model"}}};
+
+  /// A file's leader_policy map replaces the base's whole and must name its kind.
+  template <class A>
+  void Serialize(A* a) {
+    a->Require("kind", true);
+    a->VisitChoice("kind", &kind, kKinds);
+    std::string why = "key does not apply to leader_policy kind '";
+    for (const Choice<Kind>& c : kKinds) {
+      if (c.value == kind) why += c.name;
+    }
+    why += "'";
+    if (a->Applies("action", kind == Kind::kConstant, why)) {
+      a->Require("action", true);
+      a->Visit("action", &action, Range::Closed(-1.0, 1.0));
+    }
+    if (a->Applies("model", kind == Kind::kModel, why)) {
+      a->Require("model", true);
+      a->VisitModel("model", &model);
+    }
+    if (a->WrittenIf("hold_steps", hold_steps != 0)) {
+      a->Visit("hold_steps", &hold_steps, IntRange::Between(0, 600));
+    }
+  }
 };
 
 /// The safety layer `rlnav run` and `rlnav eval` put around every follower agent's policy
@@ -98,6 +148,15 @@ struct FollowerShieldSpec {
   /// A formation's followers share their planned paths (agents::ShieldBoard), so that each
   /// shield keeps off the other followers, which its observation does not show.
   bool share_paths = true;
+
+  /// A file's follower_shield map replaces the base's whole and turns the shield on unless it
+  /// sets `enabled: false`; a scenario writes the map only when the shield is on.
+  template <class A>
+  void Serialize(A* a) {
+    if (a->WrittenIf("enabled", !enabled)) a->Visit("enabled", &enabled);
+    config.Serialize(a);
+    a->Visit("share_paths", &share_paths);
+  }
 };
 
 /// The agent `rlnav train` trains (Section 3.3, Table 4.3): the algorithm and the hyper-parameters
@@ -105,6 +164,21 @@ struct FollowerShieldSpec {
 struct AgentSpec {
   std::string algorithm = "sac";  ///< "sac", "td3" or "ddpg"
   agents::AgentConfigs configs;   ///< Table 4.3 defaults
+
+  static constexpr std::array<std::string_view, 3> kAlgorithms = {"sac", "td3", "ddpg"};
+
+  template <class A>
+  void Serialize(A* a) {
+    a->VisitChoice("algorithm", &algorithm, kAlgorithms);
+    a->VisitPart("sac", &configs.sac);
+    a->VisitPart("td3", &configs.td3);
+    a->VisitPart("ddpg", &configs.ddpg);
+    for (const auto& [key, hidden] : {std::pair{"sac.hidden", &configs.sac.hidden},
+                                      std::pair{"td3.hidden", &configs.td3.hidden},
+                                      std::pair{"ddpg.hidden", &configs.ddpg.hidden}}) {
+      a->Rule(key, !hidden->empty(), "at least one hidden layer", "none");
+    }
+  }
 };
 
 /// Training management (Table 4.4) of `rlnav train`. `trainer` holds every TrainerConfig field
@@ -119,17 +193,23 @@ struct TrainingSpec {
   /// rlnav::OneLearnerEnv), as resolved by ResolveModelPath; empty: not set (formation training
   /// then refuses to start).
   std::filesystem::path partner_policy;
+
+  /// `kind`: the scenario's env (partner_policy is formation's only).
+  template <class A>
+  void Serialize(A* a, EnvKind kind) {
+    trainer.Serialize(a);
+    a->Visit("stop_score", &stop_score, Range::Finite());
+    a->Visit("average_window", &average_window, IntRange::AtLeast(1));
+    if (a->Applies("partner_policy", kind == EnvKind::kFormation,
+                   "key does not apply to env '" + std::string(ToString(kind)) +
+                       "' (partners are the untrained followers of formation)")) {
+      a->VisitModel("partner_policy", &partner_policy);
+    }
+  }
 };
 
-/// The most episodes `evaluation.episodes` (and `rlnav run|eval --episodes`) may ask for.
-inline constexpr int kMaxEvaluationEpisodes = 10000;
-/// The most episodes `training.max_episodes` (and `rlnav train --max-episodes`) may ask for: a
-/// hundred times the thesis's E_max of 10^4 (the log keeps a row per episode in memory).
-inline constexpr int kMaxTrainingEpisodes = 1'000'000;
-/// The largest `training.replay_capacity` (the thesis's is 10^6; the buffer grows to it).
-inline constexpr long kMaxReplayCapacity = 100'000'000;
-/// The widest hidden layer `agent.<algo>.hidden` may ask for (the thesis's is 128 or 256).
-inline constexpr int kMaxHiddenSize = 4096;
+// kMaxEvaluationEpisodes, kMaxTrainingEpisodes, kMaxReplayCapacity, kMaxHiddenSize: the
+// agents' and trainer's schema (rlnav/agents/configs.h).
 
 /// How a scenario is evaluated: `episodes` episodes, episode i reset with seed seeds[i] if
 /// `seeds` is given and seed + i otherwise, and, for navigation and leader, started from
@@ -142,6 +222,25 @@ struct EvaluationSpec {
 
   /// The reset seed of episode `episode` (0-based).
   std::uint64_t SeedOf(int episode) const;
+
+  /// `kind`: the scenario's env (fixed starts are navigation's and leader's). Whether each start
+  /// fits the world is the scenario's rule (Validate, CheckStartPose).
+  template <class A>
+  void Serialize(A* a, EnvKind kind) {
+    a->Visit("episodes", &episodes, IntRange::Between(1, kMaxEvaluationEpisodes));
+    a->Visit("seed", &seed);
+    a->Visit("seeds", &seeds);
+    const std::string per_episode = " (episodes: " + std::to_string(episodes) + ")";
+    a->Rule("seeds", seeds.empty() || seeds.size() == static_cast<std::size_t>(episodes),
+            "one seed per episode" + per_episode, static_cast<double>(seeds.size()));
+    if (a->Applies("starts", kind == EnvKind::kNavigation || kind == EnvKind::kLeader,
+                   "key does not apply to env '" + std::string(ToString(kind)) +
+                       "' (fixed starts are for navigation and leader)")) {
+      a->Visit("starts", &starts);
+      a->Rule("starts", starts.empty() || starts.size() == static_cast<std::size_t>(episodes),
+              "one start per episode" + per_episode, static_cast<double>(starts.size()));
+    }
+  }
 };
 
 /// Where the keys of a loaded scenario are in its files (opaque; see Scenario::source).
