@@ -3,6 +3,7 @@
 // run` and `rlnav eval`, so that every door gives the same episodes.
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -11,10 +12,12 @@
 #include <vector>
 
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "convert.h"
 #include "rlnav/run/episode_plan.h"
 #include "rlnav/run/policies.h"
+#include "rlnav/run/run_directory.h"
 #include "rlnav/run/runner.h"
 #include "rlnav/scenarios/scenario.h"
 
@@ -237,7 +240,74 @@ class PyRunner {
 
 }  // namespace
 
+namespace {
+
+// A run directory held open by Python (the context manager of rlnav.distributed's writers): the
+// lock lasts until close() or the end of the `with`.
+class PyRunDirectory {
+ public:
+  PyRunDirectory(const std::filesystem::path& path, const std::string& existing,
+                 const std::vector<std::string>& outputs, const std::vector<std::string>& subdirs,
+                 const std::string& option, const std::string& replace_hint) {
+    RunDirectory::Existing mode = RunDirectory::Existing::kRefuse;
+    if (existing == "replace") {
+      mode = RunDirectory::Existing::kReplace;
+    } else if (existing == "reuse") {
+      mode = RunDirectory::Existing::kReuse;
+    } else if (existing != "refuse") {
+      throw std::invalid_argument("existing: expected one of: refuse, replace, reuse, got '" +
+                                  existing + "'");
+    }
+    dir_.emplace(path, option, mode, outputs, subdirs, replace_hint);
+  }
+  std::filesystem::path path() const { return Held().path(); }
+  void Keep() { Held().Keep(); }
+  void Close() { dir_.reset(); }
+  bool open() const { return dir_.has_value(); }
+
+ private:
+  const RunDirectory& Held() const {
+    if (!dir_) throw std::runtime_error("RunDirectory: closed");
+    return *dir_;
+  }
+  RunDirectory& Held() {
+    if (!dir_) throw std::runtime_error("RunDirectory: closed");
+    return *dir_;
+  }
+  std::optional<RunDirectory> dir_;
+};
+
+}  // namespace
+
 void BindRun(py::module_& m) {
+  py::register_exception<ExistingRunError>(m, "ExistingRunError", PyExc_FileExistsError);
+  py::class_<PyRunDirectory>(
+      m, "RunDirectory",
+      "A run's output directory while it writes into it (rlnav/run/run_directory.h, the rule of "
+      "`rlnav run`, `eval` and `train`): refused if it holds files (ExistingRunError, a "
+      "FileExistsError) unless `existing` is "
+      "'replace' (the run's `outputs` are removed; a name ending in '*' is a prefix, one "
+      "starting with '*' a suffix) or 'reuse' (a resumed run); locked against another process; "
+      "the temporaries of killed writers removed; removed again on close() if nothing was "
+      "written and keep() was not called. A context manager.")
+      .def(py::init<const std::filesystem::path&, const std::string&,
+                    const std::vector<std::string>&, const std::vector<std::string>&,
+                    const std::string&, const std::string&>(),
+           py::arg("path"), py::arg("existing") = "refuse",
+           py::arg("outputs") = std::vector<std::string>{},
+           py::arg("subdirs") = std::vector<std::string>{}, py::arg("option") = "out",
+           py::arg("replace_hint") = "pass force=True to replace the run in it")
+      .def_property_readonly("path", &PyRunDirectory::path)
+      .def_property_readonly("open", &PyRunDirectory::open)
+      .def("keep", &PyRunDirectory::Keep, "Marks the directory as holding results.")
+      .def("close", &PyRunDirectory::Close,
+           "Releases the lock (and removes what it made if "
+           "nothing was written and keep() was not called).")
+      .def(
+          "__enter__", [](PyRunDirectory& d) -> PyRunDirectory& { return d; },
+          py::return_value_policy::reference)
+      .def("__exit__", [](PyRunDirectory& d, py::args) { d.Close(); });
+
   const py::object policy_type = m.attr("Policy");
   py::class_<PyRunner>(m, "ScenarioRunner",
                        "The run layer: a scenario's env with one policy per agent inside the "

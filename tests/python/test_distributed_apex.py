@@ -164,7 +164,7 @@ def test_an_apex_run_stops_at_the_stop_score(ray_cluster, tmp_path):
     assert (result.outcome, result.episodes, result.threshold_episode) == (
         "threshold_reached", 2, 2)
     assert result.threshold_seconds <= result.seconds
-    with pytest.raises(FileExistsError, match="holds an earlier run .*force=True"):
+    with pytest.raises(FileExistsError, match="already holds files.*force=True"):
         rd.train_apex("navigation", 1, out=tmp_path, max_episodes=1)
 
 
@@ -376,7 +376,7 @@ def test_resume_refusals(interrupted_run, tmp_path):
         rd.train_apex("leader_train", 1, out=run, seed=4, resume=True)
     with pytest.raises(ValueError, match="force=True replaces .* pass one"):
         rd.train_apex("navigation", 1, out=run, seed=4, resume=True, force=True)
-    with pytest.raises(FileExistsError, match=r"holds an earlier run .*resume=True to continue"):
+    with pytest.raises(FileExistsError, match=r"already holds files.*resume=True to continue"):
         rd.train_apex("navigation", 1, out=run, seed=4)
     # Another replay capacity: the learner's own CheckpointError, naming the file.
     with pytest.raises(RuntimeError, match=r"checkpoint.rlckpt: the checkpoint's replay capacity "

@@ -22,7 +22,7 @@ add_dependencies(tools_reliability_test rlnav)
 # tools/<file>.cpp).
 foreach(file run_directory progress interrupt)
   rlnav_add_test(tools_${file}_test SOURCES ${file}_test.cpp ${PROJECT_SOURCE_DIR}/tools/${file}.cpp
-                 LIBS rlnav::io CLI11::CLI11)
+                 LIBS rlnav::run rlnav::io CLI11::CLI11)
   target_include_directories(tools_${file}_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 endforeach()
 # The other commands end to end: tests/tools/<command>_command_test.cpp mirrors

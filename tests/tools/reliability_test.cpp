@@ -149,7 +149,7 @@ TEST_F(ReliabilityTest, ADirectoryAnotherCommandWritesIsRefused) {
        {"eval navigation --policy go-to-goal --episodes 1 --out busy",
         "run navigation --episodes 1 --out busy --force", "train tiny.yaml --quiet --out busy"}) {
     const CommandResult r = RunExpecting(2, command);
-    EXPECT_NE(r.err.find("--out: 'busy' is in use: another rlnav command is writing into it"),
+    EXPECT_NE(r.err.find("--out: 'busy' is in use: another rlnav process is writing into it"),
               std::string::npos)
         << r.err;
   }

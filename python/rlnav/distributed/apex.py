@@ -219,20 +219,6 @@ def _finite(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def _prepare(out: pathlib.Path, stem: str, force: bool) -> None:
-    if out.exists() and not out.is_dir():
-        raise FileExistsError(f"out: {os.fspath(out)!r} is not a directory")
-    held = [n for n in (*RUN_FILES, f"{stem}.policy") if (out / n).exists()]
-    if held and not force:
-        raise FileExistsError(
-            f"out: {os.fspath(out)!r} holds an earlier run ({', '.join(held)}; pass force=True "
-            f"to replace it, or resume=True to continue it)"
-        )
-    out.mkdir(parents=True, exist_ok=True)
-    for name in held:
-        (out / name).unlink()
-
-
 def _read_log(path: pathlib.Path) -> list[list[float]]:
     """The rows of a train_log.csv, read by the library (NaN for an empty cell)."""
     from rlnav import _rlnav
@@ -355,7 +341,7 @@ class _ApexRun:
         """Preparing the run directory: builds the learner (the scenario's SAC agent and replay
         buffer; a scenario that does not load raises its ValueError) and, with ``resume``,
         restores it from the checkpoint in ``out`` (:func:`_load_run`), else makes ``out`` a new
-        run's directory (:func:`_prepare`). Resolves the arguments whose defaults are the
+        run's directory (``rlnav.RunDirectory``, the rule of ``rlnav train``). Resolves the arguments whose defaults are the
         scenario's. Returns the checkpoint's state (None for a new run), for :meth:`restore`."""
         from rlnav import _rlnav
 
@@ -364,12 +350,21 @@ class _ApexRun:
         settings = self.settings = self.learner.settings
         self.stem = f"{settings['scenario']}_sac"
         self.out = pathlib.Path(out)
-        if resume:
-            run, self.generation, self.rows, self.best_bytes = _load_run(
-                self.out, self.learner, settings["scenario"], self.seed)
-        else:
-            _prepare(self.out, self.stem, force)
-            run, self.generation, self.rows, self.best_bytes = None, 0, [], None
+        # The run directory rule of `rlnav train` (rlnav/run/run_directory.h): an earlier run is
+        # refused unless replaced (force) or resumed, and the directory is locked until close().
+        existing = "reuse" if resume else "replace" if force else "refuse"
+        self.directory = _rlnav.RunDirectory(
+            os.fspath(out), existing, [*RUN_FILES, f"{self.stem}.policy"],
+            replace_hint="pass force=True to replace the run in it, or resume=True to continue it")
+        try:
+            if resume:
+                run, self.generation, self.rows, self.best_bytes = _load_run(
+                    self.out, self.learner, settings["scenario"], self.seed)
+            else:
+                run, self.generation, self.rows, self.best_bytes = None, 0, [], None
+        except BaseException:
+            self.close()
+            raise
         self.stop_score = settings["stop_score"] if stop_score is None else float(stop_score)
         self.eval_every = settings["eval_every"] if eval_every is None else int(eval_every)
         self.max_episodes = settings["max_episodes"] if max_episodes is None else int(max_episodes)
@@ -701,6 +696,12 @@ class _ApexRun:
             for a in self.actors:
                 ray.kill(a)
 
+    def close(self) -> None:
+        """Releases the run directory (removed again if the run wrote nothing into it)."""
+        directory = getattr(self, "directory", None)
+        if directory is not None:
+            directory.close()
+
     def write_results(self) -> ApexResult:
         """Writing the results: the final policy (``<scenario>_sac.policy``), the last checkpoint
         and summary.json. Returns the run's :class:`ApexResult`."""
@@ -835,7 +836,10 @@ def train_apex(
                    on_progress=on_progress)
     state = run.open(out, force, resume, batch_size, replay_capacity, update_threads, stop_score,
                      eval_every, max_episodes)
-    run.restore(state)
-    run.start_collectors()
-    run.learn()
-    return run.write_results()
+    try:
+        run.restore(state)
+        run.start_collectors()
+        run.learn()
+        return run.write_results()
+    finally:
+        run.close()

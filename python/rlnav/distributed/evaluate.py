@@ -29,6 +29,8 @@ from rlnav.distributed._cluster import (
 
 #: The files of one record directory (EpisodeRecord.write), in the order they are sent.
 RECORD_FILES = ("episode.csv", "robots.csv", "obstacles.csv")
+#: What an evaluation writes in ``out`` (what ``force=True`` replaces).
+OUTPUTS = ("records", "metrics.json")
 
 
 class _EvaluationWorker:
@@ -212,14 +214,6 @@ def evaluate(
     # The plan is the library's (rlnav eval's): it checks episodes and seeds before anything runs.
     plan = _rlnav.episode_plan(scenario, episodes, seeds)
     count = len(plan)
-    if out is not None:
-        if os.fspath(out) == "":
-            raise ValueError("out: expected a directory, got an empty path")
-        out = pathlib.Path(out)
-        if not force and ((out / "metrics.json").exists() or (out / "records").exists()):
-            raise FileExistsError(
-                f"out: {os.fspath(out)!r} holds an earlier evaluation (pass force=True)"
-            )
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)):
         raise TypeError(f"workers: expected an int, got {workers!r}")
     if episodes_per_task is not None and (isinstance(episodes_per_task, bool)
@@ -227,158 +221,172 @@ def evaluate(
         raise TypeError(f"episodes_per_task: expected an int, got {episodes_per_task!r}")
     if episodes_per_task is not None and episodes_per_task < 1:
         raise ValueError(f"episodes_per_task: expected >= 1, got {episodes_per_task}")
-    source = _policy_source(policy)
-    policy_name = source[0]
-    connect(address)
-    cpus = cluster_cpus()
-    if workers is None:
-        workers = max(1, cpus)
-    if workers < 1:
-        raise ValueError(f"workers: expected >= 1, got {workers}")
-    workers = min(workers, count)
-
-    started = time.monotonic()
-    actor_class = ray.remote(_EvaluationWorker).options(
-        num_cpus=1, max_restarts=3, max_task_retries=-1, scheduling_strategy="SPREAD"
-    )
-    source_ref = ray.put(source)
-    actors = [actor_class.remote(scenario, source_ref, shield) for _ in range(workers)]
+    # The run directory rule of `rlnav eval` (rlnav/run/run_directory.h): a directory holding
+    # files is refused unless force=True, and it is locked until the evaluation ends. An earlier
+    # evaluation is replaced only once there are records to write (a Ctrl-C before the first
+    # episode leaves it as it was).
+    directory = None
+    if out is not None:
+        # The path as given: pathlib would make "" the current directory.
+        directory = _rlnav.RunDirectory(os.fspath(out), "reuse" if force else "refuse",
+                                        list(OUTPUTS))
+        out = pathlib.Path(out)
     try:
-        setups = [a.setup.remote() for a in actors]
-        ready, pending = ray.wait(setups, num_returns=len(setups), timeout=startup_timeout)
-        if pending:
-            # A worker that failed is the clearer message; else the cluster is too small.
+        source = _policy_source(policy)
+        policy_name = source[0]
+        connect(address)
+        cpus = cluster_cpus()
+        if workers is None:
+            workers = max(1, cpus)
+        if workers < 1:
+            raise ValueError(f"workers: expected >= 1, got {workers}")
+        workers = min(workers, count)
+
+        started = time.monotonic()
+        actor_class = ray.remote(_EvaluationWorker).options(
+            num_cpus=1, max_restarts=3, max_task_retries=-1, scheduling_strategy="SPREAD"
+        )
+        source_ref = ray.put(source)
+        actors = [actor_class.remote(scenario, source_ref, shield) for _ in range(workers)]
+        try:
+            setups = [a.setup.remote() for a in actors]
+            ready, pending = ray.wait(setups, num_returns=len(setups), timeout=startup_timeout)
+            if pending:
+                # A worker that failed is the clearer message; else the cluster is too small.
+                for ref in ready:
+                    try:
+                        ray.get(ref)
+                    except Exception as e:
+                        raise _worker_error(e, f"scenario {scenario!r} / policy {policy_name!r} "
+                                               f"failed to load on a worker",
+                                            actors[setups.index(ref)]) from e
+                raise ClusterError(
+                    f"{len(pending)} of {workers} evaluation actors (1 CPU each) did not start "
+                    f"within {startup_timeout:g} s; the cluster has {cpus} CPUs "
+                    f"({ray.available_resources().get('CPU', 0):g} free): pass workers= or free CPUs"
+                )
             for ref in ready:
                 try:
                     ray.get(ref)
                 except Exception as e:
-                    raise _worker_error(e, f"scenario {scenario!r} / policy {policy_name!r} "
-                                           f"failed to load on a worker",
-                                        actors[setups.index(ref)]) from e
-            raise ClusterError(
-                f"{len(pending)} of {workers} evaluation actors (1 CPU each) did not start "
-                f"within {startup_timeout:g} s; the cluster has {cpus} CPUs "
-                f"({ray.available_resources().get('CPU', 0):g} free): pass workers= or free CPUs"
-            )
-        for ref in ready:
-            try:
-                ray.get(ref)
-            except Exception as e:
-                raise _worker_error(e, f"scenario {scenario!r} / policy {policy_name!r} failed "
-                                       f"to load on a worker", actors[setups.index(ref)]) from e
-        if episodes_per_task is None:
-            episodes_per_task = max(1, min(50, math.ceil(count / (4 * workers))))
-        jobs = [(i, plan[i][0], plan[i][1]) for i in range(count)]
-        chunks = [jobs[k:k + episodes_per_task] for k in range(0, count, episodes_per_task)]
+                    raise _worker_error(e, f"scenario {scenario!r} / policy {policy_name!r} failed "
+                                           f"to load on a worker", actors[setups.index(ref)]) from e
+            if episodes_per_task is None:
+                episodes_per_task = max(1, min(50, math.ceil(count / (4 * workers))))
+            jobs = [(i, plan[i][0], plan[i][1]) for i in range(count)]
+            chunks = [jobs[k:k + episodes_per_task] for k in range(0, count, episodes_per_task)]
 
-        files: dict[int, list[bytes]] = {}
-        per_node: dict[str, int] = {}
-        in_flight: dict[Any, tuple[Any, list]] = {}
-        queue = list(reversed(chunks))  # popped from the end: in episode order
-        live = set(range(len(actors)))
-        worker_cpu = 0.0
-        interrupted = False
+            files: dict[int, list[bytes]] = {}
+            per_node: dict[str, int] = {}
+            in_flight: dict[Any, tuple[Any, list]] = {}
+            queue = list(reversed(chunks))  # popped from the end: in episode order
+            live = set(range(len(actors)))
+            worker_cpu = 0.0
+            interrupted = False
 
-        def submit(actor: Any) -> None:
-            if queue:
-                chunk = queue.pop()
-                in_flight[actor.run.remote(chunk)] = (actor, chunk)
+            def submit(actor: Any) -> None:
+                if queue:
+                    chunk = queue.pop()
+                    in_flight[actor.run.remote(chunk)] = (actor, chunk)
 
-        for actor in actors:  # two requests per actor hide the round trip
-            submit(actor)
-            submit(actor)
-        # Ctrl-C: the episodes that completed are kept and written, as rlnav eval does.
-        try:
-            while in_flight:
-                done, _ = ray.wait(list(in_flight), num_returns=1, timeout=task_timeout)
-                if not done:
-                    waiting = sorted(j[0] for _, chunk in in_flight.values() for j in chunk)
-                    raise ClusterError(
-                        f"no evaluation episode finished within {task_timeout:g} s (episodes "
-                        f"{waiting[:10]}{' ...' if len(waiting) > 10 else ''} pending)"
-                    )
-                ref = done[0]
-                actor, chunk = in_flight.pop(ref)
-                try:
-                    results, cpu_seconds = ray.get(ref)
-                    worker_cpu += cpu_seconds
-                except ray.exceptions.RayActorError as e:
-                    # The actor is gone for good (Ray retries a request while it restarts the
-                    # actor elsewhere, up to max_restarts): its episodes go to the other actors.
-                    queue.append(chunk)
-                    live.discard(next(i for i, a in enumerate(actors) if a is actor))
-                    if not live:
-                        raise ClusterError(f"every evaluation actor died ({e})") from e
-                    for other in [a for i, a in enumerate(actors) if i in live]:
-                        if not any(a is other for a, _ in in_flight.values()):
-                            submit(other)
-                    continue
-                except Exception as e:
-                    raise _worker_error(
-                        e, f"episodes {chunk[0][0]}-{chunk[-1][0]} (seed {chunk[0][1]}, ...) of "
-                           f"scenario {scenario!r} failed on a worker", actor) from e
-                for index, node, record_files in results:
-                    files[index] = record_files
-                    per_node[node] = per_node.get(node, 0) + 1
+            for actor in actors:  # two requests per actor hide the round trip
                 submit(actor)
-                if on_progress is not None:
-                    on_progress(len(files), count)
-        except KeyboardInterrupt:
-            interrupted = True
-    finally:
-        for a in actors:
-            ray.kill(a)
+                submit(actor)
+            # Ctrl-C: the episodes that completed are kept and written, as rlnav eval does.
+            try:
+                while in_flight:
+                    done, _ = ray.wait(list(in_flight), num_returns=1, timeout=task_timeout)
+                    if not done:
+                        waiting = sorted(j[0] for _, chunk in in_flight.values() for j in chunk)
+                        raise ClusterError(
+                            f"no evaluation episode finished within {task_timeout:g} s (episodes "
+                            f"{waiting[:10]}{' ...' if len(waiting) > 10 else ''} pending)"
+                        )
+                    ref = done[0]
+                    actor, chunk = in_flight.pop(ref)
+                    try:
+                        results, cpu_seconds = ray.get(ref)
+                        worker_cpu += cpu_seconds
+                    except ray.exceptions.RayActorError as e:
+                        # The actor is gone for good (Ray retries a request while it restarts the
+                        # actor elsewhere, up to max_restarts): its episodes go to the other actors.
+                        queue.append(chunk)
+                        live.discard(next(i for i, a in enumerate(actors) if a is actor))
+                        if not live:
+                            raise ClusterError(f"every evaluation actor died ({e})") from e
+                        for other in [a for i, a in enumerate(actors) if i in live]:
+                            if not any(a is other for a, _ in in_flight.values()):
+                                submit(other)
+                        continue
+                    except Exception as e:
+                        raise _worker_error(
+                            e, f"episodes {chunk[0][0]}-{chunk[-1][0]} (seed {chunk[0][1]}, ...) of "
+                               f"scenario {scenario!r} failed on a worker", actor) from e
+                    for index, node, record_files in results:
+                        files[index] = record_files
+                        per_node[node] = per_node.get(node, 0) + 1
+                    submit(actor)
+                    if on_progress is not None:
+                        on_progress(len(files), count)
+            except KeyboardInterrupt:
+                interrupted = True
+        finally:
+            for a in actors:
+                ray.kill(a)
 
-    gather_started = time.monotonic()
-    done = sorted(files)  # all episodes, or those that completed before Ctrl-C
-    if interrupted and not done:
-        # As rlnav eval: nothing completed, nothing written, and an earlier evaluation in `out`
-        # is left as it was.
-        raise Interrupted(
-            f"interrupted before the first of {count} episodes completed; nothing written",
-            Evaluation(metrics={}, metrics_json="", records=[], episodes=[],
-                       episodes_per_node=per_node, seconds=time.monotonic() - started,
-                       worker_cpu_seconds=worker_cpu, gather_seconds=0.0))
-    scratch = None
-    if out is None:
-        scratch = tempfile.mkdtemp(prefix="rlnav-eval-")
-        records_dir = pathlib.Path(scratch) / "records"
-    else:
-        records_dir = out / "records"
-        if records_dir.exists():
-            shutil.rmtree(records_dir)
-        # An earlier evaluation's metrics.json (force=True) goes with its records.
-        (out / "metrics.json").unlink(missing_ok=True)
-    try:
-        records = []
-        records_dir.mkdir(parents=True)
-        for i in done:
-            # Each record appears whole: written into a temporary sibling, renamed into place.
-            final = records_dir / f"ep{i:03d}"
-            partial = records_dir / f".ep{i:03d}.{os.getpid()}.tmp"
-            partial.mkdir()
-            for name, data in zip(RECORD_FILES, files[i]):
-                (partial / name).write_bytes(data)
-            os.replace(partial, final)
-            records.append(_rlnav.read_record(os.fspath(final)))
-        metrics_json = _rlnav.metrics_json(records) if records else ""
-        if out is not None and records:
-            _write_atomically(out / "metrics.json", metrics_json)
+        gather_started = time.monotonic()
+        done = sorted(files)  # all episodes, or those that completed before Ctrl-C
+        if interrupted and not done:
+            # As rlnav eval: nothing completed, nothing written, and an earlier evaluation in `out`
+            # is left as it was.
+            raise Interrupted(
+                f"interrupted before the first of {count} episodes completed; nothing written",
+                Evaluation(metrics={}, metrics_json="", records=[], episodes=[],
+                           episodes_per_node=per_node, seconds=time.monotonic() - started,
+                           worker_cpu_seconds=worker_cpu, gather_seconds=0.0))
+        scratch = None
+        if out is None:
+            scratch = tempfile.mkdtemp(prefix="rlnav-eval-")
+            records_dir = pathlib.Path(scratch) / "records"
+        else:
+            records_dir = out / "records"
+            if records_dir.exists():
+                shutil.rmtree(records_dir)
+            # An earlier evaluation's metrics.json (force=True) goes with its records.
+            (out / "metrics.json").unlink(missing_ok=True)
+        try:
+            records = []
+            records_dir.mkdir(parents=True)
+            for i in done:
+                # Each record appears whole: written into a temporary sibling, renamed into place.
+                final = records_dir / f"ep{i:03d}"
+                partial = records_dir / f".ep{i:03d}.{os.getpid()}.tmp"
+                partial.mkdir()
+                for name, data in zip(RECORD_FILES, files[i]):
+                    (partial / name).write_bytes(data)
+                os.replace(partial, final)
+                records.append(_rlnav.read_record(os.fspath(final)))
+            metrics_json = _rlnav.metrics_json(records) if records else ""
+            if out is not None and records:
+                _write_atomically(out / "metrics.json", metrics_json)
+        finally:
+            if scratch is not None:
+                shutil.rmtree(scratch, ignore_errors=True)
+        evaluation = Evaluation(
+            metrics=rlnav.metrics(records) if records else {},
+            metrics_json=metrics_json,
+            records=records,
+            episodes=[(plan[i][0], plan[i][1]) for i in done],
+            episodes_per_node=per_node,
+            seconds=time.monotonic() - started,
+            worker_cpu_seconds=worker_cpu,
+            gather_seconds=time.monotonic() - gather_started,
+        )
+        if interrupted:
+            where = f"; their records and metrics.json are in {os.fspath(out)!r}" if out else ""
+            raise Interrupted(f"interrupted after {len(done)} of {count} episodes{where}",
+                              evaluation)
+        return evaluation
     finally:
-        if scratch is not None:
-            shutil.rmtree(scratch, ignore_errors=True)
-    evaluation = Evaluation(
-        metrics=rlnav.metrics(records) if records else {},
-        metrics_json=metrics_json,
-        records=records,
-        episodes=[(plan[i][0], plan[i][1]) for i in done],
-        episodes_per_node=per_node,
-        seconds=time.monotonic() - started,
-        worker_cpu_seconds=worker_cpu,
-        gather_seconds=time.monotonic() - gather_started,
-    )
-    if interrupted:
-        where = f"; their records and metrics.json are in {os.fspath(out)!r}" if out else ""
-        raise Interrupted(f"interrupted after {len(done)} of {count} episodes{where}",
-                          evaluation)
-    return evaluation
+        if directory is not None:
+            directory.close()
