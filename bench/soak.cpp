@@ -48,7 +48,7 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
 #include <Eigen/Core>
 
 #include "rlnav/env/gym.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 
 namespace {
 

@@ -1,13 +1,18 @@
-# rlnav_add_module(NAME [STATIC] [PUBLIC lib...] [PRIVATE lib...] [DEFINITIONS def...]): the
-# library rlnav_NAME of every NAME/src/*.cpp, with the alias rlnav::NAME (its export name NAME),
+# rlnav_add_module(NAME [STATIC] [SOURCES file...] [PUBLIC lib...] [PRIVATE lib...]
+# [DEFINITIONS def...]): the library rlnav_NAME of every src/*.cpp of the calling directory (or of
+# the SOURCES given, for a directory that holds two libraries), with the alias rlnav::NAME (its export name NAME),
 # NAME/include as its public headers, C++20 as a public compile feature, the project's warnings and
 # flags (rlnav_build_flags, private), and its install rules in the rlnavTargets export set. PUBLIC
 # libraries are those the module's public headers include; PRIVATE those only its sources use.
 # Called from each module's CMakeLists.txt, which adds what is the module's own (data files,
 # definitions).
 function(rlnav_add_module name)
-  cmake_parse_arguments(ARG "STATIC" "" "PUBLIC;PRIVATE;DEFINITIONS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  cmake_parse_arguments(ARG "STATIC" "" "SOURCES;PUBLIC;PRIVATE;DEFINITIONS" ${ARGN})
+  if(ARG_SOURCES)
+    list(TRANSFORM ARG_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE sources)
+  else()
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  endif()
   if(ARG_STATIC)
     add_library(rlnav_${name} STATIC ${sources})
   else()

@@ -18,7 +18,7 @@
 
 #include "fuzz_support.h"
 #include "rlnav/env/gym.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 
 namespace {
 

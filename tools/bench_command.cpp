@@ -10,7 +10,7 @@
 
 #include "commands.h"
 #include "progress.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 
 namespace rlnav::tools {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "commands.h"
 #include "rlnav/eval/check_env.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 
 namespace rlnav::tools {
 namespace {

@@ -18,7 +18,7 @@
 #include "rlnav/io/csv.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/nn/serialization.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/encoder_dataset.h"
 #include "run_directory.h"
 
 namespace rlnav::tools {

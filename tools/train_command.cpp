@@ -24,7 +24,7 @@
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/json.h"
 #include "rlnav/io/text.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 #include "run_directory.h"
 
 namespace rlnav::tools {

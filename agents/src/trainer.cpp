@@ -84,21 +84,6 @@ void RandomPolicy::Act(const PolicyInput&, Eigen::Ref<Eigen::VectorXd> action) {
     action[i] = uniform(rng_);
 }
 
-TrainerConfig DefaultTrainerConfig(std::string_view algorithm) {
-  TrainerConfig config;
-  if (algorithm == "sac") {
-    config.stop_score = 505.0;
-    config.average_window = 100;
-  } else if (algorithm == "td3" || algorithm == "ddpg") {
-    config.stop_score = 495.0;
-    config.average_window = 50;
-  } else {
-    throw std::invalid_argument("unknown algorithm '" + std::string(algorithm) +
-                                "' (expected sac, td3 or ddpg)");
-  }
-  return config;
-}
-
 Trainer::Trainer(Env& env, Agent& agent, const TrainerConfig& config, TrainerOutput output)
     : env_(env),
       agent_(agent),

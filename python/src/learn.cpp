@@ -16,7 +16,7 @@
 #include "rlnav/agents/collector.h"
 #include "rlnav/agents/sac.h"
 #include "rlnav/io/training_log.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 
 namespace rlnav::python {
 namespace {

@@ -19,7 +19,7 @@
 #include "rlnav/run/policies.h"
 #include "rlnav/run/run_directory.h"
 #include "rlnav/run/runner.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 
 namespace rlnav::python {
 namespace {

@@ -1,7 +1,8 @@
 // Encoder dataset files (docs/scenarios.md, "Encoder dataset files"): reading, emitting and finding
 // them by name.
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/encoder_dataset.h"
 
+#include <algorithm>
 #include <array>
 #include <exception>
 #include <filesystem>
@@ -96,15 +97,6 @@ std::string EmitEncoderDataset(const EncoderDatasetSpec& spec) {
   return text;
 }
 
-bool IsEncoderDatasetFile(const std::filesystem::path& path) {
-  try {
-    const YamlDocument document = YamlDocument::Load(path);
-    return document.root().IsMap() && document.root().Has("dataset");
-  } catch (const std::exception&) {
-    return false;  // unreadable or malformed: a scenario, whose loader reports the problem
-  }
-}
-
 EncoderDatasetSpec LoadEncoderDatasetByName(std::string_view path_or_name) {
   const auto ends_with = [path_or_name](std::string_view suffix) {
     return path_or_name.size() >= suffix.size() &&
@@ -129,6 +121,19 @@ EncoderDatasetSpec LoadEncoderDatasetByName(std::string_view path_or_name) {
     throw std::invalid_argument(message);
   }
   return LoadEncoderDataset(path);
+}
+
+std::vector<std::string> BuiltinEncoderDatasetNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(ScenarioDirectory(), ec)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".yaml" &&
+        IsEncoderDatasetFile(entry.path())) {
+      names.push_back(entry.path().stem().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 }  // namespace rlnav

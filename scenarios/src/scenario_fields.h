@@ -4,12 +4,19 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <initializer_list>
+#include <type_traits>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
 #include <string_view>
 #include <variant>
 
 #include <Eigen/Core>
 
 #include "rlnav/encoder/collision_dataset.h"
+#include "scenario_internal.h"
 
 namespace rlnav::internal {
 
@@ -44,5 +51,59 @@ inline constexpr std::array<Field<CollisionDatasetConfig>, 11> kCollisionDataset
     {"rollout_dt", &CollisionDatasetConfig::rollout_dt},
     {"d_safe", &CollisionDatasetConfig::d_safe},
 }};
+
+// --- the table's reading and writing ---
+
+// The keys of `fields` (from `first` on) followed by `extra`.
+template <class S, std::size_t N>
+std::vector<std::string_view> KeysOf(const std::array<Field<S>, N>& fields,
+                                     std::initializer_list<std::string_view> extra,
+                                     std::size_t first = 0) {
+  std::vector<std::string_view> keys;
+  for (std::size_t i = first; i < N; ++i)
+    keys.push_back(fields[i].key);
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
+}
+
+// Reads the keys of `fields` (from `first` on) that the map `node` has onto `*out`.
+template <class S, std::size_t N>
+void ReadFields(const YamlNode& node, const std::array<Field<S>, N>& fields, S* out,
+                std::size_t first = 0) {
+  for (std::size_t i = first; i < N; ++i) {
+    std::visit([&](auto member) { node.Get(fields[i].key, &(out->*member)); }, fields[i].member);
+  }
+}
+
+// Emits the keys of `fields` (from `first` on) into the current map; a kWhenSet key only when
+// it differs from its default.
+template <class S, std::size_t N>
+void EmitFields(YAML::Emitter& out, const std::array<Field<S>, N>& fields, const S& value,
+                std::size_t first = 0) {
+  static const S defaults{};
+  for (std::size_t i = first; i < N; ++i) {
+    if (fields[i].emit == internal::EmitDefault::kWhenSet &&
+        std::visit([&](auto member) { return value.*member == defaults.*member; },
+                   fields[i].member)) {
+      continue;
+    }
+    out << YAML::Key << std::string(fields[i].key) << YAML::Value;
+    std::visit(
+        [&](auto member) {
+          const auto& v = value.*member;
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, double>) {
+            EmitNumber(out, v);
+          } else if constexpr (std::is_same_v<T, int>) {
+            out << v;
+          } else if constexpr (std::is_same_v<T, bool>) {
+            out << (v ? "true" : "false");
+          } else {
+            EmitVector2(out, v);
+          }
+        },
+        fields[i].member);
+  }
+}
 
 }  // namespace rlnav::internal

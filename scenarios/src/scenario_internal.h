@@ -21,7 +21,6 @@
 #include "config_yaml.h"
 #include "rlnav/scenarios/scenario.h"
 #include "rlnav/scenarios/yaml_node.h"
-#include "scenario_fields.h"
 
 namespace rlnav::internal {
 
@@ -54,27 +53,6 @@ inline bool SectionApplies(std::string_view key, EnvKind kind) {
 
 // --- reading ---
 
-// The keys of `fields` (from `first` on) followed by `extra`.
-template <class S, std::size_t N>
-std::vector<std::string_view> KeysOf(const std::array<Field<S>, N>& fields,
-                                     std::initializer_list<std::string_view> extra,
-                                     std::size_t first = 0) {
-  std::vector<std::string_view> keys;
-  for (std::size_t i = first; i < N; ++i)
-    keys.push_back(fields[i].key);
-  keys.insert(keys.end(), extra.begin(), extra.end());
-  return keys;
-}
-
-// Reads the keys of `fields` (from `first` on) that the map `node` has onto `*out`.
-template <class S, std::size_t N>
-void ReadFields(const YamlNode& node, const std::array<Field<S>, N>& fields, S* out,
-                std::size_t first = 0) {
-  for (std::size_t i = first; i < N; ++i) {
-    std::visit([&](auto member) { node.Get(fields[i].key, &(out->*member)); }, fields[i].member);
-  }
-}
-
 // --- emitting ---
 
 /// A double as FormatNumber writes it.
@@ -82,36 +60,5 @@ void EmitNumber(YAML::Emitter& out, double value);
 
 /// [x, y] as a flow list.
 void EmitVector2(YAML::Emitter& out, const Eigen::Vector2d& v);
-
-// Emits the keys of `fields` (from `first` on) into the current map; a kWhenSet key only when
-// it differs from its default.
-template <class S, std::size_t N>
-void EmitFields(YAML::Emitter& out, const std::array<Field<S>, N>& fields, const S& value,
-                std::size_t first = 0) {
-  static const S defaults{};
-  for (std::size_t i = first; i < N; ++i) {
-    if (fields[i].emit == internal::EmitDefault::kWhenSet &&
-        std::visit([&](auto member) { return value.*member == defaults.*member; },
-                   fields[i].member)) {
-      continue;
-    }
-    out << YAML::Key << std::string(fields[i].key) << YAML::Value;
-    std::visit(
-        [&](auto member) {
-          const auto& v = value.*member;
-          using T = std::decay_t<decltype(v)>;
-          if constexpr (std::is_same_v<T, double>) {
-            EmitNumber(out, v);
-          } else if constexpr (std::is_same_v<T, int>) {
-            out << v;
-          } else if constexpr (std::is_same_v<T, bool>) {
-            out << (v ? "true" : "false");
-          } else {
-            EmitVector2(out, v);
-          }
-        },
-        fields[i].member);
-  }
-}
 
 }  // namespace rlnav::internal

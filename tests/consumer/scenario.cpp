@@ -6,7 +6,7 @@
 #include <exception>
 #include <string>
 
-#include <rlnav/scenarios/scenario.h>
+#include <rlnav/scenarios/build.h>
 
 int main(int argc, char** argv) {
   const char* name = argc > 1 ? argv[1] : "navigation";

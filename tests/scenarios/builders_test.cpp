@@ -25,7 +25,7 @@
 #include "rlnav/env/world.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/input_error.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 
 namespace rlnav {
 namespace {

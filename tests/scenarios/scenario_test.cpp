@@ -1,4 +1,5 @@
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
+#include "rlnav/scenarios/encoder_dataset.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "rlnav/agents/agent.h"
+#include "rlnav/agents/factory.h"
 #include "rlnav/encoder/frozen_encoder.h"
 #include "rlnav/eval/check_env.h"
 #include "rlnav/eval/episode_record.h"

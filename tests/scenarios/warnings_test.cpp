@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 #include "scratch_dir.h"
 
 namespace rlnav {

@@ -11,13 +11,6 @@
 
 namespace rlnav::agents {
 
-/// The hyper-parameters of every algorithm (Table 4.3 defaults); MakeAgent uses the one named.
-struct AgentConfigs {
-  DdpgConfig ddpg;  ///< algorithm "ddpg"
-  Td3Config td3;    ///< algorithm "td3"
-  SacConfig sac;    ///< algorithm "sac"
-};
-
 /// A new "ddpg", "td3" or "sac" agent for `observation_dim` inputs and `action_dim` actions,
 /// networks initialised from `rng`. Throws std::invalid_argument for another name.
 std::unique_ptr<Agent> MakeAgent(std::string_view algorithm, int observation_dim, int action_dim,

@@ -23,10 +23,6 @@
 
 namespace rlnav::agents {
 
-/// TrainerConfig with the Table 4.4 threshold and window of `algorithm` ("ddpg"/"td3": 495, 50;
-/// "sac": 505, 100).
-TrainerConfig DefaultTrainerConfig(std::string_view algorithm);
-
 /// One row of the training log (train_log.csv): io's definition, which the plots read too.
 using EpisodeLog = TrainingLogRow;
 

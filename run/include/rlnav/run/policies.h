@@ -13,7 +13,7 @@
 
 #include "rlnav/agents/controllers.h"
 #include "rlnav/env/gym.h"
-#include "rlnav/scenarios/scenario.h"
+#include "rlnav/scenarios/build.h"
 
 namespace rlnav {
 

@@ -9,9 +9,9 @@
 // The env config's keys, ranges and order are its struct's schema (its Serialize,
 // rlnav/env/schema.h): the loader, the emitter and docs/scenarios.md's key tables follow it.
 //
-// Build turns a scenario into its env, encoder and leader policy, once (each model file read
-// once, one physics world), so that the tests, benchmarks, examples and the `rlnav` command line
-// share one description of each experiment:
+// A light header: loading, validating and writing a scenario (the rlnav::scenario_files library)
+// need neither the agents nor the encoder nor the networks. Building one (rlnav/scenarios/build.h,
+// the rlnav::scenarios library) does:
 //
 //   const Scenario s = LoadScenarioByName("leader_deploy");  // scenarios/leader_deploy.yaml
 //   BuiltScenario built = Build(s);                          // built.env: the LeaderEnv
@@ -32,10 +32,6 @@
 #include <Eigen/Core>
 
 #include "rlnav/agents/configs.h"
-#include "rlnav/agents/controllers.h"
-#include "rlnav/agents/factory.h"
-#include "rlnav/agents/trainer.h"
-#include "rlnav/encoder/collision_dataset.h"
 #include "rlnav/env/follower_env.h"
 #include "rlnav/env/formation_env.h"
 #include "rlnav/env/gym.h"
@@ -329,34 +325,10 @@ std::filesystem::path ResolveModelPath(const std::string& model,
 /// (ResolveModelPath's error names them all).
 std::filesystem::path ModelDirectory();
 
-// --- encoder dataset files ---
+// --- named scenarios ---
 
-/// An encoder dataset file (scenarios/encoder_dataset.yaml, Section 4.4.1): the collision dataset
-/// `rlnav encoder dataset` draws. Keys in docs/scenarios.md; loading is strict as for scenarios.
-struct EncoderDatasetSpec {
-  std::string name;         ///< defaults to the file's stem
-  std::string description;  ///< free text, may be empty
-  CollisionDatasetConfig dataset;
-  std::uint64_t seed = 1;      ///< seed of GenerateCollisionDataset
-  std::filesystem::path file;  ///< the file it was loaded from; informative only
-};
-
-/// Parses encoder dataset text (a map with `dataset:`; `name`, `description` and `seed` optional).
-/// Throws InputError as ParseScenario, including the ranges of
-/// rlnav::Validate(CollisionDatasetConfig).
-EncoderDatasetSpec ParseEncoderDataset(std::string_view text, std::string file = "<string>");
-/// Loads an encoder dataset file.
-EncoderDatasetSpec LoadEncoderDataset(const std::filesystem::path& path);
-/// YAML text of `spec` with every key; ParseEncoderDataset gives it back.
-std::string EmitEncoderDataset(const EncoderDatasetSpec& spec);
 /// True if the YAML file at `path` is an encoder dataset file (its top-level map has `dataset`).
 bool IsEncoderDatasetFile(const std::filesystem::path& path);
-/// Names (file stems) of the encoder dataset files in ScenarioDirectory(), sorted.
-std::vector<std::string> BuiltinEncoderDatasetNames();
-/// A path (as LoadScenarioByName) is loaded as a file, a name from ScenarioDirectory().
-EncoderDatasetSpec LoadEncoderDatasetByName(std::string_view path_or_name);
-
-// --- named scenarios ---
 
 /// The directory the built-in scenarios are read from, the first that exists of:
 /// $RLNAV_SCENARIO_DIR if set (and then only that); share/rlnav/scenarios of the install this
@@ -382,52 +354,6 @@ Scenario BuiltinScenario(std::string_view name);
 /// A path (anything containing '/' or ending in .yaml or .yml) is loaded as a file, anything else
 /// as a built-in name: what `rlnav check SCENARIO` accepts.
 Scenario LoadScenarioByName(std::string_view path_or_name);
-
-// --- building ---
-
-/// What a scenario builds: the env with the encoder it observes through and the factory of its
-/// leader policy (the same objects the env holds).
-struct BuiltScenario {
-  /// leader, follower, formation: the encoder the env observes obstacles through; null for
-  /// navigation
-  std::shared_ptr<const ObservationEncoder> encoder;
-  /// follower, formation: makes the leader policy (each env copy gets its own instance; a model
-  /// file is read once and copied); empty otherwise
-  PolicyFactory leader_policy;
-  /// The env: a single-agent Env for navigation, leader and follower (env->single_agent()), a
-  /// FormationEnv for formation.
-  std::unique_ptr<EnvBase> env;
-
-  /// The env (moved out).
-  std::unique_ptr<EnvBase> TakeEnv() { return std::move(env); }
-  /// The env as a single-agent Env (moved out); throws std::invalid_argument naming the env
-  /// and its agent count for a formation.
-  std::unique_ptr<Env> TakeSingleAgentEnv();
-};
-
-/// Validates `scenario` by building it, once: Validate, then the encoder (its model file read
-/// once), the leader policy (its file read once), and the env (one World). Throws
-/// std::invalid_argument "<key path>: <detail>", an InputError at the key's file and line when the
-/// scenario was loaded from a file.
-BuiltScenario Build(const Scenario& scenario);
-
-/// The single-agent env `rlnav train` trains on: Build(scenario)'s env for navigation, leader
-/// and follower; for formation a rlnav::OneLearnerEnv over the scenario's FormationEnv whose
-/// partners act with training.partner_policy (its file read once). Throws as Build, and
-/// std::invalid_argument at training.partner_policy for a formation without one.
-std::unique_ptr<Env> BuildTrainingEnv(const Scenario& scenario);
-
-/// The follower shields of `scenario` for `env` (an env built from it): one per agent of env, in
-/// agent order, null for an agent that is not a follower; empty if the scenario's
-/// follower_shield is off. Each takes the collision distance and relative bound of the scenario's
-/// follower reward; with share_paths and more than one follower they share one ShieldBoard (and
-/// must then act, or filter, in agent order every step). With `inners` (one entry per agent),
-/// each follower agent's policy is moved out of its entry into its shield and the other entries
-/// are left as they are; without it, or for a null entry, the shield is filter-only
-/// (ContactShield::Filter).
-std::vector<std::unique_ptr<agents::ContactShield>> MakeFollowerShields(
-    const Scenario& scenario, const EnvBase& env,
-    std::vector<std::unique_ptr<Policy>>* inners = nullptr);
 
 // --- warnings ---
 

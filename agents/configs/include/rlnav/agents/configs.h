@@ -7,7 +7,9 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rlnav/env/schema.h"
@@ -254,6 +256,31 @@ struct TrainerConfig {
     a->Visit("seed", &seed);
     a->Visit("eval_seed", &eval_seed);
   }
+};
+
+/// TrainerConfig with the Table 4.4 threshold and window of `algorithm` ("ddpg"/"td3": 495, 50;
+/// "sac": 505, 100). Throws std::invalid_argument for another algorithm.
+inline TrainerConfig DefaultTrainerConfig(std::string_view algorithm) {
+  TrainerConfig config;
+  if (algorithm == "sac") {
+    config.stop_score = 505.0;
+    config.average_window = 100;
+  } else if (algorithm == "td3" || algorithm == "ddpg") {
+    config.stop_score = 495.0;
+    config.average_window = 50;
+  } else {
+    throw std::invalid_argument("unknown algorithm '" + std::string(algorithm) +
+                                "' (expected sac, td3 or ddpg)");
+  }
+  return config;
+}
+
+/// The hyper-parameters of every algorithm (Table 4.3 defaults); MakeAgent (rlnav/agents/factory.h)
+/// uses the one named.
+struct AgentConfigs {
+  DdpgConfig ddpg;  ///< algorithm "ddpg"
+  Td3Config td3;    ///< algorithm "td3"
+  SacConfig sac;    ///< algorithm "sac"
 };
 
 /// The follower shield's settings (ContactShield, rlnav/agents/controllers.h).
