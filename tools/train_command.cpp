@@ -1,7 +1,6 @@
 // `rlnav train SCENARIO [--algo sac|td3|ddpg]`: off-policy training with the scenario file's
 // `agent:` and `training:` settings (Tables 4.3/4.4 where the file is silent), each overridden by
 // its flag, a per-episode log, checkpoints (SIGINT writes one and exits 130) and the policy.
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,7 +18,6 @@
 #include "interrupt.h"
 #include "rlnav/agents/factory.h"
 #include "rlnav/agents/trainer.h"
-#include "rlnav/env/leader_env.h"
 #include "rlnav/io/archive.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/json.h"
@@ -257,29 +255,8 @@ void RunTrain(const TrainOptions& o) {
   // The whole task (reward, world, agent and training settings), so that --resume continues only
   // the run it was written by.
   trainer.SetScenario(TrainingScenarioText(trained, algo), o.allow_scenario_change);
-  if (config.curriculum_episodes > 0) {
-    // Start-distance curriculum (a training aid): the trainer's evaluation env, cloned above,
-    // keeps the scenario's own start radius.
-    auto* leader = dynamic_cast<LeaderEnv*>(env.get());
-    if (leader == nullptr) {
-      throw UsageError(
-          "training.curriculum_episodes: the start curriculum is for env 'leader', "
-          "this scenario's env is '" +
-          std::string(env->name()) + "'");
-    }
-    const double from = config.curriculum_start_radius;
-    const double to = leader->config().start_radius;
-    if (!(from > leader->config().start_min_goal_distance) || !(from <= to)) {
-      throw UsageError("training.curriculum_start_radius: expected in (" +
-                       std::to_string(leader->config().start_min_goal_distance) + ", " +
-                       std::to_string(to) + "], got " + std::to_string(from));
-    }
-    const int n = config.curriculum_episodes;
-    trainer.SetEpisodeHook([leader, from, to, n](long episode) {
-      const double f = std::min(1.0, static_cast<double>(episode) / n);
-      leader->SetStartRadius(from + f * (to - from));
-    });
-  }
+  // The start curriculum (training.curriculum_*) is the leader env's config: the trainer tells
+  // the env each episode (EnvBase::SetTrainingEpisode), its evaluation env keeps the full disc.
   if (o.warm_start) {
     try {
       trainer.WarmStart(*o.warm_start);

@@ -129,6 +129,7 @@ Trainer::Trainer(Env& env, Agent& agent, const TrainerConfig& config, TrainerOut
 Trainer::~Trainer() = default;
 
 void Trainer::BeginEpisode() {
+  env_.SetTrainingEpisode(episodes());
   if (episode_hook_) episode_hook_(episodes());
   env_.ResetInto(SplitMix64(config_.seed + static_cast<std::uint64_t>(episodes())), &reset_);
   observation_ = reset_.observation;
@@ -475,6 +476,7 @@ Trainer::ResumeReport Trainer::Resume(const std::filesystem::path& path) {
   state_ = std::move(state);
   if (state_.in_episode) {
     // Rebuild the env's mid-episode state: same reset seed, same actions.
+    env_.SetTrainingEpisode(episodes());
     if (episode_hook_) episode_hook_(episodes());
     env_.ResetInto(SplitMix64(config_.seed + static_cast<std::uint64_t>(episodes())), &reset_);
     observation_ = reset_.observation;

@@ -120,6 +120,9 @@ void CheckConfig(const Config& c, const char* env) {
 /// A leader start per Section 4.2.2: uniform in the start disc, away from the goal and from the
 /// obstacles of `sensor` (placed at t = 0), heading uniform.
 Pose2 DrawLeaderStart(const LeaderScene& c, const EdgeSensor& sensor, std::mt19937_64& rng);
+/// The same with the start disc of radius `start_radius` instead of c.start_radius (a curriculum).
+Pose2 DrawLeaderStart(const LeaderScene& c, double start_radius, const EdgeSensor& sensor,
+                      std::mt19937_64& rng);
 
 /// Writes the leader observation of Eq. 3.6 for `s` and `edges` into `obs` (6 + latent values).
 void LeaderObservation(const RobotState& s, const EdgeReading& edges,

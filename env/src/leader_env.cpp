@@ -1,8 +1,10 @@
 #include "rlnav/env/leader_env.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -42,8 +44,13 @@ WorldConfig LeaderScene::DefaultWorld() {
 namespace internal {
 
 Pose2 DrawLeaderStart(const LeaderScene& c, const EdgeSensor& sensor, std::mt19937_64& rng) {
+  return DrawLeaderStart(c, c.start_radius, sensor, rng);
+}
+
+Pose2 DrawLeaderStart(const LeaderScene& c, double start_radius, const EdgeSensor& sensor,
+                      std::mt19937_64& rng) {
   for (int attempt = 0; attempt < kMaxStartAttempts; ++attempt) {
-    const Eigen::Vector2d p = SampleDisc(rng, c.start_radius);
+    const Eigen::Vector2d p = SampleDisc(rng, start_radius);
     if (p.norm() < c.start_min_goal_distance) continue;
     if (Clearance(sensor, p) < c.start_min_clearance) continue;
     return Pose2{p.x(), p.y(), SampleAngle(rng)};
@@ -103,6 +110,15 @@ struct LeaderEnv::Impl : internal::EnvCore {
   EdgeReading edges;
   Eigen::Vector2d prev_action{0.0, 0.0};
   double d_prev = 0.0;
+  std::optional<long> training_episode;  // SetTrainingEpisode's; none: the config's own starts
+
+  // The radius of this reset's start disc: the curriculum's while training, else the config's.
+  double StartRadius() const {
+    const StartCurriculum& cur = config.curriculum;
+    if (!training_episode || cur.episodes <= 0) return config.start_radius;
+    const double f = std::min(1.0, static_cast<double>(*training_episode) / cur.episodes);
+    return cur.start_radius + f * (config.start_radius - cur.start_radius);
+  }
 
   Impl(const LeaderConfig& c, std::shared_ptr<const ObservationEncoder> e)
       : config(c),
@@ -111,6 +127,20 @@ struct LeaderEnv::Impl : internal::EnvCore {
         world((internal::CheckConfig(c, "leader"), c.world)),
         start_sensor(c.world.sensor, c.world.robots[0].radius) {
     if (!encoder) throw std::invalid_argument("leader: encoder: expected an ObservationEncoder");
+    const StartCurriculum& cur = c.curriculum;
+    if (cur.episodes < 0) {
+      throw std::invalid_argument("leader: curriculum.episodes: expected >= 0, got " +
+                                  std::to_string(cur.episodes));
+    }
+    if (cur.episodes > 0 &&
+        !(cur.start_radius > c.start_min_goal_distance && cur.start_radius <= c.start_radius)) {
+      throw std::invalid_argument(
+          "leader: curriculum.start_radius: expected in (start_min_goal_distance, start_radius] = "
+          "(" +
+          internal::FormatRangeNumber(c.start_min_goal_distance) + ", " +
+          internal::FormatRangeNumber(c.start_radius) + "], got " +
+          internal::FormatRangeNumber(cur.start_radius));
+    }
     if (encoder->input_rows() != c.world.sensor.max_rows) {
       throw std::invalid_argument(
           "leader: encoder expects " + std::to_string(encoder->input_rows()) +
@@ -164,6 +194,10 @@ void LeaderEnv::SetStartRadius(double radius) {
   impl_->config.start_radius = radius;
 }
 
+void LeaderEnv::SetTrainingEpisode(long episode) {
+  impl_->training_episode = episode;
+}
+
 std::unique_ptr<Env> LeaderEnv::Clone() const {
   return std::make_unique<LeaderEnv>(impl_->config, impl_->encoder);
 }
@@ -179,7 +213,7 @@ void LeaderEnv::ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) {
     start = m.next_start->front();
     m.next_start.reset();
   } else {
-    start = internal::DrawLeaderStart(m.config, m.start_sensor, m.rng);
+    start = internal::DrawLeaderStart(m.config, m.StartRadius(), m.start_sensor, m.rng);
   }
   m.episode_world.robots[0].pose = start;
   m.world.Reset(m.episode_world);

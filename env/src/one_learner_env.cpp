@@ -80,6 +80,10 @@ const EdgeReading* OneLearnerEnv::edges(int agent) const {
   return impl_->inner->edges(impl_->learner);
 }
 
+void OneLearnerEnv::SetTrainingEpisode(long episode) {
+  impl_->inner->SetTrainingEpisode(episode);
+}
+
 void OneLearnerEnv::SetNextStart(std::span<const Pose2> poses) {
   impl_->inner->SetNextStart(poses);
 }

@@ -137,9 +137,15 @@ BuiltScenario BuildValidated(const Scenario& s) {
       case EnvKind::kNavigation:
         built.env = std::make_unique<NavigationEnv>(std::get<NavigationConfig>(s.config));
         break;
-      case EnvKind::kLeader:
-        built.env = std::make_unique<LeaderEnv>(std::get<LeaderConfig>(s.config), built.encoder);
+      case EnvKind::kLeader: {
+        // The training schedule of its starts is the env's (LeaderConfig::curriculum), set from
+        // the training keys; only a trainer's env follows it (EnvBase::SetTrainingEpisode).
+        LeaderConfig config = std::get<LeaderConfig>(s.config);
+        config.curriculum.episodes = s.training.trainer.curriculum_episodes;
+        config.curriculum.start_radius = s.training.trainer.curriculum_start_radius;
+        built.env = std::make_unique<LeaderEnv>(config, built.encoder);
         break;
+      }
       case EnvKind::kFollower:
         built.env = std::make_unique<FollowerEnv>(std::get<FollowerConfig>(s.config), built.encoder,
                                                   built.leader_policy);

@@ -30,6 +30,25 @@ void CheckEncoderRows(const Scenario& s) {
   }
 }
 
+// The start curriculum (training.curriculum_*) is the leader env's, inside its start disc.
+void CheckCurriculum(const Scenario& s) {
+  const agents::TrainerConfig& t = s.training.trainer;
+  if (t.curriculum_episodes <= 0) return;
+  const auto* leader = std::get_if<LeaderConfig>(&s.config);
+  if (leader == nullptr) {
+    Fail("training.curriculum_episodes",
+         "the start curriculum is for env 'leader', this scenario's env is '" +
+             std::string(ToString(s.kind())) + "'");
+  }
+  const double from = t.curriculum_start_radius;
+  if (!(from > leader->start_min_goal_distance && from <= leader->start_radius)) {
+    Fail("training.curriculum_start_radius",
+         "expected in (config.start_min_goal_distance, config.start_radius] = (" +
+             Number(leader->start_min_goal_distance) + ", " + Number(leader->start_radius) +
+             "] while curriculum_episodes > 0, got " + Number(from));
+  }
+}
+
 // Each fixed start against the world (the section's own ranges are its schema's).
 void CheckEvaluationStarts(const Scenario& s) {
   const EvaluationSpec& e = s.evaluation;
@@ -94,6 +113,7 @@ void Validate(const Scenario& s) {
   if (kind != EnvKind::kNavigation) ValidateConfig(s.encoder, "encoder.");
   ValidateConfig(s.agent, "agent.");
   ValidateConfig(s.training, "training.", kind);
+  CheckCurriculum(s);
   ValidateConfig(s.leader_policy, "leader_policy.");
   if (s.follower_shield.enabled) ValidateConfig(s.follower_shield, "follower_shield.");
   std::visit([](const auto& c) { ValidateConfig(c, "config."); }, s.config);

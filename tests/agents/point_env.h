@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "rlnav/env/gym.h"
 
@@ -52,6 +53,9 @@ class PointEnv final : public Env {
 
   /// ResetInto calls so far.
   long resets() const { return resets_; }
+  /// What the trainer said before each reset (EnvBase::SetTrainingEpisode), in order.
+  void SetTrainingEpisode(long episode) override { training_episodes_.push_back(episode); }
+  const std::vector<long>& training_episodes() const { return training_episodes_; }
 
   /// Sets *flag after `steps` StepInto calls in total (to interrupt a trainer mid-episode).
   void StopAfter(long steps, std::atomic<bool>* flag) {
@@ -65,6 +69,7 @@ class PointEnv final : public Env {
   double x_ = 0.0;
   long step_ = 0;
   long resets_ = 0;
+  std::vector<long> training_episodes_;
   long total_steps_ = 0;
   long stop_after_ = 0;
   std::atomic<bool>* stop_flag_ = nullptr;

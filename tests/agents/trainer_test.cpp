@@ -195,6 +195,9 @@ TEST_F(TrainerTest, EpisodeHookRunsBeforeEveryResetAndAgainForAResumedEpisode) {
   RunUntilStopped("sac", TinyTrainer(), 133, checkpoint, [&seen](PointRun& run, long episode) {
     seen.push_back(episode);
     EXPECT_EQ(run.env.resets(), episode);  // called before the reset of that episode
+    // ... and the env was told the episode first (EnvBase::SetTrainingEpisode: the leader's
+    // start curriculum follows it).
+    EXPECT_EQ(run.env.training_episodes().back(), episode);
   });
   EXPECT_EQ(seen, (std::vector<long>{0, 1, 2, 3, 4, 5, 6}));
   seen.clear();
@@ -204,6 +207,7 @@ TEST_F(TrainerTest, EpisodeHookRunsBeforeEveryResetAndAgainForAResumedEpisode) {
   t.Resume(checkpoint);
   t.Run();
   EXPECT_EQ(seen, (std::vector<long>{6, 7, 8, 9, 10, 11}));
+  EXPECT_EQ(resumed.env.training_episodes(), seen);
 }
 
 // n-step returns: every stored transition spans min(n, steps to the episode's end) steps, its

@@ -1,5 +1,6 @@
 #include "rlnav/env/leader_env.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -183,6 +184,40 @@ TEST(LeaderEnv, SetStartRadiusShrinksTheStartDiscFromTheNextResetAndClonesKeepTh
   EXPECT_EQ(env.config().start_radius, 2.0);
   EXPECT_THROW(env.SetStartRadius(1.0), std::invalid_argument);  // not > start_min_goal_distance
   EXPECT_THROW(env.SetStartRadius(std::nan("")), std::invalid_argument);
+}
+
+// The start curriculum is the env's config (LeaderConfig::curriculum): an env told the training
+// episode draws from the curriculum's disc, the same starts as SetStartRadius with that radius
+// (the mechanism `rlnav train` used before), and an env never told, or a clone, from the full one.
+TEST(LeaderEnv, TheCurriculumFollowsTheTrainingEpisodeOnlyWhereItIsTold) {
+  LeaderConfig c;
+  c.curriculum.episodes = 10;
+  c.curriculum.start_radius = 2.0;
+  LeaderEnv trained(c, Encoder());
+  LeaderEnv untold(c, Encoder());
+  LeaderEnv by_radius(LeaderConfig{}, Encoder());
+  double far_untold = 0.0;
+  for (long episode = 0; episode < 14; ++episode) {
+    trained.SetTrainingEpisode(episode);
+    const double radius = 2.0 + std::min(1.0, episode / 10.0) * (9.0 - 2.0);
+    by_radius.SetStartRadius(radius);
+    const ResetResult a = trained.Reset(100 + static_cast<std::uint64_t>(episode));
+    const ResetResult b = by_radius.Reset(100 + static_cast<std::uint64_t>(episode));
+    EXPECT_EQ(a.observation, b.observation) << episode;
+    EXPECT_LE(std::hypot(a.observation[0], a.observation[1]), radius + 1e-12);
+    const ResetResult u = untold.Reset(200 + static_cast<std::uint64_t>(episode));
+    far_untold = std::max(far_untold, std::hypot(u.observation[0], u.observation[1]));
+  }
+  EXPECT_GT(far_untold, 5.0);  // the 9 m disc
+  const std::unique_ptr<Env> clone = trained.Clone();
+  double far_clone = 0.0;
+  for (int i = 0; i < 30; ++i) {
+    const ResetResult r = clone->Reset(300 + static_cast<std::uint64_t>(i));
+    far_clone = std::max(far_clone, std::hypot(r.observation[0], r.observation[1]));
+  }
+  EXPECT_GT(far_clone, 5.0);        // a clone starts untold: what the trainer evaluates on
+  c.curriculum.start_radius = 9.5;  // beyond start_radius
+  EXPECT_THROW(LeaderEnv(c, Encoder()), std::invalid_argument);
 }
 
 TEST(LeaderEnv, SameSeedSameRolloutDifferentSeedDifferent) {

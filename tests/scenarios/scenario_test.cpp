@@ -955,6 +955,14 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:2:28: training.update_threads: expected <= 2, got 3"},
         BadScenario{"NStep", "env: leader\ntraining: {n_step: 0}\n",
                     "s.yaml:2:20: training.n_step: expected >= 1, got 0"},
+        BadScenario{"CurriculumOnAFollower", "env: follower\ntraining: {curriculum_episodes: 10}\n",
+                    "s.yaml:2:33: training.curriculum_episodes: the start curriculum is for env "
+                    "'leader', this scenario's env is 'follower'"},
+        BadScenario{
+            "CurriculumBeyondTheStartDisc",
+            "env: leader\ntraining: {curriculum_episodes: 10, curriculum_start_radius: 9.5}\n",
+            "training.curriculum_start_radius: expected in (config.start_min_goal_distance, "
+            "config.start_radius] = (1, 9] while curriculum_episodes > 0, got 9.5"},
         BadScenario{"CurriculumEpisodes", "env: leader\ntraining: {curriculum_episodes: -1}\n",
                     "s.yaml:2:33: training.curriculum_episodes: expected >= 0, got -1"},
         BadScenario{"CurriculumStartRadius",

@@ -167,6 +167,13 @@ class EnvBase {
   /// instead of drawing them (obstacles are still drawn). Throws std::invalid_argument unless
   /// there is one pose per robot; the default throws std::logic_error (no fixed starts).
   virtual void SetNextStart(std::span<const Pose2> poses);
+  /// The 0-based index of the training episode the next reset starts (the trainer calls it
+  /// before each of its resets, and again when a resumed run replays its unfinished episode), for
+  /// an env whose config has a training schedule (the leader's start curriculum,
+  /// LeaderConfig::curriculum). An env that is never told, such as the trainer's evaluation env
+  /// and every env of `rlnav run` and `eval`, keeps its config's own starts. The default ignores
+  /// it; a clone starts untold.
+  virtual void SetTrainingEpisode(long episode) { (void)episode; }
 
   /// Starts an episode of every agent; `out` gets one ResetResult per agent (no allocation once
   /// `out` has been used). With a seed the episode is bit-reproducible; without, the env's RNG

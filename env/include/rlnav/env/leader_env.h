@@ -108,9 +108,20 @@ struct LeaderScene {
 };
 
 /// Configuration of `leader`: the scene, the step limit and the reward.
+/// A training schedule of the leader's starts: over the first `episodes` training episodes the
+/// start radius grows linearly from `start_radius` to the config's (SetTrainingEpisode; 0: off).
+/// Not a `config` key: a scenario builds it from training.curriculum_episodes and
+/// training.curriculum_start_radius, the keys `rlnav train --curriculum-*` set.
+struct StartCurriculum {
+  int episodes = 0;
+  double start_radius =
+      2.0;  ///< m, the radius of training episode 0, in (start_min_goal_distance, start_radius]
+};
+
 struct LeaderConfig : LeaderScene {
   int max_steps = 300;  ///< truncation (Table 4.6)
   LeaderReward reward;
+  StartCurriculum curriculum;  ///< off by default; checked by the env (not a schema key)
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -145,6 +156,8 @@ class LeaderEnv final : public Env {
   /// m, the radius of the start disc from the next reset on (a training curriculum; clones made
   /// before keep theirs). Throws std::invalid_argument unless start_min_goal_distance < radius.
   void SetStartRadius(double radius);
+  /// From now on the resets follow config().curriculum for training episode `episode`.
+  void SetTrainingEpisode(long episode) override;
   const LeaderConfig& config() const;
 
  private:

@@ -41,6 +41,8 @@ class OneLearnerEnv final : public Env {
   const EdgeReading* edges(int agent) const override;
   /// One pose per world robot, as the inner env's SetNextStart.
   void SetNextStart(std::span<const Pose2> poses) override;
+  /// Passed on to the inner env.
+  void SetTrainingEpisode(long episode) override;
   void ResetInto(std::optional<std::uint64_t> seed, ResetResult* out) override;
   void StepInto(const Eigen::Ref<const Eigen::VectorXd>& action, StepResult* out) override;
   std::unique_ptr<Env> Clone() const override;
