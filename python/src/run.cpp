@@ -229,13 +229,17 @@ class PyRunner {
   }
 
   std::string label() const { return runner_->label(); }
-  long interventions() const { return runner_->interventions(); }
+  // Under the guard: the shields' counters change while another thread is inside run().
+  long interventions() const {
+    const ExclusiveUse::Scope scope(&use_, "ScenarioRunner.interventions");
+    return runner_->interventions();
+  }
   bool shielded() const { return !runner_->shields().empty(); }
   int num_agents() const { return runner_->env().num_agents(); }
 
  private:
   std::unique_ptr<ScenarioRunner> runner_;
-  ExclusiveUse use_;
+  mutable ExclusiveUse use_;
 };
 
 }  // namespace

@@ -111,8 +111,15 @@ EncoderDatasetSpec LoadEncoderDatasetByName(std::string_view path_or_name) {
       !IsEncoderDatasetFile(path)) {
     std::string message = "unknown encoder dataset '";
     message += path_or_name;
-    message += "' (built-in: ";
     const std::vector<std::string> names = BuiltinEncoderDatasetNames();
+    if (names.empty()) {
+      // Not "built-in: ;": say where none was found.
+      message += "' (no built-in encoder dataset files in '";
+      message += ScenarioDirectory().string();
+      message += "'; give the path of a .yaml file, or set RLNAV_SCENARIO_DIR)";
+      throw std::invalid_argument(message);
+    }
+    message += "' (built-in: ";
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (i > 0) message += ", ";
       message += names[i];

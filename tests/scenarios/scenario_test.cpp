@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <initializer_list>
@@ -535,6 +536,41 @@ TEST(EncoderDatasetFileTest, TheBuiltinIsTheThesisDataset) {
             GenerateCollisionDataset(reference, spec.seed).inputs);
   // Not a scenario.
   EXPECT_THROW(BuiltinScenario("encoder_dataset"), InputError);
+}
+
+// An unknown name lists the built-in dataset files; with none, it says where it looked (it said
+// "built-in: ;" before).
+TEST(EncoderDatasetFileTest, AnUnknownNameSaysWhatThereIsOrWhereItLooked) {
+  try {
+    LoadEncoderDatasetByName("no_such_dataset");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "unknown encoder dataset 'no_such_dataset' (built-in: encoder_dataset; or give the "
+              "path of a .yaml file)");
+  }
+  const std::filesystem::path empty =
+      std::filesystem::path(::testing::TempDir()) / "rlnav_no_datasets";
+  std::filesystem::create_directories(empty);
+  const char* set = std::getenv("RLNAV_SCENARIO_DIR");
+  const std::string before = set != nullptr ? set : "";
+  setenv("RLNAV_SCENARIO_DIR", empty.c_str(), 1);
+  std::string message;
+  try {
+    LoadEncoderDatasetByName("encoder_dataset");
+  } catch (const std::invalid_argument& e) {
+    message = e.what();
+  }
+  if (set != nullptr) {
+    setenv("RLNAV_SCENARIO_DIR", before.c_str(), 1);
+  } else {
+    unsetenv("RLNAV_SCENARIO_DIR");
+  }
+  std::filesystem::remove_all(empty);
+  EXPECT_EQ(message,
+            "unknown encoder dataset 'encoder_dataset' (no built-in encoder dataset files "
+            "in '" +
+                empty.string() + "'; give the path of a .yaml file, or set RLNAV_SCENARIO_DIR)");
 }
 
 TEST(EncoderDatasetFileTest, StrictLoadingAndRoundTrip) {

@@ -598,9 +598,10 @@ class _ApexRun:
         self.in_flight: dict[Any, int] = {}
         self.idle: list[int] = []
         learner, in_flight, idle = self.learner, self.in_flight, self.idle
-        self.weights_ref = ray.put(learner.policy_bytes()) if self.actors else None
         finished = not self.actors
         try:
+            # Inside the try: should the first put fail, the collectors are still killed.
+            self.weights_ref = ray.put(learner.policy_bytes()) if self.actors else None
             for j in range(len(self.actors)):
                 self.submit(j)
                 self.submit(j)
