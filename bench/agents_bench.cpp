@@ -4,10 +4,14 @@
 // exploration action, the replay sample, the SAC update at the batch sizes used, on 1 and 2
 // threads), so that where a leader training step goes is measured, not guessed. Last, the follower
 // shield's cost per step (agents::ContactShield) next to the follower policy's own batch-1 action.
+// The update benchmarks report their FLOPs, the achieved GFLOP/s and one core's peak (CountFlops).
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -41,6 +45,81 @@ Batch RandomBatch(int obs, int act, int size, std::mt19937_64& rng) {
   return b;
 }
 
+// --- FLOP accounting (issue 27, goal 4) ---
+//
+// The floating-point operations of one update, counted from the network shapes: a dense layer of
+// `in` inputs and `out` outputs costs 2 in out FLOP per sample forward (a multiply and an add per
+// weight) and 4 in out backward (the weight gradient and the input gradient); the activations, the
+// losses, Adam and the target updates are left out (each well under 1 % at these sizes). Per
+// sample, with A and C the multiply-adds of one actor and one critic forward pass:
+// - SAC: the target (actor forward on s', two target critics) 2A + 4C; the two critic fits
+//   2 (2C + 4C); the actor step (actor forward, both critics forward and backward to the action,
+//   actor backward) 2A + 4C + 8C + 4A: 8A + 28C.
+// - DDPG: target 2A + 2C, one critic fit 6C, the actor step 2A + 2C + 4C + 4A: 8A + 14C.
+// - TD3: target 2A + 4C, two fits 12C, the actor step (2A + 2C + 4C + 4A) every policy_delay (2)
+//   updates: 5A + 19C.
+double MultiplyAdds(int in, const std::vector<int>& hidden, int out) {
+  double total = 0.0;
+  int width = in;
+  for (int h : hidden) {
+    total += static_cast<double>(width) * h;
+    width = h;
+  }
+  return total + static_cast<double>(width) * out;
+}
+
+double UpdateFlops(const std::string& algorithm, int obs, int act, int batch) {
+  const AgentConfigs configs;
+  const double critic_in = obs + act;
+  if (algorithm == "sac") {
+    const double a = MultiplyAdds(obs, configs.sac.hidden, 2 * act);  // [mean; log_std]
+    const double c = MultiplyAdds(static_cast<int>(critic_in), configs.sac.hidden, 1);
+    return batch * (8 * a + 28 * c);
+  }
+  const std::vector<int>& hidden = algorithm == "td3" ? configs.td3.hidden : configs.ddpg.hidden;
+  const double a = MultiplyAdds(obs, hidden, act);
+  const double c = MultiplyAdds(static_cast<int>(critic_in), hidden, 1);
+  if (algorithm == "ddpg") return batch * (8 * a + 14 * c);
+  return batch * (5 * a + 19 * c);  // td3, policy_delay 2
+}
+
+// One core's f32 peak in GFLOP/s: the vector width this binary was compiled for (RLNAV_ARCH;
+// x86-64-v3 is AVX2, 8 floats), two FMA pipes of two FLOP per lane (AMD Zen, Intel since
+// Haswell), at the highest clock the kernel reports (cpuinfo_max_freq, else /proc/cpuinfo's
+// "cpu MHz", else 0: unknown).
+double PeakGflopsPerCore() {
+#if defined(__AVX512F__)
+  const double lanes = 16.0;
+#elif defined(__AVX2__)
+  const double lanes = 8.0;
+#else
+  const double lanes = 4.0;
+#endif
+  double mhz = 0.0;
+  if (std::ifstream max("/sys/devices/system/cpu/cpu0/cpufreq/cpuinfo_max_freq"); max) {
+    double khz = 0.0;
+    if (max >> khz) mhz = khz / 1000.0;
+  }
+  if (mhz <= 0.0) {
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    for (std::string line; std::getline(cpuinfo, line);) {
+      if (line.rfind("cpu MHz", 0) != 0) continue;
+      mhz = std::stod(line.substr(line.find(':') + 1));
+      break;
+    }
+  }
+  return mhz / 1000.0 * lanes * 2.0 /*FMA*/ * 2.0 /*pipes*/;
+}
+
+// Adds the FLOP counters of an update benchmark: MFLOP per update, the achieved GFLOP/s and the
+// one-core peak (the ratio of the last two is how far the kernel is from the limit).
+void CountFlops(benchmark::State& state, double flops) {
+  state.counters["MFLOP_per_update"] = flops / 1e6;
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["peak_GFLOP_per_s_per_core"] = PeakGflopsPerCore();
+}
+
 void Update(benchmark::State& state, const char* algorithm) {
   std::mt19937_64 rng(1);
   auto agent = MakeAgent(algorithm, 6, 2, AgentConfigs{}, rng);
@@ -50,6 +129,7 @@ void Update(benchmark::State& state, const char* algorithm) {
     auto stats = agent->Update(batch, rng);
     benchmark::DoNotOptimize(stats);
   }
+  CountFlops(state, UpdateFlops(algorithm, 6, 2, 512));
 }
 
 void Act(benchmark::State& state, const char* algorithm) {
@@ -145,6 +225,7 @@ void LeaderSacUpdate(benchmark::State& state) {
     auto stats = agent->Update(batch, rng);
     benchmark::DoNotOptimize(stats);
   }
+  CountFlops(state, UpdateFlops("sac", kLeaderObs, 2, b));
 }
 
 // The follower shield around a constant policy (its own cost only), on a follower observation
