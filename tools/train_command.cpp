@@ -241,9 +241,10 @@ void RunTrain(const TrainOptions& o) {
   const RunDirectory::Existing existing = o.resume  ? RunDirectory::Existing::kReuse
                                           : o.force ? RunDirectory::Existing::kReplace
                                                     : RunDirectory::Existing::kRefuse;
-  RunDirectory directory(
-      out, "--out", existing,
-      {"train_log.csv", "checkpoint.rlckpt", "best.policy", "summary.json", "*.policy"});
+  // Only this run's own files: an input policy kept in --out (a partner or leader policy) stays.
+  RunDirectory directory(out, "--out", existing,
+                         {"train_log.csv", "checkpoint.rlckpt", "best.policy", "summary.json",
+                          stem + ".policy", "snapshot_ep*"});
 
   agents::TrainerOutput output;
   output.log_csv = out / "train_log.csv";

@@ -24,13 +24,22 @@ void SampleTanhGaussianAction(const Eigen::Ref<const Eigen::VectorXf>& out, doub
   }
 }
 
+namespace {
+
+// The config, checked before any network is built from it (hidden sizes up to kMaxHiddenSize).
+const SacConfig& Checked(const SacConfig& config) {
+  ValidateConfig(config, "agent.sac.");
+  return config;
+}
+
+}  // namespace
+
 SacAgent::SacAgent(int observation_dim, int action_dim, const SacConfig& config,
                    std::mt19937_64& rng)
     : Agent(observation_dim, action_dim, ActorKind::kTanhGaussian,
-            internal::MakeNetwork(observation_dim, config.hidden, 2 * action_dim,
+            internal::MakeNetwork(observation_dim, Checked(config).hidden, 2 * action_dim,
                                   nn::Activation::kNone, config.glorot_init, rng)),
       config_(config) {
-  ValidateConfig(config, "agent.sac.");
   for (int i = 0; i < 2; ++i) {
     critics_.push_back(internal::MakeNetwork(observation_dim + action_dim, config.hidden, 1,
                                              nn::Activation::kNone, config.glorot_init, rng));

@@ -38,7 +38,9 @@ project README is this package's description
 from rlnav import _data  # noqa: F401  (points the core at the wheel's scenarios and models)
 from rlnav._rlnav import (
     EpisodeRecord,
+    ExistingRunError,
     RobotTrack,
+    RunDirectory,
     model_directory,
     scenario_directory,
     scenario_names,
@@ -52,8 +54,8 @@ from rlnav.records import metrics, read_record, time_series_image, trajectory_im
 from rlnav.vector import RlnavVectorEnv
 
 __all__ = [
-    "EnvFactory", "Encoder", "EpisodeRecord", "FollowerShield", "FormationParallelEnv", "Policy",
-    "RlnavEnv", "RlnavParallelEnv", "RlnavParallelVectorEnv", "RlnavVectorEnv", "RobotTrack", "evaluate", "load_encoder",
+    "EnvFactory", "Encoder", "EpisodeRecord", "ExistingRunError", "FollowerShield", "FormationParallelEnv", "Policy",
+    "RlnavEnv", "RlnavParallelEnv", "RlnavParallelVectorEnv", "RlnavVectorEnv", "RobotTrack", "RunDirectory", "evaluate", "load_encoder",
     "load_policy", "make", "metrics", "model_directory", "read_record", "run_episodes", "scenario_directory",
     "scenario_names", "time_series_image", "trajectory_image",
 ]

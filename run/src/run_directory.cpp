@@ -70,21 +70,24 @@ RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
     if (p == p.parent_path()) break;
   }
   fs::create_directories(dir_, ec);
-  if (ec)
+  if (ec) {
+    Release();  // the levels it did make
     throw std::invalid_argument(option + ": cannot create " + Quote(dir_.string()) + ": " +
                                 ec.message());
+  }
 
   // An flock on the directory itself: no lock file to leave behind, released when the process
   // ends however it ends.
   lock_fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (lock_fd_ < 0) {
+    const int error = errno;
+    Release();
     throw std::invalid_argument(option + ": cannot open " + Quote(dir_.string()) + ": " +
-                                std::strerror(errno));
+                                std::strerror(error));
   }
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;
-    ::close(lock_fd_);
-    lock_fd_ = -1;
+    Release();
     if (error == EWOULDBLOCK) {
       throw std::invalid_argument(option + ": " + Quote(dir_.string()) +
                                   " is in use: another rlnav process is writing into it");
@@ -93,55 +96,67 @@ RunDirectory::RunDirectory(fs::path dir, std::string option, Existing existing,
                                 std::strerror(error));
   }
 
-  // Temporaries of writers that were killed (SIGKILL, power loss), here and one level down
-  // (episode records, run/episodes/epNNN).
-  // The directories are listed first: removing a temporary record directory while iterating
-  // would pull it from under the iterator.
-  std::vector<fs::path> dirs{dir_};
-  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir_, ec)) {
-    if (e.is_directory(ec) && !e.is_symlink(ec)) dirs.push_back(e.path());
-  }
-  for (const fs::path& d : dirs) {
-    if (fs::is_directory(d, ec)) RemoveStaleTemporaries(d);
-  }
-
-  if (HoldsFiles(dir_)) {
-    if (existing == Existing::kRefuse) {
-      const std::string holder = Quote(dir_.string());
-      ::close(lock_fd_);
-      lock_fd_ = -1;
-      throw ExistingRunError(option + ": " + holder +
-                             " already holds files; choose another "
-                             "directory or " +
-                             replace_hint);
+  // From here on a failure (a refused run, a file system error) releases the lock and removes
+  // the directories this object made, as the destructor would: the constructor's caller never
+  // gets an object to destroy, and a long-lived process (Python) would keep both.
+  try {
+    // Temporaries of writers that were killed (SIGKILL, power loss), here and one level down
+    // (episode records, run/episodes/epNNN).
+    // The directories are listed first: removing a temporary record directory while iterating
+    // would pull it from under the iterator.
+    std::vector<fs::path> dirs{dir_};
+    for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir_, ec)) {
+      if (e.is_directory(ec) && !e.is_symlink(ec)) dirs.push_back(e.path());
     }
-    if (existing == Existing::kReplace) {
-      for (const fs::directory_entry& e : fs::directory_iterator(dir_)) {
-        const std::string name = e.path().filename().string();
-        for (const std::string& pattern : outputs) {
-          if (Matches(name, pattern)) {
-            fs::remove_all(e.path());
-            break;
+    for (const fs::path& d : dirs) {
+      if (fs::is_directory(d, ec)) RemoveStaleTemporaries(d);
+    }
+
+    if (HoldsFiles(dir_)) {
+      if (existing == Existing::kRefuse) {
+        const std::string holder = Quote(dir_.string());
+        throw ExistingRunError(option + ": " + holder +
+                               " already holds files; choose another "
+                               "directory or " +
+                               replace_hint);
+      }
+      if (existing == Existing::kReplace) {
+        for (const fs::directory_entry& e : fs::directory_iterator(dir_)) {
+          const std::string name = e.path().filename().string();
+          for (const std::string& pattern : outputs) {
+            if (Matches(name, pattern)) {
+              fs::remove_all(e.path());
+              break;
+            }
           }
         }
       }
     }
-  }
-  for (const std::string& sub : subdirs) {
-    if (!fs::exists(dir_ / sub, ec)) {
-      fs::create_directories(dir_ / sub);
-      created_.push_back(dir_ / sub);
+    for (const std::string& sub : subdirs) {
+      if (!fs::exists(dir_ / sub, ec)) {
+        fs::create_directories(dir_ / sub);
+        created_.push_back(dir_ / sub);
+      }
     }
+  } catch (...) {
+    Release();
+    throw;
   }
 }
 
 RunDirectory::~RunDirectory() {
+  Release();
+}
+
+void RunDirectory::Release() {
   if (lock_fd_ >= 0) ::close(lock_fd_);
+  lock_fd_ = -1;
   if (keep_) return;
   // fs::remove removes only empty directories: anything written stays.
   std::error_code ec;
   for (auto it = created_.rbegin(); it != created_.rend(); ++it)
     fs::remove(*it, ec);
+  created_.clear();
 }
 
 }  // namespace rlnav

@@ -158,6 +158,12 @@ TEST_F(TrainCommandTest, AnOutputThatWouldReplaceAnInputOrAnotherOutputIsRefused
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_NE(ReadTextFile(dir / "clob" / "summary.json").find("\"episodes\": 3,"),
             std::string::npos);
+  // --force replaces the run's own files only: a policy kept in --out that the run does not write
+  // (a chosen snapshot, a partner) stays; the run's <scenario>_<algo>.policy is written again.
+  WriteFileAtomically(dir / "clob" / "chosen.policy", "kept");
+  ASSERT_EQ(Run("train tiny.yaml --quiet --out clob --force").code, 0);
+  EXPECT_EQ(ReadTextFile(dir / "clob" / "chosen.policy"), "kept");
+  EXPECT_TRUE(fs::exists(dir / "clob" / "tiny_td3.policy"));
 }
 
 // The checkpoint at `path` as one written before checkpoints kept their scenario: every entry but

@@ -209,7 +209,7 @@ class ApexResult:
 
 
 def _write_json(path: pathlib.Path, data: dict[str, Any]) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.0.tmp")  # RemoveStaleTemporaries' form
     tmp.write_text(json.dumps(data, indent=2) + "\n")
     os.replace(tmp, path)
 
@@ -349,6 +349,13 @@ class _ApexRun:
                                          update_threads)
         settings = self.settings = self.learner.settings
         self.stem = f"{settings['scenario']}_sac"
+        self.stop_score = settings["stop_score"] if stop_score is None else float(stop_score)
+        self.eval_every = settings["eval_every"] if eval_every is None else int(eval_every)
+        self.max_episodes = settings["max_episodes"] if max_episodes is None else int(max_episodes)
+        self.checkpoint_every = settings["checkpoint_every"]
+        self.window = settings["average_window"]
+        self.batch = settings["batch_size"]
+        self.warmup = settings["warmup_actions"]
         self.out = pathlib.Path(out)
         # The run directory rule of `rlnav train` (rlnav/run/run_directory.h): an earlier run is
         # refused unless replaced (force) or resumed, and the directory is locked until close().
@@ -365,13 +372,6 @@ class _ApexRun:
         except BaseException:
             self.close()
             raise
-        self.stop_score = settings["stop_score"] if stop_score is None else float(stop_score)
-        self.eval_every = settings["eval_every"] if eval_every is None else int(eval_every)
-        self.max_episodes = settings["max_episodes"] if max_episodes is None else int(max_episodes)
-        self.checkpoint_every = settings["checkpoint_every"]
-        self.window = settings["average_window"]
-        self.batch = settings["batch_size"]
-        self.warmup = settings["warmup_actions"]
         return run
 
     def restore(self, run: dict[str, Any] | None) -> None:
@@ -427,7 +427,7 @@ class _ApexRun:
                 (out / "best.policy").unlink(missing_ok=True)
             elif not (out / "best.policy").is_file() or (
                     (out / "best.policy").read_bytes() != self.best_bytes):
-                tmp = out / f".best.policy.{os.getpid()}.tmp"
+                tmp = out / f".best.policy.{os.getpid()}.0.tmp"
                 tmp.write_bytes(self.best_bytes)
                 os.replace(tmp, out / "best.policy")
         random_left = max(0, self.warmup - self.env_steps)  # none after a resume past the warm-up
@@ -794,8 +794,9 @@ def train_apex(
       WorkerError of the loop is raised: agent, replay buffer, learner RNG and update count, and
       the best policy; ``rlnav train --warm-start`` starts from it too), ``apex_state.json``
       beside it (the run's counts, evaluations, best score and wall time), ``best.policy``,
-      ``<scenario>_sac.policy`` and ``summary.json``. An ``out`` holding a run is refused unless
-      ``force`` (replace it) or ``resume``.
+      ``<scenario>_sac.policy`` and ``summary.json``. An ``out`` that holds any file is refused
+      (``FileExistsError``) unless ``force`` (the earlier run's files are replaced) or
+      ``resume``, and it is locked while the run writes (``rlnav.RunDirectory``).
     - ``resume=True`` continues the run in ``out`` from its checkpoint: its episode numbering,
       log rows, evaluations, best score and ``best.policy``, env steps, updates, weight pushes
       and wall time go on from there, the warm-up's random actions are not taken again, and the
@@ -835,9 +836,9 @@ def train_apex(
                    max_collector_restarts=max_collector_restarts, address=address,
                    startup_timeout=startup_timeout, task_timeout=task_timeout,
                    on_progress=on_progress)
-    state = run.open(out, force, resume, batch_size, replay_capacity, update_threads, stop_score,
-                     eval_every, max_episodes)
     try:
+        state = run.open(out, force, resume, batch_size, replay_capacity, update_threads,
+                         stop_score, eval_every, max_episodes)
         run.restore(state)
         run.start_collectors()
         run.learn()

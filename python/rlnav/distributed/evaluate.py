@@ -29,7 +29,8 @@ from rlnav.distributed._cluster import (
 
 #: The files of one record directory (EpisodeRecord.write), in the order they are sent.
 RECORD_FILES = ("episode.csv", "robots.csv", "obstacles.csv")
-#: What an evaluation writes in ``out`` (what ``force=True`` replaces).
+#: What an evaluation writes in ``out`` (given to the run directory; ``force=True`` replaces them
+#: at the end, when the records are written).
 OUTPUTS = ("records", "metrics.json")
 
 
@@ -150,7 +151,7 @@ def _worker_error(e: BaseException, what: str, actor: Any = None) -> WorkerError
 
 
 def _write_atomically(path: pathlib.Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.0.tmp")  # RemoveStaleTemporaries' form
     tmp.write_text(text)
     os.replace(tmp, path)
 
@@ -188,8 +189,10 @@ def evaluate(
       sent to the actors. ``shield`` as :func:`rlnav.evaluate`: None the scenario's follower
       shield (as ``rlnav eval``), False the policy alone, True requires the shield. Each actor
       runs its episodes through the library's run layer, the runner ``rlnav eval`` uses.
-    - ``out``: writes ``records/epNNN/`` and ``metrics.json`` there as ``rlnav eval`` does (an
-      existing ``metrics.json`` or ``records`` is refused unless ``force``).
+    - ``out``: writes ``records/epNNN/`` and ``metrics.json`` there as ``rlnav eval`` does: a
+      directory that holds any file is refused (``FileExistsError``) unless ``force``, which
+      replaces the earlier ``records`` and ``metrics.json`` once there are records to write
+      (``rlnav._rlnav.RunDirectory``, the run-directory rule of the command line).
     - ``workers``: actors of one CPU each (default: the cluster's CPUs, at most one per
       episode), spread over the nodes; ``episodes_per_task`` how many episodes an actor runs per
       request (default: a quarter of an even share, so faster nodes take more).
@@ -227,10 +230,10 @@ def evaluate(
     # episode leaves it as it was).
     directory = None
     if out is not None:
-        # The path as given: pathlib would make "" the current directory.
-        directory = _rlnav.RunDirectory(os.fspath(out), "reuse" if force else "refuse",
-                                        list(OUTPUTS))
-        out = pathlib.Path(out)
+        # The binding gets the path as given: pathlib would make "" the current directory.
+        given = os.fspath(out)
+        out = pathlib.Path(given)
+        directory = _rlnav.RunDirectory(given, "reuse" if force else "refuse", list(OUTPUTS))
     try:
         source = _policy_source(policy)
         policy_name = source[0]
@@ -360,7 +363,7 @@ def evaluate(
             for i in done:
                 # Each record appears whole: written into a temporary sibling, renamed into place.
                 final = records_dir / f"ep{i:03d}"
-                partial = records_dir / f".ep{i:03d}.{os.getpid()}.tmp"
+                partial = records_dir / f".ep{i:03d}.{os.getpid()}.0.tmp"
                 partial.mkdir()
                 for name, data in zip(RECORD_FILES, files[i]):
                     (partial / name).write_bytes(data)

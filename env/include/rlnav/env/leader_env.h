@@ -107,7 +107,6 @@ struct LeaderScene {
   }
 };
 
-/// Configuration of `leader`: the scene, the step limit and the reward.
 /// A training schedule of the leader's starts: over the first `episodes` training episodes the
 /// start radius grows linearly from `start_radius` to the config's (SetTrainingEpisode; 0: off).
 /// Not a `config` key: a scenario builds it from training.curriculum_episodes and
@@ -118,6 +117,7 @@ struct StartCurriculum {
       2.0;  ///< m, the radius of training episode 0, in (start_min_goal_distance, start_radius]
 };
 
+/// Configuration of `leader`: the scene, the step limit, the reward and the training schedule.
 struct LeaderConfig : LeaderScene {
   int max_steps = 300;  ///< truncation (Table 4.6)
   LeaderReward reward;

@@ -56,6 +56,9 @@ class RunDirectory {
   void Keep() { keep_ = true; }
 
  private:
+  /// Closes the lock and, unless kept, removes the (empty) directories this object made.
+  void Release();
+
   std::filesystem::path dir_;
   std::vector<std::filesystem::path> created_;  // directories this object made, outermost first
   int lock_fd_ = -1;

@@ -102,9 +102,10 @@ struct SacConfig : ActorCriticConfig {
     a->Visit("target_entropy", &target_entropy, Range::Finite());
     a->Visit("log_std_min", &log_std_min, Range::Finite());
     a->Visit("log_std_max", &log_std_max, Range::Finite());
-    a->Rule("log_std_max", log_std_min < log_std_max,
-            "a finite value > log_std_min (" + internal::FormatRangeNumber(log_std_min) + ")",
-            log_std_max);
+    a->Rule(
+        "log_std_max", log_std_min < log_std_max,
+        "a finite value > log_std_min (" + ::rlnav::internal::FormatRangeNumber(log_std_min) + ")",
+        log_std_max);
     SerializeMatlab(a);
   }
 };
@@ -182,7 +183,7 @@ struct DdpgConfig : ActorCriticConfig {
     const double pull = ou_mean_attraction * ou_sample_time;
     a->Rule("ou_mean_attraction", !exploration_ou || (pull > 0.0 && pull < 2.0),
             "0 < ou_mean_attraction * ou_sample_time (" +
-                internal::FormatRangeNumber(ou_sample_time) + " s) < 2",
+                ::rlnav::internal::FormatRangeNumber(ou_sample_time) + " s) < 2",
             ou_mean_attraction);
     if (a->WrittenIf("exploration_std_decay_rate",
                      exploration_std_decay_rate != d.exploration_std_decay_rate)) {
