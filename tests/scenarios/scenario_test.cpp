@@ -906,8 +906,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"AgentPolicyDelay", "env: leader\nagent: {td3: {policy_delay: 0}}\n",
                     "s.yaml:2:29: agent.td3.policy_delay: expected >= 1, got 0"},
         BadScenario{"AgentNoiseSigma", "env: leader\nagent: {td3: {exploration: {sigma: -0.1}}}\n",
-                    "s.yaml:2:36: agent.td3.exploration.sigma: expected a finite value >= 0, got "
+                    "s.yaml:2:36: agent.td3.exploration.sigma: expected a finite value > 0, got "
                     "-0.1"},
+        // 0 passed the loader before and then failed when the agent was built (OU noise needs it
+        // > 0).
+        BadScenario{"AgentNoiseThetaZero", "env: leader\nagent: {td3: {exploration: {theta: 0}}}\n",
+                    "s.yaml:2:36: agent.td3.exploration.theta: expected a finite value > 0, got 0"},
         BadScenario{"TrainingBatch", "env: leader\ntraining: {batch_size: 0}\n",
                     "s.yaml:2:24: training.batch_size: expected >= 1, got 0"},
         BadScenario{"TrainingReplaySmallerThanABatch",

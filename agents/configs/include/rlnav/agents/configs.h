@@ -123,8 +123,9 @@ struct OrnsteinUhlenbeckConfig {
   template <class A>
   void Serialize(A* a) {
     a->Visit("mean", &mean, Range::Finite());
-    a->Visit("sigma", &sigma, Range::NonNegative());
-    a->Visit("theta", &theta, Range::NonNegative());
+    // > 0, as OrnsteinUhlenbeckNoise requires (a scenario that passed with 0 failed to train).
+    a->Visit("sigma", &sigma, Range::Positive());
+    a->Visit("theta", &theta, Range::Positive());
     a->Visit("dt", &dt, Range::Positive());
   }
 };
