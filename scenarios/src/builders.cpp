@@ -1,9 +1,5 @@
 // The builders: a scenario's encoder, leader policy and env, once (Build); the env `rlnav train`
 // trains (BuildTrainingEnv); a scenario's follower shields (MakeFollowerShields).
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -21,7 +17,6 @@
 #include "rlnav/io/input_error.h"
 #include "rlnav/io/text.h"
 #include "rlnav/scenarios/build.h"
-#include "scenario_fields.h"
 #include "scenario_source.h"
 
 namespace rlnav {

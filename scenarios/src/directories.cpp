@@ -16,6 +16,7 @@
 #include "rlnav/io/text.h"
 #include "rlnav/scenarios/scenario.h"
 #include "rlnav/scenarios/yaml_node.h"
+#include "scenario_internal.h"
 
 namespace rlnav {
 
@@ -211,11 +212,7 @@ Scenario BuiltinScenario(std::string_view name) {
 }
 
 Scenario LoadScenarioByName(std::string_view path_or_name) {
-  const auto ends_with = [path_or_name](std::string_view suffix) {
-    return path_or_name.size() >= suffix.size() &&
-           path_or_name.substr(path_or_name.size() - suffix.size()) == suffix;
-  };
-  if (path_or_name.find('/') != std::string_view::npos || ends_with(".yaml") || ends_with(".yml")) {
+  if (internal::NamesAFile(path_or_name)) {
     return LoadScenario(std::filesystem::path(path_or_name));
   }
   return BuiltinScenario(path_or_name);

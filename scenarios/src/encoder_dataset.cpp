@@ -98,11 +98,7 @@ std::string EmitEncoderDataset(const EncoderDatasetSpec& spec) {
 }
 
 EncoderDatasetSpec LoadEncoderDatasetByName(std::string_view path_or_name) {
-  const auto ends_with = [path_or_name](std::string_view suffix) {
-    return path_or_name.size() >= suffix.size() &&
-           path_or_name.substr(path_or_name.size() - suffix.size()) == suffix;
-  };
-  if (path_or_name.find('/') != std::string_view::npos || ends_with(".yaml") || ends_with(".yml")) {
+  if (internal::NamesAFile(path_or_name)) {
     return LoadEncoderDataset(std::filesystem::path(path_or_name));
   }
   const std::filesystem::path path = ScenarioDirectory() / (std::string(path_or_name) + ".yaml");

@@ -53,6 +53,14 @@ inline bool SectionApplies(std::string_view key, EnvKind kind) {
 
 // --- reading ---
 
+/// Whether a name given for a scenario or an encoder dataset file is a path (it has a '/' or ends
+/// in .yaml or .yml) rather than a built-in name: what LoadScenarioByName and
+/// LoadEncoderDatasetByName both go by.
+inline bool NamesAFile(std::string_view path_or_name) {
+  return path_or_name.find('/') != std::string_view::npos || path_or_name.ends_with(".yaml") ||
+         path_or_name.ends_with(".yml");
+}
+
 // --- emitting ---
 
 /// A double as FormatNumber writes it.

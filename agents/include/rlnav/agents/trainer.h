@@ -145,8 +145,9 @@ class Trainer {
   void WarmStart(const std::filesystem::path& path);
 
   /// Called with the 0-based index of every training episode just before its reset (also when a
-  /// resumed checkpoint replays its unfinished episode), so that a schedule such as the start
-  /// curriculum can depend on the episode alone and a resumed run stays exact.
+  /// resumed checkpoint replays its unfinished episode), right after the env is told the same
+  /// index (EnvBase::SetTrainingEpisode, which the start curriculum follows), so that a schedule
+  /// can depend on the episode alone and a resumed run stays exact.
   void SetEpisodeHook(std::function<void(long episode)> hook) { episode_hook_ = std::move(hook); }
 
   /// Runs `episodes` deterministic episodes (agent.Act) on the evaluation env with reset seeds
