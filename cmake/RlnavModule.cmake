@@ -6,6 +6,33 @@
 # libraries are those the module's public headers include; PRIVATE those only its sources use.
 # Called from each module's CMakeLists.txt, which adds what is the module's own (data files,
 # definitions).
+# The libraries' precompiled header: the standard library and Eigen, parsed once per build instead
+# of once per source (env/src/world.cpp compiles in 2.4 s instead of 4.0 s, release). GCC accepts a
+# precompiled header only where it was made with the same flags: it is made by an object library
+# (libraries and it get -fPIC) with the flags and Eigen definitions every module is given
+# (privately: nn's set, a superset of the ABI ones), and -Winvalid-pch (with -Werror) makes any
+# mismatch a build error instead of a silent fallback to the plain headers. GCC only (clang's
+# precompiled headers refuse differing definitions, which the modules have). Every module source is
+# thus compiled with these headers included first: a source missing one of their #includes still
+# builds.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(RLNAV_PRECOMPILED_HEADERS_DEFAULT ON)
+else()
+  set(RLNAV_PRECOMPILED_HEADERS_DEFAULT OFF)
+endif()
+option(RLNAV_PRECOMPILED_HEADERS "Precompile the standard library, Eigen (and GoogleTest for the tests)"
+       ${RLNAV_PRECOMPILED_HEADERS_DEFAULT})
+set(RLNAV_PRECOMPILED_STD_HEADERS
+  <algorithm> <array> <cmath> <cstdint> <filesystem> <fstream> <functional> <limits> <memory>
+  <numbers> <optional> <random> <span> <sstream> <stdexcept> <string> <utility> <vector>)
+if(RLNAV_PRECOMPILED_HEADERS)
+  add_library(rlnav_precompiled OBJECT ${CMAKE_CURRENT_LIST_DIR}/precompiled.cpp)
+  target_link_libraries(rlnav_precompiled PRIVATE Eigen3::Eigen rlnav_build_flags)
+  target_compile_definitions(rlnav_precompiled PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
+  target_compile_options(rlnav_precompiled PRIVATE -Winvalid-pch)
+  target_precompile_headers(rlnav_precompiled PRIVATE ${RLNAV_PRECOMPILED_STD_HEADERS} <Eigen/Core>)
+endif()
+
 function(rlnav_add_module name)
   cmake_parse_arguments(ARG "STATIC" "" "SOURCES;PUBLIC;PRIVATE;DEFINITIONS" ${ARGN})
   if(ARG_SOURCES)
@@ -31,6 +58,12 @@ function(rlnav_add_module name)
     PRIVATE ${ARG_PRIVATE} $<BUILD_INTERFACE:rlnav_build_flags>)
   if(ARG_DEFINITIONS)
     target_compile_definitions(rlnav_${name} PUBLIC ${ARG_DEFINITIONS})
+  endif()
+  if(RLNAV_PRECOMPILED_HEADERS)
+    target_link_libraries(rlnav_${name} PRIVATE Eigen3::Eigen)
+    target_compile_definitions(rlnav_${name} PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
+    target_compile_options(rlnav_${name} PRIVATE -Winvalid-pch)
+    target_precompile_headers(rlnav_${name} REUSE_FROM rlnav_precompiled)
   endif()
   install(TARGETS rlnav_${name} EXPORT rlnavTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -43,3 +43,6 @@ endif()
 # would not be bit-reproducible.
 set(RLNAV_EIGEN_ABI_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_BYTES=32
     EIGEN_MALLOC_ALREADY_ALIGNED=0)
+# rlnav::nn's fixed-size temporaries are allowed on the stack up to 4 MiB (batch 512,
+# docs/results.md); public, so set in the targets that include nn's headers.
+set(RLNAV_NN_EIGEN_DEFINITIONS ${RLNAV_EIGEN_ABI_DEFINITIONS} EIGEN_STACK_ALLOCATION_LIMIT=4194304)

@@ -13,6 +13,8 @@ set_source_files_properties(src/cpu_check.cpp PROPERTIES
   COMPILE_DEFINITIONS "RLNAV_ARCH_NAME=\"${RLNAV_ARCH}\";RLNAV_ARCH_LEVEL=${rlnav_arch_level}")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
   # After rlnav_build_flags' -march=${RLNAV_ARCH} on the command line, so this one wins.
-  set_source_files_properties(src/cpu_check.cpp PROPERTIES COMPILE_OPTIONS -march=x86-64)
+  # Not with the precompiled header, which is made for -march=${RLNAV_ARCH}.
+  set_source_files_properties(src/cpu_check.cpp PROPERTIES COMPILE_OPTIONS -march=x86-64
+                              SKIP_PRECOMPILE_HEADERS ON)
 endif()
 target_link_options(rlnav_io INTERFACE LINKER:--undefined=rlnav_check_cpu)

@@ -3,4 +3,4 @@
 # instantiated for float (training and inference) and double (finite-difference gradient checks).
 rlnav_add_module(nn
   PUBLIC Eigen3::Eigen rlnav::io
-  DEFINITIONS ${RLNAV_EIGEN_ABI_DEFINITIONS} EIGEN_STACK_ALLOCATION_LIMIT=4194304)
+  DEFINITIONS ${RLNAV_NN_EIGEN_DEFINITIONS})

@@ -1,5 +1,21 @@
 include(GoogleTest)
 
+# One precompiled header for every test file (REUSE_FROM), as for the modules
+# (cmake/RlnavModule.cmake) with GoogleTest added: the standard library, Eigen and GoogleTest are
+# parsed once per build instead of once per file, which halves a test file's compile time (5.1 s to
+# 2.5 s for tests/env/edge_sensor_test.cpp, release). It is made by an executable (executables get
+# -fPIE, libraries -fPIC) with the flags, Eigen definitions and libraries every test is given.
+# The definitions the test files themselves set (RLNAV_TEST_DATA_DIR, ...) appear in none of these
+# headers, as GCC requires.
+if(RLNAV_PRECOMPILED_HEADERS)
+  add_executable(rlnav_test_precompiled support/precompiled_main.cpp)
+  target_link_libraries(rlnav_test_precompiled PRIVATE Eigen3::Eigen GTest::gtest rlnav_build_flags)
+  target_compile_definitions(rlnav_test_precompiled PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
+  target_compile_options(rlnav_test_precompiled PRIVATE -Winvalid-pch)
+  target_precompile_headers(rlnav_test_precompiled PRIVATE
+    ${RLNAV_PRECOMPILED_STD_HEADERS} <Eigen/Core> <gtest/gtest.h>)
+endif()
+
 # rlnav_add_test(NAME SOURCES a.cpp b.cpp LIBS rlnav::env [LABELS slow])
 # One executable per module test file; tests are discovered so that ctest lists every case.
 function(rlnav_add_test name)
@@ -10,6 +26,12 @@ function(rlnav_add_test name)
   target_compile_definitions(${name} PRIVATE
     RLNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(RLNAV_PRECOMPILED_HEADERS)
+    target_link_libraries(${name} PRIVATE Eigen3::Eigen)
+    target_compile_definitions(${name} PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
+    target_compile_options(${name} PRIVATE -Winvalid-pch)
+    target_precompile_headers(${name} REUSE_FROM rlnav_test_precompiled)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 

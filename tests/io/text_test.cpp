@@ -49,7 +49,9 @@ TEST(Text, QuoteExcerptShowsAShortPrintableExcerptOfWhatAFileHolds) {
     escaped += "\\x01";
   escaped += "'... (4096 bytes)";
   EXPECT_EQ(QuoteExcerpt(binary), escaped);
-  const std::string long_text = std::string(kMaxExcerptBytes - 1, 'a') + "\xc3\xa9" + "zz";
+  // Built by appending: GCC 12 at -O3 warns falsely (-Warray-bounds) on string(n, c) + "literal".
+  std::string long_text(kMaxExcerptBytes - 1, 'a');
+  long_text += "\xc3\xa9zz";
   std::string cut = "'";
   cut.append(kMaxExcerptBytes - 1, 'a');
   cut += "'... (" + std::to_string(kMaxExcerptBytes + 3) + " bytes)";
@@ -62,7 +64,9 @@ TEST(Text, QuoteExcerptShowsAShortPrintableExcerptOfWhatAFileHolds) {
   std::string path = "'";
   path.append(100, 'p');
   path += "\\n'";
-  EXPECT_EQ(Quote(std::string(100, 'p') + "\n"), path);
+  std::string text(100, 'p');
+  text += '\n';
+  EXPECT_EQ(Quote(text), path);
 }
 
 TEST(Text, FindInvalidUtf8GivesTheOffsetOfTheFirstBadByte) {

@@ -402,9 +402,14 @@ TEST(YamlNodeTest, AKeyPathLongerThanTheLimitIsRefused) {
   // Every node's key path is kept for error locations: a long key above a long list (a 1 MB key
   // over 100,000 items) would have been 100 GB of paths.
   EXPECT_EQ(Root(std::string(256, 'k') + ": 1\n").Require(std::string(256, 'k')).As<int>(), 1);
-  EXPECT_EQ(ErrorOf([] { Root(std::string(300, 'k') + ": 1\n"); }),
-            "t.yaml:1:303: " + std::string(60, 'k') +
-                "...: expected a key path of at most 256 characters, got 300");
+  // The strings are built by appending: GCC 12 at -O3 warns falsely (-Warray-bounds) on
+  // string(n, c) + "literal".
+  std::string long_key(300, 'k');
+  long_key += ": 1\n";
+  std::string expected = "t.yaml:1:303: ";
+  expected.append(60, 'k');
+  expected += "...: expected a key path of at most 256 characters, got 300";
+  EXPECT_EQ(ErrorOf([&long_key] { Root(long_key); }), expected);
 }
 
 // Issue 29: a scenario `name:` with invalid UTF-8 was written raw into metrics.md. YAML is Unicode

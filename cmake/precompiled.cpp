@@ -1,0 +1,2 @@
+// The object library that makes the modules' precompiled header (cmake/RlnavModule.cmake); it
+// defines nothing.
