@@ -8,16 +8,13 @@
 #include <string_view>
 #include <utility>
 
+#include "rlnav/env/schema.h"
 #include "rlnav/io/csv.h"
 #include "rlnav/io/text.h"
 #include "rlnav/nn/init.h"
 
 namespace rlnav {
 namespace {
-
-[[noreturn]] void Fail(const std::string& field, const std::string& expected, double actual) {
-  FailExpected("CollisionDatasetConfig", field, expected, actual);
-}
 
 double Uniform(std::mt19937_64& rng, double lo, double hi) {
   return lo + (hi - lo) * nn::UniformUnit(rng);
@@ -31,41 +28,7 @@ long RolloutSteps(const CollisionDatasetConfig& c) {
 }  // namespace
 
 void Validate(const CollisionDatasetConfig& c) {
-  if (c.num_samples < 1) Fail("num_samples", ">= 1", c.num_samples);
-  if (!(c.workspace_size > 0.0) || !std::isfinite(c.workspace_size)) {
-    Fail("workspace_size", "a finite value > 0", c.workspace_size);
-  }
-  if (c.min_obstacles < 0) Fail("min_obstacles", ">= 0", c.min_obstacles);
-  if (c.max_obstacles < c.min_obstacles) {
-    Fail("max_obstacles", ">= min_obstacles (" + std::to_string(c.min_obstacles) + ")",
-         c.max_obstacles);
-  }
-  if (c.max_obstacles > c.sensor.max_rows) {
-    Fail("max_obstacles", "<= sensor.max_rows (" + std::to_string(c.sensor.max_rows) + ")",
-         c.max_obstacles);
-  }
-  if (!(c.min_radius > 0.0)) Fail("min_radius", "> 0", c.min_radius);
-  if (!(c.max_radius >= c.min_radius) || !std::isfinite(c.max_radius)) {
-    Fail("max_radius", "a finite value >= min_radius", c.max_radius);
-  }
-  if (!(c.robot_radius > 0.0)) Fail("robot_radius", "> 0", c.robot_radius);
-  // A circle must fit beside the robot somewhere, or redrawing its centre would never end.
-  if (!(c.max_radius + c.robot_radius < 0.5 * c.workspace_size)) {
-    Fail("max_radius", "< workspace_size / 2 - robot_radius", c.max_radius);
-  }
-  if (!(c.v_sim >= 0.0) || !std::isfinite(c.v_sim)) Fail("v_sim", "a finite value >= 0", c.v_sim);
-  if (!(c.rollout_dt > 0.0)) Fail("rollout_dt", "> 0", c.rollout_dt);
-  if (!(c.horizon >= 0.0) || !std::isfinite(c.horizon)) {
-    Fail("horizon", "a finite value >= 0", c.horizon);
-  }
-  const double steps = c.horizon / c.rollout_dt;
-  if (std::abs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps)) {
-    Fail("horizon", "a multiple of rollout_dt", c.horizon);
-  }
-  if (!(c.d_safe >= 0.0) || !std::isfinite(c.d_safe)) {
-    Fail("d_safe", "a finite value >= 0", c.d_safe);
-  }
-  if (c.sensor.max_rows < 1) Fail("sensor.max_rows", ">= 1", c.sensor.max_rows);
+  ValidateConfig(c, "CollisionDatasetConfig.");
 }
 
 int CollisionDataset::num_positive() const {

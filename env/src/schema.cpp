@@ -55,32 +55,41 @@ std::string CheckArchive::QuoteChoice(const std::string& text) {
   return QuoteExcerpt(text);
 }
 
-void CheckArchive::Visit(std::string_view key, WorldConfig* world) const {
+void CheckArchive::VisitName(std::string_view key, std::string* name) const {
   const std::string path = prefix_ + std::string(key);
-  try {
-    Validate(*world);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + "." + e.what());
+  if (name->empty()) throw std::invalid_argument(path + ": expected a non-empty name");
+  if (FindInvalidUtf8(*name) != std::string::npos) {
+    throw std::invalid_argument(path + ": expected UTF-8 text, got " + QuoteExcerpt(*name));
+  }
+}
+
+void CheckArchive::Visit(std::string_view key, Pose2* pose, const Range& position) const {
+  const std::string k(key);
+  Visit(k + "[0]", &pose->x, position);
+  Visit(k + "[1]", &pose->y, position);
+  Visit(k + "[2]", &pose->theta, Range::Finite());
+}
+
+void CheckArchive::CheckCount(std::string_view key, std::size_t count,
+                              const ListLimits& limits) const {
+  const std::string path = prefix_ + std::string(key);
+  if (count < static_cast<std::size_t>(limits.min)) {
+    throw std::invalid_argument(
+        path + ": expected at least " +
+        (limits.min == 1 ? "one " + std::string(limits.item)
+                         : std::to_string(limits.min) + " " + std::string(limits.items)) +
+        ", got " + std::to_string(count));
+  }
+  if (count > static_cast<std::size_t>(limits.max)) {
+    throw std::invalid_argument(path + ": expected at most " + std::to_string(limits.max) + " " +
+                                std::string(limits.items) + ", got " + std::to_string(count));
   }
 }
 
 void CheckArchive::VisitBody(std::string_view key, RobotBody* body, std::string* name) const {
-  const std::string path = prefix_ + std::string(key);
-  if (name != nullptr && name->empty()) {
-    throw std::invalid_argument(path + ".name: expected a non-empty name");
-  }
-  WorldConfig w;
-  w.robots.emplace_back();
-  static_cast<RobotBody&>(w.robots[0]) = *body;
-  try {
-    Validate(w);
-  } catch (const std::invalid_argument& e) {
-    // "robots[0].mass: ..." is the body's "mass: ...".
-    constexpr std::string_view kRobot = "robots[0]";
-    std::string_view message = e.what();
-    if (message.substr(0, kRobot.size()) == kRobot) message.remove_prefix(kRobot.size());
-    throw std::invalid_argument(path + std::string(message));
-  }
+  if (name != nullptr) VisitName(std::string(key) + ".name", name);
+  CheckArchive nested(prefix_ + std::string(key) + ".");
+  body->Serialize(&nested);
 }
 
 }  // namespace internal

@@ -119,8 +119,11 @@ void YamlReadArchive::Visit(std::string_view key, std::vector<Eigen::Vector2d>* 
       [list](const YamlNode& item, std::size_t) { list->push_back(item.As<Eigen::Vector2d>()); });
 }
 
-void YamlReadArchive::Visit(std::string_view key, WorldConfig* world) {
-  if (std::optional<YamlNode> node = node_.Find(key)) ReadWorldInto(*node, world);
+void YamlReadArchive::Visit(std::string_view key, Pose2* pose, const Range&) {
+  std::optional<YamlNode> node = node_.Find(key);
+  if (!node) return;
+  const auto xyt = node->AsNumbers<3>("[x, y, theta]");
+  *pose = Pose2{xyt[0], xyt[1], xyt[2]};
 }
 
 void YamlReadArchive::VisitBody(std::string_view key, RobotBody* body, std::string* name) {
@@ -131,7 +134,7 @@ void YamlReadArchive::VisitBody(std::string_view key, RobotBody* body, std::stri
   RobotConfig robot;
   static_cast<RobotBody&>(robot) = *body;
   robot.name = name != nullptr ? *name : std::string(kFormerName);
-  ReadRobotInto(*node, /*require_name_and_pose=*/false, &robot);
+  ReadStruct(*node, &robot, nullptr, /*named_and_placed=*/false);
   *body = robot;
   if (name != nullptr) {
     *name = robot.name;
@@ -171,17 +174,8 @@ void YamlEmitArchive::VisitBody(std::string_view key, RobotBody* body, std::stri
   out_ << YAML::BeginMap;
   // Quoted, so that a name such as "1", "true" or "~" reads back as that string.
   if (name != nullptr) out_ << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << *name;
-  const std::pair<const char*, double> fields[] = {{"mass", body->mass},
-                                                   {"inertia", body->inertia},
-                                                   {"radius", body->radius},
-                                                   {"force_max", body->force_max},
-                                                   {"torque_max", body->torque_max},
-                                                   {"v_max", body->v_max},
-                                                   {"omega_max", body->omega_max},
-                                                   {"v0", body->v0},
-                                                   {"omega0", body->omega0}};
-  for (const auto& [field, value] : fields)
-    out_ << YAML::Key << field << YAML::Value << FormatNumber(value);
+  YamlEmitArchive body_keys(&out_);
+  body->Serialize(&body_keys);
   out_ << YAML::EndMap;
 }
 

@@ -92,6 +92,14 @@ class KeysArchive {
   void VisitModel(std::string_view key, Rest&&...) {
     Add(key);
   }
+  template <class... Rest>
+  void VisitName(std::string_view key, Rest&&...) {
+    Add(key);
+  }
+  template <class... Rest>
+  void VisitList(std::string_view key, Rest&&...) {
+    Add(key);
+  }
   template <class T>
   void VisitPart(std::string_view key, T*) {
     Add(key);
@@ -144,8 +152,20 @@ class YamlReadArchive {
                    const std::array<std::string_view, N>& names) {
     if (std::optional<YamlNode> node = node_.Find(key)) *v = names[node->AsChoice(names)];
   }
-  /// `physics`, `workspace` and `sensor` merge key by key; `robots` and `obstacles` replace.
-  void Visit(std::string_view key, WorldConfig* world);
+  void VisitName(std::string_view key, std::string* name) { node_.Get(key, name); }
+  void Visit(std::string_view key, Pose2* pose, const Range&);
+  /// A list replaces the current one whole; each item is read as a map onto a default T.
+  template <class T>
+  void VisitList(std::string_view key, std::vector<T>* list, const ListLimits&) {
+    std::optional<YamlNode> node = node_.Find(key);
+    if (!node) return;
+    list->clear();
+    node->ForEachListItem([this, list](const YamlNode& item, std::size_t) {
+      T value{};
+      ReadStruct(item, &value, models_);
+      list->push_back(std::move(value));
+    });
+  }
   /// The robot keys of docs/world_yaml.md; `name` only if the config names the robot, `pose`
   /// never (the env places it): both retired at the values older files wrote.
   void VisitBody(std::string_view key, RobotBody* body, std::string* name);
@@ -247,9 +267,27 @@ class YamlEmitArchive {
     Key(key);
     out_ << *v;
   }
-  void Visit(std::string_view key, WorldConfig* world) {
+  /// Quoted, so that a name such as "1", "true" or "~" reads back as that string.
+  void VisitName(std::string_view key, std::string* name) {
     Key(key);
-    EmitWorld(out_, *world);
+    out_ << YAML::DoubleQuoted << *name;
+  }
+  void Visit(std::string_view key, Pose2* pose, const Range&) {
+    Key(key);
+    out_ << YAML::Flow << YAML::BeginSeq << FormatNumber(pose->x) << FormatNumber(pose->y)
+         << FormatNumber(pose->theta) << YAML::EndSeq;
+  }
+  /// Each item a map (on one line if `limits.flow`); an empty list as [].
+  template <class T>
+  void VisitList(std::string_view key, std::vector<T>* list, const ListLimits& limits) {
+    Key(key);
+    if (list->empty()) out_ << YAML::Flow;
+    out_ << YAML::BeginSeq;
+    for (T& item : *list) {
+      if (limits.flow) out_ << YAML::Flow;
+      EmitStruct(&out_, &item);
+    }
+    out_ << YAML::EndSeq;
   }
   void VisitBody(std::string_view key, RobotBody* body, std::string* name);
   template <class E, std::size_t N>

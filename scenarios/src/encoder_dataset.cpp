@@ -14,17 +14,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "config_yaml.h"
 #include "rlnav/scenarios/yaml_node.h"
-#include "scenario_fields.h"
 #include "scenario_internal.h"
 #include "world_yaml_internal.h"
 
 namespace rlnav {
 namespace {
 
-using internal::EmitFields;
-using internal::KeysOf;
-using internal::ReadFields;
 using internal::ReadSeed;
 
 constexpr std::array<std::string_view, 4> kDatasetTopLevelKeys = {"name", "description", "dataset",
@@ -39,9 +36,7 @@ EncoderDatasetSpec ReadEncoderDataset(const YamlDocument& document) {
   root.CheckKeys(kDatasetTopLevelKeys);
   EncoderDatasetSpec spec;
   const YamlNode dataset = root.Require("dataset");
-  dataset.CheckKeys(KeysOf(internal::kCollisionDatasetFields, {"sensor"}));
-  ReadFields(dataset, internal::kCollisionDatasetFields, &spec.dataset);
-  if (auto sensor = dataset.Find("sensor")) internal::ReadSensorInto(*sensor, &spec.dataset.sensor);
+  internal::YamlReadArchive::ReadStruct(dataset, &spec.dataset);
   if (auto seed = root.Find("seed")) spec.seed = ReadSeed(*seed);
   if (!root.Get("name", &spec.name))
     spec.name = std::filesystem::path(document.file()).stem().string();
@@ -82,11 +77,9 @@ std::string EmitEncoderDataset(const EncoderDatasetSpec& spec) {
   out << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << spec.name;
   out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << spec.description;
-  out << YAML::Key << "dataset" << YAML::Value << YAML::BeginMap;
-  EmitFields(out, internal::kCollisionDatasetFields, spec.dataset);
-  out << YAML::Key << "sensor" << YAML::Value;
-  internal::EmitSensor(out, spec.dataset.sensor);
-  out << YAML::EndMap;
+  out << YAML::Key << "dataset" << YAML::Value;
+  CollisionDatasetConfig dataset = spec.dataset;  // the archives take pointers: they also read
+  internal::YamlEmitArchive::EmitStruct(&out, &dataset);
   out << YAML::Key << "seed" << YAML::Value << spec.seed;
   out << YAML::EndMap;
   if (!out.good()) {

@@ -21,18 +21,6 @@
 
 namespace rlnav {
 
-namespace internal {
-
-void EmitNumber(YAML::Emitter& out, double value) {
-  out << FormatNumber(value);
-}
-
-void EmitVector2(YAML::Emitter& out, const Eigen::Vector2d& v) {
-  out << YAML::Flow << YAML::BeginSeq << FormatNumber(v.x()) << FormatNumber(v.y()) << YAML::EndSeq;
-}
-
-}  // namespace internal
-
 namespace {
 
 using internal::YamlEmitArchive;

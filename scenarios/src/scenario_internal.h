@@ -61,12 +61,4 @@ inline bool NamesAFile(std::string_view path_or_name) {
          path_or_name.ends_with(".yml");
 }
 
-// --- emitting ---
-
-/// A double as FormatNumber writes it.
-void EmitNumber(YAML::Emitter& out, double value);
-
-/// [x, y] as a flow list.
-void EmitVector2(YAML::Emitter& out, const Eigen::Vector2d& v);
-
 }  // namespace rlnav::internal

@@ -88,11 +88,11 @@ TEST(Validate, DefaultsAreValidAndMatchSpec) {
 TEST(Validate, NamesTheFieldExpectedAndActual) {
   WorldConfig c = OneRobot();
   c.robots[0].mass = -1.0;
-  EXPECT_EQ(ErrorOf(c), "robots[0].mass: expected 1e-06 <= value <= 1e+06 (kg), got -1");
+  EXPECT_EQ(ErrorOf(c), "robots[0].mass: expected 1e-06 <= value <= 1000000 (kg), got -1");
 
   c = OneRobot();
   c.physics.substeps = 0;
-  EXPECT_EQ(ErrorOf(c), "physics.substeps: expected an integer in [1, 1000], got 0");
+  EXPECT_EQ(ErrorOf(c), "physics.substeps: expected >= 1, got 0");
 
   c = OneRobot();
   c.robots.push_back(RobotConfig{});
@@ -105,13 +105,12 @@ TEST(Validate, BoundsTheStepAndTheSensorFromAbove) {
   auto control_dt = [](WorldConfig& c, double v) { c.physics.control_dt = v; };
   auto max_rows = [](WorldConfig& c, double v) { c.sensor.max_rows = static_cast<int>(v); };
   ExpectRanges({
-      {"physics.substeps", substeps, 1, 1000, 1e8,
-       "expected an integer in [1, 1000], got 100000000"},
+      {"physics.substeps", substeps, 1, 1000, 1e8, "expected <= 1000, got 100000000"},
       {"physics.control_dt", control_dt, 1e-4, 1.0, 1e6,
-       "expected 1e-04 <= value <= 1 (s), got 1e+06"},
+       "expected 0.0001 <= value <= 1 (s), got 1000000"},
       {"physics.control_dt", control_dt, 1e-4, 1.0, std::nan(""),
-       "expected 1e-04 <= value <= 1 (s), got nan"},
-      {"sensor.max_rows", max_rows, 1, 100, 1e8, "expected an integer in [1, 100], got 100000000"},
+       "expected 0.0001 <= value <= 1 (s), got nan"},
+      {"sensor.max_rows", max_rows, 1, 100, 1e8, "expected <= 100, got 100000000"},
   });
 }
 
@@ -121,15 +120,15 @@ TEST(Validate, BoundsTheStepAndTheSensorFromAbove) {
 TEST(Validate, HoldsEveryPhysicalParameterToAPhysicalRange) {
   ExpectRanges({
       {"robots[0].mass", [](WorldConfig& c, double v) { c.robots[0].mass = v; }, 1e-6, 1e6, 1e-300,
-       "expected 1e-06 <= value <= 1e+06 (kg), got 1e-300"},
+       "expected 1e-06 <= value <= 1000000 (kg), got 1e-300"},
       {"robots[0].inertia", [](WorldConfig& c, double v) { c.robots[0].inertia = v; }, 1e-12, 1e9,
-       1e-300, "expected 1e-12 <= value <= 1e+09 (kg m^2), got 1e-300"},
+       1e-300, "expected 1e-12 <= value <= 1000000000 (kg m^2), got 1e-300"},
       {"robots[0].radius", [](WorldConfig& c, double v) { c.robots[0].radius = v; }, 1e-3, 10.0,
        100.0, "expected 0.001 <= value <= 10 (m), got 100"},
       {"robots[0].force_max", [](WorldConfig& c, double v) { c.robots[0].force_max = v; }, 0.0, 1e6,
-       1e306, "expected 0 <= value <= 1e+06 (N), got 1e+306"},
+       1e306, "expected 0 <= value <= 1000000 (N), got 1e+306"},
       {"robots[0].torque_max", [](WorldConfig& c, double v) { c.robots[0].torque_max = v; }, 0.0,
-       1e6, -1.0, "expected 0 <= value <= 1e+06 (N m), got -1"},
+       1e6, -1.0, "expected 0 <= value <= 1000000 (N m), got -1"},
       {"robots[0].v_max", [](WorldConfig& c, double v) { c.robots[0].v_max = v; }, 0.0, 1e3, 1e300,
        "expected 0 <= value <= 1000 (m/s; 0: no limit), got 1e+300"},
       {"robots[0].omega_max", [](WorldConfig& c, double v) { c.robots[0].omega_max = v; }, 0.0, 1e3,
@@ -137,21 +136,21 @@ TEST(Validate, HoldsEveryPhysicalParameterToAPhysicalRange) {
       {"robots[0].v0", [](WorldConfig& c, double v) { c.robots[0].v0 = v; }, -1e3, 1e3, -1e300,
        "expected -1000 <= value <= 1000 (m/s), got -1e+300"},
       {"robots[0].omega0", [](WorldConfig& c, double v) { c.robots[0].omega0 = v; }, -1e3, 1e3, 1e5,
-       "expected -1000 <= value <= 1000 (rad/s), got 1e+05"},
+       "expected -1000 <= value <= 1000 (rad/s), got 100000"},
       {"robots[0].pose[0]", [](WorldConfig& c, double v) { c.robots[0].pose.x = v; }, -1e7, 1e7,
-       1e300, "expected -1e+07 <= value <= 1e+07 (m), got 1e+300"},
+       1e300, "expected -10000000 <= value <= 10000000 (m), got 1e+300"},
       {"physics.control_dt", [](WorldConfig& c, double v) { c.physics.control_dt = v; }, 1e-4, 1.0,
-       1e-300, "expected 1e-04 <= value <= 1 (s), got 1e-300"},
+       1e-300, "expected 0.0001 <= value <= 1 (s), got 1e-300"},
       {"sensor.pad_distance", [](WorldConfig& c, double v) { c.sensor.pad_distance = v; }, -1e7,
-       1e7, 1e300, "expected -1e+07 <= value <= 1e+07 (m), got 1e+300"},
+       1e7, 1e300, "expected -10000000 <= value <= 10000000 (m), got 1e+300"},
       {"obstacles[0].radius", [](WorldConfig& c, double v) { FirstObstacle(c).radius = v; }, 1e-3,
-       1e7, 1e-300, "expected 0.001 <= value <= 1e+07 (m), got 1e-300"},
+       1e7, 1e-300, "expected 0.001 <= value <= 10000000 (m), got 1e-300"},
       {"obstacles[0].size[1]", [](WorldConfig& c, double v) { FirstBox(c).size.y() = v; }, 1e-3,
-       1e7, 1e300, "expected 0.001 <= value <= 1e+07 (m), got 1e+300"},
+       1e7, 1e300, "expected 0.001 <= value <= 10000000 (m), got 1e+300"},
       {"obstacles[0].yaw", [](WorldConfig& c, double v) { FirstBox(c).yaw = v; }, -1e6, 1e6, 1e300,
-       "expected -1e+06 <= value <= 1e+06 (rad), got 1e+300"},
+       "expected -1000000 <= value <= 1000000 (rad), got 1e+300"},
       {"obstacles[0].center[1]", [](WorldConfig& c, double v) { FirstObstacle(c).center.y() = v; },
-       -1e7, 1e7, -1e300, "expected -1e+07 <= value <= 1e+07 (m), got -1e+300"},
+       -1e7, 1e7, -1e300, "expected -10000000 <= value <= 10000000 (m), got -1e+300"},
       {"obstacles[0].velocity[0]",
        [](WorldConfig& c, double v) {
          FirstObstacle(c).motion = ObstacleMotion::kLinear;
@@ -168,9 +167,12 @@ TEST(Validate, HoldsEveryPhysicalParameterToAPhysicalRange) {
        1e-300, 1e3, 1e300, "expected 0 <= value <= 1000 (m/s), got 1e+300"},
       {"obstacles[0].waypoints[0][0]",
        [](WorldConfig& c, double v) {
-         FirstObstacle(c).waypoints = {{v, 0.0}};
+         ObstacleConfig& o = FirstObstacle(c);
+         o.motion = ObstacleMotion::kWaypoints;
+         o.waypoints = {{v, 0.0}};
+         o.speed = 0.5;
        },
-       -1e7, 1e7, 1e300, "expected -1e+07 <= value <= 1e+07 (m), got 1e+300"},
+       -1e7, 1e7, 1e300, "expected -10000000 <= value <= 10000000 (m), got 1e+300"},
   });
 }
 
@@ -215,7 +217,7 @@ TEST(Validate, NamesTheFieldOfRobotsAndObstacles) {
   c = OneRobot();
   c.obstacles.push_back(ObstacleConfig{});
   c.obstacles[0].radius = 0.0;
-  EXPECT_EQ(ErrorOf(c), "obstacles[0].radius: expected 0.001 <= value <= 1e+07 (m), got 0");
+  EXPECT_EQ(ErrorOf(c), "obstacles[0].radius: expected 0.001 <= value <= 10000000 (m), got 0");
 
   c = OneRobot();
   ObstacleConfig w;

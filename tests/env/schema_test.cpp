@@ -103,11 +103,11 @@ TEST(ValidateConfigTest, NamesTheFirstFieldOutOfRangeWithItsPath) {
   FollowerConfig follower;
   follower.leader.world.robots[0].mass = -1.0;  // the world's own check, under the part's path
   EXPECT_EQ(ValidationError(follower),
-            "config.leader.world.robots[0].mass: expected 1e-06 <= value <= 1e+06 (kg), got -1");
+            "config.leader.world.robots[0].mass: expected 1e-06 <= value <= 1000000 (kg), got -1");
   follower = {};
   follower.follower.inertia = 0.0;  // the body, as the only robot of a world
   EXPECT_EQ(ValidationError(follower),
-            "config.follower.inertia: expected 1e-12 <= value <= 1e+09 (kg m^2), got 0");
+            "config.follower.inertia: expected 1e-12 <= value <= 1000000000 (kg m^2), got 0");
   follower = {};
   follower.follower_name.clear();
   EXPECT_EQ(ValidationError(follower), "config.follower.name: expected a non-empty name");

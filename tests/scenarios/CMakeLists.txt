@@ -5,7 +5,8 @@ rlnav_add_test(scenarios_scenario_files_test SOURCES scenario_files_test.cpp LIB
 # Every scenario file builds its env and passes CheckEnv (rlnav::eval).
 rlnav_add_test(scenarios_scenario_test SOURCES scenario_test.cpp LIBS rlnav::scenarios rlnav::eval)
 # docs/scenarios.md's key tables against the schemas.
-rlnav_add_test(scenarios_scenario_docs_test SOURCES scenario_docs_test.cpp LIBS rlnav::scenario_files)
+rlnav_add_test(scenarios_scenario_docs_test SOURCES scenario_docs_test.cpp
+               LIBS rlnav::scenario_files rlnav::encoder)
 # Build and BuildTrainingEnv (scenarios/src/builders.cpp).
 rlnav_add_test(scenarios_builders_test SOURCES builders_test.cpp LIBS rlnav::scenarios)
 # ScenarioWarnings and the loader's printing of them (scenarios/src/warnings.cpp).

@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rlnav/encoder/collision_dataset.h"
 #include "rlnav/io/file_io.h"
 #include "rlnav/io/text.h"
 #include "rlnav/scenarios/scenario.h"
@@ -84,9 +85,15 @@ class DocArchive {
   void VisitModel(std::string_view key, std::filesystem::path* v) {
     Add(key, "a model file", v->empty() ? "none" : Code(v->filename().string()));
   }
-  void Visit(std::string_view key, WorldConfig*) {
-    Add(key, "docs/world_yaml.md; at most " + std::to_string(kMaxWorldObstacles) + " obstacles",
-        "");
+  void VisitName(std::string_view key, std::string* v) {
+    Add(key, "non-empty UTF-8 text", Code("\"" + *v + "\""));
+  }
+  void Visit(std::string_view key, Pose2*, const Range& r) {
+    Add(key, "x, y: " + r.Doc() + "; theta finite", "");
+  }
+  template <class T>
+  void VisitList(std::string_view key, std::vector<T>*, const ListLimits& limits) {
+    Add(key, std::to_string(limits.min) + " … " + std::to_string(limits.max) + " items", "");
   }
   void VisitBody(std::string_view key, RobotBody*, std::string*) {
     Add(key, "docs/world_yaml.md", "");
@@ -105,9 +112,13 @@ class DocArchive {
   }
   template <class T>
   void VisitPart(std::string_view key, T* part) {
-    if constexpr (std::is_same_v<T, FollowerLeader> || std::is_same_v<T, FollowerPart> ||
-                  std::is_same_v<T, agents::SacConfig> || std::is_same_v<T, agents::Td3Config> ||
-                  std::is_same_v<T, agents::DdpgConfig>) {
+    if constexpr (std::is_same_v<T, WorldConfig>) {
+      Add(key, "docs/world_yaml.md; at most " + std::to_string(kMaxWorldObstacles) + " obstacles",
+          "");
+    } else if constexpr (std::is_same_v<T, FollowerLeader> || std::is_same_v<T, FollowerPart> ||
+                         std::is_same_v<T, agents::SacConfig> ||
+                         std::is_same_v<T, agents::Td3Config> ||
+                         std::is_same_v<T, agents::DdpgConfig>) {
       Add(key, "its table", "");
     } else {
       DocArchive nested(prefix_ + std::string(key) + ".");
@@ -213,8 +224,8 @@ std::string Table(const std::vector<Row>& rows, bool with_defaults) {
   return text;
 }
 
-std::string Docs() {
-  return ReadTextFile(std::filesystem::path(RLNAV_SOURCE_DIR) / "docs/scenarios.md");
+std::string Docs(const char* name = "scenarios.md") {
+  return ReadTextFile(std::filesystem::path(RLNAV_SOURCE_DIR) / "docs" / name);
 }
 
 TEST(ScenarioDocsTest, TheConfigTablesListExactlyTheSchemaKeysAndRanges) {
@@ -258,6 +269,44 @@ TEST(ScenarioDocsTest, TheSectionTablesListExactlyTheSchemaKeysRangesAndDefaults
     SCOPED_TRACE(heading);
     EXPECT_EQ(Table(DocRows(doc, heading), true), Table(schema, true));
   }
+}
+
+// docs/world_yaml.md's tables are WorldConfig's parts' schemas (keys and ranges; the defaults there
+// are prose).
+TEST(ScenarioDocsTest, TheWorldTablesListExactlyTheSchemaKeysAndRanges) {
+  const std::string doc = Docs("world_yaml.md");
+  const std::vector<std::pair<std::string, std::vector<Row>>> tables = {
+      {"`physics`", SchemaRows(PhysicsConfig{})},
+      {"`workspace`", SchemaRows(WorkspaceConfig{})},
+      {"`sensor`", SchemaRows(SensorConfig{})},
+      {"`robots`", SchemaRows(RobotConfig{})},
+      {"`obstacles`", SchemaRows(ObstacleConfig{})}};
+  for (const auto& [heading, schema] : tables) {
+    SCOPED_TRACE(heading);
+    EXPECT_EQ(Table(DocRows(doc, heading), false), Table(schema, false));
+  }
+  // The list limits the headings state.
+  WorldConfig world;
+  const std::vector<Row> lists = SchemaRows(world);
+  EXPECT_EQ(Table(lists, false),
+            "| `physics.control_dt` | 0.0001 ≤ value ≤ 1 |\n"
+            "| `physics.substeps` | 1 … 1,000 |\n"
+            "| `physics.obstacle_substep_sync` | – |\n"
+            "| `workspace.half_extent` | 0 < value ≤ 1,000,000 |\n"
+            "| `sensor.max_rows` | 1 … 100 |\n"
+            "| `sensor.pad_distance` | -10,000,000 ≤ value ≤ 10,000,000 |\n"
+            "| `sensor.range` | > 0 |\n"
+            "| `sensor.robots_as_obstacles` | – |\n"
+            "| `robots` | 1 … 17 items |\n"
+            "| `obstacles` | 0 … 100 items |\n");
+  EXPECT_NE(doc.find("### `robots` — a list of 1 to 17 robots"), std::string::npos);
+  EXPECT_NE(doc.find("### `obstacles` — a list of up to 100 obstacles"), std::string::npos);
+}
+
+// An encoder dataset file's `dataset:` table is CollisionDatasetConfig's schema.
+TEST(ScenarioDocsTest, TheEncoderDatasetTableListsExactlyTheSchemaKeysAndRanges) {
+  EXPECT_EQ(Table(DocRows(Docs(), "`dataset` — the collision dataset"), false),
+            Table(SchemaRows(CollisionDatasetConfig{}), false));
 }
 
 }  // namespace

@@ -590,9 +590,9 @@ TEST(EncoderDatasetFileTest, StrictLoadingAndRoundTrip) {
           .find("d.yaml:1:26: dataset.max_obstacles: expected <= sensor.max_rows (10), got 11"),
       std::string::npos)
       << error("dataset: {max_obstacles: 11}\n");
-  EXPECT_NE(
-      error("dataset: {min_radius: -1}\n").find("d.yaml:1:23: dataset.min_radius: expected > 0"),
-      std::string::npos)
+  EXPECT_NE(error("dataset: {min_radius: -1}\n")
+                .find("d.yaml:1:23: dataset.min_radius: expected a finite value > 0, got -1"),
+            std::string::npos)
       << error("dataset: {min_radius: -1}\n");
   EXPECT_NE(error("seed: 3\n").find("d.yaml:1:1: dataset: missing required key"), std::string::npos)
       << error("seed: 3\n");
@@ -765,17 +765,18 @@ INSTANTIATE_TEST_SUITE_P(
                     "env: leader\nconfig:\n  world:\n    obstacles:\n"
                     "      - {center: [1, 1], radius: -0.5}\n",
                     "s.yaml:5:34: config.world.obstacles[0].radius: expected 0.001 <= value <= "
-                    "1e+07 (m), got -0.5"},
+                    "10000000 (m), got -0.5"},
         BadScenario{"TooManyObstacles", ManyObstacles(kMaxScenarioObstacles + 1),
                     "s.yaml:4:5: config.world.obstacles: expected at most 100 obstacles, got "
                     "101"},
         // Issue 29: a body of 1e-300 kg m^2 passed and gave a reward of -inf; a formation of 1,000
         // followers passed and ran for minutes.
-        BadScenario{"InertiaTiny",
-                    "env: navigation\nconfig:\n  world:\n    robots:\n"
-                    "      - {name: robot, pose: [0, 0, 0], inertia: 1e-300}\n",
-                    "s.yaml:5:49: config.world.robots[0].inertia: expected 1e-12 <= value <= 1e+09 "
-                    "(kg m^2), got 1e-300"},
+        BadScenario{
+            "InertiaTiny",
+            "env: navigation\nconfig:\n  world:\n    robots:\n"
+            "      - {name: robot, pose: [0, 0, 0], inertia: 1e-300}\n",
+            "s.yaml:5:49: config.world.robots[0].inertia: expected 1e-12 <= value <= 1000000000 "
+            "(kg m^2), got 1e-300"},
         BadScenario{"FollowerRadiusHuge", "env: follower\nconfig:\n  follower: {radius: 100}\n",
                     "s.yaml:3:22: config.follower.radius: expected 0.001 <= value <= 10 (m), got "
                     "100"},
@@ -800,7 +801,7 @@ INSTANTIATE_TEST_SUITE_P(
             "FollowerBody",
             "env: follower\nleader_policy: {kind: constant, action: [0, "
             "0]}\nconfig:\n  follower: {mass: -1}\n",
-            "s.yaml:4:20: config.follower.mass: expected 1e-06 <= value <= 1e+06 (kg), got -1"},
+            "s.yaml:4:20: config.follower.mass: expected 1e-06 <= value <= 1000000 (kg), got -1"},
         BadScenario{"FollowerLeaderPart", "env: follower\nconfig:\n  leader: {start_radius: 0}\n",
                     "s.yaml:3:26: config.leader.start_radius: expected 0 < value < 10"},
         // The leader of a follower has no step limit or reward of its own: older files list them
@@ -968,16 +969,16 @@ INSTANTIATE_TEST_SUITE_P(
                     "s.yaml:2:21: config.max_steps: expected <= 100000, got 2000000000"},
         BadScenario{
             "ControlDtHuge", "env: navigation\nconfig:\n  world: {physics: {control_dt: 1e6}}\n",
-            "s.yaml:3:33: config.world.physics.control_dt: expected 1e-04 <= value <= 1 (s), "
-            "got 1e+06"},
+            "s.yaml:3:33: config.world.physics.control_dt: expected 0.0001 <= value <= 1 (s), "
+            "got 1000000"},
         BadScenario{"SubstepsHuge",
                     "env: navigation\nconfig:\n  world: {physics: {substeps: 100000000}}\n",
-                    "s.yaml:3:31: config.world.physics.substeps: expected an integer in [1, "
-                    "1000], got 100000000"},
+                    "s.yaml:3:31: config.world.physics.substeps: expected <= 1000, got "
+                    "100000000"},
         BadScenario{"SensorRowsHuge",
                     "env: navigation\nconfig:\n  world: {sensor: {max_rows: 100000000}}\n",
-                    "s.yaml:3:30: config.world.sensor.max_rows: expected an integer in [1, 100], "
-                    "got 100000000"},
+                    "s.yaml:3:30: config.world.sensor.max_rows: expected <= 100, got "
+                    "100000000"},
         BadScenario{"TooManyEvaluationEpisodes", "env: navigation\nevaluation: {episodes: 20000}\n",
                     "s.yaml:2:24: evaluation.episodes: expected <= 10000, got 20000"},
         BadScenario{"HiddenLayerHuge", "env: leader\nagent: {sac: {hidden: [100000000]}}\n",
@@ -990,7 +991,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"WorkspaceHuge",
                     "env: navigation\nconfig:\n  world: {workspace: {half_extent: [5, 1e9]}}\n",
                     "s.yaml:3:40: config.world.workspace.half_extent[1]: expected 0 < value <= "
-                    "1e6 (m), got 1e+09"},
+                    "1000000 (m), got 1000000000"},
         BadScenario{"UpdateThreads", "env: leader\ntraining: {update_threads: 3}\n",
                     "s.yaml:2:28: training.update_threads: expected <= 2, got 3"},
         BadScenario{"NStep", "env: leader\ntraining: {n_step: 0}\n",

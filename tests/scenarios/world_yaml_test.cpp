@@ -365,7 +365,7 @@ TEST(WorldYamlTest, WorldNodeCanBeEmbeddedInALargerFile) {
   } catch (const InputError& e) {
     EXPECT_EQ(
         std::string(e.what()),
-        "s.yaml:4:42: env.world.robots[0].mass: expected 1e-06 <= value <= 1e+06 (kg), got 0");
+        "s.yaml:4:42: env.world.robots[0].mass: expected 1e-06 <= value <= 1000000 (kg), got 0");
   }
 }
 

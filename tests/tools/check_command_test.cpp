@@ -57,7 +57,7 @@ TEST_F(CheckCommandTest, MalformedFilesExitTwoWithTheirMessage) {
       {"negative_radius.yaml",
        "env: leader\nconfig:\n  world:\n    obstacles: [{center: [1, 1], radius: -1}]\n",
        "negative_radius.yaml:4:42: config.world.obstacles[0].radius: expected 0.001 <= value <= "
-       "1e+07 (m)"},
+       "10000000 (m)"},
       {"no_robot.yaml", "env: navigation\nconfig: {world: {robots: []}}\n",
        "no_robot.yaml:2:18: config.world.robots: expected at least one robot, got 0"},
       {"bad_base.yaml", "base: missing.yaml\n",
@@ -131,7 +131,7 @@ TEST_F(CheckCommandTest, UnphysicalBodiesAndHugeFormationsExitTwoAtTheKey) {
                          .string());
   EXPECT_EQ(inertia.code, 2);
   EXPECT_NE(inertia.err.find("inertia.yaml:5:49: config.world.robots[0].inertia: expected 1e-12 "
-                             "<= value <= 1e+09 (kg m^2), got 1e-300"),
+                             "<= value <= 1000000000 (kg m^2), got 1e-300"),
             std::string::npos)
       << inertia.err;
 

@@ -263,8 +263,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"NegativeStepLater", "step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n-1,a,0,0\n",
                  "actions.csv:4: step: expected a step >= 0, got -1"},
         BadInput{"SensorRowsHuge", kHeader,
-                 "world.yaml:1:20: sensor.max_rows: expected an integer in [1, 100], got "
-                 "100000000",
+                 "world.yaml:1:20: sensor.max_rows: expected <= 100, got 100000000",
                  "sensor: {max_rows: 100000000}\nrobots: [{name: a, pose: [0, 0, 0]}]\n"},
         BadInput{"FirstStepNotZero", "step,robot,a_force,a_torque\n1,a,1,0\n",
                  "actions.csv:2: step: expected the first step to be 0, got 1"},
@@ -285,7 +284,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"DuplicateRow", "step,robot,a_force,a_torque\n0,a,0,0\n0,a,1,0\n",
                  "actions.csv:3: robot: duplicate row for robot 'a' in step 0 (first on line 2)"},
         BadInput{"BadWorld", kHeader,
-                 "world.yaml:2:21: robots[0].mass: expected 1e-06 <= value <= 1e+06 (kg), got -1",
+                 "world.yaml:2:21: robots[0].mass: expected 1e-06 <= value <= 1000000 (kg), got -1",
                  "robots:\n  - {name: a, mass: -1, pose: [0, 0, 0]}\n"},
         BadInput{"UnknownWorldKey", kHeader,
                  "world.yaml:1:11: physics.substep: unknown key (expected one of: control_dt, "

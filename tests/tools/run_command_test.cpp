@@ -192,7 +192,7 @@ TEST_F(RunCommandTest, BadInputExitsTwoNamingWhatAndWhere) {
   const CommandResult bad = Run("run bad.yaml --out bad_run");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("bad.yaml:6:36: config.leader.world.obstacles[0].radius: expected "
-                         "0.001 <= value <= 1e+07 (m), got -0.5"),
+                         "0.001 <= value <= 10000000 (m), got -0.5"),
             std::string::npos)
       << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "bad_run"));

@@ -3,6 +3,8 @@
 // env's own EdgeSensor and a label from a straight-line rollout (Eq. 3.12).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <random>
@@ -31,6 +33,38 @@ struct CollisionDatasetConfig {
   double rollout_dt = 0.05;      ///< s, rollout step (the horizon is a multiple of it)
   double d_safe = 0.25;          ///< m, safety margin of Eq. 3.12
   SensorConfig sensor;           ///< the §4 sensor (10 rows, pad distance 10 m)
+
+  /// The schema (rlnav/env/schema.h): an encoder dataset file's `dataset:` keys, their ranges and
+  /// the rules across them (docs/scenarios.md, "Encoder dataset files").
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("num_samples", &num_samples, IntRange::AtLeast(1));
+    a->Visit("workspace_size", &workspace_size, Range::Positive());
+    a->Visit("min_obstacles", &min_obstacles, IntRange::AtLeast(0));
+    a->Visit("max_obstacles", &max_obstacles, IntRange::AtLeast(0));
+    a->Rule("max_obstacles", max_obstacles >= min_obstacles,
+            ">= min_obstacles (" + std::to_string(min_obstacles) + ")",
+            static_cast<double>(max_obstacles));
+    // Every obstacle is a row of the reading.
+    a->Rule("max_obstacles", max_obstacles <= sensor.max_rows,
+            "<= sensor.max_rows (" + std::to_string(sensor.max_rows) + ")",
+            static_cast<double>(max_obstacles));
+    a->Visit("min_radius", &min_radius, Range::Positive());
+    a->Visit("max_radius", &max_radius, Range::Positive());
+    a->Rule("max_radius", max_radius >= min_radius, ">= min_radius", max_radius);
+    a->Visit("robot_radius", &robot_radius, Range::Positive());
+    // A circle must fit beside the robot somewhere, or redrawing its centre would never end.
+    a->Rule("max_radius", max_radius + robot_radius < 0.5 * workspace_size,
+            "< workspace_size / 2 - robot_radius", max_radius);
+    a->Visit("v_sim", &v_sim, Range::NonNegative());
+    a->Visit("horizon", &horizon, Range::NonNegative());
+    a->Visit("rollout_dt", &rollout_dt, Range::Positive());
+    const double steps = horizon / rollout_dt;
+    a->Rule("horizon", std::abs(steps - std::round(steps)) <= 1e-9 * std::max(1.0, steps),
+            "a multiple of rollout_dt", horizon);
+    a->Visit("d_safe", &d_safe, Range::NonNegative());
+    a->VisitPart("sensor", &sensor);
+  }
 };
 
 /// Throws std::invalid_argument naming the first field out of range.

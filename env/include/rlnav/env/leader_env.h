@@ -85,7 +85,7 @@ struct LeaderScene {
   /// The world's keys (a file lists them first).
   template <class Archive>
   void SerializeWorld(Archive* a) {
-    a->Visit("world", &world);
+    a->VisitPart("world", &world);
     a->Rule("world.robots", world.robots.size() == 1, "exactly 1 robot (the leader)",
             static_cast<double>(world.robots.size()));
   }

@@ -48,7 +48,7 @@ struct NavigationConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit("world", &world);
+    a->VisitPart("world", &world);
     a->Rule("world.robots", world.robots.size() == 1, "exactly 1 robot",
             static_cast<double>(world.robots.size()));
     a->Visit("max_steps", &max_steps, IntRange::Between(1, kMaxEpisodeSteps));

@@ -12,7 +12,9 @@
 //   Visit(key, bool*)
 //   Visit(key, Eigen::Vector2d*, const Range&)   [x, y], each in the range
 //   Visit(key, std::vector<Eigen::Vector2d>*, const Range&)
-//   Visit(key, WorldConfig*)                     a world (its own binding, docs/world_yaml.md)
+//   Visit(key, Pose2*, const Range& position)    [x, y, theta], x and y in the range
+//   VisitName(key, std::string*)                 a name: non-empty UTF-8 text
+//   VisitList(key, std::vector<T>*, const ListLimits&)   a list of maps (robots, obstacles)
 //   VisitBody(key, RobotBody*, std::string* name)  a robot body; name null: the env names it
 //   VisitChoice(key, E*, const std::array<Choice<E>, N>&)
 //   VisitPart(key, T*)                           a nested map
@@ -61,6 +63,7 @@
 #include <Eigen/Core>
 
 #include "rlnav/env/config.h"
+#include "rlnav/env/range.h"
 
 namespace rlnav {
 
@@ -72,78 +75,6 @@ inline constexpr int kMaxEpisodeSteps = 100000;
 /// pass and a policy evaluation per step, and a Bullet body; 16 is eight times the thesis's
 /// triangle (2 followers), and with the leader a world of kMaxWorldRobots robots.
 inline constexpr int kMaxFormationFollowers = kMaxWorldRobots - 1;
-
-/// The valid values of a floating-point field. NaN is never valid; +-inf only if a bound allows it.
-struct Range {
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
-  double low = -std::numeric_limits<double>::infinity();
-  double high = std::numeric_limits<double>::infinity();
-  bool low_open = true;   ///< low < value (else low <= value)
-  bool high_open = true;  ///< value < high (else value <= high)
-  bool finite = true;     ///< +-inf refused even where the bounds would allow it
-  /// Appended in parentheses to the message, e.g. "the smaller workspace.half_extent".
-  std::string why;
-  /// The upper bound as docs/scenarios.md names it when it depends on other fields ("the smaller
-  /// half extent"); empty: the number.
-  std::string high_name;
-
-  static Range Finite() { return Closed(-kInf, kInf); }
-  /// finite > 0
-  static Range Positive() { return Closed(0.0, kInf).OpenAtLow(); }
-  /// finite >= 0
-  static Range NonNegative() { return Closed(0.0, kInf); }
-  /// low <= value <= high
-  static Range Closed(double low, double high, std::string why = {}, std::string high_name = {}) {
-    return {low, high, false, false, true, std::move(why), std::move(high_name)};
-  }
-  /// low < value <= high
-  static Range LeftOpen(double low, double high) { return {low, high, true, false, true, {}, {}}; }
-  /// low < value < high
-  static Range Open(double low, double high, std::string why = {}, std::string high_name = {}) {
-    return {low, high, true, true, true, std::move(why), std::move(high_name)};
-  }
-
-  Range OpenAtLow() const {
-    Range r = *this;
-    r.low_open = true;
-    return r;
-  }
-
-  bool Contains(double v) const {
-    if (std::isnan(v) || (finite && !std::isfinite(v))) return false;
-    return (low_open ? v > low : v >= low) && (high_open ? v < high : v <= high);
-  }
-  /// What the message says is expected: "a finite value > 0", "0 <= value <= 10 (why)".
-  std::string Expected() const;
-  /// The range as docs/scenarios.md writes it: "finite > 0", "0 < value ≤ 1".
-  std::string Doc() const;
-};
-
-/// The valid values of an integer field: low <= value <= high.
-struct IntRange {
-  long low = std::numeric_limits<long>::min();
-  long high = std::numeric_limits<long>::max();
-  /// The lower bound as docs/scenarios.md names it when it is another field ("`batch_size`");
-  /// empty: the number.
-  std::string low_name;
-
-  static IntRange AtLeast(long low) { return {low, std::numeric_limits<long>::max(), {}}; }
-  static IntRange Between(long low, long high, std::string low_name = {}) {
-    return {low, high, std::move(low_name)};
-  }
-  bool Contains(long v) const { return v >= low && v <= high; }
-  /// ">= 1" or "<= 100000", whichever bound `v` breaks.
-  std::string Expected(long v) const;
-  /// "≥ 1", "1 … 100000".
-  std::string Doc() const;
-};
-
-/// One enumerator of a VisitChoice field and its spelling in files.
-template <class E>
-struct Choice {
-  E value;
-  std::string_view name;
-};
 
 namespace internal {
 
@@ -174,9 +105,20 @@ class CheckArchive {
       Visit(std::string(key) + "[" + std::to_string(i) + "]", &(*list)[i], r);
     }
   }
-  /// rlnav::Validate(WorldConfig) (which holds the counts of robots and obstacles too).
-  void Visit(std::string_view key, WorldConfig* world) const;
-  /// The body as the only robot of a world (rlnav::Validate); a given name must be non-empty.
+  /// A non-empty UTF-8 name (records and metrics.md hold it).
+  void VisitName(std::string_view key, std::string* name) const;
+  /// [x, y] in `position`, theta finite.
+  void Visit(std::string_view key, Pose2* pose, const Range& position) const;
+  /// The count within `limits`, before the items are walked; then each item ("key[i].").
+  template <class T>
+  void VisitList(std::string_view key, std::vector<T>* list, const ListLimits& limits) const {
+    CheckCount(key, list->size(), limits);
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      CheckArchive nested(prefix_ + std::string(key) + "[" + std::to_string(i) + "].");
+      (*list)[i].Serialize(&nested);
+    }
+  }
+  /// The body's keys (RobotBody::Serialize); a given name must be non-empty.
   void VisitBody(std::string_view key, RobotBody* body, std::string* name) const;
   template <class E, std::size_t N>
   void VisitChoice(std::string_view, E*, const std::array<Choice<E>, N>&) const {}
@@ -243,6 +185,7 @@ class CheckArchive {
  private:
   [[noreturn]] void Fail(std::string_view key, const std::string& expected,
                          const std::string& got) const;
+  void CheckCount(std::string_view key, std::size_t count, const ListLimits& limits) const;
   /// `text` quoted for a message, at most 60 bytes of it (QuoteExcerpt).
   static std::string QuoteChoice(const std::string& text);
   std::string prefix_;
