@@ -4,6 +4,11 @@
 # its 60-minute slice, a signal or the end of a session) continues from OUT/checkpoint.rlckpt with
 # --resume; without a checkpoint it starts again (deterministic: the same run). A finished run's
 # final agent is evaluated on navigation's 10 unseen starts into EVAL (once).
+# A copied binary (e.g. /tmp/train-bin/rlnav, so that rebuilding the tree does not change a running
+# training) finds the built-in scenarios and shipped models of this checkout; without them the
+# evaluation below failed silently ("unknown scenario 'navigation'").
+export RLNAV_SCENARIO_DIR=${RLNAV_SCENARIO_DIR:-$PWD/scenarios}
+export RLNAV_MODEL_DIR=${RLNAV_MODEL_DIR:-$PWD/models}
 train_and_eval() {
   local rlnav=$1 scenario=$2 algo=$3 seed=$4 limit=$5 out=$6 eval=$7
   local done_re='"outcome": "(threshold_reached|episode_limit)"'
@@ -22,6 +27,7 @@ train_and_eval() {
   if grep -qE "$done_re" "$out/summary.json" 2>/dev/null && [ ! -f "$eval/metrics.json" ]; then
     local policy
     policy=$(ls "$out"/*_"$algo".policy | head -1)
-    "$rlnav" eval navigation --policy "$policy" --force --out "$eval" >/dev/null 2>&1
+    "$rlnav" eval navigation --policy "$policy" --force --out "$eval" >/dev/null 2>"$eval.stderr" ||
+      echo "== $eval: evaluation failed (see $eval.stderr)"
   fi
 }
