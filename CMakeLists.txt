@@ -15,6 +15,9 @@ option(RLNAV_WERROR "Treat compiler warnings as errors" OFF)
 option(RLNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RLNAV_TSAN "Build with ThreadSanitizer (the tsan preset; not with RLNAV_SANITIZE)" OFF)
 option(RLNAV_FUZZ "Build the libFuzzer targets of fuzz/ (clang; the fuzz preset)" OFF)
+option(RLNAV_UNOPTIMIZED_CALLERS
+       "Compile the tests and the command line at -O0 (the asan preset: they call the library, which keeps the build type's optimisation, and compile in about 60 % of the time)"
+       OFF)
 set(RLNAV_ARCH "x86-64-v3" CACHE STRING "Target ISA passed to -march (empty: compiler default)")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

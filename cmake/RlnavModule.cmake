@@ -59,9 +59,11 @@ function(rlnav_add_module name)
   if(ARG_DEFINITIONS)
     target_compile_definitions(rlnav_${name} PUBLIC ${ARG_DEFINITIONS})
   endif()
+  # nn's Eigen definitions in every module, with or without the precompiled header, so that a GCC
+  # and a clang build compile every module alike (and one precompiled header serves them all).
+  target_link_libraries(rlnav_${name} PRIVATE Eigen3::Eigen)
+  target_compile_definitions(rlnav_${name} PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
   if(RLNAV_PRECOMPILED_HEADERS)
-    target_link_libraries(rlnav_${name} PRIVATE Eigen3::Eigen)
-    target_compile_definitions(rlnav_${name} PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
     target_compile_options(rlnav_${name} PRIVATE -Winvalid-pch)
     target_precompile_headers(rlnav_${name} REUSE_FROM rlnav_precompiled)
   endif()

@@ -46,3 +46,13 @@ set(RLNAV_EIGEN_ABI_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_
 # rlnav::nn's fixed-size temporaries are allowed on the stack up to 4 MiB (batch 512,
 # docs/results.md); public, so set in the targets that include nn's headers.
 set(RLNAV_NN_EIGEN_DEFINITIONS ${RLNAV_EIGEN_ABI_DEFINITIONS} EIGEN_STACK_ALLOCATION_LIMIT=4194304)
+
+# The tests and the command line only call the library: under the sanitizers (the asan preset)
+# they are compiled at -O0, the library at the build type's -O1, which keeps the tests' run time
+# and cuts the build (tools/plot_command.cpp 21.6 s -> 13.7 s, tests/scenarios/scenario_test.cpp
+# 31.4 s -> 15.7 s under ASan). After the build type's flags on the command line, so it wins.
+add_library(rlnav_caller_flags INTERFACE)
+if(RLNAV_UNOPTIMIZED_CALLERS)
+  target_compile_options(rlnav_caller_flags INTERFACE -O0)
+endif()
+

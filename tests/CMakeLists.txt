@@ -9,7 +9,8 @@ include(GoogleTest)
 # headers, as GCC requires.
 if(RLNAV_PRECOMPILED_HEADERS)
   add_executable(rlnav_test_precompiled support/precompiled_main.cpp)
-  target_link_libraries(rlnav_test_precompiled PRIVATE Eigen3::Eigen GTest::gtest rlnav_build_flags)
+  target_link_libraries(rlnav_test_precompiled PRIVATE Eigen3::Eigen GTest::gtest rlnav_build_flags
+                                                       rlnav_caller_flags)
   target_compile_definitions(rlnav_test_precompiled PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
   target_compile_options(rlnav_test_precompiled PRIVATE -Winvalid-pch)
   target_precompile_headers(rlnav_test_precompiled PRIVATE
@@ -22,13 +23,13 @@ function(rlnav_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} rlnav_test_support GTest::gtest GTest::gtest_main
-                                        rlnav_build_flags)
+                                        rlnav_build_flags rlnav_caller_flags)
   target_compile_definitions(${name} PRIVATE
     RLNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen)
+  target_compile_definitions(${name} PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
   if(RLNAV_PRECOMPILED_HEADERS)
-    target_link_libraries(${name} PRIVATE Eigen3::Eigen)
-    target_compile_definitions(${name} PRIVATE ${RLNAV_NN_EIGEN_DEFINITIONS})
     target_compile_options(${name} PRIVATE -Winvalid-pch)
     target_precompile_headers(${name} REUSE_FROM rlnav_test_precompiled)
   endif()
@@ -41,7 +42,8 @@ endfunction()
 add_library(rlnav_test_support INTERFACE)
 target_include_directories(rlnav_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 add_library(rlnav_test_allocation_counter OBJECT support/allocation_counter.cpp)
-target_link_libraries(rlnav_test_allocation_counter PRIVATE rlnav_test_support rlnav_build_flags)
+target_link_libraries(rlnav_test_allocation_counter PRIVATE rlnav_test_support rlnav_build_flags
+                                                           rlnav_caller_flags)
 
 # tests/<module> for every <module>/ the top-level CMakeLists.txt has added so far, in its order
 # (the libraries, then tools): a module RLNAV_EXCLUDE leaves out has no tests either. Then the fuzz

@@ -3,10 +3,10 @@
 add_library(rlnav_tool_inputs STATIC input_files.cpp)
 target_include_directories(rlnav_tool_inputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rlnav_tool_inputs PUBLIC rlnav::env rlnav::eval rlnav::scenarios CLI11::CLI11
-                      PRIVATE rlnav::io rlnav_build_flags)
+                      PRIVATE rlnav::io rlnav_build_flags rlnav_caller_flags)
 add_executable(rlnav main.cpp fidelity_command.cpp rollout_command.cpp)
 target_link_libraries(rlnav PRIVATE rlnav_tool_inputs rlnav::env rlnav::eval rlnav::scenarios
-                      CLI11::CLI11 rlnav_build_flags)
+                      CLI11::CLI11 rlnav_build_flags rlnav_caller_flags)
 install(TARGETS rlnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `rlnav check SCENARIO`, `rlnav bench SCENARIO` (docs/scenarios.md).
 target_sources(rlnav PRIVATE check_command.cpp bench_command.cpp)
