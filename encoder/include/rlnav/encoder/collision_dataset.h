@@ -45,10 +45,6 @@ struct CollisionDatasetConfig {
     a->Rule("max_obstacles", max_obstacles >= min_obstacles,
             ">= min_obstacles (" + std::to_string(min_obstacles) + ")",
             static_cast<double>(max_obstacles));
-    // Every obstacle is a row of the reading.
-    a->Rule("max_obstacles", max_obstacles <= sensor.max_rows,
-            "<= sensor.max_rows (" + std::to_string(sensor.max_rows) + ")",
-            static_cast<double>(max_obstacles));
     a->Visit("min_radius", &min_radius, Range::Positive());
     a->Visit("max_radius", &max_radius, Range::Positive());
     a->Rule("max_radius", max_radius >= min_radius, ">= min_radius", max_radius);
@@ -59,11 +55,17 @@ struct CollisionDatasetConfig {
     a->Visit("v_sim", &v_sim, Range::NonNegative());
     a->Visit("horizon", &horizon, Range::NonNegative());
     a->Visit("rollout_dt", &rollout_dt, Range::Positive());
-    const double steps = horizon / rollout_dt;
-    a->Rule("horizon", std::abs(steps - std::round(steps)) <= 1e-9 * std::max(1.0, steps),
-            "a multiple of rollout_dt", horizon);
+    const auto is_multiple = [this] {
+      const double steps = horizon / rollout_dt;
+      return std::abs(steps - std::round(steps)) <= 1e-9 * std::max(1.0, steps);
+    };
+    a->Rule("horizon", rollout_dt > 0.0 && is_multiple(), "a multiple of rollout_dt", horizon);
     a->Visit("d_safe", &d_safe, Range::NonNegative());
     a->VisitPart("sensor", &sensor);
+    // Every obstacle is a row of the reading.
+    a->Rule("max_obstacles", max_obstacles <= sensor.max_rows,
+            "<= sensor.max_rows (" + std::to_string(sensor.max_rows) + ")",
+            static_cast<double>(max_obstacles));
   }
 };
 

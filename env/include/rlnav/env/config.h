@@ -295,7 +295,9 @@ struct WorldConfig {
     a->VisitPart("workspace", &workspace);
     a->VisitPart("sensor", &sensor);
     a->VisitList("robots", &robots, ListLimits{1, kMaxWorldRobots, "robot", "robots", false});
-    for (std::size_t i = 0; i < robots.size(); ++i) {
+    // Names compared pairwise only within the count limit (a file may list thousands before the
+    // check refuses it).
+    for (std::size_t i = 0; i < robots.size() && robots.size() <= kMaxWorldRobots; ++i) {
       for (std::size_t j = 0; j < i; ++j) {
         if (robots[j].name != robots[i].name) continue;
         a->Rule("robots[" + std::to_string(i) + "].name", false, "a unique name",
@@ -321,7 +323,7 @@ struct WorldConfig {
 };
 
 /// Throws std::invalid_argument naming the offending field (e.g. "robots[1].mass: expected 1e-06
-/// <= value <= 1e+06 (kg), got -1") if `config` is not physically meaningful: every parameter
+/// <= value <= 1000000 (kg), got -1") if `config` is not physically meaningful: every parameter
 /// within the bounds of docs/world_yaml.md (wide enough for any real mobile robot, narrow enough
 /// that no valid world reaches a non-finite state), at most kMaxWorldRobots robots,
 /// kMaxWorldObstacles obstacles and kMaxObstacleWaypoints waypoints per obstacle.
