@@ -1,5 +1,6 @@
 # One executable per nn source file (tests/nn/<file>_test.cpp mirrors nn/src/<file>.cpp).
-foreach(file activation dense init loss lstm optimizer parameters sequential serialization)
+foreach(file activation dense init loss lstm optimizer parameters product_blocking sequential
+             serialization)
   rlnav_add_test(nn_${file}_test SOURCES ${file}_test.cpp LIBS rlnav::nn LABELS nn)
 endforeach()
 # Replaces the process allocator to count allocations, so it gets its own binary.

@@ -239,5 +239,43 @@ TEST_F(TrainCommandTest, AResumeOnAnotherScenarioIsRefusedUnlessTheChangeIsAllow
       << run.err;
 }
 
+// The log without its last column (wall_time, the only one that depends on the machine's speed).
+std::string WithoutWallTime(const std::string& log) {
+  std::string out;
+  std::size_t start = 0;
+  while (start < log.size()) {
+    std::size_t end = log.find('\n', start);
+    if (end == std::string::npos) end = log.size();
+    const std::string line = log.substr(start, end - start);
+    out += line.substr(0, line.rfind(',')) + "\n";
+    start = end + 1;
+  }
+  return out;
+}
+
+// Issue 27, goal 2: a training run is a function of its scenario, seed and thread count, on any
+// CPU that runs the binary. The first episodes of a navigation and a leader training (the thesis's
+// settings, seed 1, one thread) are the committed golden logs, every column but the wall-clock:
+// episode returns, steps, Q0, the critic and actor losses, alpha. The golden files were written on
+// the AMD EPYC machine of docs/results.md; matrix products are blocked alike everywhere
+// (rlnav/nn/product_blocking.h). A change that alters training numerics fails here, and the
+// golden files are then regenerated with the command in tests/tools/data/golden/README.md.
+TEST_F(TrainCommandTest, TheFirstEpisodesOfANavigationAndALeaderTrainingAreTheGoldenLogs) {
+  const fs::path& dir = dir_;
+  for (const auto& [scenario, episodes] : {std::pair<std::string, int>{"navigation", 3},
+                                           std::pair<std::string, int>{"leader_train", 2}}) {
+    SCOPED_TRACE(scenario);
+    Write(scenario + ".yaml", test::BaseScenario(scenario + ".yaml"));
+    const test::CommandResult run =
+        Run("train " + scenario + ".yaml --seed 1 --threads 1 --max-episodes " +
+            std::to_string(episodes) + " --quiet --out " + scenario);
+    ASSERT_EQ(run.code, 0) << run.err;
+    const std::string golden =
+        ReadTextFile(fs::path(RLNAV_TEST_DATA_DIR) / "golden" / (scenario + "_train_log.csv"));
+    EXPECT_EQ(WithoutWallTime(ReadTextFile(dir / scenario / "train_log.csv")),
+              WithoutWallTime(golden));
+  }
+}
+
 }  // namespace
 }  // namespace rlnav
