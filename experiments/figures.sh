@@ -5,10 +5,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 R=${1:-build/release/tools/rlnav}
 I=docs/images
-L=experiments/table_5_2/eval/leader_sac/records
-F=experiments/table_5_3/eval/follower_sac_shield/records
-T=experiments/table_5_5/eval/formation_sac_shield_triangle_near_slots/episodes
-five() { echo "$1/ep000 $1/ep001 $1/ep002 $1/ep003 $1/ep004"; }
+# Run directories of rlnav eval: `plot` reads their episodes/epNNN (records/epNNN before issue 28).
+L=experiments/table_5_2/eval/leader_sac
+F=experiments/table_5_3/eval/follower_sac_shield
+T=experiments/table_5_5/eval/formation_sac_shield_triangle_near_slots
+five() { echo "$1 --episodes 0,1,2,3,4"; }
 lab="trial-1,trial-2,trial-3,trial-4,trial-5"
 
 # Fig. 5.7 is docs/images/leader_training.png (drawn with the Table 5.2 commands of docs/results.md).
@@ -31,9 +32,9 @@ lab="trial-1,trial-2,trial-3,trial-4,trial-5"
 "$R" plot timeseries $(five $F) --labels $lab --panels x_rel,y_rel,theta_rel \
   --out $I/follower_deploy_relative.png --title "Follower relative error (Fig. 5.14)"
 # Figs. 5.16-5.18: the triangle (triangle_near_slots, trial 1)
-"$R" plot trajectory $T/ep000 --labels trial-1 --out $I/triangle_trajectory.png \
+"$R" plot trajectory $T --episodes 0 --labels trial-1 --out $I/triangle_trajectory.png \
   --title "Triangle formation, triangle_near_slots trial 1 (Fig. 5.16)"
-"$R" plot timeseries $T/ep000 --labels trial-1 --panels x,y --out $I/triangle_position.png \
+"$R" plot timeseries $T --episodes 0 --labels trial-1 --panels x,y --out $I/triangle_position.png \
   --title "Triangle formation: positions over time (Fig. 5.17)"
-"$R" plot timeseries $T/ep000 --labels trial-1 --panels x_rel,y_rel --out $I/triangle_relative.png \
+"$R" plot timeseries $T --episodes 0 --labels trial-1 --panels x_rel,y_rel --out $I/triangle_relative.png \
   --title "Triangle formation: followers' relative errors (Fig. 5.18)"

@@ -1,6 +1,8 @@
 // `rlnav eval SCENARIO --policy MODEL|go-to-goal|apf|follow|random --out DIR`: deterministic
 // evaluation episodes (Table 5.1 protocol) with metrics.json, a markdown table in the thesis's
-// columns, a per-episode summary, one CSV per episode, and the trajectory and time-series images.
+// columns, a per-episode summary, one episode record per episode (episodes/epNNN, as `rlnav run`
+// writes them; with --observations also each step's observation), and the trajectory and
+// time-series images.
 // The episodes are planned, run and recorded by the run layer (rlnav/run/runner.h), as `rlnav run`
 // and every Python door run them.
 #include <algorithm>
@@ -42,7 +44,8 @@ struct EvalOptions {
   bool out_given = false;
   bool force = false;
   bool no_images = false;
-  bool no_shield = false;  // evaluate without the scenario's follower_shield
+  bool observations = false;  // write episodes/epNNN/observations.csv
+  bool no_shield = false;     // evaluate without the scenario's follower_shield
 };
 
 struct EpisodeSummary {
@@ -122,11 +125,12 @@ void RunEval(const EvalOptions& o) {
                               {"--out's episodes.csv", out / "episodes.csv"},
                               {"--out's trajectory.png", out / "trajectory.png"},
                               {"--out's timeseries.png", out / "timeseries.png"}});
+  // "records" is where the records went before issue 28: --force replaces such a run whole.
   RunDirectory directory(
       out, "--out", o.force ? RunDirectory::Existing::kReplace : RunDirectory::Existing::kRefuse,
       {"episodes", "records", "episodes.csv", "trajectory.png", "timeseries.png", "metrics.json",
        "metrics.md"},
-      {"episodes", "records"});
+      {"episodes"});
 
   std::vector<EpisodeSummary> summaries;
   // Only the first kMaxImageEpisodes records stay in memory, for the images.
@@ -134,18 +138,17 @@ void RunEval(const EvalOptions& o) {
   std::vector<EpisodeMetrics> metrics;
   const InterruptGuard interrupt;
   ProgressBar progress("eval " + scenario.name, episodes, "episodes");
+  std::vector<std::string> columns = {"step"};
+  for (int k = 0; k < obs_dim; ++k)
+    columns.push_back("o" + std::to_string(k));
   for (int i = 0; i < episodes && !interrupt.requested(); ++i) {
-    std::vector<std::string> columns = {"step",  "time",    "reward",  "d_goal",
-                                        "d_min", "a_force", "a_torque"};
-    for (int k = 0; k < obs_dim; ++k)
-      columns.push_back("o" + std::to_string(k));
-    CsvWriter record(columns);
+    CsvWriter observations(columns);
     EpisodeSummary summary;
     double distance_sum = 0.0, after_sum = 0.0;
     long after_count = 0;
     bool reached = false;
     StepResult last;
-    const auto observe = [&](int, const Eigen::VectorXd&, const Eigen::VectorXd& action,
+    const auto observe = [&](int, const Eigen::VectorXd&, const Eigen::VectorXd&,
                              const StepResult& step) {
       summary.reward += step.reward;
       ++summary.steps;
@@ -156,11 +159,12 @@ void RunEval(const EvalOptions& o) {
         after_sum += step.info.d_goal;
         ++after_count;
       }
-      record.Add(summary.steps).Add(step.info.time).Add(step.reward).Add(step.info.d_goal);
-      record.Add(step.info.d_min).Add(action[0]).Add(action[1]);
-      for (int k = 0; k < obs_dim; ++k)
-        record.Add(step.observation[k]);
-      record.EndRow();
+      if (o.observations) {
+        observations.Add(summary.steps);
+        for (int k = 0; k < obs_dim; ++k)
+          observations.Add(step.observation[k]);
+        observations.EndRow();
+      }
       last = step;
     };
     EpisodeRecord episode_record = runner.Run(plan, static_cast<std::size_t>(i), observe);
@@ -173,13 +177,13 @@ void RunEval(const EvalOptions& o) {
     summary.final_distance = step.info.d_goal;
     summary.mean_distance = distance_sum / static_cast<double>(summary.steps);
     if (after_count > 0) summary.mean_distance_after_reach = after_sum / after_count;
+    // The episode as a record directory (docs/records.md), for `rlnav plot`, `video`, `metrics`:
+    // the layout of `rlnav run` and rlnav.distributed.evaluate.
     char name[32];
-    std::snprintf(name, sizeof name, "episode_%03d.csv", i);
-    record.Save(out / "episodes" / name);
-    // The same episode as a record directory (docs/records.md), for `rlnav plot`, `video`,
-    // `metrics`.
     std::snprintf(name, sizeof name, "ep%03d", i);
-    WriteRecordAtomically(episode_record, out / "records" / name);
+    std::vector<RecordFile> extra;
+    if (o.observations) extra.push_back({std::string(kObservationsCsv), observations.text()});
+    WriteRecordAtomically(episode_record, out / "episodes" / name, extra);
     directory.Keep();
     metrics.push_back(ComputeEpisodeMetrics(episode_record));
     // The agent's robot's path in the world (as metrics.json): a follower's observation holds its
@@ -274,6 +278,9 @@ void RegisterEval(CLI::App& app) {
                 "evaluate the follower without the scenario's follower_shield (the policy alone)");
   cmd->add_flag("--no-images", options->no_images,
                 "do not draw trajectory.png and timeseries.png of the episodes");
+  cmd->add_flag("--observations", options->observations,
+                "also write each step's observation of the agent, o0 ... (after the step; step 0 "
+                "is not written), as episodes/epNNN/observations.csv");
   cmd->callback([options, episodes, out] {
     options->episodes_given = episodes->count() > 0;
     options->out_given = out->count() > 0;

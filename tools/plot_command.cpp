@@ -136,7 +136,7 @@ std::vector<std::string> Labels(const FigureOptions& o, InputKind kind) {
 }
 
 // The record directories `paths` name: a record directory itself, or every record of a run
-// directory (`rlnav run`'s episodes/epNNN, `rlnav eval`'s records/epNNN), or of those only the
+// directory (episodes/epNNN; the records/epNNN of an eval before issue 28), or of those only the
 // `episodes` given (their NNN). Throws UsageError naming a path that is neither, and an episode
 // that a run directory does not hold.
 std::vector<std::string> ExpandRunDirectories(const std::vector<std::string>& paths,

@@ -72,11 +72,22 @@ EpisodeRecord RunEpisode(EnvBase& env, Policy& policy, std::uint64_t seed,
   return RunEpisode(env, policies, seed, start, recorder, observer);
 }
 
-void WriteRecordAtomically(const EpisodeRecord& record, const fs::path& dir) {
+void WriteRecordAtomically(const EpisodeRecord& record, const fs::path& dir,
+                           std::span<const RecordFile> extra_files) {
+  for (const RecordFile& file : extra_files) {
+    const fs::path name(file.name);
+    if (name.empty() || name != name.filename() || file.name == "." || file.name == ".." ||
+        name == kEpisodeCsv || name == kRobotsCsv || name == kObstaclesCsv) {
+      throw std::invalid_argument("WriteRecordAtomically: extra file '" + file.name +
+                                  "' is not a plain file name beside the record's own files");
+    }
+  }
   const fs::path temp = TemporarySibling(dir);
   std::error_code ec;
   try {
     WriteEpisodeRecord(record, temp);
+    for (const RecordFile& file : extra_files)
+      WriteFileAtomically(temp / file.name, file.contents);
     fs::rename(temp, dir);
   } catch (...) {
     fs::remove_all(temp, ec);

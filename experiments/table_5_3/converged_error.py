@@ -6,7 +6,8 @@ physical stops the follower tracking it.
 
     python3 experiments/table_5_3/converged_error.py RUN_DIR [V_MAX]
 
-RUN_DIR: an `rlnav eval follower_deploy` output (records/epNNN/robots.csv); V_MAX default 2.0.
+RUN_DIR: an `rlnav eval follower_deploy` output (episodes/epNNN/robots.csv, or records/epNNN/
+robots.csv before issue 28); V_MAX default 2.0.
 """
 
 import csv
@@ -38,7 +39,8 @@ def main():
     v_max = float(sys.argv[2]) if len(sys.argv) > 2 else 2.0
     rows = []
     print("episode  first<=0.1m  steps  converged_error_m  max_slot_speed_m_s  steps_slot>v_max")
-    for path in sorted(glob.glob(f"{root}/records/ep*/robots.csv")):
+    paths = sorted(glob.glob(f"{root}/episodes/ep*/robots.csv"))
+    for path in paths or sorted(glob.glob(f"{root}/records/ep*/robots.csv")):
         r = episode(path, v_max)
         name = path.split("/")[-2]
         if r is None:

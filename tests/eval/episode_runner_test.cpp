@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <span>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -14,6 +16,7 @@
 #include "rlnav/env/navigation_env.h"
 #include "rlnav/env/nearest_rows_encoder.h"
 #include "rlnav/env/world.h"
+#include "rlnav/io/file_io.h"
 
 namespace rlnav {
 namespace {
@@ -218,6 +221,34 @@ TEST(WriteRecordAtomically, WritesTheRecordDirectoryWholeAndRefusesAnExistingOne
   EXPECT_ANY_THROW(WriteRecordAtomically(record, dir));  // the directory exists
   EXPECT_EQ(ReadEpisodeRecord(dir).num_steps(), record.num_steps());
   std::filesystem::remove_all(dir);
+}
+
+TEST(WriteRecordAtomically, WritesExtraFilesWithTheRecordAndRefusesNamesOutsideIt) {
+  NavigationEnv env;
+  ZeroPolicy a;
+  EpisodeRecorder recorder;
+  const std::array<Pose2, 1> start{Pose2{1.0, 0.0, std::numbers::pi}};
+  const EpisodeRecord record = RunEpisode(env, a, 2, start, recorder);
+  const std::filesystem::path root =
+      std::filesystem::path(::testing::TempDir()) / "episode_runner_test_extra";
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root);
+  const RecordFile notes{"notes.txt", "a,b\n1,2\n"};
+  WriteRecordAtomically(record, root / "ep000", std::span(&notes, 1));
+  EXPECT_EQ(ReadTextFile(root / "ep000" / "notes.txt"), notes.contents);
+  EXPECT_EQ(ReadEpisodeRecord(root / "ep000").num_steps(), record.num_steps());
+  for (const char* bad : {"", "../escape.csv", "sub/x.csv", "..", "episode.csv", "robots.csv"}) {
+    const RecordFile file{bad, "x"};
+    EXPECT_THROW(WriteRecordAtomically(record, root / "ep001", std::span(&file, 1)),
+                 std::invalid_argument)
+        << bad;
+  }
+  // Nothing of the refused writes is left: no ep001, no temporary, no escaped file.
+  std::vector<std::string> entries;
+  for (const auto& e : std::filesystem::directory_iterator(root))
+    entries.push_back(e.path().filename().string());
+  EXPECT_EQ(entries, std::vector<std::string>{"ep000"});
+  std::filesystem::remove_all(root);
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ def test_200_episodes_on_two_nodes_equal_a_local_rlnav_eval(ray_cluster, rlnav_c
     assert sum(result.episodes_per_node.values()) == 200
     assert (tmp_path / "ray" / "metrics.json").read_bytes() == (local / "metrics.json").read_bytes()
     assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
-    assert_same_records(tmp_path / "ray" / "records", local / "records", 200)
+    assert_same_records(tmp_path / "ray" / "episodes", local / "episodes", 200)
     assert result.metrics["episodes"] == 200
     # The shipped SAC agent is good but not perfect from random starts: a metric that can differ.
     assert 0.5 < result.metrics["success_rate"] <= 1.0
@@ -113,7 +113,7 @@ def test_the_scenario_protocol_with_its_fixed_starts(ray_cluster, rlnav_cli, tmp
     local = local_eval(rlnav_cli, tmp_path / "local", "navigation", "navigation_sac.policy")
     result = rd.evaluate("navigation", "navigation_sac.policy", out=tmp_path / "ray")
     assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
-    assert_same_records(tmp_path / "ray" / "records", local / "records", 10)
+    assert_same_records(tmp_path / "ray" / "episodes", local / "episodes", 10)
     assert [start for _, start in result.episodes][0] is not None
 
 
@@ -148,7 +148,7 @@ def test_leader_with_obstacles_and_the_lstm_encoder(ray_cluster, rlnav_cli, tmp_
     result = rd.evaluate("leader_deploy", "leader_sac.policy", episodes=6, out=tmp_path / "ray",
                          episodes_per_task=1)
     assert result.metrics_json.encode() == (local / "metrics.json").read_bytes()
-    assert_same_records(tmp_path / "ray" / "records", local / "records", 6)
+    assert_same_records(tmp_path / "ray" / "episodes", local / "episodes", 6)
     assert result.records[0].num_obstacles > 0
 
 
@@ -201,6 +201,24 @@ def test_bad_arguments_are_refused_on_the_driver(ray_cluster, tmp_path):
     with pytest.raises(FileExistsError, match="force=True"):
         rd.evaluate("navigation", "navigation_sac.policy", episodes=1, out=tmp_path)
 
+
+
+def test_force_replaces_an_evaluation_of_the_earlier_records_layout(ray_cluster, tmp_path):
+    """Before issue 28 an evaluation wrote records/epNNN; force=True replaces that layout too, and
+    keeps a file that is not an evaluation's."""
+    import rlnav.distributed as rd
+
+    old = tmp_path / "old"
+    (old / "records" / "ep000").mkdir(parents=True)
+    (old / "records" / "ep000" / "episode.csv").write_text("stale")
+    (old / "metrics.json").write_text("{}")
+    (old / "notes.txt").write_text("mine")
+    with pytest.raises(FileExistsError, match="force=True"):
+        rd.evaluate("navigation", "go-to-goal", episodes=2, out=old)
+    rd.evaluate("navigation", "go-to-goal", episodes=2, out=old, force=True)
+    assert sorted(p.name for p in old.iterdir()) == ["episodes", "metrics.json", "notes.txt"]
+    assert sorted(p.name for p in (old / "episodes").iterdir()) == ["ep000", "ep001"]
+    assert json.loads((old / "metrics.json").read_text())["episodes"] == 2
 
 # Every built-in single-agent scenario with its default policy and its env's controller: the
 # three doors run the episodes through the same run layer, so their metrics.json are the same
@@ -374,7 +392,7 @@ def test_ctrl_c_keeps_the_episodes_that_completed_and_leaves_nothing_behind(ray_
     evaluation = caught.value.evaluation
     done = len(evaluation.records)
     assert 12 <= done < 3000
-    names = sorted(p.name for p in (tmp_path / "ray" / "records").iterdir())
+    names = sorted(p.name for p in (tmp_path / "ray" / "episodes").iterdir())
     assert names == sorted(f"ep{i:03d}" for i in range(3000)
                            if any(r.seed == 5100 + i for r in evaluation.records))
     assert (tmp_path / "ray" / "metrics.json").read_text() == evaluation.metrics_json
@@ -383,7 +401,7 @@ def test_ctrl_c_keeps_the_episodes_that_completed_and_leaves_nothing_behind(ray_
     first = names[0]
     assert evaluation.records[0].seed == 5100 + int(first[2:])
     assert set(pathlib.Path(tempfile.gettempdir()).glob("rlnav-eval-worker-*")) <= before
-    assert not list((tmp_path / "ray" / "records").glob(".*.tmp"))
+    assert not list((tmp_path / "ray" / "episodes").glob(".*.tmp"))
 
 
 def test_ctrl_c_before_any_episode_completed_writes_nothing(ray_cluster, tmp_path):
@@ -413,4 +431,4 @@ def test_ctrl_c_before_any_episode_completed_writes_nothing(ray_cluster, tmp_pat
         ray.wait = original
     # The earlier evaluation is left as it was (its records and metrics.json).
     assert (tmp_path / "ray" / "metrics.json").read_bytes() == earlier
-    assert sorted(p.name for p in (tmp_path / "ray" / "records").iterdir()) == ["ep000", "ep001"]
+    assert sorted(p.name for p in (tmp_path / "ray" / "episodes").iterdir()) == ["ep000", "ep001"]

@@ -214,7 +214,7 @@ def test_python_episodes_equal_rlnav_eval_bit_for_bit(rlnav_cli, tmp_path):
     env = rlnav.RlnavEnv("navigation", record=True)
     seeds = env.core.evaluation_seeds
     for i in range(3):
-        cpp = rlnav.read_record(out / "records" / f"ep{i:03d}")
+        cpp = rlnav.read_record(out / "episodes" / f"ep{i:03d}")
         obs, _ = env.reset(seed=seeds[i])
         while True:
             obs, _, terminated, truncated, _ = env.step(policy.act(obs))

@@ -1,5 +1,6 @@
 // `rlnav eval` end to end: its images (issue 6) and the records behind them.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -11,6 +12,7 @@
 #include "rlnav/eval/episode_record.h"
 #include "rlnav/eval/metrics.h"
 #include "rlnav/io/csv.h"
+#include "rlnav/io/file_io.h"
 #include "rlnav/render/image.h"
 #include "scratch_dir.h"
 
@@ -36,7 +38,9 @@ TEST(EvalCommandTest, WritesTrajectoryAndTimeSeriesImagesByDefault) {
   while (episodes.Next())
     ++rows;
   EXPECT_EQ(rows, 2);
-  EXPECT_TRUE(fs::exists(dir / "e" / "episodes" / "episode_001.csv"));
+  // One layout with `rlnav run`: records under episodes/, no observations unless asked for.
+  EXPECT_FALSE(fs::exists(dir / "e" / "records"));
+  EXPECT_FALSE(fs::exists(dir / "e" / "episodes" / "ep001" / kObservationsCsv));
   EXPECT_NE(run.out.find("| go-to-goal |"), std::string::npos) << run.out;
 
   // Every episode also as a record directory; metrics.json is the library's aggregate of those
@@ -44,7 +48,8 @@ TEST(EvalCommandTest, WritesTrajectoryAndTimeSeriesImagesByDefault) {
   // table shows the same values.
   std::vector<EpisodeMetrics> per_episode;
   for (int i = 0; i < 2; ++i) {
-    const EpisodeRecord r = ReadEpisodeRecord(dir / "e" / "records" / ("ep00" + std::to_string(i)));
+    const EpisodeRecord r =
+        ReadEpisodeRecord(dir / "e" / "episodes" / ("ep00" + std::to_string(i)));
     EXPECT_EQ(r.env, "navigation");
     per_episode.push_back(ComputeEpisodeMetrics(r));
   }
@@ -63,6 +68,60 @@ TEST(EvalCommandTest, WritesTrajectoryAndTimeSeriesImagesByDefault) {
   fs::remove_all(dir);
 }
 
+// --observations: each step's observation beside the record, written with it; for navigation
+// (Eq. 3.5: x, y, v, omega, cos theta, sin theta) the record's own state of that step.
+TEST(EvalCommandTest, ObservationsAreWrittenInsideEachRecordWhenAskedFor) {
+  const fs::path dir = test::CaseDirectory("rlnav_eval_");
+  const test::CommandResult run = test::RunRlnav(
+      dir, "eval navigation --policy go-to-goal --episodes 2 --out e --no-images --observations");
+  ASSERT_EQ(run.code, 0) << run.err;
+  for (int i = 0; i < 2; ++i) {
+    const fs::path record = dir / "e" / "episodes" / ("ep00" + std::to_string(i));
+    const EpisodeRecord r = ReadEpisodeRecord(record);  // the extra file does not disturb it
+    CsvReader obs = CsvReader::Load(record / kObservationsCsv);
+    ASSERT_EQ(obs.header(), (std::vector<std::string>{"step", "o0", "o1", "o2", "o3", "o4", "o5"}));
+    const std::vector<RobotSample>& samples = r.robots[0].samples;
+    std::size_t rows = 0;
+    while (obs.Next()) {
+      ++rows;
+      ASSERT_LT(rows, samples.size());
+      EXPECT_EQ(obs.Double(0), static_cast<double>(rows));
+      const RobotSample& s = samples[rows];  // row 0 of the record is the reset
+      EXPECT_EQ(obs.Double(1), s.x);
+      EXPECT_EQ(obs.Double(2), s.y);
+      EXPECT_EQ(obs.Double(3), s.v);
+      EXPECT_EQ(obs.Double(4), s.omega);
+      EXPECT_NEAR(std::atan2(obs.Double(6), obs.Double(5)), s.theta, 1e-12);
+    }
+    EXPECT_EQ(rows + 1, samples.size());
+  }
+  fs::remove_all(dir);
+}
+
+// An evaluation of the layout before issue 28 (records/epNNN beside episodes/episode_NNN.csv) is
+// refused like any earlier run, and --force replaces it whole with the one layout.
+TEST(EvalCommandTest, ForceReplacesAnEvaluationOfTheEarlierLayout) {
+  const fs::path dir = test::CaseDirectory("rlnav_eval_");
+  fs::create_directories(dir / "e" / "records" / "ep000");
+  fs::create_directories(dir / "e" / "episodes");
+  WriteFileAtomically(dir / "e" / "records" / "ep000" / "episode.csv", "stale");
+  WriteFileAtomically(dir / "e" / "episodes" / "episode_000.csv", "stale");
+  WriteFileAtomically(dir / "e" / "notes.txt", "mine");
+  const std::string command =
+      "eval navigation --policy go-to-goal --episodes 1 --out e --no-images";
+  EXPECT_EQ(test::RunRlnav(dir, command).code, 2);
+  const test::CommandResult run = test::RunRlnav(dir, command + " --force");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_FALSE(fs::exists(dir / "e" / "records"));
+  std::vector<std::string> episodes;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "e" / "episodes"))
+    episodes.push_back(e.path().filename().string());
+  EXPECT_EQ(episodes, std::vector<std::string>{"ep000"});
+  EXPECT_EQ(ReadEpisodeRecord(dir / "e" / "episodes" / "ep000").env, "navigation");
+  EXPECT_TRUE(fs::exists(dir / "e" / "notes.txt"));
+  fs::remove_all(dir);
+}
+
 // episodes.csv's path_length is the agent robot's path in the world, as metrics.json's: for a
 // follower too, whose observation holds its slot error rather than its position (it was 0).
 TEST(EvalCommandTest, APathLengthIsTheAgentsPathInTheWorldForAFollowerToo) {
@@ -71,7 +130,7 @@ TEST(EvalCommandTest, APathLengthIsTheAgentsPathInTheWorldForAFollowerToo) {
       test::RunRlnav(dir, "eval follower_deploy --policy follow --episodes 1 --out e --no-images");
   ASSERT_EQ(run.code, 0) << run.err;
   const EpisodeMetrics m =
-      ComputeEpisodeMetrics(ReadEpisodeRecord(dir / "e" / "records" / "ep000"));
+      ComputeEpisodeMetrics(ReadEpisodeRecord(dir / "e" / "episodes" / "ep000"));
   const auto follower = std::find_if(m.robots.begin(), m.robots.end(), [](const RobotMetrics& r) {
     return r.role == RobotRole::kFollower;
   });

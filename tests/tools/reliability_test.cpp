@@ -167,10 +167,10 @@ TEST_F(ReliabilityTest, EveryFileWriterRefusesAFifo) {
     ASSERT_EQ(::mkfifo((dir_ / name).c_str(), 0600), 0) << name;
   }
   const char* commands[] = {
-      "plot trajectory e/records/ep000 --out p.png",
-      "metrics e/records/ep000 --out m.json",
+      "plot trajectory e/episodes/ep000 --out p.png",
+      "metrics e/episodes/ep000 --out m.json",
       "encoder dataset --samples 10 --out d.csv",
-      "video e/records/ep000 --out v.avi",
+      "video e/episodes/ep000 --out v.avi",
       "encoder train --data data.csv --out n.rlnn",
       "train tiny.yaml --quiet --model t.policy --out t",
   };
@@ -194,13 +194,13 @@ TEST_F(ReliabilityTest, TheTemporariesOfAKilledWriterAreRemovedOnTheNextStart) {
   const std::string dead = DeadPid();
   WriteFileAtomically(dir_ / "e" / (".metrics.json." + dead + ".0.tmp"), std::string(5000, 'x'));
   // A record directory being written when its writer was killed (records appear whole or not).
-  fs::create_directories(dir_ / "e" / "records" / (".ep000." + dead + ".3.tmp"));
-  WriteFileAtomically(dir_ / "e" / "records" / (".ep000." + dead + ".3.tmp") / "episode.csv", "x");
+  fs::create_directories(dir_ / "e" / "episodes" / (".ep000." + dead + ".3.tmp"));
+  WriteFileAtomically(dir_ / "e" / "episodes" / (".ep000." + dead + ".3.tmp") / "episode.csv", "x");
   const CommandResult r =
       Run("eval navigation --policy go-to-goal --episodes 1 --no-images --out e");
   ASSERT_EQ(r.code, 0) << r.err;  // the directory held only debris: not an earlier run
   EXPECT_EQ(Temporaries(dir_ / "e"), 0);
-  EXPECT_EQ(Entries(dir_ / "e" / "records"), std::vector<std::string>{"ep000"});
+  EXPECT_EQ(Entries(dir_ / "e" / "episodes"), std::vector<std::string>{"ep000"});
 
   // A checkpoint's temporary next to the checkpoint of a run that is resumed.
   ASSERT_EQ(Run("train tiny.yaml --out t --quiet").code, 0);
@@ -236,7 +236,7 @@ TEST_F(ReliabilityTest, InputErrorsLeaveNoOutputDirectory) {
 
 // --- item 7: Ctrl-C ---
 
-// SIGINT once `episodes/ep002` (run) or `records/ep002` (eval) exists: the episode in progress is
+// SIGINT once `episodes/ep002` exists (run, eval): the episode in progress is
 // finished and recorded, metrics cover exactly the recorded episodes, exit 130, no temporaries.
 TEST_F(ReliabilityTest, SigintFinishesTheRecordWritesTheMetricsAndExits130) {
   struct Case {
@@ -245,7 +245,7 @@ TEST_F(ReliabilityTest, SigintFinishesTheRecordWritesTheMetricsAndExits130) {
   };
   for (const Case c :
        {Case{"run navigation --policy go-to-goal --episodes 10000 --out o", "o/episodes"},
-        Case{"eval navigation --policy go-to-goal --episodes 10000 --out o", "o/records"}}) {
+        Case{"eval navigation --policy go-to-goal --episodes 10000 --out o", "o/episodes"}}) {
     SCOPED_TRACE(c.command);
     fs::remove_all(dir_ / "o");
     const int code = Bash(std::string("\"$RLNAV\" ") + c.command +
@@ -442,7 +442,7 @@ TEST_F(ReliabilityTest, ARecordClaimingMoreStepsThanItsFilesHoldIsAnInputError) 
   ASSERT_EQ(Run("eval navigation --policy go-to-goal --episodes 1 --no-images --out e").code, 0);
   // An episode.csv that claims 10^15 steps: the reader used to reserve them before reading any
   // (out of memory); now they are held to what robots.csv can hold first.
-  const fs::path record = dir_ / "e" / "records" / "ep000";
+  const fs::path record = dir_ / "e" / "episodes" / "ep000";
   std::string episode = ReadTextFile(record / "episode.csv");
   const std::size_t row = episode.find('\n') + 1;
   std::vector<std::string> fields;
@@ -458,7 +458,7 @@ TEST_F(ReliabilityTest, ARecordClaimingMoreStepsThanItsFilesHoldIsAnInputError) 
     joined += (joined.empty() ? "" : ",") + f;
   WriteFileAtomically(record / "episode.csv", episode.substr(0, row) + joined + "\n");
   const std::string robots_bytes = std::to_string(fs::file_size(record / "robots.csv"));
-  const CommandResult r = Run("metrics e/records/ep000 --out m.json");
+  const CommandResult r = Run("metrics e/episodes/ep000 --out m.json");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("episode.csv:2: steps: expected at most "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(" steps (robots.csv holds " + robots_bytes +
@@ -492,7 +492,7 @@ TEST_F(ReliabilityTest, RunningOutOfMemoryIsAClearFailure) {
 TEST_F(ReliabilityTest, AVideoOrImageThatCannotBeWrittenWholeFailsWithTheReason) {
   ASSERT_EQ(Run("eval navigation --policy go-to-goal --episodes 1 --no-images --out e").code, 0);
   for (const char* command :
-       {"video e/records/ep000 --out v.avi", "plot trajectory e/records/ep000 --out p.png"}) {
+       {"video e/episodes/ep000 --out v.avi", "plot trajectory e/episodes/ep000 --out p.png"}) {
     SCOPED_TRACE(command);
     const int code =
         Bash(std::string("trap '' XFSZ\nulimit -f 16\n\"$RLNAV\" ") + command + " 2> err.txt\n");
@@ -504,9 +504,9 @@ TEST_F(ReliabilityTest, AVideoOrImageThatCannotBeWrittenWholeFailsWithTheReason)
   EXPECT_FALSE(fs::exists(dir_ / "p.png"));
   EXPECT_EQ(Temporaries(dir_), 0);
   // Without the limit both are written.
-  EXPECT_EQ(Run("video e/records/ep000 --out v.avi").code, 0);
-  EXPECT_EQ(Run("plot trajectory e/records/ep000 --out p.png").code, 0);
-  const CommandResult fps = Run("video e/records/ep000 --fps 1e9 --out w.avi");
+  EXPECT_EQ(Run("video e/episodes/ep000 --out v.avi").code, 0);
+  EXPECT_EQ(Run("plot trajectory e/episodes/ep000 --out p.png").code, 0);
+  const CommandResult fps = Run("video e/episodes/ep000 --fps 1e9 --out w.avi");
   EXPECT_EQ(fps.code, 2);
   EXPECT_NE(fps.err.find("--fps: expected 0 < fps <= 240, got 1e+09"), std::string::npos)
       << fps.err;

@@ -30,8 +30,11 @@ from rlnav.distributed._cluster import (
 #: The files of one record directory (EpisodeRecord.write), in the order they are sent.
 RECORD_FILES = ("episode.csv", "robots.csv", "obstacles.csv")
 #: What an evaluation writes in ``out`` (given to the run directory; ``force=True`` replaces them
-#: at the end, when the records are written).
-OUTPUTS = ("records", "metrics.json")
+#: at the end, when the records are written): ``episodes/epNNN/`` and metrics.json, the layout of
+#: ``rlnav run`` and ``rlnav eval``. ``records/`` is where ``rlnav eval`` and this function wrote
+#: the records before issue 28; ``force=True`` removes it with the rest.
+OUTPUTS = ("episodes", "metrics.json")
+LEGACY_OUTPUTS = ("records",)
 
 
 class _EvaluationWorker:
@@ -189,9 +192,10 @@ def evaluate(
       sent to the actors. ``shield`` as :func:`rlnav.evaluate`: None the scenario's follower
       shield (as ``rlnav eval``), False the policy alone, True requires the shield. Each actor
       runs its episodes through the library's run layer, the runner ``rlnav eval`` uses.
-    - ``out``: writes ``records/epNNN/`` and ``metrics.json`` there as ``rlnav eval`` does: a
+    - ``out``: writes ``episodes/epNNN/`` and ``metrics.json`` there as ``rlnav eval`` does: a
       directory that holds any file is refused (``FileExistsError``) unless ``force``, which
-      replaces the earlier ``records`` and ``metrics.json`` once there are records to write
+      replaces the earlier ``episodes`` (or ``records``, the layout before issue 28) and
+      ``metrics.json`` once there are records to write
       (``rlnav._rlnav.RunDirectory``, the run-directory rule of the command line).
     - ``workers``: actors of one CPU each (default: the cluster's CPUs, at most one per
       episode), spread over the nodes; ``episodes_per_task`` how many episodes an actor runs per
@@ -233,7 +237,8 @@ def evaluate(
         # The binding gets the path as given: pathlib would make "" the current directory.
         given = os.fspath(out)
         out = pathlib.Path(given)
-        directory = _rlnav.RunDirectory(given, "reuse" if force else "refuse", list(OUTPUTS))
+        directory = _rlnav.RunDirectory(given, "reuse" if force else "refuse",
+                                            list(OUTPUTS + LEGACY_OUTPUTS))
     try:
         source = _policy_source(policy)
         policy_name = source[0]
@@ -350,11 +355,12 @@ def evaluate(
         scratch = None
         if out is None:
             scratch = tempfile.mkdtemp(prefix="rlnav-eval-")
-            records_dir = pathlib.Path(scratch) / "records"
+            records_dir = pathlib.Path(scratch) / "episodes"
         else:
-            records_dir = out / "records"
-            if records_dir.exists():
-                shutil.rmtree(records_dir)
+            records_dir = out / "episodes"
+            for name in ("episodes",) + LEGACY_OUTPUTS:
+                if (out / name).exists():
+                    shutil.rmtree(out / name)
             # An earlier evaluation's metrics.json (force=True) goes with its records.
             (out / "metrics.json").unlink(missing_ok=True)
         try:

@@ -185,6 +185,9 @@ inline constexpr double kMaxRecordTime = 1e7;
 inline constexpr std::string_view kEpisodeCsv = "episode.csv";
 inline constexpr std::string_view kRobotsCsv = "robots.csv";
 inline constexpr std::string_view kObstaclesCsv = "obstacles.csv";
+/// Written beside them by `rlnav eval --observations` (each step's observation of the agent);
+/// not part of the record: its readers ignore it.
+inline constexpr std::string_view kObservationsCsv = "observations.csv";
 
 /// The text of a record's three files, as WriteEpisodeRecord writes them.
 struct EpisodeRecordFiles {

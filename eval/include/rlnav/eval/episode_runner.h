@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <span>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -40,7 +41,14 @@ EpisodeRecord RunEpisode(EnvBase& env, Policy& policy, std::uint64_t seed,
 /// Writes `record` as the record directory `dir` (WriteEpisodeRecord) so that `dir` appears only
 /// complete: into a temporary sibling directory first, renamed into place at the end. A failed or
 /// killed write leaves no partial record under `dir` (RemoveStaleTemporaries removes a killed
-/// one's temporary). `dir` must not exist.
-void WriteRecordAtomically(const EpisodeRecord& record, const std::filesystem::path& dir);
+/// one's temporary). `dir` must not exist. Each of `extra_files` (a file name, its contents) is
+/// written into the directory before the rename, so it appears with the record or not at all
+/// (`rlnav eval --observations`: observations.csv); the record's readers ignore such files.
+struct RecordFile {
+  std::string name;
+  std::string contents;
+};
+void WriteRecordAtomically(const EpisodeRecord& record, const std::filesystem::path& dir,
+                           std::span<const RecordFile> extra_files = {});
 
 }  // namespace rlnav
