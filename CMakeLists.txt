@@ -14,6 +14,7 @@ option(RLNAV_BUILD_PYTHON "Build the Python extension rlnav._rlnav (python/; nee
 option(RLNAV_WERROR "Treat compiler warnings as errors" OFF)
 option(RLNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RLNAV_TSAN "Build with ThreadSanitizer (the tsan preset; not with RLNAV_SANITIZE)" OFF)
+option(RLNAV_VIDEO "Episode videos (rlnav video, render::WriteEpisodeVideo) through OpenCV's videoio and FFmpeg; the wheel is built without (README)" ON)
 option(RLNAV_FUZZ "Build the libFuzzer targets of fuzz/ (clang; the fuzz preset)" OFF)
 option(RLNAV_UNOPTIMIZED_CALLERS
        "Compile the tests and the command line at -O0 (the asan preset: they call the library, which keeps the build type's optimisation, and compile in about 60 % of the time)"

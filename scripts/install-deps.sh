@@ -6,7 +6,9 @@ set -euo pipefail
 packages=(
   g++ cmake ninja-build pkg-config git
   libbullet-dev libfcl-dev libeigen3-dev libyaml-cpp-dev libcli11-dev
-  libopencv-dev
+  libopencv-dev zlib1g-dev
+  # auditwheel's ELF patcher (scripts/build-wheel.sh)
+  patchelf
   libgtest-dev libgmock-dev libbenchmark-dev
   # python3: the Python package and the fault-injection test (tests/tools/fault_injection.py)
   python3 python3-dev python3-venv

@@ -14,6 +14,14 @@ import pathlib
 import sys
 
 
+#: Set to the executable's resolved path just before exec (see executable()).
+_EXEC_MARKER = "RLNAV_CLI_EXEC"
+
+
+def _bundled() -> pathlib.Path:
+    return pathlib.Path(__file__).resolve().parent / "bin" / "rlnav"
+
+
 def executable() -> pathlib.Path:
     """The ``rlnav`` executable this package runs: ``$RLNAV_CLI``, else the bundled one. Raises
     FileNotFoundError naming both places when neither exists."""
@@ -22,10 +30,17 @@ def executable() -> pathlib.Path:
     named = os.environ.get("RLNAV_CLI")
     if named:
         path = pathlib.Path(named)
-        if path.is_file() and os.access(path, os.X_OK):
-            return path
-        raise FileNotFoundError(f"$RLNAV_CLI: {named!r} is not an executable file")
-    bundled = pathlib.Path(__file__).resolve().parent / "bin" / "rlnav"
+        if not (path.is_file() and os.access(path, os.X_OK)):
+            raise FileNotFoundError(f"$RLNAV_CLI: {named!r} is not an executable file")
+        # $RLNAV_CLI naming this console script (or `python -m rlnav` through it) would exec
+        # itself for ever: the marker says that this process was started by that exec.
+        if os.environ.get(_EXEC_MARKER) == str(path.resolve()):
+            raise FileNotFoundError(
+                f"$RLNAV_CLI: {named!r} is the rlnav console script, which runs $RLNAV_CLI: "
+                f"point it at the rlnav executable ({_bundled()}, or build/release/tools/rlnav) "
+                f"or unset it")
+        return path
+    bundled = _bundled()
     if bundled.is_file():
         return bundled
     raise FileNotFoundError(
@@ -41,6 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     except FileNotFoundError as e:
         print(f"rlnav: {e}", file=sys.stderr)
         return 2
+    os.environ[_EXEC_MARKER] = str(program.resolve())
     os.execv(program, [str(program), *args])  # replaces this process; returns only on failure
     return 127  # pragma: no cover
 

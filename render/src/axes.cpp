@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
+
+#include "rlnav/io/text.h"
+#include "rlnav/render/image.h"
 
 namespace rlnav::render {
 
@@ -54,8 +58,16 @@ Metrics::Metrics(const Style& s) {
           std::to_string(v));
     }
   }
-  width = int(std::lround(s.width_px * s.scale));
-  height = int(std::lround(s.height_px * s.scale));
+  const double w = std::round(s.width_px * s.scale), h = std::round(s.height_px * s.scale);
+  if (!(w <= kMaxImageSide && h <= kMaxImageSide && w * h <= double(kMaxImagePixels))) {
+    throw std::invalid_argument("a figure of " + std::to_string(s.width_px) + "x" +
+                                std::to_string(s.height_px) + " pixels at scale " +
+                                FormatShortestDouble(s.scale) + ": expected at most " +
+                                std::to_string(kMaxImageSide) + " a side and " +
+                                std::to_string(kMaxImagePixels) + " pixels in all");
+  }
+  width = static_cast<int>(w);
+  height = static_cast<int>(h);
   font = s.font_px * s.scale;
   small_font = 0.85 * font;
   title_font = s.title_font_px * s.scale;

@@ -4,10 +4,6 @@
 #include <string>
 #include <string_view>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include "files.h"
 #include "rlnav/io/file_io.h"
 
@@ -36,41 +32,11 @@ void RequireWritableTarget(const std::filesystem::path& path) {
 
 }  // namespace internal
 
-std::vector<std::uint8_t> EncodePng(const Image& image) {
-  if (image.width <= 0 || image.height <= 0 ||
-      image.rgb.size() != std::size_t(image.width) * std::size_t(image.height) * 3) {
-    throw std::invalid_argument("EncodePng: image is empty or its rgb size (" +
-                                std::to_string(image.rgb.size()) + ") is not width*height*3");
-  }
-  const cv::Mat rgb(image.height, image.width, CV_8UC3,
-                    const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<std::uint8_t> bytes;
-  // Fixed compression parameters so the bytes depend on the pixels only.
-  const std::vector<int> params{cv::IMWRITE_PNG_COMPRESSION, 6, cv::IMWRITE_PNG_STRATEGY,
-                                cv::IMWRITE_PNG_STRATEGY_DEFAULT};
-  if (!cv::imencode(".png", bgr, bytes, params)) throw std::runtime_error("PNG encoding failed");
-  return bytes;
-}
-
 void WritePng(const Image& image, const std::filesystem::path& path) {
   internal::RequireWritableTarget(path);
   const std::vector<std::uint8_t> bytes = EncodePng(image);
   WriteFileAtomically(path,
                       std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-}
-
-Image ReadImage(const std::filesystem::path& path) {
-  const cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
-  if (bgr.empty()) throw std::invalid_argument("cannot read image '" + path.string() + "'");
-  Image img;
-  img.width = bgr.cols;
-  img.height = bgr.rows;
-  img.rgb.resize(std::size_t(img.width) * std::size_t(img.height) * 3);
-  cv::Mat out(img.height, img.width, CV_8UC3, img.rgb.data());
-  cv::cvtColor(bgr, out, cv::COLOR_BGR2RGB);
-  return img;
 }
 
 }  // namespace rlnav::render

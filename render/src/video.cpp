@@ -13,7 +13,9 @@
 #include <utility>
 #include <vector>
 
+#if RLNAV_VIDEO
 #include <opencv2/videoio.hpp>
+#endif
 
 #include "axes.h"
 #include "canvas.h"
@@ -53,6 +55,7 @@ double FrameStep(const VideoOptions& o) {
   return o.playback_speed / o.fps;
 }
 
+#if RLNAV_VIDEO
 // OpenCV's writer does not report failed writes (a full disk leaves a truncated file), so the
 // reason is asked of the file system: writes and flushes 1 MiB beside `path` and returns the
 // error it meets ("No space left on device"), or "" if the probe succeeds.
@@ -107,6 +110,8 @@ int CountFrames(const std::filesystem::path& file) {
   return frames;
 }
 
+#endif  // RLNAV_VIDEO
+
 }  // namespace
 
 int VideoFrameCount(const Scene& scene, const VideoOptions& options) {
@@ -123,10 +128,19 @@ int VideoFrameCount(const Scene& scene, const VideoOptions& options) {
   return static_cast<int>(frames);
 }
 
+bool VideoSupported() {
+  return RLNAV_VIDEO != 0;
+}
+
 VideoInfo WriteEpisodeVideo(const Scene& scene, const std::filesystem::path& path,
                             const VideoOptions& options, const Style& style_in) {
   const int frames = VideoFrameCount(scene, options);
   internal::RequireWritableTarget(path);
+#if !RLNAV_VIDEO
+  (void)frames;
+  (void)style_in;
+  throw std::runtime_error("cannot write '" + path.string() + "': " + std::string(kNoVideoReason));
+#else
   std::vector<int> codecs;
   const std::string ext = path.extension().string();
   if (ext == ".avi") {
@@ -225,6 +239,7 @@ VideoInfo WriteEpisodeVideo(const Scene& scene, const std::filesystem::path& pat
   CommitTemporaryFile(tmp.path(), path);
   tmp.Committed();
   return {frames, span.y() - span.x()};
+#endif  // RLNAV_VIDEO
 }
 
 }  // namespace rlnav::render

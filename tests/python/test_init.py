@@ -36,8 +36,12 @@ def _import_copy(tmp_path: pathlib.Path, pyproject: str | None) -> str:
     """rlnav.__version__ of a copy of the package under tmp_path/tree/build/python (no
     distribution metadata describes it), with `pyproject` as tmp_path/tree/pyproject.toml."""
     tree = tmp_path / "tree"
-    shutil.copytree(pathlib.Path(rlnav.__file__).parent, tree / "build" / "python" / "rlnav",
+    package = pathlib.Path(rlnav.__file__).parent
+    shutil.copytree(package, tree / "build" / "python" / "rlnav",
                     ignore=shutil.ignore_patterns("__pycache__", "data"))
+    # An installed manylinux wheel's extension finds its libraries in ../rlnav.libs (its RPATH).
+    if (package.parent / "rlnav.libs").is_dir():
+        shutil.copytree(package.parent / "rlnav.libs", tree / "build" / "python" / "rlnav.libs")
     if pyproject is not None:
         (tree / "pyproject.toml").write_text(pyproject, encoding="utf-8")
     env = dict(os.environ, PYTHONPATH=str(tree / "build" / "python"), PYTHONDONTWRITEBYTECODE="1")
@@ -116,6 +120,9 @@ def test_the_docstring_points_only_at_what_a_wheel_user_has():
         assert flat[path.end():].startswith(" in the source distribution"), path[0]
     assert "README is this package's description" in flat
     assert PYPROJECT["project"]["readme"] == "README.md"
-    assert "sdist" in PYPROJECT["tool"]["scikit-build"] and "exclude" not in \
-        PYPROJECT["tool"]["scikit-build"]["sdist"]  # docs/ goes into the sdist with the sources
+    # The files named are in the sdist: none is under what it leaves out (docs/images, ...).
+    excluded = PYPROJECT["tool"]["scikit-build"]["sdist"].get("exclude", [])
+    for path in paths:
+        assert not any(path[0] == e or path[0].startswith(e.rstrip("/") + "/") for e in excluded), \
+            path[0]
     assert "http" not in DOC

@@ -39,3 +39,15 @@ def test_without_a_command_line_says_where_it_looked():
     not_there = _run(["--help"], RLNAV_CLI="/nonexistent/rlnav")
     assert not_there.returncode == 2
     assert "'/nonexistent/rlnav' is not an executable file" in not_there.stderr
+
+
+def test_rlnav_cli_naming_the_console_script_itself_is_an_error_not_a_loop(tmp_path):
+    """$RLNAV_CLI set to the console script (a wrapper that runs this module) used to exec itself
+    for ever; the second start now says what is wrong."""
+    script = tmp_path / "rlnav"
+    script.write_text(f"#!/bin/sh\nexec {sys.executable} -m rlnav \"$@\"\n")
+    script.chmod(0o755)
+    done = _run(["--help"], RLNAV_CLI=str(script))
+    assert done.returncode == 2
+    assert f"$RLNAV_CLI: {str(script)!r} is the rlnav console script" in done.stderr
+    assert "point it at the rlnav executable" in done.stderr

@@ -28,10 +28,12 @@ def test_every_dependency_is_pinned_and_the_venv_uses_the_same_pins():
     build = pins(project["build-system"]["requires"])
     test = pins(project["project"]["optional-dependencies"]["test"])
     distributed = pins(project["project"]["optional-dependencies"]["distributed"])
+    packaging = pins(project["project"]["optional-dependencies"]["packaging"])
     venv = pins((ROOT / "python" / "requirements-dev.txt").read_text().splitlines())
     assert set(runtime) == {"numpy", "gymnasium", "pettingzoo"}
     assert set(distributed) == {"ray"}
-    assert {**runtime, **build, **test, **distributed} == venv
+    assert set(packaging) == {"build", "auditwheel"}
+    assert {**runtime, **build, **test, **distributed, **packaging} == venv
 
 
 def test_the_installed_versions_are_the_pinned_ones():
@@ -40,7 +42,7 @@ def test_the_installed_versions_are_the_pinned_ones():
     import importlib.metadata
 
     venv = pins((ROOT / "python" / "requirements-dev.txt").read_text().splitlines())
-    build_only = {"pybind11", "scikit-build-core"}
+    build_only = {"pybind11", "scikit-build-core", "build", "auditwheel"}
     for name, version in venv.items():
         try:
             installed = importlib.metadata.version(name)

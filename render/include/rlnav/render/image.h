@@ -8,6 +8,12 @@
 
 namespace rlnav::render {
 
+/// The largest image drawn, written or read: 16384 pixels a side and 2^26 pixels in all (8192 x
+/// 8192). It bounds the memory a figure's size or a small hostile PNG can claim (deflate packs up
+/// to 1 KiB into a byte): at most 256 MiB of decoded rows.
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr long kMaxImagePixels = 1L << 26;
+
 /// An 8-bit RGB raster, row-major, 3 bytes per pixel, top row first.
 struct Image {
   int width = 0;                  ///< Width in pixels.
@@ -23,11 +29,15 @@ struct Image {
 /// image or a missing directory, std::runtime_error when writing fails.
 void WritePng(const Image& image, const std::filesystem::path& path);
 
-/// Encodes `image` as PNG bytes (deterministic: same image, same bytes).
+/// Encodes `image` as PNG bytes: 8-bit RGB, adaptive filtering, deflate level 6 (zlib); the same
+/// image gives the same bytes with one zlib. Throws std::invalid_argument beyond kMaxImageSide or
+/// kMaxImagePixels.
 std::vector<std::uint8_t> EncodePng(const Image& image);
 
-/// Reads a PNG (or any format OpenCV's imgcodecs decodes) into an RGB image. Throws
-/// std::invalid_argument naming the path when it cannot be read.
+/// Reads a PNG into an RGB image: 8-bit grey, grey + alpha, RGB, RGBA or palette, not interlaced
+/// (alpha is dropped), within kMaxImageSide and kMaxImagePixels, a file of at most 256 MiB.
+/// Throws std::invalid_argument "cannot read image '<path>': <why>" when it cannot be read, is no
+/// PNG, is damaged (a chunk's CRC, truncation, corrupt data) or is of another kind.
 Image ReadImage(const std::filesystem::path& path);
 
 }  // namespace rlnav::render

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 
 #include "rlnav/render/scene.h"
 #include "rlnav/render/style.h"
@@ -31,6 +32,15 @@ struct VideoInfo {
 /// to the latest robot time stamp, both included. Throws std::invalid_argument for options out of
 /// range or more than kMaxVideoFrames frames.
 int VideoFrameCount(const Scene& scene, const VideoOptions& options);
+
+/// Whether this build writes videos: false for a build with RLNAV_VIDEO=OFF (the wheel), whose
+/// WriteEpisodeVideo throws std::runtime_error "cannot write '<path>': " + kNoVideoReason after
+/// checking its input as a video build does.
+bool VideoSupported();
+inline constexpr std::string_view kNoVideoReason =
+    "this rlnav is built without video (RLNAV_VIDEO=OFF, as the Python wheel is, which leaves out "
+    "OpenCV's video I/O and the FFmpeg libraries it links); build rlnav from source for videos "
+    "(README, \"From source\"), or draw the episodes with `rlnav plot`";
 
 /// Writes an episode video of `scene` to `path`: robots and obstacles moving, trails and a time
 /// stamp. The container follows the extension: ".avi" uses MJPG, ".mp4" uses the first available of
