@@ -1,4 +1,4 @@
-// `rlnav eval SCENARIO --policy MODEL|go-to-goal|apf|follow|random --out DIR`: deterministic
+// `rlnav eval SCENARIO --policy MODEL|go-to-goal|apf|dwa|follow|random --out DIR`: deterministic
 // evaluation episodes (Table 5.1 protocol) with metrics.json, a markdown table in the thesis's
 // columns, a per-episode summary, one episode record per episode (episodes/epNNN, as `rlnav run`
 // writes them; with --observations also each step's observation), and the trajectory and
@@ -257,10 +257,11 @@ void RegisterEval(CLI::App& app) {
       "eval", "Evaluate a trained policy or a classical controller (Table 5.1; docs/agents.md)");
   cmd->add_option("scenario", options->scenario, "scenario name (e.g. navigation) or YAML file")
       ->required();
-  cmd->add_option("--policy", options->policy,
-                  "policy file from `rlnav train` (or a shipped model's name, e.g. "
-                  "navigation_sac.policy), go-to-goal, apf, follow, random, or default (the best "
-                  "shipped policy for the scenario's agent, as `rlnav run`)")
+  cmd->add_option(
+         "--policy", options->policy,
+         "policy file from `rlnav train` (or a shipped model's name, e.g. "
+         "navigation_sac.policy), go-to-goal, apf, dwa, follow, random, or default (the best "
+         "shipped policy for the scenario's agent, as `rlnav run`)")
       ->default_str("default");
   CLI::Option* episodes =
       cmd->add_option("--episodes", options->episodes,

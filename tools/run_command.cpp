@@ -194,11 +194,12 @@ void RegisterRun(CLI::App& app) {
       "time-series images, metrics.json and the metrics table (docs/scenarios.md)");
   cmd->add_option("scenario", o->scenario, "scenario name (e.g. follower_deploy) or YAML file")
       ->required();
-  cmd->add_option("--policy", o->policies,
-                  "policy file (or a shipped model's name, e.g. navigation_sac.policy), or "
-                  "go-to-goal, apf, follow, random (default: a shipped <env>_sac|td3|ddpg.policy "
-                  "that fits, else the env's classical controller); once for every agent, or "
-                  "repeated once per agent in agent order ('default': that agent's default)")
+  cmd->add_option(
+         "--policy", o->policies,
+         "policy file (or a shipped model's name, e.g. navigation_sac.policy), or "
+         "go-to-goal, apf, dwa, follow, random (default: a shipped <env>_sac|td3|ddpg.policy "
+         "that fits, else the env's classical controller); once for every agent, or "
+         "repeated once per agent in agent order ('default': that agent's default)")
       ->allow_extra_args(false);
   CLI::Option* episodes =
       cmd->add_option("--episodes", o->episodes,

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "rlnav/env/world.h"
 
@@ -115,6 +117,141 @@ void ApfController::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> ac
   // Slow down near obstacles: at most the clearance per second.
   if (std::isfinite(nearest)) speed = std::clamp(speed, -nearest, nearest);
   GoToGoalController::Track(m, error, speed, v, w, action);
+}
+
+namespace {
+
+void CheckDwa(bool ok, const char* field, const std::string& expected, double got) {
+  if (ok) return;
+  char value[32];
+  std::snprintf(value, sizeof value, "%g", got);
+  throw std::invalid_argument(std::string("DwaController: ") + field + ": expected " + expected +
+                              ", got " + value);
+}
+
+}  // namespace
+
+DwaController::DwaController(const DwaConfig& config) : config_(config) {
+  const DwaConfig& c = config;
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  CheckDwa(positive(c.max_speed), "max_speed", "> 0 (m/s)", c.max_speed);
+  CheckDwa(non_negative(c.max_reverse_speed), "max_reverse_speed", ">= 0 (m/s)",
+           c.max_reverse_speed);
+  CheckDwa(positive(c.max_turn_rate), "max_turn_rate", "> 0 (rad/s)", c.max_turn_rate);
+  CheckDwa(positive(c.control_dt), "control_dt", "> 0 (s)", c.control_dt);
+  CheckDwa(positive(c.rollout_dt), "rollout_dt", "> 0 (s)", c.rollout_dt);
+  CheckDwa(positive(c.horizon) && c.horizon >= c.rollout_dt && c.horizon / c.rollout_dt <= 1000,
+           "horizon", "rollout_dt to 1000 rollout_dt (s)", c.horizon);
+  CheckDwa(c.speed_samples >= 2 && c.speed_samples <= 101, "speed_samples", "2 to 101",
+           c.speed_samples);
+  CheckDwa(c.turn_samples >= 2 && c.turn_samples <= 101, "turn_samples", "2 to 101",
+           c.turn_samples);
+  CheckDwa(non_negative(c.robot_radius), "robot_radius", ">= 0 (m)", c.robot_radius);
+  CheckDwa(non_negative(c.safety_margin), "safety_margin", ">= 0 (m)", c.safety_margin);
+  CheckDwa(non_negative(c.heading_weight), "heading_weight", ">= 0", c.heading_weight);
+  CheckDwa(non_negative(c.clearance_weight), "clearance_weight", ">= 0", c.clearance_weight);
+  CheckDwa(positive(c.clearance_cap), "clearance_cap", "> 0 (m)", c.clearance_cap);
+  CheckDwa(non_negative(c.speed_weight), "speed_weight", ">= 0", c.speed_weight);
+  CheckDwa(non_negative(c.handoff_radius), "handoff_radius", ">= 0 (m)", c.handoff_radius);
+  CheckDwa(positive(c.approach_deceleration), "approach_deceleration", "> 0 (m/s^2)",
+           c.approach_deceleration);
+  CheckDwa(positive(c.limits.max_acceleration), "limits.max_acceleration", "> 0 (m/s^2)",
+           c.limits.max_acceleration);
+  CheckDwa(positive(c.limits.max_angular_acceleration), "limits.max_angular_acceleration",
+           "> 0 (rad/s^2)", c.limits.max_angular_acceleration);
+}
+
+void DwaController::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) {
+  CheckSizes(input, action, 6, "DwaController");
+  const DwaConfig& c = config_;
+  const auto& o = input.observation;
+  const double x = o[0], y = o[1], v = o[2], w = o[3], cs = o[4], sn = o[5];
+  const double gx = cs * (-x) + sn * (-y);  // the goal (origin) in the robot frame
+  const double gy = -sn * (-x) + cs * (-y);
+  const double d = std::hypot(gx, gy);
+
+  // The obstacles as the robot senses them: robot-frame boundary points.
+  std::vector<Eigen::Vector2d> points;
+  double nearest = std::numeric_limits<double>::infinity();
+  if (input.edges != nullptr) {
+    const EdgeMatrix& rows = input.edges->rows;
+    for (Eigen::Index r = 0; r < rows.rows(); ++r) {
+      const double dx = rows(r, 0), dy = rows(r, 1);
+      if (!std::isfinite(dx) || !std::isfinite(dy) || std::hypot(dx, dy) < 1e-9) continue;
+      points.emplace_back(dx, dy);
+      nearest = std::min(nearest, std::hypot(dx, dy) - c.robot_radius);
+    }
+  }
+  if (d <= c.handoff_radius && nearest > d) {
+    GoToGoalController(c.parking).Act(input, action);
+    chosen_v_ = v;
+    chosen_w_ = w;
+    admissible_ = -1;
+    return;
+  }
+
+  // The dynamic window: what one control step of the actuators reaches, within the limits (if
+  // the robot is outside them, the step towards them).
+  const auto window = [](double now, double reach, double lo, double hi) {
+    double a = std::max(lo, now - reach), b = std::min(hi, now + reach);
+    if (a > b) a = b = now > hi ? now - reach : now + reach;
+    return std::pair{a, b};
+  };
+  auto [v_lo, v_hi] =
+      window(v, c.limits.max_acceleration * c.control_dt, -c.max_reverse_speed, c.max_speed);
+  // No faster than a stop at the goal allows.
+  v_hi = std::max(v_lo, std::min(v_hi, std::sqrt(2.0 * c.approach_deceleration * d)));
+  const auto [w_lo, w_hi] = window(w, c.limits.max_angular_acceleration * c.control_dt,
+                                   -c.max_turn_rate, c.max_turn_rate);
+  const int steps = static_cast<int>(std::floor(c.horizon / c.rollout_dt + 1e-9));
+
+  double best = -std::numeric_limits<double>::infinity();
+  admissible_ = 0;
+  for (int i = 0; i < c.speed_samples; ++i) {
+    const double vs = v_lo + (v_hi - v_lo) * i / (c.speed_samples - 1);
+    for (int j = 0; j < c.turn_samples; ++j) {
+      const double ws = w_lo + (w_hi - w_lo) * j / (c.turn_samples - 1);
+      // The arc in closed form, from the robot's pose (the origin of its frame).
+      double px = 0.0, py = 0.0, th = 0.0;
+      double clearance = nearest;
+      for (int k = 1; k <= steps; ++k) {
+        const double t = c.rollout_dt;
+        if (std::abs(ws) < 1e-9) {
+          px += vs * t * std::cos(th);
+          py += vs * t * std::sin(th);
+        } else {
+          px += vs / ws * (std::sin(th + ws * t) - std::sin(th));
+          py -= vs / ws * (std::cos(th + ws * t) - std::cos(th));
+        }
+        th += ws * t;
+        for (const Eigen::Vector2d& p : points) {
+          clearance = std::min(clearance, std::hypot(p.x() - px, p.y() - py) - c.robot_radius);
+        }
+        if (clearance < c.safety_margin) break;
+      }
+      if (clearance < c.safety_margin) continue;
+      if (std::abs(vs) > std::sqrt(2.0 * c.limits.max_acceleration * clearance)) continue;
+      ++admissible_;
+      const double bearing = Wrap(std::atan2(gy - py, gx - px) - th);
+      const double score =
+          c.heading_weight * (1.0 - std::abs(bearing) / std::numbers::pi) +
+          c.clearance_weight * std::min(clearance, c.clearance_cap) / c.clearance_cap +
+          c.speed_weight * vs / c.max_speed;
+      if (score > best) {
+        best = score;
+        chosen_v_ = vs;
+        chosen_w_ = ws;
+      }
+    }
+  }
+  if (admissible_ == 0) {  // nothing is safe: brake as hard as the actuators allow
+    chosen_v_ = 0.0;
+    chosen_w_ = 0.0;
+  }
+  action[0] = std::clamp((chosen_v_ - v) / c.control_dt / c.limits.max_acceleration, -1.0, 1.0);
+  action[1] =
+      std::clamp((chosen_w_ - w) / c.control_dt / c.limits.max_angular_acceleration, -1.0, 1.0);
 }
 
 FollowerController::FollowerController(const FollowerControllerConfig& config) : config_(config) {}

@@ -18,7 +18,7 @@ rlnav.scenario_names(), or a scenario YAML file):
     print(info["reason"])                                              # success
 
 A scenario's episodes, with a policy file or a classical controller by name (go-to-goal, apf,
-follow, random), give its metrics or its episode records: by default its evaluation protocol
+dwa, follow, random), give its metrics or its episode records: by default its evaluation protocol
 (navigation's: 10 fixed starts and seeds), with episodes=N that many drawn starts:
 
     metrics = rlnav.evaluate("navigation", "navigation_sac.policy")

@@ -50,7 +50,7 @@ def load_policy(path: str | os.PathLike) -> _rlnav.Policy:
     """A ``.policy`` file (``rlnav train``), or the name of a shipped one such as
     ``"navigation_sac.policy"`` (:func:`rlnav.model_directory`). ``act(obs)`` gives the
     deterministic action, ``act_batch(obs)`` one per row. A classical controller (go-to-goal,
-    apf, follow, random) is no file: :func:`evaluate` and :func:`run_episodes` take it by
+    apf, dwa, follow, random) is no file: :func:`evaluate` and :func:`run_episodes` take it by
     name. Raises ValueError naming where the file was looked for."""
     name = os.fspath(path)
     try:
@@ -97,7 +97,7 @@ def run_episodes(
       seed (episode i gets seeds + i, with ``episodes``), a sequence one seed per episode, each
       from a drawn start.
     - ``policy``: a policy file or the name of a shipped model, a controller name (go-to-goal,
-      apf, follow, random), an :class:`rlnav.Policy`, or any object with ``act(obs) -> action``
+      apf, dwa, follow, random), an :class:`rlnav.Policy`, or any object with ``act(obs) -> action``
       (e.g. a Stable-Baselines3 model behind an adapter); a list gives one per agent
       (as ``rlnav run --policy``).
     - ``shield``: None uses the scenario's follower shield if it has one (as ``rlnav eval``),

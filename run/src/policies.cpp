@@ -69,7 +69,8 @@ std::unique_ptr<agents::ActorPolicy> ParseSized(const std::string& bytes, const 
 }  // namespace
 
 bool IsControllerName(std::string_view name) {
-  return name == "go-to-goal" || name == "apf" || name == "follow" || name == "random";
+  return name == "go-to-goal" || name == "apf" || name == "dwa" || name == "follow" ||
+         name == "random";
 }
 
 PolicySource ResolvePolicySource(const std::string& name, const std::string& option) {
@@ -91,6 +92,7 @@ NamedPolicy MakeNamedPolicy(const PolicySource& source, int observation_dim,
   if (source.bytes) return {ParseSized(*source.bytes, name, observation_dim, option), name};
   if (name == "go-to-goal") return {std::make_unique<agents::GoToGoalController>(), name};
   if (name == "apf") return {std::make_unique<agents::ApfController>(), name};
+  if (name == "dwa") return {std::make_unique<agents::DwaController>(), name};
   if (name == "follow") return {std::make_unique<agents::FollowerController>(), name};
   if (name == "random") return {std::make_unique<agents::RandomPolicy>(1), name};
   throw std::invalid_argument(Quoted(option, name) + " is neither one of " +

@@ -1,8 +1,10 @@
 #include "rlnav/agents/controllers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -101,6 +103,140 @@ TEST(ControllersTest, ApfIsRepelledByTheEdgeReading) {
   controller.Act(PolicyInput{obs, &edges}, action);
   EXPECT_LT(action[1], -0.05);
   EXPECT_LT(action[0], free_force);
+}
+
+// DWA (Fox et al. 1997) without obstacles reaches the goal from 20 random starts and parks there
+// (its final approach is go-to-goal's), as go-to-goal does.
+TEST(DwaControllerTest, ReachesAndParksAtTheGoalFromTwentyRandomStarts) {
+  DwaController controller;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const Outcome o = RunNavigation(controller, 3000 + seed);
+    EXPECT_TRUE(o.success) << "seed " << seed;
+    EXPECT_LE(o.d, 0.1) << "seed " << seed;
+    EXPECT_LT(std::abs(o.v), 0.07) << "seed " << seed;
+    EXPECT_LT(std::abs(o.w), 0.1) << "seed " << seed;
+  }
+}
+
+EdgeReading Points(const std::vector<Eigen::Vector2d>& points) {
+  EdgeReading edges;
+  edges.rows.resize(static_cast<Eigen::Index>(points.size()) + 1, 3);
+  edges.rows.row(0) << 0.0, 0.0, 10.0;  // a padding row, which is no obstacle
+  edges.d_min = 10.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double d = points[i].norm();
+    edges.rows.row(static_cast<Eigen::Index>(i) + 1) << points[i].x(), points[i].y(), d;
+    edges.d_min = std::min(edges.d_min, d);
+  }
+  edges.num_present = static_cast<int>(points.size());
+  return edges;
+}
+
+// Driving at the goal 3 m ahead: without obstacles it keeps straight on and speeds up; with a
+// boundary point 0.7 m dead ahead the straight arcs would pass within the robot's radius, so it
+// turns and keeps at least the safety margin on the arc it chose.
+TEST(DwaControllerTest, TurnsAwayFromABoundaryAheadAndKeepsItsMargin) {
+  DwaController controller;
+  Eigen::VectorXd obs(6), action(2);
+  obs << -3.0, 0.0, 0.5, 0.0, 1.0, 0.0;
+  controller.Act(PolicyInput{obs, nullptr}, action);
+  EXPECT_EQ(controller.chosen_turn_rate(), 0.0);
+  EXPECT_NEAR(controller.chosen_speed(), 0.6, 1e-12);  // v + a_max dt
+  EXPECT_NEAR(action[0], 1.0, 1e-12);
+  EXPECT_EQ(controller.admissible_arcs(), 7 * 15);
+  const EdgeReading edges = Points({{0.7, 0.0}});
+  controller.Act(PolicyInput{obs, &edges}, action);
+  EXPECT_GT(controller.admissible_arcs(), 0);
+  EXPECT_LT(controller.admissible_arcs(), 7 * 15);
+  EXPECT_GT(std::abs(controller.chosen_turn_rate()), 0.2);
+  EXPECT_EQ(std::signbit(action[1]), std::signbit(controller.chosen_turn_rate()));
+  // Roll the chosen arc out as the controller does: it stays 0.05 m clear of the point.
+  const double v = controller.chosen_speed(), w = controller.chosen_turn_rate();
+  double px = 0.0, py = 0.0, th = 0.0, clearance = 1e9;
+  for (int k = 1; k <= 15; ++k) {
+    px += v / w * (std::sin(th + 0.1 * w) - std::sin(th));
+    py -= v / w * (std::cos(th + 0.1 * w) - std::cos(th));
+    th += 0.1 * w;
+    clearance = std::min(clearance, std::hypot(0.7 - px, py) - 0.1);
+  }
+  EXPECT_GE(clearance, 0.05);
+}
+
+// Whatever the state, the chosen (v, w) is reachable in one control step at full force and
+// torque (1 m/s^2, 4 rad/s^2 for 0.1 s) and within |v| <= 2, |w| <= 4, and the action is the
+// normalised acceleration that reaches it.
+TEST(DwaControllerTest, StaysInsideTheDynamicWindowAndTheSpeedLimits) {
+  DwaController controller;
+  Eigen::VectorXd obs(6), action(2);
+  for (const auto& [v, w] : {std::pair{0.0, 0.0}, std::pair{1.95, 0.0}, std::pair{0.8, 3.9},
+                             std::pair{0.5, -3.0}, std::pair{2.5, 0.0}}) {
+    obs << -4.0, 1.0, v, w, std::cos(0.4), std::sin(0.4);
+    controller.Act(PolicyInput{obs, nullptr}, action);
+    const double cv = controller.chosen_speed(), cw = controller.chosen_turn_rate();
+    EXPECT_LE(std::abs(cv - v), 0.1 + 1e-12) << v << " " << w;
+    EXPECT_LE(std::abs(cw - w), 0.4 + 1e-12) << v << " " << w;
+    if (v <= 2.0) {
+      EXPECT_LE(cv, 2.0 + 1e-12);
+    }
+    EXPECT_LE(std::abs(cw), 4.0 + 1e-12);
+    EXPECT_GE(cv, 0.0);  // forward only by default
+    EXPECT_NEAR(action[0], std::clamp((cv - v) / 0.1, -1.0, 1.0), 1e-12);
+    EXPECT_NEAR(action[1], std::clamp((cw - w) / 0.4, -1.0, 1.0), 1e-12);
+  }
+}
+
+// Boundary points all round within the safety margin: no arc is safe, so it brakes at full
+// force; near the goal with nothing closer, it parks as go-to-goal does.
+TEST(DwaControllerTest, BrakesWhenNoArcIsSafeAndParksNearTheGoal) {
+  DwaController controller;
+  Eigen::VectorXd obs(6), action(2);
+  obs << -3.0, 0.0, 0.5, 0.0, 1.0, 0.0;
+  std::vector<Eigen::Vector2d> ring;
+  for (int k = 0; k < 16; ++k)
+    ring.emplace_back(0.14 * std::cos(k * std::numbers::pi / 8),
+                      0.14 * std::sin(k * std::numbers::pi / 8));
+  const EdgeReading edges = Points(ring);
+  controller.Act(PolicyInput{obs, &edges}, action);
+  EXPECT_EQ(controller.admissible_arcs(), 0);
+  EXPECT_EQ(action[0], -1.0);
+  EXPECT_EQ(action[1], 0.0);
+
+  obs << 0.3, 0.1, 0.2, 0.1, 1.0, 0.0;
+  GoToGoalController parking;
+  Eigen::VectorXd expected(2);
+  parking.Act(PolicyInput{obs, nullptr}, expected);
+  controller.Act(PolicyInput{obs, nullptr}, action);
+  EXPECT_EQ(controller.admissible_arcs(), -1);
+  EXPECT_EQ(action, expected);
+  // An obstacle nearer than the goal keeps DWA in charge.
+  const EdgeReading near = Points({{0.0, 0.3}});
+  controller.Act(PolicyInput{obs, &near}, action);
+  EXPECT_GE(controller.admissible_arcs(), 0);
+}
+
+TEST(DwaControllerTest, RefusesBadSettingsByName) {
+  const auto message = [](DwaConfig c) {
+    try {
+      DwaController controller(c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  DwaConfig c;
+  c.horizon = -1.0;
+  EXPECT_EQ(message(c),
+            "DwaController: horizon: expected rollout_dt to 1000 rollout_dt (s), got "
+            "-1");
+  c = {};
+  c.turn_samples = 1;
+  EXPECT_EQ(message(c), "DwaController: turn_samples: expected 2 to 101, got 1");
+  c = {};
+  c.max_speed = std::nan("");
+  EXPECT_NE(message(c).find("DwaController: max_speed: expected > 0 (m/s)"), std::string::npos);
+  c = {};
+  c.limits.max_acceleration = 0.0;
+  EXPECT_NE(message(c).find("limits.max_acceleration"), std::string::npos);
 }
 
 // Leader parked (constant zero action): the follower controller drives into its slot.

@@ -369,7 +369,7 @@ def test_the_command_line_on_an_existing_cluster_by_its_address(ray_cluster, rln
         capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2
     assert "rlnav.distributed: error: policy: 'no_such.policy' is neither one of go-to-goal, apf, " \
-        "follow, random nor a policy file (" in bad.stderr
+        "dwa, follow, random nor a policy file (" in bad.stderr
 
 
 def test_ctrl_c_keeps_the_episodes_that_completed_and_leaves_nothing_behind(ray_cluster,

@@ -43,7 +43,7 @@ class ModelDir {
 };
 
 TEST(MakeNamedPolicyTest, ControllersByNameAndPolicyFilesOfTheRightSize) {
-  for (const char* name : {"go-to-goal", "apf", "follow", "random"}) {
+  for (const char* name : {"go-to-goal", "apf", "dwa", "follow", "random"}) {
     EXPECT_TRUE(IsControllerName(name));
     const NamedPolicy p = MakeNamedPolicy(name, 26);
     EXPECT_EQ(p.label, name);
@@ -61,7 +61,7 @@ TEST(MakeNamedPolicyTest, ControllersByNameAndPolicyFilesOfTheRightSize) {
                                                       std::to_string(navigation) +
                                                       "-value observation, the env gives 26");
   EXPECT_EQ(Message("nope", 26)
-                .find("--policy: 'nope' is neither one of go-to-goal, apf, "
+                .find("--policy: 'nope' is neither one of go-to-goal, apf, dwa, "
                       "follow, random nor a policy file ("),
             0u)
       << Message("nope", 26);

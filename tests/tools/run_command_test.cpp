@@ -199,8 +199,8 @@ TEST_F(RunCommandTest, BadInputExitsTwoNamingWhatAndWhere) {
 
   const CommandResult policy = Run("run short.yaml --policy teleport --out p");
   EXPECT_EQ(policy.code, 2);
-  EXPECT_NE(policy.err.find("--policy: 'teleport' is neither one of go-to-goal, apf, follow, "
-                            "random nor a policy file"),
+  EXPECT_NE(policy.err.find("--policy: 'teleport' is neither one of go-to-goal, apf, dwa, "
+                            "follow, random nor a policy file"),
             std::string::npos)
       << policy.err;
   const CommandResult size = Run("run short.yaml --policy navigation_sac.policy --out p");

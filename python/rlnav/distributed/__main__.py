@@ -32,7 +32,7 @@ def main(argv: list[str] | None = None) -> int:
     ev = commands.add_parser("evaluate", help="rlnav eval's episodes on the cluster")
     ev.add_argument("scenario")
     ev.add_argument("--policy", default="default",
-                    help="a .policy file, a shipped model's name, go-to-goal, apf, follow, random, "
+                    help="a .policy file, a shipped model's name, go-to-goal, apf, dwa, follow, random, "
                          "or default (the best shipped policy; as rlnav eval --policy)")
     ev.add_argument("--episodes", type=int, help="random-start episodes (rlnav eval --episodes)")
     ev.add_argument("--seeds", type=int, nargs="+",

@@ -187,7 +187,7 @@ def evaluate(
       has these seeds, with ``--episodes`` (tests/python/test_distributed_evaluate.py).
     - ``scenario`` is resolved on the driver (for the plan) and on the workers: a built-in name,
       or a YAML file that every node can read. ``policy`` is a ``.policy`` file, a shipped
-      model's name, a controller's name (go-to-goal, apf, follow, random) or an
+      model's name, a controller's name (go-to-goal, apf, dwa, follow, random) or an
       :class:`rlnav.Policy`, resolved as ``rlnav eval --policy`` resolves it; a file's bytes are
       sent to the actors. ``shield`` as :func:`rlnav.evaluate`: None the scenario's follower
       shield (as ``rlnav eval``), False the policy alone, True requires the shield. Each actor

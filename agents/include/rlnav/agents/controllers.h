@@ -73,6 +73,65 @@ class ApfController final : public Policy {
   ApfConfig config_;
 };
 
+/// The dynamic window approach (Fox, Burgard and Thrun, "The dynamic window approach to collision
+/// avoidance", IEEE Robotics & Automation Magazine 4(1), 1997) for the unicycle, from the
+/// navigation and leader observations [X, Y, v, w, cos(theta), sin(theta), ...] (goal at the
+/// origin). Every control step it samples the velocities (v, w) reachable within one step under
+/// the actuator limits (the window: v +- a_max dt, w +- alpha_max dt, inside |v| <= max_speed
+/// and |w| <= max_turn_rate), rolls each out as a constant arc over `horizon`, and drops the arcs
+/// that come within `safety_margin` of an obstacle or could not stop before it (|v| <=
+/// sqrt(2 a_max clearance)). Of the rest it takes the best of
+///   heading_weight * (1 - |bearing of the goal from the arc's end pose| / pi)
+///   + clearance_weight * min(clearance, clearance_cap) / clearance_cap
+///   + speed_weight * v / max_speed,
+/// and commands the accelerations that reach it in one step. It senses what APF senses: the
+/// edge rows (PolicyInput.edges, the robot-frame nearest boundary points of SPEC §4), taken as
+/// points that stay where they are over the horizon; without edges it is obstacle-free DWA.
+/// Inside `handoff_radius` of the goal with no obstacle nearer than the goal, it parks as
+/// GoToGoal does (DWA's sampled velocities do not stop within 0.1 m and 0.07 m/s).
+struct DwaConfig {
+  double max_speed = 2.0;          ///< m/s, |v| limit (SPEC §2's v_max)
+  double max_reverse_speed = 0.0;  ///< m/s, the most it backs up (0: forward only, as Fox et al.)
+  double max_turn_rate = 4.0;      ///< rad/s, |w| limit (SPEC §2's omega_max)
+  double control_dt = 0.1;         ///< s, the env's control step (PhysicsConfig::control_dt)
+  double horizon = 1.5;            ///< s, how far each arc is rolled out
+  double rollout_dt = 0.1;         ///< s, the arc's sample spacing
+  int speed_samples = 7;           ///< v samples across the window (>= 2)
+  int turn_samples = 15;           ///< w samples across the window (>= 2)
+  double robot_radius = 0.10;      ///< m, subtracted from the distance to a boundary point
+  double safety_margin = 0.05;     ///< m, an arc whose clearance falls below this is refused
+  double heading_weight = 0.8;
+  double clearance_weight = 0.2;
+  double clearance_cap = 1.0;  ///< m, clearance beyond this scores no more
+  double speed_weight = 0.1;
+  double handoff_radius = 0.5;  ///< m, inside this (and clear) GoToGoal parks the robot
+  /// m/s^2: the arcs are no faster than sqrt(2 * this * d_goal), so that the robot can stop at
+  /// the goal with this deceleration (below a_max, leaving the parking controller room).
+  double approach_deceleration = 0.5;
+  ActuatorLimits limits{};
+  GoToGoalConfig parking{};  ///< the final approach
+};
+
+class DwaController final : public Policy {
+ public:
+  /// Throws std::invalid_argument naming a setting out of range (non-positive speeds, periods,
+  /// sample counts below 2, negative weights or margins).
+  explicit DwaController(const DwaConfig& config = {});
+  void Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> action) override;
+  /// The velocities of the last Act's chosen arc (m/s, rad/s), and how many arcs it kept of
+  /// speed_samples * turn_samples (0: none was safe, so it braked; -1: it parked as GoToGoal):
+  /// for tests and diagnostics.
+  double chosen_speed() const { return chosen_v_; }
+  double chosen_turn_rate() const { return chosen_w_; }
+  int admissible_arcs() const { return admissible_; }
+
+ private:
+  DwaConfig config_;
+  double chosen_v_ = 0.0;
+  double chosen_w_ = 0.0;
+  int admissible_ = 0;
+};
+
 /// Slot-tracking follower from the follower observation (Eq. 4.18): [x_g, y_g, v_F, w_F,
 /// sin(theta_rel), cos(theta_rel), X_L, Y_L, v_L, w_L, ...]. Kanayama-style tracking of the slot
 /// (feed-forward of the leader's v and w, feedback on the local error) while close; goes to the

@@ -23,8 +23,8 @@ struct NamedPolicy {
   std::string label;  ///< "go-to-goal", "navigation_sac.policy", ... (+ " + shield")
 };
 
-/// The classical controllers by name: go-to-goal, apf, follow, random.
-inline constexpr std::string_view kControllerNames = "go-to-goal, apf, follow, random";
+/// The classical controllers by name: go-to-goal, apf, dwa, follow, random.
+inline constexpr std::string_view kControllerNames = "go-to-goal, apf, dwa, follow, random";
 
 /// Whether `name` is one of kControllerNames.
 bool IsControllerName(std::string_view name);
