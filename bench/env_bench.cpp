@@ -9,6 +9,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "rlnav/env/lidar.h"
 #include "rlnav/env/world.h"
 #include "rlnav/eval/fidelity.h"
 #include "rlnav/eval/unicycle_reference.h"
@@ -73,6 +74,22 @@ void BM_Sense(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Sense)->Name("sensor/10obstacles");
+
+// The range sensor (rlnav/env/lidar.h) beside the edge sensor, in the same world: 64 rays over
+// the full circle, cast in closed form against the 10 obstacles (issue 26's goal: <= 5 us).
+void BM_Lidar(benchmark::State& state) {
+  World world(TenObstacles());
+  LidarConfig config;
+  config.rays = static_cast<int>(state.range(0));
+  config.angle_min = -std::acos(-1.0);
+  config.angle_max = std::acos(-1.0) * (1.0 - 2.0 / config.rays);
+  LidarScan scan;
+  for (auto _ : state) {
+    CastLidar(world, 0, config, &scan);
+    benchmark::DoNotOptimize(scan.ranges.data());
+  }
+}
+BENCHMARK(BM_Lidar)->Name("lidar/10obstacles")->Arg(64)->Arg(360);
 
 void BM_StepPlusSense(benchmark::State& state) {
   World world(TenObstacles());
