@@ -6,15 +6,16 @@
 # policy does not guarantee (Bullet, FCL, libccd, octomap, OpenCV's core and imgproc, yaml-cpp,
 # TBB, BLAS/LAPACK, ...), renamed and found through RPATHs, and tags it manylinux_2_X.
 #   scripts/build-wheel.sh [OUT]     (default dist/; prints the wheel's path last)
-# Takes about 6 minutes on two cores (the sdist's build compiles the libraries afresh).
+# Takes about 5 minutes on two cores (4 min 39 s measured: the sdist's build compiles the libraries
+# afresh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh >&2
 python=$(scripts/python-env.sh)
 out=${1:-dist}
 raw="$out/unrepaired"
-rm -rf "$raw"
-mkdir -p "$raw"
+rm -rf -- "$raw"
+mkdir -p -- "$raw"
 rm -f "$out"/rlnav-*.whl "$out"/rlnav-*.tar.gz
 "$python" -m build --outdir "$raw" . >&2
 "$python" -m auditwheel repair --wheel-dir "$out" "$raw"/rlnav-*-linux_x86_64.whl >&2

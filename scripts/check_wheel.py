@@ -1,7 +1,7 @@
 """Checks an installed rlnav wheel on a machine that has none of the libraries it was built from
 (scripts/test-wheel.sh runs it; docs/python.md, "The wheel").
 
-    python scripts/check_wheel.py --venv VENV --unrepaired WHEEL [--no-hide]
+    python scripts/check_wheel.py --venv VENV --unrepaired WHEEL --tag manylinux_2_X [--no-hide]
 
 1. The libraries to hide: every shared library that the ELF files of the unrepaired wheel (the
    extension and the bundled `rlnav`) resolve to here, except the manylinux policy's (auditwheel's
@@ -79,10 +79,11 @@ def elf_files(directory: pathlib.Path) -> list:
 def site_packages(venv: pathlib.Path) -> pathlib.Path:
     out = subprocess.run([str(venv / "bin" / "python"), "-c",
                           "import rlnav, pathlib; print(pathlib.Path(rlnav.__file__).parents[1])"],
-                         capture_output=True, text=True, cwd="/")
+                         capture_output=True, text=True, cwd="/",
+                         env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"})
     if out.returncode != 0:
         fail(f"import rlnav in {venv}: {out.stderr.strip()}")
-    return pathlib.Path(out.stdout.strip())
+    return pathlib.Path(out.stdout.strip()).resolve()  # ldd's paths are resolved too
 
 
 def libraries_to_hide(unrepaired: pathlib.Path, allowed: set) -> list:

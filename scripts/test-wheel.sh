@@ -4,12 +4,15 @@
 # fresh venv, and checks it there with every library of this machine that the build linked hidden
 # (scripts/check_wheel.py: ldd of each ELF file, `rlnav run`, then the whole Python suite against
 # the installed package). Needs root for the mount namespace that hides them (--no-hide: without).
-# About 12 minutes on two cores; outside the CI's 35-minute budget (README, "Tests").
+# About 8 minutes on two cores (8 min 18 s measured); outside the CI's 35-minute budget (README).
 #   scripts/test-wheel.sh [DIST] [--no-hide]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-dist=${1:-dist}
-shift || true
+dist=dist
+if [[ $# -gt 0 && $1 != -* ]]; then
+  dist=$1
+  shift
+fi
 python=$(scripts/python-env.sh)
 wheel=$(scripts/build-wheel.sh "$dist" | tail -1)
 tag=$(basename "$wheel" | sed -E 's/.*-(manylinux_[0-9]+_[0-9]+)_x86_64.*/\1/')

@@ -1,3 +1,9 @@
+# The video tests (render_video_test, the plot command's and reliability test's video cases) need
+# a build that writes videos.
+if(NOT RLNAV_VIDEO)
+  message(FATAL_ERROR "RLNAV_BUILD_TESTS needs RLNAV_VIDEO=ON (the tests write and read videos); "
+                      "configure with -DRLNAV_VIDEO=ON or -DRLNAV_BUILD_TESTS=OFF")
+endif()
 include(GoogleTest)
 
 # One precompiled header for every test file (REUSE_FROM), as for the modules

@@ -180,7 +180,8 @@ void DwaController::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> ac
       const double dx = rows(r, 0), dy = rows(r, 1);
       if (!std::isfinite(dx) || !std::isfinite(dy) || std::hypot(dx, dy) < 1e-9) continue;
       points.emplace_back(dx, dy);
-      nearest = std::min(nearest, std::hypot(dx, dy) - c.robot_radius);
+      // The row's own signed distance (negative with the centre inside the obstacle).
+      nearest = std::min(nearest, rows(r, 2) - c.robot_radius);
     }
   }
   if (d <= c.handoff_radius && nearest > d) {
@@ -205,6 +206,9 @@ void DwaController::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> ac
   const auto [w_lo, w_hi] = window(w, c.limits.max_angular_acceleration * c.control_dt,
                                    -c.max_turn_rate, c.max_turn_rate);
   const int steps = static_cast<int>(std::floor(c.horizon / c.rollout_dt + 1e-9));
+  // An arc must keep the safety margin; a robot already inside it (pushed there, or a moving
+  // obstacle came close) may take any arc that gets no closer than it is, so that it can leave.
+  const double margin = std::min(c.safety_margin, nearest);
 
   double best = -std::numeric_limits<double>::infinity();
   admissible_ = 0;
@@ -214,7 +218,7 @@ void DwaController::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> ac
       const double ws = w_lo + (w_hi - w_lo) * j / (c.turn_samples - 1);
       // The arc in closed form, from the robot's pose (the origin of its frame).
       double px = 0.0, py = 0.0, th = 0.0;
-      double clearance = nearest;
+      double clearance = std::numeric_limits<double>::infinity();  // along the rolled-out poses
       for (int k = 1; k <= steps; ++k) {
         const double t = c.rollout_dt;
         if (std::abs(ws) < 1e-9) {
@@ -228,10 +232,14 @@ void DwaController::Act(const PolicyInput& input, Eigen::Ref<Eigen::VectorXd> ac
         for (const Eigen::Vector2d& p : points) {
           clearance = std::min(clearance, std::hypot(p.x() - px, p.y() - py) - c.robot_radius);
         }
-        if (clearance < c.safety_margin) break;
+        if (clearance < margin) break;
       }
-      if (clearance < c.safety_margin) continue;
-      if (std::abs(vs) > std::sqrt(2.0 * c.limits.max_acceleration * clearance)) continue;
+      if (clearance < margin) continue;
+      // An arc that closes in must be able to stop before the obstacle.
+      if (clearance < nearest &&
+          std::abs(vs) > std::sqrt(2.0 * c.limits.max_acceleration * std::max(clearance, 0.0))) {
+        continue;
+      }
       ++admissible_;
       const double bearing = Wrap(std::atan2(gy - py, gx - px) - th);
       const double score =

@@ -74,7 +74,14 @@ EpisodeRecord RunEpisode(EnvBase& env, Policy& policy, std::uint64_t seed,
 
 void WriteRecordAtomically(const EpisodeRecord& record, const fs::path& dir,
                            std::span<const RecordFile> extra_files) {
-  for (const RecordFile& file : extra_files) {
+  for (std::size_t i = 0; i < extra_files.size(); ++i) {
+    const RecordFile& file = extra_files[i];
+    for (std::size_t j = 0; j < i; ++j) {
+      if (extra_files[j].name == file.name) {
+        throw std::invalid_argument("WriteRecordAtomically: extra file '" + file.name +
+                                    "' given twice");
+      }
+    }
     const fs::path name(file.name);
     if (name.empty() || name != name.filename() || file.name == "." || file.name == ".." ||
         name == kEpisodeCsv || name == kRobotsCsv || name == kObstaclesCsv) {

@@ -14,8 +14,14 @@ import pathlib
 import sys
 
 
-#: Set to the executable's resolved path just before exec (see executable()).
+#: Set just before exec to this process's id and the executable's resolved path (see
+#: executable()): exec keeps the process id, so only the exec'd program itself matches it, not a
+#: process it starts.
 _EXEC_MARKER = "RLNAV_CLI_EXEC"
+
+
+def _marker(program: pathlib.Path) -> str:
+    return f"{os.getpid()}:{program.resolve()}"
 
 
 def _bundled() -> pathlib.Path:
@@ -34,7 +40,7 @@ def executable() -> pathlib.Path:
             raise FileNotFoundError(f"$RLNAV_CLI: {named!r} is not an executable file")
         # $RLNAV_CLI naming this console script (or `python -m rlnav` through it) would exec
         # itself for ever: the marker says that this process was started by that exec.
-        if os.environ.get(_EXEC_MARKER) == str(path.resolve()):
+        if os.environ.get(_EXEC_MARKER) == _marker(path):
             raise FileNotFoundError(
                 f"$RLNAV_CLI: {named!r} is the rlnav console script, which runs $RLNAV_CLI: "
                 f"point it at the rlnav executable ({_bundled()}, or build/release/tools/rlnav) "
@@ -56,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     except FileNotFoundError as e:
         print(f"rlnav: {e}", file=sys.stderr)
         return 2
-    os.environ[_EXEC_MARKER] = str(program.resolve())
+    os.environ[_EXEC_MARKER] = _marker(program)
     os.execv(program, [str(program), *args])  # replaces this process; returns only on failure
     return 127  # pragma: no cover
 

@@ -171,6 +171,7 @@ Image DecodePng(std::string_view bytes, const std::string& path) {
     }
     if (at == kSignature.size() && type != "IHDR") Bad(path, "the first chunk is not IHDR");
     if (type == "IHDR") {
+      if (at != kSignature.size()) Bad(path, "a second IHDR at byte " + std::to_string(at));
       if (size != 13) Bad(path, "IHDR of " + std::to_string(size) + " bytes, not 13");
       width = GetU32(body);
       height = GetU32(body + 4);
@@ -206,7 +207,12 @@ Image DecodePng(std::string_view bytes, const std::string& path) {
   if (color_type == 3 && palette.empty()) Bad(path, "a palette image without PLTE");
   const std::size_t channels = color_type == 2 ? 3 : color_type == 4 ? 2 : color_type == 6 ? 4 : 1;
   const std::size_t stride = std::size_t{width} * channels;
-  std::vector<std::uint8_t> raw((stride + 1) * height);
+  // Deflate packs at most 1032 bytes into one (258-byte matches in 2 bits): image data too short
+  // for the size the header claims is refused before the rows are allocated, so that a small
+  // file cannot make the reader reserve hundreds of MiB.
+  const std::size_t raw_bytes = (stride + 1) * height;
+  if (compressed.size() < raw_bytes / 1032) Bad(path, "image data too short for its size");
+  std::vector<std::uint8_t> raw(raw_bytes);
   uLongf raw_size = static_cast<uLongf>(raw.size());
   const int z =
       uncompress(raw.data(), &raw_size, compressed.data(), static_cast<uLong>(compressed.size()));

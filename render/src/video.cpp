@@ -136,22 +136,20 @@ VideoInfo WriteEpisodeVideo(const Scene& scene, const std::filesystem::path& pat
                             const VideoOptions& options, const Style& style_in) {
   const int frames = VideoFrameCount(scene, options);
   internal::RequireWritableTarget(path);
+  const std::string ext = path.extension().string();
+  if (ext != ".avi" && ext != ".mp4") {
+    throw std::invalid_argument("video path '" + path.string() +
+                                "' must end in .avi (MJPG) or .mp4, got '" + ext + "'");
+  }
 #if !RLNAV_VIDEO
   (void)frames;
   (void)style_in;
   throw std::runtime_error("cannot write '" + path.string() + "': " + std::string(kNoVideoReason));
 #else
-  std::vector<int> codecs;
-  const std::string ext = path.extension().string();
-  if (ext == ".avi") {
-    codecs = {cv::VideoWriter::fourcc('M', 'J', 'P', 'G')};
-  } else if (ext == ".mp4") {
-    codecs = {cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
-              cv::VideoWriter::fourcc('m', 'p', '4', 'v')};
-  } else {
-    throw std::invalid_argument("video path '" + path.string() +
-                                "' must end in .avi (MJPG) or .mp4, got '" + ext + "'");
-  }
+  const std::vector<int> codecs =
+      ext == ".avi" ? std::vector<int>{cv::VideoWriter::fourcc('M', 'J', 'P', 'G')}
+                    : std::vector<int>{cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+                                       cv::VideoWriter::fourcc('m', 'p', '4', 'v')};
   // The frame has its own size; the style's scale then applies to it as to any figure.
   Style style = style_in;
   style.width_px = options.width_px;

@@ -104,6 +104,10 @@ class KeysArchive {
   void VisitPart(std::string_view key, T*) {
     Add(key);
   }
+  template <class T>
+  void VisitOptionalPart(std::string_view key, std::optional<T>*) {
+    Add(key);
+  }
   template <class Got>
   void Rule(std::string_view, bool, std::string_view, const Got&) {}
   void Retired(std::string_view key, double, std::string_view) { Add(key); }
@@ -181,6 +185,14 @@ class YamlReadArchive {
   template <class T>
   void VisitPart(std::string_view key, T* part) {
     if (std::optional<YamlNode> node = node_.Find(key)) ReadStruct(*node, part, models_);
+  }
+  /// Present in the file: set, from its defaults and the file's keys; absent: left as it is.
+  template <class T>
+  void VisitOptionalPart(std::string_view key, std::optional<T>* part) {
+    if (std::optional<YamlNode> node = node_.Find(key)) {
+      if (!part->has_value()) part->emplace();
+      ReadStruct(*node, &**part, models_);
+    }
   }
   template <class Got>
   void Rule(std::string_view, bool, std::string_view, const Got&) {}
@@ -304,6 +316,11 @@ class YamlEmitArchive {
   void VisitPart(std::string_view key, T* part) {
     Key(key);
     EmitStruct(&out_, part);
+  }
+  /// Written only when set.
+  template <class T>
+  void VisitOptionalPart(std::string_view key, std::optional<T>* part) {
+    if (part->has_value()) VisitPart(key, &**part);
   }
   template <class Got>
   void Rule(std::string_view, bool, std::string_view, const Got&) {}

@@ -214,6 +214,24 @@ TEST(DwaControllerTest, BrakesWhenNoArcIsSafeAndParksNearTheGoal) {
   EXPECT_GE(controller.admissible_arcs(), 0);
 }
 
+// A robot already inside the safety margin, of a boundary behind it, drives away from it; it used
+// to refuse every arc (each started from the current clearance) and stand still.
+TEST(DwaControllerTest, LeavesABoundaryThatIsAlreadyInsideTheMargin) {
+  DwaController controller;
+  Eigen::VectorXd obs(6), action(2);
+  obs << -3.0, 0.0, 0.0, 0.0, 1.0, 0.0;               // at rest, the goal 3 m ahead
+  const EdgeReading behind = Points({{-0.12, 0.0}});  // 0.02 m of clearance
+  controller.Act(PolicyInput{obs, &behind}, action);
+  EXPECT_GT(controller.admissible_arcs(), 0);
+  EXPECT_GT(controller.chosen_speed(), 0.0);
+  EXPECT_GT(action[0], 0.0);
+  // Driving on towards a boundary inside the margin stays refused.
+  const EdgeReading ahead = Points({{0.12, 0.0}});
+  obs << -3.0, 0.0, 0.3, 0.0, 1.0, 0.0;
+  controller.Act(PolicyInput{obs, &ahead}, action);
+  EXPECT_LT(action[0], 0.0);
+}
+
 TEST(DwaControllerTest, RefusesBadSettingsByName) {
   const auto message = [](DwaConfig c) {
     try {

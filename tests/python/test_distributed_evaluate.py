@@ -202,7 +202,6 @@ def test_bad_arguments_are_refused_on_the_driver(ray_cluster, tmp_path):
         rd.evaluate("navigation", "navigation_sac.policy", episodes=1, out=tmp_path)
 
 
-
 def test_force_replaces_an_evaluation_of_the_earlier_records_layout(ray_cluster, tmp_path):
     """Before issue 28 an evaluation wrote records/epNNN; force=True replaces that layout too, and
     keeps a file that is not an evaluation's."""
@@ -219,6 +218,7 @@ def test_force_replaces_an_evaluation_of_the_earlier_records_layout(ray_cluster,
     assert sorted(p.name for p in old.iterdir()) == ["episodes", "metrics.json", "notes.txt"]
     assert sorted(p.name for p in (old / "episodes").iterdir()) == ["ep000", "ep001"]
     assert json.loads((old / "metrics.json").read_text())["episodes"] == 2
+
 
 # Every built-in single-agent scenario with its default policy and its env's controller: the
 # three doors run the episodes through the same run layer, so their metrics.json are the same

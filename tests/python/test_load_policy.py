@@ -19,7 +19,7 @@ def in_tmp(tmp_path):
     os.chdir(before)
 
 
-@pytest.mark.parametrize("name", ["apf", "go-to-goal", "follow", "random"])
+@pytest.mark.parametrize("name", ["apf", "dwa", "go-to-goal", "follow", "random"])
 def test_a_controller_name_says_controllers_go_by_name_to_evaluate(name, in_tmp):
     with pytest.raises(ValueError) as caught:
         rlnav.load_policy(name)

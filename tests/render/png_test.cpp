@@ -194,6 +194,13 @@ TEST(Png, DamagedUnsupportedAndHostileFilesAreClearErrors) {
       "20000x20000 pixels (expected 1 to 16384 a side");
   // 8192 x 8193: within the side limit, over the pixel limit, refused before any allocation.
   has("many.png", HandMade(8192, 8193, 0, std::string(10, '\0')), "8192x8193 pixels");
+  // 8192 x 8192 RGBA (256 MiB of rows) claimed by 10 bytes of image data: refused before the rows
+  // are allocated.
+  has("bomb.png", HandMade(8192, 8192, 6, std::string(10, '\0')),
+      "image data too short for its size");
+  std::string twice = good;
+  twice.insert(8 + 25, good.substr(8, 25));  // the IHDR chunk again
+  has("twice.png", twice, "a second IHDR at byte 33");
   has("deep.png", HandMade(2, 1, 2, std::string(13, '\0'), "", 16), "bit depth 16");
   has("laced.png", HandMade(2, 1, 2, std::string(7, '\0'), "", 8, 1), "interlaced");
   has("small.png", HandMade(2, 2, 2, std::string(7, '\0')), "image data of the wrong size");

@@ -126,6 +126,10 @@ class DocArchive {
       rows_.insert(rows_.end(), nested.rows_.begin(), nested.rows_.end());
     }
   }
+  template <class T>
+  void VisitOptionalPart(std::string_view key, std::optional<T>*) {
+    Add(key, "its table; absent: none", "");
+  }
   template <class Got>
   void Rule(std::string_view key, bool, std::string_view expected, const Got&) {
     for (Row& row : rows_) {
@@ -276,11 +280,9 @@ TEST(ScenarioDocsTest, TheSectionTablesListExactlyTheSchemaKeysRangesAndDefaults
 TEST(ScenarioDocsTest, TheWorldTablesListExactlyTheSchemaKeysAndRanges) {
   const std::string doc = Docs("world_yaml.md");
   const std::vector<std::pair<std::string, std::vector<Row>>> tables = {
-      {"`physics`", SchemaRows(PhysicsConfig{})},
-      {"`workspace`", SchemaRows(WorkspaceConfig{})},
-      {"`sensor`", SchemaRows(SensorConfig{})},
-      {"`robots`", SchemaRows(RobotConfig{})},
-      {"`obstacles`", SchemaRows(ObstacleConfig{})}};
+      {"`physics`", SchemaRows(PhysicsConfig{})}, {"`workspace`", SchemaRows(WorkspaceConfig{})},
+      {"`sensor`", SchemaRows(SensorConfig{})},   {"`robots`", SchemaRows(RobotConfig{})},
+      {"`lidar`", SchemaRows(LidarConfig{})},     {"`obstacles`", SchemaRows(ObstacleConfig{})}};
   for (const auto& [heading, schema] : tables) {
     SCOPED_TRACE(heading);
     EXPECT_EQ(Table(DocRows(doc, heading), false), Table(schema, false));

@@ -210,6 +210,32 @@ TEST(WorldYamlTest, PresentKeysOverrideEveryField) {
   EXPECT_EQ(patrol.speed, 0.5);
 }
 
+// A robot's `lidar:` is absent unless the file sets it, keeps LidarConfig's defaults for the keys
+// it leaves out, and is written back only when set (so worlds without one emit as before).
+TEST(WorldYamlTest, ALidarIsOptionalAndRoundTrips) {
+  const WorldConfig none = ParseWorldYaml(kRobot, "w.yaml");
+  EXPECT_FALSE(none.robots[0].lidar.has_value());
+  EXPECT_EQ(EmitWorldYaml(none).find("lidar"), std::string::npos);
+  const WorldConfig with = ParseWorldYaml(
+      std::string(kRobot) + "    lidar: {rays: 8, range_max: 4.5, dropout: 0.1}\n", "w.yaml");
+  ASSERT_TRUE(with.robots[0].lidar.has_value());
+  const LidarConfig& l = *with.robots[0].lidar;
+  EXPECT_EQ(l.rays, 8);
+  EXPECT_EQ(l.range_max, 4.5);
+  EXPECT_EQ(l.dropout, 0.1);
+  EXPECT_EQ(l.angle_min, LidarConfig{}.angle_min);
+  EXPECT_EQ(l.noise_std, 0.0);
+  const WorldConfig back = ParseWorldYaml(EmitWorldYaml(with), "emitted.yaml");
+  ASSERT_TRUE(back.robots[0].lidar.has_value());
+  EXPECT_EQ(back.robots[0].lidar->rays, 8);
+  EXPECT_EQ(back.robots[0].lidar->range_max, 4.5);
+  EXPECT_EQ(back.robots[0].lidar->angle_max, l.angle_max);
+  EXPECT_NE(ErrorOf(std::string(kRobot) + "    lidar: {rays: 2, bogus: 1}\n").find("bogus"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kRobot) + "    lidar: {dropout: 2}\n").find("lidar.dropout"),
+            std::string::npos);
+}
+
 TEST(WorldYamlTest, UnlimitedRangeIsDotInf) {
   EXPECT_TRUE(std::isinf(ParseWorldYaml("sensor: {range: .inf}\n" + kR).sensor.range));
   EXPECT_TRUE(std::isinf(ParseWorldYaml("sensor: {range: .Inf}\n" + kR).sensor.range));

@@ -311,8 +311,9 @@ TEST_F(PlotCommandTest, ARecordThatCannotBeDrawnNamesItsFieldNotTheFlags) {
                    "--fps, --speed: video: expected at most 1000000 frames, got ");
 }
 
-// Issue 28: plot, video and metrics take the run directory of `rlnav run` (episodes/epNNN) or
-// `rlnav eval` (records/epNNN): all its episodes, or --episodes. Pointed at one they failed with
+// Issue 28: plot, video and metrics take the run directory of `rlnav run` or `rlnav eval`
+// (episodes/epNNN; records/epNNN of an eval before the one layout): all its episodes, or
+// --episodes. Pointed at one they failed with
 // ".../episode.csv: cannot read file".
 TEST_F(PlotCommandTest, ARunDirectoryStandsForItsEpisodes) {
   RunExpecting(0, "run navigation --policy go-to-goal --episodes 3 --out r --no-images");

@@ -125,6 +125,48 @@ TEST_F(RolloutCommandTest, SensorColumnsHoldTheEncoderInput) {
   EXPECT_EQ(traj.Double(traj.RequireColumn("o9_d")), traj.Double(traj.RequireColumn("d_min")));
 }
 
+// A robot's range sensor (docs/sensors.md) as lidar_i columns with --sensor: robot a's four rays
+// at 0, 90, 180 and 270 degrees meet the circle 2.5 m ahead, robot b's disc 4.9 m to the left,
+// and nothing (range_max 6); robot b carries no sensor and leaves its lidar columns empty.
+TEST_F(RolloutCommandTest, SensorColumnsHoldTheRangeSensorsRanges) {
+  Write("world.yaml", R"(robots:
+  - {name: a, pose: [0, 0, 0], lidar: {rays: 4, angle_min: 0, angle_max: 4.71238898038469,
+                                       range_max: 6}}
+  - {name: b, pose: [0, 5, 1.5]}
+obstacles:
+  - {center: [3, 0], radius: 0.5}
+)");
+  const test::CommandResult run =
+      RolloutActions("step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n", "--sensor");
+  ASSERT_EQ(run.code, 0) << run.err;
+  CsvReader traj = CsvReader::Load(dir_ / "traj.csv");
+  ASSERT_EQ(traj.header().size(), 8u + 30u + 4u);
+  EXPECT_EQ(traj.header()[38], "lidar_0");
+  EXPECT_EQ(traj.header().back(), "lidar_3");
+  ASSERT_TRUE(traj.Next());  // t = 0, robot a
+  EXPECT_NEAR(traj.Double(38), 2.5, 1e-9);
+  EXPECT_NEAR(traj.Double(39), 4.9, 1e-9);
+  EXPECT_EQ(traj.Double(40), 6.0);
+  EXPECT_EQ(traj.Double(41), 6.0);
+  ASSERT_TRUE(traj.Next());  // robot b: no sensor
+  for (int k = 38; k < 42; ++k)
+    EXPECT_EQ(traj.Field(k), "") << k;
+  // Without --sensor there are no sensor columns at all.
+  ASSERT_EQ(RolloutActions("step,robot,a_force,a_torque\n0,a,0,0\n0,b,0,0\n").code, 0);
+  EXPECT_EQ(CsvReader::Load(dir_ / "traj.csv").header().size(), 8u);
+  // A lidar's settings are checked with the file's line.
+  Write("world.yaml", "robots:\n  - {name: a, pose: [0, 0, 0], lidar: {rays: 0}}\n");
+  const test::CommandResult bad = RolloutActions("step,robot,a_force,a_torque\n0,a,0,0\n");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("world.yaml:2:"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("lidar.rays"), std::string::npos) << bad.err;
+  Write("world.yaml",
+        "robots:\n  - {name: a, pose: [0, 0, 0], lidar: {angle_min: -4, angle_max: 4}}\n");
+  const test::CommandResult wide = RolloutActions("step,robot,a_force,a_torque\n0,a,0,0\n");
+  EXPECT_EQ(wide.code, 2);
+  EXPECT_NE(wide.err.find("a field of view of at most 2 pi"), std::string::npos) << wide.err;
+}
+
 TEST_F(RolloutCommandTest, NoObstaclesGiveInfiniteDmin) {
   Write("world.yaml", "robots:\n  - {name: a, pose: [0, 0, 0]}\n");
   const test::CommandResult run =

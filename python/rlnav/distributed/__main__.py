@@ -32,12 +32,13 @@ def main(argv: list[str] | None = None) -> int:
     ev = commands.add_parser("evaluate", help="rlnav eval's episodes on the cluster")
     ev.add_argument("scenario")
     ev.add_argument("--policy", default="default",
-                    help="a .policy file, a shipped model's name, go-to-goal, apf, dwa, follow, random, "
-                         "or default (the best shipped policy; as rlnav eval --policy)")
+                    help="a .policy file, a shipped model's name, go-to-goal, apf, dwa, follow, "
+                         "random, or default (the best shipped policy; as rlnav eval --policy)")
     ev.add_argument("--episodes", type=int, help="random-start episodes (rlnav eval --episodes)")
     ev.add_argument("--seeds", type=int, nargs="+",
                     help="one seed per episode, or with --episodes the first seed")
-    ev.add_argument("--out", help="write episodes/epNNN/ and metrics.json here (the layout of rlnav eval)")
+    ev.add_argument("--out",
+                    help="write episodes/epNNN/ and metrics.json here (the layout of rlnav eval)")
     ev.add_argument("--force", action="store_true", help="replace an earlier evaluation in --out")
     ev.add_argument("--no-shield", action="store_true",
                     help="without the scenario's follower_shield (rlnav eval --no-shield)")

@@ -79,7 +79,8 @@ class ApfController final : public Policy {
 /// origin). Every control step it samples the velocities (v, w) reachable within one step under
 /// the actuator limits (the window: v +- a_max dt, w +- alpha_max dt, inside |v| <= max_speed
 /// and |w| <= max_turn_rate), rolls each out as a constant arc over `horizon`, and drops the arcs
-/// that come within `safety_margin` of an obstacle or could not stop before it (|v| <=
+/// that come within `safety_margin` of an obstacle (within its current clearance, if that is
+/// smaller: a robot inside the margin may leave) or close in faster than they could stop (|v| <=
 /// sqrt(2 a_max clearance)). Of the rest it takes the best of
 ///   heading_weight * (1 - |bearing of the goal from the arc's end pose| / pi)
 ///   + clearance_weight * min(clearance, clearance_cap) / clearance_cap

@@ -6,11 +6,13 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "rlnav/env/lidar.h"
 #include "rlnav/env/range.h"
 
 namespace rlnav {
@@ -132,6 +134,9 @@ struct RobotBody {
 struct RobotConfig : RobotBody {
   std::string name = "robot";  ///< unique within a world
   Pose2 pose;                  ///< start pose; v = omega = 0 at start unless v0, omega0 are set
+  /// The robot's range sensor (rlnav/env/lidar.h, docs/sensors.md), if it carries one: what
+  /// `rlnav rollout --sensor` writes as lidar_0 ... Not yet part of an env's observation.
+  std::optional<LidarConfig> lidar;
 
   /// `named_and_placed`: a world's robot, whose name and pose a file must set; false: a follower
   /// body read as a robot (the env names and places it; VisitBody).
@@ -142,6 +147,7 @@ struct RobotConfig : RobotBody {
     a->Visit("pose", &pose, world_limits::Position());
     a->Require("pose", named_and_placed);
     RobotBody::Serialize(a);
+    a->VisitOptionalPart("lidar", &lidar);
   }
 };
 

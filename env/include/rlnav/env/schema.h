@@ -18,6 +18,7 @@
 //   VisitBody(key, RobotBody*, std::string* name)  a robot body; name null: the env names it
 //   VisitChoice(key, E*, const std::array<Choice<E>, N>&)
 //   VisitPart(key, T*)                           a nested map
+//   VisitOptionalPart(key, std::optional<T>*)    a nested map that may be absent (empty: absent)
 //   Rule(key, bool holds, std::string_view expected, double got)   a rule across fields
 //   Retired(key, double value, std::string_view why)
 //
@@ -126,6 +127,10 @@ class CheckArchive {
   void VisitPart(std::string_view key, T* part) const {
     CheckArchive nested(prefix_ + std::string(key) + ".");
     part->Serialize(&nested);
+  }
+  template <class T>
+  void VisitOptionalPart(std::string_view key, std::optional<T>* part) const {
+    if (part->has_value()) VisitPart(key, &**part);
   }
   void Rule(std::string_view key, bool holds, std::string_view expected, double got) const {
     if (!holds) Fail(key, std::string(expected), FormatRangeNumber(got));

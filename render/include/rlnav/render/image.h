@@ -9,8 +9,9 @@
 namespace rlnav::render {
 
 /// The largest image drawn, written or read: 16384 pixels a side and 2^26 pixels in all (8192 x
-/// 8192). It bounds the memory a figure's size or a small hostile PNG can claim (deflate packs up
-/// to 1 KiB into a byte): at most 256 MiB of decoded rows.
+/// 8192). It bounds the memory a figure's size or a PNG can claim: at most 256 MiB of decoded
+/// rows and 192 MiB of RGB, and those only for a file whose image data could hold them (deflate
+/// packs at most 1032 bytes into one, so at least 256 KiB of it).
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr long kMaxImagePixels = 1L << 26;
 

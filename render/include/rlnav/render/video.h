@@ -35,7 +35,7 @@ int VideoFrameCount(const Scene& scene, const VideoOptions& options);
 
 /// Whether this build writes videos: false for a build with RLNAV_VIDEO=OFF (the wheel), whose
 /// WriteEpisodeVideo throws std::runtime_error "cannot write '<path>': " + kNoVideoReason after
-/// checking its input as a video build does.
+/// checking the scene, the options, the target and its extension as a video build does.
 bool VideoSupported();
 inline constexpr std::string_view kNoVideoReason =
     "this rlnav is built without video (RLNAV_VIDEO=OFF, as the Python wheel is, which leaves out "
