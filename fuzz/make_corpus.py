@@ -144,6 +144,35 @@ def steps():
             out("step_fuzz", f"env{env}_{k}.bin", bytes(body))
 
 
+def pngs():
+    """Small PNGs built here from the format's definition (zlib, CRC-32): every colour type the
+    reader takes, every filter type, a palette, an ancillary chunk and image data in two IDATs."""
+    import struct
+    import zlib
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    def png(w, h, color, rows, plte=None, split=False):
+        data = zlib.compress(rows, 9)
+        body = chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, color, 0, 0, 0))
+        if plte:
+            body += chunk(b"PLTE", plte)
+        body += chunk(b"tEXt", b"k\x00v") if split else b""
+        body += (chunk(b"IDAT", data[:3]) + chunk(b"IDAT", data[3:]) if split
+                 else chunk(b"IDAT", data))
+        return b"\x89PNG\r\n\x1a\n" + body + chunk(b"IEND", b"")
+
+    out("png_fuzz", "rgb_3x2.png",
+        png(3, 2, 2, b"\x00" + bytes(range(9)) + b"\x04" + bytes(range(9, 18))))
+    out("png_fuzz", "palette_2x2.png",
+        png(2, 2, 3, b"\x01\x00\x01\x02\x01\x00", plte=b"\xff\x00\x00\x00\xff\x00"))
+    out("png_fuzz", "grey_alpha_2x1.png", png(2, 1, 4, b"\x03\x10\xff\x20\x80"))
+    out("png_fuzz", "rgba_1x1.png", png(1, 1, 6, b"\x00\x01\x02\x03\x04"))
+    out("png_fuzz", "grey_split_idat.png", png(1, 2, 0, b"\x00\x07\x00\x09", split=True))
+
+
 def generated(make_seeds):
     for target in ("checkpoint_fuzz", "policy_fuzz"):
         os.makedirs(os.path.join(CORPUS, target), exist_ok=True)
@@ -163,5 +192,6 @@ if __name__ == "__main__":
     records()
     models()
     steps()
+    pngs()
     if len(sys.argv) > 1:
         generated(sys.argv[1])

@@ -9,6 +9,9 @@ rlnav_fuzz_target(actions_csv_fuzz LIBS rlnav_tool_inputs rlnav::scenarios)
 rlnav_fuzz_target(starts_fuzz LIBS rlnav_tool_inputs rlnav::scenarios)
 rlnav_fuzz_target(episode_record_fuzz LIBS rlnav::eval rlnav::io)
 rlnav_fuzz_target(training_log_fuzz LIBS rlnav::render)
+# A 64 KiB input may hold up to 64 MiB of image rows (deflate's 1032:1), which the target decodes,
+# encodes and decodes again under AddressSanitizer: 427 MB at the peak of a 90 s run.
+rlnav_fuzz_target(png_fuzz LIBS rlnav::render rlnav::io RSS_LIMIT_MB 1024)
 rlnav_fuzz_target(policy_fuzz LIBS rlnav::agents)
 rlnav_fuzz_target(rlnn_fuzz LIBS rlnav::encoder rlnav::nn)
 # Each input builds two SAC trainers (replay buffers, networks, Adam states) and resumes twice; the
