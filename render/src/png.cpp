@@ -57,33 +57,33 @@ int Paeth(int a, int b, int c) {
   return pb <= pc ? b : c;
 }
 
-// Filter type `type` of one row (`bpp` bytes a pixel) against the row above (`up`, zeros for the
-// first row) into `out`.
+// What filter `type` predicts byte i of a row to be (`bpp` bytes a pixel), from the unfiltered
+// bytes left of it in `row`, above it in `up` (zeros for the first row) and above-left: the encoder
+// subtracts it, the decoder adds it back.
+int Predict(int type, const std::uint8_t* row, const std::uint8_t* up, std::size_t i,
+            std::size_t bpp) {
+  const int a = i >= bpp ? row[i - bpp] : 0;
+  const int b = up[i];
+  const int c = i >= bpp ? up[i - bpp] : 0;
+  switch (type) {
+    case 1:
+      return a;
+    case 2:
+      return b;
+    case 3:
+      return (a + b) / 2;
+    case 4:
+      return Paeth(a, b, c);
+    default:
+      return 0;
+  }
+}
+
+// Filter type `type` of one row against the row above (`up`) into `out`.
 void FilterRow(int type, const std::uint8_t* row, const std::uint8_t* up, std::size_t size,
                std::size_t bpp, std::uint8_t* out) {
-  for (std::size_t i = 0; i < size; ++i) {
-    const int a = i >= bpp ? row[i - bpp] : 0;
-    const int b = up[i];
-    const int c = i >= bpp ? up[i - bpp] : 0;
-    int predicted = 0;
-    switch (type) {
-      case 1:
-        predicted = a;
-        break;
-      case 2:
-        predicted = b;
-        break;
-      case 3:
-        predicted = (a + b) / 2;
-        break;
-      case 4:
-        predicted = Paeth(a, b, c);
-        break;
-      default:
-        break;
-    }
-    out[i] = static_cast<std::uint8_t>(row[i] - predicted);
-  }
+  for (std::size_t i = 0; i < size; ++i)
+    out[i] = static_cast<std::uint8_t>(row[i] - Predict(type, row, up, i, bpp));
 }
 
 [[noreturn]] void Bad(const std::string& path, const std::string& what) {
@@ -229,29 +229,9 @@ Image DecodePng(std::string_view bytes, const std::string& path) {
       Bad(path, "row " + std::to_string(y) + " has filter type " + std::to_string(type));
     std::uint8_t* row = line + 1;
     const std::uint8_t* up = y > 0 ? row - (stride + 1) : zeros.data();
-    for (std::size_t i = 0; i < stride; ++i) {
-      const int a = i >= channels ? row[i - channels] : 0;
-      const int b = up[i];
-      const int c = i >= channels ? up[i - channels] : 0;
-      int predicted = 0;
-      switch (type) {
-        case 1:
-          predicted = a;
-          break;
-        case 2:
-          predicted = b;
-          break;
-        case 3:
-          predicted = (a + b) / 2;
-          break;
-        case 4:
-          predicted = Paeth(a, b, c);
-          break;
-        default:
-          break;
-      }
-      row[i] = static_cast<std::uint8_t>(row[i] + predicted);
-    }
+    // Left to right, so that the bytes left of i are unfiltered when it is.
+    for (std::size_t i = 0; i < stride; ++i)
+      row[i] = static_cast<std::uint8_t>(row[i] + Predict(type, row, up, i, channels));
   }
   Image image;
   image.width = static_cast<int>(width);
