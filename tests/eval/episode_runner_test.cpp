@@ -205,12 +205,17 @@ TEST(RunEpisode, AnEnvWithoutAWorldIsAClearError) {
   }
 }
 
-TEST(WriteRecordAtomically, WritesTheRecordDirectoryWholeAndRefusesAnExistingOne) {
+// A short navigation episode (zero actions from 1 m off the goal) to write.
+EpisodeRecord ShortRecord() {
   NavigationEnv env;
   ZeroPolicy a;
   EpisodeRecorder recorder;
   const std::array<Pose2, 1> start{Pose2{1.0, 0.0, std::numbers::pi}};
-  const EpisodeRecord record = RunEpisode(env, a, 2, start, recorder);
+  return RunEpisode(env, a, 2, start, recorder);
+}
+
+TEST(WriteRecordAtomically, WritesTheRecordDirectoryWholeAndRefusesAnExistingOne) {
+  const EpisodeRecord record = ShortRecord();
   const std::filesystem::path dir =
       std::filesystem::path(::testing::TempDir()) / "episode_runner_test_record";
   std::filesystem::remove_all(dir);
@@ -224,11 +229,7 @@ TEST(WriteRecordAtomically, WritesTheRecordDirectoryWholeAndRefusesAnExistingOne
 }
 
 TEST(WriteRecordAtomically, WritesExtraFilesWithTheRecordAndRefusesNamesOutsideIt) {
-  NavigationEnv env;
-  ZeroPolicy a;
-  EpisodeRecorder recorder;
-  const std::array<Pose2, 1> start{Pose2{1.0, 0.0, std::numbers::pi}};
-  const EpisodeRecord record = RunEpisode(env, a, 2, start, recorder);
+  const EpisodeRecord record = ShortRecord();
   const std::filesystem::path root =
       std::filesystem::path(::testing::TempDir()) / "episode_runner_test_extra";
   std::filesystem::remove_all(root);
